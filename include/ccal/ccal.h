@@ -1,0 +1,10 @@
+/* cornercal: everything public in one include. */
+#ifndef CCAL_CCAL_H
+#define CCAL_CCAL_H
+
+#include "ccal/config.h"
+#include "ccal/status.h"
+#include "ccal/geom.h"
+#include "ccal/camera.h"
+
+#endif /* CCAL_CCAL_H */

@@ -1,0 +1,34 @@
+project('cornercal', 'c',
+  version: '0.1.0',
+  license: 'MIT',
+  meson_version: '>= 0.63',
+  default_options: ['c_std=c99', 'warning_level=2', 'werror=true',
+                    'default_library=static', 'b_ndebug=if-release'])
+
+cc = meson.get_compiler('c')
+is_cross = meson.is_cross_build()
+hosted = host_machine.system() != 'none'
+
+strict = ['-Wpedantic', '-Wvla', '-Wshadow', '-Wstrict-prototypes',
+          '-Wmissing-prototypes', '-Wcast-qual', '-Wundef']
+if get_option('real') == 'float'
+  strict += ['-Wdouble-promotion']
+endif
+add_project_arguments(cc.get_supported_arguments(strict), language: 'c')
+
+libm = cc.find_library('m', required: false)
+
+subdir('include/ccal')
+subdir('src')
+
+ccal_dep = declare_dependency(link_with: libccal,
+                              include_directories: ccal_inc,
+                              dependencies: libm)
+meson.override_dependency('cornercal', ccal_dep)
+
+if hosted and not get_option('tools').disabled()
+  subdir('tools')
+endif
+if not get_option('tests').disabled()
+  subdir('tests')
+endif

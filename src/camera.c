@@ -1,0 +1,219 @@
+/* Canonical pinhole camera with Jacobians, and the papers' adapters
+ * (see ccal/camera.h). */
+#include <string.h>
+
+#include "ccal/camera.h"
+#include "ccal_internal.h"
+
+static int cam_ok_(const ccal_camera *c)
+{
+    return c != NULL && isfinite(c->cu) && isfinite(c->cv) && isfinite(c->f) &&
+           isfinite(c->p) && c->f > CCAL_R(0) && c->p > CCAL_R(0) && ccal_finite_n_(c->r, 3) &&
+           ccal_finite_n_(c->t, 3);
+}
+
+ccal_status ccal_camera_prepare(ccal_camera_prep *prep, const ccal_camera *cam)
+{
+    CCAL_CHECK_(prep != NULL && cam_ok_(cam));
+    CCAL_TRY_(ccal_rodrigues(prep->R, prep->dR_dr, cam->r));
+    prep->cam = *cam;
+    return CCAL_OK;
+}
+
+ccal_status ccal_camera_project_prepared(const ccal_camera_prep *prep, const ccal_real X[3],
+                                         ccal_real uv[2], ccal_real J_intr[8],
+                                         ccal_real J_pose[12], ccal_real J_point[6])
+{
+    const ccal_camera *c;
+    ccal_real xc[3], iz, xn, yn, fz, fpz, du_dx[3], dv_dx[3];
+    int k;
+    CCAL_CHECK_(prep != NULL && X != NULL && uv != NULL && ccal_finite_n_(X, 3));
+    c = &prep->cam;
+    ccal_m3_apply_(xc, prep->R, X);
+    xc[0] += c->t[0];
+    xc[1] += c->t[1];
+    xc[2] += c->t[2];
+    if (!(xc[2] > CCAL_R(0))) {
+        return CCAL_E_BEHIND;
+    }
+    iz = CCAL_R(1) / xc[2];
+    xn = xc[0] * iz;
+    yn = xc[1] * iz;
+    uv[0] = c->cu + c->f * xn;
+    uv[1] = c->cv + c->f * c->p * yn;
+    if (J_intr != NULL) {
+        J_intr[0] = CCAL_R(1); J_intr[1] = CCAL_R(0); J_intr[2] = xn; J_intr[3] = CCAL_R(0);
+        J_intr[4] = CCAL_R(0); J_intr[5] = CCAL_R(1); J_intr[6] = c->p * yn; J_intr[7] = c->f * yn;
+    }
+    if (J_pose == NULL && J_point == NULL) {
+        return CCAL_OK;
+    }
+    /* d[u v]/d x_cam */
+    fz = c->f * iz;
+    fpz = fz * c->p;
+    du_dx[0] = fz; du_dx[1] = CCAL_R(0); du_dx[2] = -fz * xn;
+    dv_dx[0] = CCAL_R(0); dv_dx[1] = fpz; dv_dx[2] = -fpz * yn;
+    if (J_pose != NULL) {
+        for (k = 0; k < 3; k++) {
+            ccal_real d[3]; /* d x_cam / d r_k = (dR/dr_k) X */
+            ccal_m3_apply_(d, prep->dR_dr + 9 * k, X);
+            J_pose[k] = du_dx[0] * d[0] + du_dx[2] * d[2];
+            J_pose[6 + k] = dv_dx[1] * d[1] + dv_dx[2] * d[2];
+            J_pose[3 + k] = du_dx[k]; /* d x_cam / d t = I */
+            J_pose[9 + k] = dv_dx[k];
+        }
+    }
+    if (J_point != NULL) {
+        const ccal_real *R = prep->R; /* d x_cam / d X = R */
+        for (k = 0; k < 3; k++) {
+            J_point[k] = du_dx[0] * R[k] + du_dx[2] * R[6 + k];
+            J_point[3 + k] = dv_dx[1] * R[3 + k] + dv_dx[2] * R[6 + k];
+        }
+    }
+    return CCAL_OK;
+}
+
+ccal_status ccal_camera_project(const ccal_camera *cam, const ccal_real X[3], ccal_real uv[2],
+                                ccal_real J_intr[8], ccal_real J_pose[12], ccal_real J_point[6])
+{
+    ccal_camera_prep prep;
+    CCAL_TRY_(ccal_camera_prepare(&prep, cam));
+    return ccal_camera_project_prepared(&prep, X, uv, J_intr, J_pose, J_point);
+}
+
+/* Sets pose (r, t) of cam from R_cam_world and the lens centre T: t = -R T. */
+static ccal_status set_pose_(ccal_camera *cam, const ccal_real R[9], const ccal_real T[3])
+{
+    ccal_real t[3];
+    CCAL_TRY_(ccal_rodrigues_inv(cam->r, R));
+    ccal_m3_apply_(t, R, T);
+    cam->t[0] = -t[0];
+    cam->t[1] = -t[1];
+    cam->t[2] = -t[2];
+    return CCAL_OK;
+}
+
+/* R_cam_world and lens centre T = -R^T t of cam. */
+static ccal_status get_pose_(ccal_real R[9], ccal_real T[3], const ccal_camera *cam)
+{
+    CCAL_TRY_(ccal_rodrigues(R, NULL, cam->r));
+    ccal_m3_apply_t_(T, R, cam->t);
+    T[0] = -T[0];
+    T[1] = -T[1];
+    T[2] = -T[2];
+    return CCAL_OK;
+}
+
+ccal_status ccal_camera_from_fukada(ccal_camera *cam, const ccal_fukada_camera *fk)
+{
+    ccal_camera c;
+    CCAL_CHECK_(cam != NULL && fk != NULL);
+    CCAL_CHECK_(isfinite(fk->fx) && isfinite(fk->rat) && isfinite(fk->uc) && isfinite(fk->vc));
+    CCAL_CHECK_(fk->fx > CCAL_R(0) && fk->rat > CCAL_R(0));
+    CCAL_CHECK_(ccal_is_rotation_(fk->pose.R) && ccal_finite_n_(fk->pose.T, 3));
+    /* (1): u' = fx X/Z, v' = fy Y/Z, fy = fx / rat. R_kw is R_cam_world. */
+    c.cu = fk->uc;
+    c.cv = fk->vc;
+    c.f = fk->fx;
+    c.p = CCAL_R(1) / fk->rat;
+    CCAL_TRY_(set_pose_(&c, fk->pose.R, fk->pose.T));
+    *cam = c;
+    return CCAL_OK;
+}
+
+ccal_status ccal_camera_to_fukada(ccal_fukada_camera *fk, const ccal_camera *cam)
+{
+    ccal_fukada_camera o;
+    CCAL_CHECK_(fk != NULL && cam_ok_(cam));
+    CCAL_TRY_(get_pose_(o.pose.R, o.pose.T, cam));
+    o.fx = cam->f;
+    o.rat = CCAL_R(1) / cam->p;
+    o.uc = cam->cu;
+    o.vc = cam->cv;
+    *fk = o;
+    return CCAL_OK;
+}
+
+ccal_status ccal_camera_from_kaneko(ccal_camera *cam, const ccal_kaneko_camera *kc,
+                                    ccal_real board_centre)
+{
+    ccal_camera c;
+    ccal_real M[9], R[9];
+    CCAL_CHECK_(cam != NULL && kc != NULL && isfinite(board_centre));
+    CCAL_CHECK_(ccal_finite_n_(kc->O, 3) && isfinite(kc->B) && kc->B > CCAL_R(0));
+    CCAL_TRY_(ccal_kaneko_rot(M, kc->theta, kc->phi, kc->alpha));
+    /* canonical (x, y, z) = (X*, -Z*, Y*): eq (4)-(5) give u = XGB, v = ZGB */
+    R[0] = M[0]; R[1] = M[1]; R[2] = M[2];
+    R[3] = -M[6]; R[4] = -M[7]; R[5] = -M[8];
+    R[6] = M[3]; R[7] = M[4]; R[8] = M[5];
+    c.cu = board_centre;
+    c.cv = board_centre;
+    c.f = kc->B;
+    c.p = CCAL_R(1);
+    CCAL_TRY_(set_pose_(&c, R, kc->O));
+    *cam = c;
+    return CCAL_OK;
+}
+
+ccal_status ccal_camera_to_kaneko(ccal_kaneko_camera *kc, const ccal_camera *cam,
+                                  ccal_real board_centre)
+{
+    ccal_kaneko_camera o;
+    ccal_real R[9], M[9], tol;
+    CCAL_CHECK_(kc != NULL && cam_ok_(cam) && isfinite(board_centre));
+#if CCAL_REAL_IS_FLOAT
+    tol = CCAL_R(1e-4);
+#else
+    tol = CCAL_R(1e-6);
+#endif
+    if (ccal_fabs_(cam->p - CCAL_R(1)) > tol ||
+        ccal_fabs_(cam->cu - board_centre) > tol * (CCAL_R(1) + ccal_fabs_(board_centre)) ||
+        ccal_fabs_(cam->cv - board_centre) > tol * (CCAL_R(1) + ccal_fabs_(board_centre))) {
+        return CCAL_E_RANGE;
+    }
+    CCAL_TRY_(get_pose_(R, o.O, cam));
+    M[0] = R[0]; M[1] = R[1]; M[2] = R[2];
+    M[3] = R[6]; M[4] = R[7]; M[5] = R[8];
+    M[6] = -R[3]; M[7] = -R[4]; M[8] = -R[5];
+    CCAL_TRY_(ccal_kaneko_angles(&o.theta, &o.phi, &o.alpha, M));
+    o.B = cam->f;
+    *kc = o;
+    return CCAL_OK;
+}
+
+ccal_status ccal_camera_from_nomura(ccal_camera *cam, const ccal_nomura_camera *nc,
+                                    ccal_real half_width)
+{
+    ccal_camera c;
+    ccal_real R[9];
+    CCAL_CHECK_(cam != NULL && nc != NULL && isfinite(half_width) && half_width > CCAL_R(0));
+    CCAL_CHECK_(isfinite(nc->Cu) && isfinite(nc->Cv) && isfinite(nc->F) && isfinite(nc->P));
+    CCAL_CHECK_(nc->F > CCAL_R(0) && nc->P > CCAL_R(0) && ccal_finite_n_(nc->T, 3));
+    CCAL_TRY_(ccal_nomura_rot(R, nc->phi, nc->theta, nc->psi));
+    /* eq (4)-(5): U = C + F [X/Z, P Y/Z], pixels = half_width * U */
+    c.cu = nc->Cu * half_width;
+    c.cv = nc->Cv * half_width;
+    c.f = nc->F * half_width;
+    c.p = nc->P;
+    CCAL_TRY_(ccal_rodrigues_inv(c.r, R));
+    memcpy(c.t, nc->T, sizeof c.t);
+    *cam = c;
+    return CCAL_OK;
+}
+
+ccal_status ccal_camera_to_nomura(ccal_nomura_camera *nc, const ccal_camera *cam,
+                                  ccal_real half_width)
+{
+    ccal_nomura_camera o;
+    ccal_real R[9];
+    CCAL_CHECK_(nc != NULL && cam_ok_(cam) && isfinite(half_width) && half_width > CCAL_R(0));
+    CCAL_TRY_(ccal_rodrigues(R, NULL, cam->r));
+    CCAL_TRY_(ccal_nomura_angles(&o.phi, &o.theta, &o.psi, R));
+    o.Cu = cam->cu / half_width;
+    o.Cv = cam->cv / half_width;
+    o.F = cam->f / half_width;
+    o.P = cam->p;
+    memcpy(o.T, cam->t, sizeof o.T);
+    *nc = o;
+    return CCAL_OK;
+}

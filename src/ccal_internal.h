@@ -1,0 +1,72 @@
+/* Internal helpers shared by the library's modules (not installed). */
+#ifndef CCAL_INTERNAL_H
+#define CCAL_INTERNAL_H
+
+#include <float.h>
+#include <math.h>
+#include <stddef.h>
+
+#include "ccal/config.h"
+#include "ccal/status.h"
+
+/* A literal of type ccal_real: no double arithmetic in float builds. */
+#define CCAL_R(x) ((ccal_real)(x))
+
+#if CCAL_REAL_IS_FLOAT
+#define ccal_sqrt_ sqrtf
+#define ccal_sin_ sinf
+#define ccal_cos_ cosf
+#define ccal_atan2_ atan2f
+#define ccal_asin_ asinf
+#define ccal_fabs_ fabsf
+#define CCAL_EPS_ FLT_EPSILON
+#define CCAL_ORTHO_TOL_ CCAL_R(1e-4)
+#define CCAL_GIMBAL_TOL_ CCAL_R(1e-6)
+#else
+#define ccal_sqrt_ sqrt
+#define ccal_sin_ sin
+#define ccal_cos_ cos
+#define ccal_atan2_ atan2
+#define ccal_asin_ asin
+#define ccal_fabs_ fabs
+#define CCAL_EPS_ DBL_EPSILON
+#define CCAL_ORTHO_TOL_ CCAL_R(1e-9)
+#define CCAL_GIMBAL_TOL_ CCAL_R(1e-12)
+#endif
+
+#define CCAL_PI_ CCAL_R(3.14159265358979323846)
+
+/* Returns from the calling function with CCAL_E_INVALID when cond fails. */
+#define CCAL_CHECK_(cond)                                                      \
+    do {                                                                       \
+        if (!(cond)) {                                                         \
+            return CCAL_E_INVALID;                                             \
+        }                                                                      \
+    } while (0)
+
+/* Propagates a failing status. */
+#define CCAL_TRY_(expr)                                                        \
+    do {                                                                       \
+        ccal_status ccal_try_s_ = (expr);                                      \
+        if (ccal_try_s_ != CCAL_OK) {                                          \
+            return ccal_try_s_;                                                \
+        }                                                                      \
+    } while (0)
+
+/* 1 when all n values are finite. */
+int ccal_finite_n_(const ccal_real *x, size_t n);
+
+/* 3-vector and 3x3 (row-major) kernels; outputs may not alias inputs
+ * unless stated. */
+void ccal_m3_mul_(ccal_real C[9], const ccal_real A[9], const ccal_real B[9]);
+void ccal_m3_mul_at_b_(ccal_real C[9], const ccal_real A[9], const ccal_real B[9]);
+void ccal_m3_transpose_(ccal_real At[9], const ccal_real A[9]);
+void ccal_m3_apply_(ccal_real y[3], const ccal_real A[9], const ccal_real x[3]);
+void ccal_m3_apply_t_(ccal_real y[3], const ccal_real A[9], const ccal_real x[3]);
+ccal_real ccal_v3_dot_(const ccal_real a[3], const ccal_real b[3]);
+void ccal_v3_cross_(ccal_real c[3], const ccal_real a[3], const ccal_real b[3]);
+ccal_real ccal_v3_norm_(const ccal_real a[3]);
+/* 1 when R is finite, orthonormal to CCAL_ORTHO_TOL_ and det(R) > 0. */
+int ccal_is_rotation_(const ccal_real R[9]);
+
+#endif /* CCAL_INTERNAL_H */

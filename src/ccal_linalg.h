@@ -1,0 +1,51 @@
+/* Small dense linear algebra for the solvers (internal, not installed).
+ * Matrices are row-major with leading dimension n (A[n*i + j]); nothing
+ * allocates, the caller owns every buffer. Failures: CCAL_E_INVALID for NULL,
+ * bad sizes or non-finite input, CCAL_E_DEGENERATE for singular /
+ * rank-deficient / (for Cholesky) non-positive-definite input. No routine
+ * writes NaN into its outputs on a failure path it detects. */
+#ifndef CCAL_LINALG_H
+#define CCAL_LINALG_H
+
+#include "ccal_internal.h"
+
+/* Relative pivot tolerance for rank decisions: a pivot below
+ * ccal_rank_tol_(n) * (largest diagonal of the input) counts as zero. */
+ccal_real ccal_rank_tol_(int n);
+
+/* Cholesky A = L L^T of the symmetric n x n matrix (lower triangle read),
+ * in place: L replaces the lower triangle, the strict upper triangle is set
+ * to 0. *rank (may be NULL) receives the number of pivots accepted. */
+ccal_status ccal_chol_(ccal_real *A, int n, int *rank);
+/* Solves L L^T x = b in place (b becomes x). */
+ccal_status ccal_chol_solve_(const ccal_real *L, int n, ccal_real *b);
+/* Ainv = (L L^T)^-1 from the factor (Ainv may not alias L). */
+ccal_status ccal_chol_inverse_(ccal_real *Ainv, const ccal_real *L, int n);
+
+/* Triangular solves in place: L y = b (lower), L^T x = b, U x = b (upper). */
+ccal_status ccal_trsv_lower_(const ccal_real *L, int n, ccal_real *b);
+ccal_status ccal_trsv_lower_t_(const ccal_real *L, int n, ccal_real *b);
+ccal_status ccal_trsv_upper_(const ccal_real *U, int n, ccal_real *b);
+
+/* Pivoted LDL^T of the symmetric n x n matrix (lower triangle read):
+ * P A P^T = L D L^T with the largest remaining |diagonal| as pivot. Unit L is
+ * stored strictly below the diagonal, D on it; perm[k] (>= k) is the row
+ * swapped with row k at step k (LAPACK "ipiv" style). Works for definite, semidefinite and for indefinite matrices
+ * whose diagonal pivots do not vanish; *rank (may be NULL) is the number of
+ * pivots accepted; a smaller rank gives CCAL_E_DEGENERATE. */
+ccal_status ccal_ldlt_(ccal_real *A, int n, int *perm, int *rank);
+/* Solves A x = b in place from the ccal_ldlt_ factors. */
+ccal_status ccal_ldlt_solve_(const ccal_real *LD, int n, const int *perm, ccal_real *b);
+
+/* Symmetric 3 x 3 eigen-decomposition by cyclic Jacobi (at most 32 sweeps):
+ * w ascending, V's columns the unit eigenvectors (A = V diag(w) V^T). */
+ccal_status ccal_sym3_eig_(ccal_real w[3], ccal_real V[9], const ccal_real A[9]);
+
+/* Least squares min |A x - b| for the m x n matrix A (m >= n >= 1) by
+ * Householder QR after scaling each column to unit norm. A and b are
+ * overwritten; work holds 2n values. Rank-deficient A (a zero column, or an
+ * R diagonal below ccal_rank_tol_) gives CCAL_E_DEGENERATE. */
+ccal_status ccal_lstsq_(ccal_real *A, int m, int n, ccal_real *b, ccal_real *x,
+                        ccal_real *work);
+
+#endif /* CCAL_LINALG_H */

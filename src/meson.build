@@ -1,0 +1,31 @@
+ccal_inc = include_directories('../include')
+src_inc = include_directories('.')
+
+lib_args = []
+if get_option('stack_usage') > 0
+  lib_args += ['-Wstack-usage=@0@'.format(get_option('stack_usage')), '-fstack-usage']
+endif
+
+ccal_sources = files('status.c', 'linalg.c', 'geom.c', 'camera.c')
+
+libccal_static = static_library('cornercal', ccal_sources,
+  include_directories: [ccal_inc, src_inc],
+  c_args: lib_args,
+  dependencies: libm,
+  install: true)
+libccal = libccal_static
+
+if hosted and host_machine.system() == 'linux' and not is_cross
+  libccal_shared = shared_library('cornercal', ccal_sources,
+    include_directories: [ccal_inc, src_inc],
+    dependencies: libm,
+    version: meson.project_version(),
+    install: true)
+endif
+
+pkg = import('pkgconfig')
+pkg.generate(libccal_static,
+  name: 'cornercal',
+  description: 'Camera calibration without a calibration object, for robot controllers',
+  subdirs: [],
+  libraries: libm)

@@ -1,0 +1,31 @@
+# Unit tests (CMocka). On the host the system's libcmocka is used; cross
+# builds compile CMocka's single source file from -Dcmocka_src (fetched by
+# scripts/fetch-cmocka.sh, never committed) with a config header of ours.
+cmocka_src = get_option('cmocka_src')
+if cmocka_src != ''
+  cm_cfg = include_directories('cmocka' / get_option('cmocka_config'))
+  cm_inc = include_directories(cmocka_src / 'include')
+  cm_lib = static_library('cmocka_local', cmocka_src / 'src' / 'cmocka.c',
+    include_directories: [cm_cfg, cm_inc],
+    c_args: ['-DHAVE_CONFIG_H', '-w'],
+    override_options: ['werror=false', 'warning_level=0'])
+  cmocka_dep = declare_dependency(link_with: cm_lib, include_directories: cm_inc)
+else
+  cmocka_dep = dependency('cmocka', required: get_option('tests'))
+endif
+
+if cmocka_dep.found()
+  unit_tests = ['status', 'linalg', 'geom', 'camera']
+  # CMocka's own sources need POSIX-ish prototypes; the tests themselves are
+  # strict C99 like the library.
+  test_args = []
+  foreach name : unit_tests
+    exe = executable('test_' + name, 'unit' / ('test_' + name + '.c'),
+      include_directories: [ccal_inc, src_inc, include_directories('data', 'unit')],
+      link_with: libccal_static,
+      dependencies: [cmocka_dep, libm],
+      c_args: test_args,
+      link_args: get_variable('mcu_link_args', []))
+    test(name, exe, suite: 'unit', timeout: 300)
+  endforeach
+endif

@@ -1,0 +1,403 @@
+/* Small dense linear algebra against independently constructed cases. */
+#include <string.h>
+
+#include "test_util.h"
+#include "ccal_linalg.h"
+
+#define NMAX 10
+
+/* C = A B for n x n */
+static void matmul(double *C, const double *A, const double *B, int n, int tb)
+{
+    int i, j, k;
+    for (i = 0; i < n; i++) {
+        for (j = 0; j < n; j++) {
+            double s = 0;
+            for (k = 0; k < n; k++) {
+                s += A[n * i + k] * (tb ? B[n * j + k] : B[n * k + j]);
+            }
+            C[n * i + j] = s;
+        }
+    }
+}
+
+/* A = B B^T + shift I with B random: symmetric positive definite. */
+static void random_spd(double *A, int n, test_rng *rng, double shift)
+{
+    double B[NMAX * NMAX];
+    int i;
+    for (i = 0; i < n * n; i++) {
+        B[i] = test_range(rng, -1, 1);
+    }
+    matmul(A, B, B, n, 1);
+    for (i = 0; i < n; i++) {
+        A[n * i + i] += shift;
+    }
+}
+
+static void to_real(ccal_real *dst, const double *src, int n)
+{
+    int i;
+    for (i = 0; i < n; i++) {
+        dst[i] = (ccal_real)src[i];
+    }
+}
+
+static void test_chol_known_factor(void **state)
+{
+    /* L chosen by hand; A = L L^T computed here, factor must come back. */
+    static const double L[16] = {2, 0, 0, 0, -1, 3, 0, 0, 0.5, 0.25, 1.5, 0, 4, -2, 1, 0.5};
+    double A[16];
+    ccal_real a[16];
+    int rank, i;
+    (void)state;
+    matmul(A, L, L, 4, 1);
+    to_real(a, A, 16);
+    assert_status(ccal_chol_(a, 4, &rank), CCAL_OK);
+    assert_int_equal(rank, 4);
+    for (i = 0; i < 16; i++) {
+        assert_near(a[i], L[i], TOL(1e-14, 2e-6) * 10);
+    }
+}
+
+static void test_chol_random_spd_solve_and_inverse(void **state)
+{
+    test_rng rng = {UINT64_C(0x9e3779b97f4a7c15)};
+    int n, trial;
+    (void)state;
+    for (n = 1; n <= NMAX; n++) {
+        for (trial = 0; trial < 5; trial++) {
+            double A[NMAX * NMAX], x[NMAX], b[NMAX];
+            ccal_real a[NMAX * NMAX], L[NMAX * NMAX], inv[NMAX * NMAX], bb[NMAX];
+            int i, j, rank;
+            random_spd(A, n, &rng, 0.5);
+            for (i = 0; i < n; i++) {
+                x[i] = test_range(&rng, -2, 2);
+            }
+            for (i = 0; i < n; i++) {
+                b[i] = 0;
+                for (j = 0; j < n; j++) {
+                    b[i] += A[n * i + j] * x[j];
+                }
+            }
+            to_real(a, A, n * n);
+            memcpy(L, a, sizeof(ccal_real) * (size_t)(n * n));
+            to_real(bb, b, n);
+            assert_status(ccal_chol_(L, n, &rank), CCAL_OK);
+            assert_int_equal(rank, n);
+            assert_status(ccal_chol_solve_(L, n, bb), CCAL_OK);
+            for (i = 0; i < n; i++) {
+                assert_near(bb[i], x[i], TOL(1e-10, 2e-3));
+            }
+            assert_status(ccal_chol_inverse_(inv, L, n), CCAL_OK);
+            for (i = 0; i < n; i++) { /* A * inv = I */
+                for (j = 0; j < n; j++) {
+                    double s = 0;
+                    int k;
+                    for (k = 0; k < n; k++) {
+                        s += A[n * i + k] * (double)inv[n * k + j];
+                    }
+                    assert_near(s, i == j ? 1.0 : 0.0, TOL(1e-10, 2e-3));
+                }
+            }
+        }
+    }
+}
+
+static void test_chol_singular_indefinite_nan(void **state)
+{
+    /* rank 2: rows 0 and 1 identical */
+    ccal_real s[9] = {1, 1, 0, 1, 1, 0, 0, 0, 2};
+    ccal_real ind[4] = {1, 2, 2, 1}; /* eigenvalues 3, -1 */
+    ccal_real z[4] = {0, 0, 0, 0};
+    ccal_real nanm[4] = {1, 0, 0, 1};
+    int rank = -1;
+    (void)state;
+    assert_status(ccal_chol_(s, 3, &rank), CCAL_E_DEGENERATE);
+    assert_int_equal(rank, 1);
+    assert_true(ccal_finite_n_(s, 9));
+    assert_status(ccal_chol_(ind, 2, &rank), CCAL_E_DEGENERATE);
+    assert_int_equal(rank, 1);
+    assert_status(ccal_chol_(z, 2, &rank), CCAL_E_DEGENERATE);
+    assert_int_equal(rank, 0);
+    nanm[2] = (ccal_real)NAN;
+    assert_status(ccal_chol_(nanm, 2, NULL), CCAL_E_INVALID);
+    nanm[2] = (ccal_real)INFINITY;
+    assert_status(ccal_chol_(nanm, 2, NULL), CCAL_E_INVALID);
+    assert_status(ccal_chol_(NULL, 2, NULL), CCAL_E_INVALID);
+    assert_status(ccal_chol_(z, 0, NULL), CCAL_E_INVALID);
+    assert_status(ccal_chol_solve_(NULL, 2, z), CCAL_E_INVALID);
+    assert_status(ccal_chol_inverse_(z, z, 2), CCAL_E_INVALID); /* aliasing */
+}
+
+static void test_triangular_solves(void **state)
+{
+    /* L and x fixed; b = L x, L^T x, U x computed by hand-loops here. */
+    static const double Ld[9] = {2, 0, 0, 1, -3, 0, 0.5, 4, 1.25};
+    static const double x[3] = {1.5, -2, 0.75};
+    ccal_real L[9], U[9], b1[3], b2[3], b3[3];
+    int i, j;
+    (void)state;
+    to_real(L, Ld, 9);
+    for (i = 0; i < 3; i++) {
+        double s1 = 0, s2 = 0;
+        for (j = 0; j < 3; j++) {
+            s1 += Ld[3 * i + j] * x[j];
+            s2 += Ld[3 * j + i] * x[j];
+            U[3 * i + j] = L[3 * j + i];
+        }
+        b1[i] = (ccal_real)s1;
+        b2[i] = (ccal_real)s2;
+        b3[i] = (ccal_real)s2;
+    }
+    assert_status(ccal_trsv_lower_(L, 3, b1), CCAL_OK);
+    assert_status(ccal_trsv_lower_t_(L, 3, b2), CCAL_OK);
+    assert_status(ccal_trsv_upper_(U, 3, b3), CCAL_OK);
+    for (i = 0; i < 3; i++) {
+        assert_near(b1[i], x[i], TOL(1e-15, 1e-6));
+        assert_near(b2[i], x[i], TOL(1e-15, 1e-6));
+        assert_near(b3[i], x[i], TOL(1e-15, 1e-6));
+    }
+    L[4] = 0;
+    assert_status(ccal_trsv_lower_(L, 3, b1), CCAL_E_DEGENERATE);
+}
+
+static void test_ldlt_indefinite_and_semidefinite(void **state)
+{
+    test_rng rng = {12345};
+    int n, trial;
+    (void)state;
+    for (n = 2; n <= NMAX; n++) {
+        for (trial = 0; trial < 4; trial++) {
+            /* A = Q D Q^T with Q orthogonal (Householder of a random vector),
+             * D with mixed signs: indefinite, non-singular. */
+            double v[NMAX], Q[NMAX * NMAX], D[NMAX], A[NMAX * NMAX], x[NMAX], b[NMAX], vv = 0;
+            ccal_real a[NMAX * NMAX], bb[NMAX];
+            int piv[NMAX], i, j, k, rank;
+            for (i = 0; i < n; i++) {
+                v[i] = test_range(&rng, -1, 1);
+                vv += v[i] * v[i];
+                D[i] = (i % 2 ? -1.0 : 1.0) * test_range(&rng, 0.5, 3);
+                x[i] = test_range(&rng, -1, 1);
+            }
+            for (i = 0; i < n; i++) {
+                for (j = 0; j < n; j++) {
+                    Q[n * i + j] = (i == j ? 1.0 : 0.0) - 2 * v[i] * v[j] / vv;
+                }
+            }
+            for (i = 0; i < n; i++) {
+                for (j = 0; j < n; j++) {
+                    double s = 0;
+                    for (k = 0; k < n; k++) {
+                        s += Q[n * i + k] * D[k] * Q[n * j + k];
+                    }
+                    A[n * i + j] = s;
+                }
+            }
+            for (i = 0; i < n; i++) {
+                b[i] = 0;
+                for (j = 0; j < n; j++) {
+                    b[i] += A[n * i + j] * x[j];
+                }
+            }
+            to_real(a, A, n * n);
+            to_real(bb, b, n);
+            assert_status(ccal_ldlt_(a, n, piv, &rank), CCAL_OK);
+            assert_int_equal(rank, n);
+            assert_status(ccal_ldlt_solve_(a, n, piv, bb), CCAL_OK);
+            for (i = 0; i < n; i++) {
+                assert_near(bb[i], x[i], TOL(1e-9, 5e-3));
+            }
+        }
+    }
+    {
+        /* rank 2 positive semidefinite 3x3: v1 v1^T + v2 v2^T */
+        static const double v1[3] = {1, 2, 3}, v2[3] = {-1, 0.5, 2};
+        ccal_real a[9];
+        int piv[3], rank = -1, i, j;
+        for (i = 0; i < 3; i++) {
+            for (j = 0; j < 3; j++) {
+                a[3 * i + j] = (ccal_real)(v1[i] * v1[j] + v2[i] * v2[j]);
+            }
+        }
+        assert_status(ccal_ldlt_(a, 3, piv, &rank), CCAL_E_DEGENERATE);
+        assert_int_equal(rank, 2);
+    }
+    {
+        ccal_real a[4] = {0, 1, 1, 0}; /* zero diagonal: no diagonal pivot */
+        int piv[2], rank = -1;
+        assert_status(ccal_ldlt_(a, 2, piv, &rank), CCAL_E_DEGENERATE);
+        assert_int_equal(rank, 0);
+        a[0] = (ccal_real)NAN;
+        assert_status(ccal_ldlt_(a, 2, piv, &rank), CCAL_E_INVALID);
+        assert_status(ccal_ldlt_(a, 2, NULL, &rank), CCAL_E_INVALID);
+    }
+}
+
+static void test_sym3_eig(void **state)
+{
+    /* A = V diag(w) V^T with V a rotation from fixed angles. */
+    static const double w_true[3] = {-1.5, 0.25, 4};
+    double V[9], c1 = cos(0.3), s1 = sin(0.3), c2 = cos(-1.1), s2 = sin(-1.1);
+    double Rz[9] = {c1, -s1, 0, s1, c1, 0, 0, 0, 1}, Rx[9] = {1, 0, 0, 0, c2, -s2, 0, s2, c2};
+    ccal_real A[9], w[3], E[9];
+    int i, j, k;
+    (void)state;
+    matmul(V, Rz, Rx, 3, 0);
+    for (i = 0; i < 3; i++) {
+        for (j = 0; j < 3; j++) {
+            double s = 0;
+            for (k = 0; k < 3; k++) {
+                s += V[3 * i + k] * w_true[k] * V[3 * j + k];
+            }
+            A[3 * i + j] = (ccal_real)s;
+        }
+    }
+    assert_status(ccal_sym3_eig_(w, E, A), CCAL_OK);
+    for (k = 0; k < 3; k++) {
+        double dot = 0;
+        assert_near(w[k], w_true[k], TOL(1e-13, 2e-5));
+        for (i = 0; i < 3; i++) {
+            dot += (double)E[3 * i + k] * V[3 * i + k];
+        }
+        assert_near(fabs(dot), 1.0, TOL(1e-12, 1e-5)); /* same direction up to sign */
+    }
+    {
+        /* repeated eigenvalue: diag(2, 2, 5) rotated; eigenvectors must stay
+         * orthonormal */
+        ccal_real B[9] = {3.5, 1.5, 0, 1.5, 3.5, 0, 0, 0, 2};
+        assert_status(ccal_sym3_eig_(w, E, B), CCAL_OK);
+        assert_near(w[0], 2, TOL(1e-14, 1e-6));
+        assert_near(w[1], 2, TOL(1e-14, 1e-6));
+        assert_near(w[2], 5, TOL(1e-14, 1e-6));
+        for (i = 0; i < 3; i++) {
+            for (j = 0; j < 3; j++) {
+                double s = 0;
+                for (k = 0; k < 3; k++) {
+                    s += (double)E[3 * k + i] * (double)E[3 * k + j];
+                }
+                assert_near(s, i == j ? 1.0 : 0.0, TOL(1e-14, 1e-6));
+            }
+        }
+        B[4] = (ccal_real)NAN;
+        assert_status(ccal_sym3_eig_(w, E, B), CCAL_E_INVALID);
+        assert_status(ccal_sym3_eig_(NULL, E, B), CCAL_E_INVALID);
+    }
+}
+
+static void test_lstsq(void **state)
+{
+    /* Overdetermined, consistent, badly scaled columns: exact recovery. */
+    test_rng rng = {777};
+    enum { M = 12, N = 4 };
+    static const double x_true[N] = {3e5, -2e-3, 0.5, 17};
+    static const double colscale[N] = {1e-6, 1e3, 1, 1e-2};
+    double Ad[M * N], bd[M];
+    ccal_real A[M * N], b[M], x[N], work[2 * N];
+    int i, j;
+    (void)state;
+    for (i = 0; i < M; i++) {
+        bd[i] = 0;
+        for (j = 0; j < N; j++) {
+            Ad[N * i + j] = test_range(&rng, -1, 1) * colscale[j];
+            bd[i] += Ad[N * i + j] * x_true[j];
+        }
+    }
+    to_real(A, Ad, M * N);
+    to_real(b, bd, M);
+    assert_status(ccal_lstsq_(A, M, N, b, x, work), CCAL_OK);
+    for (j = 0; j < N; j++) {
+        assert_near_rel(x[j], x_true[j], TOL(1e-10, 1e-3));
+    }
+    /* Inconsistent: compare with the normal equations solved independently
+     * (here in double with Cramer-free elimination via ccal_chol_ in double
+     * builds; in float builds against a double Gauss-Jordan). */
+    for (i = 0; i < M; i++) {
+        bd[i] += test_range(&rng, -0.1, 0.1);
+    }
+    {
+        double G[N * N], g[N], aug[N][N + 1];
+        int k, r;
+        for (j = 0; j < N; j++) {
+            for (k = 0; k < N; k++) {
+                G[N * j + k] = 0;
+                for (i = 0; i < M; i++) {
+                    G[N * j + k] += Ad[N * i + j] * Ad[N * i + k];
+                }
+            }
+            g[j] = 0;
+            for (i = 0; i < M; i++) {
+                g[j] += Ad[N * i + j] * bd[i];
+            }
+        }
+        /* Gauss-Jordan with partial pivoting on the scaled system
+         * D G D y = D g, x = D y with D = 1/colscale. */
+        for (j = 0; j < N; j++) {
+            for (k = 0; k < N; k++) {
+                aug[j][k] = G[N * j + k] / (colscale[j] * colscale[k]);
+            }
+            aug[j][N] = g[j] / colscale[j];
+        }
+        for (k = 0; k < N; k++) {
+            int p = k;
+            for (r = k + 1; r < N; r++) {
+                if (fabs(aug[r][k]) > fabs(aug[p][k])) {
+                    p = r;
+                }
+            }
+            for (j = 0; j <= N; j++) {
+                double t = aug[k][j];
+                aug[k][j] = aug[p][j];
+                aug[p][j] = t;
+            }
+            for (r = 0; r < N; r++) {
+                double f;
+                if (r == k) {
+                    continue;
+                }
+                f = aug[r][k] / aug[k][k];
+                for (j = k; j <= N; j++) {
+                    aug[r][j] -= f * aug[k][j];
+                }
+            }
+        }
+        to_real(A, Ad, M * N);
+        to_real(b, bd, M);
+        assert_status(ccal_lstsq_(A, M, N, b, x, work), CCAL_OK);
+        for (j = 0; j < N; j++) {
+            double xj = aug[j][N] / aug[j][j] / colscale[j];
+            assert_near_rel(x[j], xj, TOL(1e-9, 1e-3));
+        }
+    }
+    /* Rank-deficient: column 2 = 2 * column 0. */
+    to_real(A, Ad, M * N);
+    for (i = 0; i < M; i++) {
+        A[N * i + 2] = 2 * A[N * i + 0];
+    }
+    to_real(b, bd, M);
+    assert_status(ccal_lstsq_(A, M, N, b, x, work), CCAL_E_DEGENERATE);
+    to_real(A, Ad, M * N);
+    for (i = 0; i < M; i++) {
+        A[N * i + 1] = 0;
+    }
+    assert_status(ccal_lstsq_(A, M, N, b, x, work), CCAL_E_DEGENERATE);
+    assert_status(ccal_lstsq_(A, 3, N, b, x, work), CCAL_E_INVALID);
+    to_real(A, Ad, M * N);
+    b[5] = (ccal_real)NAN;
+    assert_status(ccal_lstsq_(A, M, N, b, x, work), CCAL_E_INVALID);
+    assert_status(ccal_lstsq_(A, M, N, b, x, NULL), CCAL_E_INVALID);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_chol_known_factor),
+        cmocka_unit_test(test_chol_random_spd_solve_and_inverse),
+        cmocka_unit_test(test_chol_singular_indefinite_nan),
+        cmocka_unit_test(test_triangular_solves),
+        cmocka_unit_test(test_ldlt_indefinite_and_semidefinite),
+        cmocka_unit_test(test_sym3_eig),
+        cmocka_unit_test(test_lstsq),
+    };
+    return cmocka_run_group_tests_name("linalg", tests, NULL, NULL);
+}
