@@ -1,2 +1,308 @@
+/* Canonical camera: Jacobians against finite differences, the papers'
+ * adapters, Kaneko Table 2 from Table 1's cameras. */
+#include <string.h>
+
 #include "test_util.h"
-int main(void) { const struct CMUnitTest tests[] = {}; return 0; }
+#include "ccal/camera.h"
+#include "kaneko2002.h"
+
+static ccal_camera sample_camera(void)
+{
+    ccal_camera c;
+    c.cu = (ccal_real)320.5;
+    c.cv = (ccal_real)241.25;
+    c.f = (ccal_real)812.0;
+    c.p = (ccal_real)1.07;
+    c.r[0] = (ccal_real)0.15; c.r[1] = (ccal_real)-0.25; c.r[2] = (ccal_real)0.1;
+    c.t[0] = (ccal_real)0.1; c.t[1] = (ccal_real)-0.2; c.t[2] = (ccal_real)5.0;
+    return c;
+}
+
+/* parameter k of [cu cv f p r0 r1 r2 t0 t1 t2] */
+static ccal_real *param(ccal_camera *c, int k)
+{
+    switch (k) {
+    case 0: return &c->cu;
+    case 1: return &c->cv;
+    case 2: return &c->f;
+    case 3: return &c->p;
+    default: return (k < 7) ? &c->r[k - 4] : &c->t[k - 7];
+    }
+}
+
+static void test_jacobians_match_central_differences(void **state)
+{
+    test_rng rng = {42};
+    int trial;
+    (void)state;
+    for (trial = 0; trial < 20; trial++) {
+        ccal_camera c = sample_camera();
+        ccal_real X[3], uv[2], Ji[8], Jp[12], Jx[6];
+        int k, row;
+        c.r[0] = (ccal_real)test_range(&rng, -2, 2);
+        c.r[1] = (ccal_real)test_range(&rng, -2, 2);
+        c.r[2] = (ccal_real)test_range(&rng, -2, 2);
+        if (trial == 0) {
+            c.r[0] = c.r[1] = c.r[2] = 0; /* identity rotation */
+        }
+        X[0] = (ccal_real)test_range(&rng, -1, 1);
+        X[1] = (ccal_real)test_range(&rng, -1, 1);
+        X[2] = (ccal_real)test_range(&rng, -0.5, 0.5);
+        assert_status(ccal_camera_project(&c, X, uv, Ji, Jp, Jx), CCAL_OK);
+        for (k = 0; k < 10; k++) {
+            ccal_camera cp = c, cm = c;
+            ccal_real up[2], um[2];
+            const double h = TOL(1e-6, 1e-2) * (k < 3 ? 100.0 : 1.0);
+            *param(&cp, k) += (ccal_real)h;
+            *param(&cm, k) -= (ccal_real)h;
+            assert_status(ccal_camera_project(&cp, X, up, NULL, NULL, NULL), CCAL_OK);
+            assert_status(ccal_camera_project(&cm, X, um, NULL, NULL, NULL), CCAL_OK);
+            for (row = 0; row < 2; row++) {
+                double fd = ((double)up[row] - (double)um[row]) / (2 * h);
+                double an = (k < 4) ? Ji[4 * row + k] : Jp[6 * row + (k - 4)];
+                assert_near(an, fd, TOL(1e-5, 2.0) * (1 + fabs(fd)) * 1e-2);
+            }
+        }
+        for (k = 0; k < 3; k++) {
+            ccal_real Xp[3], Xm[3], up[2], um[2];
+            const double h = TOL(1e-6, 1e-2);
+            memcpy(Xp, X, sizeof Xp);
+            memcpy(Xm, X, sizeof Xm);
+            Xp[k] += (ccal_real)h;
+            Xm[k] -= (ccal_real)h;
+            ccal_camera_project(&c, Xp, up, NULL, NULL, NULL);
+            ccal_camera_project(&c, Xm, um, NULL, NULL, NULL);
+            for (row = 0; row < 2; row++) {
+                double fd = ((double)up[row] - (double)um[row]) / (2 * h);
+                assert_near(Jx[3 * row + k], fd, TOL(1e-5, 2.0) * (1 + fabs(fd)) * 1e-2);
+            }
+        }
+    }
+}
+
+static void test_projection_formula_and_behind(void **state)
+{
+    ccal_camera c = sample_camera();
+    ccal_real X[3] = {(ccal_real)0.3, (ccal_real)0.78, (ccal_real)0.47}, uv[2];
+    ccal_camera_prep prep;
+    ccal_real xc[3];
+    int i;
+    (void)state;
+    /* direct: x_c = R X + t, u = cu + f x/z, v = cv + f p y/z */
+    assert_status(ccal_camera_prepare(&prep, &c), CCAL_OK);
+    for (i = 0; i < 3; i++) {
+        xc[i] = prep.R[3 * i] * X[0] + prep.R[3 * i + 1] * X[1] + prep.R[3 * i + 2] * X[2] + c.t[i];
+    }
+    assert_status(ccal_camera_project_prepared(&prep, X, uv, NULL, NULL, NULL), CCAL_OK);
+    assert_near(uv[0], c.cu + c.f * xc[0] / xc[2], TOL(1e-10, 1e-3));
+    assert_near(uv[1], c.cv + c.f * c.p * xc[1] / xc[2], TOL(1e-10, 1e-3));
+    /* a point behind (and one on) the camera plane */
+    c.t[2] = (ccal_real)-5.0;
+    assert_status(ccal_camera_project(&c, X, uv, NULL, NULL, NULL), CCAL_E_BEHIND);
+    c.r[0] = c.r[1] = c.r[2] = 0;
+    c.t[2] = 0;
+    X[2] = 0;
+    assert_status(ccal_camera_project(&c, X, uv, NULL, NULL, NULL), CCAL_E_BEHIND);
+    /* invalid cameras and inputs */
+    c = sample_camera();
+    X[2] = (ccal_real)NAN;
+    assert_status(ccal_camera_project(&c, X, uv, NULL, NULL, NULL), CCAL_E_INVALID);
+    X[2] = 0;
+    c.f = 0;
+    assert_status(ccal_camera_project(&c, X, uv, NULL, NULL, NULL), CCAL_E_INVALID);
+    c = sample_camera();
+    c.p = -1;
+    assert_status(ccal_camera_prepare(&prep, &c), CCAL_E_INVALID);
+    c = sample_camera();
+    c.t[0] = (ccal_real)INFINITY;
+    assert_status(ccal_camera_prepare(&prep, &c), CCAL_E_INVALID);
+    assert_status(ccal_camera_prepare(NULL, &c), CCAL_E_INVALID);
+    assert_status(ccal_camera_project(NULL, X, uv, NULL, NULL, NULL), CCAL_E_INVALID);
+    c = sample_camera();
+    assert_status(ccal_camera_project(&c, X, NULL, NULL, NULL, NULL), CCAL_E_INVALID);
+}
+
+static void kaneko_from_table(ccal_kaneko_camera *k, int j)
+{
+    k->O[0] = (ccal_real)kaneko_cameras[j][0];
+    k->O[1] = (ccal_real)kaneko_cameras[j][1];
+    k->O[2] = (ccal_real)kaneko_cameras[j][2];
+    k->theta = (ccal_real)kaneko_cameras[j][3];
+    k->phi = (ccal_real)kaneko_cameras[j][4];
+    k->alpha = (ccal_real)kaneko_cameras[j][5];
+    k->B = (ccal_real)kaneko_cameras[j][6];
+}
+
+static void test_kaneko_table2_from_table1(void **state)
+{
+    double worst = 0;
+    int j, i;
+    (void)state;
+    for (j = 0; j < 2; j++) {
+        ccal_kaneko_camera kc;
+        ccal_camera cam;
+        ccal_real M[9];
+        kaneko_from_table(&kc, j);
+        assert_status(ccal_camera_from_kaneko(&cam, &kc, (ccal_real)CCAL_KANEKO_BOARD_CENTRE),
+                      CCAL_OK);
+        ccal_kaneko_rot(M, kc.theta, kc.phi, kc.alpha);
+        for (i = 0; i < 5; i++) {
+            ccal_real X[3], uv[2];
+            double q[3], xgb, zgb;
+            int r;
+            X[0] = (ccal_real)kaneko_points[i][0];
+            X[1] = (ccal_real)kaneko_points[i][1];
+            X[2] = (ccal_real)kaneko_points[i][2];
+            assert_status(ccal_camera_project(&cam, X, uv, NULL, NULL, NULL), CCAL_OK);
+            /* eq (4)-(5) evaluated directly: q = M (p - O) */
+            for (r = 0; r < 3; r++) {
+                q[r] = (double)M[3 * r] * (kaneko_points[i][0] - kaneko_cameras[j][0]) +
+                       (double)M[3 * r + 1] * (kaneko_points[i][1] - kaneko_cameras[j][1]) +
+                       (double)M[3 * r + 2] * (kaneko_points[i][2] - kaneko_cameras[j][2]);
+            }
+            xgb = kaneko_cameras[j][6] * q[0] / q[1] + 255.5;
+            zgb = 255.5 - kaneko_cameras[j][6] * q[2] / q[1];
+            assert_near(uv[0], xgb, TOL(1e-9, 5e-3));
+            assert_near(uv[1], zgb, TOL(1e-9, 5e-3));
+            /* Table 2, 6 significant digits: within 0.001 px */
+            assert_near(uv[0], kaneko_table2[i][j][0], TOL(1e-3, 6e-3));
+            assert_near(uv[1], kaneko_table2[i][j][1], TOL(1e-3, 6e-3));
+            /* "read by pixel unit" = round() of the model */
+            assert_near(floor((double)uv[0] + 0.5), kaneko_table2[i][j][2], 0);
+            assert_near(floor((double)uv[1] + 0.5), kaneko_table2[i][j][3], 0);
+            if (fabs((double)uv[0] - kaneko_table2[i][j][0]) > worst) {
+                worst = fabs((double)uv[0] - kaneko_table2[i][j][0]);
+            }
+            if (fabs((double)uv[1] - kaneko_table2[i][j][1]) > worst) {
+                worst = fabs((double)uv[1] - kaneko_table2[i][j][1]);
+            }
+        }
+    }
+    print_message("Kaneko Table 2: worst |model - printed| = %.2e px over 20 values\n", worst);
+}
+
+static void test_kaneko_adapter_round_trip(void **state)
+{
+    ccal_kaneko_camera kc, back;
+    ccal_camera cam;
+    int j;
+    (void)state;
+    for (j = 0; j < 2; j++) {
+        kaneko_from_table(&kc, j);
+        ccal_camera_from_kaneko(&cam, &kc, (ccal_real)255.5);
+        assert_status(ccal_camera_to_kaneko(&back, &cam, (ccal_real)255.5), CCAL_OK);
+        assert_near(back.O[0], kc.O[0], TOL(1e-12, 1e-5));
+        assert_near(back.O[1], kc.O[1], TOL(1e-12, 2e-5));
+        assert_near(back.O[2], kc.O[2], TOL(1e-12, 1e-5));
+        assert_near(back.theta, kc.theta, TOL(1e-12, 2e-6));
+        assert_near(back.phi, kc.phi, TOL(1e-12, 2e-6));
+        assert_near(back.alpha, kc.alpha, TOL(1e-12, 2e-6));
+        assert_near(back.B, kc.B, TOL(1e-12, 1e-4));
+    }
+    cam.p = (ccal_real)1.01;
+    assert_status(ccal_camera_to_kaneko(&back, &cam, (ccal_real)255.5), CCAL_E_RANGE);
+    cam.p = 1;
+    cam.cu = 300;
+    assert_status(ccal_camera_to_kaneko(&back, &cam, (ccal_real)255.5), CCAL_E_RANGE);
+    kc.B = 0;
+    assert_status(ccal_camera_from_kaneko(&cam, &kc, (ccal_real)255.5), CCAL_E_INVALID);
+    kaneko_from_table(&kc, 0);
+    kc.O[1] = (ccal_real)NAN;
+    assert_status(ccal_camera_from_kaneko(&cam, &kc, (ccal_real)255.5), CCAL_E_INVALID);
+    assert_status(ccal_camera_from_kaneko(NULL, &kc, (ccal_real)255.5), CCAL_E_INVALID);
+}
+
+static void test_fukada_adapter(void **state)
+{
+    /* Row-vector camera coordinates Xc_i = (X - T) . r_i and image (1):
+     * u' = fx Xc/Zc, v' = (fx/rat) Yc/Zc, offset by the image centre. */
+    ccal_fukada_camera fk, back;
+    ccal_camera cam;
+    const double X[3] = {100, -50, 0};
+    ccal_real Xr[3], uv[2];
+    double xc[3];
+    int i;
+    (void)state;
+    ccal_fukada_rot(fk.pose.R, (ccal_real)0.177, (ccal_real)0.6954, (ccal_real)0.0226);
+    fk.pose.T[0] = (ccal_real)-1613.473;
+    fk.pose.T[1] = (ccal_real)448.988;
+    fk.pose.T[2] = (ccal_real)-1931.999;
+    fk.fx = (ccal_real)4150.03;
+    fk.rat = (ccal_real)0.94;
+    fk.uc = (ccal_real)282.3459;
+    fk.vc = (ccal_real)219.7091;
+    assert_status(ccal_camera_from_fukada(&cam, &fk), CCAL_OK);
+    for (i = 0; i < 3; i++) {
+        xc[i] = (X[0] - (double)fk.pose.T[0]) * (double)fk.pose.R[3 * i] +
+                (X[1] - (double)fk.pose.T[1]) * (double)fk.pose.R[3 * i + 1] +
+                (X[2] - (double)fk.pose.T[2]) * (double)fk.pose.R[3 * i + 2];
+        Xr[i] = (ccal_real)X[i];
+    }
+    assert_status(ccal_camera_project(&cam, Xr, uv, NULL, NULL, NULL), CCAL_OK);
+    assert_near(uv[0], 282.3459 + 4150.03 * xc[0] / xc[2], TOL(1e-8, 0.05));
+    assert_near(uv[1], 219.7091 + 4150.03 / 0.94 * xc[1] / xc[2], TOL(1e-8, 0.05));
+    assert_status(ccal_camera_to_fukada(&back, &cam), CCAL_OK);
+    for (i = 0; i < 3; i++) {
+        assert_near_rel(back.pose.T[i], fk.pose.T[i], TOL(1e-12, 2e-5));
+    }
+    for (i = 0; i < 9; i++) {
+        assert_near(back.pose.R[i], fk.pose.R[i], TOL(1e-13, 2e-6));
+    }
+    assert_near_rel(back.fx, fk.fx, TOL(1e-14, 1e-6));
+    assert_near(back.rat, fk.rat, TOL(1e-14, 1e-6));
+    fk.rat = 0;
+    assert_status(ccal_camera_from_fukada(&cam, &fk), CCAL_E_INVALID);
+    fk.rat = (ccal_real)0.94;
+    fk.pose.R[0] = 2;
+    assert_status(ccal_camera_from_fukada(&cam, &fk), CCAL_E_INVALID);
+    assert_status(ccal_camera_to_fukada(&back, NULL), CCAL_E_INVALID);
+}
+
+static void test_nomura_adapter(void **state)
+{
+    /* U = C + F [X/Z, P Y/Z] with c = cRw w + T (eq 4-5), normalised;
+     * pixels = half_width * U. */
+    ccal_nomura_camera nc, back;
+    ccal_camera cam;
+    ccal_real R[9], w[3] = {(ccal_real)1.5, (ccal_real)-2.0, (ccal_real)0.0}, uv[2];
+    double c[3];
+    const double h = 256.0;
+    int i;
+    (void)state;
+    nc.Cu = (ccal_real)1.01; nc.Cv = (ccal_real)0.98; nc.F = (ccal_real)4.8; nc.P = (ccal_real)1.02;
+    nc.T[0] = (ccal_real)0.2; nc.T[1] = (ccal_real)-0.1; nc.T[2] = (ccal_real)34.0;
+    nc.phi = (ccal_real)0.01; nc.theta = (ccal_real)-0.02; nc.psi = (ccal_real)0.03;
+    assert_status(ccal_camera_from_nomura(&cam, &nc, (ccal_real)h), CCAL_OK);
+    ccal_nomura_rot(R, nc.phi, nc.theta, nc.psi);
+    for (i = 0; i < 3; i++) {
+        c[i] = (double)R[3 * i] * (double)w[0] + (double)R[3 * i + 1] * (double)w[1] +
+               (double)R[3 * i + 2] * (double)w[2] + (double)nc.T[i];
+    }
+    assert_status(ccal_camera_project(&cam, w, uv, NULL, NULL, NULL), CCAL_OK);
+    assert_near((double)uv[0] / h, 1.01 + 4.8 * c[0] / c[2], TOL(1e-13, 1e-5));
+    assert_near((double)uv[1] / h, 0.98 + 4.8 * 1.02 * c[1] / c[2], TOL(1e-13, 1e-5));
+    assert_status(ccal_camera_to_nomura(&back, &cam, (ccal_real)h), CCAL_OK);
+    assert_near(back.F, nc.F, TOL(1e-14, 1e-6));
+    assert_near(back.Cu, nc.Cu, TOL(1e-14, 1e-6));
+    assert_near(back.phi, nc.phi, TOL(1e-13, 2e-6));
+    assert_near(back.theta, nc.theta, TOL(1e-13, 2e-6));
+    assert_near(back.psi, nc.psi, TOL(1e-13, 2e-6));
+    assert_near(back.T[2], nc.T[2], TOL(1e-13, 1e-5));
+    assert_status(ccal_camera_from_nomura(&cam, &nc, 0), CCAL_E_INVALID);
+    nc.F = -1;
+    assert_status(ccal_camera_from_nomura(&cam, &nc, 1), CCAL_E_INVALID);
+    assert_status(ccal_camera_to_nomura(NULL, &cam, 1), CCAL_E_INVALID);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_jacobians_match_central_differences),
+        cmocka_unit_test(test_projection_formula_and_behind),
+        cmocka_unit_test(test_kaneko_table2_from_table1),
+        cmocka_unit_test(test_kaneko_adapter_round_trip),
+        cmocka_unit_test(test_fukada_adapter),
+        cmocka_unit_test(test_nomura_adapter),
+    };
+    return cmocka_run_group_tests_name("camera", tests, NULL, NULL);
+}
