@@ -29,3 +29,17 @@ if cmocka_dep.found()
     test(name, exe, suite: 'unit', timeout: 300)
   endforeach
 endif
+
+# The library must not allocate: no undefined heap symbol in the archive.
+nm_prog = find_program('nm', required: false)
+if nm_prog.found()
+  test('no-heap', find_program('../scripts/check-no-heap.sh'),
+       args: [nm_prog.full_path(), libccal_static.full_path()],
+       depends: libccal_static, suite: 'static')
+endif
+
+if is_variable('ccal_project')
+  test('ccal-project', find_program('tools/test-ccal-project.sh'),
+       args: [ccal_project.full_path(), meson.project_source_root() / 'data' / 'kaneko2002'],
+       depends: ccal_project, suite: 'tools')
+endif

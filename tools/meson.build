@@ -1,0 +1,7 @@
+# Host tools (Linux/POSIX host assumed: they use stdio and the heap).
+tool_csv = static_library('ccal_tool_csv', 'csv.c', include_directories: ccal_inc)
+ccal_project = executable('ccal-project', 'ccal-project.c',
+  link_with: [libccal_static, tool_csv],
+  include_directories: ccal_inc,
+  dependencies: libm,
+  install: true)

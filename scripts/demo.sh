@@ -1,0 +1,13 @@
+#!/usr/bin/env bash
+# The demo command: installs what is missing, builds the tools and runs the
+# demo on bundled data. Usage: bash scripts/demo.sh
+set -euo pipefail
+top=$(cd "$(dirname "$0")/.." && pwd)
+cd "$top"
+bash scripts/deps.sh demo
+if [ ! -f build/demo/build.ninja ]; then
+  meson setup build/demo -Dtests=disabled -Dbuildtype=release > /dev/null
+fi
+ninja -C build/demo > /dev/null
+build/demo/tools/ccal-project --compare data/kaneko2002/observations.csv \
+  --kaneko data/kaneko2002/cameras.csv data/kaneko2002/points.csv

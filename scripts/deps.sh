@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# Installs the Debian packages that are missing (apt-get; root or sudo).
+# Usage: scripts/deps.sh demo|test
+set -euo pipefail
+case "${1:-}" in
+  demo) pkgs=(meson ninja-build gcc pkg-config libc6-dev python3) ;;
+  test) pkgs=(meson ninja-build gcc pkg-config libc6-dev python3 libcmocka-dev xz-utils
+              gcc-arm-none-eabi binutils-arm-none-eabi picolibc-arm-none-eabi qemu-system-arm
+              qemu-user gcc-arm-linux-gnueabihf libc6-dev-armhf-cross binutils-arm-linux-gnueabihf) ;;
+  *) echo "usage: $0 demo|test" >&2; exit 2 ;;
+esac
+missing=()
+for p in "${pkgs[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed'; then
+    missing+=("$p")
+  fi
+done
+[ ${#missing[@]} -eq 0 ] && exit 0
+echo "installing: ${missing[*]}"
+SUDO=
+if [ "$(id -u)" -ne 0 ]; then
+  SUDO=sudo
+fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq || echo "deps: apt-get update reported errors; trying the install anyway" >&2
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

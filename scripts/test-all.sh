@@ -1,0 +1,61 @@
+#!/usr/bin/env bash
+# The test command: installs what is missing, builds every configuration and
+# runs every test in each; prints "N passed, N failed" over all of them last.
+# Exit status non-zero if anything failed. Usage: bash scripts/test-all.sh
+set -uo pipefail
+top=$(cd "$(dirname "$0")/.." && pwd)
+cd "$top"
+bash scripts/deps.sh test || { echo "test-all: installing packages failed"; echo "0 passed, 1 failed"; exit 1; }
+cmocka_src=$(bash scripts/fetch-cmocka.sh) || { echo "test-all: fetching CMocka failed"; echo "0 passed, 1 failed"; exit 1; }
+
+STACK_BOUND=512   # bytes per library function on the Cortex-M4F (-Wstack-usage)
+total_p=0
+total_f=0
+report=()
+
+run_config() {
+  local name=$1; shift
+  local dir="build/$name"
+  echo
+  echo "=== $name: meson setup $* ==="
+  rm -rf "$dir"
+  if ! meson setup "$dir" "$@" > "build/$name.setup.log" 2>&1; then
+    tail -n 30 "build/$name.setup.log"
+    echo "=== $name: setup FAILED ==="
+    total_f=$((total_f + 1)); report+=("$name: setup failed"); return
+  fi
+  if ! ninja -C "$dir" > "build/$name.build.log" 2>&1; then
+    grep -E 'error|warning' "build/$name.build.log" | head -n 40
+    echo "=== $name: build FAILED ==="
+    total_f=$((total_f + 1)); report+=("$name: build failed"); return
+  fi
+  meson test -C "$dir" --print-errorlogs --num-processes 2 || true
+  read -r p f < <(python3 scripts/count-tests.py "$dir/meson-logs/testlog.json")
+  total_p=$((total_p + p)); total_f=$((total_f + f))
+  report+=("$name: $p passed, $f failed")
+}
+
+mkdir -p build
+run_config host-double -Dreal=double -Dbuildtype=debugoptimized
+run_config host-float -Dreal=float -Dbuildtype=debugoptimized
+run_config host-asan -Dreal=double -Dbuildtype=debug -Db_sanitize=address,undefined \
+  -Dc_args=-fno-sanitize-recover=all -Dc_link_args=-fno-sanitize-recover=all
+run_config cortex-m4f --cross-file ports/cross/cortex-m4f.ini -Dreal=float \
+  -Dbuildtype=release -Dstack_usage=$STACK_BOUND \
+  -Dcmocka_src="$cmocka_src" -Dcmocka_config=picolibc
+run_config armhf --cross-file ports/cross/armhf-linux.ini -Dreal=double \
+  -Dbuildtype=debugoptimized -Dcmocka_src="$cmocka_src" -Dcmocka_config=posix
+
+if [ -f build/cortex-m4f/src/libcornercal.a ]; then
+  echo
+  echo "=== cortex-m4f: size of the library objects (arm-none-eabi-size) ==="
+  arm-none-eabi-size -t build/cortex-m4f/src/libcornercal.a
+  echo "=== cortex-m4f: deepest stack frames (-fstack-usage; bound $STACK_BOUND bytes) ==="
+  cat build/cortex-m4f/src/libcornercal.a.p/*.su | sort -t$'\t' -k2 -n -r | head -n 8
+fi
+
+echo
+echo "=== summary ==="
+for line in "${report[@]}"; do echo "  $line"; done
+echo "$total_p passed, $total_f failed"
+[ "$total_f" -eq 0 ]

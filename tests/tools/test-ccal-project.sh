@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# ccal-project on the bundled Kaneko data: the JSON report reproduces Table 2
+# to within 1e-3 px, and malformed input exits 2 with a file:line message and
+# nothing on stdout.
+set -euo pipefail
+tool=$1
+data=$2
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+
+"$tool" --json --compare "$data/observations.csv" --kaneko "$data/cameras.csv" "$data/points.csv" > "$tmp/out.json"
+python3 - "$tmp/out.json" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert len(d["cameras"]) == 2, d["cameras"]
+assert len(d["projections"]) == 10, len(d["projections"])
+worst = max(max(abs(p["xgb"] - p["xgb_ref"]), abs(p["zgb"] - p["zgb_ref"])) for p in d["projections"])
+assert worst < 1e-3, worst
+assert abs(d["max_abs_diff_px"] - worst) < 1e-6 * max(worst, 1e-9) + 1e-9, (d["max_abs_diff_px"], worst)
+print("json ok, worst", worst)
+PY
+
+# a camera row with a non-number
+sed 's/^A,1.46,/A,1.4x6,/' "$data/cameras.csv" > "$tmp/bad.csv"
+set +e
+"$tool" --kaneko "$tmp/bad.csv" "$data/points.csv" > "$tmp/stdout" 2> "$tmp/stderr"
+rc=$?
+set -e
+[ "$rc" -eq 2 ] || { echo "expected exit 2, got $rc"; exit 1; }
+[ ! -s "$tmp/stdout" ] || { echo "partial output on error:"; cat "$tmp/stdout"; exit 1; }
+grep -q "bad.csv:4: column 'Ox'" "$tmp/stderr" || { echo "message lacks file:line:"; cat "$tmp/stderr"; exit 1; }
+
+# a truncated row
+head -n 4 "$data/cameras.csv" | sed '$ s/,790$//' > "$tmp/trunc.csv"
+set +e
+"$tool" --kaneko "$tmp/trunc.csv" "$data/points.csv" > "$tmp/stdout" 2> "$tmp/stderr"
+rc=$?
+set -e
+[ "$rc" -eq 2 ] && [ ! -s "$tmp/stdout" ] || { echo "truncated file: rc $rc"; exit 1; }
+grep -q "trunc.csv:4: 7 fields, the header has 8" "$tmp/stderr" || { cat "$tmp/stderr"; exit 1; }
+
+"$tool" --help | grep -q "usage: ccal-project"
+set +e
+"$tool" --bogus > /dev/null 2>&1
+rc=$?
+set -e
+[ "$rc" -eq 2 ] || { echo "--bogus: expected 2, got $rc"; exit 1; }
+echo "ccal-project tests ok"

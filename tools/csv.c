@@ -1,0 +1,178 @@
+/* Minimal CSV reader for the host tools (see csv.h). Host only: uses malloc. */
+#define _POSIX_C_SOURCE 200809L
+#include "csv.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static char *trim(char *s)
+{
+    char *e;
+    while (*s == ' ' || *s == '\t') {
+        s++;
+    }
+    e = s + strlen(s);
+    while (e > s && (e[-1] == ' ' || e[-1] == '\t' || e[-1] == '\r' || e[-1] == '\n')) {
+        *--e = '\0';
+    }
+    return s;
+}
+
+static size_t split(char *line, char **fields, size_t max)
+{
+    size_t n = 0;
+    char *p = line;
+    for (;;) {
+        char *c = strchr(p, ',');
+        if (c != NULL) {
+            *c = '\0';
+        }
+        if (n < max) {
+            fields[n] = trim(p);
+        }
+        n++;
+        if (c == NULL) {
+            break;
+        }
+        p = c + 1;
+    }
+    return n;
+}
+
+#define CSV_MAXCOLS 64
+
+int csv_read(csv_table *t, const char *path)
+{
+    FILE *f;
+    char *line = NULL;
+    size_t cap = 0, rowcap = 0;
+    ssize_t len;
+    int ln = 0;
+    memset(t, 0, sizeof *t);
+    f = fopen(path, "r");
+    if (f == NULL) {
+        fprintf(stderr, "%s: cannot open: %s\n", path, strerror(errno));
+        return -1;
+    }
+    t->path = strdup(path);
+    while ((len = getline(&line, &cap, f)) >= 0) {
+        char *fields[CSV_MAXCOLS], *s;
+        size_t n, i;
+        ln++;
+        s = trim(line);
+        if (*s == '\0' || *s == '#') {
+            continue;
+        }
+        n = split(s, fields, CSV_MAXCOLS);
+        if (n > CSV_MAXCOLS) {
+            fprintf(stderr, "%s:%d: more than %d fields\n", path, ln, CSV_MAXCOLS);
+            goto fail;
+        }
+        if (t->header == NULL) {
+            t->ncols = n;
+            t->header = calloc(n, sizeof *t->header);
+            if (t->header == NULL) {
+                goto oom;
+            }
+            for (i = 0; i < n; i++) {
+                t->header[i] = strdup(fields[i]);
+            }
+            continue;
+        }
+        if (n != t->ncols) {
+            fprintf(stderr, "%s:%d: %zu fields, the header has %zu\n", path, ln, n, t->ncols);
+            goto fail;
+        }
+        if (t->nrows == rowcap) {
+            size_t nc = rowcap ? 2 * rowcap : 16;
+            char **cells = realloc(t->cells, nc * t->ncols * sizeof *cells);
+            int *lns = realloc(t->lineno, nc * sizeof *lns);
+            if (cells == NULL || lns == NULL) {
+                free(cells != t->cells ? cells : NULL);
+                goto oom;
+            }
+            t->cells = cells;
+            t->lineno = lns;
+            rowcap = nc;
+        }
+        for (i = 0; i < n; i++) {
+            t->cells[t->nrows * t->ncols + i] = strdup(fields[i]);
+        }
+        t->lineno[t->nrows] = ln;
+        t->nrows++;
+    }
+    if (ferror(f)) {
+        fprintf(stderr, "%s: read error\n", path);
+        goto fail;
+    }
+    if (t->header == NULL) {
+        fprintf(stderr, "%s: no header line\n", path);
+        goto fail;
+    }
+    free(line);
+    fclose(f);
+    return 0;
+oom:
+    fprintf(stderr, "%s:%d: out of memory\n", path, ln);
+fail:
+    free(line);
+    fclose(f);
+    csv_free(t);
+    return -1;
+}
+
+void csv_free(csv_table *t)
+{
+    size_t i;
+    if (t->header != NULL) {
+        for (i = 0; i < t->ncols; i++) {
+            free(t->header[i]);
+        }
+    }
+    if (t->cells != NULL) {
+        for (i = 0; i < t->nrows * t->ncols; i++) {
+            free(t->cells[i]);
+        }
+    }
+    free(t->header);
+    free(t->cells);
+    free(t->lineno);
+    free(t->path);
+    memset(t, 0, sizeof *t);
+}
+
+int csv_col(const csv_table *t, const char *name)
+{
+    size_t i;
+    for (i = 0; i < t->ncols; i++) {
+        if (strcmp(t->header[i], name) == 0) {
+            return (int)i;
+        }
+    }
+    fprintf(stderr, "%s: no column '%s'\n", t->path, name);
+    return -1;
+}
+
+const char *csv_cell(const csv_table *t, size_t row, int col)
+{
+    return t->cells[row * t->ncols + (size_t)col];
+}
+
+int csv_double(const csv_table *t, size_t row, int col, double *out)
+{
+    const char *s = csv_cell(t, row, col);
+    char *end;
+    double v;
+    errno = 0;
+    v = strtod(s, &end);
+    if (*s == '\0' || *end != '\0' || errno != 0 || !isfinite(v)) {
+        fprintf(stderr, "%s:%d: column '%s': '%s' is not a finite number\n", t->path,
+                t->lineno[row], t->header[col], s);
+        return -1;
+    }
+    *out = v;
+    return 0;
+}

@@ -1,0 +1,27 @@
+/* Minimal CSV reader for the host tools (Linux host: uses the heap).
+ * Lines starting with '#' and blank lines are skipped; the first remaining
+ * line is the header; fields are comma-separated, no quoting. */
+#ifndef CCAL_TOOLS_CSV_H
+#define CCAL_TOOLS_CSV_H
+
+#include <stddef.h>
+
+typedef struct csv_table {
+    char *path;
+    size_t ncols, nrows;
+    char **header;  /* ncols names */
+    char **cells;   /* nrows * ncols fields */
+    int *lineno;    /* source line of each row */
+} csv_table;
+
+/* Reads path. On failure prints "path:line: reason" to stderr, returns -1. */
+int csv_read(csv_table *t, const char *path);
+void csv_free(csv_table *t);
+/* Column index of name, or -1 (and a message naming the file) if absent. */
+int csv_col(const csv_table *t, const char *name);
+const char *csv_cell(const csv_table *t, size_t row, int col);
+/* Parses a finite number from row/col; on failure prints path:line and
+ * returns -1. */
+int csv_double(const csv_table *t, size_t row, int col, double *out);
+
+#endif
