@@ -245,7 +245,7 @@ int main(int argc, char **argv)
         }
         printf("]");
         if (obs_path != NULL) {
-            printf(", \"max_abs_diff_px\": %.3e", worst);
+            printf(", \"max_abs_diff_px\": %.6e", worst);
         }
         printf("}\n");
     } else if (rc == 0) {

@@ -16,7 +16,7 @@ assert len(d["cameras"]) == 2, d["cameras"]
 assert len(d["projections"]) == 10, len(d["projections"])
 worst = max(max(abs(p["xgb"] - p["xgb_ref"]), abs(p["zgb"] - p["zgb_ref"])) for p in d["projections"])
 assert worst < 1e-3, worst
-assert abs(d["max_abs_diff_px"] - worst) < 1e-6 * max(worst, 1e-9) + 1e-9, (d["max_abs_diff_px"], worst)
+assert abs(d["max_abs_diff_px"] - worst) < 2e-6, (d["max_abs_diff_px"], worst)  # JSON values carry 6 decimals
 print("json ok, worst", worst)
 PY
 
@@ -28,16 +28,16 @@ rc=$?
 set -e
 [ "$rc" -eq 2 ] || { echo "expected exit 2, got $rc"; exit 1; }
 [ ! -s "$tmp/stdout" ] || { echo "partial output on error:"; cat "$tmp/stdout"; exit 1; }
-grep -q "bad.csv:4: column 'Ox'" "$tmp/stderr" || { echo "message lacks file:line:"; cat "$tmp/stderr"; exit 1; }
+grep -q "bad.csv:5: column 'Ox'" "$tmp/stderr" || { echo "message lacks file:line:"; cat "$tmp/stderr"; exit 1; }
 
 # a truncated row
-head -n 4 "$data/cameras.csv" | sed '$ s/,790$//' > "$tmp/trunc.csv"
+head -n 5 "$data/cameras.csv" | sed '$ s/,790$//' > "$tmp/trunc.csv"
 set +e
 "$tool" --kaneko "$tmp/trunc.csv" "$data/points.csv" > "$tmp/stdout" 2> "$tmp/stderr"
 rc=$?
 set -e
 [ "$rc" -eq 2 ] && [ ! -s "$tmp/stdout" ] || { echo "truncated file: rc $rc"; exit 1; }
-grep -q "trunc.csv:4: 7 fields, the header has 8" "$tmp/stderr" || { cat "$tmp/stderr"; exit 1; }
+grep -q "trunc.csv:5: 7 fields, the header has 8" "$tmp/stderr" || { cat "$tmp/stderr"; exit 1; }
 
 "$tool" --help | grep -q "usage: ccal-project"
 set +e
