@@ -41,5 +41,6 @@ endif
 if is_variable('ccal_project')
   test('ccal-project', find_program('tools/test-ccal-project.sh'),
        args: [ccal_project.full_path(), meson.project_source_root() / 'data' / 'kaneko2002'],
+       env: {'CCAL_TOOL_WRAPPER': meson.get_external_property('tool_wrapper', '')},
        depends: ccal_project, suite: 'tools')
 endif

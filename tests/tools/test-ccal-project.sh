@@ -3,12 +3,15 @@
 # to within 1e-3 px, and malformed input exits 2 with a file:line message and
 # nothing on stdout.
 set -euo pipefail
-tool=$1
+# In a cross build the emulator comes from the cross file's tool_wrapper.
+wrapper=${CCAL_TOOL_WRAPPER:-}
+tool() { $wrapper "$tool_path" "$@"; }
+tool_path=$1
 data=$2
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 
-"$tool" --json --compare "$data/observations.csv" --kaneko "$data/cameras.csv" "$data/points.csv" > "$tmp/out.json"
+tool --json --compare "$data/observations.csv" --kaneko "$data/cameras.csv" "$data/points.csv" > "$tmp/out.json"
 python3 - "$tmp/out.json" <<'PY'
 import json, sys
 d = json.load(open(sys.argv[1]))
@@ -23,7 +26,7 @@ PY
 # a camera row with a non-number
 sed 's/^A,1.46,/A,1.4x6,/' "$data/cameras.csv" > "$tmp/bad.csv"
 set +e
-"$tool" --kaneko "$tmp/bad.csv" "$data/points.csv" > "$tmp/stdout" 2> "$tmp/stderr"
+tool --kaneko "$tmp/bad.csv" "$data/points.csv" > "$tmp/stdout" 2> "$tmp/stderr"
 rc=$?
 set -e
 [ "$rc" -eq 2 ] || { echo "expected exit 2, got $rc"; exit 1; }
@@ -33,15 +36,15 @@ grep -q "bad.csv:5: column 'Ox'" "$tmp/stderr" || { echo "message lacks file:lin
 # a truncated row
 head -n 5 "$data/cameras.csv" | sed '$ s/,790$//' > "$tmp/trunc.csv"
 set +e
-"$tool" --kaneko "$tmp/trunc.csv" "$data/points.csv" > "$tmp/stdout" 2> "$tmp/stderr"
+tool --kaneko "$tmp/trunc.csv" "$data/points.csv" > "$tmp/stdout" 2> "$tmp/stderr"
 rc=$?
 set -e
 [ "$rc" -eq 2 ] && [ ! -s "$tmp/stdout" ] || { echo "truncated file: rc $rc"; exit 1; }
 grep -q "trunc.csv:5: 7 fields, the header has 8" "$tmp/stderr" || { cat "$tmp/stderr"; exit 1; }
 
-"$tool" --help | grep -q "usage: ccal-project"
+tool --help | grep -q "usage: ccal-project"
 set +e
-"$tool" --bogus > /dev/null 2>&1
+tool --bogus > /dev/null 2>&1
 rc=$?
 set -e
 [ "$rc" -eq 2 ] || { echo "--bogus: expected 2, got $rc"; exit 1; }
