@@ -6,7 +6,8 @@ if get_option('stack_usage') > 0
   lib_args += ['-Wstack-usage=@0@'.format(get_option('stack_usage')), '-fstack-usage']
 endif
 
-ccal_sources = files('status.c', 'linalg.c', 'geom.c', 'camera.c')
+ccal_sources = files('status.c', 'linalg.c', 'geom.c', 'camera.c', 'intrinsic.c',
+                     'corner.c', 'twopoint.c')
 
 libccal_static = static_library('cornercal', ccal_sources,
   include_directories: [ccal_inc, src_inc],

@@ -6,5 +6,8 @@
 #include "ccal/status.h"
 #include "ccal/geom.h"
 #include "ccal/camera.h"
+#include "ccal/intrinsic.h"
+#include "ccal/corner.h"
+#include "ccal/twopoint.h"
 
 #endif /* CCAL_CCAL_H */

@@ -11,5 +11,6 @@ conf.set_quoted('CCAL_VERSION_STRING', meson.project_version())
 config_h = configure_file(input: 'config.h.in', output: 'config.h',
                           configuration: conf)
 
-ccal_headers = files('ccal.h', 'status.h', 'geom.h', 'camera.h')
+ccal_headers = files('ccal.h', 'status.h', 'geom.h', 'camera.h', 'intrinsic.h',
+                     'corner.h', 'twopoint.h')
 install_headers(ccal_headers, config_h, subdir: 'ccal')
