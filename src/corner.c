@@ -156,16 +156,16 @@ static ccal_status choose_(ccal_corner_rotation_t *out)
 
 ccal_status ccal_corner_rotation(ccal_corner_rotation_t *out, const ccal_real dirs[6])
 {
-    ccal_corner_rotation_t r;
+    ccal_corner_rotation_t *r = out; /* written in place: it is large */
     ccal_real a[3], b[3], K1, K2, K3, K4, t2, tb, sa, a0, b0, g0, g1, bs[4], as[4];
     int i, k;
     CCAL_CHECK_(out != NULL);
-    memset(&r, 0, sizeof r);
-    CCAL_TRY_(unit_dirs_(r.dirs, &r.min_sine, dirs));
+    memset(r, 0, sizeof *r);
+    CCAL_TRY_(unit_dirs_(r->dirs, &r->min_sine, dirs));
     /* line through the origin along d: a u + b v = 0 with (a, b) = (d_v, -d_u) */
     for (i = 0; i < 3; i++) {
-        a[i] = r.dirs[2 * i + 1];
-        b[i] = -r.dirs[2 * i];
+        a[i] = r->dirs[2 * i + 1];
+        b[i] = -r->dirs[2 * i];
     }
     K1 = a[0] * a[1] + b[0] * b[1];
     K2 = a[1] * b[2] - a[2] * b[1];
@@ -204,17 +204,16 @@ ccal_status ccal_corner_rotation(ccal_corner_rotation_t *out, const ccal_real di
     as[1] = a0;
     as[2] = -a0;
     as[3] = -a0;
-    r.ncand = 8;
+    r->ncand = 8;
     for (k = 0; k < 8; k++) {
-        ccal_corner_candidate *c = &r.cand[k];
+        ccal_corner_candidate *c = &r->cand[k];
         c->alpha = as[k % 4];
         c->beta = bs[k % 4];
         c->gamma = (k < 4) ? g0 : g1;
         CCAL_TRY_(ccal_fukada_rot(c->R, c->alpha, c->beta, c->gamma));
-        score_candidate_(c, r.dirs, CCAL_R(0), CCAL_R(0), CCAL_R(0));
+        score_candidate_(c, r->dirs, CCAL_R(0), CCAL_R(0), CCAL_R(0));
     }
-    CCAL_TRY_(choose_(&r));
-    *out = r;
+    CCAL_TRY_(choose_(r));
     return CCAL_OK;
 }
 
@@ -229,17 +228,17 @@ static void normalise3_(ccal_real v[3])
 ccal_status ccal_corner_rotation_known_f(ccal_corner_rotation_t *out, const ccal_real corner_uv[2],
                                          const ccal_real dirs[6], ccal_real f)
 {
-    ccal_corner_rotation_t r;
+    ccal_corner_rotation_t *r = out; /* written in place: it is large */
     ccal_real N[9], e1[3], e2[3], p2, q2, p3, q3, g, A, B, C, R, x0, dx;
     int i, k, s;
     CCAL_CHECK_(out != NULL && corner_uv != NULL && ccal_finite_n_(corner_uv, 2));
     CCAL_CHECK_(isfinite(f) && f > CCAL_R(0));
-    memset(&r, 0, sizeof r);
-    CCAL_TRY_(unit_dirs_(r.dirs, &r.min_sine, dirs));
+    memset(r, 0, sizeof *r);
+    CCAL_TRY_(unit_dirs_(r->dirs, &r->min_sine, dirs));
     /* eq (15): N_i = [a, b, c/f] for the line a u + b v + c = 0 through the
      * corner along d_i */
     for (i = 0; i < 3; i++) {
-        ccal_real a = r.dirs[2 * i + 1], b = -r.dirs[2 * i];
+        ccal_real a = r->dirs[2 * i + 1], b = -r->dirs[2 * i];
         N[3 * i] = a;
         N[3 * i + 1] = b;
         N[3 * i + 2] = -(a * corner_uv[0] + b * corner_uv[1]) / f;
@@ -275,7 +274,7 @@ ccal_status ccal_corner_rotation_known_f(ccal_corner_rotation_t *out, const ccal
                                     ? CCAL_R(1) - (C / R) * (C / R)
                                     : CCAL_R(0)),
                      -C / R); /* acos(-C/R) */
-    r.ncand = 0;
+    r->ncand = 0;
     for (k = 0; k < 4; k++) {
         /* 2t = x0 +- dx; t and t + pi */
         ccal_real t = CCAL_R(0.5) * (x0 + ((k & 1) ? -dx : dx)) + ((k & 2) ? CCAL_PI_ : CCAL_R(0));
@@ -289,7 +288,7 @@ ccal_status ccal_corner_rotation_known_f(ccal_corner_rotation_t *out, const ccal
             return CCAL_E_DEGENERATE;
         }
         for (s = 0; s < 2; s++) {
-            ccal_corner_candidate *c = &r.cand[r.ncand];
+            ccal_corner_candidate *c = &r->cand[r->ncand];
             ccal_real sg = s ? CCAL_R(-1) : CCAL_R(1), c2[3], c3[3];
             for (i = 0; i < 3; i++) {
                 c2[i] = sg * c2r[i] / n2;
@@ -302,12 +301,11 @@ ccal_status ccal_corner_rotation_known_f(ccal_corner_rotation_t *out, const ccal
                 c->R[3 * i + 2] = c3[i];
             }
             CCAL_TRY_(ccal_fukada_angles(&c->alpha, &c->beta, &c->gamma, c->R));
-            score_candidate_(c, r.dirs, corner_uv[0], corner_uv[1], f);
-            r.ncand++;
+            score_candidate_(c, r->dirs, corner_uv[0], corner_uv[1], f);
+            r->ncand++;
         }
     }
-    CCAL_TRY_(choose_(&r));
-    *out = r;
+    CCAL_TRY_(choose_(r));
     return CCAL_OK;
 }
 

@@ -292,7 +292,7 @@ static int big_enough_(const ccal_real T[3], const ccal_corner_screen_cfg *c)
 ccal_status ccal_corner_pair_solve(ccal_corner_pair_t *out, const ccal_corner_setup *s, int i,
                                    int j, const ccal_corner_screen_cfg *cfg)
 {
-    ccal_corner_pair_t p;
+    ccal_corner_pair_t *p = out;
     ccal_corner_screen_cfg c;
     ccal_real X[6], uv[4], uv3[4], R43[9];
     int k, m;
@@ -302,9 +302,9 @@ ccal_status ccal_corner_pair_solve(ccal_corner_pair_t *out, const ccal_corner_se
                                 cfg->fratio_max >= CCAL_R(0) && cfg->t_min_mm >= CCAL_R(0) &&
                                 cfg->t_min_count >= 0 && cfg->t_min_count <= 3));
     c = cfg_defaults_(cfg);
-    memset(&p, 0, sizeof p);
-    p.i = i;
-    p.j = j;
+    memset(p, 0, sizeof *p);
+    p->i = i;
+    p->j = j;
     for (k = 0; k < 2; k++) {
         int idx = k ? j : i;
         memcpy(X + 3 * k, s->X + 3 * idx, 3 * sizeof(ccal_real));
@@ -316,43 +316,42 @@ ccal_status ccal_corner_pair_solve(ccal_corner_pair_t *out, const ccal_corner_se
             uv3[2 * k + 1] = s->rat * s->uv3[2 * idx + 1];
         }
     }
-    p.status = ccal_twopoint_frame4(&p.f4, s->R4w, X, uv, s->method);
-    if (p.status == CCAL_OK && s->uv3 != NULL) {
-        p.status = ccal_twopoint_frame3(&p.f3, &p.f4, s->R4w, s->psi, s->phi, X, uv3, s->method);
+    p->status = ccal_twopoint_frame4(&p->f4, s->R4w, X, uv, s->method);
+    if (p->status == CCAL_OK && s->uv3 != NULL) {
+        p->status = ccal_twopoint_frame3(&p->f3, &p->f4, s->R4w, s->psi, s->phi, X, uv3, s->method);
     }
-    if (p.status == CCAL_OK) {
+    if (p->status == CCAL_OK) {
         CCAL_TRY_(ccal_fukada_rot(R43, s->phi, s->psi, CCAL_R(0)));
-        for (k = 0; k < s->n && p.status == CCAL_OK; k++) {
+        for (k = 0; k < s->n && p->status == CCAL_OK; k++) {
             ccal_real c4[2], c3[2];
-            p.status = project_(c4, s->uv3 != NULL ? c3 : NULL, s, &p, R43, k);
-            if (p.status != CCAL_OK) {
+            p->status = project_(c4, s->uv3 != NULL ? c3 : NULL, s, p, R43, k);
+            if (p->status != CCAL_OK) {
                 break;
             }
             for (m = 0; m < 2; m++) {
-                p.mean4[m] += ccal_fabs_(c4[m] - s->uv4[2 * k + m]);
+                p->mean4[m] += ccal_fabs_(c4[m] - s->uv4[2 * k + m]);
                 if (s->uv3 != NULL) {
-                    p.mean3[m] += ccal_fabs_(c3[m] - s->uv3[2 * k + m]);
+                    p->mean3[m] += ccal_fabs_(c3[m] - s->uv3[2 * k + m]);
                 }
             }
         }
         for (m = 0; m < 2; m++) {
-            p.mean4[m] /= (ccal_real)s->n;
-            p.mean3[m] /= (ccal_real)s->n;
+            p->mean4[m] /= (ccal_real)s->n;
+            p->mean3[m] /= (ccal_real)s->n;
         }
-        p.score = p.mean4[0] + p.mean4[1] + p.mean3[0] + p.mean3[1];
+        p->score = p->mean4[0] + p->mean4[1] + p->mean3[0] + p->mean3[1];
     }
-    if (p.status == CCAL_OK) {
+    if (p->status == CCAL_OK) {
         /* §7.3: both f positive, ratio bounded, translation large enough */
-        int ok = p.f4.f > CCAL_R(0) && big_enough_(p.f4.T, &c);
+        int ok = p->f4.f > CCAL_R(0) && big_enough_(p->f4.T, &c);
         if (s->uv3 != NULL) {
-            ccal_real hi = p.f4.f > p.f3.f ? p.f4.f : p.f3.f;
-            ccal_real lo = p.f4.f > p.f3.f ? p.f3.f : p.f4.f;
-            ok = ok && p.f3.f > CCAL_R(0) && hi <= c.fratio_max * lo && big_enough_(p.f3.T, &c);
+            ccal_real hi = p->f4.f > p->f3.f ? p->f4.f : p->f3.f;
+            ccal_real lo = p->f4.f > p->f3.f ? p->f3.f : p->f4.f;
+            ok = ok && p->f3.f > CCAL_R(0) && hi <= c.fratio_max * lo && big_enough_(p->f3.T, &c);
         }
-        p.accepted = ok;
+        p->accepted = ok;
     }
-    *out = p;
-    return p.status;
+    return p->status;
 }
 
 ccal_status ccal_corner_screen(ccal_corner_pair_t *pairs, int max_pairs, int *npairs, int *best,

@@ -89,6 +89,9 @@ ccal_status ccal_corner_r1w(ccal_real R1w[9], const ccal_real R4w[9], ccal_real 
  * Q = x2. Its two roots are in roots[0..1]; *psi is the one whose sign
  * matches u3 (the paper's rule), the smaller |psi| if both do; *nmatch says
  * how many matched (2: the paper's "try the rotation" is still needed).
+ * Conditioning: t_x' enters through 1 - cos(trial angle), so trials of a
+ * degree or two leave x1 and f3 sensitive to image noise (and to float
+ * rounding); use trial pans of several degrees.
  * Status: CCAL_E_DEGENERATE when v3 or a trial v is 0, the two trials are
  * equal or a trial angle is 0; CCAL_E_NO_SOLUTION when no real root exists. */
 typedef struct ccal_corner_psi_t {

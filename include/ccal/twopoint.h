@@ -125,8 +125,10 @@ ccal_status ccal_corner_pair_solve(ccal_corner_pair_t *out, const ccal_corner_se
 /* Calculated raw image coordinates of every point for a solved pair, as in
  * Tables 3, 5 (image 4: origin added back; image 3: raw), and the paper's
  * DIFFERENCES = calculated - measured. calc4/calc3/diff4/diff3 are (n,2);
- * any may be NULL (calc3/diff3 need uv3). CCAL_E_BEHIND when a point is
- * behind the camera of that solution. */
+ * any may be NULL (calc3/diff3 need uv3). The projection is eq (23)'s
+ * algebraic one, as in the paper's tables, also for ill-conditioned pairs
+ * whose f < 0 puts the points at negative depth; CCAL_E_BEHIND only when a
+ * point lies in that solution's camera plane (depth exactly 0). */
 ccal_status ccal_corner_reproject(ccal_real *calc4, ccal_real *diff4, ccal_real *calc3,
                                   ccal_real *diff3, const ccal_corner_setup *s,
                                   const ccal_corner_pair_t *p);

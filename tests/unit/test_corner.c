@@ -148,7 +148,7 @@ static void test_known_f_off_origin_synthetic(void **state)
     for (k = 0; k < 9; k++) {
         assert_near(r.R[k], R[k], TOL(1e-10, 2e-4));
     }
-    assert_true(r.sign_margin > 0.99);
+    assert_true((double)r.sign_margin > 0.99);
     assert_status(ccal_corner_rotation_known_f(&r, corner, d, 0), CCAL_E_INVALID);
 }
 
@@ -257,12 +257,12 @@ static void test_psi_phi_from_trials_synthetic(void **state)
     p3.T[0] = -1613; p3.T[1] = 449; p3.T[2] = -1931;
     project_origin(uv3, &p3, f3);
     /* two trial pans about Y (App. C) */
-    ccal_fukada_pan(&pA, &p3, t, (ccal_real)(-0.8 * DEG), 0);
-    ccal_fukada_pan(&pB, &p3, t, (ccal_real)(-2.0 * DEG), 0);
+    ccal_fukada_pan(&pA, &p3, t, (ccal_real)(-5.0 * DEG), 0);
+    ccal_fukada_pan(&pB, &p3, t, (ccal_real)(-12.0 * DEG), 0);
     project_origin(uvA, &pA, f3);
     project_origin(uvB, &pB, f3);
-    trial[0] = (ccal_real)(-0.8 * DEG); trial[1] = uvA[0]; trial[2] = uvA[1];
-    trial[3] = (ccal_real)(-2.0 * DEG); trial[4] = uvB[0]; trial[5] = uvB[1];
+    trial[0] = (ccal_real)(-5.0 * DEG); trial[1] = uvA[0]; trial[2] = uvA[1];
+    trial[3] = (ccal_real)(-12.0 * DEG); trial[4] = uvB[0]; trial[5] = uvB[1];
     assert_status(ccal_corner_psi_from_trials(&ps, uv3[0], uv3[1], trial), CCAL_OK);
     assert_near(ps.f3, f3, TOL(1e-6, 5.0));
     /* x1 = t_x'/Y3 */
@@ -282,12 +282,12 @@ static void test_psi_phi_from_trials_synthetic(void **state)
     assert_true(ps.nmatch >= 1);
     assert_true((ps.psi < 0) == (uv3[0] < 0));
     /* two trial tilts about X (App. D) */
-    ccal_fukada_pan(&pC, &pM, t, 0, (ccal_real)(1.0 * DEG));
-    ccal_fukada_pan(&pD, &pM, t, 0, (ccal_real)(2.5 * DEG));
+    ccal_fukada_pan(&pC, &pM, t, 0, (ccal_real)(4.0 * DEG));
+    ccal_fukada_pan(&pD, &pM, t, 0, (ccal_real)(9.0 * DEG));
     project_origin(uvC, &pC, f3);
     project_origin(uvD, &pD, f3);
-    trial2[0] = (ccal_real)(1.0 * DEG); trial2[1] = uvC[1];
-    trial2[2] = (ccal_real)(2.5 * DEG); trial2[3] = uvD[1];
+    trial2[0] = (ccal_real)(4.0 * DEG); trial2[1] = uvC[1];
+    trial2[2] = (ccal_real)(9.0 * DEG); trial2[3] = uvD[1];
     assert_status(ccal_corner_phi_from_trials(&ph, uvM[1], ps.f3, trial2), CCAL_OK);
     ccal_fukada_pan(&p4, &pM, t, 0, ph.phi);
     project_origin(uv4, &p4, f3);

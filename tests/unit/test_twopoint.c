@@ -1,0 +1,407 @@
+/* Two-point translation and focal length, frame chain and pair screening
+ * (Fukada 1991 §5, §7) against Tables 3-6, 9-15. */
+#include <string.h>
+
+#include "test_util.h"
+#include "ccal/corner.h"
+#include "ccal/geom.h"
+#include "ccal/twopoint.h"
+#include "fukada_fixture.h"
+
+/* candidate points of §7 (1-based ids) */
+static const int cand_ids[9] = {2, 3, 4, 8, 11, 12, 14, 15, 17};
+
+static void setup_exp(ccal_corner_setup *s, fk_exp *e, int which)
+{
+    ccal_real d[6];
+    ccal_corner_rotation_t r;
+    fk_exp_init(e, which);
+    fk_axis_dirs(d, e);
+    assert_status(ccal_corner_rotation(&r, d), CCAL_OK);
+    fk_setup(s, e, r.R);
+}
+
+/* relative closeness with a floor of 1 on the scale */
+#define assert_rel(a, b, tol) assert_near_rel(a, b, tol)
+
+static void test_table3_and_5_pair_14_17(void **state)
+{
+    fk_exp e;
+    ccal_corner_setup s;
+    ccal_corner_pair_t p;
+    ccal_real calc4[44], calc3[44], diff4[44], diff3[44];
+    double worst4 = 0, worst3 = 0;
+    int k, m, n3 = 0;
+    (void)state;
+    setup_exp(&s, &e, 1);
+    assert_status(ccal_corner_pair_solve(&p, &s, 13, 16, NULL), CCAL_OK);
+    /* Table 3 (T4, f4x at 6 decimals from Table 13) */
+    assert_rel(p.f4.f, 4150.030025, TOL(1e-5, 5e-4));
+    assert_rel(p.f4.T[0], -1613.473515, TOL(1e-5, 5e-4));
+    assert_rel(p.f4.T[1], 448.988004, TOL(1e-5, 5e-4));
+    assert_rel(p.f4.T[2], -1931.999921, TOL(1e-5, 5e-4));
+    /* "4th row of RT matrix for T4": -0.933 -1.242 -2556.855 */
+    assert_near(p.f4.Tr[0], -0.933, TOL(6e-4, 0.05));
+    assert_near(p.f4.Tr[1], -1.242, TOL(6e-4, 0.05));
+    assert_near(p.f4.Tr[2], -2556.855, TOL(2.6e-3, 1.0)); /* 1e-6 relative: single-precision original */
+    /* Table 5: T3, f3x; s, t3, (t4), (t3) (3 decimals) */
+    assert_rel(p.f3.f, 3441.012690, TOL(1e-5, 5e-4));
+    assert_rel(p.f3.T[0], -1613.010460, TOL(1e-5, 5e-4));
+    assert_rel(p.f3.T[1], 448.851045, TOL(1e-5, 5e-4));
+    assert_rel(p.f3.T[2], -1931.439030, TOL(1e-5, 5e-4));
+    if (!CCAL_REAL_IS_FLOAT) {
+        static const double s_ref[3] = {-6.746, 15.738, 452.452}, t3_ref[3] = {-11.188, 14.484, -0.300};
+        static const double t4w[3] = {-7.423, 14.058, 9.073}, t3w[3] = {-6.960, 13.921, 9.633};
+        for (k = 0; k < 3; k++) {
+            assert_near(p.f3.s[k], s_ref[k], 3e-3);
+            assert_near(p.f3.t3[k], t3_ref[k], 1e-3);
+            assert_near(p.f3.t4w[k], t4w[k], 3e-3);
+            assert_near(p.f3.t3w[k], t3w[k], 3e-3);
+        }
+        /* the paper's t3 does not satisfy s = t3 (I - R43): say by how much */
+        assert_true((double)p.f3.t3_residual > 0.5);
+    }
+    assert_status(ccal_corner_reproject(calc4, diff4, calc3, diff3, &s, &p), CCAL_OK);
+    for (k = 0; k < 22; k++) {
+        for (m = 0; m < 2; m++) {
+            double w4 = fabs((double)calc4[2 * k + m] - fk_table3_calc[k][m]);
+            assert_near(calc4[2 * k + m], fk_table3_calc[k][m], TOL(2e-3, 2e-2));
+            worst4 = w4 > worst4 ? w4 : worst4;
+            if (!isnan(fk_table5_calc[k][m])) {
+                double w3 = fabs((double)calc3[2 * k + m] - fk_table5_calc[k][m]);
+                assert_near(calc3[2 * k + m], fk_table5_calc[k][m], TOL(2e-3, 2e-2));
+                worst3 = w3 > worst3 ? w3 : worst3;
+                n3++;
+            }
+        }
+        /* Table 4: per-point |difference| (image 4 u, v; image 3 u) */
+        assert_near(fabs((double)diff4[2 * k]), fk_table4_absdiff[k][0], TOL(2e-3, 2e-2));
+        assert_near(fabs((double)diff4[2 * k + 1]), fk_table4_absdiff[k][1], TOL(2e-3, 2e-2));
+        assert_near(fabs((double)diff3[2 * k]), fk_table4_absdiff[k][2], TOL(2e-3, 2e-2));
+    }
+    /* the two reference points fit exactly */
+    assert_near(diff4[2 * 13], 0, TOL(1e-9, 2e-3));
+    assert_near(diff4[2 * 16 + 1], 0, TOL(1e-9, 2e-3));
+    /* Table 4's means */
+    assert_near(p.mean4[0], 1.349814, TOL(1e-5, 1e-3));
+    assert_near(p.mean4[1], 2.899297, TOL(1e-5, 1e-3));
+    assert_near(p.mean3[0], 0.968543, TOL(1e-5, 1e-3));
+    assert_near(p.mean3[1], 2.484175, TOL(1e-5, 1e-3));
+    /* T4 - T3 of Table 4 */
+    assert_near(fabs((double)(p.f4.T[0] - p.f3.T[0])), 0.463055, TOL(1e-4, 0.05));
+    assert_near(fabs((double)(p.f4.T[2] - p.f3.T[2])), 0.560891, TOL(1e-4, 0.05));
+    print_message("exp 1 pair (14,17): f4 %.6f T4 (%.6f %.6f %.6f); f3 %.6f; worst |calc - Table 3| "
+                  "%.2e px (22 points), |calc - Table 5| %.2e px (%d values)\n",
+                  (double)p.f4.f, (double)p.f4.T[0], (double)p.f4.T[1], (double)p.f4.T[2],
+                  (double)p.f3.f, worst4, worst3, n3);
+}
+
+static void test_table9_and_11_exp2_pair_4_14(void **state)
+{
+    fk_exp e;
+    ccal_corner_setup s;
+    ccal_corner_pair_t p;
+    ccal_real calc4[44], calc3[44], diff4[44], diff3[44];
+    int k, m;
+    (void)state;
+    setup_exp(&s, &e, 2);
+    assert_status(ccal_corner_pair_solve(&p, &s, 3, 13, NULL), CCAL_OK);
+    assert_rel(p.f4.f, 3608.869, TOL(1e-5, 5e-4));
+    assert_rel(p.f4.T[0], -1408.029, TOL(1e-5, 5e-4));
+    assert_rel(p.f4.T[1], 401.650, TOL(1e-5, 5e-4));
+    assert_rel(p.f4.T[2], -1718.802, TOL(1e-5, 5e-4));
+    assert_near(p.f4.Tr[0], -0.580, TOL(2e-3, 0.05));
+    assert_near(p.f4.Tr[1], 0.132, TOL(2e-3, 0.05));
+    assert_near(p.f4.Tr[2], -2257.908, TOL(2e-3, 1.0));
+    assert_rel(p.f3.f, 4264.787, TOL(1e-5, 5e-4));
+    assert_rel(p.f3.T[0], -1408.442, TOL(1e-5, 5e-4));
+    assert_rel(p.f3.T[1], 401.791, TOL(1e-5, 5e-4));
+    assert_rel(p.f3.T[2], -1719.288, TOL(1e-5, 5e-4));
+    if (!CCAL_REAL_IS_FLOAT) {
+        static const double s_ref[3] = {3.634, 2.966, -417.268}, t3_ref[3] = {9.710, -13.347, -0.337};
+        for (k = 0; k < 3; k++) {
+            assert_near(p.f3.s[k], s_ref[k], 3e-3);
+            assert_near(p.f3.t3[k], t3_ref[k], 1e-3);
+        }
+        assert_near(p.f3.t3w[1], -12.845, 3e-3);
+        assert_near(p.f3.t4w[2], -8.310, 3e-3);
+    }
+    assert_status(ccal_corner_reproject(calc4, diff4, calc3, diff3, &s, &p), CCAL_OK);
+    for (k = 0; k < 22; k++) {
+        for (m = 0; m < 2; m++) {
+            assert_near(calc4[2 * k + m], fk_table9_calc[k][m], TOL(2e-3, 3e-2));
+            if (!isnan(fk_table11_calc[k][m])) {
+                assert_near(calc3[2 * k + m], fk_table11_calc[k][m], TOL(2e-3, 3e-2));
+            }
+            /* Table 10: all four per-point columns */
+            assert_near(fabs((double)diff4[2 * k + m]), fk_table10_absdiff[k][m], TOL(2e-3, 3e-2));
+            assert_near(fabs((double)diff3[2 * k + m]), fk_table10_absdiff[k][2 + m], TOL(2e-3, 3e-2));
+        }
+    }
+    assert_near(p.mean4[0], 1.275890, TOL(1e-5, 1e-3));
+    assert_near(p.mean4[1], 1.500937, TOL(1e-5, 1e-3));
+    assert_near(p.mean3[0], 1.374981, TOL(1e-5, 1e-3));
+    assert_near(p.mean3[1], 1.583424, TOL(1e-5, 1e-3));
+}
+
+static int id_index(int id)
+{
+    return id - 1;
+}
+
+static void test_table13_14_all_pairs_exp1(void **state)
+{
+    fk_exp e;
+    ccal_corner_setup s;
+    ccal_corner_pair_t pairs[36];
+    ccal_corner_summary_t sum;
+    int cand[9], np = 0, best = -2, k, nacc = 0;
+    double worst = 0;
+    /* Table 14: the accepted pairs */
+    static const int accepted[9][2] = {{3, 4}, {4, 8}, {4, 11}, {4, 12}, {8, 12},
+                                       {8, 14}, {8, 17}, {11, 17}, {14, 17}};
+    (void)state;
+    setup_exp(&s, &e, 1);
+    for (k = 0; k < 9; k++) {
+        cand[k] = id_index(cand_ids[k]);
+    }
+    assert_status(ccal_corner_screen(pairs, 36, &np, &best, &s, cand, 9, NULL), CCAL_OK);
+    assert_int_equal(np, 36);
+    for (k = 0; k < 36; k++) {
+        const double *t = fk_table13[k];
+        const ccal_corner_pair_t *p = &pairs[k];
+        int c, a, in14 = 0;
+        assert_int_equal(p->i + 1, (int)t[0]);
+        assert_int_equal(p->j + 1, (int)t[1]);
+        assert_status(p->status, CCAL_OK);
+        if (!CCAL_REAL_IS_FLOAT) {
+            /* Table 13 to 1e-4 relative (scale: the largest |component| of the row) */
+            double sc4 = fabs(t[5]), sc3 = fabs(t[9]);
+            for (c = 0; c < 3; c++) {
+                sc4 = fabs(t[2 + c]) > sc4 ? fabs(t[2 + c]) : sc4;
+                sc3 = fabs(t[6 + c]) > sc3 ? fabs(t[6 + c]) : sc3;
+            }
+            for (c = 0; c < 3; c++) {
+                assert_near(p->f4.T[c], t[2 + c], 1e-4 * sc4);
+                assert_near(p->f3.T[c], t[6 + c], 1e-4 * sc3);
+            }
+            assert_near(p->f4.f, t[5], 1e-4 * fabs(t[5]));
+            assert_near(p->f3.f, t[9], 1e-4 * fabs(t[9]));
+            for (c = 0; c < 3; c++) {
+                double r4 = fabs((double)p->f4.T[c] - t[2 + c]) / sc4;
+                double r3 = fabs((double)p->f3.T[c] - t[6 + c]) / sc3;
+                worst = r4 > worst ? r4 : worst;
+                worst = r3 > worst ? r3 : worst;
+            }
+        }
+        for (a = 0; a < 9; a++) {
+            if (accepted[a][0] == p->i + 1 && accepted[a][1] == p->j + 1) {
+                in14 = 1;
+            }
+        }
+        assert_int_equal(p->accepted, in14);
+        nacc += p->accepted;
+    }
+    assert_int_equal(nacc, 9);
+    assert_true(best >= 0 && pairs[best].accepted);
+    /* Table 6: means over the accepted pairs, MOST NEAR, mean |T4 - T3| */
+    assert_status(ccal_corner_summarise(&sum, pairs, np), CCAL_OK);
+    assert_int_equal(sum.naccepted, 9);
+    assert_near(sum.mean4[0], 3.065040, TOL(1e-5, 2e-3));
+    assert_near(sum.mean4[1], 2.300612, TOL(1e-5, 2e-3));
+    assert_near(sum.mean3[0], 2.297002, TOL(1e-5, 2e-3));
+    assert_near(sum.mean3[1], 2.361375, TOL(1e-5, 2e-3));
+    assert_int_equal(pairs[sum.most_near].i + 1, 11);
+    assert_int_equal(pairs[sum.most_near].j + 1, 17);
+    assert_near(sum.most_near_ratio, 1.059577, TOL(1e-6, 1e-3));
+    assert_near(sum.mean_dT[0], 0.257185, TOL(2e-5, 0.05));
+    assert_near(sum.mean_dT[1], 0.098137, TOL(2e-5, 0.05));
+    assert_near(sum.mean_dT[2], 0.302308, TOL(2e-5, 0.05));
+    print_message("Table 13: 36 pairs, worst relative deviation %.2e; best-ranked accepted pair "
+                  "(%d,%d) score %.3f px\n",
+                  worst, pairs[best].i + 1, pairs[best].j + 1, (double)pairs[best].score);
+}
+
+static void test_exp2_accepted_list_and_table12(void **state)
+{
+    fk_exp e;
+    ccal_corner_setup s;
+    ccal_corner_pair_t pairs[36];
+    ccal_corner_summary_t sum;
+    int cand[9], np, best, k, nacc = 0;
+    static const int accepted[8][2] = {{2, 4}, {3, 4}, {3, 8}, {3, 12}, {4, 8}, {4, 11}, {4, 12}, {4, 14}};
+    (void)state;
+    setup_exp(&s, &e, 2);
+    for (k = 0; k < 9; k++) {
+        cand[k] = id_index(cand_ids[k]);
+    }
+    assert_status(ccal_corner_screen(pairs, 36, &np, &best, &s, cand, 9, NULL), CCAL_OK);
+    for (k = 0; k < np; k++) {
+        int a, in = 0;
+        for (a = 0; a < 8; a++) {
+            in |= accepted[a][0] == pairs[k].i + 1 && accepted[a][1] == pairs[k].j + 1;
+        }
+        assert_int_equal(pairs[k].accepted, in);
+        nacc += pairs[k].accepted;
+    }
+    assert_int_equal(nacc, 8);
+    assert_status(ccal_corner_summarise(&sum, pairs, np), CCAL_OK);
+    assert_near(sum.mean4[0], 1.839996, TOL(1e-5, 2e-3));
+    assert_near(sum.mean4[1], 1.275490, TOL(1e-5, 2e-3));
+    assert_near(sum.mean3[0], 2.006274, TOL(1e-5, 2e-3));
+    assert_near(sum.mean3[1], 1.250850, TOL(1e-5, 2e-3));
+    assert_int_equal(pairs[sum.most_near].i + 1, 4);
+    assert_int_equal(pairs[sum.most_near].j + 1, 12);
+    assert_near(sum.most_near_ratio, 1.008963, TOL(1e-6, 1e-3));
+    assert_near(sum.mean_dT[0], 0.266262, TOL(2e-5, 0.05));
+    assert_near(sum.mean_dT[2], 0.355961, TOL(2e-5, 0.05));
+}
+
+/* §7.1 and Table 15: the radial form of eq (24) for pair (2,3). */
+static void test_sec71_and_table15(void **state)
+{
+    fk_exp e;
+    ccal_corner_setup s;
+    ccal_corner_pair_t p, pf;
+    ccal_real calc4[44], uv4[44];
+    ccal_real du, dv, r2;
+    int k, m;
+    (void)state;
+    setup_exp(&s, &e, 1);
+    s.method = CCAL_TWOPOINT_RADIAL;
+    s.uv3 = NULL;
+    assert_status(ccal_corner_pair_solve(&p, &s, 1, 2, NULL), CCAL_OK);
+    /* 27052.8481 - 26589.4712 = 463.3769 -> f4x = -6159.0865 */
+    assert_near(p.f4.denom37, 463.3769, TOL(3e-3, 0.5));
+    assert_rel(p.f4.f, -6159.0865, TOL(1e-5, 1e-3));
+    assert_true(fabs((double)p.f4.denom37_rel) < 0.01); /* flagged as weak */
+    /* the 4-unknown form coincides for this pair (points on the axis images) */
+    s.method = CCAL_TWOPOINT_FULL;
+    assert_status(ccal_corner_pair_solve(&pf, &s, 1, 2, NULL), CCAL_OK);
+    assert_rel(pf.f4.f, p.f4.f, TOL(1e-6, 1e-3));
+    assert_rel(pf.f4.f, -6159.086353, TOL(1e-5, 1e-3)); /* Table 13, first row */
+    /* "debugger": |uv| of point 2 set to 175.0, same direction */
+    memcpy(uv4, e.uv4, sizeof uv4);
+    du = uv4[2] - uv4[0];
+    dv = (ccal_real)FK_RAT * (uv4[3] - uv4[1]);
+    r2 = (ccal_real)sqrt((double)(du * du + dv * dv));
+    assert_near(r2, 183.2152, TOL(1e-4, 1e-2));
+    uv4[2] = uv4[0] + du * (ccal_real)175.0 / r2;
+    uv4[3] = uv4[1] + dv * (ccal_real)175.0 / r2 / (ccal_real)FK_RAT;
+    s.uv4 = uv4;
+    s.method = CCAL_TWOPOINT_RADIAL;
+    assert_status(ccal_corner_pair_solve(&p, &s, 1, 2, NULL), CCAL_OK);
+    assert_near(p.f4.denom37, -749.6422, TOL(3e-3, 0.5));
+    assert_rel(p.f4.f, 3636.4138, TOL(1e-5, 1e-3));
+    assert_near(p.f4.Tr[0], 0, 0);
+    assert_near(p.f4.Tr[2], -2324.184, TOL(6e-4, 0.5));
+    assert_rel(p.f4.T[0], -1465.888, TOL(1e-5, 1e-3));
+    assert_rel(p.f4.T[1], 409.261, TOL(1e-5, 1e-3));
+    assert_rel(p.f4.T[2], -1756.562, TOL(1e-5, 1e-3));
+    /* Table 15's calculated coordinates (against the true measurements) */
+    s.uv4 = e.uv4;
+    assert_status(ccal_corner_reproject(calc4, NULL, NULL, NULL, &s, &p), CCAL_OK);
+    for (k = 0; k < 22; k++) {
+        for (m = 0; m < 2; m++) {
+            if (!isnan(fk_table15_calc[k][m])) {
+                assert_near(calc4[2 * k + m], fk_table15_calc[k][m], TOL(2e-3, 3e-2));
+            }
+        }
+    }
+}
+
+static void test_frame_chain_back(void **state)
+{
+    /* forward: frame 1 -> pan (nu, mu) -> zoom dz -> frame 3; back must
+     * return frame 1 (eq 32-34) */
+    ccal_fukada_pose p1, p2, p3, b2, b1;
+    ccal_real t[3] = {(ccal_real)-11.0, (ccal_real)14.0, (ccal_real)-30.0}, t3[3], f = 3000, f3;
+    ccal_real f2b, f1b;
+    int k;
+    (void)state;
+    ccal_fukada_rot(p1.R, (ccal_real)0.2, (ccal_real)0.7, (ccal_real)0.02);
+    p1.T[0] = -1600; p1.T[1] = 450; p1.T[2] = -1900;
+    ccal_fukada_pan(&p2, &p1, t, (ccal_real)0.1, (ccal_real)-0.05);
+    memcpy(t3, t, sizeof t3);
+    f3 = f;
+    ccal_fukada_zoom(&p3, &p2, (ccal_real)40, &f3, t3);
+    assert_status(ccal_twopoint_back(&b2, &f2b, &b1, &f1b, &p3, t3, f3, (ccal_real)40,
+                                     (ccal_real)0.1, (ccal_real)-0.05),
+                  CCAL_OK);
+    for (k = 0; k < 3; k++) {
+        assert_near(b2.T[k], p2.T[k], TOL(1e-9, 1e-2));
+        assert_near(b1.T[k], p1.T[k], TOL(1e-9, 1e-2));
+    }
+    for (k = 0; k < 9; k++) {
+        assert_near(b1.R[k], p1.R[k], TOL(1e-14, 1e-6));
+    }
+    assert_near(f2b, f, TOL(1e-12, 1e-3));
+    assert_near(f1b, f, TOL(1e-12, 1e-3));
+    assert_status(ccal_twopoint_back(NULL, NULL, NULL, NULL, NULL, t3, f3, 0, 0, 0), CCAL_E_INVALID);
+}
+
+static void test_degenerate_pairs_and_bad_input(void **state)
+{
+    fk_exp e;
+    ccal_corner_setup s;
+    ccal_corner_pair_t p, pairs[3];
+    ccal_fukada_frame4_t f4;
+    ccal_real X[6] = {50, -50, 0, 50, -50, 0}, uv[4] = {10, 20, 10, 20};
+    int cand[3] = {1, 2, 1}, np, best;
+    (void)state;
+    setup_exp(&s, &e, 1);
+    /* two coincident points: singular system */
+    assert_status(ccal_twopoint_frame4(&f4, s.R4w, X, uv, CCAL_TWOPOINT_FULL), CCAL_E_DEGENERATE);
+    assert_status(ccal_twopoint_frame4(&f4, s.R4w, X, uv, CCAL_TWOPOINT_RADIAL), CCAL_E_DEGENERATE);
+    /* radial form with a point at the world origin: (37)'s denominator is 0 */
+    {
+        ccal_real X0[6] = {0, 0, 0, 150, 0, 0}, uv0[4] = {0, 0, 180, 20};
+        assert_status(ccal_twopoint_frame4(&f4, s.R4w, X0, uv0, CCAL_TWOPOINT_RADIAL),
+                      CCAL_E_DEGENERATE);
+    }
+    uv[1] = (ccal_real)NAN;
+    assert_status(ccal_twopoint_frame4(&f4, s.R4w, X, uv, CCAL_TWOPOINT_FULL), CCAL_E_INVALID);
+    assert_status(ccal_twopoint_frame4(&f4, s.R4w, X, uv, (ccal_twopoint_method)7), CCAL_E_INVALID);
+    assert_status(ccal_corner_pair_solve(&p, &s, 3, 3, NULL), CCAL_E_INVALID);
+    assert_status(ccal_corner_pair_solve(&p, &s, 0, 22, NULL), CCAL_E_INVALID);
+    assert_status(ccal_corner_screen(pairs, 3, &np, &best, &s, cand, 3, NULL), CCAL_E_INVALID);
+    cand[2] = 3;
+    assert_status(ccal_corner_screen(pairs, 2, &np, &best, &s, cand, 3, NULL), CCAL_E_RANGE);
+    s.rat = 0;
+    assert_status(ccal_corner_pair_solve(&p, &s, 1, 2, NULL), CCAL_E_INVALID);
+    s.rat = (ccal_real)FK_RAT;
+    e.uv4[5] = (ccal_real)INFINITY;
+    assert_status(ccal_corner_pair_solve(&p, &s, 1, 2, NULL), CCAL_E_INVALID);
+    e.uv4[5] = (ccal_real)fk_exp1[2][1];
+    {
+        /* thresholds: a zeroed config is the paper's; an impossible one
+         * accepts nothing and says so */
+        ccal_corner_screen_cfg strict;
+        int c9[9], k;
+        ccal_corner_pair_t all[36];
+        memset(&strict, 0, sizeof strict);
+        strict.fratio_max = (ccal_real)1.0001;
+        for (k = 0; k < 9; k++) {
+            c9[k] = cand_ids[k] - 1;
+        }
+        assert_status(ccal_corner_screen(all, 36, &np, &best, &s, c9, 9, &strict),
+                      CCAL_E_NO_SOLUTION);
+        assert_int_equal(best, -1);
+        strict.fratio_max = -1;
+        assert_status(ccal_corner_screen(all, 36, &np, &best, &s, c9, 9, &strict), CCAL_E_INVALID);
+    }
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_table3_and_5_pair_14_17),
+        cmocka_unit_test(test_table9_and_11_exp2_pair_4_14),
+        cmocka_unit_test(test_table13_14_all_pairs_exp1),
+        cmocka_unit_test(test_exp2_accepted_list_and_table12),
+        cmocka_unit_test(test_sec71_and_table15),
+        cmocka_unit_test(test_frame_chain_back),
+        cmocka_unit_test(test_degenerate_pairs_and_bad_input),
+    };
+    return cmocka_run_group_tests_name("twopoint", tests, NULL, NULL);
+}
