@@ -9,5 +9,6 @@ if [ ! -f build/demo/build.ninja ]; then
   meson setup build/demo -Dtests=disabled -Dbuildtype=release > /dev/null
 fi
 ninja -C build/demo > /dev/null
-build/demo/tools/ccal-project --compare data/kaneko2002/observations.csv \
-  --kaneko data/kaneko2002/cameras.csv data/kaneko2002/points.csv
+build/demo/tools/ccal-corner --svg build/demo/exp1.svg data/fukada1991/exp1.corner
+echo
+echo "(drawing of the residuals: build/demo/exp1.svg)"

@@ -44,8 +44,10 @@ ccal_status ccal_sym3_eig_(ccal_real w[3], ccal_real V[9], const ccal_real A[9])
 /* Least squares min |A x - b| for the m x n matrix A (m >= n >= 1) by
  * Householder QR after scaling each column to unit norm. A and b are
  * overwritten; work holds 2n values. Rank-deficient A (a zero column, or an
- * R diagonal below ccal_rank_tol_) gives CCAL_E_DEGENERATE. */
+ * R diagonal below ccal_rank_tol_) gives CCAL_E_DEGENERATE. rcond (may be
+ * NULL) receives min|R_kk| / max|R_kk| of the column-scaled problem, a cheap
+ * reciprocal-condition estimate (1: orthogonal columns; near 0: ill-posed). */
 ccal_status ccal_lstsq_(ccal_real *A, int m, int n, ccal_real *b, ccal_real *x,
-                        ccal_real *work);
+                        ccal_real *work, ccal_real *rcond);
 
 #endif /* CCAL_LINALG_H */

@@ -380,7 +380,7 @@ ccal_status ccal_sym3_eig_(ccal_real w[3], ccal_real V[9], const ccal_real A[9])
 }
 
 ccal_status ccal_lstsq_(ccal_real *A, int m, int n, ccal_real *b, ccal_real *x,
-                        ccal_real *work)
+                        ccal_real *work, ccal_real *rcond)
 {
     ccal_real *scale = work;    /* n column scales */
     ccal_real *rdiag = work + n; /* n diagonal entries of R */
@@ -460,9 +460,18 @@ ccal_status ccal_lstsq_(ccal_real *A, int m, int n, ccal_real *b, ccal_real *x,
         }
     }
     tol = ccal_rank_tol_(n) * rmax;
-    for (k = 0; k < n; k++) {
-        if (!(ccal_fabs_(rdiag[k]) > tol)) {
-            return CCAL_E_DEGENERATE;
+    {
+        ccal_real rmin = rmax;
+        for (k = 0; k < n; k++) {
+            if (!(ccal_fabs_(rdiag[k]) > tol)) {
+                return CCAL_E_DEGENERATE;
+            }
+            if (ccal_fabs_(rdiag[k]) < rmin) {
+                rmin = ccal_fabs_(rdiag[k]);
+            }
+        }
+        if (rcond != NULL) {
+            *rcond = rmin / rmax;
         }
     }
     /* Back substitution with R (upper part of A, diagonal in rdiag). */

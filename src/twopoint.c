@@ -23,8 +23,8 @@ static void denom37_(ccal_real *d, ccal_real *drel, const ccal_real a[6], const 
  * for two points (a: (2,3), uv: (2,2)).
  * FULL: linear in (f, f t1, f t2, t3):  f a1 - q1 + u t3 = u a3, and for v.
  * RADIAL (eq 24): t1 = t2 = 0, f rhoc + rho t3 = rho a3. */
-static ccal_status solve_(ccal_real *f, ccal_real t[3], const ccal_real a[6], const ccal_real uv[4],
-                          ccal_twopoint_method method)
+static ccal_status solve_(ccal_real *f, ccal_real t[3], ccal_real *rcond, const ccal_real a[6],
+                          const ccal_real uv[4], ccal_twopoint_method method)
 {
     if (method == CCAL_TWOPOINT_FULL) {
         ccal_real M[16], rhs[4], x[4], work[8];
@@ -38,7 +38,7 @@ static ccal_status solve_(ccal_real *f, ccal_real t[3], const ccal_real a[6], co
             rhs[2 * k] = u * ak[2];
             rhs[2 * k + 1] = v * ak[2];
         }
-        CCAL_TRY_(ccal_lstsq_(M, 4, 4, rhs, x, work));
+        CCAL_TRY_(ccal_lstsq_(M, 4, 4, rhs, x, work, rcond));
         if (x[0] == CCAL_R(0)) {
             return CCAL_E_DEGENERATE;
         }
@@ -61,6 +61,7 @@ static ccal_status solve_(ccal_real *f, ccal_real t[3], const ccal_real a[6], co
         }
         /* (37): f = rho1 rho2 (a23 - a13) / (rho1 rhoc2 - rho2 rhoc1) */
         fv = r1 * r2 * (a[5] - a[2]) / det;
+        *rcond = ccal_fabs_(det) / scale;
         if (fv == CCAL_R(0)) {
             return CCAL_E_DEGENERATE;
         }
@@ -86,7 +87,7 @@ ccal_status ccal_twopoint_frame4(ccal_fukada_frame4_t *out, const ccal_real R4w[
     /* a_k = X.r_k (eq 23), r_k = row k of R4w */
     ccal_m3_apply_(a, R4w, X);
     ccal_m3_apply_(a + 3, R4w, X + 3);
-    CCAL_TRY_(solve_(&r.f, r.Tr, a, uv, method));
+    CCAL_TRY_(solve_(&r.f, r.Tr, &r.rcond, a, uv, method));
     /* eq (25) generalised: T4 = (T.r1, T.r2, T.r3) R4w */
     ccal_m3_apply_t_(r.T, R4w, r.Tr);
     denom37_(&r.denom37, &r.denom37_rel, a, uv);
@@ -120,7 +121,7 @@ ccal_status ccal_twopoint_frame3(ccal_fukada_frame3_t *out, const ccal_fukada_fr
         }
         ccal_m3_apply_t_(a + 3 * k, R43, x4);
     }
-    CCAL_TRY_(solve_(&r.f, r.s, a, uv3, method));
+    CCAL_TRY_(solve_(&r.f, r.s, &r.rcond, a, uv3, method));
     /* t3 = s (I - R43)^T: the paper's program (see the header) */
     for (i = 0; i < 9; i++) {
         IR[i] = ((i % 4 == 0) ? CCAL_R(1) : CCAL_R(0)) - R43[i];

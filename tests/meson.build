@@ -44,3 +44,10 @@ if is_variable('ccal_project')
        env: {'CCAL_TOOL_WRAPPER': meson.get_external_property('tool_wrapper', '')},
        depends: ccal_project, suite: 'tools')
 endif
+if is_variable('ccal_corner')
+  test('ccal-corner', find_program('tools/test-ccal-corner.sh'),
+       args: [ccal_corner.full_path(), meson.project_source_root() / 'data' / 'fukada1991'],
+       env: {'CCAL_TOOL_WRAPPER': meson.get_external_property('tool_wrapper', ''),
+             'CCAL_REAL': get_option('real')},
+       depends: ccal_corner, suite: 'tools')
+endif

@@ -5,3 +5,8 @@ ccal_project = executable('ccal-project', 'ccal-project.c',
   include_directories: ccal_inc,
   dependencies: libm,
   install: true)
+ccal_corner = executable('ccal-corner', 'ccal-corner.c', 'corner_file.c',
+  link_with: [libccal_static],
+  include_directories: ccal_inc,
+  dependencies: libm,
+  install: true)

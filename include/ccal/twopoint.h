@@ -34,7 +34,11 @@ typedef struct ccal_fukada_frame4_t {
     ccal_real Tr[3];       /* (T4.r1, T4.r2, T4.r3): the printed "4th row of RT matrix for T4" */
     ccal_real T[3];        /* T4, lens centre in world coordinates (eq 25 generalised) */
     ccal_real denom37;     /* eq (37)'s denominator rho1 rhoc2 - rho2 rhoc1 */
-    ccal_real denom37_rel; /* denom37 / (|rho1 rhoc2| + |rho2 rhoc1|) in [-1, 1]; near 0: weak pair */
+    ccal_real denom37_rel; /* denom37 / (|rho1 rhoc2| + |rho2 rhoc1|) in [-1, 1] */
+    /* Reciprocal condition estimate of the solve actually made: FULL, min/max
+     * |R_kk| of the column-scaled 4x4 QR; RADIAL, |denom37_rel|. Near 0: the
+     * pair's answer is decided by noise (§7.1); compare pairs by it. */
+    ccal_real rcond;
 } ccal_fukada_frame4_t;
 
 /* Frame 4 from two points: X (2,3) world, uv (2,2) working coordinates of
@@ -60,7 +64,7 @@ typedef struct ccal_fukada_frame3_t {
     ccal_real t3_residual;
     ccal_real t4w[3], t3w[3]; /* (t4) = [t4] R4w (eq 30), (t3) = [t3] R43^-1 R4w (eq 31) */
     ccal_real T[3];           /* T3 = T4 + (t3) - (t4) (eq 26) */
-    ccal_real denom37, denom37_rel; /* as for frame 4, in image 3 */
+    ccal_real denom37, denom37_rel, rcond; /* as for frame 4, in image 3 */
 } ccal_fukada_frame3_t;
 
 /* Frame 3 from the same two points seen in image 3 (uv3: working

@@ -305,7 +305,7 @@ static void test_lstsq(void **state)
     }
     to_real(A, Ad, M * N);
     to_real(b, bd, M);
-    assert_status(ccal_lstsq_(A, M, N, b, x, work), CCAL_OK);
+    assert_status(ccal_lstsq_(A, M, N, b, x, work, NULL), CCAL_OK);
     for (j = 0; j < N; j++) {
         assert_near_rel(x[j], x_true[j], TOL(1e-10, 1e-3));
     }
@@ -363,11 +363,23 @@ static void test_lstsq(void **state)
         }
         to_real(A, Ad, M * N);
         to_real(b, bd, M);
-        assert_status(ccal_lstsq_(A, M, N, b, x, work), CCAL_OK);
+        assert_status(ccal_lstsq_(A, M, N, b, x, work, NULL), CCAL_OK);
         for (j = 0; j < N; j++) {
             double xj = aug[j][N] / aug[j][j] / colscale[j];
             assert_near_rel(x[j], xj, TOL(1e-9, 1e-3));
         }
+    }
+    /* rcond: 1 for orthogonal columns, small for nearly dependent ones */
+    {
+        ccal_real Q[12] = {2, 0, 0, 0, 3, 0, 0, 0, 4, 0, 0, 0}, q[4] = {2, 3, 4, 1}, xq[3], wq[6], rc;
+        assert_status(ccal_lstsq_(Q, 4, 3, q, xq, wq, &rc), CCAL_OK);
+        assert_near(rc, 1, TOL(1e-14, 1e-6));
+        assert_near(xq[0], 1, TOL(1e-14, 1e-6));
+        Q[0] = 1; Q[1] = 1; Q[3] = 1; Q[4] = (ccal_real)1.001; Q[8] = 1;
+        Q[2] = Q[5] = Q[6] = Q[7] = Q[9] = Q[10] = Q[11] = 0;
+        q[0] = 1; q[1] = 1; q[2] = 1; q[3] = 0;
+        assert_status(ccal_lstsq_(Q, 4, 3, q, xq, wq, &rc), CCAL_OK);
+        assert_true((double)rc < 1e-3 && (double)rc > 1e-5);
     }
     /* Rank-deficient: column 2 = 2 * column 0. */
     to_real(A, Ad, M * N);
@@ -375,17 +387,17 @@ static void test_lstsq(void **state)
         A[N * i + 2] = 2 * A[N * i + 0];
     }
     to_real(b, bd, M);
-    assert_status(ccal_lstsq_(A, M, N, b, x, work), CCAL_E_DEGENERATE);
+    assert_status(ccal_lstsq_(A, M, N, b, x, work, NULL), CCAL_E_DEGENERATE);
     to_real(A, Ad, M * N);
     for (i = 0; i < M; i++) {
         A[N * i + 1] = 0;
     }
-    assert_status(ccal_lstsq_(A, M, N, b, x, work), CCAL_E_DEGENERATE);
-    assert_status(ccal_lstsq_(A, 3, N, b, x, work), CCAL_E_INVALID);
+    assert_status(ccal_lstsq_(A, M, N, b, x, work, NULL), CCAL_E_DEGENERATE);
+    assert_status(ccal_lstsq_(A, 3, N, b, x, work, NULL), CCAL_E_INVALID);
     to_real(A, Ad, M * N);
     b[5] = (ccal_real)NAN;
-    assert_status(ccal_lstsq_(A, M, N, b, x, work), CCAL_E_INVALID);
-    assert_status(ccal_lstsq_(A, M, N, b, x, NULL), CCAL_E_INVALID);
+    assert_status(ccal_lstsq_(A, M, N, b, x, work, NULL), CCAL_E_INVALID);
+    assert_status(ccal_lstsq_(A, M, N, b, x, NULL, NULL), CCAL_E_INVALID);
 }
 
 int main(void)

@@ -201,6 +201,13 @@ static void test_table13_14_all_pairs_exp1(void **state)
         }
         assert_int_equal(p->accepted, in14);
         nacc += p->accepted;
+        /* conditioning flags the absurd pairs (|f4| > 2e4) and not the accepted ones */
+        if (fabs(t[5]) > 2e4) {
+            assert_true((double)p->f4.rcond < 1e-3);
+        }
+        if (in14) {
+            assert_true((double)p->f4.rcond > 2e-3);
+        }
     }
     assert_int_equal(nacc, 9);
     assert_true(best >= 0 && pairs[best].accepted);

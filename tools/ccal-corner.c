@@ -1,0 +1,581 @@
+/* ccal-corner: camera calibration from a room corner (Fukada 1991) on an
+ * observation file: rotation from the corner's edges, translation and focal
+ * length from every pair of reference points, screening, ranking, residuals.
+ * Host tool (stdio). The file format is docs/corner-file.md. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "ccal/ccal.h"
+#include "corner_file.h"
+
+#define MAXPAIRS (CF_MAX_POINTS * (CF_MAX_POINTS - 1) / 2)
+#define RAD2DEG (180.0 / 3.14159265358979323846)
+#define DEG2RAD (3.14159265358979323846 / 180.0)
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+        "usage: ccal-corner [--json] [--svg FILE] OBSERVATIONS\n"
+        "\n"
+        "Calibrates a camera from a room or building corner (Fukada 1991): the\n"
+        "rotation from the images of the corner's three edges (8 candidates, one\n"
+        "chosen by the signs of the edge directions), then translation and focal\n"
+        "length from every pair of candidate reference points, in frame 4 (the\n"
+        "corner on the optical axis) and, when image 3 is given, in frame 3. Pairs\n"
+        "are screened as in §7 (both f > 0, f ratio, translation size) and ranked\n"
+        "by the mean absolute reprojection residual over all points.\n"
+        "\n"
+        "  OBSERVATIONS  a 'ccal-corner 1' file (docs/corner-file.md): rat, psi/phi,\n"
+        "                the axis point pairs, thresholds, and the points with their\n"
+        "                world coordinates and image-4 (optionally image-3) pixels\n"
+        "  --json        print one JSON object (keys in docs/corner-file.md)\n"
+        "  --svg FILE    draw measured (o) and calculated (+) points and their\n"
+        "                differences (x10) for the reported pair, as Figs. 11-14\n"
+        "  --help        this text\n"
+        "\n"
+        "Exit status: 0 ok; 1 no solution (no rotation, or no pair accepted and none\n"
+        "named); 2 bad usage or input file (the message names file:line).\n"
+        "Example: ccal-corner data/fukada1991/exp1.corner\n");
+}
+
+typedef struct run {
+    corner_file cf;
+    ccal_real X[CF_MAX_POINTS * 3], uv4[CF_MAX_POINTS * 2], uv3[CF_MAX_POINTS * 2];
+    ccal_corner_rotation_t rot;
+    ccal_real a3[3]; /* frame-3 angles, rad */
+    ccal_corner_setup setup;
+    ccal_corner_pair_t pairs[MAXPAIRS];
+    int npairs, best;
+    ccal_corner_pair_t chosen; /* the reported pair */
+    int chosen_named;          /* 1: named in the file; 0: best-ranked */
+    ccal_corner_summary_t summary;
+    int have_summary;
+    ccal_real calc4[CF_MAX_POINTS * 2], diff4[CF_MAX_POINTS * 2];
+    ccal_real calc3[CF_MAX_POINTS * 2], diff3[CF_MAX_POINTS * 2];
+} run;
+
+static run R; /* large: static storage */
+
+static const char *status_name(ccal_status s)
+{
+    return ccal_status_str(s);
+}
+
+static int solve(run *r, const char *path)
+{
+    corner_file *cf = &r->cf;
+    ccal_real d[6];
+    ccal_corner_screen_cfg cfg;
+    int cand[CF_MAX_POINTS], k;
+    ccal_status s;
+    for (k = 0; k < cf->npts; k++) {
+        r->X[3 * k] = (ccal_real)cf->X[k][0];
+        r->X[3 * k + 1] = (ccal_real)cf->X[k][1];
+        r->X[3 * k + 2] = (ccal_real)cf->X[k][2];
+        r->uv4[2 * k] = (ccal_real)cf->uv4[k][0];
+        r->uv4[2 * k + 1] = (ccal_real)cf->uv4[k][1];
+        r->uv3[2 * k] = (ccal_real)cf->uv3[k][0];
+        r->uv3[2 * k + 1] = (ccal_real)cf->uv3[k][1];
+    }
+    /* axis directions in working coordinates (v scaled by rat) */
+    for (k = 0; k < 3; k++) {
+        int a = corner_file_index(cf, cf->axes[2 * k]), b = corner_file_index(cf, cf->axes[2 * k + 1]);
+        d[2 * k] = (ccal_real)(cf->uv4[b][0] - cf->uv4[a][0]);
+        d[2 * k + 1] = (ccal_real)(cf->rat * (cf->uv4[b][1] - cf->uv4[a][1]));
+    }
+    s = ccal_corner_rotation(&r->rot, d);
+    if (s != CCAL_OK) {
+        fprintf(stderr, "%s: rotation from the axis images: %s\n", path, status_name(s));
+        return 1;
+    }
+    {
+        ccal_real R3[9];
+        s = ccal_corner_r1w(R3, r->rot.R, (ccal_real)(cf->psi_deg * DEG2RAD),
+                            (ccal_real)(cf->phi_deg * DEG2RAD), 0, 0);
+        if (s == CCAL_OK) {
+            s = ccal_fukada_angles(&r->a3[0], &r->a3[1], &r->a3[2], R3);
+        }
+        if (s != CCAL_OK) {
+            fprintf(stderr, "%s: frame-3 rotation: %s\n", path, status_name(s));
+            return 1;
+        }
+    }
+    memset(&r->setup, 0, sizeof r->setup);
+    r->setup.n = cf->npts;
+    r->setup.X = r->X;
+    r->setup.uv4 = r->uv4;
+    r->setup.uv3 = cf->has_image3 ? r->uv3 : NULL;
+    r->setup.rat = (ccal_real)cf->rat;
+    if (cf->has_origin && cf->origin_id != 0) {
+        int o = corner_file_index(cf, cf->origin_id);
+        r->setup.origin4[0] = r->uv4[2 * o];
+        r->setup.origin4[1] = r->uv4[2 * o + 1];
+    } else if (cf->has_origin) {
+        r->setup.origin4[0] = (ccal_real)cf->origin_uv[0];
+        r->setup.origin4[1] = (ccal_real)cf->origin_uv[1];
+    }
+    memcpy(r->setup.R4w, r->rot.R, sizeof r->setup.R4w);
+    r->setup.psi = (ccal_real)(cf->psi_deg * DEG2RAD);
+    r->setup.phi = (ccal_real)(cf->phi_deg * DEG2RAD);
+    r->setup.method = cf->radial ? CCAL_TWOPOINT_RADIAL : CCAL_TWOPOINT_FULL;
+    memset(&cfg, 0, sizeof cfg);
+    cfg.fratio_max = (ccal_real)cf->fratio;
+    cfg.t_min_mm = (ccal_real)cf->t_min_mm;
+    cfg.t_min_count = cf->t_min_count;
+    for (k = 0; k < cf->ncand; k++) {
+        cand[k] = corner_file_index(cf, cf->cand[k]);
+    }
+    s = ccal_corner_screen(r->pairs, MAXPAIRS, &r->npairs, &r->best, &r->setup, cand, cf->ncand, &cfg);
+    if (s != CCAL_OK && s != CCAL_E_NO_SOLUTION) {
+        fprintf(stderr, "%s: pair screening: %s\n", path, status_name(s));
+        return 1;
+    }
+    r->have_summary = ccal_corner_summarise(&r->summary, r->pairs, r->npairs) == CCAL_OK;
+    if (cf->pair[0] != 0) {
+        int i = corner_file_index(cf, cf->pair[0]), j = corner_file_index(cf, cf->pair[1]);
+        s = ccal_corner_pair_solve(&r->chosen, &r->setup, i, j, &cfg);
+        if (s != CCAL_OK) {
+            fprintf(stderr, "%s: the named pair (%d,%d): %s\n", path, cf->pair[0], cf->pair[1],
+                    status_name(s));
+            return 1;
+        }
+        r->chosen_named = 1;
+    } else if (r->best >= 0) {
+        r->chosen = r->pairs[r->best];
+        r->chosen_named = 0;
+    } else {
+        return 1; /* reported by the caller after the pair table */
+    }
+    s = ccal_corner_reproject(r->calc4, r->diff4, cf->has_image3 ? r->calc3 : NULL,
+                              cf->has_image3 ? r->diff3 : NULL, &r->setup, &r->chosen);
+    if (s != CCAL_OK) {
+        fprintf(stderr, "%s: reprojection of the reported pair: %s\n", path, status_name(s));
+        return 1;
+    }
+    return 0;
+}
+
+static int pid(const run *r, int index)
+{
+    return r->cf.id[index];
+}
+
+/* ---- JSON ---- */
+
+static void jnum(double v)
+{
+    if (isfinite(v)) {
+        printf("%.10g", v);
+    } else {
+        printf("null");
+    }
+}
+
+static void jvec(const ccal_real *v, int n)
+{
+    int k;
+    printf("[");
+    for (k = 0; k < n; k++) {
+        if (k) {
+            printf(", ");
+        }
+        jnum((double)v[k]);
+    }
+    printf("]");
+}
+
+static void json_pair(const run *r, const ccal_corner_pair_t *p, int full)
+{
+    printf("{\"i\": %d, \"j\": %d, \"status\": \"%s\", \"T4\": ", pid(r, p->i), pid(r, p->j),
+           status_name(p->status));
+    jvec(p->f4.T, 3);
+    printf(", \"f4\": ");
+    jnum((double)p->f4.f);
+    if (r->cf.has_image3) {
+        printf(", \"T3\": ");
+        jvec(p->f3.T, 3);
+        printf(", \"f3\": ");
+        jnum((double)p->f3.f);
+    } else {
+        printf(", \"T3\": null, \"f3\": null");
+    }
+    printf(", \"accepted\": %s, \"conditioning\": {\"denom37_4\": ", p->accepted ? "true" : "false");
+    jnum((double)p->f4.denom37);
+    printf(", \"denom37_rel_4\": ");
+    jnum((double)p->f4.denom37_rel);
+    printf(", \"rcond4\": ");
+    jnum((double)p->f4.rcond);
+    if (r->cf.has_image3) {
+        printf(", \"denom37_rel_3\": ");
+        jnum((double)p->f3.denom37_rel);
+        printf(", \"rcond3\": ");
+        jnum((double)p->f3.rcond);
+    }
+    printf("}, \"mean_abs_px\": {\"image4\": ");
+    jvec(p->mean4, 2);
+    if (r->cf.has_image3) {
+        printf(", \"image3\": ");
+        jvec(p->mean3, 2);
+    }
+    printf("}, \"score\": ");
+    jnum((double)p->score);
+    if (full) {
+        printf(", \"Tr4\": ");
+        jvec(p->f4.Tr, 3);
+        if (r->cf.has_image3) {
+            printf(", \"s3\": ");
+            jvec(p->f3.s, 3);
+            printf(", \"t3\": ");
+            jvec(p->f3.t3, 3);
+            printf(", \"t3_residual\": ");
+            jnum((double)p->f3.t3_residual);
+            printf(", \"t4_world\": ");
+            jvec(p->f3.t4w, 3);
+            printf(", \"t3_world\": ");
+            jvec(p->f3.t3w, 3);
+        }
+    }
+    printf("}");
+}
+
+static void print_json(const run *r)
+{
+    const corner_file *cf = &r->cf;
+    int k, i;
+    printf("{\"format\": \"ccal-corner 1\", \"rat\": ");
+    jnum(cf->rat);
+    printf(", \"psi_deg\": ");
+    jnum(cf->psi_deg);
+    printf(", \"phi_deg\": ");
+    jnum(cf->phi_deg);
+    printf(", \"method\": \"%s\"", cf->radial ? "radial" : "full");
+    printf(", \"rotation4_deg\": {\"alpha\": ");
+    jnum((double)r->rot.alpha * RAD2DEG);
+    printf(", \"beta\": ");
+    jnum((double)r->rot.beta * RAD2DEG);
+    printf(", \"gamma\": ");
+    jnum((double)r->rot.gamma * RAD2DEG);
+    printf("}, \"rotation3_deg\": ");
+    if (cf->has_image3) {
+        printf("{\"alpha\": ");
+        jnum((double)r->a3[0] * RAD2DEG);
+        printf(", \"beta\": ");
+        jnum((double)r->a3[1] * RAD2DEG);
+        printf(", \"gamma\": ");
+        jnum((double)r->a3[2] * RAD2DEG);
+        printf("}");
+    } else {
+        printf("null");
+    }
+    printf(", \"R4w\": ");
+    jvec(r->rot.R, 9);
+    printf(", \"image_unit_vectors\": ");
+    jvec(r->rot.dirs, 6);
+    printf(", \"candidates\": [");
+    for (k = 0; k < r->rot.ncand; k++) {
+        const ccal_corner_candidate *c = &r->rot.cand[k];
+        printf("%s{\"alpha\": ", k ? ", " : "");
+        jnum((double)c->alpha * RAD2DEG);
+        printf(", \"beta\": ");
+        jnum((double)c->beta * RAD2DEG);
+        printf(", \"gamma\": ");
+        jnum((double)c->gamma * RAD2DEG);
+        printf(", \"projected_unit_vectors\": ");
+        jvec(c->proj, 6);
+        printf(", \"min_cos\": ");
+        jnum((double)c->min_cos);
+        printf(", \"chosen\": %s}", k == r->rot.chosen ? "true" : "false");
+    }
+    printf("], \"chosen_candidate\": %d, \"rotation_conditioning\": {\"sign_margin\": ",
+           r->rot.chosen + 1);
+    jnum((double)r->rot.sign_margin);
+    printf(", \"runner_up\": ");
+    jnum((double)r->rot.runner_up);
+    printf(", \"min_sine\": ");
+    jnum((double)r->rot.min_sine);
+    printf("}, \"pairs\": [");
+    for (k = 0; k < r->npairs; k++) {
+        if (k) {
+            printf(", ");
+        }
+        json_pair(r, &r->pairs[k], 0);
+    }
+    printf("], \"best\": ");
+    if (r->chosen_named || r->best >= 0) {
+        json_pair(r, &r->chosen, 1);
+        printf(", \"best_is\": \"%s\"", r->chosen_named ? "named in the file" : "best-ranked accepted pair");
+        printf(", \"residual_mean_px\": {\"image4\": ");
+        jvec(r->chosen.mean4, 2);
+        printf(", \"image3\": ");
+        if (cf->has_image3) {
+            jvec(r->chosen.mean3, 2);
+        } else {
+            printf("null");
+        }
+        printf("}, \"residuals\": [");
+        for (i = 0; i < cf->npts; i++) {
+            printf("%s{\"id\": %d, \"calc4\": ", i ? ", " : "", cf->id[i]);
+            jvec(r->calc4 + 2 * i, 2);
+            printf(", \"meas4\": ");
+            jvec(r->uv4 + 2 * i, 2);
+            printf(", \"diff4\": ");
+            jvec(r->diff4 + 2 * i, 2);
+            if (cf->has_image3) {
+                printf(", \"calc3\": ");
+                jvec(r->calc3 + 2 * i, 2);
+                printf(", \"meas3\": ");
+                jvec(r->uv3 + 2 * i, 2);
+                printf(", \"diff3\": ");
+                jvec(r->diff3 + 2 * i, 2);
+            }
+            printf("}");
+        }
+        printf("]");
+    } else {
+        printf("null, \"residual_mean_px\": null, \"residuals\": null");
+    }
+    printf(", \"accepted_summary\": ");
+    if (r->have_summary) {
+        const ccal_corner_pair_t *mn = &r->pairs[r->summary.most_near];
+        printf("{\"naccepted\": %d, \"mean_abs_px\": {\"image4\": ", r->summary.naccepted);
+        jvec(r->summary.mean4, 2);
+        printf(", \"image3\": ");
+        jvec(r->summary.mean3, 2);
+        printf("}, \"most_near\": {\"i\": %d, \"j\": %d, \"ratio\": ", pid(r, mn->i), pid(r, mn->j));
+        jnum((double)r->summary.most_near_ratio);
+        printf("}, \"mean_abs_T4_minus_T3\": ");
+        jvec(r->summary.mean_dT, 3);
+        printf("}");
+    } else {
+        printf("null");
+    }
+    printf("}\n");
+}
+
+/* ---- text report ---- */
+
+static void print_text(const run *r, const char *path)
+{
+    const corner_file *cf = &r->cf;
+    int k, i;
+    const ccal_corner_pair_t *p = &r->chosen;
+    printf("ccal-corner: %s\n", path);
+    printf("  %d points, rat %.4f, psi %.6f deg, phi %.6f deg, method %s%s\n\n", cf->npts, cf->rat,
+           cf->psi_deg, cf->phi_deg, cf->radial ? "radial (eq 24)" : "full (4 unknowns)",
+           cf->has_image3 ? ", image 3 given" : "");
+    printf("Rotation from the corner (App. B)\n");
+    printf("  image unit vectors (u, rat v): X (%.6f, %.6f)  Y (%.6f, %.6f)  Z (%.6f, %.6f)\n",
+           (double)r->rot.dirs[0], (double)r->rot.dirs[1], (double)r->rot.dirs[2],
+           (double)r->rot.dirs[3], (double)r->rot.dirs[4], (double)r->rot.dirs[5]);
+    printf("  cand   alpha'      beta'      gamma'    min cos   projected unit vectors X, Y, Z\n");
+    for (k = 0; k < r->rot.ncand; k++) {
+        const ccal_corner_candidate *c = &r->rot.cand[k];
+        printf("  A%d%s %10.6f %10.6f %10.6f  %+8.5f  (%+.6f %+.6f) (%+.6f %+.6f) (%+.6f %+.6f)\n",
+               k + 1, k == r->rot.chosen ? "*" : " ", (double)c->alpha * RAD2DEG,
+               (double)c->beta * RAD2DEG, (double)c->gamma * RAD2DEG, (double)c->min_cos,
+               (double)c->proj[0], (double)c->proj[1], (double)c->proj[2], (double)c->proj[3],
+               (double)c->proj[4], (double)c->proj[5]);
+    }
+    printf("  chosen A%d: frame 4 alpha' %.6f beta' %.6f gamma' %.6f deg\n", r->rot.chosen + 1,
+           (double)r->rot.alpha * RAD2DEG, (double)r->rot.beta * RAD2DEG,
+           (double)r->rot.gamma * RAD2DEG);
+    if (cf->has_image3) {
+        printf("            frame 3 alpha  %.6f beta  %.6f gamma  %.6f deg\n",
+               (double)r->a3[0] * RAD2DEG, (double)r->a3[1] * RAD2DEG, (double)r->a3[2] * RAD2DEG);
+    }
+    printf("  conditioning: sign margin %.4f (1 = exact), runner-up %.4f, smallest axis-pair sine %.4f\n\n",
+           (double)r->rot.sign_margin, (double)r->rot.runner_up, (double)r->rot.min_sine);
+
+    printf("Pairs (§7; * accepted: f4, f3 > 0, f ratio <= %.3g, |T| >= %.0f mm in %d directions)\n",
+           cf->fratio > 0 ? cf->fratio : 1.5, cf->t_min_mm > 0 ? cf->t_min_mm : 500.0,
+           cf->t_min_count > 0 ? cf->t_min_count : 2);
+    printf("    i   j         f4        T4x        T4y        T4z  rcond4");
+    if (cf->has_image3) {
+        printf("         f3        T3x        T3y        T3z  rcond3");
+    }
+    printf("   score\n");
+    for (k = 0; k < r->npairs; k++) {
+        const ccal_corner_pair_t *q = &r->pairs[k];
+        if (q->status != CCAL_OK) {
+            printf("  %3d %3d  %s\n", pid(r, q->i), pid(r, q->j), status_name(q->status));
+            continue;
+        }
+        printf("%s %3d %3d %10.3f %10.3f %10.3f %10.3f %6.4f", q->accepted ? "*" : " ", pid(r, q->i),
+               pid(r, q->j), (double)q->f4.f, (double)q->f4.T[0], (double)q->f4.T[1],
+               (double)q->f4.T[2], (double)q->f4.rcond);
+        if (cf->has_image3) {
+            printf(" %10.3f %10.3f %10.3f %10.3f %6.4f", (double)q->f3.f, (double)q->f3.T[0],
+                   (double)q->f3.T[1], (double)q->f3.T[2], (double)q->f3.rcond);
+        }
+        printf(" %7.3f\n", (double)q->score);
+    }
+    if (r->have_summary) {
+        const ccal_corner_pair_t *mn = &r->pairs[r->summary.most_near];
+        printf("  %d accepted; over them mean |diff| image 4 (%.6f, %.6f)", r->summary.naccepted,
+               (double)r->summary.mean4[0], (double)r->summary.mean4[1]);
+        if (cf->has_image3) {
+            printf(", image 3 (%.6f, %.6f)", (double)r->summary.mean3[0], (double)r->summary.mean3[1]);
+        }
+        printf("\n  most near (f4, f3): (%d,%d) ratio %.6f; mean |T4 - T3| (%.6f, %.6f, %.6f)\n",
+               pid(r, mn->i), pid(r, mn->j), (double)r->summary.most_near_ratio,
+               (double)r->summary.mean_dT[0], (double)r->summary.mean_dT[1],
+               (double)r->summary.mean_dT[2]);
+    }
+    printf("  ranking: accepted pairs by mean |diff| over all points, u and v, both images; best (%d,%d)\n\n",
+           r->best >= 0 ? pid(r, r->pairs[r->best].i) : 0, r->best >= 0 ? pid(r, r->pairs[r->best].j) : 0);
+
+    printf("Solution from pair (%d,%d) (%s)%s\n", pid(r, p->i), pid(r, p->j),
+           r->chosen_named ? "named in the file" : "best-ranked", p->accepted ? "" : "  NOT ACCEPTED by the screening");
+    printf("  frame 4: f4x %.6f px  T4 (%.6f, %.6f, %.6f) mm  (T.r1, T.r2, T.r3) (%.6f, %.6f, %.6f)\n",
+           (double)p->f4.f, (double)p->f4.T[0], (double)p->f4.T[1], (double)p->f4.T[2],
+           (double)p->f4.Tr[0], (double)p->f4.Tr[1], (double)p->f4.Tr[2]);
+    printf("           reciprocal condition %.5f; eq (37) denominator %.4f (relative %+.4f)\n",
+           (double)p->f4.rcond, (double)p->f4.denom37, (double)p->f4.denom37_rel);
+    if (cf->has_image3) {
+        printf("  frame 3: f3x %.6f px  T3 (%.6f, %.6f, %.6f) mm\n", (double)p->f3.f,
+               (double)p->f3.T[0], (double)p->f3.T[1], (double)p->f3.T[2]);
+        printf("           s = t3 (I - R43) fitted (%.4f, %.4f, %.4f); t3 (paper's choice s (I - R43)^T)"
+               " (%.4f, %.4f, %.4f)\n",
+               (double)p->f3.s[0], (double)p->f3.s[1], (double)p->f3.s[2], (double)p->f3.t3[0],
+               (double)p->f3.t3[1], (double)p->f3.t3[2]);
+        printf("           |t3 (I - R43) - s| / |s| = %.3f: t3's component along the rotation axis is"
+               " not observable from one rotation\n",
+               (double)p->f3.t3_residual);
+        printf("           (t4) world (%.4f, %.4f, %.4f), (t3) world (%.4f, %.4f, %.4f)\n",
+               (double)p->f3.t4w[0], (double)p->f3.t4w[1], (double)p->f3.t4w[2],
+               (double)p->f3.t3w[0], (double)p->f3.t3w[1], (double)p->f3.t3w[2]);
+    }
+    printf("\nResiduals (calculated - measured, raw px)\n");
+    printf("   id   calc u4   calc v4   meas u4   meas v4    du4     dv4");
+    if (cf->has_image3) {
+        printf("    calc u3   calc v3   meas u3   meas v3    du3     dv3");
+    }
+    printf("\n");
+    for (i = 0; i < cf->npts; i++) {
+        printf("  %3d %9.3f %9.3f %9.3f %9.3f %7.3f %7.3f", cf->id[i], (double)r->calc4[2 * i],
+               (double)r->calc4[2 * i + 1], (double)r->uv4[2 * i], (double)r->uv4[2 * i + 1],
+               (double)r->diff4[2 * i], (double)r->diff4[2 * i + 1]);
+        if (cf->has_image3) {
+            printf("  %9.3f %9.3f %9.3f %9.3f %7.3f %7.3f", (double)r->calc3[2 * i],
+                   (double)r->calc3[2 * i + 1], (double)r->uv3[2 * i], (double)r->uv3[2 * i + 1],
+                   (double)r->diff3[2 * i], (double)r->diff3[2 * i + 1]);
+        }
+        printf("\n");
+    }
+    printf("  mean |diff|: image 4 (%.6f, %.6f)", (double)p->mean4[0], (double)p->mean4[1]);
+    if (cf->has_image3) {
+        printf(", image 3 (%.6f, %.6f)", (double)p->mean3[0], (double)p->mean3[1]);
+    }
+    printf("\n");
+}
+
+/* ---- SVG ---- */
+
+static void svg_panel(FILE *f, const run *r, int image3, double x0)
+{
+    const corner_file *cf = &r->cf;
+    const ccal_real *meas = image3 ? r->uv3 : r->uv4;
+    const ccal_real *calc = image3 ? r->calc3 : r->calc4;
+    const double w = 512, h = 480, cx = x0 + 20 + w / 2, cy = 40 + h / 2;
+    int i;
+    fprintf(f, "<clipPath id='c%d'><rect x='%.0f' y='40' width='%.0f' height='%.0f'/></clipPath>\n",
+            image3, x0 + 20, w, h);
+    fprintf(f, "<rect x='%.0f' y='40' width='%.0f' height='%.0f' fill='#fafafa' stroke='#888'/>\n",
+            x0 + 20, w, h);
+    fprintf(f, "<line x1='%.1f' y1='%.1f' x2='%.1f' y2='%.1f' stroke='#ccc'/>\n", cx - w / 2, cy,
+            cx + w / 2, cy);
+    fprintf(f, "<line x1='%.1f' y1='%.1f' x2='%.1f' y2='%.1f' stroke='#ccc'/>\n", cx, cy - h / 2, cx,
+            cy + h / 2);
+    fprintf(f, "<text x='%.0f' y='28' font-family='sans-serif' font-size='14'>image %d: measured (o), "
+               "calculated (+), difference x10 (red)</text>\n",
+            x0 + 20, image3 ? 3 : 4);
+    fprintf(f, "<g clip-path='url(#c%d)'>\n", image3);
+    for (i = 0; i < cf->npts; i++) {
+        double mu = cx + (double)meas[2 * i], mv = cy + (double)meas[2 * i + 1];
+        double cu = cx + (double)calc[2 * i], cvv = cy + (double)calc[2 * i + 1];
+        fprintf(f, "<circle cx='%.2f' cy='%.2f' r='3' fill='none' stroke='#1f5fbf'/>\n", mu, mv);
+        fprintf(f, "<path d='M%.2f %.2fh8M%.2f %.2fv8' stroke='#000' transform='translate(-4 -4)'/>\n",
+                cu, cvv + 4, cu + 4, cvv);
+        fprintf(f, "<line x1='%.2f' y1='%.2f' x2='%.2f' y2='%.2f' stroke='#d22' stroke-width='1.5'/>\n",
+                mu, mv, mu + 10 * (cu - mu), mv + 10 * (cvv - mv));
+        fprintf(f, "<text x='%.1f' y='%.1f' font-family='sans-serif' font-size='9' fill='#555'>%d</text>\n",
+                mu + 5, mv - 5, cf->id[i]);
+    }
+    fprintf(f, "</g>\n");
+}
+
+static int write_svg(const run *r, const char *file)
+{
+    FILE *f = fopen(file, "w");
+    int panels = r->cf.has_image3 ? 2 : 1;
+    if (f == NULL) {
+        perror(file);
+        return -1;
+    }
+    fprintf(f, "<svg xmlns='http://www.w3.org/2000/svg' width='%d' height='560' viewBox='0 0 %d 560'>\n",
+            40 + 532 * panels, 40 + 532 * panels);
+    fprintf(f, "<rect width='100%%' height='100%%' fill='white'/>\n");
+    svg_panel(f, r, 0, 0);
+    if (panels == 2) {
+        svg_panel(f, r, 1, 532);
+    }
+    fprintf(f, "<text x='20' y='545' font-family='sans-serif' font-size='12'>pair (%d,%d): f4 %.3f px,"
+               " T4 (%.1f, %.1f, %.1f) mm; u right, v down, origin at the image centre</text>\n",
+            pid(r, r->chosen.i), pid(r, r->chosen.j), (double)r->chosen.f4.f,
+            (double)r->chosen.f4.T[0], (double)r->chosen.f4.T[1], (double)r->chosen.f4.T[2]);
+    fprintf(f, "</svg>\n");
+    if (fclose(f) != 0) {
+        perror(file);
+        return -1;
+    }
+    return 0;
+}
+
+int main(int argc, char **argv)
+{
+    const char *path = NULL, *svg = NULL;
+    int json = 0, i, rc;
+    for (i = 1; i < argc; i++) {
+        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
+            usage(stdout);
+            return 0;
+        } else if (strcmp(argv[i], "--json") == 0) {
+            json = 1;
+        } else if (strcmp(argv[i], "--svg") == 0 && i + 1 < argc) {
+            svg = argv[++i];
+        } else if (argv[i][0] == '-' || path != NULL) {
+            fprintf(stderr, "ccal-corner: unexpected argument '%s'\n\n", argv[i]);
+            usage(stderr);
+            return 2;
+        } else {
+            path = argv[i];
+        }
+    }
+    if (path == NULL) {
+        usage(stderr);
+        return 2;
+    }
+    if (corner_file_read(&R.cf, path) != 0) {
+        return 2;
+    }
+    rc = solve(&R, path);
+    if (rc != 0 && !(R.rot.ncand > 0 && R.npairs > 0)) {
+        return rc; /* nothing valid to show */
+    }
+    if (rc != 0) {
+        /* screening ran, but no pair was accepted and none was named */
+        fprintf(stderr, "%s: no pair of candidate points passed the screening\n", path);
+        return 1;
+    }
+    if (json) {
+        print_json(&R);
+    } else {
+        print_text(&R, path);
+    }
+    if (svg != NULL && write_svg(&R, svg) != 0) {
+        return 2;
+    }
+    return 0;
+}

@@ -1,0 +1,40 @@
+/* Reader of the ccal-corner observation file (docs/corner-file.md).
+ * Host tool code: stdio, fixed tables. */
+#ifndef CCAL_TOOLS_CORNER_FILE_H
+#define CCAL_TOOLS_CORNER_FILE_H
+
+#define CF_MAX_POINTS 256
+#define CF_VERSION 1
+
+typedef struct corner_file {
+    int version;
+    double rat;
+    double psi_deg, phi_deg;
+    int has_psi, has_phi, has_rat;
+    int axes[6];           /* point ids: X from axes[0] to axes[1], Y, Z likewise */
+    int has_axes;
+    int origin_id;         /* point whose image-4 position is the world origin's; 0: use origin_uv */
+    double origin_uv[2];
+    int has_origin;
+    int cand[CF_MAX_POINTS];
+    int ncand;
+    int pair[2];           /* reported pair (ids), 0 0: the best-ranked */
+    double fratio, t_min_mm;
+    int t_min_count;
+    int radial;            /* method radial (eq 24) instead of full */
+    int npts;
+    int has_image3;
+    int id[CF_MAX_POINTS];
+    double X[CF_MAX_POINTS][3];
+    double uv4[CF_MAX_POINTS][2];
+    double uv3[CF_MAX_POINTS][2];
+} corner_file;
+
+/* Reads and checks path; on error prints "path:line: reason" to stderr
+ * and returns -1. */
+int corner_file_read(corner_file *cf, const char *path);
+
+/* Index of point id, or -1. */
+int corner_file_index(const corner_file *cf, int id);
+
+#endif
