@@ -9,5 +9,7 @@
 #include "ccal/intrinsic.h"
 #include "ccal/corner.h"
 #include "ccal/twopoint.h"
+#include "ccal/refine.h"
+#include "ccal/uncertainty.h"
 
 #endif /* CCAL_CCAL_H */

@@ -58,4 +58,14 @@ static inline double test_range(test_rng *r, double lo, double hi)
     return lo + (hi - lo) * test_uniform(r);
 }
 
+/* standard normal deviate (Box-Muller) */
+static inline double test_gauss(test_rng *r)
+{
+    double u1 = test_uniform(r), u2 = test_uniform(r);
+    if (u1 < 1e-300) {
+        u1 = 1e-300;
+    }
+    return sqrt(-2.0 * log(u1)) * cos(6.283185307179586 * u2);
+}
+
 #endif /* CCAL_TEST_UTIL_H */

@@ -1,0 +1,125 @@
+/* cornercal refine: damped Gauss-Newton (Levenberg-Marquardt) refinement of
+ * one canonical camera (ccal/camera.h) from points of known position, with
+ * any subset of its ten parameters held fixed, optional per-observation
+ * weights (Nomura 2005 eq 7) and the covariance of the estimate (eq 8).
+ *
+ * Parameter order (bit k of a mask = parameter k):
+ *   0 cu, 1 cv, 2 f, 3 p, 4-6 rotation vector r, 7-9 translation t.
+ * Nothing is stored per point inside the library: the caller's arrays are
+ * read each iteration, so n is not bounded by a compile-time limit. */
+#ifndef CCAL_REFINE_H
+#define CCAL_REFINE_H
+
+#include "ccal/config.h"
+#include "ccal/status.h"
+#include "ccal/camera.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define CCAL_REFINE_NPARAM 10
+
+#define CCAL_P_CU 0x001u
+#define CCAL_P_CV 0x002u
+#define CCAL_P_F 0x004u
+#define CCAL_P_P 0x008u
+#define CCAL_P_R 0x070u
+#define CCAL_P_T 0x380u
+/* pose only, intrinsics known */
+#define CCAL_MASK_POSE (CCAL_P_R | CCAL_P_T)
+/* Nomura 2005's ten: Cu, Cv, F, P and pose */
+#define CCAL_MASK_NOMURA10 (CCAL_P_CU | CCAL_P_CV | CCAL_P_F | CCAL_P_P | CCAL_MASK_POSE)
+/* Fukada 1991's seven: f and pose (rat and image centre fixed) */
+#define CCAL_MASK_FUKADA7 (CCAL_P_F | CCAL_MASK_POSE)
+
+/* Stopping rule and damping. A zeroed struct means the defaults. */
+typedef struct ccal_refine_cfg {
+    int max_iter;      /* iteration cap (0: 50); every trial step counts */
+    ccal_real ftol;    /* converged when an accepted step lowers the cost by at most
+                          ftol relatively (0: 1e-12 double, 1e-6 float) */
+    ccal_real xtol;    /* ... or moves every free parameter by at most
+                          xtol (|x_k| + xtol) (0: 1e-12 double, 1e-6 float) */
+    ccal_real lambda0; /* initial damping, relative to diag(J^T W J) (0: 1e-3) */
+} ccal_refine_cfg;
+
+/* What happened. */
+typedef struct ccal_refine_result {
+    ccal_status status;  /* the same as returned */
+    int iterations;      /* trial steps made (<= max_iter) */
+    int nfree;           /* free parameters */
+    int rank;            /* numerical rank of J^T W J over the free parameters */
+    ccal_real cost0;     /* sum of weighted squared residuals at the start */
+    ccal_real cost;      /* ... at the estimate */
+    ccal_real rms_px;    /* sqrt(unweighted sum of squared residuals / (2 n)) at the estimate */
+} ccal_refine_result;
+
+/* Caller-owned workspace (about 3.3 KB in double, 1.7 KB in float). */
+typedef struct ccal_refine_ws {
+    ccal_real N[CCAL_REFINE_NPARAM * CCAL_REFINE_NPARAM];  /* J^T W J */
+    ccal_real A[CCAL_REFINE_NPARAM * CCAL_REFINE_NPARAM];  /* damped copy / factor */
+    ccal_real C[CCAL_REFINE_NPARAM * CCAL_REFINE_NPARAM];  /* inverse */
+    ccal_real g[CCAL_REFINE_NPARAM];                       /* J^T W e */
+    ccal_real dx[CCAL_REFINE_NPARAM];
+    int piv[CCAL_REFINE_NPARAM];
+} ccal_refine_ws;
+
+/* Minimises sum_k e_k^T W_k e_k, e_k = project(cam, X_k) - uv_k, over the
+ * parameters in free_mask, starting from *cam.
+ *   X (n,3) world points; uv (n,2) observations (px);
+ *   w (n,3) per point [w_uu, w_uv, w_vv] of W_k = the inverse of the
+ *     observation covariance (eq 7), or NULL for W_k = I;
+ *   resid (n,2), may be NULL: residuals e_k at the estimate.
+ * Stopping rule: after each accepted step, converged if the relative cost
+ * decrease is <= ftol, or the step is <= xtol relative, or the cost is
+ * exactly 0; a rejected step multiplies the damping by 10 (accepted: / 10);
+ * if the damping exceeds 1e12 without a lower cost, the estimate is
+ * numerically stationary: converged when the scaled gradient is below
+ * 1e-6 (1e-3 in float), else diverged.
+ * Returns (and stores in res->status):
+ *   CCAL_OK               converged; *cam is the estimate
+ *   CCAL_E_NOT_CONVERGED  the cap was reached; *cam is the best estimate so far
+ *   CCAL_E_DEGENERATE     rank-deficient: fewer observations than free
+ *                         parameters, or J^T W J singular over the free
+ *                         parameters at the start (e.g. ten parameters from one
+ *                         view of one plane); *cam unchanged, res->rank says how much
+ *   CCAL_E_DIVERGED       no step lowered the cost although the gradient is not
+ *                         small (e.g. every step puts a point behind the camera);
+ *                         *cam is the best estimate so far
+ *   CCAL_E_BEHIND         a point is behind the starting camera; *cam unchanged
+ *   CCAL_E_INVALID        NULL, n < 1, NaN/Inf input, a weight matrix that is
+ *                         not positive definite, free_mask 0 or beyond bit 9. */
+ccal_status ccal_refine(ccal_camera *cam, ccal_refine_result *res, ccal_refine_ws *ws,
+                        const ccal_real *X, const ccal_real *uv, const ccal_real *w, int n,
+                        unsigned free_mask, const ccal_refine_cfg *cfg, ccal_real *resid);
+
+/* How the observation covariance enters ccal_refine_covariance. */
+typedef enum ccal_cov_mode {
+    /* the weights are the inverse observation covariance (w = NULL: the
+     * observations have unit variance, 1 px^2): Sigma_x = (J^T W J)^-1 (eq 8) */
+    CCAL_COV_GIVEN = 0,
+    /* the weights are only relative: Sigma_x = s^2 (J^T W J)^-1 with
+     * s^2 = cost / (2n - nfree) estimated from the residuals */
+    CCAL_COV_ESTIMATED = 1
+} ccal_cov_mode;
+
+/* Covariance of the estimate at *cam (eq 8), cov (10,10) in the parameter
+ * order above with zero rows and columns for the fixed parameters; *scale
+ * (may be NULL) receives the factor applied (1 for CCAL_COV_GIVEN, s^2 for
+ * CCAL_COV_ESTIMATED). CCAL_E_DEGENERATE when J^T W J is singular over the
+ * free parameters or 2n <= nfree with CCAL_COV_ESTIMATED. */
+ccal_status ccal_refine_covariance(ccal_real cov[CCAL_REFINE_NPARAM * CCAL_REFINE_NPARAM],
+                                   ccal_real *scale, ccal_refine_ws *ws, const ccal_camera *cam,
+                                   const ccal_real *X, const ccal_real *uv, const ccal_real *w,
+                                   int n, unsigned free_mask, ccal_cov_mode mode);
+
+/* Covariance (3,3) of the lens centre T = -R^T t in world coordinates from a
+ * camera covariance (10,10) (first-order propagation through r and t). */
+ccal_status ccal_camera_centre_cov(ccal_real covT[9], const ccal_camera *cam,
+                                   const ccal_real cov[CCAL_REFINE_NPARAM * CCAL_REFINE_NPARAM]);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* CCAL_REFINE_H */

@@ -1,0 +1,29 @@
+/* Shared by refine.c and uncertainty.c (not installed). */
+#ifndef CCAL_REFINE_INTERNAL_H
+#define CCAL_REFINE_INTERNAL_H
+
+#include "ccal/camera.h"
+#include "ccal_internal.h"
+
+/* Free parameter indices of a mask (ascending); returns their number, or -1
+ * for an empty mask or bits beyond 9. */
+int ccal_mask_indices_(int idx[10], unsigned mask);
+
+/* Adds one observation to N (nf,nf; upper triangle), g (nf) and the costs:
+ * e = project(X) - uv (uv NULL: e = 0, only N is meaningful), weighted by
+ * W = [w0 w1; w1 w2] (w NULL: identity). *cost += e^T W e, *ssq += e^T e.
+ * N and g may be NULL (cost only). CCAL_E_BEHIND for z <= 0. */
+ccal_status ccal_refine_accum_(ccal_real *N, ccal_real *g, ccal_real *cost, ccal_real *ssq,
+                               const ccal_camera_prep *prep, const ccal_real X[3],
+                               const ccal_real *uv, const ccal_real *w, const int *idx, int nf);
+
+/* Parameter vector [cu cv f p r t] of a camera and back. */
+void ccal_cam_get_(ccal_real x[10], const ccal_camera *c);
+void ccal_cam_set_(ccal_camera *c, const ccal_real x[10]);
+
+/* Inverts the symmetric positive-definite nf x nf matrix N (upper triangle
+ * filled) into inv, via a scaled Cholesky; A is scratch (nf*nf).
+ * CCAL_E_DEGENERATE when singular (*rank set when not NULL). */
+ccal_status ccal_spd_inverse_(ccal_real *inv, ccal_real *A, const ccal_real *N, int nf, int *rank);
+
+#endif

@@ -1,0 +1,331 @@
+/* Levenberg-Marquardt refinement and covariance (Nomura 2005 eq 7, 8):
+ * recovery from noise-free scenes, Monte Carlo against eq (8), status paths. */
+#include <string.h>
+
+#include "test_util.h"
+#include "ccal/refine.h"
+#include "ccal/uncertainty.h"
+
+#define MAXN 400
+
+static ccal_real X[MAXN * 3], UV[MAXN * 2], W[MAXN * 3];
+static ccal_refine_ws ws;
+
+/* A general (rotated, off-centre) camera looking at a two-plane target in
+ * normalised units. */
+static ccal_camera truth_camera(void)
+{
+    ccal_camera c;
+    c.cu = (ccal_real)1.02;
+    c.cv = (ccal_real)0.97;
+    c.f = (ccal_real)1.5;
+    c.p = (ccal_real)1.03;
+    c.r[0] = (ccal_real)0.05; c.r[1] = (ccal_real)-0.03; c.r[2] = (ccal_real)0.02;
+    c.t[0] = (ccal_real)0.1; c.t[1] = (ccal_real)-0.05; c.t[2] = (ccal_real)9.0;
+    return c;
+}
+
+/* fills X, UV with the set-up's points seen by cam; returns n */
+static int scene(const ccal_camera *cam, double M, double Res, int I)
+{
+    ccal_twoplane s;
+    int l, n;
+    assert_status(ccal_twoplane_make(&s, 1.5, (ccal_real)M, (ccal_real)Res, I), CCAL_OK);
+    n = ccal_twoplane_count(&s);
+    assert_true(n <= MAXN);
+    for (l = 0; l < n; l++) {
+        assert_status(ccal_twoplane_point(X + 3 * l, &s, l), CCAL_OK);
+        assert_status(ccal_camera_project(cam, X + 3 * l, UV + 2 * l, NULL, NULL, NULL), CCAL_OK);
+    }
+    return n;
+}
+
+static void perturb(ccal_camera *c)
+{
+    c->cu += (ccal_real)0.03;
+    c->cv -= (ccal_real)0.02;
+    c->f *= (ccal_real)1.04;
+    c->p *= (ccal_real)0.98;
+    c->r[0] += (ccal_real)0.02;
+    c->r[1] -= (ccal_real)0.015;
+    c->r[2] += (ccal_real)0.01;
+    c->t[0] += (ccal_real)0.05;
+    c->t[1] -= (ccal_real)0.05;
+    c->t[2] += (ccal_real)0.3;
+}
+
+static void check_recovery(const ccal_camera *e, const ccal_camera *t, double rel)
+{
+    assert_near_rel(e->cu, t->cu, rel);
+    assert_near_rel(e->cv, t->cv, rel);
+    assert_near_rel(e->f, t->f, rel);
+    assert_near_rel(e->p, t->p, rel);
+    assert_near_rel(e->r[0], t->r[0], rel);
+    assert_near_rel(e->r[1], t->r[1], rel);
+    assert_near_rel(e->r[2], t->r[2], rel);
+    assert_near_rel(e->t[0], t->t[0], rel);
+    assert_near_rel(e->t[1], t->t[1], rel);
+    assert_near_rel(e->t[2], t->t[2], rel);
+}
+
+static void test_nomura10_noise_free_recovery(void **state)
+{
+    ccal_camera t = truth_camera(), e;
+    ccal_refine_result res;
+    ccal_real resid[MAXN * 2];
+    int n = scene(&t, 1.6, 0.2, 0), k;
+    (void)state;
+    e = t;
+    perturb(&e);
+    assert_status(ccal_refine(&e, &res, &ws, X, UV, NULL, n, CCAL_MASK_NOMURA10, NULL, resid), CCAL_OK);
+    assert_int_equal(res.status, CCAL_OK);
+    assert_int_equal(res.nfree, 10);
+    assert_int_equal(res.rank, 10);
+    assert_true(res.iterations >= 2 && res.iterations <= 50);
+    assert_true(res.cost < res.cost0);
+    check_recovery(&e, &t, TOL(1e-9, 2e-3));
+    for (k = 0; k < 2 * n; k++) {
+        assert_near(resid[k], 0, TOL(1e-9, 1e-4));
+    }
+    print_message("10 parameters, %d points: %d iterations, cost %.3e -> %.3e, |df/f| %.2e\n", n,
+                  res.iterations, (double)res.cost0, (double)res.cost,
+                  fabs((double)(e.f - t.f)) / (double)t.f);
+}
+
+static void test_pose_and_fukada7_recovery(void **state)
+{
+    ccal_camera t = truth_camera(), e;
+    ccal_refine_result res;
+    int n = scene(&t, 1.6, 0.2, 0);
+    (void)state;
+    /* pose only: intrinsics at their true values */
+    e = t;
+    e.r[0] += (ccal_real)0.03;
+    e.t[2] -= (ccal_real)0.5;
+    e.t[0] += (ccal_real)0.1;
+    assert_status(ccal_refine(&e, &res, &ws, X, UV, NULL, n, CCAL_MASK_POSE, NULL, NULL), CCAL_OK);
+    assert_int_equal(res.nfree, 6);
+    check_recovery(&e, &t, TOL(1e-10, 1e-3));
+    /* Fukada's seven: f and pose; centre and aspect fixed (at the truth) */
+    e = t;
+    e.f *= (ccal_real)0.95;
+    e.r[1] += (ccal_real)0.02;
+    e.t[2] += (ccal_real)0.4;
+    assert_status(ccal_refine(&e, &res, &ws, X, UV, NULL, n, CCAL_MASK_FUKADA7, NULL, NULL), CCAL_OK);
+    assert_int_equal(res.nfree, 7);
+    check_recovery(&e, &t, TOL(1e-10, 1e-3));
+    assert_near(e.cu, t.cu, 0); /* fixed parameters untouched */
+    assert_near(e.p, t.p, 0);
+}
+
+static void test_monte_carlo_matches_eq8(void **state)
+{
+    /* 500 trials, Gaussian noise sigma = 0.002 (normalised; ~0.5 px on a
+     * 512 px image): sample std of F, Cu, Cv, P within 10 % of eq (8). */
+    const int trials = 500;
+    const double sigma = 0.002;
+    ccal_camera t = truth_camera();
+    ccal_real cov[100], obs[MAXN * 2];
+    double sum[4] = {0, 0, 0, 0}, sum2[4] = {0, 0, 0, 0};
+    test_rng rng = {0x5eed};
+    int n = scene(&t, 1.6, 0.2, 0), k, tr, bad = 0;
+    (void)state;
+    assert_status(ccal_refine_covariance(cov, NULL, &ws, &t, X, UV, NULL, n, CCAL_MASK_NOMURA10,
+                                         CCAL_COV_GIVEN),
+                  CCAL_OK);
+    for (tr = 0; tr < trials; tr++) {
+        ccal_camera e = t;
+        ccal_refine_result res;
+        double v[4];
+        for (k = 0; k < 2 * n; k++) {
+            obs[k] = UV[k] + (ccal_real)(sigma * test_gauss(&rng));
+        }
+        if (ccal_refine(&e, &res, &ws, X, obs, NULL, n, CCAL_MASK_NOMURA10, NULL, NULL) != CCAL_OK) {
+            bad++;
+            continue;
+        }
+        v[0] = (double)e.f; v[1] = (double)e.cu; v[2] = (double)e.cv; v[3] = (double)e.p;
+        for (k = 0; k < 4; k++) {
+            sum[k] += v[k];
+            sum2[k] += v[k] * v[k];
+        }
+    }
+    assert_int_equal(bad, 0);
+    {
+        static const int ci[4] = {2, 0, 1, 3};
+        static const char *name[4] = {"F", "Cu", "Cv", "P"};
+        for (k = 0; k < 4; k++) {
+            double mean = sum[k] / trials, sd = sqrt((sum2[k] - trials * mean * mean) / (trials - 1));
+            double pred = sigma * sqrt((double)cov[11 * ci[k]]);
+            print_message("Monte Carlo %-2s: sample sd %.4e, eq (8) %.4e, ratio %.3f\n", name[k], sd,
+                          pred, sd / pred);
+            assert_true(fabs(sd / pred - 1) < 0.10);
+        }
+    }
+}
+
+static void test_weights_and_covariance_modes(void **state)
+{
+    /* scaling every weight by 4 leaves the estimate and the ESTIMATED
+     * covariance unchanged and divides the GIVEN covariance by 4 */
+    ccal_camera t = truth_camera(), e1, e2;
+    ccal_refine_result r1, r2;
+    ccal_real c1[100], c2[100], g1[100], g2[100], s1, s2, obs[MAXN * 2];
+    test_rng rng = {77};
+    int n = scene(&t, 1.6, 0.2, 0), k;
+    (void)state;
+    for (k = 0; k < 2 * n; k++) {
+        obs[k] = UV[k] + (ccal_real)(0.002 * test_gauss(&rng));
+    }
+    for (k = 0; k < n; k++) {
+        W[3 * k] = 1;
+        W[3 * k + 1] = (ccal_real)0.2;
+        W[3 * k + 2] = (ccal_real)0.5;
+    }
+    e1 = t;
+    e2 = t;
+    assert_status(ccal_refine(&e1, &r1, &ws, X, obs, W, n, CCAL_MASK_NOMURA10, NULL, NULL), CCAL_OK);
+    for (k = 0; k < 3 * n; k++) {
+        W[k] *= 4;
+    }
+    assert_status(ccal_refine(&e2, &r2, &ws, X, obs, W, n, CCAL_MASK_NOMURA10, NULL, NULL), CCAL_OK);
+    check_recovery(&e2, &e1, TOL(1e-8, 1e-3));
+    assert_status(ccal_refine_covariance(g2, &s2, &ws, &e2, X, obs, W, n, CCAL_MASK_NOMURA10,
+                                         CCAL_COV_GIVEN), CCAL_OK);
+    assert_near(s2, 1, 0);
+    assert_status(ccal_refine_covariance(c2, &s2, &ws, &e2, X, obs, W, n, CCAL_MASK_NOMURA10,
+                                         CCAL_COV_ESTIMATED), CCAL_OK);
+    for (k = 0; k < 3 * n; k++) {
+        W[k] /= 4;
+    }
+    assert_status(ccal_refine_covariance(g1, NULL, &ws, &e1, X, obs, W, n, CCAL_MASK_NOMURA10,
+                                         CCAL_COV_GIVEN), CCAL_OK);
+    assert_status(ccal_refine_covariance(c1, &s1, &ws, &e1, X, obs, W, n, CCAL_MASK_NOMURA10,
+                                         CCAL_COV_ESTIMATED), CCAL_OK);
+    assert_near_rel(s2, 4 * (double)s1, TOL(1e-9, 1e-3));
+    for (k = 0; k < 100; k += 11) {
+        assert_near_rel(g2[k] * 4, g1[k], TOL(1e-8, 1e-2));
+        assert_near_rel(c2[k], c1[k], TOL(1e-8, 1e-2));
+    }
+    /* a weight matrix that is not positive definite is refused */
+    W[1] = 2;
+    assert_status(ccal_refine(&e1, &r1, &ws, X, obs, W, n, CCAL_MASK_NOMURA10, NULL, NULL), CCAL_E_INVALID);
+}
+
+static void test_lens_centre_covariance_against_differences(void **state)
+{
+    /* covT = J cov J^T with J = dT/d(r, t) by central differences */
+    ccal_camera t = truth_camera();
+    ccal_real cov[100], covT[9];
+    double J[3][6], ref;
+    int n = scene(&t, 1.6, 0.2, 0), i, j, k, l;
+    (void)state;
+    assert_status(ccal_refine_covariance(cov, NULL, &ws, &t, X, UV, NULL, n, CCAL_MASK_NOMURA10,
+                                         CCAL_COV_GIVEN), CCAL_OK);
+    assert_status(ccal_camera_centre_cov(covT, &t, cov), CCAL_OK);
+    for (k = 0; k < 6; k++) {
+        ccal_camera a = t, b = t;
+        ccal_real Ra[9], Rb[9];
+        const double h = TOL(1e-6, 1e-2);
+        double Ta[3], Tb[3];
+        if (k < 3) {
+            a.r[k] += (ccal_real)h;
+            b.r[k] -= (ccal_real)h;
+        } else {
+            a.t[k - 3] += (ccal_real)h;
+            b.t[k - 3] -= (ccal_real)h;
+        }
+        ccal_rodrigues(Ra, NULL, a.r);
+        ccal_rodrigues(Rb, NULL, b.r);
+        for (i = 0; i < 3; i++) {
+            Ta[i] = -((double)Ra[i] * (double)a.t[0] + (double)Ra[3 + i] * (double)a.t[1] +
+                      (double)Ra[6 + i] * (double)a.t[2]);
+            Tb[i] = -((double)Rb[i] * (double)b.t[0] + (double)Rb[3 + i] * (double)b.t[1] +
+                      (double)Rb[6 + i] * (double)b.t[2]);
+            J[i][k] = (Ta[i] - Tb[i]) / (2 * h);
+        }
+    }
+    for (i = 0; i < 3; i++) {
+        for (j = 0; j < 3; j++) {
+            ref = 0;
+            for (k = 0; k < 6; k++) {
+                for (l = 0; l < 6; l++) {
+                    ref += J[i][k] * (double)cov[10 * (4 + k) + 4 + l] * J[j][l];
+                }
+            }
+            assert_near(covT[3 * i + j], ref, TOL(1e-6, 5e-2) * (fabs(ref) + 1e-3));
+        }
+    }
+}
+
+static void test_status_paths(void **state)
+{
+    ccal_camera t = truth_camera(), e;
+    ccal_refine_result res;
+    ccal_refine_cfg cfg;
+    int n, k;
+    (void)state;
+    /* one view of a single plane: ten parameters are not determined */
+    n = scene(&t, 1.6, 0.2, 0) / 2; /* the near plane only */
+    e = t;
+    perturb(&e);
+    assert_status(ccal_refine(&e, &res, &ws, X, UV, NULL, n, CCAL_MASK_NOMURA10, NULL, NULL),
+                  CCAL_E_DEGENERATE);
+    assert_true(res.rank < 10);
+    assert_int_equal(res.status, CCAL_E_DEGENERATE);
+    {
+        ccal_real cov[100];
+        assert_status(ccal_refine_covariance(cov, NULL, &ws, &t, X, UV, NULL, n, CCAL_MASK_NOMURA10,
+                                             CCAL_COV_GIVEN), CCAL_E_DEGENERATE);
+    }
+    /* fewer observations than parameters */
+    n = scene(&t, 1.6, 0.2, 0);
+    e = t;
+    assert_status(ccal_refine(&e, &res, &ws, X, UV, NULL, 2, CCAL_MASK_POSE, NULL, NULL),
+                  CCAL_E_DEGENERATE);
+    /* the iteration cap is honoured */
+    memset(&cfg, 0, sizeof cfg);
+    cfg.max_iter = 1;
+    e = t;
+    perturb(&e);
+    assert_status(ccal_refine(&e, &res, &ws, X, UV, NULL, n, CCAL_MASK_NOMURA10, &cfg, NULL),
+                  CCAL_E_NOT_CONVERGED);
+    assert_int_equal(res.iterations, 1);
+    assert_true(res.cost <= res.cost0);
+    /* a point behind the starting camera */
+    e = t;
+    e.t[2] = -20;
+    assert_status(ccal_refine(&e, &res, &ws, X, UV, NULL, n, CCAL_MASK_POSE, NULL, NULL), CCAL_E_BEHIND);
+    /* NaN / bad arguments */
+    e = t;
+    UV[7] = (ccal_real)NAN;
+    assert_status(ccal_refine(&e, &res, &ws, X, UV, NULL, n, CCAL_MASK_POSE, NULL, NULL), CCAL_E_INVALID);
+    UV[7] = 0;
+    X[4] = (ccal_real)INFINITY;
+    assert_status(ccal_refine(&e, &res, &ws, X, UV, NULL, n, CCAL_MASK_POSE, NULL, NULL), CCAL_E_INVALID);
+    X[4] = 0;
+    assert_status(ccal_refine(&e, &res, &ws, X, UV, NULL, n, 0, NULL, NULL), CCAL_E_INVALID);
+    assert_status(ccal_refine(&e, &res, &ws, X, UV, NULL, n, 0x400u, NULL, NULL), CCAL_E_INVALID);
+    assert_status(ccal_refine(&e, &res, NULL, X, UV, NULL, n, CCAL_MASK_POSE, NULL, NULL), CCAL_E_INVALID);
+    assert_status(ccal_refine(&e, &res, &ws, X, UV, NULL, 0, CCAL_MASK_POSE, NULL, NULL), CCAL_E_INVALID);
+    cfg.max_iter = -1;
+    assert_status(ccal_refine(&e, &res, &ws, X, UV, NULL, n, CCAL_MASK_POSE, &cfg, NULL), CCAL_E_INVALID);
+    e.f = 0;
+    assert_status(ccal_refine(&e, &res, &ws, X, UV, NULL, n, CCAL_MASK_POSE, NULL, NULL), CCAL_E_INVALID);
+    for (k = 0; k < 9; k++) {
+        (void)k;
+    }
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_nomura10_noise_free_recovery),
+        cmocka_unit_test(test_pose_and_fukada7_recovery),
+        cmocka_unit_test(test_monte_carlo_matches_eq8),
+        cmocka_unit_test(test_weights_and_covariance_modes),
+        cmocka_unit_test(test_lens_centre_covariance_against_differences),
+        cmocka_unit_test(test_status_paths),
+    };
+    return cmocka_run_group_tests_name("refine", tests, NULL, NULL);
+}
