@@ -85,12 +85,11 @@ ccal_status ccal_refine_accum_(ccal_real *N, ccal_real *g, ccal_real *cost, ccal
 
 /* Cost (and, with N, normal equations) of the camera over all points. */
 static ccal_status eval_(ccal_real *N, ccal_real *g, ccal_real *cost, ccal_real *ssq,
-                         const ccal_camera *cam, const ccal_real *X, const ccal_real *uv,
-                         const ccal_real *w, int n, const int *idx, int nf)
+                         ccal_camera_prep *prep, const ccal_camera *cam, const ccal_real *X,
+                         const ccal_real *uv, const ccal_real *w, int n, const int *idx, int nf)
 {
-    ccal_camera_prep prep;
     int i;
-    CCAL_TRY_(ccal_camera_prepare(&prep, cam));
+    CCAL_TRY_(ccal_camera_prepare(prep, cam));
     *cost = CCAL_R(0);
     *ssq = CCAL_R(0);
     if (N != NULL) {
@@ -98,7 +97,7 @@ static ccal_status eval_(ccal_real *N, ccal_real *g, ccal_real *cost, ccal_real 
         memset(g, 0, sizeof(ccal_real) * (size_t)nf);
     }
     for (i = 0; i < n; i++) {
-        CCAL_TRY_(ccal_refine_accum_(N, g, cost, ssq, &prep, X + 3 * i, uv + 2 * i,
+        CCAL_TRY_(ccal_refine_accum_(N, g, cost, ssq, prep, X + 3 * i, uv + 2 * i,
                                      w ? w + 3 * i : NULL, idx, nf));
     }
     if (!isfinite(*cost)) {
@@ -203,8 +202,7 @@ ccal_status ccal_refine(ccal_camera *cam, ccal_refine_result *res, ccal_refine_w
                         unsigned free_mask, const ccal_refine_cfg *cfg, ccal_real *resid)
 {
     int idx[NP_], nf, k, it, max_iter, rank;
-    ccal_real x[NP_], xt[NP_], cost, ssq, ct, st, lambda, ftol, xtol;
-    ccal_camera trial;
+    ccal_real x[NP_], *xt = ws != NULL ? ws->xt : NULL, cost, ssq, ct, st, lambda, ftol, xtol;
     ccal_status s;
     CCAL_CHECK_(cam != NULL && res != NULL && ws != NULL && X != NULL && uv != NULL && n >= 1);
     CCAL_CHECK_(ccal_finite_n_(X, (size_t)n * 3u) && ccal_finite_n_(uv, (size_t)n * 2u));
@@ -230,7 +228,7 @@ ccal_status ccal_refine(ccal_camera *cam, ccal_refine_result *res, ccal_refine_w
         xtol = cfg->xtol > CCAL_R(0) ? cfg->xtol : xtol;
         lambda = cfg->lambda0 > CCAL_R(0) ? cfg->lambda0 : lambda;
     }
-    s = eval_(ws->N, ws->g, &cost, &ssq, cam, X, uv, w, n, idx, nf);
+    s = eval_(ws->N, ws->g, &cost, &ssq, &ws->prep, cam, X, uv, w, n, idx, nf);
     if (s != CCAL_OK) {
         return finish_(res, s == CCAL_E_DIVERGED ? CCAL_E_INVALID : s);
     }
@@ -261,13 +259,13 @@ ccal_status ccal_refine(ccal_camera *cam, ccal_refine_result *res, ccal_refine_w
         }
         res->iterations = it + 1;
         if (ccal_chol_(ws->A, nf, NULL) == CCAL_OK && ccal_chol_solve_(ws->A, nf, ws->dx) == CCAL_OK) {
-            memcpy(xt, x, sizeof xt);
+            memcpy(xt, x, sizeof x);
             for (k = 0; k < nf; k++) {
                 xt[idx[k]] += ws->dx[k];
             }
-            trial = *cam;
-            ccal_cam_set_(&trial, xt);
-            se = eval_(NULL, NULL, &ct, &st, &trial, X, uv, w, n, idx, nf);
+            ws->trial = *cam;
+            ccal_cam_set_(&ws->trial, xt);
+            se = eval_(NULL, NULL, &ct, &st, &ws->prep, &ws->trial, X, uv, w, n, idx, nf);
             accepted = (se == CCAL_OK && ct < cost);
         }
         if (accepted) {
@@ -280,10 +278,10 @@ ccal_status ccal_refine(ccal_camera *cam, ccal_refine_result *res, ccal_refine_w
                 }
             }
             memcpy(x, xt, sizeof x);
-            *cam = trial;
+            *cam = ws->trial;
             cost = ct;
             lambda = (lambda > CCAL_R(1e-12)) ? lambda / CCAL_R(10) : lambda;
-            se = eval_(ws->N, ws->g, &cost, &ssq, cam, X, uv, w, n, idx, nf);
+            se = eval_(ws->N, ws->g, &cost, &ssq, &ws->prep, cam, X, uv, w, n, idx, nf);
             if (se != CCAL_OK) {
                 s = CCAL_E_DIVERGED;
                 break;
@@ -316,12 +314,11 @@ ccal_status ccal_refine(ccal_camera *cam, ccal_refine_result *res, ccal_refine_w
     res->cost = cost;
     res->rms_px = ccal_sqrt_(ssq / (ccal_real)(2 * n));
     if (resid != NULL) {
-        ccal_camera_prep prep;
         int i;
-        if (ccal_camera_prepare(&prep, cam) == CCAL_OK) {
+        if (ccal_camera_prepare(&ws->prep, cam) == CCAL_OK) {
             for (i = 0; i < n; i++) {
                 ccal_real p[2];
-                if (ccal_camera_project_prepared(&prep, X + 3 * i, p, NULL, NULL, NULL) == CCAL_OK) {
+                if (ccal_camera_project_prepared(&ws->prep, X + 3 * i, p, NULL, NULL, NULL) == CCAL_OK) {
                     resid[2 * i] = p[0] - uv[2 * i];
                     resid[2 * i + 1] = p[1] - uv[2 * i + 1];
                 }
@@ -344,7 +341,7 @@ ccal_status ccal_refine_covariance(ccal_real cov[CCAL_REFINE_NPARAM * CCAL_REFIN
     CCAL_CHECK_(weights_ok_(w, n) && (mode == CCAL_COV_GIVEN || mode == CCAL_COV_ESTIMATED));
     nf = ccal_mask_indices_(idx, free_mask);
     CCAL_CHECK_(nf > 0);
-    CCAL_TRY_(eval_(ws->N, ws->g, &cost, &ssq, cam, X, uv, w, n, idx, nf));
+    CCAL_TRY_(eval_(ws->N, ws->g, &cost, &ssq, &ws->prep, cam, X, uv, w, n, idx, nf));
     if (mode == CCAL_COV_ESTIMATED) {
         if (2 * n <= nf) {
             return CCAL_E_DEGENERATE;

@@ -245,19 +245,17 @@ ccal_status ccal_twoplane_camera(ccal_camera *cam, const ccal_twoplane *s)
 /* (A^T A)^-1 of the set-up with unit noise into ws->C. */
 static ccal_status twoplane_inverse_(ccal_refine_ws *ws, const ccal_twoplane *s)
 {
-    ccal_camera cam;
-    ccal_camera_prep prep;
     ccal_real cost = CCAL_R(0), ssq = CCAL_R(0);
     int idx[NP_], l, n;
-    CCAL_TRY_(ccal_twoplane_camera(&cam, s));
-    CCAL_TRY_(ccal_camera_prepare(&prep, &cam));
+    CCAL_TRY_(ccal_twoplane_camera(&ws->trial, s));
+    CCAL_TRY_(ccal_camera_prepare(&ws->prep, &ws->trial));
     (void)ccal_mask_indices_(idx, CCAL_MASK_NOMURA10);
     memset(ws->N, 0, sizeof ws->N);
     n = ccal_twoplane_count(s);
     for (l = 0; l < n; l++) {
         ccal_real X[3];
         CCAL_TRY_(ccal_twoplane_point(X, s, l));
-        CCAL_TRY_(ccal_refine_accum_(ws->N, NULL, &cost, &ssq, &prep, X, NULL, NULL, idx, NP_));
+        CCAL_TRY_(ccal_refine_accum_(ws->N, NULL, &cost, &ssq, &ws->prep, X, NULL, NULL, idx, NP_));
     }
     return ccal_spd_inverse_(ws->C, ws->A, ws->N, NP_, NULL);
 }

@@ -61,7 +61,10 @@ typedef struct ccal_refine_ws {
     ccal_real C[CCAL_REFINE_NPARAM * CCAL_REFINE_NPARAM];  /* inverse */
     ccal_real g[CCAL_REFINE_NPARAM];                       /* J^T W e */
     ccal_real dx[CCAL_REFINE_NPARAM];
+    ccal_real xt[CCAL_REFINE_NPARAM];
     int piv[CCAL_REFINE_NPARAM];
+    ccal_camera trial;       /* trial step */
+    ccal_camera_prep prep;   /* the camera being evaluated */
 } ccal_refine_ws;
 
 /* Minimises sum_k e_k^T W_k e_k, e_k = project(cam, X_k) - uv_k, over the
