@@ -203,6 +203,7 @@ ccal_status ccal_refine(ccal_camera *cam, ccal_refine_result *res, ccal_refine_w
 {
     int idx[NP_], nf, k, it, max_iter, rank;
     ccal_real x[NP_], *xt = ws != NULL ? ws->xt : NULL, cost, ssq, ct, st, lambda, ftol, xtol;
+    ccal_real floor_cost, uvmax = CCAL_R(0);
     ccal_status s;
     CCAL_CHECK_(cam != NULL && res != NULL && ws != NULL && X != NULL && uv != NULL && n >= 1);
     CCAL_CHECK_(ccal_finite_n_(X, (size_t)n * 3u) && ccal_finite_n_(uv, (size_t)n * 2u));
@@ -246,19 +247,36 @@ ccal_status ccal_refine(ccal_camera *cam, ccal_refine_result *res, ccal_refine_w
     if (rank < nf) {
         return finish_(res, CCAL_E_DEGENERATE);
     }
+    /* a cost at the rounding level of the observations is an exact fit */
+    for (k = 0; k < 2 * n; k++) {
+        ccal_real a = ccal_fabs_(uv[k]);
+        uvmax = a > uvmax ? a : uvmax;
+    }
+    floor_cost = CCAL_R(8) * CCAL_EPS_ * (uvmax + CCAL_R(1));
+    floor_cost = (ccal_real)(2 * n) * floor_cost * floor_cost;
     ccal_cam_get_(x, cam);
     s = CCAL_E_NOT_CONVERGED;
     for (it = 0; it < max_iter; it++) {
         int accepted = 0;
         ccal_status se;
-        /* (N + lambda diag N) dx = -g */
-        memcpy(ws->A, ws->N, sizeof(ccal_real) * (size_t)(nf * nf));
+        /* (N + lambda diag N) dx = -g, solved with Jacobi scaling
+         * D = diag(N)^-1/2 so that parameters of any units (px, rad, mm)
+         * meet the Cholesky's relative pivot test on equal terms */
         for (k = 0; k < nf; k++) {
-            ws->A[nf * k + k] += lambda * ws->N[nf * k + k];
-            ws->dx[k] = -ws->g[k];
+            int l;
+            ccal_real dk = CCAL_R(1) / ccal_sqrt_(ws->N[nf * k + k]);
+            ws->xt[k] = dk; /* scratch: the scale */
+            for (l = 0; l < nf; l++) {
+                ws->A[nf * k + l] = ws->N[nf * k + l] * dk / ccal_sqrt_(ws->N[nf * l + l]);
+            }
+            ws->A[nf * k + k] += lambda;
+            ws->dx[k] = -ws->g[k] * dk;
         }
         res->iterations = it + 1;
         if (ccal_chol_(ws->A, nf, NULL) == CCAL_OK && ccal_chol_solve_(ws->A, nf, ws->dx) == CCAL_OK) {
+            for (k = 0; k < nf; k++) {
+                ws->dx[k] *= ws->xt[k];
+            }
             memcpy(xt, x, sizeof x);
             for (k = 0; k < nf; k++) {
                 xt[idx[k]] += ws->dx[k];
@@ -287,7 +305,7 @@ ccal_status ccal_refine(ccal_camera *cam, ccal_refine_result *res, ccal_refine_w
                 break;
             }
             symmetrise_(ws->N, nf);
-            if (cost == CCAL_R(0) || decrease <= ftol * (cost + decrease) || small) {
+            if (cost <= floor_cost || decrease <= ftol * (cost + decrease) || small) {
                 s = CCAL_OK;
                 break;
             }
@@ -306,7 +324,7 @@ ccal_status ccal_refine(ccal_camera *cam, ccal_refine_result *res, ccal_refine_w
                                    ccal_sqrt_(ws->N[nf * k + k] * (cost > CCAL_R(0) ? cost : CCAL_R(1)));
                     gmax = gs > gmax ? gs : gmax;
                 }
-                s = (gmax <= gtol) ? CCAL_OK : CCAL_E_DIVERGED;
+                s = (gmax <= gtol || cost <= floor_cost) ? CCAL_OK : CCAL_E_DIVERGED;
                 break;
             }
         }

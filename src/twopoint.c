@@ -431,3 +431,62 @@ ccal_status ccal_corner_summarise(ccal_corner_summary_t *out, const ccal_corner_
     *out = r;
     return CCAL_OK;
 }
+
+ccal_status ccal_corner_refine(ccal_corner_refined_t *out, ccal_refine_ws *ws,
+                               const ccal_corner_setup *s, const ccal_corner_pair_t *p, int image,
+                               ccal_real *resid)
+{
+    ccal_fukada_camera fk;
+    ccal_status st;
+    const ccal_real *uv;
+    int k;
+    CCAL_CHECK_(out != NULL && ws != NULL && setup_ok_(s) && p != NULL && p->status == CCAL_OK);
+    CCAL_CHECK_(image == 4 || (image == 3 && s->uv3 != NULL));
+    memset(out, 0, sizeof *out);
+    /* the closed-form start: Fukada's row-vector pose of that frame */
+    if (image == 4) {
+        memcpy(fk.pose.R, s->R4w, sizeof fk.pose.R);
+        memcpy(fk.pose.T, p->f4.T, sizeof fk.pose.T);
+        fk.fx = p->f4.f;
+        uv = s->uv4;
+    } else {
+        ccal_real R43[9];
+        CCAL_TRY_(ccal_fukada_rot(R43, s->phi, s->psi, CCAL_R(0)));
+        ccal_m3_mul_at_b_(fk.pose.R, R43, s->R4w); /* R3w = R43^-1 R4w */
+        memcpy(fk.pose.T, p->f3.T, sizeof fk.pose.T);
+        fk.fx = p->f3.f;
+        uv = s->uv3;
+    }
+    if (!(fk.fx > CCAL_R(0))) {
+        return CCAL_E_NO_SOLUTION; /* an f <= 0 pair is no camera to start from */
+    }
+    fk.rat = s->rat;
+    fk.uc = CCAL_R(0);
+    fk.vc = CCAL_R(0);
+    CCAL_TRY_(ccal_camera_from_fukada(&out->cam, &fk));
+    st = ccal_refine(&out->cam, &out->res, ws, s->X, uv, NULL, s->n, CCAL_MASK_FUKADA7, NULL, resid);
+    if (st != CCAL_OK && st != CCAL_E_NOT_CONVERGED) {
+        return st;
+    }
+    CCAL_TRY_(ccal_camera_to_fukada(&out->fk, &out->cam));
+    /* mean |residual| in raw pixels */
+    {
+        ccal_real r[2];
+        int m;
+        for (k = 0; k < s->n; k++) {
+            CCAL_TRY_(ccal_camera_project(&out->cam, s->X + 3 * k, r, NULL, NULL, NULL));
+            for (m = 0; m < 2; m++) {
+                out->mean_abs[m] += ccal_fabs_(r[m] - uv[2 * k + m]);
+            }
+        }
+        out->mean_abs[0] /= (ccal_real)s->n;
+        out->mean_abs[1] /= (ccal_real)s->n;
+    }
+    if (st == CCAL_OK) {
+        CCAL_TRY_(ccal_refine_covariance(out->cov, &out->s2, ws, &out->cam, s->X, uv, NULL, s->n,
+                                         CCAL_MASK_FUKADA7, CCAL_COV_ESTIMATED));
+        out->sigma_f = ccal_sqrt_(out->cov[2 * CCAL_REFINE_NPARAM + 2]);
+        CCAL_TRY_(ccal_camera_centre_cov(out->covT, &out->cam, out->cov));
+    }
+    return st;
+}

@@ -54,6 +54,10 @@ typedef struct run {
     int have_summary;
     ccal_real calc4[CF_MAX_POINTS * 2], diff4[CF_MAX_POINTS * 2];
     ccal_real calc3[CF_MAX_POINTS * 2], diff3[CF_MAX_POINTS * 2];
+    /* the reported pair refined over every point (7 parameters) */
+    ccal_refine_ws ws;
+    ccal_corner_refined_t ref4, ref3;
+    ccal_status ref4_status, ref3_status;
 } run;
 
 static run R; /* large: static storage */
@@ -154,6 +158,10 @@ static int solve(run *r, const char *path)
         fprintf(stderr, "%s: reprojection of the reported pair: %s\n", path, status_name(s));
         return 1;
     }
+    /* refinement of f and pose over all points (reported, never fatal) */
+    r->ref4_status = ccal_corner_refine(&r->ref4, &r->ws, &r->setup, &r->chosen, 4, NULL);
+    r->ref3_status = cf->has_image3 ? ccal_corner_refine(&r->ref3, &r->ws, &r->setup, &r->chosen, 3, NULL)
+                                    : CCAL_E_INVALID;
     return 0;
 }
 
@@ -235,6 +243,41 @@ static void json_pair(const run *r, const ccal_corner_pair_t *p, int full)
             jvec(p->f3.t4w, 3);
             printf(", \"t3_world\": ");
             jvec(p->f3.t3w, 3);
+        }
+    }
+    printf("}");
+}
+
+static void json_refined(ccal_status st, const ccal_corner_refined_t *q)
+{
+    printf("{\"status\": \"%s\"", status_name(st));
+    if (st == CCAL_OK || st == CCAL_E_NOT_CONVERGED) {
+        printf(", \"parameters\": \"f, pose (centre 0 0 and rat fixed)\", \"iterations\": %d",
+               q->res.iterations);
+        printf(", \"f\": ");
+        jnum((double)q->fk.fx);
+        printf(", \"T\": ");
+        jvec(q->fk.pose.T, 3);
+        printf(", \"R\": ");
+        jvec(q->fk.pose.R, 9);
+        printf(", \"mean_abs_px\": ");
+        jvec(q->mean_abs, 2);
+        printf(", \"rms_px\": ");
+        jnum((double)q->res.rms_px);
+        if (st == CCAL_OK) {
+            printf(", \"sigma_f\": ");
+            jnum((double)q->sigma_f);
+            printf(", \"sigma_T\": [");
+            jnum(sqrt((double)q->covT[0]));
+            printf(", ");
+            jnum(sqrt((double)q->covT[4]));
+            printf(", ");
+            jnum(sqrt((double)q->covT[8]));
+            printf("], \"cov_T\": ");
+            jvec(q->covT, 9);
+            printf(", \"residual_variance_px2\": ");
+            jnum((double)q->s2);
+            printf(", \"covariance\": \"estimated from the residuals\"");
         }
     }
     printf("}");
@@ -336,6 +379,15 @@ static void print_json(const run *r)
     } else {
         printf("null, \"residual_mean_px\": null, \"residuals\": null");
     }
+    printf(", \"refined\": {\"image4\": ");
+    json_refined(r->ref4_status, &r->ref4);
+    printf(", \"image3\": ");
+    if (cf->has_image3) {
+        json_refined(r->ref3_status, &r->ref3);
+    } else {
+        printf("null");
+    }
+    printf("}");
     printf(", \"accepted_summary\": ");
     if (r->have_summary) {
         const ccal_corner_pair_t *mn = &r->pairs[r->summary.most_near];
@@ -355,6 +407,27 @@ static void print_json(const run *r)
 }
 
 /* ---- text report ---- */
+
+static void print_refined(const char *name, ccal_status st, const ccal_corner_refined_t *q)
+{
+    if (st != CCAL_OK && st != CCAL_E_NOT_CONVERGED) {
+        printf("  %s: %s\n", name, status_name(st));
+        return;
+    }
+    printf("  %s: %s after %d iterations; mean |residual| (%.4f, %.4f) px, RMS %.4f px\n", name,
+           status_name(st), q->res.iterations, (double)q->mean_abs[0], (double)q->mean_abs[1],
+           (double)q->res.rms_px);
+    if (st == CCAL_OK) {
+        printf("           f %.3f +- %.3f px; T (%.3f, %.3f, %.3f) +- (%.3f, %.3f, %.3f) mm\n",
+               (double)q->fk.fx, (double)q->sigma_f, (double)q->fk.pose.T[0],
+               (double)q->fk.pose.T[1], (double)q->fk.pose.T[2], sqrt((double)q->covT[0]),
+               sqrt((double)q->covT[4]), sqrt((double)q->covT[8]));
+    } else {
+        printf("           f %.3f px; T (%.3f, %.3f, %.3f) mm (iteration cap reached)\n",
+               (double)q->fk.fx, (double)q->fk.pose.T[0], (double)q->fk.pose.T[1],
+               (double)q->fk.pose.T[2]);
+    }
+}
 
 static void print_text(const run *r, const char *path)
 {
@@ -469,6 +542,13 @@ static void print_text(const run *r, const char *path)
         printf(", image 3 (%.6f, %.6f)", (double)p->mean3[0], (double)p->mean3[1]);
     }
     printf("\n");
+    printf("\nRefined over all %d points (Gauss-Newton on f and pose; image centre (0, 0) and rat fixed;\n"
+           "  standard deviations from the covariance, with the noise estimated from the residuals)\n",
+           cf->npts);
+    print_refined("image 4", r->ref4_status, &r->ref4);
+    if (cf->has_image3) {
+        print_refined("image 3", r->ref3_status, &r->ref3);
+    }
 }
 
 /* ---- SVG ---- */

@@ -74,11 +74,13 @@ typedef struct ccal_refine_ws {
  *     observation covariance (eq 7), or NULL for W_k = I;
  *   resid (n,2), may be NULL: residuals e_k at the estimate.
  * Stopping rule: after each accepted step, converged if the relative cost
- * decrease is <= ftol, or the step is <= xtol relative, or the cost is
- * exactly 0; a rejected step multiplies the damping by 10 (accepted: / 10);
- * if the damping exceeds 1e12 without a lower cost, the estimate is
- * numerically stationary: converged when the scaled gradient is below
- * 1e-6 (1e-3 in float), else diverged.
+ * decrease is <= ftol, or the step is <= xtol relative, or the cost is at
+ * the rounding level of the observations (2n (8 eps (max|uv| + 1))^2); a
+ * rejected step multiplies the damping by 10 (accepted: / 10); if the
+ * damping exceeds 1e12 without a lower cost, the estimate is numerically
+ * stationary: converged when the scaled gradient is below 1e-6 (1e-3 in
+ * float) or the cost is at that rounding level, else diverged. The damped
+ * system is solved with Jacobi scaling, so mixed units are fine.
  * Returns (and stores in res->status):
  *   CCAL_OK               converged; *cam is the estimate
  *   CCAL_E_NOT_CONVERGED  the cap was reached; *cam is the best estimate so far

@@ -14,6 +14,8 @@
 #include "ccal/config.h"
 #include "ccal/status.h"
 #include "ccal/geom.h"
+#include "ccal/camera.h"
+#include "ccal/refine.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -162,6 +164,29 @@ typedef struct ccal_corner_summary_t {
 
 ccal_status ccal_corner_summarise(ccal_corner_summary_t *out, const ccal_corner_pair_t *pairs,
                                   int npairs);
+
+/* The closed-form solution of a pair, refined over every point (Nomura-style
+ * Gauss-Newton on Fukada's seven parameters: f and pose; the image centre
+ * (0, 0) of the raw coordinates and p = 1/rat fixed). image 4 starts from
+ * (R4w, T4, f4), image 3 from (R43^-1 R4w, T3, f3). The residuals are in raw
+ * pixels; the covariance is estimated from them (CCAL_COV_ESTIMATED). */
+typedef struct ccal_corner_refined_t {
+    ccal_camera cam;          /* the refined canonical camera (raw px) */
+    ccal_fukada_camera fk;    /* the same as Fukada's R, T, f_x, rat */
+    ccal_refine_result res;
+    ccal_real cov[CCAL_REFINE_NPARAM * CCAL_REFINE_NPARAM]; /* of [cu cv f p r t] */
+    ccal_real s2;             /* estimated residual variance (px^2) */
+    ccal_real sigma_f;        /* standard deviation of f_x (px) */
+    ccal_real covT[9];        /* covariance of the lens centre T (mm^2) */
+    ccal_real mean_abs[2];    /* mean |residual| over all points, u' and v' (px) */
+} ccal_corner_refined_t;
+
+/* image is 4 or 3 (3 needs the setup's uv3 and a pair solved with it).
+ * resid (n,2) may be NULL. Statuses of ccal_refine; the result's covariance
+ * is filled only when the refinement converged. */
+ccal_status ccal_corner_refine(ccal_corner_refined_t *out, ccal_refine_ws *ws,
+                               const ccal_corner_setup *s, const ccal_corner_pair_t *p, int image,
+                               ccal_real *resid);
 
 #ifdef __cplusplus
 }

@@ -46,6 +46,11 @@ acc = sorted((p["i"], p["j"]) for p in e1["pairs"] if p["accepted"])
 assert acc == [(3, 4), (4, 8), (4, 11), (4, 12), (8, 12), (8, 14), (8, 17), (11, 17), (14, 17)], acc
 assert len(e1["pairs"]) == 36
 assert len(e1["residuals"]) == 22
+ref = e1["refined"]["image4"]
+assert ref["status"] == "ok", ref
+assert sum(ref["mean_abs_px"]) <= sum(m["image4"]), (ref["mean_abs_px"], m["image4"])
+assert ref["sigma_f"] > 0 and all(v > 0 for v in ref["sigma_T"])
+assert e1["refined"]["image3"]["status"] == "ok"
 s = e1["accepted_summary"]
 assert (s["most_near"]["i"], s["most_near"]["j"]) == (11, 17)
 e2 = json.load(open(t + "/exp2.json"))

@@ -399,6 +399,48 @@ static void test_degenerate_pairs_and_bad_input(void **state)
     }
 }
 
+/* Issue: refining the 7 Fukada parameters over all 22 points must do no
+ * worse than the pair's closed form (Tables 4 and 10). */
+static void test_corner_refinement_exp1_exp2(void **state)
+{
+    static ccal_refine_ws ws;
+    int which;
+    (void)state;
+    for (which = 1; which <= 2; which++) {
+        fk_exp e;
+        ccal_corner_setup s;
+        ccal_corner_pair_t p;
+        ccal_corner_refined_t r4, r3;
+        double before4, after4, before3, after3;
+        setup_exp(&s, &e, which);
+        if (which == 1) {
+            assert_status(ccal_corner_pair_solve(&p, &s, 13, 16, NULL), CCAL_OK);
+        } else {
+            assert_status(ccal_corner_pair_solve(&p, &s, 3, 13, NULL), CCAL_OK);
+        }
+        assert_status(ccal_corner_refine(&r4, &ws, &s, &p, 4, NULL), CCAL_OK);
+        assert_status(ccal_corner_refine(&r3, &ws, &s, &p, 3, NULL), CCAL_OK);
+        before4 = 0.5 * ((double)p.mean4[0] + (double)p.mean4[1]);
+        after4 = 0.5 * ((double)r4.mean_abs[0] + (double)r4.mean_abs[1]);
+        before3 = 0.5 * ((double)p.mean3[0] + (double)p.mean3[1]);
+        after3 = 0.5 * ((double)r3.mean_abs[0] + (double)r3.mean_abs[1]);
+        print_message("exp %d: mean |residual| image 4: pair %.4f px -> refined %.4f px "
+                      "(f %.2f +- %.2f, T (%.1f, %.1f, %.1f) +- (%.1f, %.1f, %.1f) mm); "
+                      "image 3: %.4f -> %.4f px\n",
+                      which, before4, after4, (double)r4.fk.fx, (double)r4.sigma_f,
+                      (double)r4.fk.pose.T[0], (double)r4.fk.pose.T[1], (double)r4.fk.pose.T[2],
+                      sqrt((double)r4.covT[0]), sqrt((double)r4.covT[4]), sqrt((double)r4.covT[8]),
+                      before3, after3);
+        assert_true(after4 <= before4);
+        assert_true(after3 <= before3);
+        assert_int_equal(r4.res.nfree, 7);
+        assert_true(r4.sigma_f > 0 && r4.covT[0] > 0 && r4.covT[4] > 0 && r4.covT[8] > 0);
+        /* the refined camera keeps the fixed centre and aspect */
+        assert_near(r4.cam.cu, 0, 0);
+        assert_near(r4.fk.rat, FK_RAT, TOL(1e-12, 1e-6));
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -409,6 +451,7 @@ int main(void)
         cmocka_unit_test(test_sec71_and_table15),
         cmocka_unit_test(test_frame_chain_back),
         cmocka_unit_test(test_degenerate_pairs_and_bad_input),
+        cmocka_unit_test(test_corner_refinement_exp1_exp2),
     };
     return cmocka_run_group_tests_name("twopoint", tests, NULL, NULL);
 }
