@@ -51,3 +51,10 @@ if is_variable('ccal_corner')
              'CCAL_REAL': get_option('real')},
        depends: ccal_corner, suite: 'tools')
 endif
+if is_variable('ccal_plan')
+  test('ccal-plan', find_program('tools/test-ccal-plan.sh'),
+       args: [ccal_plan.full_path()],
+       env: {'CCAL_TOOL_WRAPPER': meson.get_external_property('tool_wrapper', ''),
+             'CCAL_REAL': get_option('real')},
+       depends: ccal_plan, suite: 'tools')
+endif

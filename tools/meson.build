@@ -10,3 +10,8 @@ ccal_corner = executable('ccal-corner', 'ccal-corner.c', 'corner_file.c',
   include_directories: ccal_inc,
   dependencies: libm,
   install: true)
+ccal_plan = executable('ccal-plan', 'ccal-plan.c',
+  link_with: [libccal_static],
+  include_directories: ccal_inc,
+  dependencies: libm,
+  install: true)

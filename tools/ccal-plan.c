@@ -1,0 +1,300 @@
+/* ccal-plan: error budget of a two-plane calibration (Nomura 2005) before it
+ * is made: sigma of F, C, P and of the visual-line direction, from the
+ * paper's closed forms and from the full covariance of the simulated set-up,
+ * and the depth ratio that minimises sigma_F. Host tool (stdio). */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "ccal/ccal.h"
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+        "usage: ccal-plan [--json] [--svg FILE] --focal-mm F --pixel-mm S --width-px N\n"
+        "                 --grid I --depth-ratio M|optimal --sigma-px s [--res R]\n"
+        "\n"
+        "Predicts the calibration error of the two-plane method (Nomura 2005): an\n"
+        "I x I grid of marks is photographed filling the image (near plane), then\n"
+        "moved straight back (far plane) by the depth ratio M = far/near distance;\n"
+        "Cu, Cv, F, P and the pose are estimated together (eq 7-8).\n"
+        "\n"
+        "  --focal-mm F     lens focal length (mm)\n"
+        "  --pixel-mm S     pixel width (mm)\n"
+        "  --width-px N     image width (pixels); normalised units divide by N/2, so\n"
+        "                   F = (F_mm / S) / (N / 2) (F = 1 is a 90 degree field of view)\n"
+        "  --grid I         marks per row and column of the target\n"
+        "  --depth-ratio M  far/near distance (> 1), or 'optimal'\n"
+        "  --sigma-px s     standard deviation of a mark's image position (pixels)\n"
+        "  --res R          the far plane's mark spacing in the image (normalised); by\n"
+        "                   default 2/(M (I - 1)), the spacing the grid gives at M (at\n"
+        "                   M = 1.6 with 'optimal'). As in the paper, Res is what a set-up\n"
+        "                   is limited by (the smallest spacing the detector resolves):\n"
+        "                   the optimum M is taken at fixed Res, and the grid size used\n"
+        "                   is eq (19)'s I = 1 + 2/(M Res)\n"
+        "  --json           print one JSON object\n"
+        "  --svg FILE       plot sigma_F and sigma_RZ (CPP) against M, as Figs. 6-7\n"
+        "  --help           this text\n"
+        "\n"
+        "Results are in the paper's normalised units (image / (N/2), lengths / grid\n"
+        "spacing): sigma_F, sigma_C (Cu; Cv is the same), sigma_P, and sigma_RZ, the\n"
+        "error of the visual-line gradient R/Z at an image corner relative to the\n"
+        "calibrated (CPP) or true (TPP) principal point. 'closed_form' is eq (27) and\n"
+        "(31), 'covariance' the full 10-parameter eq (8) of the simulated set-up.\n"
+        "Example (§5.3): ccal-plan --focal-mm 16 --pixel-mm 0.013 --width-px 512 \\\n"
+        "                  --grid 10 --depth-ratio 1.6 --sigma-px 1\n"
+        "Exit status: 0 ok, 1 the set-up cannot be evaluated, 2 bad usage.\n");
+}
+
+static int num(const char *opt, const char *s, double *out)
+{
+    char *end;
+    errno = 0;
+    *out = strtod(s, &end);
+    if (*s == '\0' || *end != '\0' || errno != 0 || !isfinite(*out)) {
+        fprintf(stderr, "ccal-plan: %s: '%s' is not a number\n", opt, s);
+        return -1;
+    }
+    return 0;
+}
+
+typedef struct eval {
+    int I, npts;
+    double sF, sC, sP, rz_cpp, rz_tpp;
+} eval;
+
+static ccal_refine_ws WS;
+
+static int evaluate(eval *e, double F, double M, double Res, double s2u)
+{
+    ccal_twoplane s;
+    ccal_real cov[100], G[8], S[4], tr;
+    if (ccal_twoplane_make(&s, (ccal_real)F, (ccal_real)M, (ccal_real)Res, 0) != CCAL_OK ||
+        ccal_twoplane_covariance(cov, &WS, &s, (ccal_real)s2u) != CCAL_OK) {
+        return -1;
+    }
+    e->I = s.I;
+    e->npts = ccal_twoplane_count(&s);
+    e->sF = sqrt((double)cov[22]);
+    e->sC = sqrt((double)cov[0]);
+    e->sP = sqrt((double)cov[33]);
+    /* the top-left corner U = V = 0: (U - Cu)^2 = (V - Cv)^2 = 1 (§4.2.2) */
+    ccal_visual_line_G(G, s.Cu, s.Cv, s.F, s.P, 0, 0, CCAL_VL_CPP);
+    ccal_visual_line_cov(S, &tr, G, cov, 10);
+    e->rz_cpp = sqrt((double)tr);
+    ccal_visual_line_G(G, s.Cu, s.Cv, s.F, s.P, 0, 0, CCAL_VL_TPP);
+    ccal_visual_line_cov(S, &tr, G, cov, 10);
+    e->rz_tpp = sqrt((double)tr);
+    return 0;
+}
+
+static void svg_plot(FILE *f, double x0, const char *title, const double *M, const double *a,
+                     const double *b, int n, const char *la, const char *lb)
+{
+    const double w = 420, h = 300, left = x0 + 60, top = 40;
+    double ymax = 0;
+    int k;
+    for (k = 0; k < n; k++) {
+        if (isfinite(a[k]) && a[k] > ymax) {
+            ymax = a[k];
+        }
+        if (b != NULL && isfinite(b[k]) && b[k] > ymax) {
+            ymax = b[k];
+        }
+    }
+    ymax *= 1.05;
+    fprintf(f, "<rect x='%.0f' y='%.0f' width='%.0f' height='%.0f' fill='#fafafa' stroke='#888'/>\n",
+            left, top, w, h);
+    fprintf(f, "<text x='%.0f' y='28' font-family='sans-serif' font-size='14'>%s</text>\n", left, title);
+    for (k = 0; k <= 4; k++) {
+        double y = top + h - h * k / 4.0;
+        fprintf(f, "<text x='%.0f' y='%.1f' font-family='sans-serif' font-size='10' text-anchor='end'>%.2e</text>\n",
+                left - 4, y + 3, ymax * k / 4.0);
+    }
+    for (k = 0; k <= 4; k++) {
+        double m = M[0] + (M[n - 1] - M[0]) * k / 4.0, x = left + w * k / 4.0;
+        fprintf(f, "<text x='%.1f' y='%.0f' font-family='sans-serif' font-size='10' text-anchor='middle'>%.2f</text>\n",
+                x, top + h + 14, m);
+    }
+    fprintf(f, "<text x='%.0f' y='%.0f' font-family='sans-serif' font-size='11'>depth ratio M</text>\n",
+            left + w / 2 - 30, top + h + 30);
+    for (int c = 0; c < (b ? 2 : 1); c++) {
+        const double *v = c ? b : a;
+        fprintf(f, "<polyline fill='none' stroke='%s' stroke-width='1.5' points='", c ? "#d22" : "#1f5fbf");
+        for (k = 0; k < n; k++) {
+            if (isfinite(v[k])) {
+                fprintf(f, "%.1f,%.1f ", left + w * (M[k] - M[0]) / (M[n - 1] - M[0]),
+                        top + h - h * v[k] / ymax);
+            }
+        }
+        fprintf(f, "'/>\n");
+        fprintf(f, "<text x='%.0f' y='%.0f' font-family='sans-serif' font-size='11' fill='%s'>%s</text>\n",
+                left + w - 150, top + 16 + 14 * c, c ? "#d22" : "#1f5fbf", c ? lb : la);
+    }
+}
+
+int main(int argc, char **argv)
+{
+    double fmm = NAN, pix = NAN, width = NAN, grid = NAN, M = NAN, sig = NAN, Res = NAN;
+    int optimal = 0, json = 0, i;
+    const char *svg = NULL;
+    double F, s2u, Mopt27, Mcov = NAN, sF27, sRZ31;
+    eval e;
+    for (i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        double *dst = NULL;
+        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
+            usage(stdout);
+            return 0;
+        } else if (strcmp(a, "--json") == 0) {
+            json = 1;
+            continue;
+        } else if (strcmp(a, "--svg") == 0 && i + 1 < argc) {
+            svg = argv[++i];
+            continue;
+        } else if (strcmp(a, "--depth-ratio") == 0 && i + 1 < argc && strcmp(argv[i + 1], "optimal") == 0) {
+            optimal = 1;
+            i++;
+            continue;
+        } else if (strcmp(a, "--focal-mm") == 0) {
+            dst = &fmm;
+        } else if (strcmp(a, "--pixel-mm") == 0) {
+            dst = &pix;
+        } else if (strcmp(a, "--width-px") == 0) {
+            dst = &width;
+        } else if (strcmp(a, "--grid") == 0) {
+            dst = &grid;
+        } else if (strcmp(a, "--depth-ratio") == 0) {
+            dst = &M;
+        } else if (strcmp(a, "--sigma-px") == 0) {
+            dst = &sig;
+        } else if (strcmp(a, "--res") == 0) {
+            dst = &Res;
+        }
+        if (dst == NULL || i + 1 >= argc) {
+            fprintf(stderr, "ccal-plan: unexpected argument '%s'\n\n", a);
+            usage(stderr);
+            return 2;
+        }
+        if (num(a, argv[++i], dst) != 0) {
+            return 2;
+        }
+    }
+    if (isnan(fmm) || isnan(pix) || isnan(width) || isnan(grid) || (isnan(M) && !optimal) || isnan(sig)) {
+        fprintf(stderr, "ccal-plan: --focal-mm, --pixel-mm, --width-px, --grid, --depth-ratio and --sigma-px are required\n\n");
+        usage(stderr);
+        return 2;
+    }
+    if (!(fmm > 0) || !(pix > 0) || !(width >= 2) || !(grid >= 2) || grid != floor(grid) ||
+        (!optimal && !(M > 1)) || !(sig > 0) || (!isnan(Res) && !(Res > 0))) {
+        fprintf(stderr, "ccal-plan: need focal, pixel, sigma > 0, width >= 2, an integer grid >= 2, "
+                        "depth ratio > 1, res > 0\n");
+        return 2;
+    }
+    F = (fmm / pix) / (width / 2);
+    s2u = (sig / (width / 2)) * (sig / (width / 2));
+    if (isnan(Res)) {
+        Res = 2.0 / ((optimal ? 1.6 : M) * (grid - 1));
+    }
+    {
+        ccal_real m27, mc, dummy;
+        if (ccal_optimal_depth_ratio_eq27(&m27, NULL, (ccal_real)Res) != CCAL_OK) {
+            fprintf(stderr, "ccal-plan: eq (27) cannot be minimised for Res %g\n", Res);
+            return 1;
+        }
+        Mopt27 = (double)m27;
+        if (ccal_optimal_depth_ratio_cov(&mc, &dummy, &WS, (ccal_real)F, (ccal_real)Res) == CCAL_OK) {
+            Mcov = (double)mc;
+        }
+    }
+    if (optimal) {
+        M = isfinite(Mcov) ? Mcov : Mopt27;
+    }
+    if (evaluate(&e, F, M, Res, s2u) != 0) {
+        fprintf(stderr, "ccal-plan: the set-up (F %g, M %g, Res %g) cannot be evaluated "
+                        "(too many points, or a singular normal matrix)\n", F, M, Res);
+        return 1;
+    }
+    {
+        ccal_real v;
+        ccal_sigma_f2_eq27(&v, (ccal_real)F, (ccal_real)M, (ccal_real)Res, (ccal_real)s2u);
+        sF27 = sqrt((double)v);
+        ccal_sigma_rz2_eq31(&v, v, (ccal_real)F);
+        sRZ31 = sqrt((double)v);
+    }
+    if (json) {
+        printf("{\"F\": %.8g, \"Res\": %.8g, \"depth_ratio\": %.6g, \"grid_used\": %d, \"points\": %d, "
+               "\"sigma_U\": %.8g, \"optimal_depth_ratio\": {\"closed_form\": %.6g, \"covariance\": ",
+               F, Res, M, e.I, e.npts, sqrt(s2u), Mopt27);
+        if (isfinite(Mcov)) {
+            printf("%.6g}", Mcov);
+        } else {
+            printf("null}");
+        }
+        printf(", \"sigma_F\": {\"closed_form\": %.8g, \"covariance\": %.8g}"
+               ", \"sigma_C\": {\"covariance\": %.8g}, \"sigma_P\": {\"covariance\": %.8g}"
+               ", \"sigma_RZ_cpp\": {\"closed_form\": %.8g, \"covariance\": %.8g}"
+               ", \"sigma_RZ_tpp\": {\"covariance\": %.8g}"
+               ", \"units\": \"normalised: image / (width/2); sigma_RZ is a tangent (rad)\"}\n",
+               sF27, e.sF, e.sC, e.sP, sRZ31, e.rz_cpp, e.rz_tpp);
+    } else {
+        printf("ccal-plan: two-plane calibration error budget (Nomura 2005)\n");
+        printf("  F = %.4f (normalised; %.2f deg field of view), sigma_U = %.3e (%.3g px)\n", F,
+               2 * atan(1 / F) * 180 / 3.14159265358979323846, sqrt(s2u), sig);
+        printf("  depth ratio M = %.4f%s, far-plane spacing Res = %.4f, grid %d x %d (%d points)\n", M,
+               optimal ? " (optimal)" : "", Res, e.I, e.I, e.npts);
+        if (isfinite(Mcov)) {
+            printf("  optimal M at this Res: %.4f (eq 27), %.4f (full covariance)\n\n", Mopt27, Mcov);
+        } else {
+            printf("  optimal M at this Res: %.4f (eq 27), n/a (full covariance)\n\n", Mopt27);
+        }
+        printf("                 closed form     covariance   (normalised units)\n");
+        printf("  sigma_F        %11.4e   %11.4e   (%.3f px of focal length)\n", sF27, e.sF, e.sF * width / 2);
+        printf("  sigma_C             -        %11.4e   (%.3f px)\n", e.sC, e.sC * width / 2);
+        printf("  sigma_P             -        %11.4e\n", e.sP);
+        printf("  sigma_RZ CPP   %11.4e   %11.4e   (%.4f deg at the image corner)\n", sRZ31, e.rz_cpp,
+               atan(e.rz_cpp) * 180 / 3.14159265358979323846);
+        printf("  sigma_RZ TPP        -        %11.4e\n", e.rz_tpp);
+        printf("  closed forms: eq (27), (31); covariance: eq (8) of all %d points, 10 parameters\n", e.npts);
+    }
+    if (svg != NULL) {
+        enum { NM = 96 };
+        double Ms[NM], a[NM], b[NM], c[NM], d[NM];
+        FILE *f = fopen(svg, "w");
+        int k;
+        if (f == NULL) {
+            perror(svg);
+            return 2;
+        }
+        for (k = 0; k < NM; k++) {
+            eval q;
+            ccal_real v;
+            Ms[k] = 1.1 + 0.02 * k;
+            ccal_sigma_f2_eq27(&v, (ccal_real)F, (ccal_real)Ms[k], (ccal_real)Res, (ccal_real)s2u);
+            a[k] = sqrt((double)v);
+            ccal_sigma_rz2_eq31(&v, v, (ccal_real)F);
+            d[k] = sqrt((double)v);
+            if (evaluate(&q, F, Ms[k], Res, s2u) == 0) {
+                b[k] = q.sF;
+                c[k] = q.rz_cpp;
+            } else {
+                b[k] = NAN;
+                c[k] = NAN;
+            }
+        }
+        fprintf(f, "<svg xmlns='http://www.w3.org/2000/svg' width='1040' height='400' viewBox='0 0 1040 400'>\n");
+        fprintf(f, "<rect width='100%%' height='100%%' fill='white'/>\n");
+        svg_plot(f, 0, "sigma_F against depth ratio (Fig. 6)", Ms, a, b, NM, "eq (27)", "eq (8), covariance");
+        svg_plot(f, 520, "sigma_RZ (CPP) against depth ratio (Fig. 7)", Ms, d, c, NM, "eq (31)", "eq (8), covariance");
+        fprintf(f, "<text x='60' y='390' font-family='sans-serif' font-size='12'>F = %.3f, Res = %.4f, sigma_U = %.3e "
+                   "(normalised); the grid size follows eq (19) for each M (the steps: whole marks)</text>\n", F, Res, sqrt(s2u));
+        fprintf(f, "</svg>\n");
+        if (fclose(f) != 0) {
+            perror(svg);
+            return 2;
+        }
+    }
+    return 0;
+}
