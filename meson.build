@@ -28,6 +28,9 @@ meson.override_dependency('cornercal', ccal_dep)
 
 if hosted and not get_option('tools').disabled()
   subdir('tools')
+  if not is_cross
+    subdir('bench')
+  endif
 endif
 if not get_option('tests').disabled()
   subdir('tests')

@@ -7,11 +7,12 @@ lib=$2
 # The archive must define the library's symbols, so a wrong nm or an empty
 # archive cannot pass silently.
 defined=$("$nm" --defined-only "$lib")
-if ! printf '%s\n' "$defined" | grep -qE ' T ccal_rodrigues$'; then
+if ! grep -qE ' T ccal_rodrigues$' <<< "$defined"; then
   echo "check-no-heap: $lib defines no ccal_rodrigues (wrong nm or archive?)" >&2
   exit 1
 fi
-bad=$("$nm" -u "$lib" | awk '{print $NF}' |
+undefined=$("$nm" -u "$lib")
+bad=$(awk '{print $NF}' <<< "$undefined" |
       grep -xE '(malloc|calloc|realloc|free|alloca|sbrk|_sbrk|_malloc_r|_free_r|_calloc_r|_realloc_r|__builtin_alloca)' || true)
 if [ -n "$bad" ]; then
   echo "check-no-heap: $lib references: $bad" >&2

@@ -4,6 +4,7 @@
 
 #include "ccal/camera.h"
 #include "ccal_internal.h"
+#include "ccal_camera_internal.h"
 
 static int cam_ok_(const ccal_camera *c)
 {
@@ -14,60 +15,43 @@ static int cam_ok_(const ccal_camera *c)
 
 ccal_status ccal_camera_prepare(ccal_camera_prep *prep, const ccal_camera *cam)
 {
+    return ccal_camera_prepare_(prep, cam, 1);
+}
+
+ccal_status ccal_camera_prepare_(ccal_camera_prep *prep, const ccal_camera *cam, int with_dR)
+{
     CCAL_CHECK_(prep != NULL && cam_ok_(cam));
-    CCAL_TRY_(ccal_rodrigues(prep->R, prep->dR_dr, cam->r));
+    CCAL_TRY_(ccal_rodrigues(prep->R, with_dR ? prep->dR_dr : NULL, cam->r));
     prep->cam = *cam;
     return CCAL_OK;
 }
 
 ccal_status ccal_camera_project_prepared(const ccal_camera_prep *prep, const ccal_real X[3],
-                                         ccal_real uv[2], ccal_real J_intr[8],
-                                         ccal_real J_pose[12], ccal_real J_point[6])
+                                         ccal_real uv[2], ccal_real J_intr[8], ccal_real J_pose[12],
+                                         ccal_real J_point[6])
 {
-    const ccal_camera *c;
-    ccal_real xc[3], iz, xn, yn, fz, fpz, du_dx[3], dv_dx[3];
+    ccal_real J0[10], J1[10];
     int k;
     CCAL_CHECK_(prep != NULL && X != NULL && uv != NULL && ccal_finite_n_(X, 3));
-    c = &prep->cam;
-    ccal_m3_apply_(xc, prep->R, X);
-    xc[0] += c->t[0];
-    xc[1] += c->t[1];
-    xc[2] += c->t[2];
-    if (!(xc[2] > CCAL_R(0))) {
-        return CCAL_E_BEHIND;
-    }
-    iz = CCAL_R(1) / xc[2];
-    xn = xc[0] * iz;
-    yn = xc[1] * iz;
-    uv[0] = c->cu + c->f * xn;
-    uv[1] = c->cv + c->f * c->p * yn;
+    CCAL_TRY_(ccal_camera_jac_(prep, X, uv, J0, J1, 0));
     if (J_intr != NULL) {
-        J_intr[0] = CCAL_R(1); J_intr[1] = CCAL_R(0); J_intr[2] = xn; J_intr[3] = CCAL_R(0);
-        J_intr[4] = CCAL_R(0); J_intr[5] = CCAL_R(1); J_intr[6] = c->p * yn; J_intr[7] = c->f * yn;
+        for (k = 0; k < 4; k++) {
+            J_intr[k] = J0[k];
+            J_intr[4 + k] = J1[k];
+        }
     }
-    if (J_pose == NULL && J_point == NULL) {
-        return CCAL_OK;
-    }
-    /* d[u v]/d x_cam */
-    fz = c->f * iz;
-    fpz = fz * c->p;
-    du_dx[0] = fz; du_dx[1] = CCAL_R(0); du_dx[2] = -fz * xn;
-    dv_dx[0] = CCAL_R(0); dv_dx[1] = fpz; dv_dx[2] = -fpz * yn;
     if (J_pose != NULL) {
-        for (k = 0; k < 3; k++) {
-            ccal_real d[3]; /* d x_cam / d r_k = (dR/dr_k) X */
-            ccal_m3_apply_(d, prep->dR_dr + 9 * k, X);
-            J_pose[k] = du_dx[0] * d[0] + du_dx[2] * d[2];
-            J_pose[6 + k] = dv_dx[1] * d[1] + dv_dx[2] * d[2];
-            J_pose[3 + k] = du_dx[k]; /* d x_cam / d t = I */
-            J_pose[9 + k] = dv_dx[k];
+        for (k = 0; k < 6; k++) {
+            J_pose[k] = J0[4 + k];
+            J_pose[6 + k] = J1[4 + k];
         }
     }
     if (J_point != NULL) {
-        const ccal_real *R = prep->R; /* d x_cam / d X = R */
+        /* d x_cam / d X = R: the translation columns times R */
+        const ccal_real *R = prep->R;
         for (k = 0; k < 3; k++) {
-            J_point[k] = du_dx[0] * R[k] + du_dx[2] * R[6 + k];
-            J_point[3 + k] = dv_dx[1] * R[3 + k] + dv_dx[2] * R[6 + k];
+            J_point[k] = J0[7] * R[k] + J0[9] * R[6 + k];
+            J_point[3 + k] = J1[8] * R[3 + k] + J1[9] * R[6 + k];
         }
     }
     return CCAL_OK;

@@ -12,10 +12,13 @@ int ccal_mask_indices_(int idx[10], unsigned mask);
 /* Adds one observation to N (nf,nf; upper triangle), g (nf) and the costs:
  * e = project(X) - uv (uv NULL: e = 0, only N is meaningful), weighted by
  * W = [w0 w1; w1 w2] (w NULL: identity). *cost += e^T W e, *ssq += e^T e.
- * N and g may be NULL (cost only). CCAL_E_BEHIND for z <= 0. */
+ * N and g are both NULL (cost only) or both given; the upper triangle of
+ * N is filled. local_rot: see ccal_camera_jac_ (prep
+ * then needs no dR_dr). CCAL_E_BEHIND for z <= 0. */
 ccal_status ccal_refine_accum_(ccal_real *N, ccal_real *g, ccal_real *cost, ccal_real *ssq,
                                const ccal_camera_prep *prep, const ccal_real X[3],
-                               const ccal_real *uv, const ccal_real *w, const int *idx, int nf);
+                               const ccal_real *uv, const ccal_real *w, const int *idx, int nf,
+                               int local_rot);
 
 /* Parameter vector [cu cv f p r t] of a camera and back. */
 void ccal_cam_get_(ccal_real x[10], const ccal_camera *c);

@@ -274,20 +274,38 @@ ccal_status ccal_rodrigues(ccal_real R[9], ccal_real dR_dr[27], const ccal_real 
         d = (t * s - CCAL_R(2) * (CCAL_R(1) - co)) / (t2 * t2);
     }
     skew_(K, r);
-    ccal_m3_mul_(K2, K, K);
+    /* [r]x^2 = r r^T - |r|^2 I */
+    for (i = 0; i < 3; i++) {
+        for (k = 0; k < 3; k++) {
+            K2[3 * i + k] = r[i] * r[k] - ((i == k) ? t2 : CCAL_R(0));
+        }
+    }
     for (i = 0; i < 9; i++) {
         R[i] = a * K[i] + b * K2[i] + ((i % 4 == 0) ? CCAL_R(1) : CCAL_R(0));
     }
     if (dR_dr != NULL) {
+        /* [e_k]x [r]x + [r]x [e_k]x = e_k r^T + r e_k^T - 2 r_k I */
         for (k = 0; k < 3; k++) {
-            ccal_real e[3] = {CCAL_R(0), CCAL_R(0), CCAL_R(0)}, E[9], EK[9], KE[9];
             ccal_real *D = dR_dr + 9 * k;
-            e[k] = CCAL_R(1);
-            skew_(E, e);
-            ccal_m3_mul_(EK, E, K);
-            ccal_m3_mul_(KE, K, E);
-            for (i = 0; i < 9; i++) {
-                D[i] = c * r[k] * K[i] + a * E[i] + d * r[k] * K2[i] + b * (EK[i] + KE[i]);
+            ccal_real crk = c * r[k], drk = d * r[k];
+            int j;
+            for (i = 0; i < 3; i++) {
+                for (j = 0; j < 3; j++) {
+                    ccal_real sym = ((i == k) ? r[j] : CCAL_R(0)) + ((j == k) ? r[i] : CCAL_R(0)) -
+                                    ((i == j) ? CCAL_R(2) * r[k] : CCAL_R(0));
+                    D[3 * i + j] = crk * K[3 * i + j] + drk * K2[3 * i + j] + b * sym;
+                }
+            }
+            /* + a [e_k]x */
+            if (k == 0) {
+                D[5] -= a;
+                D[7] += a;
+            } else if (k == 1) {
+                D[2] += a;
+                D[6] -= a;
+            } else {
+                D[1] -= a;
+                D[3] += a;
             }
         }
     }

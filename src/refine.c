@@ -6,6 +6,7 @@
 #include "ccal_internal.h"
 #include "ccal_linalg.h"
 #include "ccal_refine_internal.h"
+#include "ccal_camera_internal.h"
 
 #define NP_ CCAL_REFINE_NPARAM
 
@@ -37,14 +38,197 @@ void ccal_cam_set_(ccal_camera *c, const ccal_real x[10])
     c->t[0] = x[7]; c->t[1] = x[8]; c->t[2] = x[9];
 }
 
+/* N += A0^T A0 + A1^T A1 (upper triangle), g += A0^T e0 + A1^T e1 for 6
+ * parameters, written out so that no loop overhead remains. */
+static void accum6_(ccal_real *N, ccal_real *g, const ccal_real *A0, const ccal_real *A1,
+                    ccal_real e0, ccal_real e1)
+{
+    const ccal_real a0 = A0[0], b0 = A1[0];
+    const ccal_real a1 = A0[1], b1 = A1[1];
+    const ccal_real a2 = A0[2], b2 = A1[2];
+    const ccal_real a3 = A0[3], b3 = A1[3];
+    const ccal_real a4 = A0[4], b4 = A1[4];
+    const ccal_real a5 = A0[5], b5 = A1[5];
+    N[0] += a0 * a0 + b0 * b0;
+    N[1] += a0 * a1 + b0 * b1;
+    N[2] += a0 * a2 + b0 * b2;
+    N[3] += a0 * a3 + b0 * b3;
+    N[4] += a0 * a4 + b0 * b4;
+    N[5] += a0 * a5 + b0 * b5;
+    N[7] += a1 * a1 + b1 * b1;
+    N[8] += a1 * a2 + b1 * b2;
+    N[9] += a1 * a3 + b1 * b3;
+    N[10] += a1 * a4 + b1 * b4;
+    N[11] += a1 * a5 + b1 * b5;
+    N[14] += a2 * a2 + b2 * b2;
+    N[15] += a2 * a3 + b2 * b3;
+    N[16] += a2 * a4 + b2 * b4;
+    N[17] += a2 * a5 + b2 * b5;
+    N[21] += a3 * a3 + b3 * b3;
+    N[22] += a3 * a4 + b3 * b4;
+    N[23] += a3 * a5 + b3 * b5;
+    N[28] += a4 * a4 + b4 * b4;
+    N[29] += a4 * a5 + b4 * b5;
+    N[35] += a5 * a5 + b5 * b5;
+    g[0] += a0 * e0 + b0 * e1;
+    g[1] += a1 * e0 + b1 * e1;
+    g[2] += a2 * e0 + b2 * e1;
+    g[3] += a3 * e0 + b3 * e1;
+    g[4] += a4 * e0 + b4 * e1;
+    g[5] += a5 * e0 + b5 * e1;
+}
+
+/* N += A0^T A0 + A1^T A1 (upper triangle), g += A0^T e0 + A1^T e1 for 7
+ * parameters, written out so that no loop overhead remains. */
+static void accum7_(ccal_real *N, ccal_real *g, const ccal_real *A0, const ccal_real *A1,
+                    ccal_real e0, ccal_real e1)
+{
+    const ccal_real a0 = A0[0], b0 = A1[0];
+    const ccal_real a1 = A0[1], b1 = A1[1];
+    const ccal_real a2 = A0[2], b2 = A1[2];
+    const ccal_real a3 = A0[3], b3 = A1[3];
+    const ccal_real a4 = A0[4], b4 = A1[4];
+    const ccal_real a5 = A0[5], b5 = A1[5];
+    const ccal_real a6 = A0[6], b6 = A1[6];
+    N[0] += a0 * a0 + b0 * b0;
+    N[1] += a0 * a1 + b0 * b1;
+    N[2] += a0 * a2 + b0 * b2;
+    N[3] += a0 * a3 + b0 * b3;
+    N[4] += a0 * a4 + b0 * b4;
+    N[5] += a0 * a5 + b0 * b5;
+    N[6] += a0 * a6 + b0 * b6;
+    N[8] += a1 * a1 + b1 * b1;
+    N[9] += a1 * a2 + b1 * b2;
+    N[10] += a1 * a3 + b1 * b3;
+    N[11] += a1 * a4 + b1 * b4;
+    N[12] += a1 * a5 + b1 * b5;
+    N[13] += a1 * a6 + b1 * b6;
+    N[16] += a2 * a2 + b2 * b2;
+    N[17] += a2 * a3 + b2 * b3;
+    N[18] += a2 * a4 + b2 * b4;
+    N[19] += a2 * a5 + b2 * b5;
+    N[20] += a2 * a6 + b2 * b6;
+    N[24] += a3 * a3 + b3 * b3;
+    N[25] += a3 * a4 + b3 * b4;
+    N[26] += a3 * a5 + b3 * b5;
+    N[27] += a3 * a6 + b3 * b6;
+    N[32] += a4 * a4 + b4 * b4;
+    N[33] += a4 * a5 + b4 * b5;
+    N[34] += a4 * a6 + b4 * b6;
+    N[40] += a5 * a5 + b5 * b5;
+    N[41] += a5 * a6 + b5 * b6;
+    N[48] += a6 * a6 + b6 * b6;
+    g[0] += a0 * e0 + b0 * e1;
+    g[1] += a1 * e0 + b1 * e1;
+    g[2] += a2 * e0 + b2 * e1;
+    g[3] += a3 * e0 + b3 * e1;
+    g[4] += a4 * e0 + b4 * e1;
+    g[5] += a5 * e0 + b5 * e1;
+    g[6] += a6 * e0 + b6 * e1;
+}
+
+/* N += A0^T A0 + A1^T A1 (upper triangle), g += A0^T e0 + A1^T e1 for 10
+ * parameters, written out so that no loop overhead remains. */
+static void accum10_(ccal_real *N, ccal_real *g, const ccal_real *A0, const ccal_real *A1,
+                     ccal_real e0, ccal_real e1)
+{
+    const ccal_real a0 = A0[0], b0 = A1[0];
+    const ccal_real a1 = A0[1], b1 = A1[1];
+    const ccal_real a2 = A0[2], b2 = A1[2];
+    const ccal_real a3 = A0[3], b3 = A1[3];
+    const ccal_real a4 = A0[4], b4 = A1[4];
+    const ccal_real a5 = A0[5], b5 = A1[5];
+    const ccal_real a6 = A0[6], b6 = A1[6];
+    const ccal_real a7 = A0[7], b7 = A1[7];
+    const ccal_real a8 = A0[8], b8 = A1[8];
+    const ccal_real a9 = A0[9], b9 = A1[9];
+    N[0] += a0 * a0 + b0 * b0;
+    N[1] += a0 * a1 + b0 * b1;
+    N[2] += a0 * a2 + b0 * b2;
+    N[3] += a0 * a3 + b0 * b3;
+    N[4] += a0 * a4 + b0 * b4;
+    N[5] += a0 * a5 + b0 * b5;
+    N[6] += a0 * a6 + b0 * b6;
+    N[7] += a0 * a7 + b0 * b7;
+    N[8] += a0 * a8 + b0 * b8;
+    N[9] += a0 * a9 + b0 * b9;
+    N[11] += a1 * a1 + b1 * b1;
+    N[12] += a1 * a2 + b1 * b2;
+    N[13] += a1 * a3 + b1 * b3;
+    N[14] += a1 * a4 + b1 * b4;
+    N[15] += a1 * a5 + b1 * b5;
+    N[16] += a1 * a6 + b1 * b6;
+    N[17] += a1 * a7 + b1 * b7;
+    N[18] += a1 * a8 + b1 * b8;
+    N[19] += a1 * a9 + b1 * b9;
+    N[22] += a2 * a2 + b2 * b2;
+    N[23] += a2 * a3 + b2 * b3;
+    N[24] += a2 * a4 + b2 * b4;
+    N[25] += a2 * a5 + b2 * b5;
+    N[26] += a2 * a6 + b2 * b6;
+    N[27] += a2 * a7 + b2 * b7;
+    N[28] += a2 * a8 + b2 * b8;
+    N[29] += a2 * a9 + b2 * b9;
+    N[33] += a3 * a3 + b3 * b3;
+    N[34] += a3 * a4 + b3 * b4;
+    N[35] += a3 * a5 + b3 * b5;
+    N[36] += a3 * a6 + b3 * b6;
+    N[37] += a3 * a7 + b3 * b7;
+    N[38] += a3 * a8 + b3 * b8;
+    N[39] += a3 * a9 + b3 * b9;
+    N[44] += a4 * a4 + b4 * b4;
+    N[45] += a4 * a5 + b4 * b5;
+    N[46] += a4 * a6 + b4 * b6;
+    N[47] += a4 * a7 + b4 * b7;
+    N[48] += a4 * a8 + b4 * b8;
+    N[49] += a4 * a9 + b4 * b9;
+    N[55] += a5 * a5 + b5 * b5;
+    N[56] += a5 * a6 + b5 * b6;
+    N[57] += a5 * a7 + b5 * b7;
+    N[58] += a5 * a8 + b5 * b8;
+    N[59] += a5 * a9 + b5 * b9;
+    N[66] += a6 * a6 + b6 * b6;
+    N[67] += a6 * a7 + b6 * b7;
+    N[68] += a6 * a8 + b6 * b8;
+    N[69] += a6 * a9 + b6 * b9;
+    N[77] += a7 * a7 + b7 * b7;
+    N[78] += a7 * a8 + b7 * b8;
+    N[79] += a7 * a9 + b7 * b9;
+    N[88] += a8 * a8 + b8 * b8;
+    N[89] += a8 * a9 + b8 * b9;
+    N[99] += a9 * a9 + b9 * b9;
+    g[0] += a0 * e0 + b0 * e1;
+    g[1] += a1 * e0 + b1 * e1;
+    g[2] += a2 * e0 + b2 * e1;
+    g[3] += a3 * e0 + b3 * e1;
+    g[4] += a4 * e0 + b4 * e1;
+    g[5] += a5 * e0 + b5 * e1;
+    g[6] += a6 * e0 + b6 * e1;
+    g[7] += a7 * e0 + b7 * e1;
+    g[8] += a8 * e0 + b8 * e1;
+    g[9] += a9 * e0 + b9 * e1;
+}
+
+/* N += J^T J (upper triangle), g += J^T e for n_ free parameters with the
+ * Jacobian rows A0 (u) and A1 (v) */
+#define ACCUM_(n_, A0, A1)                                                                         \
+    for (k = 0; k < (n_); k++) {                                                                   \
+        const ccal_real a0 = (A0)[k], a1 = (A1)[k];                                                \
+        ccal_real *Nk = N + (n_) * k;                                                              \
+        for (l = k; l < (n_); l++) {                                                               \
+            Nk[l] += a0 * (A0)[l] + a1 * (A1)[l];                                                  \
+        }                                                                                          \
+        g[k] += a0 * e0 + a1 * e1;                                                                 \
+    }
+
 ccal_status ccal_refine_accum_(ccal_real *N, ccal_real *g, ccal_real *cost, ccal_real *ssq,
                                const ccal_camera_prep *prep, const ccal_real X[3],
-                               const ccal_real *uv, const ccal_real *w, const int *idx, int nf)
+                               const ccal_real *uv, const ccal_real *w, const int *idx, int nf,
+                               int local_rot)
 {
-    ccal_real p[2], Ji[8], Jp[12], J0[NP_], J1[NP_], e0 = CCAL_R(0), e1 = CCAL_R(0);
-    ccal_real a = CCAL_R(1), b = CCAL_R(0), c = CCAL_R(1), we0, we1;
+    ccal_real p[2], F0[NP_], F1[NP_], J0[NP_], J1[NP_], e0 = CCAL_R(0), e1 = CCAL_R(0);
     int k, l;
-    ccal_status s = ccal_camera_project_prepared(prep, X, p, N ? Ji : NULL, N ? Jp : NULL, NULL);
+    ccal_status s = ccal_camera_jac_(prep, X, p, N ? F0 : NULL, N ? F1 : NULL, local_rot);
     if (s != CCAL_OK) {
         return s;
     }
@@ -52,53 +236,144 @@ ccal_status ccal_refine_accum_(ccal_real *N, ccal_real *g, ccal_real *cost, ccal
         e0 = p[0] - uv[0];
         e1 = p[1] - uv[1];
     }
-    if (w != NULL) {
-        a = w[0];
-        b = w[1];
-        c = w[2];
-    }
-    we0 = a * e0 + b * e1; /* W e */
-    we1 = b * e0 + c * e1;
-    *cost += e0 * we0 + e1 * we1;
     *ssq += e0 * e0 + e1 * e1;
-    if (N == NULL) {
-        return CCAL_OK;
-    }
-    for (k = 0; k < nf; k++) {
-        int q = idx[k];
-        J0[k] = (q < 4) ? Ji[q] : Jp[q - 4];
-        J1[k] = (q < 4) ? Ji[4 + q] : Jp[6 + q - 4];
-    }
-    for (k = 0; k < nf; k++) {
-        /* row k of J^T W = (a J0 + b J1, b J0 + c J1)_k */
-        ccal_real r0 = a * J0[k] + b * J1[k], r1 = b * J0[k] + c * J1[k];
-        ccal_real *Nk = N + nf * k;
-        for (l = k; l < nf; l++) {
-            Nk[l] += r0 * J0[l] + r1 * J1[l];
+    if (w == NULL) {
+        *cost += e0 * e0 + e1 * e1;
+        if (N == NULL) {
+            return CCAL_OK;
         }
-        if (g != NULL) {
+        /* the common sizes with a constant bound, so the compiler unrolls;
+         * contiguous free parameters need no gather */
+        if (nf == 6 && idx[0] == 4) { /* pose */
+            accum6_(N, g, F0 + 4, F1 + 4, e0, e1);
+        } else if (nf == 10) { /* all ten */
+            accum10_(N, g, F0, F1, e0, e1);
+        } else {
+            for (k = 0; k < nf; k++) {
+                J0[k] = F0[idx[k]];
+                J1[k] = F1[idx[k]];
+            }
+            if (nf == 7) {
+                accum7_(N, g, J0, J1, e0, e1);
+            } else {
+                ACCUM_(nf, J0, J1);
+            }
+        }
+    } else {
+        /* W = [a b; b c]: J^T W J and J^T W e */
+        const ccal_real a = w[0], b = w[1], c = w[2];
+        const ccal_real we0 = a * e0 + b * e1, we1 = b * e0 + c * e1;
+        *cost += e0 * we0 + e1 * we1;
+        if (N == NULL) {
+            return CCAL_OK;
+        }
+        for (k = 0; k < nf; k++) {
+            J0[k] = F0[idx[k]];
+            J1[k] = F1[idx[k]];
+        }
+        for (k = 0; k < nf; k++) {
+            const ccal_real r0 = a * J0[k] + b * J1[k], r1 = b * J0[k] + c * J1[k];
+            ccal_real *Nk = N + nf * k;
+            for (l = k; l < nf; l++) {
+                Nk[l] += r0 * J0[l] + r1 * J1[l];
+            }
             g[k] += J0[k] * we0 + J1[k] * we1;
         }
     }
     return CCAL_OK;
 }
 
-/* Cost (and, with N, normal equations) of the camera over all points. */
+/* The pose-only, unweighted, local-rotation case fused (the hot path of
+ * re-localising a calibrated camera): projection, the 2x6 Jacobian with its
+ * known zeros (u does not depend on t_y, v not on t_x), and the upper
+ * triangle of J^T J and J^T e, with no intermediate arrays. */
+static ccal_status accum_pose_(ccal_real *N, ccal_real *g, ccal_real *cost,
+                               const ccal_camera_prep *prep, const ccal_real X[3],
+                               const ccal_real uv[2])
+{
+    const ccal_camera *c = &prep->cam;
+    const ccal_real *R = prep->R;
+    const ccal_real y0 = R[0] * X[0] + R[1] * X[1] + R[2] * X[2];
+    const ccal_real y1 = R[3] * X[0] + R[4] * X[1] + R[5] * X[2];
+    const ccal_real y2 = R[6] * X[0] + R[7] * X[1] + R[8] * X[2];
+    const ccal_real z = y2 + c->t[2];
+    ccal_real iz, xn, yn, e0, e1, fz, fpz, a0, a1, a2, a3, a5, b0, b1, b2, b4, b5;
+    if (!(z > CCAL_R(0))) {
+        return CCAL_E_BEHIND;
+    }
+    iz = CCAL_R(1) / z;
+    xn = (y0 + c->t[0]) * iz;
+    yn = (y1 + c->t[1]) * iz;
+    e0 = c->cu + c->f * xn - uv[0];
+    e1 = c->cv + c->f * c->p * yn - uv[1];
+    *cost += e0 * e0 + e1 * e1;
+    fz = c->f * iz;
+    fpz = fz * c->p;
+    /* u row [a0 a1 a2 a3 0 a5], v row [b0 b1 b2 0 b4 b5] (ccal_camera_jac_) */
+    a0 = -fz * xn * y1;
+    a1 = fz * (y2 + xn * y0);
+    a2 = -fz * y1;
+    a3 = fz;
+    a5 = -fz * xn;
+    b0 = -fpz * (y2 + yn * y1);
+    b1 = fpz * yn * y0;
+    b2 = fpz * y0;
+    b4 = fpz;
+    b5 = -fpz * yn;
+    N[0] += a0 * a0 + b0 * b0;
+    N[1] += a0 * a1 + b0 * b1;
+    N[2] += a0 * a2 + b0 * b2;
+    N[3] += a0 * a3;
+    N[4] += b0 * b4;
+    N[5] += a0 * a5 + b0 * b5;
+    N[7] += a1 * a1 + b1 * b1;
+    N[8] += a1 * a2 + b1 * b2;
+    N[9] += a1 * a3;
+    N[10] += b1 * b4;
+    N[11] += a1 * a5 + b1 * b5;
+    N[14] += a2 * a2 + b2 * b2;
+    N[15] += a2 * a3;
+    N[16] += b2 * b4;
+    N[17] += a2 * a5 + b2 * b5;
+    N[21] += a3 * a3;
+    N[23] += a3 * a5;
+    N[28] += b4 * b4;
+    N[29] += b4 * b5;
+    N[35] += a5 * a5 + b5 * b5;
+    g[0] += a0 * e0 + b0 * e1;
+    g[1] += a1 * e0 + b1 * e1;
+    g[2] += a2 * e0 + b2 * e1;
+    g[3] += a3 * e0;
+    g[4] += b4 * e1;
+    g[5] += a5 * e0 + b5 * e1;
+    return CCAL_OK;
+}
+
+/* Cost (and, with N, normal equations) of the camera over all points;
+ * local_rot: rotation columns for a left perturbation (see ccal_camera_jac_). */
 static ccal_status eval_(ccal_real *N, ccal_real *g, ccal_real *cost, ccal_real *ssq,
                          ccal_camera_prep *prep, const ccal_camera *cam, const ccal_real *X,
-                         const ccal_real *uv, const ccal_real *w, int n, const int *idx, int nf)
+                         const ccal_real *uv, const ccal_real *w, int n, const int *idx, int nf,
+                         int local_rot)
 {
     int i;
-    CCAL_TRY_(ccal_camera_prepare(prep, cam));
+    CCAL_TRY_(ccal_camera_prepare_(prep, cam, N != NULL && !local_rot));
     *cost = CCAL_R(0);
     *ssq = CCAL_R(0);
     if (N != NULL) {
         memset(N, 0, sizeof(ccal_real) * (size_t)(nf * nf));
         memset(g, 0, sizeof(ccal_real) * (size_t)nf);
     }
-    for (i = 0; i < n; i++) {
-        CCAL_TRY_(ccal_refine_accum_(N, g, cost, ssq, prep, X + 3 * i, uv + 2 * i,
-                                     w ? w + 3 * i : NULL, idx, nf));
+    if (N != NULL && local_rot && w == NULL && nf == 6 && idx[0] == 4) {
+        for (i = 0; i < n; i++) {
+            CCAL_TRY_(accum_pose_(N, g, cost, prep, X + 3 * i, uv + 2 * i));
+        }
+        *ssq = *cost; /* unweighted */
+    } else {
+        for (i = 0; i < n; i++) {
+            CCAL_TRY_(ccal_refine_accum_(N, g, cost, ssq, prep, X + 3 * i, uv + 2 * i,
+                                         w ? w + 3 * i : NULL, idx, nf, local_rot));
+        }
     }
     if (!isfinite(*cost)) {
         return CCAL_E_DIVERGED;
@@ -120,16 +395,50 @@ static void symmetrise_(ccal_real *N, int nf)
  * of D^-1/2 N D^-1/2 (unit diagonal). */
 static int rank_(const ccal_real *N, ccal_real *A, int *piv, int nf)
 {
+    ccal_real d[NP_];
     int k, l, r = 0;
     for (k = 0; k < nf; k++) {
         if (!(N[nf * k + k] > CCAL_R(0))) {
             return 0; /* a parameter the data do not touch */
         }
+        d[k] = CCAL_R(1) / ccal_sqrt_(N[nf * k + k]);
     }
     for (k = 0; k < nf; k++) {
         for (l = 0; l < nf; l++) {
-            A[nf * k + l] = N[nf * k + l] /
-                            (ccal_sqrt_(N[nf * k + k]) * ccal_sqrt_(N[nf * l + l]));
+            A[nf * k + l] = N[nf * k + l] * d[k] * d[l];
+        }
+    }
+    /* full rank when the unpivoted Cholesky's pivots all clear the rank
+     * tolerance; otherwise the pivoted LDL^T counts the rank */
+    {
+        int i, j, ok = 1;
+        ccal_real tol = ccal_rank_tol_(nf);
+        for (j = 0; j < nf && ok; j++) {
+            ccal_real s = A[nf * j + j];
+            for (k = 0; k < j; k++) {
+                s -= A[nf * j + k] * A[nf * j + k];
+            }
+            if (!(s > tol)) {
+                ok = 0;
+                break;
+            }
+            s = ccal_sqrt_(s);
+            A[nf * j + j] = s;
+            for (i = j + 1; i < nf; i++) {
+                ccal_real t = A[nf * i + j];
+                for (k = 0; k < j; k++) {
+                    t -= A[nf * i + k] * A[nf * j + k];
+                }
+                A[nf * i + j] = t / s;
+            }
+        }
+        if (ok) {
+            return nf;
+        }
+    }
+    for (k = 0; k < nf; k++) {
+        for (l = 0; l < nf; l++) {
+            A[nf * k + l] = N[nf * k + l] * d[k] * d[l];
         }
     }
     (void)ccal_ldlt_(A, nf, piv, &r);
@@ -197,13 +506,98 @@ static ccal_status finish_(ccal_refine_result *res, ccal_status s)
     return s;
 }
 
+/* The trial camera x + dx; with local_rot the rotation block of dx is a
+ * left perturbation: R <- exp([d]x) R. */
+static ccal_status step_(ccal_refine_ws *ws, const ccal_camera *cam, int nf, const int *idx,
+                         int local_rot)
+{
+    ccal_camera *trial = &ws->trial;
+    const ccal_real *dx = ws->dx;
+    ccal_real *x = ws->xc;
+    int k;
+    ccal_cam_get_(x, cam);
+    for (k = 0; k < nf; k++) {
+        if (!(local_rot && idx[k] >= 4 && idx[k] <= 6)) {
+            x[idx[k]] += dx[k];
+        }
+    }
+    ccal_cam_set_(trial, x);
+    if (local_rot) {
+        ccal_real d[3], *E = ws->A, *Rn = ws->A + 9; /* A is free here */
+        for (k = 0; k < nf; k++) {
+            if (idx[k] >= 4 && idx[k] <= 6) {
+                d[idx[k] - 4] = dx[k];
+            }
+        }
+        CCAL_TRY_(ccal_rodrigues(E, NULL, d));
+        ccal_m3_mul_(Rn, E, ws->R);
+        CCAL_TRY_(ccal_rodrigues_inv(trial->r, Rn));
+    }
+    return CCAL_OK;
+}
+
+/* Solves (N + lambda diag N) dx = -g with Jacobi scaling D = diag(N)^-1/2
+ * (so that parameters of any units -- px, rad, mm -- meet the pivot test on
+ * equal terms): (D N D + lambda I) y = -D g, dx = D y, by an in-place
+ * Cholesky of the nf <= 10 system. Returns 0 when a pivot is not positive. */
+static int solve_damped_(ccal_refine_ws *ws, int nf, ccal_real lambda)
+{
+    ccal_real *A = ws->A, *d = ws->xt, *y = ws->dx;
+    int i, j, k;
+    for (k = 0; k < nf; k++) {
+        d[k] = CCAL_R(1) / ccal_sqrt_(ws->N[nf * k + k]);
+    }
+    for (i = 0; i < nf; i++) {
+        for (j = 0; j <= i; j++) {
+            A[nf * i + j] = ws->N[nf * j + i] * d[i] * d[j]; /* upper triangle of N */
+        }
+        A[nf * i + i] = CCAL_R(1) + lambda;
+        y[i] = -ws->g[i] * d[i];
+    }
+    for (j = 0; j < nf; j++) { /* A = L L^T, L in the lower triangle */
+        ccal_real s = A[nf * j + j];
+        for (k = 0; k < j; k++) {
+            s -= A[nf * j + k] * A[nf * j + k];
+        }
+        if (!(s > CCAL_EPS_ * (CCAL_R(1) + lambda))) {
+            return 0;
+        }
+        s = ccal_sqrt_(s);
+        A[nf * j + j] = s;
+        for (i = j + 1; i < nf; i++) {
+            ccal_real t = A[nf * i + j];
+            for (k = 0; k < j; k++) {
+                t -= A[nf * i + k] * A[nf * j + k];
+            }
+            A[nf * i + j] = t / s;
+        }
+    }
+    for (i = 0; i < nf; i++) { /* L z = y */
+        ccal_real s = y[i];
+        for (k = 0; k < i; k++) {
+            s -= A[nf * i + k] * y[k];
+        }
+        y[i] = s / A[nf * i + i];
+    }
+    for (i = nf - 1; i >= 0; i--) { /* L^T y = z */
+        ccal_real s = y[i];
+        for (k = i + 1; k < nf; k++) {
+            s -= A[nf * k + i] * y[k];
+        }
+        y[i] = s / A[nf * i + i];
+    }
+    for (k = 0; k < nf; k++) {
+        y[k] *= d[k];
+    }
+    return 1;
+}
+
 ccal_status ccal_refine(ccal_camera *cam, ccal_refine_result *res, ccal_refine_ws *ws,
                         const ccal_real *X, const ccal_real *uv, const ccal_real *w, int n,
                         unsigned free_mask, const ccal_refine_cfg *cfg, ccal_real *resid)
 {
-    int idx[NP_], nf, k, it, max_iter, rank;
-    ccal_real x[NP_], *xt = ws != NULL ? ws->xt : NULL, cost, ssq, ct, st, lambda, ftol, xtol;
-    ccal_real floor_cost, uvmax = CCAL_R(0);
+    int idx[NP_], nf, k, it, max_iter, rank, local_rot;
+    ccal_real cost, ssq, ct, st, lambda, ftol, xtol, floor_cost, uvmax = CCAL_R(0);
     ccal_status s;
     CCAL_CHECK_(cam != NULL && res != NULL && ws != NULL && X != NULL && uv != NULL && n >= 1);
     CCAL_CHECK_(ccal_finite_n_(X, (size_t)n * 3u) && ccal_finite_n_(uv, (size_t)n * 2u));
@@ -215,6 +609,9 @@ ccal_status ccal_refine(ccal_camera *cam, ccal_refine_result *res, ccal_refine_w
                                 isfinite(cfg->lambda0) && cfg->lambda0 >= CCAL_R(0)));
     memset(res, 0, sizeof *res);
     res->nfree = nf;
+    /* with the whole rotation free, iterate on a left perturbation of R:
+     * the same minimum, a cheaper Jacobian */
+    local_rot = (free_mask & CCAL_P_R) == CCAL_P_R;
     max_iter = (cfg != NULL && cfg->max_iter > 0) ? cfg->max_iter : 50;
 #if CCAL_REAL_IS_FLOAT
     ftol = CCAL_R(1e-6);
@@ -229,7 +626,7 @@ ccal_status ccal_refine(ccal_camera *cam, ccal_refine_result *res, ccal_refine_w
         xtol = cfg->xtol > CCAL_R(0) ? cfg->xtol : xtol;
         lambda = cfg->lambda0 > CCAL_R(0) ? cfg->lambda0 : lambda;
     }
-    s = eval_(ws->N, ws->g, &cost, &ssq, &ws->prep, cam, X, uv, w, n, idx, nf);
+    s = eval_(ws->N, ws->g, &cost, &ssq, &ws->prep, cam, X, uv, w, n, idx, nf, local_rot);
     if (s != CCAL_OK) {
         return finish_(res, s == CCAL_E_DIVERGED ? CCAL_E_INVALID : s);
     }
@@ -241,6 +638,7 @@ ccal_status ccal_refine(ccal_camera *cam, ccal_refine_result *res, ccal_refine_w
         res->rank = 2 * n;
         return finish_(res, CCAL_E_DEGENERATE);
     }
+    memcpy(ws->R, ws->prep.R, sizeof ws->R); /* the start's rotation */
     symmetrise_(ws->N, nf);
     rank = rank_(ws->N, ws->A, ws->piv, nf);
     res->rank = rank;
@@ -254,58 +652,55 @@ ccal_status ccal_refine(ccal_camera *cam, ccal_refine_result *res, ccal_refine_w
     }
     floor_cost = CCAL_R(8) * CCAL_EPS_ * (uvmax + CCAL_R(1));
     floor_cost = (ccal_real)(2 * n) * floor_cost * floor_cost;
-    ccal_cam_get_(x, cam);
     s = CCAL_E_NOT_CONVERGED;
     for (it = 0; it < max_iter; it++) {
-        int accepted = 0;
-        ccal_status se;
-        /* (N + lambda diag N) dx = -g, solved with Jacobi scaling
-         * D = diag(N)^-1/2 so that parameters of any units (px, rad, mm)
-         * meet the Cholesky's relative pivot test on equal terms */
-        for (k = 0; k < nf; k++) {
-            int l;
-            ccal_real dk = CCAL_R(1) / ccal_sqrt_(ws->N[nf * k + k]);
-            ws->xt[k] = dk; /* scratch: the scale */
-            for (l = 0; l < nf; l++) {
-                ws->A[nf * k + l] = ws->N[nf * k + l] * dk / ccal_sqrt_(ws->N[nf * l + l]);
-            }
-            ws->A[nf * k + k] += lambda;
-            ws->dx[k] = -ws->g[k] * dk;
+        int accepted = 0, solved;
+        ccal_real pred = CCAL_R(0);
+        if (cost <= floor_cost) {
+            s = CCAL_OK;
+            break;
         }
         res->iterations = it + 1;
-        if (ccal_chol_(ws->A, nf, NULL) == CCAL_OK && ccal_chol_solve_(ws->A, nf, ws->dx) == CCAL_OK) {
-            for (k = 0; k < nf; k++) {
-                ws->dx[k] *= ws->xt[k];
-            }
-            memcpy(xt, x, sizeof x);
-            for (k = 0; k < nf; k++) {
-                xt[idx[k]] += ws->dx[k];
-            }
-            ws->trial = *cam;
-            ccal_cam_set_(&ws->trial, xt);
-            se = eval_(NULL, NULL, &ct, &st, &ws->prep, &ws->trial, X, uv, w, n, idx, nf);
-            accepted = (se == CCAL_OK && ct < cost);
-        }
-        if (accepted) {
+        solved = solve_damped_(ws, nf, lambda);
+        if (solved) {
             int small = 1;
-            ccal_real decrease = cost - ct;
+            ccal_real *x = ws->xc;
+            ccal_cam_get_(x, cam);
             for (k = 0; k < nf; k++) {
-                ccal_real xa = ccal_fabs_(xt[idx[k]]);
+                /* the decrease the Gauss-Newton model predicts:
+                 * -(2 g.dx + dx^T N dx) */
+                int l, q = idx[k];
+                ccal_real Nd = CCAL_R(0);
+                ccal_real xa = (local_rot && q >= 4 && q <= 6) ? CCAL_R(1) : ccal_fabs_(x[q]);
+                for (l = 0; l < nf; l++) {
+                    Nd += ws->N[nf * k + l] * ws->dx[l];
+                }
+                pred -= ws->dx[k] * (CCAL_R(2) * ws->g[k] + Nd);
                 if (!(ccal_fabs_(ws->dx[k]) <= xtol * (xa + xtol))) {
                     small = 0;
                 }
             }
-            memcpy(x, xt, sizeof x);
-            *cam = ws->trial;
-            cost = ct;
-            lambda = (lambda > CCAL_R(1e-12)) ? lambda / CCAL_R(10) : lambda;
-            se = eval_(ws->N, ws->g, &cost, &ssq, &ws->prep, cam, X, uv, w, n, idx, nf);
-            if (se != CCAL_OK) {
-                s = CCAL_E_DIVERGED;
+            if (small || (lambda <= CCAL_R(1e-3) && pred <= ftol * cost)) {
+                s = CCAL_OK; /* the model promises no further progress */
                 break;
             }
+            if (step_(ws, cam, nf, idx, local_rot) == CCAL_OK) {
+                ccal_status se = eval_(ws->N2, ws->g2, &ct, &st, &ws->prep, &ws->trial, X, uv, w, n,
+                                       idx, nf, local_rot);
+                accepted = (se == CCAL_OK && ct < cost);
+            }
+        }
+        if (accepted) {
+            ccal_real decrease = cost - ct;
+            *cam = ws->trial;
+            memcpy(ws->R, ws->prep.R, sizeof ws->R); /* the trial's rotation */
+            memcpy(ws->N, ws->N2, sizeof(ccal_real) * (size_t)(nf * nf));
+            memcpy(ws->g, ws->g2, sizeof(ccal_real) * (size_t)nf);
             symmetrise_(ws->N, nf);
-            if (cost <= floor_cost || decrease <= ftol * (cost + decrease) || small) {
+            cost = ct;
+            ssq = st;
+            lambda = (lambda > CCAL_R(1e-12)) ? lambda / CCAL_R(10) : lambda;
+            if (cost <= floor_cost || decrease <= ftol * (cost + decrease)) {
                 s = CCAL_OK;
                 break;
             }
@@ -333,10 +728,10 @@ ccal_status ccal_refine(ccal_camera *cam, ccal_refine_result *res, ccal_refine_w
     res->rms_px = ccal_sqrt_(ssq / (ccal_real)(2 * n));
     if (resid != NULL) {
         int i;
-        if (ccal_camera_prepare(&ws->prep, cam) == CCAL_OK) {
+        if (ccal_camera_prepare_(&ws->prep, cam, 0) == CCAL_OK) {
             for (i = 0; i < n; i++) {
                 ccal_real p[2];
-                if (ccal_camera_project_prepared(&ws->prep, X + 3 * i, p, NULL, NULL, NULL) == CCAL_OK) {
+                if (ccal_camera_jac_(&ws->prep, X + 3 * i, p, NULL, NULL, 0) == CCAL_OK) {
                     resid[2 * i] = p[0] - uv[2 * i];
                     resid[2 * i + 1] = p[1] - uv[2 * i + 1];
                 }
@@ -359,7 +754,7 @@ ccal_status ccal_refine_covariance(ccal_real cov[CCAL_REFINE_NPARAM * CCAL_REFIN
     CCAL_CHECK_(weights_ok_(w, n) && (mode == CCAL_COV_GIVEN || mode == CCAL_COV_ESTIMATED));
     nf = ccal_mask_indices_(idx, free_mask);
     CCAL_CHECK_(nf > 0);
-    CCAL_TRY_(eval_(ws->N, ws->g, &cost, &ssq, &ws->prep, cam, X, uv, w, n, idx, nf));
+    CCAL_TRY_(eval_(ws->N, ws->g, &cost, &ssq, &ws->prep, cam, X, uv, w, n, idx, nf, 0));
     if (mode == CCAL_COV_ESTIMATED) {
         if (2 * n <= nf) {
             return CCAL_E_DEGENERATE;

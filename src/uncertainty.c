@@ -251,11 +251,12 @@ static ccal_status twoplane_inverse_(ccal_refine_ws *ws, const ccal_twoplane *s)
     CCAL_TRY_(ccal_camera_prepare(&ws->prep, &ws->trial));
     (void)ccal_mask_indices_(idx, CCAL_MASK_NOMURA10);
     memset(ws->N, 0, sizeof ws->N);
+    memset(ws->g, 0, sizeof ws->g);
     n = ccal_twoplane_count(s);
     for (l = 0; l < n; l++) {
         ccal_real X[3];
         CCAL_TRY_(ccal_twoplane_point(X, s, l));
-        CCAL_TRY_(ccal_refine_accum_(ws->N, NULL, &cost, &ssq, &ws->prep, X, NULL, NULL, idx, NP_));
+        CCAL_TRY_(ccal_refine_accum_(ws->N, ws->g, &cost, &ssq, &ws->prep, X, NULL, NULL, idx, NP_, 0));
     }
     return ccal_spd_inverse_(ws->C, ws->A, ws->N, NP_, NULL);
 }

@@ -54,14 +54,18 @@ typedef struct ccal_refine_result {
     ccal_real rms_px;    /* sqrt(unweighted sum of squared residuals / (2 n)) at the estimate */
 } ccal_refine_result;
 
-/* Caller-owned workspace (about 3.3 KB in double, 1.7 KB in float). */
+/* Caller-owned workspace (about 4.5 KB in double, 2.3 KB in float). */
 typedef struct ccal_refine_ws {
     ccal_real N[CCAL_REFINE_NPARAM * CCAL_REFINE_NPARAM];  /* J^T W J */
     ccal_real A[CCAL_REFINE_NPARAM * CCAL_REFINE_NPARAM];  /* damped copy / factor */
     ccal_real C[CCAL_REFINE_NPARAM * CCAL_REFINE_NPARAM];  /* inverse */
+    ccal_real N2[CCAL_REFINE_NPARAM * CCAL_REFINE_NPARAM]; /* J^T W J at the trial */
     ccal_real g[CCAL_REFINE_NPARAM];                       /* J^T W e */
+    ccal_real g2[CCAL_REFINE_NPARAM];
     ccal_real dx[CCAL_REFINE_NPARAM];
     ccal_real xt[CCAL_REFINE_NPARAM];
+    ccal_real R[9];          /* rotation of the current estimate */
+    ccal_real xc[CCAL_REFINE_NPARAM]; /* parameters of the current estimate */
     int piv[CCAL_REFINE_NPARAM];
     ccal_camera trial;       /* trial step */
     ccal_camera_prep prep;   /* the camera being evaluated */

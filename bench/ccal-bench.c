@@ -1,0 +1,224 @@
+/* ccal-bench: instructions and time per call of pose refinement and of the
+ * 10-parameter two-plane calibration on the benchmark data (bench/data).
+ * Host program (stdio, heap via the CSV reader). Run it under
+ * bench/run-callgrind.sh for instruction counts. */
+#define _POSIX_C_SOURCE 200809L
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "ccal/ccal.h"
+#include "csv.h"
+
+#define MAXN 256
+
+typedef struct problem {
+    int n;
+    ccal_real X[MAXN * 3], uv[MAXN * 2];
+    ccal_camera start, truth;
+    unsigned mask;
+} problem;
+
+static ccal_refine_ws WS;
+
+/* "# ... rvec=a,b,c tvec=d,e,f" from the file's comment lines */
+static int pose_from_comments(const char *path, double r[3], double t[3])
+{
+    FILE *f = fopen(path, "r");
+    char line[1024];
+    int got = 0;
+    if (f == NULL) {
+        return -1;
+    }
+    while (fgets(line, sizeof line, f) != NULL && line[0] == '#') {
+        char *pr = strstr(line, "rvec="), *pt = strstr(line, "tvec=");
+        if (pr != NULL && pt != NULL &&
+            sscanf(pr, "rvec=%lf,%lf,%lf", &r[0], &r[1], &r[2]) == 3 &&
+            sscanf(pt, "tvec=%lf,%lf,%lf", &t[0], &t[1], &t[2]) == 3) {
+            got = 1;
+            break;
+        }
+    }
+    fclose(f);
+    return got ? 0 : -1;
+}
+
+static int load(problem *p, const char *dir, const char *name, int calib)
+{
+    char path[1024];
+    csv_table t;
+    double r[3], tv[3];
+    int cx, cy, cz, cu, cv;
+    size_t k;
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    if (pose_from_comments(path, r, tv) != 0) {
+        fprintf(stderr, "%s: no 'rvec=... tvec=...' comment\n", path);
+        return -1;
+    }
+    if (csv_read(&t, path) != 0) {
+        return -1;
+    }
+    cx = csv_col(&t, "X");
+    cy = csv_col(&t, "Y");
+    cz = csv_col(&t, "Z");
+    cu = csv_col(&t, "u_noisy");
+    cv = csv_col(&t, "v_noisy");
+    if (cx < 0 || cy < 0 || cz < 0 || cu < 0 || cv < 0 || t.nrows > MAXN) {
+        csv_free(&t);
+        return -1;
+    }
+    p->n = (int)t.nrows;
+    for (k = 0; k < t.nrows; k++) {
+        double v[5];
+        if (csv_double(&t, k, cx, &v[0]) || csv_double(&t, k, cy, &v[1]) || csv_double(&t, k, cz, &v[2]) ||
+            csv_double(&t, k, cu, &v[3]) || csv_double(&t, k, cv, &v[4])) {
+            csv_free(&t);
+            return -1;
+        }
+        p->X[3 * k] = (ccal_real)v[0];
+        p->X[3 * k + 1] = (ccal_real)v[1];
+        p->X[3 * k + 2] = (ccal_real)v[2];
+        p->uv[2 * k] = (ccal_real)v[3];
+        p->uv[2 * k + 1] = (ccal_real)v[4];
+    }
+    csv_free(&t);
+    memset(&p->truth, 0, sizeof p->truth);
+    p->truth.cu = 320;
+    p->truth.cv = 240;
+    p->truth.f = 800;
+    p->truth.p = 1;
+    for (k = 0; k < 3; k++) {
+        p->truth.r[k] = (ccal_real)r[k];
+        p->truth.t[k] = (ccal_real)tv[k];
+    }
+    /* the reference runs' perturbation of the pose */
+    p->start = p->truth;
+    p->start.r[0] += (ccal_real)0.02;
+    p->start.r[1] -= (ccal_real)0.015;
+    p->start.r[2] += (ccal_real)0.01;
+    p->start.t[0] += (ccal_real)0.05;
+    p->start.t[1] -= (ccal_real)0.05;
+    p->start.t[2] += (ccal_real)0.2;
+    if (calib) {
+        p->start.f = 760; /* K_guess: fx = fy = 760, cx = 330, cy = 232 */
+        p->start.p = 1;
+        p->start.cu = 330;
+        p->start.cv = 232;
+        p->mask = CCAL_MASK_NOMURA10;
+    } else {
+        p->mask = CCAL_MASK_POSE;
+    }
+    return 0;
+}
+
+static ccal_status solve(const problem *p, ccal_camera *out, ccal_refine_result *res)
+{
+    *out = p->start;
+    return ccal_refine(out, res, &WS, p->X, p->uv, NULL, p->n, p->mask, NULL, NULL);
+}
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static void report(const char *name, const problem *p, int calls, int timing)
+{
+    ccal_camera c;
+    ccal_refine_result res;
+    ccal_status s = CCAL_OK;
+    int k;
+    for (k = 0; k < calls; k++) {
+        s = solve(p, &c, &res);
+    }
+    printf("%s: n = %d, %d free parameters, status %s, %d iterations, RMS %.4f px per coordinate"
+           " (%.4f px per point)\n", name, p->n, res.nfree, ccal_status_str(s), res.iterations,
+           (double)res.rms_px, (double)res.rms_px * sqrt(2.0));
+    printf("  f %.4f p %.6f cu %.4f cv %.4f  r (%.6f %.6f %.6f)  t (%.6f %.6f %.6f)\n", (double)c.f,
+           (double)c.p, (double)c.cu, (double)c.cv, (double)c.r[0], (double)c.r[1], (double)c.r[2],
+           (double)c.t[0], (double)c.t[1], (double)c.t[2]);
+    {
+        /* the same minimum? an independent solve from the true pose with
+         * tight tolerances */
+        ccal_camera ref = p->truth;
+        ccal_refine_result rr;
+        ccal_refine_cfg cfg;
+        double x[10], y[10], worst = 0;
+        memset(&cfg, 0, sizeof cfg);
+        cfg.ftol = (ccal_real)1e-15;
+        cfg.xtol = (ccal_real)1e-15;
+        cfg.max_iter = 200;
+        (void)ccal_refine(&ref, &rr, &WS, p->X, p->uv, NULL, p->n, p->mask, &cfg, NULL);
+        x[0] = (double)c.cu; x[1] = (double)c.cv; x[2] = (double)c.f; x[3] = (double)c.p;
+        y[0] = (double)ref.cu; y[1] = (double)ref.cv; y[2] = (double)ref.f; y[3] = (double)ref.p;
+        for (k = 0; k < 3; k++) {
+            x[4 + k] = (double)c.r[k]; y[4 + k] = (double)ref.r[k];
+            x[7 + k] = (double)c.t[k]; y[7 + k] = (double)ref.t[k];
+        }
+        for (k = 0; k < 10; k++) {
+            double d = fabs(x[k] - y[k]) / (fabs(y[k]) > 1e-3 ? fabs(y[k]) : 1e-3);
+            worst = d > worst ? d : worst;
+        }
+        printf("  largest relative difference from a tight solve started at the truth: %.1e (%s)\n",
+               worst, worst < 5e-5 ? "the same minimum to 4 significant digits" : "NOT the same minimum");
+    }
+    if (timing) {
+        int reps = 0;
+        double t0 = now_s(), t1;
+        do {
+            for (k = 0; k < 100; k++) {
+                (void)solve(p, &c, &res);
+            }
+            reps += 100;
+            t1 = now_s();
+        } while (t1 - t0 < 0.5);
+        printf("  time per call: %.2f us (%d calls)\n", 1e6 * (t1 - t0) / reps, reps);
+    }
+}
+
+int main(int argc, char **argv)
+{
+    const char *dir = "bench/data", *which = "all";
+    int calls = 1, timing = 0, i;
+    static problem pose22, calib;
+    for (i = 1; i < argc; i++) {
+        if (strcmp(argv[i], "--data") == 0 && i + 1 < argc) {
+            dir = argv[++i];
+        } else if (strcmp(argv[i], "--calls") == 0 && i + 1 < argc) {
+            calls = atoi(argv[++i]);
+        } else if (strcmp(argv[i], "--case") == 0 && i + 1 < argc) {
+            which = argv[++i];
+        } else if (strcmp(argv[i], "--time") == 0) {
+            timing = 1;
+        } else if (strcmp(argv[i], "--help") == 0) {
+            printf("usage: ccal-bench [--data DIR] [--case pose|calib|all] [--calls K] [--time]\n"
+                   "Runs pose refinement (pnp_22.csv) and the 10-parameter two-plane calibration\n"
+                   "(calib_twoplane_1view.csv) K times each and prints the estimate; --time also\n"
+                   "measures the time per call. Instruction counts: bench/run-callgrind.sh.\n");
+            return 0;
+        } else {
+            fprintf(stderr, "ccal-bench: unexpected argument '%s'\n", argv[i]);
+            return 2;
+        }
+    }
+    if (calls < 1) {
+        calls = 1;
+    }
+    if (strcmp(which, "all") == 0 || strcmp(which, "pose") == 0) {
+        if (load(&pose22, dir, "pnp_22.csv", 0) != 0) {
+            return 2;
+        }
+        report("pose refinement, pnp_22", &pose22, calls, timing);
+    }
+    if (strcmp(which, "all") == 0 || strcmp(which, "calib") == 0) {
+        if (load(&calib, dir, "calib_twoplane_1view.csv", 1) != 0) {
+            return 2;
+        }
+        report("two-plane calibration, 10 parameters", &calib, calls, timing);
+    }
+    return 0;
+}

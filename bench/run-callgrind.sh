@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# Instructions per call of ccal-bench's two cases under valgrind's callgrind:
+# the program is run with 1 and with 11 calls, and the difference / 10 is
+# reported, so start-up and file reading cancel. Usage (after a build):
+#   bash bench/run-callgrind.sh [BUILD_DIR]    (default build/bench-release)
+set -euo pipefail
+top=$(cd "$(dirname "$0")/.." && pwd)
+cd "$top"
+build=${1:-build/bench-release}
+if [ ! -f "$build/build.ninja" ]; then
+  meson setup "$build" -Dbuildtype=release -Dtests=disabled > /dev/null
+fi
+ninja -C "$build" bench/ccal-bench > /dev/null
+command -v valgrind > /dev/null || { echo "valgrind is not installed (apt-get install valgrind)"; exit 1; }
+count() {
+  valgrind --tool=callgrind --callgrind-out-file=/dev/null "$build/bench/ccal-bench" \
+    --data bench/data --case "$1" --calls "$2" 2>&1 >/dev/null | awk '/Collected :/ {print $NF}'
+}
+for c in pose calib; do
+  a=$(count "$c" 1)
+  b=$(count "$c" 11)
+  echo "$c: $(( (b - a) / 10 )) instructions per call"
+done
+"$build/bench/ccal-bench" --data bench/data --time
