@@ -11,5 +11,6 @@
 #include "ccal/twopoint.h"
 #include "ccal/refine.h"
 #include "ccal/uncertainty.h"
+#include "ccal/kaneko.h"
 
 #endif /* CCAL_CCAL_H */

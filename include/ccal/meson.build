@@ -12,5 +12,5 @@ config_h = configure_file(input: 'config.h.in', output: 'config.h',
                           configuration: conf)
 
 ccal_headers = files('ccal.h', 'status.h', 'geom.h', 'camera.h', 'intrinsic.h',
-                     'corner.h', 'twopoint.h', 'refine.h', 'uncertainty.h')
+                     'corner.h', 'twopoint.h', 'refine.h', 'uncertainty.h', 'kaneko.h')
 install_headers(ccal_headers, config_h, subdir: 'ccal')
