@@ -7,7 +7,8 @@ if get_option('stack_usage') > 0
 endif
 
 ccal_sources = files('status.c', 'linalg.c', 'geom.c', 'camera.c', 'intrinsic.c',
-                     'corner.c', 'twopoint.c', 'refine.c', 'uncertainty.c', 'kaneko.c')
+                     'corner.c', 'twopoint.c', 'refine.c', 'uncertainty.c', 'kaneko.c',
+                     'dlt.c', 'triangulate.c')
 
 libccal_static = static_library('cornercal', ccal_sources,
   include_directories: [ccal_inc, src_inc],

@@ -12,5 +12,7 @@
 #include "ccal/refine.h"
 #include "ccal/uncertainty.h"
 #include "ccal/kaneko.h"
+#include "ccal/dlt.h"
+#include "ccal/triangulate.h"
 
 #endif /* CCAL_CCAL_H */

@@ -12,5 +12,6 @@ config_h = configure_file(input: 'config.h.in', output: 'config.h',
                           configuration: conf)
 
 ccal_headers = files('ccal.h', 'status.h', 'geom.h', 'camera.h', 'intrinsic.h',
-                     'corner.h', 'twopoint.h', 'refine.h', 'uncertainty.h', 'kaneko.h')
+                     'corner.h', 'twopoint.h', 'refine.h', 'uncertainty.h', 'kaneko.h',
+                     'dlt.h', 'triangulate.h')
 install_headers(ccal_headers, config_h, subdir: 'ccal')

@@ -1,0 +1,72 @@
+/* cornercal triangulate: 3-D points from k >= 2 calibrated cameras with
+ * their covariance, the paper's quantisation compensation (Kaneko & Ikemoto
+ * 2002 eq 10-12), and the 3-D line fit of a trajectory (eq 13). */
+#ifndef CCAL_TRIANGULATE_H
+#define CCAL_TRIANGULATE_H
+
+#include "ccal/config.h"
+#include "ccal/status.h"
+#include "ccal/camera.h"
+#include "ccal/refine.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define CCAL_TRI_MAX_VIEWS CCAL_MAX_CAMERAS
+
+/* Linear estimate: each view gives two equations linear in X,
+ * (u - cu) z_c = f x_c and (v - cv) z_c = f p y_c, solved by least squares.
+ * cams (k), uv (k,2), 2 <= k <= CCAL_TRI_MAX_VIEWS.
+ * CCAL_E_DEGENERATE when the cameras share (nearly) one centre (baseline below
+ * 1e-9 of the distance, 1e-5 in float) or the rays are (nearly) parallel;
+ * CCAL_E_BEHIND when the point is behind a camera. */
+ccal_status ccal_triangulate_linear(ccal_real X[3], const ccal_camera *cams, const ccal_real *uv,
+                                    int k);
+
+typedef struct ccal_tri_result {
+    ccal_status status;
+    int iterations;
+    ccal_real rms_px;       /* reprojection residual at the estimate */
+    ccal_real angle_rad;    /* the largest angle between two of the rays: near 0 = weak */
+} ccal_tri_result;
+
+/* The linear estimate refined by Gauss-Newton on the reprojection error (at
+ * most max_iter iterations, 0: 20), the point's covariance cov (3,3) (may be
+ * NULL) from isotropic pixel noise sigma_px and, when cam_cov is not NULL,
+ * from the cameras' covariances too: cam_cov (k,10,10) in ccal_refine order,
+ * the cameras taken as independent of each other and of the pixel noise
+ * (first order: (J^T J)^-1 J^T (sigma^2 I + blockdiag(J_c S_c J_c^T)) J (J^T J)^-1).
+ * Statuses of ccal_triangulate_linear, plus CCAL_E_NOT_CONVERGED. */
+ccal_status ccal_triangulate(ccal_real X[3], ccal_real cov[9], ccal_tri_result *res,
+                             const ccal_camera *cams, const ccal_real *uv, int k,
+                             ccal_real sigma_px, const ccal_real *cam_cov, int max_iter);
+
+/* The paper's quantisation compensation for two Kaneko cameras A and B
+ * (eq 10-12), taken literally: the image coordinates (X_A, Z_A, X_B, Z_B) and
+ * depths (Y*_A, Y*_B) are the unknowns, f = p_A - p_B of eq (6) must vanish,
+ * and the minimum-norm Gauss-Newton correction is iterated from the
+ * measured values (which is what the paper's DFP from them does). corr (4)
+ * (may be NULL) receives the image corrections (px); X = p_A. To first order
+ * this is the reprojection refinement of ccal_triangulate (PAPER-NOTES
+ * §2.4). At most max_iter iterations (0: 50). */
+ccal_status ccal_triangulate_compensated(ccal_real X[3], ccal_real corr[4], int *iterations,
+                                         const ccal_kaneko_camera *A, const ccal_kaneko_camera *B,
+                                         const ccal_real uvA[2], const ccal_real uvB[2],
+                                         ccal_real board_centre, int max_iter);
+
+/* Eq (13): the line through n >= 2 points X (n,3) minimising the sum of
+ * squared distances (total least squares): point = the centroid, dir = the
+ * principal axis (oriented from the first point towards the last), theta and
+ * phi the paper's angles (may be NULL: the line's azimuth about z, atan2(dy,
+ * dx), and elevation, atan2(dz, |(dx, dy)|)), rms (may be NULL) the RMS
+ * distance. CCAL_E_DEGENERATE when the points coincide or the direction is
+ * undetermined. */
+ccal_status ccal_line_fit3(ccal_real point[3], ccal_real dir[3], ccal_real *theta, ccal_real *phi,
+                           ccal_real *rms, const ccal_real *X, int n);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* CCAL_TRIANGULATE_H */

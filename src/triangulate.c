@@ -1,0 +1,413 @@
+/* Triangulation from calibrated cameras, the paper's quantisation
+ * compensation, 3-D line fit (Kaneko & Ikemoto 2002 eq 6, 10-13); see
+ * ccal/triangulate.h. */
+#include <string.h>
+
+#include "ccal/geom.h"
+#include "ccal/triangulate.h"
+#include "ccal_internal.h"
+#include "ccal_linalg.h"
+
+#if CCAL_REAL_IS_FLOAT
+#define BASE_TOL_ CCAL_R(1e-5)
+#else
+#define BASE_TOL_ CCAL_R(1e-9)
+#endif
+
+static int views_ok_(const ccal_camera *cams, const ccal_real *uv, int k)
+{
+    return cams != NULL && uv != NULL && k >= 2 && k <= CCAL_TRI_MAX_VIEWS &&
+           ccal_finite_n_(uv, (size_t)k * 2u);
+}
+
+/* Lens centre of a prepared camera: -R^T t. */
+static void centre_(ccal_real C[3], const ccal_camera_prep *p)
+{
+    ccal_m3_apply_t_(C, p->R, p->cam.t);
+    C[0] = -C[0];
+    C[1] = -C[1];
+    C[2] = -C[2];
+}
+
+/* Largest angle between the rays from the cameras' centres to X. */
+static ccal_real ray_angle_(const ccal_camera *cams, int k, const ccal_real X[3])
+{
+    ccal_real best = CCAL_R(0), d[CCAL_TRI_MAX_VIEWS][3];
+    int i, j;
+    for (i = 0; i < k; i++) {
+        ccal_camera_prep p;
+        ccal_real C[3], n;
+        (void)ccal_camera_prepare(&p, &cams[i]);
+        centre_(C, &p);
+        d[i][0] = X[0] - C[0];
+        d[i][1] = X[1] - C[1];
+        d[i][2] = X[2] - C[2];
+        n = ccal_v3_norm_(d[i]);
+        if (n > CCAL_R(0)) {
+            d[i][0] /= n;
+            d[i][1] /= n;
+            d[i][2] /= n;
+        }
+    }
+    for (i = 0; i < k; i++) {
+        for (j = i + 1; j < k; j++) {
+            ccal_real c[3], a;
+            ccal_v3_cross_(c, d[i], d[j]);
+            a = ccal_atan2_(ccal_v3_norm_(c), ccal_v3_dot_(d[i], d[j]));
+            best = a > best ? a : best;
+        }
+    }
+    return best;
+}
+
+ccal_status ccal_triangulate_linear(ccal_real X[3], const ccal_camera *cams, const ccal_real *uv,
+                                    int k)
+{
+    ccal_real N[9], g[3], C0[3] = {CCAL_R(0), CCAL_R(0), CCAL_R(0)}, base = CCAL_R(0);
+    ccal_real dist = CCAL_R(0);
+    int i, a, b;
+    CCAL_CHECK_(X != NULL && views_ok_(cams, uv, k));
+    memset(N, 0, sizeof N);
+    memset(g, 0, sizeof g);
+    for (i = 0; i < k; i++) {
+        ccal_camera_prep p;
+        const ccal_real *R;
+        ccal_real du, dv, r0[3], r1[3], b0, b1, C[3];
+        CCAL_TRY_(ccal_camera_prepare(&p, &cams[i]));
+        R = p.R;
+        centre_(C, &p);
+        if (i == 0) {
+            memcpy(C0, C, sizeof C0);
+        } else {
+            ccal_real d[3] = {C[0] - C0[0], C[1] - C0[1], C[2] - C0[2]};
+            ccal_real n = ccal_v3_norm_(d);
+            base = n > base ? n : base;
+        }
+        dist = ccal_v3_norm_(cams[i].t) > dist ? ccal_v3_norm_(cams[i].t) : dist;
+        /* (u - cu) (R2.X + t2) = f (R0.X + t0), divided by f; likewise v */
+        du = (uv[2 * i] - cams[i].cu) / cams[i].f;
+        dv = (uv[2 * i + 1] - cams[i].cv) / (cams[i].f * cams[i].p);
+        for (a = 0; a < 3; a++) {
+            r0[a] = du * R[6 + a] - R[a];
+            r1[a] = dv * R[6 + a] - R[3 + a];
+        }
+        b0 = cams[i].t[0] - du * cams[i].t[2];
+        b1 = cams[i].t[1] - dv * cams[i].t[2];
+        for (a = 0; a < 3; a++) {
+            for (b = 0; b < 3; b++) {
+                N[3 * a + b] += r0[a] * r0[b] + r1[a] * r1[b];
+            }
+            g[a] += r0[a] * b0 + r1[a] * b1;
+        }
+    }
+    if (!(base > BASE_TOL_ * (dist + CCAL_R(1)))) {
+        return CCAL_E_DEGENERATE; /* one centre: depth undetermined */
+    }
+    if (ccal_chol_(N, 3, NULL) != CCAL_OK) {
+        return CCAL_E_DEGENERATE; /* parallel rays */
+    }
+    CCAL_TRY_(ccal_chol_solve_(N, 3, g));
+    for (i = 0; i < k; i++) {
+        ccal_real uvp[2];
+        CCAL_TRY_(ccal_camera_project(&cams[i], g, uvp, NULL, NULL, NULL));
+    }
+    if (!(ray_angle_(cams, k, g) > BASE_TOL_)) {
+        return CCAL_E_DEGENERATE;
+    }
+    memcpy(X, g, 3 * sizeof(ccal_real));
+    return CCAL_OK;
+}
+
+ccal_status ccal_triangulate(ccal_real X[3], ccal_real cov[9], ccal_tri_result *res,
+                             const ccal_camera *cams, const ccal_real *uv, int k,
+                             ccal_real sigma_px, const ccal_real *cam_cov, int max_iter)
+{
+    ccal_real x[3], N[9], g[3], ss = CCAL_R(0);
+    ccal_tri_result r;
+    int it, i, a, b;
+    ccal_status s = CCAL_E_NOT_CONVERGED;
+    CCAL_CHECK_(X != NULL && res != NULL && views_ok_(cams, uv, k));
+    CCAL_CHECK_(isfinite(sigma_px) && sigma_px >= CCAL_R(0) && max_iter >= 0);
+    CCAL_CHECK_(cam_cov == NULL || ccal_finite_n_(cam_cov, (size_t)k * 100u));
+    memset(&r, 0, sizeof r);
+    CCAL_TRY_(ccal_triangulate_linear(x, cams, uv, k));
+    if (max_iter == 0) {
+        max_iter = 20;
+    }
+    for (it = 0;; it++) {
+        ccal_real step[3], sn, xn, L[9];
+        int converged = (s == CCAL_OK);
+        memset(N, 0, sizeof N);
+        memset(g, 0, sizeof g);
+        ss = CCAL_R(0);
+        for (i = 0; i < k; i++) {
+            ccal_real p[2], Jx[6], e0, e1;
+            CCAL_TRY_(ccal_camera_project(&cams[i], x, p, NULL, NULL, Jx));
+            e0 = p[0] - uv[2 * i];
+            e1 = p[1] - uv[2 * i + 1];
+            ss += e0 * e0 + e1 * e1;
+            for (a = 0; a < 3; a++) {
+                for (b = 0; b < 3; b++) {
+                    N[3 * a + b] += Jx[a] * Jx[b] + Jx[3 + a] * Jx[3 + b];
+                }
+                g[a] += Jx[a] * e0 + Jx[3 + a] * e1;
+            }
+        }
+        if (converged || it == max_iter) {
+            break; /* N, g and ss are those of the estimate */
+        }
+        /* Gauss-Newton step on the reprojection error */
+        memcpy(step, g, sizeof step);
+        memcpy(L, N, sizeof L);
+        if (ccal_chol_(L, 3, NULL) != CCAL_OK) {
+            return CCAL_E_DEGENERATE;
+        }
+        CCAL_TRY_(ccal_chol_solve_(L, 3, step));
+        sn = ccal_v3_norm_(step);
+        xn = ccal_v3_norm_(x);
+        for (a = 0; a < 3; a++) {
+            x[a] -= step[a];
+        }
+        r.iterations = it + 1;
+        if (sn <= CCAL_R(16) * CCAL_EPS_ * (xn + CCAL_R(1))) {
+            s = CCAL_OK;
+        }
+    }
+    r.status = s;
+    r.rms_px = ccal_sqrt_(ss / (ccal_real)(2 * k));
+    r.angle_rad = ray_angle_(cams, k, x);
+    if (cov != NULL) {
+        ccal_real L[9], Ni[9], A[9];
+        memcpy(L, N, sizeof L);
+        if (ccal_chol_(L, 3, NULL) != CCAL_OK || ccal_chol_inverse_(Ni, L, 3) != CCAL_OK) {
+            return CCAL_E_DEGENERATE;
+        }
+        /* A = J^T (sigma^2 I + blockdiag(J_c S_c J_c^T)) J */
+        for (a = 0; a < 9; a++) {
+            A[a] = sigma_px * sigma_px * N[a];
+        }
+        if (cam_cov != NULL) {
+            for (i = 0; i < k; i++) {
+                ccal_real p[2], Ji[8], Jp[12], Jx[6], Jc[20], E[4];
+                const ccal_real *S = cam_cov + 100 * i;
+                int c, d;
+                CCAL_TRY_(ccal_camera_project(&cams[i], x, p, Ji, Jp, Jx));
+                for (c = 0; c < 2; c++) { /* J_c (2,10) = [J_intr | J_pose] */
+                    for (d = 0; d < 4; d++) {
+                        Jc[10 * c + d] = Ji[4 * c + d];
+                    }
+                    for (d = 0; d < 6; d++) {
+                        Jc[10 * c + 4 + d] = Jp[6 * c + d];
+                    }
+                }
+                for (c = 0; c < 2; c++) {
+                    for (d = 0; d < 2; d++) {
+                        ccal_real sum = CCAL_R(0);
+                        int e, f;
+                        for (e = 0; e < 10; e++) {
+                            for (f = 0; f < 10; f++) {
+                                sum += Jc[10 * c + e] * S[10 * e + f] * Jc[10 * d + f];
+                            }
+                        }
+                        E[2 * c + d] = sum;
+                    }
+                }
+                for (a = 0; a < 3; a++) {
+                    for (b = 0; b < 3; b++) {
+                        A[3 * a + b] += Jx[a] * (E[0] * Jx[b] + E[1] * Jx[3 + b]) +
+                                        Jx[3 + a] * (E[2] * Jx[b] + E[3] * Jx[3 + b]);
+                    }
+                }
+            }
+        }
+        for (a = 0; a < 3; a++) {
+            for (b = 0; b < 3; b++) {
+                ccal_real sum = CCAL_R(0);
+                int c, d;
+                for (c = 0; c < 3; c++) {
+                    for (d = 0; d < 3; d++) {
+                        sum += Ni[3 * a + c] * A[3 * c + d] * Ni[3 * d + b];
+                    }
+                }
+                cov[3 * a + b] = sum;
+            }
+        }
+    }
+    memcpy(X, x, sizeof x);
+    *res = r;
+    return s;
+}
+
+/* eq (6): p = M^T (Y X/B, Y, Y Z/B) + O for image coordinates (X, Z)
+ * (X = u - c, Z = c - v) and depth Y; with the derivatives d p / d(X, Z, Y). */
+static void ray_point_(ccal_real p[3], ccal_real D[9], const ccal_kaneko_camera *c, ccal_real Xi,
+                       ccal_real Zi, ccal_real Y)
+{
+    ccal_real M[9], q[3], e[3];
+    int a;
+    (void)ccal_kaneko_rot(M, c->theta, c->phi, c->alpha);
+    q[0] = Y * Xi / c->B;
+    q[1] = Y;
+    q[2] = Y * Zi / c->B;
+    ccal_m3_apply_t_(p, M, q);
+    for (a = 0; a < 3; a++) {
+        p[a] += c->O[a];
+    }
+    /* columns: d/dX = (Y/B) M^T e_x, d/dZ = (Y/B) M^T e_z, d/dY = M^T (X/B, 1, Z/B) */
+    for (a = 0; a < 3; a++) {
+        D[3 * a] = Y / c->B * M[a];
+        D[3 * a + 1] = Y / c->B * M[6 + a];
+    }
+    e[0] = Xi / c->B;
+    e[1] = CCAL_R(1);
+    e[2] = Zi / c->B;
+    ccal_m3_apply_t_(q, M, e);
+    for (a = 0; a < 3; a++) {
+        D[3 * a + 2] = q[a];
+    }
+}
+
+ccal_status ccal_triangulate_compensated(ccal_real X[3], ccal_real corr[4], int *iterations,
+                                         const ccal_kaneko_camera *A, const ccal_kaneko_camera *B,
+                                         const ccal_real uvA[2], const ccal_real uvB[2],
+                                         ccal_real board_centre, int max_iter)
+{
+    ccal_camera cams[2];
+    ccal_real uv[4], p0[3], z[6], z0[6];
+    int it, a, b, done = 0;
+    CCAL_CHECK_(X != NULL && A != NULL && B != NULL && uvA != NULL && uvB != NULL);
+    CCAL_CHECK_(ccal_finite_n_(uvA, 2) && ccal_finite_n_(uvB, 2) && isfinite(board_centre) &&
+                max_iter >= 0);
+    CCAL_TRY_(ccal_camera_from_kaneko(&cams[0], A, board_centre));
+    CCAL_TRY_(ccal_camera_from_kaneko(&cams[1], B, board_centre));
+    uv[0] = uvA[0];
+    uv[1] = uvA[1];
+    uv[2] = uvB[0];
+    uv[3] = uvB[1];
+    /* start: the measured image coordinates (eq 5) and the linear depths */
+    CCAL_TRY_(ccal_triangulate_linear(p0, cams, uv, 2));
+    {
+        ccal_real M[9], d[3], q[3];
+        const ccal_kaneko_camera *cc[2] = {A, B};
+        for (b = 0; b < 2; b++) {
+            (void)ccal_kaneko_rot(M, cc[b]->theta, cc[b]->phi, cc[b]->alpha);
+            for (a = 0; a < 3; a++) {
+                d[a] = p0[a] - cc[b]->O[a];
+            }
+            ccal_m3_apply_(q, M, d);
+            z[4 + b] = q[1]; /* depth Y* */
+        }
+    }
+    z[0] = uvA[0] - board_centre;
+    z[1] = board_centre - uvA[1];
+    z[2] = uvB[0] - board_centre;
+    z[3] = board_centre - uvB[1];
+    memcpy(z0, z, sizeof z0);
+    if (max_iter == 0) {
+        max_iter = 50;
+    }
+    for (it = 0; it < max_iter && !done; it++) {
+        /* f = p_A - p_B (eq 10-11); F = df/dz (3,6); min-norm step -F^T (F F^T)^-1 f */
+        ccal_real pa[3], pb[3], Da[9], Db[9], F[18], f[3], G[9], y[3], fn;
+        ray_point_(pa, Da, A, z[0], z[1], z[4]);
+        ray_point_(pb, Db, B, z[2], z[3], z[5]);
+        for (a = 0; a < 3; a++) {
+            f[a] = pa[a] - pb[a];
+            F[6 * a + 0] = Da[3 * a];
+            F[6 * a + 1] = Da[3 * a + 1];
+            F[6 * a + 2] = -Db[3 * a];
+            F[6 * a + 3] = -Db[3 * a + 1];
+            F[6 * a + 4] = Da[3 * a + 2];
+            F[6 * a + 5] = -Db[3 * a + 2];
+        }
+        fn = ccal_v3_norm_(f);
+        if (fn <= CCAL_R(16) * CCAL_EPS_ * (ccal_v3_norm_(pa) + CCAL_R(1))) {
+            done = 1;
+            break;
+        }
+        for (a = 0; a < 3; a++) {
+            for (b = 0; b < 3; b++) {
+                int c;
+                G[3 * a + b] = CCAL_R(0);
+                for (c = 0; c < 6; c++) {
+                    G[3 * a + b] += F[6 * a + c] * F[6 * b + c];
+                }
+            }
+        }
+        memcpy(y, f, sizeof y);
+        if (ccal_chol_(G, 3, NULL) != CCAL_OK) {
+            return CCAL_E_DEGENERATE;
+        }
+        CCAL_TRY_(ccal_chol_solve_(G, 3, y));
+        for (b = 0; b < 6; b++) {
+            z[b] -= F[b] * y[0] + F[6 + b] * y[1] + F[12 + b] * y[2];
+        }
+    }
+    {
+        ccal_real pa[3], Da[9];
+        ray_point_(pa, Da, A, z[0], z[1], z[4]);
+        memcpy(X, pa, sizeof pa);
+    }
+    if (corr != NULL) {
+        corr[0] = z[0] - z0[0];       /* u_A */
+        corr[1] = -(z[1] - z0[1]);    /* v_A = c - Z */
+        corr[2] = z[2] - z0[2];
+        corr[3] = -(z[3] - z0[3]);
+    }
+    if (iterations != NULL) {
+        *iterations = it;
+    }
+    return done ? CCAL_OK : CCAL_E_NOT_CONVERGED;
+}
+
+ccal_status ccal_line_fit3(ccal_real point[3], ccal_real dir[3], ccal_real *theta, ccal_real *phi,
+                           ccal_real *rms, const ccal_real *X, int n)
+{
+    ccal_real c[3] = {CCAL_R(0), CCAL_R(0), CCAL_R(0)}, C[9], w[3], V[9], d[3];
+    int i, a, b;
+    CCAL_CHECK_(point != NULL && dir != NULL && X != NULL && n >= 2 &&
+                ccal_finite_n_(X, (size_t)n * 3u));
+    for (i = 0; i < n; i++) {
+        for (a = 0; a < 3; a++) {
+            c[a] += X[3 * i + a];
+        }
+    }
+    for (a = 0; a < 3; a++) {
+        c[a] /= (ccal_real)n;
+    }
+    memset(C, 0, sizeof C);
+    for (i = 0; i < n; i++) {
+        for (a = 0; a < 3; a++) {
+            for (b = 0; b < 3; b++) {
+                C[3 * a + b] += (X[3 * i + a] - c[a]) * (X[3 * i + b] - c[b]);
+            }
+        }
+    }
+    CCAL_TRY_(ccal_sym3_eig_(w, V, C));
+    /* eq (13): J = sum (Y^2 + Z^2) is smallest along the largest axis */
+    if (!(w[2] > CCAL_R(0)) || !(w[2] - w[1] > CCAL_R(64) * CCAL_EPS_ * w[2])) {
+        return CCAL_E_DEGENERATE;
+    }
+    d[0] = V[2];
+    d[1] = V[5];
+    d[2] = V[8];
+    if ((X[3 * (n - 1)] - X[0]) * d[0] + (X[3 * (n - 1) + 1] - X[1]) * d[1] +
+            (X[3 * (n - 1) + 2] - X[2]) * d[2] < CCAL_R(0)) {
+        d[0] = -d[0];
+        d[1] = -d[1];
+        d[2] = -d[2];
+    }
+    memcpy(point, c, sizeof c);
+    memcpy(dir, d, sizeof d);
+    if (theta != NULL) {
+        *theta = ccal_atan2_(d[1], d[0]);
+    }
+    if (phi != NULL) {
+        *phi = ccal_atan2_(d[2], ccal_sqrt_(d[0] * d[0] + d[1] * d[1]));
+    }
+    if (rms != NULL) {
+        ccal_real s = w[0] + w[1];
+        *rms = ccal_sqrt_((s > CCAL_R(0) ? s : CCAL_R(0)) / (ccal_real)n);
+    }
+    return CCAL_OK;
+}
