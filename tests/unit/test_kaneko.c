@@ -1,0 +1,349 @@
+/* Several cameras from known and unknown points (Kaneko & Ikemoto 2002):
+ * the worked example of Tables 1-2, a well-conditioned variant, counts,
+ * Jacobians, status paths. */
+#include <string.h>
+
+#include "test_util.h"
+#include "ccal/kaneko.h"
+#include "ccal/dlt.h"
+#include "kaneko_fixture.h"
+
+static ccal_kaneko_ws ws;
+
+/* Table 1: the paper's DFP estimates (6-digit data) */
+static const double paper_cams[2][7] = {
+    {1.46738, 9.80246, 1.79521, -3.11091, -0.12730, 0.08076, 796.120},
+    {5.64067, 9.46842, 1.72732, 2.46142, -0.12156, 0.02166, 734.865},
+};
+static const char *pname[7] = {"Ox", "Oy", "Oz", "theta", "phi", "alpha", "B"};
+
+static void test_feasibility_counts(void **state)
+{
+    ccal_kaneko_count c;
+    (void)state;
+    assert_status(ccal_kaneko_feasible(&c, 3, 2, 2), CCAL_OK); /* the example: 20 / 20 */
+    assert_int_equal(c.equations, 20);
+    assert_int_equal(c.unknowns, 20);
+    assert_true(c.feasible);
+    assert_status(ccal_kaneko_feasible(&c, 3, 0, 1), CCAL_OK); /* m = 0 needs n >= 4 */
+    assert_false(c.feasible);
+    assert_int_equal(c.more_known, 1);
+    assert_int_equal(c.more_cameras, -1); /* 2n - 7 < 0: more cameras never help */
+    assert_status(ccal_kaneko_feasible(&c, 4, 0, 3), CCAL_OK);
+    assert_true(c.feasible);
+    assert_status(ccal_kaneko_feasible(&c, 0, 13, 2), CCAL_OK); /* n = 0, k = 2 needs m >= 14 */
+    assert_false(c.feasible);
+    assert_int_equal(c.more_unknown, 1);
+    assert_status(ccal_kaneko_feasible(&c, 0, 14, 2), CCAL_OK);
+    assert_true(c.feasible);
+    assert_int_equal(c.equations, 56);
+    assert_status(ccal_kaneko_feasible(&c, 0, 3, 1), CCAL_OK);
+    assert_int_equal(c.more_unknown, -1); /* one camera: 2k - 3 < 0 */
+    assert_status(ccal_kaneko_feasible(&c, -1, 0, 1), CCAL_E_INVALID);
+    assert_status(ccal_kaneko_feasible(&c, 1, 0, 0), CCAL_E_INVALID);
+}
+
+static void test_projection_and_jacobians(void **state)
+{
+    ccal_kaneko_camera c;
+    ccal_camera cam;
+    ccal_real p[3] = {(ccal_real)2.06250, (ccal_real)5.75781, (ccal_real)0.96875}, uv[2], uv2[2];
+    ccal_real Jc[14], Jp[6];
+    int k, r;
+    (void)state;
+    kx_truth_camera(&c, 0);
+    assert_status(ccal_kaneko_project(&c, (ccal_real)255.5, p, uv, Jc, Jp), CCAL_OK);
+    /* equals the canonical adapter's projection and Table 2 */
+    ccal_camera_from_kaneko(&cam, &c, (ccal_real)255.5);
+    ccal_camera_project(&cam, p, uv2, NULL, NULL, NULL);
+    assert_near(uv[0], uv2[0], TOL(1e-10, 1e-3));
+    assert_near(uv[1], uv2[1], TOL(1e-10, 1e-3));
+    assert_near(uv[0], 168.188, TOL(1e-3, 6e-3));
+    for (k = 0; k < 7; k++) {
+        ccal_kaneko_camera a = c, b = c;
+        ccal_real ua[2], ub[2];
+        ccal_real *pa[7] = {&a.O[0], &a.O[1], &a.O[2], &a.theta, &a.phi, &a.alpha, &a.B};
+        ccal_real *pb[7] = {&b.O[0], &b.O[1], &b.O[2], &b.theta, &b.phi, &b.alpha, &b.B};
+        const double h = TOL(1e-6, 1e-3) * (k == 6 ? 100 : 1);
+        *pa[k] += (ccal_real)h;
+        *pb[k] -= (ccal_real)h;
+        ccal_kaneko_project(&a, (ccal_real)255.5, p, ua, NULL, NULL);
+        ccal_kaneko_project(&b, (ccal_real)255.5, p, ub, NULL, NULL);
+        for (r = 0; r < 2; r++) {
+            double fd = ((double)ua[r] - (double)ub[r]) / (2 * h);
+            assert_near(Jc[7 * r + k], fd, TOL(1e-5, 0.5) * (1 + fabs(fd)) * 1e-2);
+        }
+    }
+    for (k = 0; k < 3; k++) {
+        ccal_real pa[3], pb[3], ua[2], ub[2];
+        const double h = TOL(1e-6, 1e-3);
+        memcpy(pa, p, sizeof pa);
+        memcpy(pb, p, sizeof pb);
+        pa[k] += (ccal_real)h;
+        pb[k] -= (ccal_real)h;
+        ccal_kaneko_project(&c, (ccal_real)255.5, pa, ua, NULL, NULL);
+        ccal_kaneko_project(&c, (ccal_real)255.5, pb, ub, NULL, NULL);
+        for (r = 0; r < 2; r++) {
+            double fd = ((double)ua[r] - (double)ub[r]) / (2 * h);
+            assert_near(Jp[3 * r + k], fd, TOL(1e-5, 0.5) * (1 + fabs(fd)) * 1e-2);
+        }
+    }
+    /* behind the camera */
+    p[1] = (ccal_real)20;
+    assert_status(ccal_kaneko_project(&c, (ccal_real)255.5, p, uv, NULL, NULL), CCAL_E_BEHIND);
+    c.B = 0;
+    assert_status(ccal_kaneko_project(&c, (ccal_real)255.5, p, uv, NULL, NULL), CCAL_E_INVALID);
+}
+
+static void test_table2_six_digit_exact_root(void **state)
+{
+    kx e;
+    ccal_kaneko_result r;
+    ccal_real cc[196], cp[18], s2;
+    const double sigma = 0.001 / sqrt(12.0); /* rounding of the 6-digit values */
+    int j, k, i;
+    (void)state;
+    kx_init(&e, 0);
+    assert_status(ccal_kaneko_estimate(&e.pb, &r, &ws, NULL), CCAL_OK);
+#if CCAL_REAL_IS_FLOAT
+    /* float resolves a board value to 2.4e-5 px and stops when the cost no
+     * longer falls by 1e-6 relative: the residual is then below the 6-digit
+     * data's own rounding noise (20 sigma^2 = 1.7e-6 px^2), not exactly 0 */
+    print_message("float: S = %.3e px^2 after %d iterations\n", (double)r.cost, r.iterations);
+    assert_true((double)r.cost < 20 * sigma * sigma);
+#else
+    assert_true((double)r.cost < 1e-18); /* the exact root */
+#endif
+    assert_status(ccal_kaneko_covariance(cc, cp, &s2, &e.pb, &ws, (ccal_real)sigma), CCAL_OK);
+    print_message("6-digit data: %d iterations, S = %.3e px^2, rcond %.2e%s\n", r.iterations,
+                  (double)r.cost, (double)r.rcond, r.ill_conditioned ? " (ill-conditioned)" : "");
+    print_message("  param     camera  root        truth       paper       root-truth  3 sigma\n");
+    for (j = 0; j < 2; j++) {
+        double x[7];
+        kx_params(x, &e.cams[j]);
+        for (k = 0; k < 7; k++) {
+            double sd = sqrt((double)cc[14 * (7 * j + k) + 7 * j + k]);
+            double dev = x[k] - kaneko_cameras[j][k];
+            print_message("  %-6s    %c      %10.5f  %10.5f  %10.5f  %+.2e  %.2e\n", pname[k], 'A' + j,
+                          x[k], kaneko_cameras[j][k], paper_cams[j][k], dev, 3 * sd);
+            /* the covariance accounts for the root's deviation from the truth */
+            assert_true(fabs(dev) <= 3 * sd);
+        }
+    }
+    for (i = 0; i < 2; i++) {
+        for (k = 0; k < 3; k++) {
+            double dev = (double)e.Xu[3 * i + k] - kaneko_points[3 + i][k];
+            double sd = sqrt((double)cp[9 * i + 4 * k]);
+            assert_true(fabs(dev) <= 3 * sd);
+        }
+    }
+#if !CCAL_REAL_IS_FLOAT
+    /* PAPER-NOTES §2.3: up to ~2.4 cm, 0.13 deg, 0.24 % from the truth */
+    assert_near((double)e.cams[0].O[1] - 9.72, -0.0235, 0.002);
+    assert_near((double)e.cams[0].B / 790 - 1, -0.0024, 0.0003);
+    assert_near(((double)e.cams[1].theta - 2.46) * 180 / PI_D, -0.133, 0.01);
+#endif
+}
+
+static void test_table2_pixel_data_flags_itself(void **state)
+{
+    /* from whole pixels the exact root is absurd (B_A ~ 250): the status or
+     * the uncertainty must show it */
+    kx e;
+    ccal_kaneko_result r;
+    ccal_refine_cfg cfg;
+    ccal_real cc[196], s2;
+    int j, k, within = 1;
+    (void)state;
+    kx_init(&e, 1);
+    memset(&cfg, 0, sizeof cfg);
+    cfg.max_iter = 1000;
+    ccal_status s = ccal_kaneko_estimate(&e.pb, &r, &ws, &cfg);
+    assert_true(s == CCAL_OK || s == CCAL_E_NOT_CONVERGED);
+    assert_status(ccal_kaneko_covariance(cc, NULL, &s2, &e.pb, &ws, (ccal_real)(1 / sqrt(12.0))), CCAL_OK);
+    for (j = 0; j < 2; j++) {
+        double x[7];
+        kx_params(x, &e.cams[j]);
+        for (k = 0; k < 7; k++) {
+            double sd = sqrt((double)cc[14 * (7 * j + k) + 7 * j + k]);
+            if (fabs(x[k] - kaneko_cameras[j][k]) > 3 * sd) {
+                within = 0;
+            }
+        }
+    }
+    print_message("pixel data: %s after %d iterations, S = %.3e, B_A = %.1f +- %.1f (truth 790), "
+                  "rcond %.2e, ill-conditioned %d, truth within 3 sigma %d\n",
+                  ccal_status_str(s), r.iterations, (double)r.cost, (double)e.cams[0].B,
+                  sqrt((double)cc[6 * 14 + 6]), (double)r.rcond, r.ill_conditioned, within);
+    assert_true(within || r.ill_conditioned);
+}
+
+/* A well-conditioned variant: the same two cameras, 10 known points spread
+ * through the scene, 6 unknown points, pixel-rounded observations. */
+static void test_well_conditioned_synthetic(void **state)
+{
+    static const double known[10][3] = {{0, 0, 1.09}, {-0.5, -0.5, 0}, {0, 4, 2.5}, {3, 4, 0},
+                                        {1.5, 2.5, 2.5}, {2.5, 2.5, 0}, {0.5, 5.5, 0}, {3, 2.5, 1.25},
+                                        {1.5, 5.5, 2.5}, {1, -0.5, 2.5}};
+    static const double unknown[6][3] = {{2.0625, 5.75781, 0.96875}, {2.58333, 5.82292, 0.70833},
+                                         {1.0, 2.0, 1.5}, {2.5, 4.0, 1.0}, {1.5, 1.0, 0.5}, {1.2, 5.0, 1.8}};
+    ccal_kaneko_camera cams[2], truth[2];
+    ccal_real Xk[30], Xu[18], cc[196], cp[54];
+    ccal_kaneko_obs obs[32];
+    ccal_kaneko_problem pb;
+    ccal_kaneko_result r;
+    int i, j, k, n = 0;
+    double worst_pt_3sd = 0;
+    (void)state;
+    for (j = 0; j < 2; j++) {
+        kx_truth_camera(&truth[j], j);
+    }
+    for (i = 0; i < 16; i++) {
+        const double *p = i < 10 ? known[i] : unknown[i - 10];
+        for (j = 0; j < 2; j++) {
+            ccal_real X[3] = {(ccal_real)p[0], (ccal_real)p[1], (ccal_real)p[2]}, uv[2];
+            assert_status(ccal_kaneko_project(&truth[j], (ccal_real)255.5, X, uv, NULL, NULL), CCAL_OK);
+            assert_true(uv[0] > 0 && uv[0] < 511 && uv[1] > 0 && uv[1] < 511);
+            obs[n].cam = j;
+            obs[n].point = i;
+            obs[n].uv[0] = (ccal_real)floor((double)uv[0] + 0.5);
+            obs[n].uv[1] = (ccal_real)floor((double)uv[1] + 0.5);
+            n++;
+        }
+        for (k = 0; k < 3; k++) {
+            if (i < 10) {
+                Xk[3 * i + k] = (ccal_real)p[k];
+            } else {
+                Xu[3 * (i - 10) + k] = (ccal_real)(p[k] + 0.1); /* start 10 cm off */
+            }
+        }
+    }
+    /* start: DLT from the known points of each camera */
+    for (j = 0; j < 2; j++) {
+        ccal_dlt_ws dws;
+        ccal_real L[11], X10[30], uv10[20];
+        for (i = 0; i < 10; i++) {
+            for (k = 0; k < 3; k++) {
+                X10[3 * i + k] = Xk[3 * i + k];
+            }
+            uv10[2 * i] = obs[2 * i + j].uv[0];
+            uv10[2 * i + 1] = obs[2 * i + j].uv[1];
+        }
+        assert_status(ccal_dlt_solve(L, NULL, &dws, X10, uv10, 10), CCAL_OK);
+        assert_status(ccal_dlt_kaneko(&cams[j], L), CCAL_OK);
+    }
+    pb.ncam = 2;
+    pb.cams = cams;
+    pb.nknown = 10;
+    pb.Xk = Xk;
+    pb.nunknown = 6;
+    pb.Xu = Xu;
+    pb.nobs = n;
+    pb.obs = obs;
+    pb.board_centre = (ccal_real)255.5;
+    assert_status(ccal_kaneko_estimate(&pb, &r, &ws, NULL), CCAL_OK);
+    assert_false(r.ill_conditioned);
+    assert_status(ccal_kaneko_covariance(cc, cp, NULL, &pb, &ws, (ccal_real)(1 / sqrt(12.0))), CCAL_OK);
+    for (j = 0; j < 2; j++) {
+        double x[7];
+        kx_params(x, &cams[j]);
+        for (k = 0; k < 7; k++) {
+            double sd = sqrt((double)cc[14 * (7 * j + k) + 7 * j + k]);
+            assert_true(fabs(x[k] - kaneko_cameras[j][k]) <= 3 * sd);
+        }
+        print_message("camera %c: 3 sigma of O (%.1f, %.1f, %.1f) mm, of B %.2f px\n", 'A' + j,
+                      3000 * sqrt((double)cc[14 * (7 * j) + 7 * j]),
+                      3000 * sqrt((double)cc[14 * (7 * j + 1) + 7 * j + 1]),
+                      3000 * sqrt((double)cc[14 * (7 * j + 2) + 7 * j + 2]),
+                      3 * sqrt((double)cc[14 * (7 * j + 6) + 7 * j + 6]));
+    }
+    for (i = 0; i < 6; i++) {
+        for (k = 0; k < 3; k++) {
+            double sd = sqrt((double)cp[9 * i + 4 * k]);
+            assert_true(fabs((double)Xu[3 * i + k] - unknown[i][k]) <= 3 * sd);
+            worst_pt_3sd = 3 * sd > worst_pt_3sd ? 3 * sd : worst_pt_3sd;
+        }
+    }
+    print_message("well-conditioned variant: %d iterations, RMS %.3f px, rcond %.2e, worst 3 sigma of an "
+                  "unknown point %.1f mm\n",
+                  r.iterations, (double)r.rms_px, (double)r.rcond, 1000 * worst_pt_3sd);
+    assert_true(worst_pt_3sd < 0.05); /* centimetre level for a 10 m scene */
+}
+
+static void test_status_paths(void **state)
+{
+    kx e;
+    ccal_kaneko_result r;
+    ccal_kaneko_obs one[10];
+    ccal_real cost;
+    ccal_kaneko_camera c;
+    (void)state;
+    /* an unknown point seen by one camera only */
+    kx_init(&e, 0);
+    memcpy(one, e.obs, sizeof one);
+    one[7].cam = 0; /* point 4's camera-B view becomes a second camera-A view */
+    e.pb.obs = one;
+    assert_status(ccal_kaneko_estimate(&e.pb, &r, &ws, NULL), CCAL_E_DEGENERATE);
+    /* infeasible by count: drop a known point's two views */
+    kx_init(&e, 0);
+    e.pb.obs = e.obs + 2;
+    e.pb.nobs = 8;
+    e.pb.nknown = 3;
+    assert_status(ccal_kaneko_estimate(&e.pb, &r, &ws, NULL), CCAL_E_DEGENERATE);
+    /* bad input */
+    kx_init(&e, 0);
+    e.obs[3].uv[1] = (ccal_real)NAN;
+    assert_status(ccal_kaneko_estimate(&e.pb, &r, &ws, NULL), CCAL_E_INVALID);
+    kx_init(&e, 0);
+    e.obs[3].point = 9;
+    assert_status(ccal_kaneko_estimate(&e.pb, &r, &ws, NULL), CCAL_E_INVALID);
+    kx_init(&e, 0);
+    e.pb.ncam = CCAL_MAX_CAMERAS + 1;
+    assert_status(ccal_kaneko_estimate(&e.pb, &r, &ws, NULL), CCAL_E_INVALID);
+    kx_init(&e, 0);
+    e.cams[1].O[1] = (ccal_real)-20; /* the points behind camera B */
+    assert_status(ccal_kaneko_estimate(&e.pb, &r, &ws, NULL), CCAL_E_BEHIND);
+    assert_status(ccal_kaneko_estimate(NULL, &r, &ws, NULL), CCAL_E_INVALID);
+    /* exactly determined: no residual to estimate the noise from */
+    kx_init(&e, 0);
+    assert_status(ccal_kaneko_covariance(NULL, NULL, NULL, &e.pb, &ws, 0), CCAL_E_DEGENERATE);
+    /* coarse angle search from a rough start (position and B at the truth) */
+    kx_init(&e, 0);
+    kx_truth_camera(&e.cams[0], 0);
+    e.cams[0].theta = 0;
+    e.cams[0].phi = 0;
+    e.cams[0].alpha = 0;
+    assert_status(ccal_kaneko_coarse_angles(&c, &cost, &e.pb, 0, 360, 13, (ccal_real)0.3), CCAL_OK);
+    /* pan and tilt within two grid steps (1 deg, 0.05 rad) of the truth; the
+     * roll alpha is poorly fixed by three nearly collinear known points, so
+     * it is judged by where the joint estimate goes from here */
+    print_message("coarse angles: theta %.4f phi %.4f alpha %.4f (truth -3.11 -0.133 0.08)\n",
+                  (double)c.theta, (double)c.phi, (double)c.alpha);
+    assert_near(c.theta, -3.11, 0.035);
+    assert_near(c.phi, -0.133, 0.1);
+    {
+        /* and the joint estimate goes on from there to the same root */
+        kx ref;
+        ccal_kaneko_result r2;
+        kx_init(&ref, 0);
+        assert_status(ccal_kaneko_estimate(&ref.pb, &r2, &ws, NULL), CCAL_OK);
+        e.cams[0] = c;
+        assert_status(ccal_kaneko_estimate(&e.pb, &r, &ws, NULL), CCAL_OK);
+        assert_near(e.cams[0].B, ref.cams[0].B, TOL(1e-5, 0.5));
+        assert_near(e.cams[1].O[0], ref.cams[1].O[0], TOL(1e-7, 1e-3));
+    }
+    assert_status(ccal_kaneko_coarse_angles(&c, &cost, &e.pb, 0, 1000, 1000, 1), CCAL_E_RANGE);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_feasibility_counts),
+        cmocka_unit_test(test_projection_and_jacobians),
+        cmocka_unit_test(test_table2_six_digit_exact_root),
+        cmocka_unit_test(test_table2_pixel_data_flags_itself),
+        cmocka_unit_test(test_well_conditioned_synthetic),
+        cmocka_unit_test(test_status_paths),
+    };
+    return cmocka_run_group_tests_name("kaneko", tests, NULL, NULL);
+}
