@@ -1,0 +1,100 @@
+/* DLT (Kaneko & Ikemoto 2002 §4, eq 14-15): recovery on a synthetic scene,
+ * decomposition, coplanar and short input. */
+#include <string.h>
+
+#include "test_util.h"
+#include "ccal/dlt.h"
+
+static ccal_dlt_ws ws;
+
+static ccal_camera scene_camera(void)
+{
+    ccal_camera c;
+    c.cu = (ccal_real)300.5;
+    c.cv = (ccal_real)251.25;
+    c.f = (ccal_real)812.0;
+    c.p = (ccal_real)1.03;
+    c.r[0] = (ccal_real)0.3; c.r[1] = (ccal_real)-0.45; c.r[2] = (ccal_real)0.2;
+    c.t[0] = (ccal_real)-0.3; c.t[1] = (ccal_real)0.2; c.t[2] = (ccal_real)6.0;
+    return c;
+}
+
+static int make_points(ccal_real *X, ccal_real *uv, const ccal_camera *c, int coplanar)
+{
+    static const double P[10][3] = {{0, 0, 0}, {1, 0, 0.2}, {0, 1, 0.5}, {1, 1, -0.4}, {-1, 0.5, 0.9},
+                                    {0.5, -1, -0.7}, {-0.8, -0.6, 0.3}, {0.3, 0.7, 1.1}, {-0.4, 1.2, -0.2},
+                                    {1.3, -0.3, 0.6}};
+    int i;
+    for (i = 0; i < 10; i++) {
+        X[3 * i] = (ccal_real)P[i][0];
+        X[3 * i + 1] = (ccal_real)P[i][1];
+        X[3 * i + 2] = coplanar ? 0 : (ccal_real)P[i][2];
+        assert_status(ccal_camera_project(c, X + 3 * i, uv + 2 * i, NULL, NULL, NULL), CCAL_OK);
+    }
+    return 10;
+}
+
+static void test_dlt_recovers_camera(void **state)
+{
+    ccal_camera t = scene_camera(), e;
+    ccal_real X[30], uv[20], L[11], rms, skew;
+    int n = make_points(X, uv, &t, 0), k;
+    (void)state;
+    assert_status(ccal_dlt_solve(L, &rms, &ws, X, uv, n), CCAL_OK);
+    assert_near(rms, 0, TOL(1e-8, 2e-2));
+    /* L reprojects every point (eq 14) */
+    for (k = 0; k < n; k++) {
+        const double p0 = (double)X[3 * k], p1 = (double)X[3 * k + 1], p2 = (double)X[3 * k + 2];
+        double den = (double)L[8] * p0 + (double)L[9] * p1 + (double)L[10] * p2 + 1;
+        double u = ((double)L[0] * p0 + (double)L[1] * p1 + (double)L[2] * p2 + (double)L[3]) / den;
+        assert_near(u, uv[2 * k], TOL(1e-8, 5e-2));
+    }
+    assert_status(ccal_dlt_camera(&e, &skew, L), CCAL_OK);
+    assert_near(skew, 0, TOL(1e-9, 1e-3));
+    assert_near_rel(e.cu, t.cu, TOL(1e-9, 2e-3));
+    assert_near_rel(e.cv, t.cv, TOL(1e-9, 2e-3));
+    assert_near_rel(e.f, t.f, TOL(1e-9, 2e-3));
+    assert_near_rel(e.p, t.p, TOL(1e-9, 2e-3));
+    for (k = 0; k < 3; k++) {
+        assert_near(e.r[k], t.r[k], TOL(1e-9, 2e-3));
+        assert_near_rel(e.t[k], t.t[k], TOL(1e-9, 2e-3));
+    }
+    {
+        /* the Kaneko start keeps the pose and puts B between f and f p */
+        ccal_kaneko_camera kc;
+        ccal_real R[9], T[3];
+        assert_status(ccal_dlt_kaneko(&kc, L), CCAL_OK);
+        ccal_rodrigues(R, NULL, t.r);
+        for (k = 0; k < 3; k++) {
+            T[k] = -(R[k] * t.t[0] + R[3 + k] * t.t[1] + R[6 + k] * t.t[2]); /* ccal_real throughout */
+            assert_near(kc.O[k], T[k], TOL(1e-9, 1e-3));
+        }
+        assert_true(kc.B > t.f && kc.B < t.f * t.p);
+    }
+}
+
+static void test_dlt_bad_geometry(void **state)
+{
+    ccal_camera t = scene_camera();
+    ccal_real X[30], uv[20], L[11];
+    int n;
+    (void)state;
+    n = make_points(X, uv, &t, 1);
+    assert_status(ccal_dlt_solve(L, NULL, &ws, X, uv, n), CCAL_E_DEGENERATE); /* coplanar */
+    n = make_points(X, uv, &t, 0);
+    assert_status(ccal_dlt_solve(L, NULL, &ws, X, uv, 5), CCAL_E_INVALID); /* fewer than 6 */
+    uv[3] = (ccal_real)NAN;
+    assert_status(ccal_dlt_solve(L, NULL, &ws, X, uv, n), CCAL_E_INVALID);
+    memset(L, 0, sizeof L);
+    assert_status(ccal_dlt_camera(&t, NULL, L), CCAL_E_DEGENERATE); /* singular left 3x3 */
+    assert_status(ccal_dlt_solve(NULL, NULL, &ws, X, uv, n), CCAL_E_INVALID);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_dlt_recovers_camera),
+        cmocka_unit_test(test_dlt_bad_geometry),
+    };
+    return cmocka_run_group_tests_name("dlt", tests, NULL, NULL);
+}

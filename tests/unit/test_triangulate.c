@@ -1,0 +1,271 @@
+/* Triangulation, its covariance against Monte Carlo, the paper's
+ * quantisation compensation against reprojection refinement (Kaneko &
+ * Ikemoto 2002 eq 6, 10-12), and the 3-D line fit (eq 13). */
+#include <string.h>
+
+#include "test_util.h"
+#include "ccal/camera.h"
+#include "ccal/triangulate.h"
+#include "kaneko2002.h"
+
+static void three_cameras(ccal_camera c[3])
+{
+    int j;
+    for (j = 0; j < 3; j++) {
+        memset(&c[j], 0, sizeof c[j]);
+        c[j].cu = 320;
+        c[j].cv = 240;
+        c[j].f = 800;
+        c[j].p = 1;
+    }
+    /* side by side, yawed towards the scene */
+    c[1].r[1] = (ccal_real)-0.087266; /* 5 deg */
+    c[1].t[0] = (ccal_real)-0.5;
+    c[2].r[1] = (ccal_real)0.087266;
+    c[2].r[0] = (ccal_real)0.05;
+    c[2].t[0] = (ccal_real)0.45;
+    c[2].t[1] = (ccal_real)-0.2;
+}
+
+static void project_all(ccal_real *uv, const ccal_camera *c, int k, const ccal_real X[3])
+{
+    int j;
+    for (j = 0; j < k; j++) {
+        assert_status(ccal_camera_project(&c[j], X, uv + 2 * j, NULL, NULL, NULL), CCAL_OK);
+    }
+}
+
+static void test_exact_recovery(void **state)
+{
+    ccal_camera c[3];
+    ccal_real X[3] = {(ccal_real)-0.4, (ccal_real)0.3, (ccal_real)5.2}, uv[6], Y[3], cov[9];
+    ccal_tri_result r;
+    int k;
+    (void)state;
+    three_cameras(c);
+    project_all(uv, c, 3, X);
+    assert_status(ccal_triangulate_linear(Y, c, uv, 3), CCAL_OK);
+    for (k = 0; k < 3; k++) {
+        assert_near(Y[k], X[k], TOL(1e-9, 1e-3));
+    }
+    assert_status(ccal_triangulate(Y, cov, &r, c, uv, 2, (ccal_real)0.5, NULL, 0), CCAL_OK);
+    for (k = 0; k < 3; k++) {
+        assert_near(Y[k], X[k], TOL(1e-10, 1e-3));
+    }
+    assert_near(r.rms_px, 0, TOL(1e-7, 1e-2));
+    assert_true((double)r.angle_rad > 0.05);
+    assert_true(cov[8] > cov[0]); /* depth is the weak direction */
+}
+
+static void test_covariance_predicts_scatter(void **state)
+{
+    /* 2000 trials of Gaussian pixel noise (0.5 px), then of independent
+     * camera translation noise (5 mm) with exact pixels: the sample standard
+     * deviations agree with the predicted ones within 15 % */
+    const int trials = 2000;
+    ccal_camera c[3];
+    ccal_real X[3] = {(ccal_real)0.2, (ccal_real)-0.3, (ccal_real)4.6}, uv[6], obs[6], Y[3], cov[9];
+    ccal_real ccov[300];
+    ccal_tri_result r;
+    test_rng rng = {31337};
+    int mode, t, k;
+    (void)state;
+    three_cameras(c);
+    project_all(uv, c, 3, X);
+    memset(ccov, 0, sizeof ccov);
+    for (k = 0; k < 3; k++) {
+        int q;
+        for (q = 7; q < 10; q++) {
+            ccov[100 * k + 11 * q] = (ccal_real)(0.005 * 0.005);
+        }
+    }
+    for (mode = 0; mode < 2; mode++) {
+        double s[3] = {0, 0, 0}, s2[3] = {0, 0, 0};
+        const double sig = mode ? 0 : 0.5;
+        assert_status(ccal_triangulate(Y, cov, &r, c, uv, 3, (ccal_real)sig, mode ? ccov : NULL, 0), CCAL_OK);
+        for (t = 0; t < trials; t++) {
+            ccal_camera cp[3];
+            ccal_real Z[3];
+            memcpy(cp, c, sizeof cp);
+            for (k = 0; k < 6; k++) {
+                obs[k] = uv[k] + (ccal_real)(sig * test_gauss(&rng));
+            }
+            if (mode) {
+                int j;
+                for (j = 0; j < 3; j++) {
+                    for (k = 0; k < 3; k++) {
+                        cp[j].t[k] += (ccal_real)(0.005 * test_gauss(&rng));
+                    }
+                }
+            }
+            assert_status(ccal_triangulate(Z, NULL, &r, cp, obs, 3, 0, NULL, 0), CCAL_OK);
+            for (k = 0; k < 3; k++) {
+                s[k] += (double)Z[k];
+                s2[k] += (double)Z[k] * (double)Z[k];
+            }
+        }
+        for (k = 0; k < 3; k++) {
+            double m = s[k] / trials, sd = sqrt((s2[k] - trials * m * m) / (trials - 1));
+            double pred = sqrt((double)cov[4 * k]);
+            print_message("%s: axis %d sample sd %.3e m, predicted %.3e m (ratio %.3f)\n",
+                          mode ? "camera translation noise" : "pixel noise", k, sd, pred, sd / pred);
+            assert_true(fabs(sd / pred - 1) < 0.15);
+        }
+    }
+}
+
+/* Table 3's situation (its point sequences are not given): three straight
+ * sequences of 20 points seen by the paper's two cameras (Table 1's values),
+ * image coordinates rounded to whole pixels; mean 3-D error of the linear
+ * solution ("no compensation") against the compensated ones. */
+static void test_compensation_against_reprojection(void **state)
+{
+    static const double ends[3][2][3] = {{{0.5, 1.0, 1.0}, {2.5, 5.0, 1.2}},
+                                         {{1.0, 4.5, 0.6}, {2.8, 2.0, 1.6}},
+                                         {{0.2, 2.5, 2.0}, {2.2, 2.8, 0.4}}};
+    ccal_kaneko_camera kc[2];
+    ccal_camera c[2];
+    double e_lin = 0, e_rep = 0, e_cmp = 0, dmax = 0;
+    int l, i, j, k, n = 0;
+    (void)state;
+    for (j = 0; j < 2; j++) {
+        kc[j].O[0] = (ccal_real)kaneko_cameras[j][0];
+        kc[j].O[1] = (ccal_real)kaneko_cameras[j][1];
+        kc[j].O[2] = (ccal_real)kaneko_cameras[j][2];
+        kc[j].theta = (ccal_real)kaneko_cameras[j][3];
+        kc[j].phi = (ccal_real)kaneko_cameras[j][4];
+        kc[j].alpha = (ccal_real)kaneko_cameras[j][5];
+        kc[j].B = (ccal_real)kaneko_cameras[j][6];
+        assert_status(ccal_camera_from_kaneko(&c[j], &kc[j], (ccal_real)255.5), CCAL_OK);
+    }
+    for (l = 0; l < 3; l++) {
+        for (i = 0; i < 20; i++) {
+            ccal_real X[3], uv[4], Y[3], Z[3], W[3], corr[4];
+            ccal_tri_result r;
+            int it;
+            double a = i / 19.0, d1 = 0, d2 = 0, d3 = 0, d4 = 0;
+            for (k = 0; k < 3; k++) {
+                X[k] = (ccal_real)(ends[l][0][k] + a * (ends[l][1][k] - ends[l][0][k]));
+            }
+            project_all(uv, c, 2, X);
+            for (k = 0; k < 4; k++) {
+                uv[k] = (ccal_real)floor((double)uv[k] + 0.5);
+            }
+            assert_status(ccal_triangulate_linear(Y, c, uv, 2), CCAL_OK);
+            assert_status(ccal_triangulate(Z, NULL, &r, c, uv, 2, 0, NULL, 0), CCAL_OK);
+            assert_status(ccal_triangulate_compensated(W, corr, &it, &kc[0], &kc[1], uv, uv + 2,
+                                                       (ccal_real)255.5, 0),
+                          CCAL_OK);
+            for (k = 0; k < 3; k++) {
+                d1 += pow((double)Y[k] - (double)X[k], 2);
+                d2 += pow((double)Z[k] - (double)X[k], 2);
+                d3 += pow((double)W[k] - (double)X[k], 2);
+                d4 += pow((double)W[k] - (double)Z[k], 2);
+            }
+            e_lin += sqrt(d1);
+            e_rep += sqrt(d2);
+            e_cmp += sqrt(d3);
+            dmax = sqrt(d4) > dmax ? sqrt(d4) : dmax;
+            for (k = 0; k < 4; k++) {
+                assert_true(fabs((double)corr[k]) < 1.0); /* corrections within the quantisation */
+            }
+            n++;
+        }
+    }
+    print_message("Table 3 analogue (60 points, whole pixels, true cameras): mean 3-D error linear %.2f mm, "
+                  "reprojection %.2f mm, compensated (eq 10-12) %.2f mm; largest |compensated - "
+                  "reprojection| %.1e m\n",
+                  1000 * e_lin / n, 1000 * e_rep / n, 1000 * e_cmp / n, dmax);
+    /* to first order the literal compensation is the reprojection refinement */
+    assert_true(dmax < TOL(1e-4, 5e-3));
+    assert_true(e_rep / n < 0.01 && e_cmp / n < 0.01); /* millimetres, not centimetres */
+}
+
+static void test_degenerate_views(void **state)
+{
+    ccal_camera c[3];
+    ccal_real X[3] = {(ccal_real)0.1, 0, 5}, uv[6], Y[3];
+    ccal_tri_result r;
+    (void)state;
+    three_cameras(c);
+    project_all(uv, c, 3, X);
+    /* two cameras at one centre (only turned) */
+    c[1].t[0] = 0;
+    c[1].t[1] = 0;
+    c[1].t[2] = 0;
+    c[0].r[1] = (ccal_real)0.02;
+    project_all(uv, c, 2, X);
+    assert_status(ccal_triangulate_linear(Y, c, uv, 2), CCAL_E_DEGENERATE);
+    /* a point behind a camera */
+    three_cameras(c);
+    X[2] = -5;
+    c[0].t[2] = 10; /* both see it in front ... */
+    c[1].t[2] = 10;
+    project_all(uv, c, 2, X);
+    c[1].t[2] = -10; /* ... until camera 1 is moved behind it */
+    {
+        ccal_status s = ccal_triangulate_linear(Y, c, uv, 2);
+        assert_true(s == CCAL_E_BEHIND || s == CCAL_E_DEGENERATE);
+    }
+    three_cameras(c);
+    assert_status(ccal_triangulate_linear(Y, c, uv, 1), CCAL_E_INVALID);
+    uv[0] = (ccal_real)NAN;
+    assert_status(ccal_triangulate_linear(Y, c, uv, 2), CCAL_E_INVALID);
+    assert_status(ccal_triangulate(Y, NULL, &r, c, uv, 2, -1, NULL, 0), CCAL_E_INVALID);
+}
+
+static void test_line_fit3(void **state)
+{
+    /* 30 points on the line p + s d (d at azimuth 30 deg, elevation 10 deg)
+     * with 1 mm noise */
+    const double th = 30 * PI_D / 180, ph = 10 * PI_D / 180;
+    const double d[3] = {cos(ph) * cos(th), cos(ph) * sin(th), sin(ph)}, p0[3] = {1, 2, 0.5};
+    ccal_real X[90], point[3], dir[3], theta, phi, rms;
+    test_rng rng = {5};
+    int i, k;
+    (void)state;
+    for (i = 0; i < 30; i++) {
+        for (k = 0; k < 3; k++) {
+            X[3 * i + k] = (ccal_real)(p0[k] + 0.1 * i * d[k] + 0.001 * test_gauss(&rng));
+        }
+    }
+    assert_status(ccal_line_fit3(point, dir, &theta, &phi, &rms, X, 30), CCAL_OK);
+    assert_near(theta, th, 2e-3);
+    assert_near(phi, ph, 2e-3);
+    assert_near(rms, 0.001 * sqrt(2.0), 5e-4); /* two perpendicular noise components */
+    for (k = 0; k < 3; k++) {
+        assert_near(dir[k], d[k], 2e-3);
+    }
+    /* the centroid lies on the line */
+    {
+        double v[3], c[3], along = 0, off = 0;
+        for (k = 0; k < 3; k++) {
+            v[k] = (double)point[k] - p0[k];
+            along += v[k] * d[k];
+        }
+        for (k = 0; k < 3; k++) {
+            c[k] = v[k] - along * d[k];
+            off += c[k] * c[k];
+        }
+        assert_true(sqrt(off) < 2e-3);
+    }
+    for (i = 0; i < 30; i++) {
+        X[3 * i] = 1;
+        X[3 * i + 1] = 2;
+        X[3 * i + 2] = 3;
+    }
+    assert_status(ccal_line_fit3(point, dir, NULL, NULL, NULL, X, 30), CCAL_E_DEGENERATE);
+    assert_status(ccal_line_fit3(point, dir, NULL, NULL, NULL, X, 1), CCAL_E_INVALID);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_exact_recovery),
+        cmocka_unit_test(test_covariance_predicts_scatter),
+        cmocka_unit_test(test_compensation_against_reprojection),
+        cmocka_unit_test(test_degenerate_views),
+        cmocka_unit_test(test_line_fit3),
+    };
+    return cmocka_run_group_tests_name("triangulate", tests, NULL, NULL);
+}
