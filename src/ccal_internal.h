@@ -36,6 +36,14 @@
 
 #define CCAL_PI_ CCAL_R(3.14159265358979323846)
 
+/* Keeps a helper's locals out of its caller's stack frame (the
+ * -Wstack-usage bound is per function, inlined callees included). */
+#if defined(__GNUC__)
+#define CCAL_NOINLINE_ __attribute__((noinline))
+#else
+#define CCAL_NOINLINE_
+#endif
+
 /* Returns from the calling function with CCAL_E_INVALID when cond fails. */
 #define CCAL_CHECK_(cond)                                                      \
     do {                                                                       \

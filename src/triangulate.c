@@ -30,15 +30,17 @@ static void centre_(ccal_real C[3], const ccal_camera_prep *p)
 }
 
 /* Largest angle between the rays from the cameras' centres to X. */
-static ccal_real ray_angle_(const ccal_camera *cams, int k, const ccal_real X[3])
+static CCAL_NOINLINE_ ccal_real ray_angle_(const ccal_camera *cams, int k, const ccal_real X[3])
 {
     ccal_real best = CCAL_R(0), d[CCAL_TRI_MAX_VIEWS][3];
     int i, j;
     for (i = 0; i < k; i++) {
-        ccal_camera_prep p;
-        ccal_real C[3], n;
-        (void)ccal_camera_prepare(&p, &cams[i]);
-        centre_(C, &p);
+        ccal_real C[3], R[9], n;
+        (void)ccal_rodrigues(R, NULL, cams[i].r);
+        ccal_m3_apply_t_(C, R, cams[i].t); /* centre -R^T t */
+        C[0] = -C[0];
+        C[1] = -C[1];
+        C[2] = -C[2];
         d[i][0] = X[0] - C[0];
         d[i][1] = X[1] - C[1];
         d[i][2] = X[2] - C[2];
@@ -118,6 +120,70 @@ ccal_status ccal_triangulate_linear(ccal_real X[3], const ccal_camera *cams, con
     return CCAL_OK;
 }
 
+/* cov = N^-1 (sigma^2 N + sum_j J_xj^T J_cj S_j J_cj^T J_xj) N^-1 at x. */
+static CCAL_NOINLINE_ ccal_status tri_cov_(ccal_real cov[9], const ccal_real N[9],
+                                           const ccal_camera *cams, int k, const ccal_real x[3],
+                                           ccal_real sigma_px, const ccal_real *cam_cov)
+{
+    int i, a, b;
+    ccal_real L[9], Ni[9], A[9];
+    memcpy(L, N, sizeof L);
+    if (ccal_chol_(L, 3, NULL) != CCAL_OK || ccal_chol_inverse_(Ni, L, 3) != CCAL_OK) {
+        return CCAL_E_DEGENERATE;
+    }
+    /* A = J^T (sigma^2 I + blockdiag(J_c S_c J_c^T)) J */
+    for (a = 0; a < 9; a++) {
+        A[a] = sigma_px * sigma_px * N[a];
+    }
+    if (cam_cov != NULL) {
+        for (i = 0; i < k; i++) {
+            ccal_real p[2], Ji[8], Jp[12], Jx[6], Jc[20], E[4];
+            const ccal_real *S = cam_cov + 100 * i;
+            int c, d;
+            CCAL_TRY_(ccal_camera_project(&cams[i], x, p, Ji, Jp, Jx));
+            for (c = 0; c < 2; c++) { /* J_c (2,10) = [J_intr | J_pose] */
+                for (d = 0; d < 4; d++) {
+                    Jc[10 * c + d] = Ji[4 * c + d];
+                }
+                for (d = 0; d < 6; d++) {
+                    Jc[10 * c + 4 + d] = Jp[6 * c + d];
+                }
+            }
+            for (c = 0; c < 2; c++) {
+                for (d = 0; d < 2; d++) {
+                    ccal_real sum = CCAL_R(0);
+                    int e, f;
+                    for (e = 0; e < 10; e++) {
+                        for (f = 0; f < 10; f++) {
+                            sum += Jc[10 * c + e] * S[10 * e + f] * Jc[10 * d + f];
+                        }
+                    }
+                    E[2 * c + d] = sum;
+                }
+            }
+            for (a = 0; a < 3; a++) {
+                for (b = 0; b < 3; b++) {
+                    A[3 * a + b] += Jx[a] * (E[0] * Jx[b] + E[1] * Jx[3 + b]) +
+                                    Jx[3 + a] * (E[2] * Jx[b] + E[3] * Jx[3 + b]);
+                }
+            }
+        }
+    }
+    for (a = 0; a < 3; a++) {
+        for (b = 0; b < 3; b++) {
+            ccal_real sum = CCAL_R(0);
+            int c, d;
+            for (c = 0; c < 3; c++) {
+                for (d = 0; d < 3; d++) {
+                    sum += Ni[3 * a + c] * A[3 * c + d] * Ni[3 * d + b];
+                }
+            }
+            cov[3 * a + b] = sum;
+        }
+    }
+    return CCAL_OK;
+}
+
 ccal_status ccal_triangulate(ccal_real X[3], ccal_real cov[9], ccal_tri_result *res,
                              const ccal_camera *cams, const ccal_real *uv, int k,
                              ccal_real sigma_px, const ccal_real *cam_cov, int max_iter)
@@ -177,61 +243,7 @@ ccal_status ccal_triangulate(ccal_real X[3], ccal_real cov[9], ccal_tri_result *
     r.rms_px = ccal_sqrt_(ss / (ccal_real)(2 * k));
     r.angle_rad = ray_angle_(cams, k, x);
     if (cov != NULL) {
-        ccal_real L[9], Ni[9], A[9];
-        memcpy(L, N, sizeof L);
-        if (ccal_chol_(L, 3, NULL) != CCAL_OK || ccal_chol_inverse_(Ni, L, 3) != CCAL_OK) {
-            return CCAL_E_DEGENERATE;
-        }
-        /* A = J^T (sigma^2 I + blockdiag(J_c S_c J_c^T)) J */
-        for (a = 0; a < 9; a++) {
-            A[a] = sigma_px * sigma_px * N[a];
-        }
-        if (cam_cov != NULL) {
-            for (i = 0; i < k; i++) {
-                ccal_real p[2], Ji[8], Jp[12], Jx[6], Jc[20], E[4];
-                const ccal_real *S = cam_cov + 100 * i;
-                int c, d;
-                CCAL_TRY_(ccal_camera_project(&cams[i], x, p, Ji, Jp, Jx));
-                for (c = 0; c < 2; c++) { /* J_c (2,10) = [J_intr | J_pose] */
-                    for (d = 0; d < 4; d++) {
-                        Jc[10 * c + d] = Ji[4 * c + d];
-                    }
-                    for (d = 0; d < 6; d++) {
-                        Jc[10 * c + 4 + d] = Jp[6 * c + d];
-                    }
-                }
-                for (c = 0; c < 2; c++) {
-                    for (d = 0; d < 2; d++) {
-                        ccal_real sum = CCAL_R(0);
-                        int e, f;
-                        for (e = 0; e < 10; e++) {
-                            for (f = 0; f < 10; f++) {
-                                sum += Jc[10 * c + e] * S[10 * e + f] * Jc[10 * d + f];
-                            }
-                        }
-                        E[2 * c + d] = sum;
-                    }
-                }
-                for (a = 0; a < 3; a++) {
-                    for (b = 0; b < 3; b++) {
-                        A[3 * a + b] += Jx[a] * (E[0] * Jx[b] + E[1] * Jx[3 + b]) +
-                                        Jx[3 + a] * (E[2] * Jx[b] + E[3] * Jx[3 + b]);
-                    }
-                }
-            }
-        }
-        for (a = 0; a < 3; a++) {
-            for (b = 0; b < 3; b++) {
-                ccal_real sum = CCAL_R(0);
-                int c, d;
-                for (c = 0; c < 3; c++) {
-                    for (d = 0; d < 3; d++) {
-                        sum += Ni[3 * a + c] * A[3 * c + d] * Ni[3 * d + b];
-                    }
-                }
-                cov[3 * a + b] = sum;
-            }
-        }
+        CCAL_TRY_(tri_cov_(cov, N, cams, k, x, sigma_px, cam_cov));
     }
     memcpy(X, x, sizeof x);
     *res = r;
