@@ -58,3 +58,10 @@ if is_variable('ccal_plan')
              'CCAL_REAL': get_option('real')},
        depends: ccal_plan, suite: 'tools')
 endif
+if is_variable('ccal_triangulate')
+  test('ccal-triangulate', find_program('tools/test-ccal-triangulate.sh'),
+       args: [ccal_triangulate.full_path(), meson.project_source_root() / 'data' / 'kaneko2002'],
+       env: {'CCAL_TOOL_WRAPPER': meson.get_external_property('tool_wrapper', ''),
+             'CCAL_REAL': get_option('real')},
+       depends: ccal_triangulate, suite: 'tools')
+endif

@@ -15,3 +15,8 @@ ccal_plan = executable('ccal-plan', 'ccal-plan.c',
   include_directories: ccal_inc,
   dependencies: libm,
   install: true)
+ccal_triangulate = executable('ccal-triangulate', 'ccal-triangulate.c',
+  link_with: [libccal_static],
+  include_directories: ccal_inc,
+  dependencies: libm,
+  install: true)

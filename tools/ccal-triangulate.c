@@ -1,0 +1,913 @@
+/* ccal-triangulate: several cameras from known and unknown points (Kaneko &
+ * Ikemoto 2002), then 3-D point tracks with error bars and line fits.
+ * Host tool (stdio). The file format is docs/triangulate-file.md. */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "ccal/ccal.h"
+
+#define MAXTOK 16
+#define MAXCAM CCAL_MAX_CAMERAS
+#define MAXKNOWN 256
+#define MAXUNK CCAL_MAX_UNKNOWN_POINTS
+#define MAXOBS 2048
+#define MAXTRK 16
+#define MAXTOBS 4096
+#define NAMELEN 32
+
+typedef struct tobs {
+    int track, cam, frame;
+    double uv[2];
+} tobs;
+
+typedef struct input {
+    double board_centre, sigma_px;
+    int has_board, calibrate;
+    int ncam;
+    char cam_name[MAXCAM][NAMELEN];
+    int cam_dlt[MAXCAM];
+    ccal_kaneko_camera cam[MAXCAM];
+    int nknown, nunk;
+    int known_id[MAXKNOWN], unk_id[MAXUNK > 0 ? MAXUNK : 1];
+    ccal_real Xk[MAXKNOWN * 3], Xu[(MAXUNK > 0 ? MAXUNK : 1) * 3];
+    int nobs;
+    ccal_kaneko_obs obs[MAXOBS];
+    int ntrk;
+    char trk_name[MAXTRK][NAMELEN];
+    int trk_line[MAXTRK];
+    int ntobs;
+    tobs to[MAXTOBS];
+} input;
+
+typedef struct rec {
+    int track, frame;
+    ccal_real X[3], cov[9];
+    int views;
+    ccal_status status;
+} rec;
+
+static input IN;
+static ccal_kaneko_ws KWS;
+static rec REC[MAXTOBS];
+static int NREC;
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+        "usage: ccal-triangulate [--json] [--csv FILE] [--svg FILE] INPUT\n"
+        "\n"
+        "Estimates several 7-parameter cameras (lens centre, three angles, magnification B;\n"
+        "Kaneko & Ikemoto 2002) jointly from image observations of points of known and of\n"
+        "unknown position, with the covariance of every camera parameter and unknown\n"
+        "point; then reconstructs point tracks seen by two or more cameras with their\n"
+        "error bars, and fits 3-D lines to tracks on request (eq 13).\n"
+        "\n"
+        "  INPUT        a 'ccal-triangulate 1' file (docs/triangulate-file.md): board centre,\n"
+        "               image noise, cameras (start values or 'dlt'), known points, unknown\n"
+        "               points with start values, observations, tracks, line requests\n"
+        "  --json       print one JSON object (keys in docs/triangulate-file.md)\n"
+        "  --csv FILE   write the 3-D points (unknown points and track points) with their\n"
+        "               standard deviations: kind,name,id,x,y,z,sx,sy,sz\n"
+        "  --svg FILE   draw the three orthogonal projections (plan x-y, front x-z, side\n"
+        "               y-z) with cameras, known, unknown and track points, as Figs. 3-4\n"
+        "  --help       this text\n"
+        "\n"
+        "Exit status: 0 ok; 1 the estimation failed (the reason on stderr, nothing on\n"
+        "stdout); 2 bad usage or input (file:line named).\n"
+        "Example: ccal-triangulate data/kaneko2002/example.tri\n");
+}
+
+static int perr(const char *path, int line, const char *what, const char *arg)
+{
+    fprintf(stderr, "%s:%d: %s%s%s\n", path, line, what, arg ? ": " : "", arg ? arg : "");
+    return -1;
+}
+
+static int dnum(const char *path, int line, const char *s, double *out)
+{
+    char *end;
+    errno = 0;
+    *out = strtod(s, &end);
+    if (*s == '\0' || *end != '\0' || errno != 0 || !isfinite(*out)) {
+        return perr(path, line, "not a finite number", s);
+    }
+    return 0;
+}
+
+static int inum(const char *path, int line, const char *s, int *out)
+{
+    char *end;
+    long v;
+    errno = 0;
+    v = strtol(s, &end, 10);
+    if (*s == '\0' || *end != '\0' || errno != 0 || v < -1000000000L || v > 1000000000L) {
+        return perr(path, line, "not an integer", s);
+    }
+    *out = (int)v;
+    return 0;
+}
+
+static int cam_index(const input *in, const char *name)
+{
+    int j;
+    for (j = 0; j < in->ncam; j++) {
+        if (strcmp(in->cam_name[j], name) == 0) {
+            return j;
+        }
+    }
+    return -1;
+}
+
+static int point_index(const input *in, int id)
+{
+    int i;
+    for (i = 0; i < in->nknown; i++) {
+        if (in->known_id[i] == id) {
+            return i;
+        }
+    }
+    for (i = 0; i < in->nunk; i++) {
+        if (in->unk_id[i] == id) {
+            return in->nknown + i;
+        }
+    }
+    return -1;
+}
+
+static int track_index(const input *in, const char *name)
+{
+    int t;
+    for (t = 0; t < in->ntrk; t++) {
+        if (strcmp(in->trk_name[t], name) == 0) {
+            return t;
+        }
+    }
+    return -1;
+}
+
+static int want(const char *path, int line, int n, int expected, const char *key)
+{
+    char msg[96];
+    if (n == expected) {
+        return 0;
+    }
+    snprintf(msg, sizeof msg, "'%s' takes %d fields", key, expected - 1);
+    return perr(path, line, msg, NULL);
+}
+
+static int read_input(input *in, const char *path)
+{
+    FILE *f = fopen(path, "r");
+    char buf[1024];
+    int line = 0, header = 0, ended = 0;
+    /* observations name points by id; resolved after reading */
+    static int obs_cam[MAXOBS], obs_id[MAXOBS], obs_line[MAXOBS];
+    static double obs_uv[MAXOBS][2];
+    int k;
+    memset(in, 0, sizeof *in);
+    in->sigma_px = 1.0 / sqrt(12.0);
+    in->calibrate = 1;
+    if (f == NULL) {
+        fprintf(stderr, "%s: cannot open: %s\n", path, strerror(errno));
+        return -1;
+    }
+    while (fgets(buf, sizeof buf, f) != NULL) {
+        char *tok[MAXTOK + 1], *p, *hash;
+        int n = 0;
+        line++;
+        if (strchr(buf, '\n') == NULL && !feof(f)) {
+            fclose(f);
+            return perr(path, line, "line longer than 1023 characters", NULL);
+        }
+        if ((hash = strchr(buf, '#')) != NULL) {
+            *hash = '\0';
+        }
+        for (p = strtok(buf, " \t\r\n"); p != NULL && n <= MAXTOK; p = strtok(NULL, " \t\r\n")) {
+            tok[n++] = p;
+        }
+        if (n == 0) {
+            continue;
+        }
+        if (n > MAXTOK) {
+            fclose(f);
+            return perr(path, line, "too many fields", NULL);
+        }
+        if (ended) {
+            fclose(f);
+            return perr(path, line, "text after 'end'", tok[0]);
+        }
+        if (!header) {
+            int v;
+            if (n != 2 || strcmp(tok[0], "ccal-triangulate") != 0 || inum(path, line, tok[1], &v) != 0) {
+                fclose(f);
+                return perr(path, line, "the file must start with 'ccal-triangulate VERSION'", NULL);
+            }
+            if (v != 1) {
+                fclose(f);
+                return perr(path, line, "unsupported version (this tool reads version 1)", tok[1]);
+            }
+            header = 1;
+            continue;
+        }
+        if (strcmp(tok[0], "board_centre") == 0) {
+            if (want(path, line, n, 2, tok[0]) || dnum(path, line, tok[1], &in->board_centre)) {
+                goto bad;
+            }
+            in->has_board = 1;
+        } else if (strcmp(tok[0], "sigma_px") == 0) {
+            if (want(path, line, n, 2, tok[0]) || dnum(path, line, tok[1], &in->sigma_px)) {
+                goto bad;
+            }
+            if (in->sigma_px < 0) {
+                perr(path, line, "sigma_px must be >= 0", tok[1]);
+                goto bad;
+            }
+        } else if (strcmp(tok[0], "calibrate") == 0) {
+            if (want(path, line, n, 2, tok[0])) {
+                goto bad;
+            }
+            if (strcmp(tok[1], "yes") == 0) {
+                in->calibrate = 1;
+            } else if (strcmp(tok[1], "no") == 0) {
+                in->calibrate = 0;
+            } else {
+                perr(path, line, "calibrate is 'yes' or 'no'", tok[1]);
+                goto bad;
+            }
+        } else if (strcmp(tok[0], "camera") == 0) {
+            int j = in->ncam;
+            double v[7];
+            if (n != 3 && n != 9) {
+                perr(path, line, "'camera NAME Ox Oy Oz theta phi alpha B' or 'camera NAME dlt'", NULL);
+                goto bad;
+            }
+            if (j == MAXCAM) {
+                perr(path, line, "more cameras than CCAL_MAX_CAMERAS", NULL);
+                goto bad;
+            }
+            if (strlen(tok[1]) >= NAMELEN || cam_index(in, tok[1]) >= 0) {
+                perr(path, line, "camera name too long or used twice", tok[1]);
+                goto bad;
+            }
+            strcpy(in->cam_name[j], tok[1]);
+            if (n == 3) {
+                if (strcmp(tok[2], "dlt") != 0) {
+                    perr(path, line, "expected 'dlt' or seven numbers", tok[2]);
+                    goto bad;
+                }
+                in->cam_dlt[j] = 1;
+            } else {
+                for (k = 0; k < 7; k++) {
+                    if (dnum(path, line, tok[2 + k], &v[k])) {
+                        goto bad;
+                    }
+                }
+                if (!(v[6] > 0)) {
+                    perr(path, line, "B must be positive", tok[8]);
+                    goto bad;
+                }
+                in->cam[j].O[0] = (ccal_real)v[0];
+                in->cam[j].O[1] = (ccal_real)v[1];
+                in->cam[j].O[2] = (ccal_real)v[2];
+                in->cam[j].theta = (ccal_real)v[3];
+                in->cam[j].phi = (ccal_real)v[4];
+                in->cam[j].alpha = (ccal_real)v[5];
+                in->cam[j].B = (ccal_real)v[6];
+            }
+            in->ncam++;
+        } else if (strcmp(tok[0], "known") == 0 || strcmp(tok[0], "unknown") == 0) {
+            int unk = tok[0][0] == 'u', id;
+            double v[3];
+            if (want(path, line, n, 5, tok[0]) || inum(path, line, tok[1], &id)) {
+                goto bad;
+            }
+            for (k = 0; k < 3; k++) {
+                if (dnum(path, line, tok[2 + k], &v[k])) {
+                    goto bad;
+                }
+            }
+            if (point_index(in, id) >= 0) {
+                perr(path, line, "duplicate point id", tok[1]);
+                goto bad;
+            }
+            if (unk) {
+                if (in->nunk == MAXUNK) {
+                    perr(path, line, "more unknown points than CCAL_MAX_UNKNOWN_POINTS", NULL);
+                    goto bad;
+                }
+                in->unk_id[in->nunk] = id;
+                for (k = 0; k < 3; k++) {
+                    in->Xu[3 * in->nunk + k] = (ccal_real)v[k];
+                }
+                in->nunk++;
+            } else {
+                if (in->nknown == MAXKNOWN) {
+                    perr(path, line, "more than 256 known points", NULL);
+                    goto bad;
+                }
+                in->known_id[in->nknown] = id;
+                for (k = 0; k < 3; k++) {
+                    in->Xk[3 * in->nknown + k] = (ccal_real)v[k];
+                }
+                in->nknown++;
+            }
+        } else if (strcmp(tok[0], "obs") == 0) {
+            int j;
+            if (want(path, line, n, 5, tok[0])) {
+                goto bad;
+            }
+            if ((j = cam_index(in, tok[1])) < 0) {
+                perr(path, line, "unknown camera (cameras come before observations)", tok[1]);
+                goto bad;
+            }
+            if (in->nobs == MAXOBS) {
+                perr(path, line, "too many observations", NULL);
+                goto bad;
+            }
+            obs_cam[in->nobs] = j;
+            obs_line[in->nobs] = line;
+            if (inum(path, line, tok[2], &obs_id[in->nobs]) || dnum(path, line, tok[3], &obs_uv[in->nobs][0]) ||
+                dnum(path, line, tok[4], &obs_uv[in->nobs][1])) {
+                goto bad;
+            }
+            in->nobs++;
+        } else if (strcmp(tok[0], "track") == 0) {
+            int t, j;
+            tobs *o;
+            if (want(path, line, n, 6, tok[0])) {
+                goto bad;
+            }
+            if ((j = cam_index(in, tok[2])) < 0) {
+                perr(path, line, "unknown camera (cameras come before tracks)", tok[2]);
+                goto bad;
+            }
+            if ((t = track_index(in, tok[1])) < 0) {
+                if (in->ntrk == MAXTRK || strlen(tok[1]) >= NAMELEN) {
+                    perr(path, line, "too many tracks, or the name is too long", tok[1]);
+                    goto bad;
+                }
+                strcpy(in->trk_name[in->ntrk], tok[1]);
+                t = in->ntrk++;
+            }
+            if (in->ntobs == MAXTOBS) {
+                perr(path, line, "too many track observations", NULL);
+                goto bad;
+            }
+            o = &in->to[in->ntobs];
+            o->track = t;
+            o->cam = j;
+            if (inum(path, line, tok[3], &o->frame) || dnum(path, line, tok[4], &o->uv[0]) ||
+                dnum(path, line, tok[5], &o->uv[1])) {
+                goto bad;
+            }
+            in->ntobs++;
+        } else if (strcmp(tok[0], "line") == 0) {
+            int t;
+            if (want(path, line, n, 2, tok[0])) {
+                goto bad;
+            }
+            if ((t = track_index(in, tok[1])) < 0) {
+                perr(path, line, "unknown track (tracks come before line requests)", tok[1]);
+                goto bad;
+            }
+            in->trk_line[t] = 1;
+        } else if (strcmp(tok[0], "end") == 0 && n == 1) {
+            ended = 1;
+        } else {
+            perr(path, line, "unknown key", tok[0]);
+            goto bad;
+        }
+    }
+    fclose(f);
+    line++;
+    if (!header) {
+        return perr(path, line, "empty file (expected 'ccal-triangulate 1')", NULL);
+    }
+    if (!ended) {
+        return perr(path, line, "truncated: the file does not end with 'end'", NULL);
+    }
+    if (!in->has_board) {
+        return perr(path, line, "missing 'board_centre'", NULL);
+    }
+    if (in->ncam < 1) {
+        return perr(path, line, "no camera", NULL);
+    }
+    for (k = 0; k < in->nobs; k++) {
+        int p = point_index(in, obs_id[k]);
+        if (p < 0) {
+            return perr(path, obs_line[k], "observation of a point that is not listed", NULL);
+        }
+        in->obs[k].cam = obs_cam[k];
+        in->obs[k].point = p;
+        in->obs[k].uv[0] = (ccal_real)obs_uv[k][0];
+        in->obs[k].uv[1] = (ccal_real)obs_uv[k][1];
+    }
+    return 0;
+bad:
+    fclose(f);
+    return -1;
+}
+
+/* DLT start for the cameras marked 'dlt' from their known-point observations. */
+static int dlt_starts(input *in, const char *path)
+{
+    int j, k;
+    for (j = 0; j < in->ncam; j++) {
+        static ccal_real X[MAXKNOWN * 3], uv[MAXKNOWN * 2];
+        ccal_dlt_ws dws;
+        ccal_real L[11];
+        int n = 0;
+        ccal_status s;
+        if (!in->cam_dlt[j]) {
+            continue;
+        }
+        for (k = 0; k < in->nobs; k++) {
+            if (in->obs[k].cam == j && in->obs[k].point < in->nknown) {
+                memcpy(X + 3 * n, in->Xk + 3 * in->obs[k].point, 3 * sizeof(ccal_real));
+                uv[2 * n] = in->obs[k].uv[0];
+                uv[2 * n + 1] = in->obs[k].uv[1];
+                n++;
+            }
+        }
+        s = n >= 6 ? ccal_dlt_solve(L, NULL, &dws, X, uv, n) : CCAL_E_INVALID;
+        if (s == CCAL_OK) {
+            s = ccal_dlt_kaneko(&in->cam[j], L);
+        }
+        if (s != CCAL_OK) {
+            fprintf(stderr, "%s: camera %s: DLT start from %d known points: %s\n", path, in->cam_name[j], n,
+                    n < 6 ? "needs at least 6" : ccal_status_str(s));
+            return -1;
+        }
+    }
+    return 0;
+}
+
+/* covariance (10,10) of the canonical camera from the Kaneko one (7,7) by
+ * the Jacobian of the adapter (central differences; host tool). */
+static void canonical_cov(ccal_real out[100], const ccal_kaneko_camera *kc, const ccal_real *S7,
+                          ccal_real c)
+{
+    double J[10][7];
+    int a, b, q, r;
+    for (a = 0; a < 7; a++) {
+        ccal_kaneko_camera p = *kc, m = *kc;
+        ccal_real *pp[7] = {&p.O[0], &p.O[1], &p.O[2], &p.theta, &p.phi, &p.alpha, &p.B};
+        ccal_real *pm[7] = {&m.O[0], &m.O[1], &m.O[2], &m.theta, &m.phi, &m.alpha, &m.B};
+        ccal_camera cp, cm;
+        double h = (a == 6) ? 1e-3 : 1e-6, xp[10], xm[10];
+        *pp[a] += (ccal_real)h;
+        *pm[a] -= (ccal_real)h;
+        ccal_camera_from_kaneko(&cp, &p, c);
+        ccal_camera_from_kaneko(&cm, &m, c);
+        xp[0] = (double)cp.cu; xp[1] = (double)cp.cv; xp[2] = (double)cp.f; xp[3] = (double)cp.p;
+        xm[0] = (double)cm.cu; xm[1] = (double)cm.cv; xm[2] = (double)cm.f; xm[3] = (double)cm.p;
+        for (q = 0; q < 3; q++) {
+            xp[4 + q] = (double)cp.r[q]; xp[7 + q] = (double)cp.t[q];
+            xm[4 + q] = (double)cm.r[q]; xm[7 + q] = (double)cm.t[q];
+        }
+        for (q = 0; q < 10; q++) {
+            J[q][a] = (xp[q] - xm[q]) / (2 * h);
+        }
+    }
+    for (q = 0; q < 10; q++) {
+        for (r = 0; r < 10; r++) {
+            double s = 0;
+            for (a = 0; a < 7; a++) {
+                for (b = 0; b < 7; b++) {
+                    s += J[q][a] * (double)S7[7 * a + b] * J[r][b];
+                }
+            }
+            out[10 * q + r] = (ccal_real)s;
+        }
+    }
+}
+
+static void jnum(double v)
+{
+    if (isfinite(v)) {
+        printf("%.10g", v);
+    } else {
+        printf("null");
+    }
+}
+
+int main(int argc, char **argv)
+{
+    const char *path = NULL, *csv = NULL, *svg = NULL;
+    int json = 0, i, j, k, t;
+    input *in = &IN;
+    ccal_kaneko_problem pb;
+    ccal_kaneko_result kr;
+    static ccal_real covc[(7 * MAXCAM) * (7 * MAXCAM)], covp[(MAXUNK > 0 ? MAXUNK : 1) * 9];
+    static ccal_real canon_cov[MAXCAM * 100];
+    ccal_camera cams[MAXCAM];
+    ccal_real s2 = 0;
+    int have_cov = 0;
+    ccal_status st = CCAL_OK;
+    struct {
+        ccal_real point[3], dir[3], theta, phi, rms;
+        ccal_status status;
+        int n;
+    } lines[MAXTRK];
+
+    for (i = 1; i < argc; i++) {
+        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
+            usage(stdout);
+            return 0;
+        } else if (strcmp(argv[i], "--json") == 0) {
+            json = 1;
+        } else if (strcmp(argv[i], "--csv") == 0 && i + 1 < argc) {
+            csv = argv[++i];
+        } else if (strcmp(argv[i], "--svg") == 0 && i + 1 < argc) {
+            svg = argv[++i];
+        } else if (argv[i][0] == '-' || path != NULL) {
+            fprintf(stderr, "ccal-triangulate: unexpected argument '%s'\n\n", argv[i]);
+            usage(stderr);
+            return 2;
+        } else {
+            path = argv[i];
+        }
+    }
+    if (path == NULL) {
+        usage(stderr);
+        return 2;
+    }
+    if (read_input(in, path) != 0 || dlt_starts(in, path) != 0) {
+        return 2;
+    }
+    pb.ncam = in->ncam;
+    pb.cams = in->cam;
+    pb.nknown = in->nknown;
+    pb.Xk = in->Xk;
+    pb.nunknown = in->nunk;
+    pb.Xu = in->Xu;
+    pb.nobs = in->nobs;
+    pb.obs = in->obs;
+    pb.board_centre = (ccal_real)in->board_centre;
+    memset(&kr, 0, sizeof kr);
+    if (in->calibrate) {
+        ccal_refine_cfg cfg;
+        ccal_kaneko_count cnt;
+        memset(&cfg, 0, sizeof cfg);
+        cfg.max_iter = 2000;
+        ccal_kaneko_feasible(&cnt, in->nknown, in->nunk, in->ncam);
+        if (!cnt.feasible) {
+            fprintf(stderr, "%s: %d equations for %d unknowns: add %d known points, or %d cameras, or %d "
+                            "unknown points (-1: that alone never suffices)\n",
+                    path, cnt.equations, cnt.unknowns, cnt.more_known, cnt.more_cameras, cnt.more_unknown);
+            return 1;
+        }
+        st = ccal_kaneko_estimate(&pb, &kr, &KWS, &cfg);
+        if (st != CCAL_OK && st != CCAL_E_NOT_CONVERGED) {
+            fprintf(stderr, "%s: joint estimation: %s\n", path, ccal_status_str(st));
+            return 1;
+        }
+        have_cov = ccal_kaneko_covariance(covc, covp, &s2, &pb, &KWS, (ccal_real)in->sigma_px) == CCAL_OK;
+    }
+    for (j = 0; j < in->ncam; j++) {
+        if (ccal_camera_from_kaneko(&cams[j], &in->cam[j], (ccal_real)in->board_centre) != CCAL_OK) {
+            fprintf(stderr, "%s: camera %s is not valid\n", path, in->cam_name[j]);
+            return 1;
+        }
+        if (have_cov) {
+            ccal_real S7[49];
+            int a, b;
+            for (a = 0; a < 7; a++) {
+                for (b = 0; b < 7; b++) {
+                    S7[7 * a + b] = covc[(7 * in->ncam) * (7 * j + a) + 7 * j + b];
+                }
+            }
+            canonical_cov(canon_cov + 100 * j, &in->cam[j], S7, (ccal_real)in->board_centre);
+        }
+    }
+    /* tracks: every (track, frame) seen by two or more cameras */
+    NREC = 0;
+    for (k = 0; k < in->ntobs; k++) {
+        ccal_camera vc[MAXCAM];
+        ccal_real uv[2 * MAXCAM];
+        ccal_tri_result tr;
+        int m, nv = 0, dup = 0;
+        for (m = 0; m < k; m++) {
+            if (in->to[m].track == in->to[k].track && in->to[m].frame == in->to[k].frame) {
+                dup = 1;
+            }
+        }
+        if (dup) {
+            continue;
+        }
+        for (m = k; m < in->ntobs && nv < MAXCAM; m++) {
+            if (in->to[m].track == in->to[k].track && in->to[m].frame == in->to[k].frame) {
+                vc[nv] = cams[in->to[m].cam];
+                uv[2 * nv] = (ccal_real)in->to[m].uv[0];
+                uv[2 * nv + 1] = (ccal_real)in->to[m].uv[1];
+                nv++;
+            }
+        }
+        REC[NREC].track = in->to[k].track;
+        REC[NREC].frame = in->to[k].frame;
+        REC[NREC].views = nv;
+        if (nv < 2) {
+            REC[NREC].status = CCAL_E_DEGENERATE;
+        } else {
+            /* the cameras' covariances in view order */
+            static ccal_real vcov[MAXCAM * 100];
+            int q = 0;
+            for (m = k; m < in->ntobs && q < nv; m++) {
+                if (in->to[m].track == in->to[k].track && in->to[m].frame == in->to[k].frame) {
+                    memcpy(vcov + 100 * q, canon_cov + 100 * in->to[m].cam, 100 * sizeof(ccal_real));
+                    q++;
+                }
+            }
+            REC[NREC].status = ccal_triangulate(REC[NREC].X, REC[NREC].cov, &tr, vc, uv, nv,
+                                                (ccal_real)(in->sigma_px > 0 ? in->sigma_px : sqrt((double)s2)),
+                                                have_cov ? vcov : NULL, 0);
+        }
+        NREC++;
+    }
+    for (t = 0; t < in->ntrk; t++) {
+        static ccal_real P[MAXTOBS * 3];
+        int n = 0;
+        for (k = 0; k < NREC; k++) {
+            if (REC[k].track == t && REC[k].status == CCAL_OK) {
+                memcpy(P + 3 * n, REC[k].X, 3 * sizeof(ccal_real));
+                n++;
+            }
+        }
+        lines[t].n = n;
+        lines[t].status = in->trk_line[t]
+                              ? ccal_line_fit3(lines[t].point, lines[t].dir, &lines[t].theta, &lines[t].phi,
+                                               &lines[t].rms, P, n)
+                              : CCAL_E_INVALID;
+    }
+    /* ---- output ---- */
+    if (json) {
+        printf("{\"format\": \"ccal-triangulate 1\", \"status\": \"%s\", \"calibrated\": %s, \"iterations\": %d, "
+               "\"cost\": ",
+               ccal_status_str(st), in->calibrate ? "true" : "false", kr.iterations);
+        jnum((double)kr.cost);
+        printf(", \"rms_px\": ");
+        jnum((double)kr.rms_px);
+        printf(", \"rcond\": ");
+        jnum((double)kr.rcond);
+        printf(", \"ill_conditioned\": %s, \"sigma_px\": ", kr.ill_conditioned ? "true" : "false");
+        jnum(have_cov ? sqrt((double)s2) : in->sigma_px);
+        printf(", \"cameras\": [");
+        for (j = 0; j < in->ncam; j++) {
+            const ccal_kaneko_camera *c = &in->cam[j];
+            int n7 = 7 * in->ncam;
+            printf("%s{\"name\": \"%s\", \"O\": [", j ? ", " : "", in->cam_name[j]);
+            jnum((double)c->O[0]); printf(", "); jnum((double)c->O[1]); printf(", "); jnum((double)c->O[2]);
+            printf("], \"theta\": "); jnum((double)c->theta);
+            printf(", \"phi\": "); jnum((double)c->phi);
+            printf(", \"alpha\": "); jnum((double)c->alpha);
+            printf(", \"B\": "); jnum((double)c->B);
+            printf(", \"sigma\": ");
+            if (have_cov) {
+                const ccal_real *S = covc;
+                printf("{\"O\": [");
+                for (k = 0; k < 3; k++) {
+                    printf("%s", k ? ", " : "");
+                    jnum(sqrt((double)S[n7 * (7 * j + k) + 7 * j + k]));
+                }
+                printf("], \"theta\": "); jnum(sqrt((double)S[n7 * (7 * j + 3) + 7 * j + 3]));
+                printf(", \"phi\": "); jnum(sqrt((double)S[n7 * (7 * j + 4) + 7 * j + 4]));
+                printf(", \"alpha\": "); jnum(sqrt((double)S[n7 * (7 * j + 5) + 7 * j + 5]));
+                printf(", \"B\": "); jnum(sqrt((double)S[n7 * (7 * j + 6) + 7 * j + 6]));
+                printf("}");
+            } else {
+                printf("null");
+            }
+            printf("}");
+        }
+        printf("], \"points\": [");
+        for (i = 0; i < in->nunk; i++) {
+            printf("%s{\"id\": %d, \"xyz\": [", i ? ", " : "", in->unk_id[i]);
+            for (k = 0; k < 3; k++) {
+                printf("%s", k ? ", " : "");
+                jnum((double)in->Xu[3 * i + k]);
+            }
+            printf("], \"sigma\": ");
+            if (have_cov) {
+                printf("[");
+                for (k = 0; k < 3; k++) {
+                    printf("%s", k ? ", " : "");
+                    jnum(sqrt((double)covp[9 * i + 4 * k]));
+                }
+                printf("]");
+            } else {
+                printf("null");
+            }
+            printf("}");
+        }
+        printf("], \"tracks\": [");
+        for (t = 0; t < in->ntrk; t++) {
+            int first = 1;
+            printf("%s{\"name\": \"%s\", \"points\": [", t ? ", " : "", in->trk_name[t]);
+            for (k = 0; k < NREC; k++) {
+                if (REC[k].track != t) {
+                    continue;
+                }
+                printf("%s{\"frame\": %d, \"views\": %d, \"status\": \"%s\"", first ? "" : ", ", REC[k].frame,
+                       REC[k].views, ccal_status_str(REC[k].status));
+                first = 0;
+                if (REC[k].status == CCAL_OK) {
+                    printf(", \"xyz\": [");
+                    jnum((double)REC[k].X[0]); printf(", "); jnum((double)REC[k].X[1]); printf(", ");
+                    jnum((double)REC[k].X[2]);
+                    printf("], \"sigma\": [");
+                    jnum(sqrt((double)REC[k].cov[0])); printf(", "); jnum(sqrt((double)REC[k].cov[4]));
+                    printf(", "); jnum(sqrt((double)REC[k].cov[8]));
+                    printf("]");
+                }
+                printf("}");
+            }
+            printf("]");
+            if (in->trk_line[t]) {
+                printf(", \"line\": {\"status\": \"%s\", \"points\": %d", ccal_status_str(lines[t].status), lines[t].n);
+                if (lines[t].status == CCAL_OK) {
+                    printf(", \"point\": [");
+                    jnum((double)lines[t].point[0]); printf(", "); jnum((double)lines[t].point[1]); printf(", ");
+                    jnum((double)lines[t].point[2]);
+                    printf("], \"dir\": [");
+                    jnum((double)lines[t].dir[0]); printf(", "); jnum((double)lines[t].dir[1]); printf(", ");
+                    jnum((double)lines[t].dir[2]);
+                    printf("], \"theta\": "); jnum((double)lines[t].theta);
+                    printf(", \"phi\": "); jnum((double)lines[t].phi);
+                    printf(", \"rms\": "); jnum((double)lines[t].rms);
+                }
+                printf("}");
+            }
+            printf("}");
+        }
+        printf("]}\n");
+    } else {
+        printf("ccal-triangulate: %s\n", path);
+        printf("  %d cameras, %d known points, %d unknown points, %d observations, %d tracks\n\n", in->ncam,
+               in->nknown, in->nunk, in->nobs, in->ntrk);
+        if (in->calibrate) {
+            printf("Joint estimation (eq 8): %s after %d iterations; S = %.6g px^2 (RMS %.4g px)\n",
+                   ccal_status_str(st), kr.iterations, (double)kr.cost, (double)kr.rms_px);
+            printf("  conditioning: rcond %.3g%s\n", (double)kr.rcond,
+                   kr.ill_conditioned ? "  ILL-CONDITIONED: trust the error bars, not the digits" : "");
+            if (have_cov) {
+                printf("  error bars: 1 sigma from image noise %.4g px per coordinate\n", sqrt((double)s2));
+            } else {
+                printf("  error bars: not available (%s)\n",
+                       in->sigma_px == 0 ? "no residual to estimate the noise from" : "singular system");
+            }
+        } else {
+            printf("Cameras as given (calibrate no)\n");
+        }
+        printf("\n  camera        Ox          Oy          Oz        theta       phi        alpha          B\n");
+        for (j = 0; j < in->ncam; j++) {
+            const ccal_kaneko_camera *c = &in->cam[j];
+            int n7 = 7 * in->ncam;
+            printf("  %-6s %11.5f %11.5f %11.5f %11.5f %11.5f %11.5f %11.3f\n", in->cam_name[j], (double)c->O[0],
+                   (double)c->O[1], (double)c->O[2], (double)c->theta, (double)c->phi, (double)c->alpha,
+                   (double)c->B);
+            if (have_cov) {
+                printf("  +-     ");
+                for (k = 0; k < 7; k++) {
+                    printf(k == 6 ? " %11.3f" : " %11.5f", sqrt((double)covc[n7 * (7 * j + k) + 7 * j + k]));
+                }
+                printf("\n");
+            }
+        }
+        if (in->nunk > 0) {
+            printf("\n  point         x           y           z         sx          sy          sz\n");
+            for (i = 0; i < in->nunk; i++) {
+                printf("  %-6d %11.5f %11.5f %11.5f", in->unk_id[i], (double)in->Xu[3 * i], (double)in->Xu[3 * i + 1],
+                       (double)in->Xu[3 * i + 2]);
+                if (have_cov) {
+                    printf(" %11.5f %11.5f %11.5f", sqrt((double)covp[9 * i]), sqrt((double)covp[9 * i + 4]),
+                           sqrt((double)covp[9 * i + 8]));
+                }
+                printf("\n");
+            }
+        }
+        for (t = 0; t < in->ntrk; t++) {
+            int ok = 0, all = 0;
+            double smax = 0;
+            for (k = 0; k < NREC; k++) {
+                if (REC[k].track == t) {
+                    all++;
+                    if (REC[k].status == CCAL_OK) {
+                        double s = sqrt((double)(REC[k].cov[0] + REC[k].cov[4] + REC[k].cov[8]));
+                        ok++;
+                        smax = s > smax ? s : smax;
+                    }
+                }
+            }
+            printf("\n  track %s: %d of %d frames reconstructed, largest 1-sigma radius %.4g\n", in->trk_name[t], ok,
+                   all, smax);
+            if (in->trk_line[t]) {
+                if (lines[t].status == CCAL_OK) {
+                    printf("    line (eq 13): point (%.5f, %.5f, %.5f) direction (%.6f, %.6f, %.6f)\n",
+                           (double)lines[t].point[0], (double)lines[t].point[1], (double)lines[t].point[2],
+                           (double)lines[t].dir[0], (double)lines[t].dir[1], (double)lines[t].dir[2]);
+                    printf("      theta %.6f rad, phi %.6f rad, RMS distance %.4g over %d points\n",
+                           (double)lines[t].theta, (double)lines[t].phi, (double)lines[t].rms, lines[t].n);
+                } else {
+                    printf("    line: %s (%d points)\n", ccal_status_str(lines[t].status), lines[t].n);
+                }
+            }
+        }
+    }
+    if (csv != NULL) {
+        FILE *f = fopen(csv, "w");
+        if (f == NULL) {
+            perror(csv);
+            return 2;
+        }
+        fprintf(f, "kind,name,id,x,y,z,sx,sy,sz\n");
+        for (i = 0; i < in->nunk; i++) {
+            fprintf(f, "unknown,,%d,%.9g,%.9g,%.9g,%.6g,%.6g,%.6g\n", in->unk_id[i], (double)in->Xu[3 * i],
+                    (double)in->Xu[3 * i + 1], (double)in->Xu[3 * i + 2],
+                    have_cov ? sqrt((double)covp[9 * i]) : (double)NAN, have_cov ? sqrt((double)covp[9 * i + 4]) : (double)NAN,
+                    have_cov ? sqrt((double)covp[9 * i + 8]) : (double)NAN);
+        }
+        for (k = 0; k < NREC; k++) {
+            if (REC[k].status == CCAL_OK) {
+                fprintf(f, "track,%s,%d,%.9g,%.9g,%.9g,%.6g,%.6g,%.6g\n", in->trk_name[REC[k].track], REC[k].frame,
+                        (double)REC[k].X[0], (double)REC[k].X[1], (double)REC[k].X[2], sqrt((double)REC[k].cov[0]),
+                        sqrt((double)REC[k].cov[4]), sqrt((double)REC[k].cov[8]));
+            }
+        }
+        if (fclose(f) != 0) {
+            perror(csv);
+            return 2;
+        }
+    }
+    if (svg != NULL) {
+        /* three orthogonal projections: plan (x, y), front (x, z), side (y, z) */
+        static const int ax[3][2] = {{0, 1}, {0, 2}, {1, 2}};
+        static const char *names[3] = {"plan x-y", "front x-z", "side y-z"};
+        double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300}, span = 0;
+        FILE *f = fopen(svg, "w");
+        int pnl;
+#define GROW(v, a) do { lo[a] = (v) < lo[a] ? (v) : lo[a]; hi[a] = (v) > hi[a] ? (v) : hi[a]; } while (0)
+        if (f == NULL) {
+            perror(svg);
+            return 2;
+        }
+        for (k = 0; k < 3; k++) {
+            for (j = 0; j < in->ncam; j++) GROW((double)in->cam[j].O[k], k);
+            for (i = 0; i < in->nknown; i++) GROW((double)in->Xk[3 * i + k], k);
+            for (i = 0; i < in->nunk; i++) GROW((double)in->Xu[3 * i + k], k);
+            for (i = 0; i < NREC; i++) {
+                if (REC[i].status == CCAL_OK) GROW((double)REC[i].X[k], k);
+            }
+            span = hi[k] - lo[k] > span ? hi[k] - lo[k] : span;
+        }
+        span = span > 0 ? span * 1.1 : 1;
+        fprintf(f, "<svg xmlns='http://www.w3.org/2000/svg' width='1020' height='380' viewBox='0 0 1020 380'>\n"
+                   "<rect width='100%%' height='100%%' fill='white'/>\n");
+        for (pnl = 0; pnl < 3; pnl++) {
+            const double x0 = 20 + 335 * pnl, y0 = 40, w = 315;
+            int a = ax[pnl][0], b = ax[pnl][1];
+            double ca = 0.5 * (lo[a] + hi[a]), cb = 0.5 * (lo[b] + hi[b]);
+#define PX(v) (x0 + w / 2 + ((v) - ca) / span * w)
+#define PY(v) (y0 + w / 2 - ((v) - cb) / span * w)
+            fprintf(f, "<rect x='%.0f' y='%.0f' width='%.0f' height='%.0f' fill='#fafafa' stroke='#888'/>\n", x0, y0, w, w);
+            fprintf(f, "<text x='%.0f' y='28' font-family='sans-serif' font-size='13'>%s (scale: %.3g per panel)</text>\n",
+                    x0, names[pnl], span);
+            for (j = 0; j < in->ncam; j++) {
+                fprintf(f, "<rect x='%.1f' y='%.1f' width='8' height='8' fill='#333'/><text x='%.1f' y='%.1f' "
+                           "font-family='sans-serif' font-size='10'>%s</text>\n",
+                        PX((double)in->cam[j].O[a]) - 4, PY((double)in->cam[j].O[b]) - 4, PX((double)in->cam[j].O[a]) + 6,
+                        PY((double)in->cam[j].O[b]) - 6, in->cam_name[j]);
+            }
+            for (i = 0; i < in->nknown; i++) {
+                fprintf(f, "<circle cx='%.1f' cy='%.1f' r='3' fill='#1f5fbf'/>\n", PX((double)in->Xk[3 * i + a]),
+                        PY((double)in->Xk[3 * i + b]));
+            }
+            for (i = 0; i < in->nunk; i++) {
+                double sa = have_cov ? 3 * sqrt((double)covp[9 * i + 4 * a]) / span * w : 0;
+                double sb = have_cov ? 3 * sqrt((double)covp[9 * i + 4 * b]) / span * w : 0;
+                fprintf(f, "<ellipse cx='%.1f' cy='%.1f' rx='%.2f' ry='%.2f' fill='none' stroke='#d22'/>"
+                           "<circle cx='%.1f' cy='%.1f' r='2.5' fill='#d22'/>\n",
+                        PX((double)in->Xu[3 * i + a]), PY((double)in->Xu[3 * i + b]), sa, sb, PX((double)in->Xu[3 * i + a]),
+                        PY((double)in->Xu[3 * i + b]));
+            }
+            for (i = 0; i < NREC; i++) {
+                if (REC[i].status == CCAL_OK) {
+                    fprintf(f, "<circle cx='%.1f' cy='%.1f' r='1.5' fill='#2a2'/>\n", PX((double)REC[i].X[a]),
+                            PY((double)REC[i].X[b]));
+                }
+            }
+#undef PX
+#undef PY
+        }
+        fprintf(f, "<text x='20' y='372' font-family='sans-serif' font-size='12'>cameras (squares), known points "
+                   "(blue), unknown points with 3-sigma ellipses (red), track points (green)</text>\n</svg>\n");
+        if (fclose(f) != 0) {
+            perror(svg);
+            return 2;
+        }
+#undef GROW
+    }
+    return 0;
+}
