@@ -25,7 +25,7 @@ typedef struct tobs {
 
 typedef struct input {
     double board_centre, sigma_px;
-    int has_board, calibrate;
+    int has_board, calibrate, camera_coords;
     int ncam;
     char cam_name[MAXCAM][NAMELEN];
     int cam_dlt[MAXCAM];
@@ -225,6 +225,19 @@ static int read_input(input *in, const char *path)
                 perr(path, line, "sigma_px must be >= 0", tok[1]);
                 goto bad;
             }
+        } else if (strcmp(tok[0], "coords") == 0) {
+            /* board: (XGB, ZGB) of eq (5); camera: (X, Z) of eq (4), centred, Z up */
+            if (want(path, line, n, 2, tok[0])) {
+                goto bad;
+            }
+            if (strcmp(tok[1], "board") == 0) {
+                in->camera_coords = 0;
+            } else if (strcmp(tok[1], "camera") == 0) {
+                in->camera_coords = 1;
+            } else {
+                perr(path, line, "coords is 'board' or 'camera'", tok[1]);
+                goto bad;
+            }
         } else if (strcmp(tok[0], "calibrate") == 0) {
             if (want(path, line, n, 2, tok[0])) {
                 goto bad;
@@ -389,8 +402,22 @@ static int read_input(input *in, const char *path)
     if (!ended) {
         return perr(path, line, "truncated: the file does not end with 'end'", NULL);
     }
+    if (in->camera_coords) {
+        /* (X, Z) of eq (4) are board coordinates with centre 0 and v = -Z */
+        if (in->has_board) {
+            return perr(path, line, "'coords camera' takes no 'board_centre'", NULL);
+        }
+        in->board_centre = 0;
+        in->has_board = 1;
+        for (k = 0; k < in->nobs; k++) {
+            obs_uv[k][1] = -obs_uv[k][1];
+        }
+        for (k = 0; k < in->ntobs; k++) {
+            in->to[k].uv[1] = -in->to[k].uv[1];
+        }
+    }
     if (!in->has_board) {
-        return perr(path, line, "missing 'board_centre'", NULL);
+        return perr(path, line, "missing 'board_centre' (or 'coords camera')", NULL);
     }
     if (in->ncam < 1) {
         return perr(path, line, "no camera", NULL);

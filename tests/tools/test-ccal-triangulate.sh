@@ -47,6 +47,18 @@ assert sum(1 for x in svg.iter() if x.tag.endswith("ellipse")) == 18
 print("ccal-triangulate json/csv/svg ok")
 PY
 tool "$data/example.tri" | grep -q "ILL-CONDITIONED"
+# the same data in camera coordinates (X = XGB - 255.5, Z = 255.5 - ZGB) give the same root
+awk '/^board_centre/ {print "coords camera"; next}
+     /^obs / {printf "obs %s %s %.7f %.7f\n", $2, $3, $4 - 255.5, 255.5 - $5; next} {print}' \
+  "$data/example.tri" > "$tmp/cam.tri"
+tool --json "$tmp/cam.tri" > "$tmp/cam.json"
+python3 - "$tmp" <<'PY'
+import json, sys
+a = json.load(open(sys.argv[1] + "/ex.json")); b = json.load(open(sys.argv[1] + "/cam.json"))
+for ca, cb in zip(a["cameras"], b["cameras"]):
+    assert abs(ca["B"] - cb["B"]) < 1e-3 * ca["B"], (ca["B"], cb["B"])
+print("camera coordinates ok")
+PY
 bad() {
   local name=$1 expect=$2
   set +e

@@ -196,17 +196,20 @@ static void test_degenerate_views(void **state)
     c[0].r[1] = (ccal_real)0.02;
     project_all(uv, c, 2, X);
     assert_status(ccal_triangulate_linear(Y, c, uv, 2), CCAL_E_DEGENERATE);
-    /* a point behind a camera */
+    /* a point behind a camera: camera 1 sits 10 m further along the same
+     * direction, so the point at z = 5 is behind it; its "observation" is
+     * the algebraic projection through the lens centre */
     three_cameras(c);
-    X[2] = -5;
-    c[0].t[2] = 10; /* both see it in front ... */
-    c[1].t[2] = 10;
-    project_all(uv, c, 2, X);
-    c[1].t[2] = -10; /* ... until camera 1 is moved behind it */
+    c[1].r[1] = 0;
+    c[1].t[0] = (ccal_real)-0.3;
+    c[1].t[2] = (ccal_real)-10; /* centre at z = +10 */
+    project_all(uv, c, 1, X);
     {
-        ccal_status s = ccal_triangulate_linear(Y, c, uv, 2);
-        assert_true(s == CCAL_E_BEHIND || s == CCAL_E_DEGENERATE);
+        ccal_real xc[3] = {X[0] + c[1].t[0], X[1] + c[1].t[1], X[2] + c[1].t[2]};
+        uv[2] = c[1].cu + c[1].f * xc[0] / xc[2];
+        uv[3] = c[1].cv + c[1].f * xc[1] / xc[2];
     }
+    assert_status(ccal_triangulate_linear(Y, c, uv, 2), CCAL_E_BEHIND);
     three_cameras(c);
     assert_status(ccal_triangulate_linear(Y, c, uv, 1), CCAL_E_INVALID);
     uv[0] = (ccal_real)NAN;
