@@ -74,6 +74,11 @@ void ccal_m3_apply_t_(ccal_real y[3], const ccal_real A[9], const ccal_real x[3]
 ccal_real ccal_v3_dot_(const ccal_real a[3], const ccal_real b[3]);
 void ccal_v3_cross_(ccal_real c[3], const ccal_real a[3], const ccal_real b[3]);
 ccal_real ccal_v3_norm_(const ccal_real a[3]);
+/* Unit eigenvector (du, dv) of the largest eigenvalue of the symmetric 2x2
+ * [suu suv; suv svv]; *l1 (may be NULL) receives that eigenvalue. Returns 0
+ * when the matrix is zero. */
+int ccal_sym2_principal_(ccal_real *du, ccal_real *dv, ccal_real *l1, ccal_real suu, ccal_real suv,
+                         ccal_real svv);
 /* 1 when R is finite, orthonormal to CCAL_ORTHO_TOL_ and det(R) > 0. */
 int ccal_is_rotation_(const ccal_real R[9]);
 

@@ -17,6 +17,11 @@ ccal_real ccal_rank_tol_(int n);
  * in place: L replaces the lower triangle, the strict upper triangle is set
  * to 0. *rank (may be NULL) receives the number of pivots accepted. */
 ccal_status ccal_chol_(ccal_real *A, int n, int *rank);
+/* The factorisation itself, without input checks: pivots must exceed tol
+ * (absolute); the strict upper triangle is left as it was. rank, pmin and
+ * pmax (may be NULL) receive the pivots accepted and the smallest and
+ * largest pivot (before the square root). Returns 0 on a failed pivot. */
+int ccal_chol_core_(ccal_real *A, int n, ccal_real tol, int *rank, ccal_real *pmin, ccal_real *pmax);
 /* Solves L L^T x = b in place (b becomes x). */
 ccal_status ccal_chol_solve_(const ccal_real *L, int n, ccal_real *b);
 /* Ainv = (L L^T)^-1 from the factor (Ainv may not alias L). */

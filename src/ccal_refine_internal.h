@@ -3,7 +3,19 @@
 #define CCAL_REFINE_INTERNAL_H
 
 #include "ccal/camera.h"
+#include "ccal/refine.h"
 #include "ccal_internal.h"
+
+/* A refine/kaneko configuration is valid (NULL is). */
+int ccal_lm_cfg_ok_(const ccal_refine_cfg *cfg);
+/* The configuration with its zero fields replaced by the defaults given
+ * (lambda0: 1e-3). */
+void ccal_lm_settings_(const ccal_refine_cfg *cfg, int def_iter, ccal_real def_ftol,
+                       ccal_real def_xtol, int *max_iter, ccal_real *ftol, ccal_real *xtol,
+                       ccal_real *lambda);
+/* The cost of an exact fit at the rounding level of n observations (u, v)
+ * whose largest magnitude is uvmax: 2n (8 eps (uvmax + 1))^2. */
+ccal_real ccal_floor_cost_(ccal_real uvmax, int n);
 
 /* Free parameter indices of a mask (ascending); returns their number, or -1
  * for an empty mask or bits beyond 9. */

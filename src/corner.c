@@ -28,7 +28,7 @@ ccal_status ccal_corner_edge_direction(ccal_real dir[2], const ccal_real *uv, in
 {
     /* TLS line through the origin: principal eigenvector of sum p p^T. */
     ccal_real suu = CCAL_R(0), svv = CCAL_R(0), suv = CCAL_R(0), su = CCAL_R(0), sv = CCAL_R(0);
-    ccal_real disc, l1, du, dv, nrm;
+    ccal_real l1, du, dv;
     int k;
     CCAL_CHECK_(dir != NULL && uv != NULL && n >= 1 && ccal_finite_n_(uv, (size_t)n * 2u));
     for (k = 0; k < n; k++) {
@@ -39,24 +39,9 @@ ccal_status ccal_corner_edge_direction(ccal_real dir[2], const ccal_real *uv, in
         su += a;
         sv += b;
     }
-    disc = ccal_sqrt_(CCAL_R(0.25) * (suu - svv) * (suu - svv) + suv * suv);
-    l1 = CCAL_R(0.5) * (suu + svv) + disc;
-    if (!(l1 > CCAL_R(0))) {
+    if (!ccal_sym2_principal_(&du, &dv, &l1, suu, suv, svv) || !(l1 > CCAL_R(0))) {
         return CCAL_E_DEGENERATE;
     }
-    if (suu >= svv) {
-        du = l1 - svv;
-        dv = suv;
-    } else {
-        du = suv;
-        dv = l1 - suu;
-    }
-    nrm = ccal_sqrt_(du * du + dv * dv);
-    if (!(nrm > CCAL_R(0))) {
-        return CCAL_E_DEGENERATE;
-    }
-    du /= nrm;
-    dv /= nrm;
     /* orient towards the points (their sum; the projection on the line) */
     if (du * su + dv * sv < CCAL_R(0)) {
         du = -du;

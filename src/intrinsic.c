@@ -2,11 +2,36 @@
 #include "ccal/intrinsic.h"
 #include "ccal_internal.h"
 
+int ccal_sym2_principal_(ccal_real *du, ccal_real *dv, ccal_real *l1, ccal_real suu, ccal_real suv,
+                         ccal_real svv)
+{
+    ccal_real disc = ccal_sqrt_(CCAL_R(0.25) * (suu - svv) * (suu - svv) + suv * suv);
+    ccal_real l = CCAL_R(0.5) * (suu + svv) + disc, a, b, nrm;
+    /* eigenvector of l: (l - svv, suv) or (suv, l - suu), the better conditioned */
+    if (suu >= svv) {
+        a = l - svv;
+        b = suv;
+    } else {
+        a = suv;
+        b = l - suu;
+    }
+    nrm = ccal_sqrt_(a * a + b * b);
+    if (!(nrm > CCAL_R(0))) {
+        return 0;
+    }
+    *du = a / nrm;
+    *dv = b / nrm;
+    if (l1 != NULL) {
+        *l1 = l;
+    }
+    return 1;
+}
+
 ccal_status ccal_line_fit(ccal_real point[2], ccal_real dir[2], ccal_real *rms,
                           const ccal_real *uv, int n)
 {
     ccal_real mu = CCAL_R(0), mv = CCAL_R(0), suu = CCAL_R(0), svv = CCAL_R(0),
-              suv = CCAL_R(0), l1, l2, disc, du, dv, nrm;
+              suv = CCAL_R(0), l1, l2, disc, du, dv;
     int k;
     CCAL_CHECK_(point != NULL && dir != NULL && uv != NULL && n >= 2);
     CCAL_CHECK_(ccal_finite_n_(uv, (size_t)n * 2u));
@@ -26,20 +51,10 @@ ccal_status ccal_line_fit(ccal_real point[2], ccal_real dir[2], ccal_real *rms,
     disc = ccal_sqrt_(CCAL_R(0.25) * (suu - svv) * (suu - svv) + suv * suv);
     l1 = CCAL_R(0.5) * (suu + svv) + disc; /* largest */
     l2 = CCAL_R(0.5) * (suu + svv) - disc;
-    if (!(l1 > CCAL_R(0)) || !(disc > CCAL_EPS_ * CCAL_R(64) * l1)) {
+    if (!(l1 > CCAL_R(0)) || !(disc > CCAL_EPS_ * CCAL_R(64) * l1) ||
+        !ccal_sym2_principal_(&du, &dv, NULL, suu, suv, svv)) {
         return CCAL_E_DEGENERATE;
     }
-    /* eigenvector of l1: (suv, l1 - suu) or (l1 - svv, suv), the larger */
-    if (suu >= svv) {
-        du = l1 - svv;
-        dv = suv;
-    } else {
-        du = suv;
-        dv = l1 - suu;
-    }
-    nrm = ccal_sqrt_(du * du + dv * dv);
-    du /= nrm;
-    dv /= nrm;
     if (du * (uv[2 * (n - 1)] - uv[0]) + dv * (uv[2 * (n - 1) + 1] - uv[1]) < CCAL_R(0)) {
         du = -du;
         dv = -dv;

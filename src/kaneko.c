@@ -7,6 +7,7 @@
 #include "ccal/kaneko.h"
 #include "ccal_internal.h"
 #include "ccal_linalg.h"
+#include "ccal_refine_internal.h"
 
 #define NC_ CCAL_KANEKO_NCAM
 
@@ -335,7 +336,7 @@ static int reduce_(ccal_kaneko_ws *ws, const ccal_kaneko_problem *pb, ccal_real 
  * pivot falls below tol; *rcond (may be NULL): min/max pivot. */
 static int factor_(ccal_kaneko_ws *ws, int n, ccal_real tol, ccal_real *rcond)
 {
-    int i, j, k;
+    int i, j;
     ccal_real pmin = CCAL_R(0), pmax = CCAL_R(0);
     for (i = 0; i < n; i++) {
         if (!(ws->S[n * i + i] > CCAL_R(0))) {
@@ -348,26 +349,11 @@ static int factor_(ccal_kaneko_ws *ws, int n, ccal_real tol, ccal_real *rcond)
             ws->Sf[n * i + j] = ws->S[n * i + j] * ws->sc[i] * ws->sc[j];
         }
     }
-    for (j = 0; j < n; j++) {
-        ccal_real s = ws->Sf[n * j + j];
-        for (k = 0; k < j; k++) {
-            s -= ws->Sf[n * j + k] * ws->Sf[n * j + k];
-        }
-        if (!(s > tol)) {
-            return 0;
-        }
-        pmin = (j == 0 || s < pmin) ? s : pmin;
-        pmax = (j == 0 || s > pmax) ? s : pmax;
-        s = ccal_sqrt_(s);
-        ws->Sf[n * j + j] = s;
-        for (i = j + 1; i < n; i++) {
-            ccal_real t = ws->Sf[n * i + j];
-            for (k = 0; k < j; k++) {
-                t -= ws->Sf[n * i + k] * ws->Sf[n * j + k];
-            }
-            ws->Sf[n * i + j] = t / s;
-        }
-        for (i = 0; i < j; i++) {
+    if (!ccal_chol_core_(ws->Sf, n, tol, NULL, &pmin, &pmax)) {
+        return 0;
+    }
+    for (i = 0; i < n; i++) {
+        for (j = i + 1; j < n; j++) {
             ws->Sf[n * i + j] = CCAL_R(0);
         }
     }
@@ -419,13 +405,11 @@ ccal_status ccal_kaneko_estimate(ccal_kaneko_problem *pb, ccal_kaneko_result *re
                                  ccal_kaneko_ws *ws, const ccal_refine_cfg *cfg)
 {
     ccal_kaneko_count cnt;
-    ccal_real cost, ct, lambda, nu = CCAL_R(2), ftol, xtol, floor_cost, uvmax = CCAL_R(0), rc;
+    ccal_real cost, ct, lambda, nu = CCAL_R(2), ftol, xtol, floor_cost, rc;
     int max_iter, it, i, j, n, ok;
     ccal_status s;
     CCAL_CHECK_(res != NULL && ws != NULL && problem_ok_(pb));
-    CCAL_CHECK_(cfg == NULL || (cfg->max_iter >= 0 && isfinite(cfg->ftol) && cfg->ftol >= CCAL_R(0) &&
-                                isfinite(cfg->xtol) && cfg->xtol >= CCAL_R(0) &&
-                                isfinite(cfg->lambda0) && cfg->lambda0 >= CCAL_R(0)));
+    CCAL_CHECK_(ccal_lm_cfg_ok_(cfg));
     memset(res, 0, sizeof *res);
     n = NC_ * pb->ncam;
     /* equations against unknowns (§2.2), and every unknown point in two views */
@@ -451,20 +435,11 @@ ccal_status ccal_kaneko_estimate(ccal_kaneko_problem *pb, ccal_kaneko_result *re
             return done_(res, CCAL_E_DEGENERATE);
         }
     }
-    max_iter = (cfg != NULL && cfg->max_iter > 0) ? cfg->max_iter : 200;
 #if CCAL_REAL_IS_FLOAT
-    ftol = CCAL_R(1e-6);
-    xtol = CCAL_R(1e-6);
+    ccal_lm_settings_(cfg, 200, CCAL_R(1e-6), CCAL_R(1e-6), &max_iter, &ftol, &xtol, &lambda);
 #else
-    ftol = CCAL_R(1e-15);
-    xtol = CCAL_R(1e-14);
+    ccal_lm_settings_(cfg, 200, CCAL_R(1e-15), CCAL_R(1e-14), &max_iter, &ftol, &xtol, &lambda);
 #endif
-    lambda = CCAL_R(1e-3);
-    if (cfg != NULL) {
-        ftol = cfg->ftol > CCAL_R(0) ? cfg->ftol : ftol;
-        xtol = cfg->xtol > CCAL_R(0) ? cfg->xtol : xtol;
-        lambda = cfg->lambda0 > CCAL_R(0) ? cfg->lambda0 : lambda;
-    }
     s = build_(ws, &cost, pb);
     if (s != CCAL_OK) {
         return done_(res, s == CCAL_E_DIVERGED ? CCAL_E_INVALID : s);
@@ -474,13 +449,13 @@ ccal_status ccal_kaneko_estimate(ccal_kaneko_problem *pb, ccal_kaneko_result *re
         res->cost = cost;
         return done_(res, CCAL_E_DEGENERATE);
     }
+    floor_cost = CCAL_R(0);
     for (i = 0; i < pb->nobs; i++) {
         ccal_real a = ccal_fabs_(pb->obs[i].uv[0]), b = ccal_fabs_(pb->obs[i].uv[1]);
-        uvmax = a > uvmax ? a : uvmax;
-        uvmax = b > uvmax ? b : uvmax;
+        floor_cost = a > floor_cost ? a : floor_cost;
+        floor_cost = b > floor_cost ? b : floor_cost;
     }
-    floor_cost = CCAL_R(8) * CCAL_EPS_ * (uvmax + CCAL_R(1));
-    floor_cost = (ccal_real)(2 * pb->nobs) * floor_cost * floor_cost;
+    floor_cost = ccal_floor_cost_(floor_cost, pb->nobs);
     s = CCAL_E_NOT_CONVERGED;
     for (it = 0; it < max_iter; it++) {
         int accepted = 0, small = 1;

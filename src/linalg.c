@@ -51,27 +51,22 @@ static ccal_real max_abs_diag_(const ccal_real *A, int n)
     return m;
 }
 
-ccal_status ccal_chol_(ccal_real *A, int n, int *rank)
+int ccal_chol_core_(ccal_real *A, int n, ccal_real tol, int *rank, ccal_real *pmin, ccal_real *pmax)
 {
     int i, j, k;
-    ccal_real scale, tol;
-    CCAL_CHECK_(A != NULL && n >= 1);
-    CCAL_CHECK_(sym_ok_(A, n));
-    scale = max_abs_diag_(A, n);
-    tol = ccal_rank_tol_(n) * scale;
-    if (rank != NULL) {
-        *rank = 0;
-    }
-    if (!(scale > CCAL_R(0))) {
-        return CCAL_E_DEGENERATE;
-    }
     for (j = 0; j < n; j++) {
         ccal_real d = A[n * j + j];
         for (k = 0; k < j; k++) {
             d -= A[n * j + k] * A[n * j + k];
         }
         if (!(d > tol)) {
-            return CCAL_E_DEGENERATE;
+            return 0;
+        }
+        if (pmin != NULL && (j == 0 || d < *pmin)) {
+            *pmin = d;
+        }
+        if (pmax != NULL && (j == 0 || d > *pmax)) {
+            *pmax = d;
         }
         d = ccal_sqrt_(d);
         A[n * j + j] = d;
@@ -85,6 +80,23 @@ ccal_status ccal_chol_(ccal_real *A, int n, int *rank)
         if (rank != NULL) {
             *rank = j + 1;
         }
+    }
+    return 1;
+}
+
+ccal_status ccal_chol_(ccal_real *A, int n, int *rank)
+{
+    int i, j;
+    ccal_real scale;
+    CCAL_CHECK_(A != NULL && n >= 1);
+    CCAL_CHECK_(sym_ok_(A, n));
+    scale = max_abs_diag_(A, n);
+    if (rank != NULL) {
+        *rank = 0;
+    }
+    if (!(scale > CCAL_R(0)) ||
+        !ccal_chol_core_(A, n, ccal_rank_tol_(n) * scale, rank, NULL, NULL)) {
+        return CCAL_E_DEGENERATE;
     }
     for (i = 0; i < n; i++) {
         for (j = i + 1; j < n; j++) {

@@ -10,6 +10,29 @@
 
 #define NP_ CCAL_REFINE_NPARAM
 
+int ccal_lm_cfg_ok_(const ccal_refine_cfg *cfg)
+{
+    return cfg == NULL || (cfg->max_iter >= 0 && isfinite(cfg->ftol) && cfg->ftol >= CCAL_R(0) &&
+                           isfinite(cfg->xtol) && cfg->xtol >= CCAL_R(0) && isfinite(cfg->lambda0) &&
+                           cfg->lambda0 >= CCAL_R(0));
+}
+
+void ccal_lm_settings_(const ccal_refine_cfg *cfg, int def_iter, ccal_real def_ftol,
+                       ccal_real def_xtol, int *max_iter, ccal_real *ftol, ccal_real *xtol,
+                       ccal_real *lambda)
+{
+    *max_iter = (cfg != NULL && cfg->max_iter > 0) ? cfg->max_iter : def_iter;
+    *ftol = (cfg != NULL && cfg->ftol > CCAL_R(0)) ? cfg->ftol : def_ftol;
+    *xtol = (cfg != NULL && cfg->xtol > CCAL_R(0)) ? cfg->xtol : def_xtol;
+    *lambda = (cfg != NULL && cfg->lambda0 > CCAL_R(0)) ? cfg->lambda0 : CCAL_R(1e-3);
+}
+
+ccal_real ccal_floor_cost_(ccal_real uvmax, int n)
+{
+    ccal_real f = CCAL_R(8) * CCAL_EPS_ * (uvmax + CCAL_R(1));
+    return (ccal_real)(2 * n) * f * f;
+}
+
 int ccal_mask_indices_(int idx[10], unsigned mask)
 {
     int k, n = 0;
@@ -410,31 +433,8 @@ static int rank_(const ccal_real *N, ccal_real *A, int *piv, int nf)
     }
     /* full rank when the unpivoted Cholesky's pivots all clear the rank
      * tolerance; otherwise the pivoted LDL^T counts the rank */
-    {
-        int i, j, ok = 1;
-        ccal_real tol = ccal_rank_tol_(nf);
-        for (j = 0; j < nf && ok; j++) {
-            ccal_real s = A[nf * j + j];
-            for (k = 0; k < j; k++) {
-                s -= A[nf * j + k] * A[nf * j + k];
-            }
-            if (!(s > tol)) {
-                ok = 0;
-                break;
-            }
-            s = ccal_sqrt_(s);
-            A[nf * j + j] = s;
-            for (i = j + 1; i < nf; i++) {
-                ccal_real t = A[nf * i + j];
-                for (k = 0; k < j; k++) {
-                    t -= A[nf * i + k] * A[nf * j + k];
-                }
-                A[nf * i + j] = t / s;
-            }
-        }
-        if (ok) {
-            return nf;
-        }
+    if (ccal_chol_core_(A, nf, ccal_rank_tol_(nf), NULL, NULL, NULL)) {
+        return nf;
     }
     for (k = 0; k < nf; k++) {
         for (l = 0; l < nf; l++) {
@@ -554,23 +554,8 @@ static int solve_damped_(ccal_refine_ws *ws, int nf, ccal_real lambda)
         A[nf * i + i] = CCAL_R(1) + lambda;
         y[i] = -ws->g[i] * d[i];
     }
-    for (j = 0; j < nf; j++) { /* A = L L^T, L in the lower triangle */
-        ccal_real s = A[nf * j + j];
-        for (k = 0; k < j; k++) {
-            s -= A[nf * j + k] * A[nf * j + k];
-        }
-        if (!(s > CCAL_EPS_ * (CCAL_R(1) + lambda))) {
-            return 0;
-        }
-        s = ccal_sqrt_(s);
-        A[nf * j + j] = s;
-        for (i = j + 1; i < nf; i++) {
-            ccal_real t = A[nf * i + j];
-            for (k = 0; k < j; k++) {
-                t -= A[nf * i + k] * A[nf * j + k];
-            }
-            A[nf * i + j] = t / s;
-        }
+    if (!ccal_chol_core_(A, nf, CCAL_EPS_ * (CCAL_R(1) + lambda), NULL, NULL, NULL)) {
+        return 0;
     }
     for (i = 0; i < nf; i++) { /* L z = y */
         ccal_real s = y[i];
@@ -597,35 +582,24 @@ ccal_status ccal_refine(ccal_camera *cam, ccal_refine_result *res, ccal_refine_w
                         unsigned free_mask, const ccal_refine_cfg *cfg, ccal_real *resid)
 {
     int idx[NP_], nf, k, it, max_iter, rank, local_rot;
-    ccal_real cost, ssq, ct, st, lambda, ftol, xtol, floor_cost, uvmax = CCAL_R(0);
+    ccal_real cost, ssq, ct, st, lambda, ftol, xtol, floor_cost;
     ccal_status s;
     CCAL_CHECK_(cam != NULL && res != NULL && ws != NULL && X != NULL && uv != NULL && n >= 1);
     CCAL_CHECK_(ccal_finite_n_(X, (size_t)n * 3u) && ccal_finite_n_(uv, (size_t)n * 2u));
     CCAL_CHECK_(weights_ok_(w, n));
     nf = ccal_mask_indices_(idx, free_mask);
     CCAL_CHECK_(nf > 0);
-    CCAL_CHECK_(cfg == NULL || (cfg->max_iter >= 0 && isfinite(cfg->ftol) && cfg->ftol >= CCAL_R(0) &&
-                                isfinite(cfg->xtol) && cfg->xtol >= CCAL_R(0) &&
-                                isfinite(cfg->lambda0) && cfg->lambda0 >= CCAL_R(0)));
+    CCAL_CHECK_(ccal_lm_cfg_ok_(cfg));
     memset(res, 0, sizeof *res);
     res->nfree = nf;
     /* with the whole rotation free, iterate on a left perturbation of R:
      * the same minimum, a cheaper Jacobian */
     local_rot = (free_mask & CCAL_P_R) == CCAL_P_R;
-    max_iter = (cfg != NULL && cfg->max_iter > 0) ? cfg->max_iter : 50;
 #if CCAL_REAL_IS_FLOAT
-    ftol = CCAL_R(1e-6);
-    xtol = CCAL_R(1e-6);
+    ccal_lm_settings_(cfg, 50, CCAL_R(1e-6), CCAL_R(1e-6), &max_iter, &ftol, &xtol, &lambda);
 #else
-    ftol = CCAL_R(1e-12);
-    xtol = CCAL_R(1e-12);
+    ccal_lm_settings_(cfg, 50, CCAL_R(1e-12), CCAL_R(1e-12), &max_iter, &ftol, &xtol, &lambda);
 #endif
-    lambda = CCAL_R(1e-3);
-    if (cfg != NULL) {
-        ftol = cfg->ftol > CCAL_R(0) ? cfg->ftol : ftol;
-        xtol = cfg->xtol > CCAL_R(0) ? cfg->xtol : xtol;
-        lambda = cfg->lambda0 > CCAL_R(0) ? cfg->lambda0 : lambda;
-    }
     s = eval_(ws->N, ws->g, &cost, &ssq, &ws->prep, cam, X, uv, w, n, idx, nf, local_rot);
     if (s != CCAL_OK) {
         return finish_(res, s == CCAL_E_DIVERGED ? CCAL_E_INVALID : s);
@@ -646,12 +620,11 @@ ccal_status ccal_refine(ccal_camera *cam, ccal_refine_result *res, ccal_refine_w
         return finish_(res, CCAL_E_DEGENERATE);
     }
     /* a cost at the rounding level of the observations is an exact fit */
+    floor_cost = CCAL_R(0);
     for (k = 0; k < 2 * n; k++) {
-        ccal_real a = ccal_fabs_(uv[k]);
-        uvmax = a > uvmax ? a : uvmax;
+        floor_cost = ccal_fabs_(uv[k]) > floor_cost ? ccal_fabs_(uv[k]) : floor_cost;
     }
-    floor_cost = CCAL_R(8) * CCAL_EPS_ * (uvmax + CCAL_R(1));
-    floor_cost = (ccal_real)(2 * n) * floor_cost * floor_cost;
+    floor_cost = ccal_floor_cost_(floor_cost, n);
     s = CCAL_E_NOT_CONVERGED;
     for (it = 0; it < max_iter; it++) {
         int accepted = 0, solved;
