@@ -26,6 +26,9 @@ ccal_dep = declare_dependency(link_with: libccal,
                               dependencies: libm)
 meson.override_dependency('cornercal', ccal_dep)
 
+if hosted
+  subdir('ports')
+endif
 if hosted and not get_option('tools').disabled()
   subdir('tools')
   if not is_cross

@@ -15,7 +15,7 @@ else
 endif
 
 if cmocka_dep.found()
-  unit_tests = ['status', 'linalg', 'geom', 'camera', 'intrinsic', 'corner', 'twopoint', 'refine', 'uncertainty', 'kaneko', 'dlt', 'triangulate']
+  unit_tests = ['status', 'linalg', 'geom', 'camera', 'intrinsic', 'corner', 'twopoint', 'refine', 'uncertainty', 'kaneko', 'dlt', 'triangulate', 'wire', 'detect']
   # CMocka's own sources need POSIX-ish prototypes; the tests themselves are
   # strict C99 like the library.
   test_args = []
@@ -28,6 +28,12 @@ if cmocka_dep.found()
       link_args: get_variable('mcu_link_args', []))
     test(name, exe, suite: 'unit', timeout: 300)
   endforeach
+  if is_variable('ccal_serial_dep')
+    test_serial = executable('test_serial', 'ports' / 'test_serial.c',
+      include_directories: [src_inc, include_directories('unit')],
+      dependencies: [ccal_serial_dep, cmocka_dep])
+    test('serial', test_serial, suite: 'ports', timeout: 120)
+  endif
 endif
 
 # The library must not allocate: no undefined heap symbol in the archive.

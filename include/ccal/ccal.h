@@ -14,5 +14,7 @@
 #include "ccal/kaneko.h"
 #include "ccal/dlt.h"
 #include "ccal/triangulate.h"
+#include "ccal/wire.h"
+#include "ccal/detect.h"
 
 #endif /* CCAL_CCAL_H */

@@ -1,0 +1,2 @@
+# Port layers: hosted systems only; each depends on the core, never the reverse.
+subdir('posix-serial')

@@ -1,0 +1,6 @@
+ccal_serial_inc = include_directories('.')
+ccal_serial_lib = static_library('ccal_serial', 'ccal_serial.c',
+  include_directories: [ccal_inc, ccal_serial_inc],
+  link_with: libccal_static)
+ccal_serial_dep = declare_dependency(link_with: [ccal_serial_lib, libccal_static],
+  include_directories: [ccal_inc, ccal_serial_inc], dependencies: libm)

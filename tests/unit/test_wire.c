@@ -1,0 +1,185 @@
+/* The wire codec: CRC and COBS against published vectors, round trips, a
+ * corrupted stream with garbage, oversize and truncated frames. */
+#include <string.h>
+
+#include "wire_stream.h"
+
+static ccal_wire_decoder dec;
+
+static void test_crc_check_value(void **state)
+{
+    const uint8_t msg[] = "123456789";
+    (void)state;
+    /* the catalogue check value of CRC-16/CCITT-FALSE */
+    assert_int_equal(ccal_crc16_update(0xFFFFu, msg, 9), 0x29B1);
+    assert_int_equal(ccal_crc16_update(0xFFFFu, msg, 0), 0xFFFF);
+}
+
+static void test_cobs_framing_by_hand(void **state)
+{
+    /* an empty batch: the raw frame and its COBS form, worked by hand */
+    ccal_wire_frame f, g;
+    uint8_t out[64];
+    size_t len, i;
+    uint16_t crc;
+    const uint8_t raw[9] = {1, 1, 0x34, 0x12, 0, 0, 0, 0, 0};
+    (void)state;
+    memset(&f, 0, sizeof f);
+    f.version = 1;
+    f.type = 1;
+    f.seq = 0x1234;
+    assert_status(ccal_wire_encode(out, sizeof out, &len, &f), CCAL_OK);
+    crc = ccal_crc16_update(0xFFFFu, raw, 9);
+    /* 00 | 05 01 01 34 12 | 01 01 01 01 | 03 crcH crcL | 00  (crc bytes are non-zero here) */
+    assert_true((crc >> 8) != 0 && (crc & 0xFF) != 0);
+    {
+        const uint8_t want[] = {0x00, 0x05, 1, 1, 0x34, 0x12, 0x01, 0x01, 0x01, 0x01,
+                                0x03, (uint8_t)(crc >> 8), (uint8_t)(crc & 0xFF), 0x00};
+        assert_int_equal(len, sizeof want);
+        assert_memory_equal(out, want, sizeof want);
+    }
+    ccal_wire_decoder_init(&dec);
+    for (i = 0; i < len; i++) {
+        assert_int_equal(ccal_wire_push(&dec, out[i]), i == len - 1 ? 1 : 0);
+    }
+    assert_status(ccal_wire_take(&dec, &g), CCAL_OK);
+    assert_true(frames_equal(&f, &g));
+    assert_status(ccal_wire_take(&dec, &g), CCAL_E_NO_SOLUTION);
+    assert_status(ccal_wire_encode(out, 10, &len, &f), CCAL_E_RANGE);
+    f.n = CCAL_WIRE_MAX_OBS + 1;
+    assert_status(ccal_wire_encode(out, sizeof out, &len, &f), CCAL_E_RANGE);
+    assert_int_equal(ccal_wire_push(NULL, 0), -1);
+}
+
+static void test_round_trip_random_batches(void **state)
+{
+    test_rng r = {99};
+    uint8_t out[CCAL_WIRE_MAX_ENCODED];
+    int t;
+    (void)state;
+    ccal_wire_decoder_init(&dec);
+    for (t = 0; t < 500; t++) {
+        ccal_wire_frame f, g;
+        size_t len, i;
+        int got = 0;
+        random_frame(&f, &r, (uint16_t)t);
+        assert_status(ccal_wire_encode(out, sizeof out, &len, &f), CCAL_OK);
+        assert_true(len <= CCAL_WIRE_MAX_ENCODED);
+        for (i = 1; i + 1 < len; i++) {
+            assert_int_not_equal(out[i], 0); /* COBS: no zero inside */
+        }
+        for (i = 0; i < len; i++) {
+            got += ccal_wire_push(&dec, out[i]);
+        }
+        assert_int_equal(got, 1);
+        assert_status(ccal_wire_take(&dec, &g), CCAL_OK);
+        assert_true(frames_equal(&f, &g));
+    }
+    assert_int_equal(dec.count.frames, 500);
+    assert_int_equal(dec.count.lost, 0);
+    assert_int_equal(dec.count.crc_errors + dec.count.bad_frames + dec.count.oversize, 0);
+}
+
+static void test_corrupted_stream_with_garbage(void **state)
+{
+    /* 2000 frames, garbage between them, 1 % of all bytes corrupted: every
+     * intact frame arrives, no corrupted one is accepted, and the lost
+     * counter equals the frames that did not arrive */
+    static wire_stream ws;
+    size_t i;
+    int intact;
+    (void)state;
+    ws_build(&ws, 4242, 0.01);
+    ccal_wire_decoder_init(&dec);
+    for (i = 0; i < ws.n; i++) {
+        if (ccal_wire_push(&dec, ws.bytes[i]) == 1) {
+            ccal_wire_frame g;
+            assert_status(ccal_wire_take(&dec, &g), CCAL_OK);
+            ws_receive(&ws, &g);
+        }
+    }
+    intact = ws_intact(&ws);
+    print_message("stream of %d frames, %zu bytes: %d intact, %d delivered, %d wrong; counters: %u CRC "
+                  "errors, %u bad, %u lost\n",
+                  WS_NF, ws.n, intact, ws.delivered, ws.wrong, (unsigned)dec.count.crc_errors,
+                  (unsigned)dec.count.bad_frames, (unsigned)dec.count.lost);
+    assert_int_equal(ws.wrong, 0);
+    assert_int_equal(ws.delivered, intact);
+    assert_true(intact < WS_NF);
+    assert_int_equal(dec.count.frames, (uint32_t)ws.delivered);
+    assert_int_equal(dec.count.lost, (uint32_t)(WS_NF - ws.delivered));
+    assert_true(dec.count.crc_errors + dec.count.bad_frames > 0);
+}
+
+static void test_oversize_and_truncated(void **state)
+{
+    ccal_wire_frame f, g;
+    uint8_t out[CCAL_WIRE_MAX_ENCODED];
+    size_t len, i;
+    test_rng r = {7};
+    (void)state;
+    ccal_wire_decoder_init(&dec);
+    /* 1000 non-zero bytes: too long for any frame */
+    ccal_wire_push(&dec, 0);
+    for (i = 0; i < 1000; i++) {
+        assert_int_equal(ccal_wire_push(&dec, (uint8_t)(1 + i % 200)), 0);
+    }
+    assert_int_equal(ccal_wire_push(&dec, 0), 0);
+    assert_int_equal(dec.count.oversize, 1);
+    /* a frame cut short: counted, and the next one still arrives */
+    random_frame(&f, &r, 1);
+    f.n = 3;
+    ccal_wire_encode(out, sizeof out, &len, &f);
+    for (i = 0; i < len / 2; i++) {
+        ccal_wire_push(&dec, out[i]);
+    }
+    ccal_wire_push(&dec, 0);
+    assert_int_equal(dec.count.crc_errors + dec.count.bad_frames, 1);
+    f.seq = 2;
+    ccal_wire_encode(out, sizeof out, &len, &f);
+    for (i = 0; i < len; i++) {
+        ccal_wire_push(&dec, out[i]);
+    }
+    assert_status(ccal_wire_take(&dec, &g), CCAL_OK);
+    assert_true(frames_equal(&f, &g));
+    /* an unread frame replaced by the next one is an overrun */
+    f.seq = 3;
+    ccal_wire_encode(out, sizeof out, &len, &f);
+    for (i = 0; i < len; i++) {
+        ccal_wire_push(&dec, out[i]);
+    }
+    f.seq = 4;
+    ccal_wire_encode(out, sizeof out, &len, &f);
+    for (i = 0; i < len; i++) {
+        ccal_wire_push(&dec, out[i]);
+    }
+    assert_int_equal(dec.count.overruns, 1);
+    assert_status(ccal_wire_take(&dec, &g), CCAL_OK);
+    assert_int_equal(g.seq, 4);
+}
+
+static void test_fixed_point(void **state)
+{
+    int32_t q;
+    (void)state;
+    assert_status(ccal_wire_from_px(&q, (ccal_real)123.4567), CCAL_OK);
+    assert_int_equal(q, 126420); /* round(123.4567 * 1024) */
+    assert_near(ccal_wire_to_px(q), 123.4567, 1.0 / 2048);
+    assert_status(ccal_wire_from_px(&q, (ccal_real)-0.25), CCAL_OK);
+    assert_int_equal(q, -256);
+    assert_status(ccal_wire_from_px(&q, (ccal_real)3e6), CCAL_E_RANGE);
+    assert_status(ccal_wire_from_px(&q, (ccal_real)NAN), CCAL_E_INVALID);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_crc_check_value),
+        cmocka_unit_test(test_cobs_framing_by_hand),
+        cmocka_unit_test(test_round_trip_random_batches),
+        cmocka_unit_test(test_corrupted_stream_with_garbage),
+        cmocka_unit_test(test_oversize_and_truncated),
+        cmocka_unit_test(test_fixed_point),
+    };
+    return cmocka_run_group_tests_name("wire", tests, NULL, NULL);
+}
