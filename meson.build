@@ -28,6 +28,8 @@ meson.override_dependency('cornercal', ccal_dep)
 
 if hosted
   subdir('ports')
+elif host_machine.cpu_family() == 'arm'
+  subdir('ports/cortex-m')
 endif
 if hosted and not get_option('tools').disabled()
   subdir('tools')

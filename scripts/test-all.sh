@@ -50,6 +50,10 @@ if [ -f build/cortex-m4f/src/libcornercal.a ]; then
   echo
   echo "=== cortex-m4f: size of the library objects (arm-none-eabi-size) ==="
   arm-none-eabi-size -t build/cortex-m4f/src/libcornercal.a
+  if [ -f build/cortex-m4f/ports/cortex-m/ccal-m4f-example ]; then
+    echo "=== cortex-m4f: bare-metal example (map: build/cortex-m4f/ports/cortex-m/ccal-m4f-example.map) ==="
+    arm-none-eabi-size build/cortex-m4f/ports/cortex-m/ccal-m4f-example
+  fi
   echo "=== cortex-m4f: deepest stack frames (-fstack-usage; bound $STACK_BOUND bytes) ==="
   cat build/cortex-m4f/src/libcornercal.a.p/*.su | sort -t$'\t' -k2 -n -r | head -n 8
 fi

@@ -1,0 +1,222 @@
+/* Bare-metal Cortex-M4F example: a camera co-processor sends marker
+ * centroids over a UART (docs/wire.md); the controller decodes them in the
+ * receive interrupt, matches them to the marks predicted by its current
+ * camera estimate and refines the pose: detect-free path,
+ * wire -> match -> refine. No heap; all state is static and sized at
+ * compile time.
+ *
+ * Hardware hook: uart0_rx_isr() reads the data register of a CMSDK UART
+ * (the MPS2 boards'; change CCAL_EX_UART_BASE and the register layout for
+ * yours) and must be put in the vector table by the integrator. This build
+ * runs under QEMU (-M mps2-an386) with semihosting and no serial link, so
+ * main() plays the co-processor: it renders a slowly moving scene, encodes
+ * frames and hands every byte to the same hook the interrupt would call,
+ * ccal_ex_rx_byte(). It prints one line per frame and exits 0 when every
+ * pose is within tolerance of the truth. */
+#include <stdint.h>
+#include <stdio.h>
+
+#include "ccal/ccal.h"
+
+#define CCAL_EX_UART_BASE 0x40004000u
+#define NMARK 12
+#define NFRAMES 20
+
+/* --- the receive side: what goes into the firmware --- */
+
+static ccal_wire_decoder rx_dec;
+
+/* Called once per received byte, from the interrupt. O(1). */
+static void ccal_ex_rx_byte(uint8_t b)
+{
+    (void)ccal_wire_push(&rx_dec, b);
+}
+
+void uart0_rx_isr(void);
+void uart0_rx_isr(void)
+{
+    volatile uint32_t *uart = (volatile uint32_t *)CCAL_EX_UART_BASE;
+    /* CMSDK UART: DATA at +0, STATE at +4 (bit 1 RX full), INTCLEAR at +0xC (bit 1 RX) */
+    while ((uart[1] & 2u) != 0u) {
+        ccal_ex_rx_byte((uint8_t)(uart[0] & 0xFFu));
+    }
+    uart[3] = 2u;
+}
+
+static void irq_off(void)
+{
+    __asm__ volatile("cpsid i" ::: "memory");
+}
+
+static void irq_on(void)
+{
+    __asm__ volatile("cpsie i" ::: "memory");
+}
+
+/* The marks: 3-D positions (m), two planes so the pose is well determined. */
+static ccal_real marks[NMARK * 3];
+
+static void make_marks(void)
+{
+    int k;
+    for (k = 0; k < NMARK; k++) {
+        marks[3 * k + 0] = (ccal_real)(-0.3 + 0.2 * (k % 4));
+        marks[3 * k + 1] = (ccal_real)(-0.2 + 0.2 * ((k / 4) % 3));
+        marks[3 * k + 2] = (ccal_real)((k % 2) ? 0.25 : 0.0);
+    }
+}
+
+typedef struct ex_state {
+    ccal_camera cam;        /* current estimate */
+    ccal_refine_ws ws;
+    ccal_wire_frame frame;
+    ccal_real pred[NMARK * 2], det[CCAL_WIRE_MAX_OBS * 2];
+    ccal_real X[NMARK * 3], uv[NMARK * 2];
+    int assign[NMARK];
+} ex_state;
+
+static ex_state st;
+
+/* One received frame: predict, match, refine. Returns the refine status, or
+ * CCAL_E_DEGENERATE when fewer than 6 marks could be matched. */
+static ccal_status on_frame(ccal_refine_result *res, int *nmatched)
+{
+    int k, n = 0, nd, namb;
+    ccal_status s;
+    for (k = 0; k < NMARK; k++) {
+        s = ccal_camera_project(&st.cam, marks + 3 * k, st.pred + 2 * k, NULL, NULL, NULL);
+        if (s != CCAL_OK) {
+            return s;
+        }
+    }
+    nd = st.frame.n;
+    for (k = 0; k < nd; k++) {
+        st.det[2 * k] = ccal_wire_to_px(st.frame.obs[k].u);
+        st.det[2 * k + 1] = ccal_wire_to_px(st.frame.obs[k].v);
+    }
+    s = ccal_match(st.assign, nmatched, &namb, st.pred, NMARK, st.det, nd, (ccal_real)12);
+    if (s != CCAL_OK) {
+        return s;
+    }
+    for (k = 0; k < NMARK; k++) {
+        if (st.assign[k] >= 0) {
+            st.X[3 * n] = marks[3 * k];
+            st.X[3 * n + 1] = marks[3 * k + 1];
+            st.X[3 * n + 2] = marks[3 * k + 2];
+            st.uv[2 * n] = st.det[2 * st.assign[k]];
+            st.uv[2 * n + 1] = st.det[2 * st.assign[k] + 1];
+            n++;
+        }
+    }
+    if (n < 6) {
+        return CCAL_E_DEGENERATE;
+    }
+    {
+        ccal_refine_cfg cfg = {20, 0, 0, 0};
+        return ccal_refine(&st.cam, res, &st.ws, st.X, st.uv, NULL, n, CCAL_MASK_POSE, &cfg, NULL);
+    }
+}
+
+/* --- the simulated co-processor (not part of a firmware) --- */
+
+static uint32_t lcg = 12345u;
+
+static ccal_real noise_px(void) /* uniform in [-0.25, 0.25) px */
+{
+    lcg = lcg * 1664525u + 1013904223u;
+    return (ccal_real)((double)(lcg >> 8) / 16777216.0 * 0.5 - 0.25);
+}
+
+static void truth_at(ccal_camera *c, int i)
+{
+    c->cu = (ccal_real)320;
+    c->cv = (ccal_real)240;
+    c->f = (ccal_real)800;
+    c->p = (ccal_real)1;
+    c->r[0] = (ccal_real)(0.05 + 0.002 * i);
+    c->r[1] = (ccal_real)(-0.10 + 0.003 * i);
+    c->r[2] = (ccal_real)0.02;
+    c->t[0] = (ccal_real)(0.05 + 0.004 * i);
+    c->t[1] = (ccal_real)-0.03;
+    c->t[2] = (ccal_real)(1.5 - 0.005 * i);
+}
+
+static void send_frame(int i)
+{
+    static uint8_t bytes[CCAL_WIRE_MAX_ENCODED];
+    ccal_wire_frame f;
+    ccal_camera truth;
+    size_t len = 0, b;
+    int k;
+    truth_at(&truth, i);
+    f.version = CCAL_WIRE_VERSION;
+    f.type = CCAL_WIRE_TYPE_OBS;
+    f.seq = (uint16_t)i;
+    f.time_us = (uint32_t)(33333u * (uint32_t)i);
+    f.n = 0;
+    for (k = 0; k < NMARK; k++) {
+        int j = (k * 5 + i) % NMARK; /* the co-processor's order is not ours */
+        ccal_real uv[2];
+        if (k == i % NMARK) {
+            continue; /* one mark missed per frame */
+        }
+        (void)ccal_camera_project(&truth, marks + 3 * j, uv, NULL, NULL, NULL);
+        (void)ccal_wire_from_px(&f.obs[f.n].u, uv[0] + noise_px());
+        (void)ccal_wire_from_px(&f.obs[f.n].v, uv[1] + noise_px());
+        f.obs[f.n].id = CCAL_WIRE_UNLABELLED;
+        f.obs[f.n].quality = 200;
+        f.n++;
+    }
+    (void)ccal_wire_encode(bytes, sizeof bytes, &len, &f);
+    for (b = 0; b < len; b++) {
+        ccal_ex_rx_byte(bytes[b]); /* what uart0_rx_isr would do */
+    }
+}
+
+static double absd(double x)
+{
+    return x < 0 ? -x : x;
+}
+
+int main(void)
+{
+    int i, bad = 0;
+    make_marks();
+    (void)ccal_wire_decoder_init(&rx_dec);
+    truth_at(&st.cam, 0);
+    st.cam.r[1] += (ccal_real)0.01; /* the last calibration: ~0.6 deg and 2 cm off */
+    st.cam.t[0] += (ccal_real)0.02;
+    for (i = 0; i < NFRAMES; i++) {
+        ccal_refine_result res;
+        ccal_status s, ts;
+        ccal_camera truth;
+        double er = 0, et = 0;
+        int k, nm = 0;
+        send_frame(i);
+        irq_off();
+        ts = ccal_wire_take(&rx_dec, &st.frame);
+        irq_on();
+        if (ts != CCAL_OK) {
+            printf("frame %d: none received (%s)\n", i, ccal_status_str(ts));
+            bad++;
+            continue;
+        }
+        s = on_frame(&res, &nm);
+        truth_at(&truth, st.frame.seq);
+        for (k = 0; k < 3; k++) {
+            double dr = absd((double)(st.cam.r[k] - truth.r[k]));
+            double dt = absd((double)(st.cam.t[k] - truth.t[k]));
+            er = dr > er ? dr : er;
+            et = dt > et ? dt : et;
+        }
+        printf("seq %u: %s, %d matched, rms %.3f px, |dr| %.2e rad, |dt| %.2f mm\n",
+               (unsigned)st.frame.seq, ccal_status_str(s), nm, (double)res.rms_px, er, et * 1e3);
+        if (s != CCAL_OK || er > 2e-3 || et > 3e-3) {
+            bad++;
+        }
+    }
+    printf("frames %u good, %u lost, %u CRC errors; %d out of tolerance\n",
+           (unsigned)rx_dec.count.frames, (unsigned)rx_dec.count.lost,
+           (unsigned)rx_dec.count.crc_errors, bad);
+    return bad == 0 && rx_dec.count.frames == NFRAMES ? 0 : 1;
+}
