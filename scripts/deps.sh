@@ -6,7 +6,8 @@ case "${1:-}" in
   demo) pkgs=(meson ninja-build gcc pkg-config libc6-dev python3) ;;
   test) pkgs=(meson ninja-build gcc pkg-config libc6-dev python3 libcmocka-dev xz-utils dpkg-dev
               gcc-arm-none-eabi binutils-arm-none-eabi picolibc-arm-none-eabi qemu-system-arm
-              qemu-user gcc-arm-linux-gnueabihf libc6-dev-armhf-cross binutils-arm-linux-gnueabihf) ;;
+              qemu-user gcc-arm-linux-gnueabihf libc6-dev-armhf-cross binutils-arm-linux-gnueabihf
+              clang libclang-rt-14-dev) ;;
   *) echo "usage: $0 demo|test" >&2; exit 2 ;;
 esac
 missing=()

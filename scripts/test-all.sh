@@ -46,6 +46,14 @@ run_config cortex-m4f --cross-file ports/cross/cortex-m4f.ini -Dreal=float \
 run_config armhf --cross-file ports/cross/armhf-linux.ini -Dreal=double \
   -Dbuildtype=debugoptimized -Dcmocka_src="$cmocka_src" -Dcmocka_config=posix
 
+echo
+echo "=== fuzz-wire: libFuzzer on the wire decoder, ${CCAL_FUZZ_SECONDS:-60} s ==="
+if bash scripts/fuzz-wire.sh; then
+  total_p=$((total_p + 1)); report+=("fuzz-wire: 1 passed, 0 failed")
+else
+  total_f=$((total_f + 1)); report+=("fuzz-wire: 0 passed, 1 failed")
+fi
+
 if [ -f build/cortex-m4f/src/libcornercal.a ]; then
   echo
   echo "=== cortex-m4f: size of the library objects (arm-none-eabi-size) ==="

@@ -69,8 +69,10 @@ static int end_(ccal_wire_decoder *d)
     }
     if (d->overflow) {
         d->count.oversize++;
-    } else if (d->code_left != 0) {
-        d->count.bad_frames++; /* truncated COBS block */
+    } else if (d->code_left != 0 || d->last_code == 0xFF) {
+        /* truncated COBS block, or a final full block (the encoder always
+         * closes with a shorter one: one encoding per frame) */
+        d->count.bad_frames++;
     } else if (d->len < CCAL_WIRE_HEADER + 2) {
         d->count.bad_frames++;
     } else if (d->crc != 0) {

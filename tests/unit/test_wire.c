@@ -158,6 +158,53 @@ static void test_oversize_and_truncated(void **state)
     assert_int_equal(g.seq, 4);
 }
 
+static void test_one_encoding_per_frame(void **state)
+{
+    /* 23 records = 264 raw bytes; with a zero only at byte 9 the last COBS
+     * block is a full 254 bytes, which the encoder closes with a code 0x01.
+     * The same data without that 0x01 decodes alike but is not what the
+     * encoder writes: rejected, so an accepted frame re-encodes to itself */
+    ccal_wire_frame f, g;
+    uint8_t out[CCAL_WIRE_MAX_ENCODED];
+    size_t len = 0, i;
+    int q, k;
+    (void)state;
+    memset(&f, 0, sizeof f);
+    f.version = CCAL_WIRE_VERSION;
+    f.type = CCAL_WIRE_TYPE_OBS;
+    f.seq = 0x0101;
+    f.time_us = 0x01010101u;
+    f.n = 23;
+    for (k = 0; k < 23; k++) {
+        f.obs[k].id = (uint16_t)(k == 0 ? 0x0100 : 0x0101); /* byte 9 is the only zero */
+        f.obs[k].u = f.obs[k].v = 0x01010101;
+        f.obs[k].quality = 1;
+    }
+    for (q = 1; q < 256; q++) { /* a CRC without zero bytes */
+        f.obs[22].quality = (uint8_t)q;
+        assert_status(ccal_wire_encode(out, sizeof out, &len, &f), CCAL_OK);
+        if (len == 1 + 1 + 9 + 1 + 254 + 1 + 1) {
+            break;
+        }
+    }
+    assert_true(q < 256);
+    assert_int_equal(out[11], 0xFF);
+    assert_int_equal(out[len - 2], 0x01);
+    ccal_wire_decoder_init(&dec);
+    for (i = 0; i < len; i++) {
+        ccal_wire_push(&dec, out[i]);
+    }
+    assert_status(ccal_wire_take(&dec, &g), CCAL_OK);
+    assert_true(frames_equal(&f, &g));
+    out[len - 2] = 0x00; /* drop the closing code: ..., 254 bytes, 0x00 */
+    for (i = 0; i < len - 1; i++) {
+        ccal_wire_push(&dec, out[i]);
+    }
+    assert_status(ccal_wire_take(&dec, &g), CCAL_E_NO_SOLUTION);
+    assert_int_equal(dec.count.bad_frames, 1);
+    assert_int_equal(dec.count.frames, 1);
+}
+
 static void test_fixed_point(void **state)
 {
     int32_t q;
@@ -179,6 +226,7 @@ int main(void)
         cmocka_unit_test(test_round_trip_random_batches),
         cmocka_unit_test(test_corrupted_stream_with_garbage),
         cmocka_unit_test(test_oversize_and_truncated),
+        cmocka_unit_test(test_one_encoding_per_frame),
         cmocka_unit_test(test_fixed_point),
     };
     return cmocka_run_group_tests_name("wire", tests, NULL, NULL);
