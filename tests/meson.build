@@ -71,3 +71,9 @@ if is_variable('ccal_triangulate')
              'CCAL_REAL': get_option('real')},
        depends: ccal_triangulate, suite: 'tools')
 endif
+if is_variable('ccal_capture') and is_variable('ccal_serial_tool')
+  test('ccal-capture-serial', find_program('tools/test-capture-serial.py'),
+       args: [ccal_capture.full_path(), ccal_serial_tool.full_path()],
+       env: {'CCAL_TOOL_WRAPPER': meson.get_external_property('tool_wrapper', '')},
+       depends: [ccal_capture, ccal_serial_tool], suite: 'tools', timeout: 300)
+endif

@@ -1,0 +1,131 @@
+#!/usr/bin/env python3
+"""End to end: frames of a known scene rendered here (discs at the projected
+marks, soft edges, noise sigma 2 grey levels, fixed seed) -> ccal-capture
+(file input) -> wire bytes -> a pseudo-terminal -> ccal-serial (opening the
+pty slave with its own raw termios set-up) -> one pose per frame, compared
+with the truth: rotation within 5e-4 rad and translation within 0.5 mm per
+component, RMS residual below 0.05 px (about 5 times what a run shows). Also ccal-capture --svg and usage
+errors of both tools.
+Usage: test-capture-serial.py CCAL_CAPTURE CCAL_SERIAL (CCAL_TOOL_WRAPPER
+may name an emulator, e.g. qemu-arm)."""
+import json, math, os, random, shlex, subprocess, sys, tempfile, termios, time
+
+capture, serial = sys.argv[1], sys.argv[2]
+wrap = shlex.split(os.environ.get("CCAL_TOOL_WRAPPER", ""))
+W, H, F, CU, CV = 480, 360, 600.0, 240.0, 180.0
+NF = 10
+
+def rodrigues(r):
+    th = math.sqrt(sum(x * x for x in r))
+    if th < 1e-15:
+        return [[1, 0, 0], [0, 1, 0], [0, 0, 1]]
+    k = [x / th for x in r]
+    c, s = math.cos(th), math.sin(th)
+    K = [[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]]
+    return [[c * (i == j) + s * K[i][j] + (1 - c) * k[i] * k[j] for j in range(3)] for i in range(3)]
+
+def truth(i):
+    return [0.05 + 0.002 * i, -0.10 + 0.003 * i, 0.02], [0.05 + 0.004 * i, -0.03, 1.5 - 0.005 * i]
+
+marks = [(-0.3 + 0.2 * (k % 4), -0.2 + 0.2 * ((k // 4) % 3), 0.25 if k % 2 else 0.0) for k in range(12)]
+
+def project(r, t, X):
+    R = rodrigues(r)
+    x = [sum(R[i][j] * X[j] for j in range(3)) + t[i] for i in range(3)]
+    return CU + F * x[0] / x[2], CV + F * x[1] / x[2]
+
+def render(path, centres, rng, radius=5.0, bg=30.0, amp=190.0, sigma=2.0):
+    img = [[bg] * W for _ in range(H)]
+    for (cx, cy) in centres:
+        for y in range(int(cy - radius - 2), int(cy + radius + 3)):
+            for x in range(int(cx - radius - 2), int(cx + radius + 3)):
+                cov = 0.0
+                for sy in range(4):
+                    for sx in range(4):
+                        d = math.hypot(x - 0.375 + 0.25 * sx - cx, y - 0.375 + 0.25 * sy - cy)
+                        cov += min(1.0, max(0.0, (radius + 0.75 - d) / 1.5))
+                img[y][x] = bg + amp * cov / 16.0
+    out = bytearray()
+    for row in img:
+        for v in row:
+            v = math.floor(v + rng.gauss(0.0, sigma) + 0.5)
+            out.append(0 if v < 0 else 255 if v > 255 else v)
+    with open(path, "wb") as f:
+        f.write(b"P5\n# rendered by test-capture-serial.py\n%d %d\n255\n" % (W, H) + bytes(out))
+
+def run(args, **kw):
+    return subprocess.run(wrap + args, capture_output=True, **kw)
+
+fails = []
+def check(cond, what):
+    if not cond:
+        fails.append(what)
+        print("FAIL:", what)
+
+tmp = tempfile.mkdtemp()
+rng = random.Random(5)
+frames = []
+for i in range(NF):
+    r, t = truth(i)
+    p = os.path.join(tmp, "f%02d.pgm" % i)
+    render(p, [project(r, t, X) for X in marks], rng)
+    frames.append(p)
+r0, t0 = truth(0)
+with open(os.path.join(tmp, "scene.txt"), "w") as f:
+    # the starting camera: the last calibration, ~0.6 degrees and 2 cm off
+    f.write("# marks (m) and the starting camera\ncamera %g %g %g 1 %.6f %.6f %.6f %.6f %.6f %.6f\n"
+            % (CU, CV, F, r0[0], r0[1] + 0.01, r0[2], t0[0] + 0.02, t0[1], t0[2]))
+    for k, X in enumerate(marks):
+        f.write("mark %d %g %g %g\n" % (k, X[0], X[1], X[2]))
+
+cap = run([capture, "--svg", os.path.join(tmp, "last.svg")] + frames)
+check(cap.returncode == 0, "ccal-capture exit status %d: %s" % (cap.returncode, cap.stderr.decode()))
+wire = cap.stdout
+check(b"12 marks" in cap.stderr, "ccal-capture found 12 marks per frame: " + cap.stderr.decode())
+check(os.path.getsize(os.path.join(tmp, "last.svg")) > 1000, "--svg written")
+
+master, slave = os.openpty()
+name = os.ttyname(slave)
+proc = subprocess.Popen(wrap + [serial, "--scene", os.path.join(tmp, "scene.txt"), "--json",
+                                "--frames", str(NF), "--timeout-ms", "20000", name],
+                        stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+# wait until ccal-serial has put the line into raw mode (shared by both fds)
+deadline = time.time() + 20
+while time.time() < deadline and termios.tcgetattr(slave)[3] & termios.ICANON:
+    time.sleep(0.01)
+check(not termios.tcgetattr(slave)[3] & termios.ICANON, "ccal-serial set raw mode")
+os.write(master, wire)
+out, err = proc.communicate(timeout=120)
+os.close(master)
+os.close(slave)
+check(proc.returncode == 0, "ccal-serial exit status %d: %s" % (proc.returncode, err.decode()))
+lines = [json.loads(l) for l in out.decode().splitlines() if l.strip()]
+check(len(lines) == NF, "%d pose lines" % len(lines))
+worst_r = worst_t = worst_rms = 0.0
+for d in lines:
+    r, t = truth(d["seq"])
+    check(d["status"] == "ok" and d["matched"] == 12, "frame %d: %s, %d matched" % (d["seq"], d["status"], d["matched"]))
+    worst_r = max([worst_r] + [abs(a - b) for a, b in zip(d["r"], r)])
+    worst_t = max([worst_t] + [abs(a - b) for a, b in zip(d["t"], t)])
+    worst_rms = max(worst_rms, d["rms_px"])
+print("end to end: %d frames, worst |dr| %.2e rad, |dt| %.2f mm, rms %.3f px; %s"
+      % (len(lines), worst_r, worst_t * 1e3, worst_rms, err.decode().strip()))
+check(worst_r < 5e-4 and worst_t < 5e-4 and worst_rms < 0.05, "poses within tolerance")
+check("0 CRC errors" in err.decode() and "0 lost" in err.decode(), "decoder counters clean")
+
+# the same bytes from a file give the same poses
+wf = os.path.join(tmp, "wire.bin")
+with open(wf, "wb") as f:
+    f.write(wire)
+again = run([serial, "--scene", os.path.join(tmp, "scene.txt"), "--json", wf])
+check(again.returncode == 0 and [json.loads(l) for l in again.stdout.decode().splitlines()] == lines,
+      "file input gives the same poses")
+# usage errors
+for args in ([capture], [capture, "--bogus", frames[0]], [serial, wf], [serial, "--scene", "/nonexistent", wf],
+             [capture, os.path.join(tmp, "scene.txt")]):
+    rc = run(args).returncode
+    check(rc == 2, "%s: exit status %d, want 2" % (" ".join(os.path.basename(a) for a in args), rc))
+for tool in (capture, serial):
+    h = run([tool, "--help"])
+    check(h.returncode == 0 and b"usage:" in h.stdout, os.path.basename(tool) + " --help")
+sys.exit(1 if fails else 0)

@@ -1,0 +1,313 @@
+/* ccal-capture: grey frames (PGM or raw 8-bit files) -> marker detection ->
+ * wire frames (docs/wire.md) on stdout, a file or a serial port. Host tool
+ * (stdio, the heap for the frame buffer; POSIX host assumed). */
+#define _POSIX_C_SOURCE 200809L
+
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "ccal/ccal.h"
+#include "ccal_serial.h"
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+        "usage: ccal-capture [options] FRAME...\n"
+        "\n"
+        "Detects bright (or dark) round marks in each 8-bit grey frame and sends\n"
+        "their centroids as one wire frame per image (unlabelled records, quality =\n"
+        "255 x roundness; format in docs/wire.md), in the order of the files.\n"
+        "\n"
+        "  FRAME              a binary PGM (P5, maxval <= 255), or a headerless 8-bit\n"
+        "                     file with --raw\n"
+        "  --raw WxH          frames are raw W x H bytes, row after row\n"
+        "  -o, --output PATH  '-' (stdout, the default), a file, or a serial device\n"
+        "  --baud B           raw 8N1 at B baud when the output is a tty (default 115200)\n"
+        "  --threshold T      fixed threshold 1..255 (default: automatic, Otsu)\n"
+        "  --dark             marks darker than the background\n"
+        "  --min-area A       smallest blob (pixels, default 9)\n"
+        "  --max-area A       largest blob (pixels, default no limit)\n"
+        "  --min-roundness R  minor/major axis ratio 0..1 (default 0.5)\n"
+        "  --keep-border      keep blobs touching the frame edge (dropped by default)\n"
+        "  --period-us U      timestamp step between frames (default 33333)\n"
+        "  --svg FILE         draw the last frame and its detections\n"
+        "  --help             this text\n"
+        "\n"
+        "A summary line per frame goes to stderr. More than %d marks in a frame:\n"
+        "the first %d are sent and a warning is printed. V4L2 capture is not yet\n"
+        "available (it needs ports/v4l2).\n"
+        "Exit status: 0 ok, 1 detection or output failed, 2 bad usage or an unreadable\n"
+        "frame (the other frames are still sent).\n",
+        CCAL_WIRE_MAX_OBS, CCAL_WIRE_MAX_OBS);
+}
+
+typedef struct image {
+    int w, h;
+    uint8_t *px;
+} image;
+
+/* One whitespace-separated PGM header number (comments skipped). */
+static int pgm_int(FILE *f, long *v)
+{
+    int c;
+    long x = 0;
+    int any = 0;
+    do {
+        c = fgetc(f);
+        if (c == '#') {
+            while (c != '\n' && c != EOF) {
+                c = fgetc(f);
+            }
+        }
+    } while (c == ' ' || c == '\t' || c == '\r' || c == '\n');
+    while (c >= '0' && c <= '9') {
+        x = x * 10 + (c - '0');
+        any = 1;
+        if (x > 1000000) {
+            return 0;
+        }
+        c = fgetc(f);
+    }
+    *v = x;
+    return any; /* the single whitespace after maxval is consumed here */
+}
+
+static int read_frame(image *im, const char *path, int raw_w, int raw_h)
+{
+    FILE *f = fopen(path, "rb");
+    long w, h, maxv;
+    size_t need;
+    if (f == NULL) {
+        fprintf(stderr, "ccal-capture: %s: %s\n", path, strerror(errno));
+        return 0;
+    }
+    if (raw_w > 0) {
+        w = raw_w;
+        h = raw_h;
+    } else {
+        char m[2];
+        if (fread(m, 1, 2, f) != 2 || m[0] != 'P' || m[1] != '5' || !pgm_int(f, &w) ||
+            !pgm_int(f, &h) || !pgm_int(f, &maxv) || w < 1 || h < 1 || w > 65535 || h > 65535 ||
+            maxv < 1 || maxv > 255) {
+            fprintf(stderr, "ccal-capture: %s: not a binary 8-bit PGM (P5, maxval <= 255)\n", path);
+            fclose(f);
+            return 0;
+        }
+    }
+    need = (size_t)w * (size_t)h;
+    if (im->px == NULL || (size_t)im->w * (size_t)im->h < need) {
+        free(im->px);
+        im->px = malloc(need);
+        if (im->px == NULL) {
+            fprintf(stderr, "ccal-capture: out of memory\n");
+            fclose(f);
+            return 0;
+        }
+    }
+    im->w = (int)w;
+    im->h = (int)h;
+    if (fread(im->px, 1, need, f) != need) {
+        fprintf(stderr, "ccal-capture: %s: short file (%ld x %ld bytes expected)\n", path, w, h);
+        fclose(f);
+        return 0;
+    }
+    fclose(f);
+    return 1;
+}
+
+static void write_svg(const char *path, const image *im, const ccal_blob *b, int nb)
+{
+    FILE *f = fopen(path, "w");
+    int k;
+    if (f == NULL) {
+        fprintf(stderr, "ccal-capture: %s: %s\n", path, strerror(errno));
+        return;
+    }
+    /* the frame as a grid of 4x4 block means (keeps the SVG small) */
+    fprintf(f, "<svg xmlns='http://www.w3.org/2000/svg' viewBox='0 0 %d %d' width='%d' height='%d'>\n",
+            im->w, im->h, im->w, im->h);
+    {
+        int x, y, dx, dy;
+        for (y = 0; y < im->h; y += 4) {
+            for (x = 0; x < im->w; x += 4) {
+                unsigned s = 0, n = 0;
+                for (dy = 0; dy < 4 && y + dy < im->h; dy++) {
+                    for (dx = 0; dx < 4 && x + dx < im->w; dx++) {
+                        s += im->px[(size_t)(y + dy) * (size_t)im->w + (size_t)(x + dx)];
+                        n++;
+                    }
+                }
+                s /= n;
+                fprintf(f, "<rect x='%d' y='%d' width='4' height='4' fill='rgb(%u,%u,%u)'/>\n", x, y, s, s, s);
+            }
+        }
+    }
+    for (k = 0; k < nb; k++) {
+        fprintf(f,
+                "<rect x='%d' y='%d' width='%d' height='%d' fill='none' stroke='#0a0' stroke-width='0.7'/>\n"
+                "<circle cx='%.3f' cy='%.3f' r='1.5' fill='#e00'/>\n"
+                "<text x='%d' y='%d' font-size='8' fill='#fd0'>%d</text>\n",
+                b[k].x0, b[k].y0, b[k].x1 - b[k].x0 + 1, b[k].y1 - b[k].y0 + 1, (double)b[k].cx,
+                (double)b[k].cy, b[k].x1 + 2, b[k].y0, k);
+    }
+    fprintf(f, "</svg>\n");
+    fclose(f);
+}
+
+static int parse_long(const char *s, long lo, long hi, long *v)
+{
+    char *e;
+    errno = 0;
+    *v = strtol(s, &e, 10);
+    return errno == 0 && e != s && *e == '\0' && *v >= lo && *v <= hi;
+}
+
+int main(int argc, char **argv)
+{
+    static ccal_detect_ws ws;
+    static ccal_blob blobs[CCAL_DETECT_MAX_BLOBS];
+    ccal_detect_cfg cfg;
+    const char *out_path = "-", *svg = NULL;
+    long baud = 115200, period = 33333, v;
+    int raw_w = 0, raw_h = 0, i, nfiles = 0, failed = 0, last_nb = 0;
+    ccal_serial port;
+    FILE *out = NULL;
+    image im = {0, 0, NULL};
+    uint16_t seq = 0;
+    memset(&cfg, 0, sizeof cfg);
+    cfg.min_area = 9;
+    cfg.min_roundness = (ccal_real)0.5;
+    cfg.reject_border = 1;
+    for (i = 1; i < argc; i++) {
+        const char *a = argv[i], *n = i + 1 < argc ? argv[i + 1] : NULL;
+        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
+            usage(stdout);
+            return 0;
+        } else if (strcmp(a, "--dark") == 0) {
+            cfg.dark = 1;
+        } else if (strcmp(a, "--keep-border") == 0) {
+            cfg.reject_border = 0;
+        } else if (n != NULL && (strcmp(a, "-o") == 0 || strcmp(a, "--output") == 0)) {
+            out_path = argv[++i];
+        } else if (n != NULL && strcmp(a, "--svg") == 0) {
+            svg = argv[++i];
+        } else if (n != NULL && strcmp(a, "--raw") == 0) {
+            if (sscanf(n, "%dx%d", &raw_w, &raw_h) != 2 || raw_w < 1 || raw_h < 1 || raw_w > 65535 ||
+                raw_h > 65535) {
+                fprintf(stderr, "ccal-capture: --raw wants WxH\n");
+                return 2;
+            }
+            i++;
+        } else if (n != NULL && strcmp(a, "--baud") == 0 && parse_long(n, 1, 4000000, &baud)) {
+            i++;
+        } else if (n != NULL && strcmp(a, "--period-us") == 0 && parse_long(n, 0, 100000000, &period)) {
+            i++;
+        } else if (n != NULL && strcmp(a, "--threshold") == 0 && parse_long(n, 1, 255, &v)) {
+            cfg.threshold = (int)v;
+            i++;
+        } else if (n != NULL && strcmp(a, "--min-area") == 0 && parse_long(n, 1, 100000000, &v)) {
+            cfg.min_area = (uint32_t)v;
+            i++;
+        } else if (n != NULL && strcmp(a, "--max-area") == 0 && parse_long(n, 1, 100000000, &v)) {
+            cfg.max_area = (uint32_t)v;
+            i++;
+        } else if (n != NULL && strcmp(a, "--min-roundness") == 0) {
+            char *e;
+            double r = strtod(n, &e);
+            if (e == n || *e != '\0' || !(r >= 0 && r <= 1)) {
+                fprintf(stderr, "ccal-capture: --min-roundness wants 0..1\n");
+                return 2;
+            }
+            cfg.min_roundness = (ccal_real)r;
+            i++;
+        } else if (a[0] == '-' && a[1] != '\0') {
+            fprintf(stderr, "ccal-capture: bad option or value: %s\n", a);
+            usage(stderr);
+            return 2;
+        } else {
+            argv[nfiles++] = argv[i]; /* the frames, compacted to the front of argv */
+        }
+    }
+    if (nfiles == 0) {
+        usage(stderr);
+        return 2;
+    }
+    port.fd = -1;
+    if (strcmp(out_path, "-") == 0) {
+        out = stdout;
+    } else {
+        struct stat sb;
+        if (stat(out_path, &sb) == 0 && S_ISCHR(sb.st_mode)) { /* a device: raw mode if a tty */
+            ccal_status s = ccal_serial_open(&port, out_path, baud);
+            if (s != CCAL_OK) {
+                fprintf(stderr, "ccal-capture: %s: %s (%s)\n", out_path, ccal_status_str(s), strerror(port.err));
+                return 2;
+            }
+        } else if ((out = fopen(out_path, "wb")) == NULL) {
+            fprintf(stderr, "ccal-capture: %s: %s\n", out_path, strerror(errno));
+            return 2;
+        }
+    }
+    for (i = 0; i < nfiles; i++) {
+        ccal_wire_frame fr;
+        uint8_t bytes[CCAL_WIRE_MAX_ENCODED];
+        size_t len = 0;
+        int nb = 0, thr = 0, k;
+        ccal_status s;
+        if (!read_frame(&im, argv[i], raw_w, raw_h)) {
+            failed = 2;
+            continue;
+        }
+        s = ccal_detect(blobs, CCAL_DETECT_MAX_BLOBS, &nb, &thr, &ws, im.px, im.w, im.h, (size_t)im.w, &cfg);
+        if (s != CCAL_OK && s != CCAL_E_RANGE) {
+            fprintf(stderr, "ccal-capture: %s: detection: %s\n", argv[i], ccal_status_str(s));
+            failed = failed ? failed : 1;
+            continue;
+        }
+        if (s == CCAL_E_RANGE || nb > CCAL_WIRE_MAX_OBS) {
+            fprintf(stderr, "ccal-capture: %s: warning: more marks than fit; sending the first %d\n", argv[i],
+                    CCAL_WIRE_MAX_OBS);
+        }
+        memset(&fr, 0, sizeof fr);
+        fr.version = CCAL_WIRE_VERSION;
+        fr.type = CCAL_WIRE_TYPE_OBS;
+        fr.seq = seq++;
+        fr.time_us = (uint32_t)((unsigned long)period * (unsigned long)i);
+        for (k = 0; k < nb && k < CCAL_WIRE_MAX_OBS; k++) {
+            ccal_real q = blobs[k].roundness * (ccal_real)255 + (ccal_real)0.5;
+            if (ccal_wire_from_px(&fr.obs[k].u, blobs[k].cx) != CCAL_OK ||
+                ccal_wire_from_px(&fr.obs[k].v, blobs[k].cy) != CCAL_OK) {
+                break;
+            }
+            fr.obs[k].id = CCAL_WIRE_UNLABELLED;
+            fr.obs[k].quality = (uint8_t)(q > (ccal_real)255 ? 255 : q);
+        }
+        fr.n = (uint8_t)k;
+        (void)ccal_wire_encode(bytes, sizeof bytes, &len, &fr);
+        if (port.fd >= 0) {
+            s = ccal_serial_write_all(&port, bytes, len, 2000);
+            if (s != CCAL_OK) {
+                fprintf(stderr, "ccal-capture: %s: %s (%s)\n", out_path, ccal_status_str(s), strerror(port.err));
+                return 1;
+            }
+        } else if (fwrite(bytes, 1, len, out) != len || fflush(out) != 0) {
+            fprintf(stderr, "ccal-capture: write: %s\n", strerror(errno));
+            return 1;
+        }
+        fprintf(stderr, "%s: seq %u, %d marks, threshold %d\n", argv[i], (unsigned)fr.seq, fr.n, thr);
+        last_nb = nb < CCAL_DETECT_MAX_BLOBS ? nb : CCAL_DETECT_MAX_BLOBS;
+    }
+    if (svg != NULL && im.px != NULL) {
+        write_svg(svg, &im, blobs, last_nb);
+    }
+    if (port.fd >= 0) {
+        ccal_serial_close(&port);
+    } else if (out != NULL && out != stdout) {
+        fclose(out);
+    }
+    free(im.px);
+    return failed;
+}

@@ -1,0 +1,289 @@
+/* ccal-serial: wire frames from a tty or a file -> match to the marks
+ * predicted by the current camera -> pose refinement; one line per frame.
+ * Host tool (stdio; POSIX host assumed). */
+#define _POSIX_C_SOURCE 200809L
+
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "ccal/ccal.h"
+#include "ccal_serial.h"
+
+#define MAX_MARKS CCAL_DETECT_MAX_BLOBS
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+        "usage: ccal-serial --scene FILE [options] INPUT\n"
+        "\n"
+        "Reads wire frames (docs/wire.md) from INPUT, a serial device (set to raw\n"
+        "8N1) or a file of captured bytes. For each good frame the unlabelled\n"
+        "centroids are matched to the projections of the scene's marks through the\n"
+        "current camera (nearest first, ambiguous pairs dropped), and the pose is\n"
+        "refined from the matched marks (intrinsics fixed); the estimate carries over\n"
+        "to the next frame, so the camera may move a little between frames.\n"
+        "Records with an id (not 0xFFFF) are used as labelled: id = mark number.\n"
+        "\n"
+        "  --scene FILE     marks and the starting camera, lines of\n"
+        "                     camera CU CV F P R0 R1 R2 T0 T1 T2   (x_cam = R(r) X + t)\n"
+        "                     mark ID X Y Z\n"
+        "                   ('#' starts a comment; at most %d marks, ids 0..65534)\n"
+        "  --baud B         baud rate for a tty (default 115200)\n"
+        "  --gate PX        match gate in pixels (default 10)\n"
+        "  --min-marks N    fewest matched marks to refine (default 6, at least 3)\n"
+        "  --max-iter N     refinement iteration cap per frame (default 30)\n"
+        "  --timeout-ms T   stop when nothing arrives for T ms (default 2000)\n"
+        "  --frames N       stop after N good frames\n"
+        "  --json           one JSON object per frame instead of text\n"
+        "  --help           this text\n"
+        "\n"
+        "Per frame: seq, time, status, marks matched and ambiguous, iterations,\n"
+        "RMS residual (px), rotation vector r and translation t of the estimate.\n"
+        "At the end the decoder's counters go to stderr.\n"
+        "Exit status: 0 at least one pose and input ended or timed out, 1 no pose or\n"
+        "a read error, 2 bad usage or scene.\n",
+        MAX_MARKS);
+}
+
+typedef struct scene {
+    ccal_camera cam;
+    int n;
+    int id[MAX_MARKS];
+    ccal_real X[MAX_MARKS * 3];
+} scene;
+
+static int read_scene(scene *sc, const char *path)
+{
+    FILE *f = fopen(path, "r");
+    char line[512];
+    int lineno = 0, have_cam = 0;
+    if (f == NULL) {
+        fprintf(stderr, "ccal-serial: %s: %s\n", path, strerror(errno));
+        return 0;
+    }
+    sc->n = 0;
+    while (fgets(line, sizeof line, f) != NULL) {
+        char *h = strchr(line, '#');
+        double a[10];
+        int id, k;
+        char word[16];
+        lineno++;
+        if (h != NULL) {
+            *h = '\0';
+        }
+        if (sscanf(line, "%15s", word) != 1) {
+            continue;
+        }
+        if (strcmp(word, "camera") == 0 &&
+            sscanf(line, "%*s %lf %lf %lf %lf %lf %lf %lf %lf %lf %lf", &a[0], &a[1], &a[2], &a[3], &a[4], &a[5],
+                   &a[6], &a[7], &a[8], &a[9]) == 10) {
+            sc->cam.cu = (ccal_real)a[0];
+            sc->cam.cv = (ccal_real)a[1];
+            sc->cam.f = (ccal_real)a[2];
+            sc->cam.p = (ccal_real)a[3];
+            for (k = 0; k < 3; k++) {
+                sc->cam.r[k] = (ccal_real)a[4 + k];
+                sc->cam.t[k] = (ccal_real)a[7 + k];
+            }
+            have_cam = 1;
+        } else if (strcmp(word, "mark") == 0 &&
+                   sscanf(line, "%*s %d %lf %lf %lf", &id, &a[0], &a[1], &a[2]) == 4 && id >= 0 &&
+                   id < 65535 && sc->n < MAX_MARKS) {
+            sc->id[sc->n] = id;
+            for (k = 0; k < 3; k++) {
+                sc->X[3 * sc->n + k] = (ccal_real)a[k];
+            }
+            sc->n++;
+        } else {
+            fprintf(stderr, "ccal-serial: %s:%d: not a camera or mark line (or too many marks)\n", path, lineno);
+            fclose(f);
+            return 0;
+        }
+    }
+    fclose(f);
+    if (!have_cam || sc->n < 3) {
+        fprintf(stderr, "ccal-serial: %s: needs a camera line and at least 3 marks\n", path);
+        return 0;
+    }
+    return 1;
+}
+
+static int parse_long(const char *s, long lo, long hi, long *v)
+{
+    char *e;
+    errno = 0;
+    *v = strtol(s, &e, 10);
+    return errno == 0 && e != s && *e == '\0' && *v >= lo && *v <= hi;
+}
+
+typedef struct frame_out {
+    ccal_status status;
+    int matched, ambiguous, iterations;
+    ccal_real rms;
+} frame_out;
+
+/* Labelled records by id, the rest matched to predictions; then refine. */
+static frame_out process(scene *sc, const ccal_wire_frame *fr, ccal_real gate, int min_marks, int max_iter)
+{
+    static ccal_refine_ws ws;
+    static ccal_real pred[MAX_MARKS * 2], det[CCAL_WIRE_MAX_OBS * 2], X[MAX_MARKS * 3], uv[MAX_MARKS * 2];
+    static int assign[MAX_MARKS], det_of[CCAL_WIRE_MAX_OBS], labelled[MAX_MARKS];
+    frame_out o;
+    int k, j, nd = 0, n = 0;
+    memset(&o, 0, sizeof o);
+    for (k = 0; k < sc->n; k++) {
+        labelled[k] = -1;
+        o.status = ccal_camera_project(&sc->cam, sc->X + 3 * k, pred + 2 * k, NULL, NULL, NULL);
+        if (o.status != CCAL_OK) {
+            return o;
+        }
+    }
+    for (j = 0; j < fr->n; j++) {
+        ccal_real u = ccal_wire_to_px(fr->obs[j].u), v = ccal_wire_to_px(fr->obs[j].v);
+        if (fr->obs[j].id != CCAL_WIRE_UNLABELLED) {
+            for (k = 0; k < sc->n; k++) {
+                if (sc->id[k] == fr->obs[j].id) {
+                    labelled[k] = j;
+                }
+            }
+            continue;
+        }
+        det[2 * nd] = u;
+        det[2 * nd + 1] = v;
+        det_of[nd++] = j;
+    }
+    o.status = ccal_match(assign, &o.matched, &o.ambiguous, pred, sc->n, det, nd, gate);
+    if (o.status != CCAL_OK) {
+        return o;
+    }
+    for (k = 0; k < sc->n; k++) {
+        int j2 = labelled[k] >= 0 ? labelled[k] : (assign[k] >= 0 ? det_of[assign[k]] : -1);
+        if (j2 < 0) {
+            continue;
+        }
+        if (labelled[k] >= 0 && assign[k] < 0) {
+            o.matched++;
+        }
+        memcpy(X + 3 * n, sc->X + 3 * k, 3 * sizeof X[0]);
+        uv[2 * n] = ccal_wire_to_px(fr->obs[j2].u);
+        uv[2 * n + 1] = ccal_wire_to_px(fr->obs[j2].v);
+        n++;
+    }
+    if (n < min_marks) {
+        o.status = CCAL_E_DEGENERATE;
+        return o;
+    }
+    {
+        ccal_refine_cfg cfg;
+        ccal_refine_result res;
+        ccal_camera c = sc->cam;
+        memset(&cfg, 0, sizeof cfg);
+        cfg.max_iter = max_iter;
+        o.status = ccal_refine(&c, &res, &ws, X, uv, NULL, n, CCAL_MASK_POSE, &cfg, NULL);
+        o.iterations = res.iterations;
+        o.rms = res.rms_px;
+        if (o.status == CCAL_OK) {
+            sc->cam = c; /* carried over only when converged */
+        }
+    }
+    return o;
+}
+
+int main(int argc, char **argv)
+{
+    static scene sc;
+    static ccal_serial port;
+    static ccal_wire_decoder dec;
+    const char *scene_path = NULL, *input = NULL;
+    long baud = 115200, gate = 10, min_marks = 6, max_iter = 30, timeout = 2000, max_frames = -1;
+    int json = 0, i, poses = 0, frames = 0, rc;
+    ccal_status s;
+    for (i = 1; i < argc; i++) {
+        const char *a = argv[i], *n = i + 1 < argc ? argv[i + 1] : NULL;
+        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
+            usage(stdout);
+            return 0;
+        } else if (strcmp(a, "--json") == 0) {
+            json = 1;
+        } else if (n != NULL && strcmp(a, "--scene") == 0) {
+            scene_path = argv[++i];
+        } else if (n != NULL && strcmp(a, "--baud") == 0 && parse_long(n, 1, 4000000, &baud)) {
+            i++;
+        } else if (n != NULL && strcmp(a, "--gate") == 0 && parse_long(n, 1, 10000, &gate)) {
+            i++;
+        } else if (n != NULL && strcmp(a, "--min-marks") == 0 && parse_long(n, 3, MAX_MARKS, &min_marks)) {
+            i++;
+        } else if (n != NULL && strcmp(a, "--max-iter") == 0 && parse_long(n, 1, 10000, &max_iter)) {
+            i++;
+        } else if (n != NULL && strcmp(a, "--timeout-ms") == 0 && parse_long(n, 0, 86400000, &timeout)) {
+            i++;
+        } else if (n != NULL && strcmp(a, "--frames") == 0 && parse_long(n, 1, 1000000000, &max_frames)) {
+            i++;
+        } else if (a[0] == '-' && a[1] != '\0') {
+            fprintf(stderr, "ccal-serial: bad option or value: %s\n", a);
+            usage(stderr);
+            return 2;
+        } else if (input == NULL) {
+            input = a;
+        } else {
+            fprintf(stderr, "ccal-serial: one INPUT only\n");
+            return 2;
+        }
+    }
+    if (scene_path == NULL || input == NULL) {
+        usage(stderr);
+        return 2;
+    }
+    if (!read_scene(&sc, scene_path)) {
+        return 2;
+    }
+    s = ccal_serial_open(&port, input, baud);
+    if (s != CCAL_OK) {
+        fprintf(stderr, "ccal-serial: %s: %s (%s)\n", input, ccal_status_str(s), strerror(port.err));
+        return 2;
+    }
+    ccal_wire_decoder_init(&dec);
+    rc = 0;
+    for (;;) {
+        ccal_wire_frame fr;
+        frame_out o;
+        if (max_frames > 0 && frames >= max_frames) {
+            break;
+        }
+        s = ccal_serial_next_frame(&port, &dec, &fr, (int)timeout);
+        if (s == CCAL_E_TIMEOUT || (s == CCAL_E_IO && port.eof)) {
+            break;
+        }
+        if (s != CCAL_OK) {
+            fprintf(stderr, "ccal-serial: %s: %s (%s)\n", input, ccal_status_str(s), strerror(port.err));
+            rc = 1;
+            break;
+        }
+        frames++;
+        o = process(&sc, &fr, (ccal_real)gate, (int)min_marks, (int)max_iter);
+        poses += o.status == CCAL_OK;
+        if (json) {
+            printf("{\"seq\":%u,\"time_us\":%lu,\"status\":\"%s\",\"marks\":%d,\"matched\":%d,\"ambiguous\":%d,"
+                   "\"iterations\":%d,\"rms_px\":%.6g,\"r\":[%.9g,%.9g,%.9g],\"t\":[%.9g,%.9g,%.9g]}\n",
+                   (unsigned)fr.seq, (unsigned long)fr.time_us, ccal_status_str(o.status), fr.n, o.matched,
+                   o.ambiguous, o.iterations, (double)o.rms, (double)sc.cam.r[0], (double)sc.cam.r[1],
+                   (double)sc.cam.r[2], (double)sc.cam.t[0], (double)sc.cam.t[1], (double)sc.cam.t[2]);
+        } else {
+            printf("seq %u t %lu us: %s, %d/%d matched, %d ambiguous, %d it, rms %.3f px, r %.6f %.6f %.6f, "
+                   "t %.6f %.6f %.6f\n",
+                   (unsigned)fr.seq, (unsigned long)fr.time_us, ccal_status_str(o.status), o.matched, fr.n,
+                   o.ambiguous, o.iterations, (double)o.rms, (double)sc.cam.r[0], (double)sc.cam.r[1],
+                   (double)sc.cam.r[2], (double)sc.cam.t[0], (double)sc.cam.t[1], (double)sc.cam.t[2]);
+        }
+        fflush(stdout);
+    }
+    fprintf(stderr, "ccal-serial: %d frames, %d poses; decoder: %lu bytes, %lu good, %lu CRC errors, %lu bad, "
+                    "%lu oversize, %lu lost\n",
+            frames, poses, (unsigned long)dec.count.bytes, (unsigned long)dec.count.frames,
+            (unsigned long)dec.count.crc_errors, (unsigned long)dec.count.bad_frames,
+            (unsigned long)dec.count.oversize, (unsigned long)dec.count.lost);
+    ccal_serial_close(&port);
+    return rc != 0 ? rc : (poses > 0 ? 0 : 1);
+}
