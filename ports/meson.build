@@ -1,2 +1,3 @@
 # Port layers: hosted systems only; each depends on the core, never the reverse.
 subdir('posix-serial')
+subdir('v4l2')

@@ -34,6 +34,12 @@ if cmocka_dep.found()
       dependencies: [ccal_serial_dep, cmocka_dep])
     test('serial', test_serial, suite: 'ports', timeout: 120)
   endif
+  if is_variable('ccal_v4l2_dep')
+    test_v4l2 = executable('test_v4l2', 'ports' / 'test_v4l2.c',
+      include_directories: [include_directories('unit')],
+      dependencies: [ccal_v4l2_dep, cmocka_dep])
+    test('v4l2', test_v4l2, suite: 'ports', timeout: 60)
+  endif
 endif
 
 # The library must not allocate: no undefined heap symbol in the archive.
