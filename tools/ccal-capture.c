@@ -11,11 +11,14 @@
 
 #include "ccal/ccal.h"
 #include "ccal_serial.h"
+#include "ccal_v4l2.h"
+#include <linux/videodev2.h>
 
 static void usage(FILE *f)
 {
     fprintf(f,
         "usage: ccal-capture [options] FRAME...\n"
+        "       ccal-capture [options] --device /dev/videoN [--count N] [--size WxH] [--yuyv]\n"
         "\n"
         "Detects bright (or dark) round marks in each 8-bit grey frame and sends\n"
         "their centroids as one wire frame per image (unlabelled records, quality =\n"
@@ -24,6 +27,11 @@ static void usage(FILE *f)
         "  FRAME              a binary PGM (P5, maxval <= 255), or a headerless 8-bit\n"
         "                     file with --raw\n"
         "  --raw WxH          frames are raw W x H bytes, row after row\n"
+        "  --device DEV       capture from a V4L2 device instead (mmap streaming)\n"
+        "  --count N          frames to capture from DEV (default 1)\n"
+        "  --size WxH         requested capture size (default 640x480; the driver may\n"
+        "                     pick another)\n"
+        "  --yuyv             capture YUYV (luma is used) instead of GREY\n"
         "  -o, --output PATH  '-' (stdout, the default), a file, or a serial device\n"
         "  --baud B           raw 8N1 at B baud when the output is a tty (default 115200)\n"
         "  --threshold T      fixed threshold 1..255 (default: automatic, Otsu)\n"
@@ -37,8 +45,7 @@ static void usage(FILE *f)
         "  --help             this text\n"
         "\n"
         "A summary line per frame goes to stderr. More than %d marks in a frame:\n"
-        "the first %d are sent and a warning is printed. V4L2 capture is not yet\n"
-        "available (it needs ports/v4l2).\n"
+        "the first %d are sent and a warning is printed.\n"
         "Exit status: 0 ok, 1 detection or output failed, 2 bad usage or an unreadable\n"
         "frame (the other frames are still sent).\n",
         CCAL_WIRE_MAX_OBS, CCAL_WIRE_MAX_OBS);
@@ -177,6 +184,10 @@ int main(int argc, char **argv)
     FILE *out = NULL;
     image im = {0, 0, NULL};
     uint16_t seq = 0;
+    const char *device = NULL;
+    long count = 1;
+    int cap_w = 640, cap_h = 480, yuyv = 0, nframes;
+    ccal_v4l2 cam;
     memset(&cfg, 0, sizeof cfg);
     cfg.min_area = 9;
     cfg.min_roundness = (ccal_real)0.5;
@@ -188,6 +199,19 @@ int main(int argc, char **argv)
             return 0;
         } else if (strcmp(a, "--dark") == 0) {
             cfg.dark = 1;
+        } else if (strcmp(a, "--yuyv") == 0) {
+            yuyv = 1;
+        } else if (n != NULL && strcmp(a, "--device") == 0) {
+            device = argv[++i];
+        } else if (n != NULL && strcmp(a, "--count") == 0 && parse_long(n, 1, 1000000000, &count)) {
+            i++;
+        } else if (n != NULL && strcmp(a, "--size") == 0) {
+            if (sscanf(n, "%dx%d", &cap_w, &cap_h) != 2 || cap_w < 1 || cap_h < 1 || cap_w > 16384 ||
+                cap_h > 16384) {
+                fprintf(stderr, "ccal-capture: --size wants WxH\n");
+                return 2;
+            }
+            i++;
         } else if (strcmp(a, "--keep-border") == 0) {
             cfg.reject_border = 0;
         } else if (n != NULL && (strcmp(a, "-o") == 0 || strcmp(a, "--output") == 0)) {
@@ -231,9 +255,31 @@ int main(int argc, char **argv)
             argv[nfiles++] = argv[i]; /* the frames, compacted to the front of argv */
         }
     }
-    if (nfiles == 0) {
+    if ((nfiles == 0) == (device == NULL)) {
         usage(stderr);
         return 2;
+    }
+    memset(&cam, 0, sizeof cam);
+    cam.fd = -1;
+    nframes = nfiles;
+    if (device != NULL) {
+        ccal_status s = ccal_v4l2_open(&cam, NULL, device, (uint32_t)cap_w, (uint32_t)cap_h,
+                                       yuyv ? V4L2_PIX_FMT_YUYV : V4L2_PIX_FMT_GREY, 4);
+        if (s != CCAL_OK) {
+            fprintf(stderr, "ccal-capture: %s: %s: %s failed (%s)\n", device, ccal_status_str(s),
+                    cam.failed != NULL ? cam.failed : "argument check", strerror(cam.err));
+            return 2;
+        }
+        im.w = (int)cam.width;
+        im.h = (int)cam.height;
+        im.px = malloc((size_t)im.w * (size_t)im.h);
+        if (im.px == NULL) {
+            ccal_v4l2_close(&cam);
+            return 2;
+        }
+        nframes = (int)count;
+        fprintf(stderr, "ccal-capture: %s: %ux%u %s, %d buffers\n", device, (unsigned)cam.width,
+                (unsigned)cam.height, yuyv ? "YUYV" : "GREY", cam.nbufs);
     }
     port.fd = -1;
     if (strcmp(out_path, "-") == 0) {
@@ -251,24 +297,33 @@ int main(int argc, char **argv)
             return 2;
         }
     }
-    for (i = 0; i < nfiles; i++) {
+    for (i = 0; i < nframes; i++) {
+        const char *name = device != NULL ? device : argv[i];
         ccal_wire_frame fr;
         uint8_t bytes[CCAL_WIRE_MAX_ENCODED];
         size_t len = 0;
         int nb = 0, thr = 0, k;
         ccal_status s;
-        if (!read_frame(&im, argv[i], raw_w, raw_h)) {
+        if (device != NULL) {
+            s = ccal_v4l2_grab(&cam, im.px, (size_t)im.w * (size_t)im.h, NULL, 2000);
+            if (s != CCAL_OK) {
+                fprintf(stderr, "ccal-capture: %s: frame %d: %s (%s %s)\n", device, i, ccal_status_str(s),
+                        cam.failed != NULL ? cam.failed : "", strerror(cam.err));
+                failed = 1;
+                break;
+            }
+        } else if (!read_frame(&im, argv[i], raw_w, raw_h)) {
             failed = 2;
             continue;
         }
         s = ccal_detect(blobs, CCAL_DETECT_MAX_BLOBS, &nb, &thr, &ws, im.px, im.w, im.h, (size_t)im.w, &cfg);
         if (s != CCAL_OK && s != CCAL_E_RANGE) {
-            fprintf(stderr, "ccal-capture: %s: detection: %s\n", argv[i], ccal_status_str(s));
+            fprintf(stderr, "ccal-capture: %s: detection: %s\n", name, ccal_status_str(s));
             failed = failed ? failed : 1;
             continue;
         }
         if (s == CCAL_E_RANGE || nb > CCAL_WIRE_MAX_OBS) {
-            fprintf(stderr, "ccal-capture: %s: warning: more marks than fit; sending the first %d\n", argv[i],
+            fprintf(stderr, "ccal-capture: %s: warning: more marks than fit; sending the first %d\n", name,
                     CCAL_WIRE_MAX_OBS);
         }
         memset(&fr, 0, sizeof fr);
@@ -297,7 +352,7 @@ int main(int argc, char **argv)
             fprintf(stderr, "ccal-capture: write: %s\n", strerror(errno));
             return 1;
         }
-        fprintf(stderr, "%s: seq %u, %d marks, threshold %d\n", argv[i], (unsigned)fr.seq, fr.n, thr);
+        fprintf(stderr, "%s: seq %u, %d marks, threshold %d\n", name, (unsigned)fr.seq, fr.n, thr);
         last_nb = nb < CCAL_DETECT_MAX_BLOBS ? nb : CCAL_DETECT_MAX_BLOBS;
     }
     if (svg != NULL && im.px != NULL) {
@@ -308,6 +363,7 @@ int main(int argc, char **argv)
     } else if (out != NULL && out != stdout) {
         fclose(out);
     }
+    ccal_v4l2_close(&cam);
     free(im.px);
     return failed;
 }
