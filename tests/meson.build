@@ -83,3 +83,13 @@ if is_variable('ccal_capture') and is_variable('ccal_serial_tool')
        env: {'CCAL_TOOL_WRAPPER': meson.get_external_property('tool_wrapper', '')},
        depends: [ccal_capture, ccal_serial_tool], suite: 'tools', timeout: 300)
 endif
+
+# The v4l2 port against PipeWire's V4L2 emulation (host builds without
+# sanitizers: pw-v4l2 is an LD_PRELOAD library).
+dbus_run = find_program('dbus-run-session', required: false)
+pw_v4l2 = find_program('pw-v4l2', required: false)
+if is_variable('ccal_capture') and not is_cross and get_option('b_sanitize') == 'none' and dbus_run.found() and pw_v4l2.found()
+  test('v4l2-pipewire', dbus_run,
+       args: ['--', find_program('ports/test-v4l2-pipewire.py').full_path(), ccal_capture.full_path()],
+       depends: ccal_capture, suite: 'ports', timeout: 120, is_parallel: false)
+endif

@@ -1,0 +1,120 @@
+#!/usr/bin/env python3
+"""The unmodified v4l2 port against an independent V4L2 implementation:
+PipeWire's V4L2 emulation (pw-v4l2, an LD_PRELOAD library) serving frames
+that GStreamer plays from a file rendered here (12 discs of known sub-pixel
+centres, soft edges, no noise). ccal-capture --device /dev/video0 captures
+through real system calls, in GREY and in YUYV (converted by GStreamer),
+and every sent centroid must lie within 0.05 px of a rendered centre.
+There is no kernel video device here; this is the only real-driver test.
+Run inside a D-Bus session: dbus-run-session -- test-v4l2-pipewire.py CCAL_CAPTURE"""
+import math, os, shutil, signal, struct, subprocess, sys, tempfile, time
+
+capture = sys.argv[1]
+W, H, NREP = 320, 240, 240   # 240 identical frames = 8 s at 30 fps
+centres = [(30.3 + 50 * (k % 6) + 0.17 * k, 60.6 + 110 * (k // 6) + 0.09 * k) for k in range(12)]
+
+def render():
+    img = [[20.0] * W for _ in range(H)]
+    for (cx, cy) in centres:
+        for y in range(int(cy) - 8, int(cy) + 9):
+            for x in range(int(cx) - 8, int(cx) + 9):
+                c = 0.0
+                for sy in range(4):
+                    for sx in range(4):
+                        d = math.hypot(x - 0.375 + 0.25 * sx - cx, y - 0.375 + 0.25 * sy - cy)
+                        c += min(1.0, max(0.0, (5.0 + 0.75 - d) / 1.5))
+                img[y][x] = 20.0 + 200.0 * c / 16.0
+    return bytes(min(255, int(math.floor(v + 0.5))) for row in img for v in row)
+
+def cobs_frames(data):
+    out = []
+    for seg in data.split(b"\x00"):
+        if not seg:
+            continue
+        raw, i = bytearray(), 0
+        while i < len(seg):
+            code = seg[i]
+            raw += seg[i + 1:i + code]
+            i += code
+            if code < 0xFF and i < len(seg):
+                raw.append(0)
+        out.append(bytes(raw))
+    return out
+
+def parse(raw):
+    n = raw[8]
+    recs = [struct.unpack_from("<HiiB", raw, 9 + 11 * k) for k in range(n)]
+    return [(u / 1024.0, v / 1024.0) for (_, u, v, _) in recs]
+
+tmp = tempfile.mkdtemp()
+env = dict(os.environ, XDG_RUNTIME_DIR=tmp)
+procs = []
+def start(args, log):
+    p = subprocess.Popen(args, env=env, stdout=open(os.path.join(tmp, log), "w"), stderr=subprocess.STDOUT,
+                         start_new_session=True)
+    procs.append(p)
+    return p
+
+def wait_for(pred, secs):
+    t = time.time() + secs
+    while time.time() < t:
+        if pred():
+            return True
+        time.sleep(0.1)
+    return False
+
+def node_up():
+    r = subprocess.run(["pw-cli", "ls", "Node"], env=env, capture_output=True, text=True)
+    return "ccal-frames" in r.stdout
+
+fails = []
+try:
+    frame = render()
+    with open(os.path.join(tmp, "frames.gray"), "wb") as f:
+        for _ in range(NREP):
+            f.write(frame)
+    start(["pipewire"], "pipewire.log")
+    if not wait_for(lambda: subprocess.run(["pw-cli", "info", "0"], env=env, capture_output=True).returncode == 0, 10):
+        raise SystemExit("pipewire did not start: " + open(os.path.join(tmp, "pipewire.log")).read())
+    start(["wireplumber"], "wireplumber.log")
+    time.sleep(1)
+    for fmt, caps in (("GREY", None), ("YUYV", "YUY2")):
+        chain = ["gst-launch-1.0", "-q", "filesrc", "location=" + os.path.join(tmp, "frames.gray"), "!",
+                 "rawvideoparse", "format=gray8", "width=%d" % W, "height=%d" % H, "framerate=30/1", "!"]
+        if caps:
+            chain += ["videoconvert", "!", "video/x-raw,format=" + caps, "!"]
+        chain += ["pipewiresink", "mode=provide",
+                  "stream-properties=props,media.class=Video/Source,node.name=ccal-frames,node.description=ccal-frames"]
+        gst = start(chain, "gst-%s.log" % fmt)
+        if not wait_for(node_up, 10):
+            fails.append("%s: the GStreamer node did not appear" % fmt)
+            continue
+        args = ["pw-v4l2", capture, "--device", "/dev/video0", "--count", "5", "--size", "%dx%d" % (W, H)]
+        if fmt == "YUYV":
+            args.append("--yuyv")
+        r = subprocess.run(args, env=env, capture_output=True, timeout=60)
+        frames = [parse(raw) for raw in cobs_frames(r.stdout)]
+        worst = 0.0
+        for fr in frames:
+            for (u, v) in fr:
+                worst = max(worst, min(math.hypot(u - cx, v - cy) for (cx, cy) in centres))
+        print("%s: exit %d, %d frames, marks %s, worst centroid error %.4f px; %s"
+              % (fmt, r.returncode, len(frames), [len(f) for f in frames], worst,
+                 r.stderr.decode().splitlines()[0] if r.stderr else ""))
+        if r.returncode != 0 or len(frames) != 5 or any(len(f) != 12 for f in frames) or worst > 0.05:
+            fails.append("%s capture: %s" % (fmt, r.stderr.decode()))
+        os.killpg(gst.pid, signal.SIGTERM)
+        gst.wait(timeout=10)
+        wait_for(lambda: not node_up(), 5)
+finally:
+    for p in reversed(procs):
+        if p.poll() is None:
+            os.killpg(p.pid, signal.SIGTERM)
+            try:
+                p.wait(timeout=5)
+            except subprocess.TimeoutExpired:
+                os.killpg(p.pid, signal.SIGKILL)
+    shutil.rmtree(tmp, ignore_errors=True)
+for f in fails:
+    print("FAIL:", f)
+sys.exit(1 if fails else 0)
