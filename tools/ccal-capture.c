@@ -9,6 +9,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "args.h"
 #include "ccal/ccal.h"
 #include "ccal_serial.h"
 #include "ccal_v4l2.h"
@@ -164,14 +165,6 @@ static void write_svg(const char *path, const image *im, const ccal_blob *b, int
     fclose(f);
 }
 
-static int parse_long(const char *s, long lo, long hi, long *v)
-{
-    char *e;
-    errno = 0;
-    *v = strtol(s, &e, 10);
-    return errno == 0 && e != s && *e == '\0' && *v >= lo && *v <= hi;
-}
-
 int main(int argc, char **argv)
 {
     static ccal_detect_ws ws;
@@ -203,7 +196,7 @@ int main(int argc, char **argv)
             yuyv = 1;
         } else if (n != NULL && strcmp(a, "--device") == 0) {
             device = argv[++i];
-        } else if (n != NULL && strcmp(a, "--count") == 0 && parse_long(n, 1, 1000000000, &count)) {
+        } else if (n != NULL && strcmp(a, "--count") == 0 && tool_parse_long(n, 1, 1000000000, &count)) {
             i++;
         } else if (n != NULL && strcmp(a, "--size") == 0) {
             if (sscanf(n, "%dx%d", &cap_w, &cap_h) != 2 || cap_w < 1 || cap_h < 1 || cap_w > 16384 ||
@@ -225,17 +218,17 @@ int main(int argc, char **argv)
                 return 2;
             }
             i++;
-        } else if (n != NULL && strcmp(a, "--baud") == 0 && parse_long(n, 1, 4000000, &baud)) {
+        } else if (n != NULL && strcmp(a, "--baud") == 0 && tool_parse_long(n, 1, 4000000, &baud)) {
             i++;
-        } else if (n != NULL && strcmp(a, "--period-us") == 0 && parse_long(n, 0, 100000000, &period)) {
+        } else if (n != NULL && strcmp(a, "--period-us") == 0 && tool_parse_long(n, 0, 100000000, &period)) {
             i++;
-        } else if (n != NULL && strcmp(a, "--threshold") == 0 && parse_long(n, 1, 255, &v)) {
+        } else if (n != NULL && strcmp(a, "--threshold") == 0 && tool_parse_long(n, 1, 255, &v)) {
             cfg.threshold = (int)v;
             i++;
-        } else if (n != NULL && strcmp(a, "--min-area") == 0 && parse_long(n, 1, 100000000, &v)) {
+        } else if (n != NULL && strcmp(a, "--min-area") == 0 && tool_parse_long(n, 1, 100000000, &v)) {
             cfg.min_area = (uint32_t)v;
             i++;
-        } else if (n != NULL && strcmp(a, "--max-area") == 0 && parse_long(n, 1, 100000000, &v)) {
+        } else if (n != NULL && strcmp(a, "--max-area") == 0 && tool_parse_long(n, 1, 100000000, &v)) {
             cfg.max_area = (uint32_t)v;
             i++;
         } else if (n != NULL && strcmp(a, "--min-roundness") == 0) {

@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "args.h"
 #include "ccal/ccal.h"
 #include "ccal_serial.h"
 
@@ -110,14 +111,6 @@ static int read_scene(scene *sc, const char *path)
     return 1;
 }
 
-static int parse_long(const char *s, long lo, long hi, long *v)
-{
-    char *e;
-    errno = 0;
-    *v = strtol(s, &e, 10);
-    return errno == 0 && e != s && *e == '\0' && *v >= lo && *v <= hi;
-}
-
 typedef struct frame_out {
     ccal_status status;
     int matched, ambiguous, iterations;
@@ -209,17 +202,17 @@ int main(int argc, char **argv)
             json = 1;
         } else if (n != NULL && strcmp(a, "--scene") == 0) {
             scene_path = argv[++i];
-        } else if (n != NULL && strcmp(a, "--baud") == 0 && parse_long(n, 1, 4000000, &baud)) {
+        } else if (n != NULL && strcmp(a, "--baud") == 0 && tool_parse_long(n, 1, 4000000, &baud)) {
             i++;
-        } else if (n != NULL && strcmp(a, "--gate") == 0 && parse_long(n, 1, 10000, &gate)) {
+        } else if (n != NULL && strcmp(a, "--gate") == 0 && tool_parse_long(n, 1, 10000, &gate)) {
             i++;
-        } else if (n != NULL && strcmp(a, "--min-marks") == 0 && parse_long(n, 3, MAX_MARKS, &min_marks)) {
+        } else if (n != NULL && strcmp(a, "--min-marks") == 0 && tool_parse_long(n, 3, MAX_MARKS, &min_marks)) {
             i++;
-        } else if (n != NULL && strcmp(a, "--max-iter") == 0 && parse_long(n, 1, 10000, &max_iter)) {
+        } else if (n != NULL && strcmp(a, "--max-iter") == 0 && tool_parse_long(n, 1, 10000, &max_iter)) {
             i++;
-        } else if (n != NULL && strcmp(a, "--timeout-ms") == 0 && parse_long(n, 0, 86400000, &timeout)) {
+        } else if (n != NULL && strcmp(a, "--timeout-ms") == 0 && tool_parse_long(n, 0, 86400000, &timeout)) {
             i++;
-        } else if (n != NULL && strcmp(a, "--frames") == 0 && parse_long(n, 1, 1000000000, &max_frames)) {
+        } else if (n != NULL && strcmp(a, "--frames") == 0 && tool_parse_long(n, 1, 1000000000, &max_frames)) {
             i++;
         } else if (a[0] == '-' && a[1] != '\0') {
             fprintf(stderr, "ccal-serial: bad option or value: %s\n", a);

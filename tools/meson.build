@@ -21,12 +21,12 @@ ccal_triangulate = executable('ccal-triangulate', 'ccal-triangulate.c',
   dependencies: libm,
   install: true)
 if is_variable('ccal_serial_dep') and is_variable('ccal_v4l2_dep')
-  ccal_capture = executable('ccal-capture', 'ccal-capture.c',
+  ccal_capture = executable('ccal-capture', 'ccal-capture.c', 'args.c',
     dependencies: [ccal_serial_dep, ccal_v4l2_dep],
     install: true)
 endif
 if is_variable('ccal_serial_dep')
-  ccal_serial_tool = executable('ccal-serial', 'ccal-serial.c',
+  ccal_serial_tool = executable('ccal-serial', 'ccal-serial.c', 'args.c',
     dependencies: ccal_serial_dep,
     install: true)
 endif
