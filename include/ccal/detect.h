@@ -6,7 +6,10 @@
  * (8-connectivity) with a union-find over run labels. The caller's workspace
  * holds CCAL_DETECT_MAX_RUNS runs with their statistics (sizeof tells;
  * about 80 bytes a run in double, 44 in float) and the 256-bin histogram of
- * the automatic threshold. */
+ * the automatic threshold.
+ *
+ * For corner edges given as many edge points, the total-least-squares line
+ * fit is ccal_line_fit (ccal/intrinsic.h). */
 #ifndef CCAL_DETECT_H
 #define CCAL_DETECT_H
 
