@@ -26,7 +26,9 @@ ccal_dep = declare_dependency(link_with: libccal,
                               dependencies: libm)
 meson.override_dependency('cornercal', ccal_dep)
 
-if hosted
+if get_option('ports').disabled()
+  # no ports; the tools that need them (ccal-capture, ccal-serial) are skipped
+elif hosted
   subdir('ports')
 elif host_machine.cpu_family() == 'arm'
   subdir('ports/cortex-m')
