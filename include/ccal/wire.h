@@ -79,7 +79,7 @@ typedef struct ccal_wire_decoder {
 
 /* CRC-16/CCITT-FALSE (poly 0x1021, init 0xFFFF, no reflection, no final xor)
  * of n bytes, continuing from crc (start with 0xFFFF). Check: "123456789"
- * gives 0x29B1. */
+ * gives 0x29B1. p == NULL returns crc unchanged. */
 uint16_t ccal_crc16_update(uint16_t crc, const uint8_t *p, size_t n);
 
 /* Resets the decoder and its counters. CCAL_E_INVALID for NULL. */

@@ -8,23 +8,12 @@ and every sent centroid must lie within 0.05 px of a rendered centre.
 There is no kernel video device here; this is the only real-driver test.
 Run inside a D-Bus session: dbus-run-session -- test-v4l2-pipewire.py CCAL_CAPTURE"""
 import math, os, shutil, signal, struct, subprocess, sys, tempfile, time
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
+import discs
 
 capture = sys.argv[1]
 W, H, NREP = 320, 240, 240   # 240 identical frames = 8 s at 30 fps
 centres = [(30.3 + 50 * (k % 6) + 0.17 * k, 60.6 + 110 * (k // 6) + 0.09 * k) for k in range(12)]
-
-def render():
-    img = [[20.0] * W for _ in range(H)]
-    for (cx, cy) in centres:
-        for y in range(int(cy) - 8, int(cy) + 9):
-            for x in range(int(cx) - 8, int(cx) + 9):
-                c = 0.0
-                for sy in range(4):
-                    for sx in range(4):
-                        d = math.hypot(x - 0.375 + 0.25 * sx - cx, y - 0.375 + 0.25 * sy - cy)
-                        c += min(1.0, max(0.0, (5.0 + 0.75 - d) / 1.5))
-                img[y][x] = 20.0 + 200.0 * c / 16.0
-    return bytes(min(255, int(math.floor(v + 0.5))) for row in img for v in row)
 
 def cobs_frames(data):
     out = []
@@ -69,7 +58,7 @@ def node_up():
 
 fails = []
 try:
-    frame = render()
+    frame = discs.render(W, H, centres)
     with open(os.path.join(tmp, "frames.gray"), "wb") as f:
         for _ in range(NREP):
             f.write(frame)

@@ -9,6 +9,8 @@ errors of both tools.
 Usage: test-capture-serial.py CCAL_CAPTURE CCAL_SERIAL (CCAL_TOOL_WRAPPER
 may name an emulator, e.g. qemu-arm)."""
 import json, math, os, random, shlex, subprocess, sys, tempfile, termios, time
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
+import discs
 
 capture, serial = sys.argv[1], sys.argv[2]
 wrap = shlex.split(os.environ.get("CCAL_TOOL_WRAPPER", ""))
@@ -34,24 +36,10 @@ def project(r, t, X):
     x = [sum(R[i][j] * X[j] for j in range(3)) + t[i] for i in range(3)]
     return CU + F * x[0] / x[2], CV + F * x[1] / x[2]
 
-def render(path, centres, rng, radius=5.0, bg=30.0, amp=190.0, sigma=2.0):
-    img = [[bg] * W for _ in range(H)]
-    for (cx, cy) in centres:
-        for y in range(int(cy - radius - 2), int(cy + radius + 3)):
-            for x in range(int(cx - radius - 2), int(cx + radius + 3)):
-                cov = 0.0
-                for sy in range(4):
-                    for sx in range(4):
-                        d = math.hypot(x - 0.375 + 0.25 * sx - cx, y - 0.375 + 0.25 * sy - cy)
-                        cov += min(1.0, max(0.0, (radius + 0.75 - d) / 1.5))
-                img[y][x] = bg + amp * cov / 16.0
-    out = bytearray()
-    for row in img:
-        for v in row:
-            v = math.floor(v + rng.gauss(0.0, sigma) + 0.5)
-            out.append(0 if v < 0 else 255 if v > 255 else v)
+def render_pgm(path, centres, rng):
     with open(path, "wb") as f:
-        f.write(b"P5\n# rendered by test-capture-serial.py\n%d %d\n255\n" % (W, H) + bytes(out))
+        f.write(b"P5\n# rendered by test-capture-serial.py\n%d %d\n255\n" % (W, H)
+                + discs.render(W, H, centres, radius=5.0, bg=30.0, amp=190.0, sigma=2.0, rng=rng))
 
 def run(args, **kw):
     return subprocess.run(wrap + args, capture_output=True, **kw)
@@ -68,7 +56,7 @@ frames = []
 for i in range(NF):
     r, t = truth(i)
     p = os.path.join(tmp, "f%02d.pgm" % i)
-    render(p, [project(r, t, X) for X in marks], rng)
+    render_pgm(p, [project(r, t, X) for X in marks], rng)
     frames.append(p)
 r0, t0 = truth(0)
 with open(os.path.join(tmp, "scene.txt"), "w") as f:
