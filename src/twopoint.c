@@ -276,6 +276,13 @@ static ccal_corner_screen_cfg cfg_defaults_(const ccal_corner_screen_cfg *cfg)
     if (c.t_min_count == 0) {
         c.t_min_count = 2;
     }
+    if (c.rcond_min == CCAL_R(0)) {
+#if CCAL_REAL_IS_FLOAT
+        c.rcond_min = CCAL_R(3e-5);
+#else
+        c.rcond_min = CCAL_R(1e-6);
+#endif
+    }
     return c;
 }
 
@@ -301,7 +308,9 @@ ccal_status ccal_corner_pair_solve(ccal_corner_pair_t *out, const ccal_corner_se
     CCAL_CHECK_(i >= 0 && j >= 0 && i < s->n && j < s->n && i != j);
     CCAL_CHECK_(cfg == NULL || (isfinite(cfg->fratio_max) && isfinite(cfg->t_min_mm) &&
                                 cfg->fratio_max >= CCAL_R(0) && cfg->t_min_mm >= CCAL_R(0) &&
-                                cfg->t_min_count >= 0 && cfg->t_min_count <= 3));
+                                cfg->t_min_count >= 0 && cfg->t_min_count <= 3 &&
+                                isfinite(cfg->rcond_min) && cfg->rcond_min >= CCAL_R(0) &&
+                                cfg->rcond_min < CCAL_R(1)));
     c = cfg_defaults_(cfg);
     memset(p, 0, sizeof *p);
     p->i = i;
@@ -318,8 +327,14 @@ ccal_status ccal_corner_pair_solve(ccal_corner_pair_t *out, const ccal_corner_se
         }
     }
     p->status = ccal_twopoint_frame4(&p->f4, s->R4w, X, uv, s->method);
+    if (p->status == CCAL_OK && !(p->f4.rcond >= c.rcond_min)) {
+        p->status = CCAL_E_DEGENERATE; /* f4 and T4 are rounding noise */
+    }
     if (p->status == CCAL_OK && s->uv3 != NULL) {
         p->status = ccal_twopoint_frame3(&p->f3, &p->f4, s->R4w, s->psi, s->phi, X, uv3, s->method);
+        if (p->status == CCAL_OK && !(p->f3.rcond >= c.rcond_min)) {
+            p->status = CCAL_E_DEGENERATE;
+        }
     }
     if (p->status == CCAL_OK) {
         CCAL_TRY_(ccal_fukada_rot(R43, s->phi, s->psi, CCAL_R(0)));

@@ -63,6 +63,13 @@ if is_variable('ccal_corner')
              'CCAL_REAL': get_option('real')},
        depends: ccal_corner, suite: 'tools')
 endif
+if is_variable('ccal_corner')
+  test('ccal-corner-scenes', find_program('tools/test-ccal-corner-scenes.py'),
+       args: [ccal_corner.full_path(), meson.project_source_root() / 'data' / 'fukada1991'],
+       env: {'CCAL_TOOL_WRAPPER': meson.get_external_property('tool_wrapper', ''),
+             'CCAL_REAL': get_option('real')},
+       depends: ccal_corner, suite: 'tools', timeout: 300)
+endif
 if is_variable('ccal_plan')
   test('ccal-plan', find_program('tools/test-ccal-plan.sh'),
        args: [ccal_plan.full_path()],

@@ -9,8 +9,15 @@
 
 #include "ccal/ccal.h"
 #include "corner_file.h"
+#include "out.h"
 
 #define MAXPAIRS (CF_MAX_POINTS * (CF_MAX_POINTS - 1) / 2)
+/* residuals above this many times the expected noise: the data do not fit
+ * the model (axes swapped or reversed, wrong ids, wrong rat) */
+#define CONSISTENCY_MAX 5.0
+/* solve(): 0 ok; 1 failed with a message printed; NO_PAIR: no pair accepted
+ * and none named (the pair table is still shown) */
+#define NO_PAIR 3
 #define RAD2DEG (180.0 / 3.14159265358979323846)
 #define DEG2RAD (3.14159265358979323846 / 180.0)
 
@@ -58,6 +65,8 @@ typedef struct run {
     ccal_refine_ws ws;
     ccal_corner_refined_t ref4, ref3;
     ccal_status ref4_status, ref3_status;
+    double consistency; /* mean |residual| / expected mean |noise| */
+    int consistent;
 } run;
 
 static run R; /* large: static storage */
@@ -112,7 +121,7 @@ static int solve(run *r, const char *path)
     r->setup.uv4 = r->uv4;
     r->setup.uv3 = cf->has_image3 ? r->uv3 : NULL;
     r->setup.rat = (ccal_real)cf->rat;
-    if (cf->has_origin && cf->origin_id != 0) {
+    if (cf->has_origin && cf->origin_is_point) {
         int o = corner_file_index(cf, cf->origin_id);
         r->setup.origin4[0] = r->uv4[2 * o];
         r->setup.origin4[1] = r->uv4[2 * o + 1];
@@ -128,6 +137,7 @@ static int solve(run *r, const char *path)
     cfg.fratio_max = (ccal_real)cf->fratio;
     cfg.t_min_mm = (ccal_real)cf->t_min_mm;
     cfg.t_min_count = cf->t_min_count;
+    cfg.rcond_min = 0; /* the library's default */
     for (k = 0; k < cf->ncand; k++) {
         cand[k] = corner_file_index(cf, cf->cand[k]);
     }
@@ -137,7 +147,7 @@ static int solve(run *r, const char *path)
         return 1;
     }
     r->have_summary = ccal_corner_summarise(&r->summary, r->pairs, r->npairs) == CCAL_OK;
-    if (cf->pair[0] != 0) {
+    if (cf->has_pair) {
         int i = corner_file_index(cf, cf->pair[0]), j = corner_file_index(cf, cf->pair[1]);
         s = ccal_corner_pair_solve(&r->chosen, &r->setup, i, j, &cfg);
         if (s != CCAL_OK) {
@@ -150,13 +160,24 @@ static int solve(run *r, const char *path)
         r->chosen = r->pairs[r->best];
         r->chosen_named = 0;
     } else {
-        return 1; /* reported by the caller after the pair table */
+        return NO_PAIR; /* reported by the caller after the pair table */
     }
     s = ccal_corner_reproject(r->calc4, r->diff4, cf->has_image3 ? r->calc3 : NULL,
                               cf->has_image3 ? r->diff3 : NULL, &r->setup, &r->chosen);
     if (s != CCAL_OK) {
         fprintf(stderr, "%s: reprojection of the reported pair: %s\n", path, status_name(s));
         return 1;
+    }
+    /* consistency: the reported pair's mean |residual| against the mean
+     * |error| of Gaussian noise of the stated sigma, E|e| = sigma sqrt(2/pi) */
+    {
+        const ccal_corner_pair_t *p = &r->chosen;
+        double m = ((double)p->mean4[0] + (double)p->mean4[1]) / 2.0;
+        if (cf->has_image3) {
+            m = (m + ((double)p->mean3[0] + (double)p->mean3[1]) / 2.0) / 2.0;
+        }
+        r->consistency = m / (cf->sigma_px * sqrt(2.0 / 3.14159265358979323846));
+        r->consistent = r->consistency <= CONSISTENCY_MAX;
     }
     /* refinement of f and pose over all points (reported, never fatal) */
     r->ref4_status = ccal_corner_refine(&r->ref4, &r->ws, &r->setup, &r->chosen, 4, NULL);
@@ -174,11 +195,7 @@ static int pid(const run *r, int index)
 
 static void jnum(double v)
 {
-    if (isfinite(v)) {
-        printf("%.10g", v);
-    } else {
-        printf("null");
-    }
+    tool_jnum(stdout, v);
 }
 
 static void jvec(const ccal_real *v, int n)
@@ -379,6 +396,13 @@ static void print_json(const run *r)
     } else {
         printf("null, \"residual_mean_px\": null, \"residuals\": null");
     }
+    printf(", \"consistency\": {\"sigma_px\": ");
+    jnum(cf->sigma_px);
+    printf(", \"ratio\": ");
+    jnum(r->consistency);
+    printf(", \"limit\": ");
+    jnum(CONSISTENCY_MAX);
+    printf(", \"consistent\": %s}", r->consistent ? "true" : "false");
     printf(", \"refined\": {\"image4\": ");
     json_refined(r->ref4_status, &r->ref4);
     printf(", \"image3\": ");
@@ -390,15 +414,24 @@ static void print_json(const run *r)
     printf("}");
     printf(", \"accepted_summary\": ");
     if (r->have_summary) {
-        const ccal_corner_pair_t *mn = &r->pairs[r->summary.most_near];
         printf("{\"naccepted\": %d, \"mean_abs_px\": {\"image4\": ", r->summary.naccepted);
         jvec(r->summary.mean4, 2);
         printf(", \"image3\": ");
-        jvec(r->summary.mean3, 2);
-        printf("}, \"most_near\": {\"i\": %d, \"j\": %d, \"ratio\": ", pid(r, mn->i), pid(r, mn->j));
-        jnum((double)r->summary.most_near_ratio);
-        printf("}, \"mean_abs_T4_minus_T3\": ");
-        jvec(r->summary.mean_dT, 3);
+        if (cf->has_image3) {
+            jvec(r->summary.mean3, 2);
+        } else {
+            printf("null");
+        }
+        printf("}, \"most_near\": ");
+        if (r->summary.most_near >= 0) {
+            const ccal_corner_pair_t *mn = &r->pairs[r->summary.most_near];
+            printf("{\"i\": %d, \"j\": %d, \"ratio\": ", pid(r, mn->i), pid(r, mn->j));
+            jnum((double)r->summary.most_near_ratio);
+            printf("}, \"mean_abs_T4_minus_T3\": ");
+            jvec(r->summary.mean_dT, 3);
+        } else {
+            printf("null, \"mean_abs_T4_minus_T3\": null");
+        }
         printf("}");
     } else {
         printf("null");
@@ -485,16 +518,19 @@ static void print_text(const run *r, const char *path)
         printf(" %7.3f\n", (double)q->score);
     }
     if (r->have_summary) {
-        const ccal_corner_pair_t *mn = &r->pairs[r->summary.most_near];
         printf("  %d accepted; over them mean |diff| image 4 (%.6f, %.6f)", r->summary.naccepted,
                (double)r->summary.mean4[0], (double)r->summary.mean4[1]);
         if (cf->has_image3) {
             printf(", image 3 (%.6f, %.6f)", (double)r->summary.mean3[0], (double)r->summary.mean3[1]);
         }
-        printf("\n  most near (f4, f3): (%d,%d) ratio %.6f; mean |T4 - T3| (%.6f, %.6f, %.6f)\n",
-               pid(r, mn->i), pid(r, mn->j), (double)r->summary.most_near_ratio,
-               (double)r->summary.mean_dT[0], (double)r->summary.mean_dT[1],
-               (double)r->summary.mean_dT[2]);
+        printf("\n");
+        if (r->summary.most_near >= 0) {
+            const ccal_corner_pair_t *mn = &r->pairs[r->summary.most_near];
+            printf("  most near (f4, f3): (%d,%d) ratio %.6f; mean |T4 - T3| (%.6f, %.6f, %.6f)\n",
+                   pid(r, mn->i), pid(r, mn->j), (double)r->summary.most_near_ratio,
+                   (double)r->summary.mean_dT[0], (double)r->summary.mean_dT[1],
+                   (double)r->summary.mean_dT[2]);
+        }
     }
     printf("  ranking: accepted pairs by mean |diff| over all points, u and v, both images; best (%d,%d)\n\n",
            r->best >= 0 ? pid(r, r->pairs[r->best].i) : 0, r->best >= 0 ? pid(r, r->pairs[r->best].j) : 0);
@@ -542,6 +578,10 @@ static void print_text(const run *r, const char *path)
         printf(", image 3 (%.6f, %.6f)", (double)p->mean3[0], (double)p->mean3[1]);
     }
     printf("\n");
+    printf("  consistency: mean |diff| is %.2f times the mean |error| of noise with sigma %g px"
+           " (limit %.0f)%s\n",
+           r->consistency, cf->sigma_px, CONSISTENCY_MAX,
+           r->consistent ? "" : ": INCONSISTENT, the data do not fit the model (axes, ids, rat?)");
     printf("\nRefined over all %d points (Gauss-Newton on f and pose; image centre (0, 0) and rat fixed;\n"
            "  standard deviations from the covariance, with the noise estimated from the residuals)\n",
            cf->npts);
@@ -641,13 +681,12 @@ int main(int argc, char **argv)
         return 2;
     }
     rc = solve(&R, path);
-    if (rc != 0 && !(R.rot.ncand > 0 && R.npairs > 0)) {
-        return rc; /* nothing valid to show */
-    }
-    if (rc != 0) {
-        /* screening ran, but no pair was accepted and none was named */
+    if (rc == NO_PAIR) {
         fprintf(stderr, "%s: no pair of candidate points passed the screening\n", path);
         return 1;
+    }
+    if (rc != 0) {
+        return rc; /* the reason is printed */
     }
     if (json) {
         print_json(&R);
@@ -656,6 +695,16 @@ int main(int argc, char **argv)
     }
     if (svg != NULL && write_svg(&R, svg) != 0) {
         return 2;
+    }
+    if (tool_close_stdout("ccal-corner") != 0) {
+        return 2;
+    }
+    if (!R.consistent) {
+        fprintf(stderr,
+                "%s: the residuals are %.1f times the noise expected from sigma_px %g: the data do not"
+                " fit the model (check the axes, the point ids and rat)\n",
+                path, R.consistency, R.cf.sigma_px);
+        return 1;
     }
     return 0;
 }

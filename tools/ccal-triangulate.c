@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "ccal/ccal.h"
+#include "out.h"
 
 #define MAXTOK 16
 #define MAXCAM CCAL_MAX_CAMERAS
@@ -514,11 +515,7 @@ static void canonical_cov(ccal_real out[100], const ccal_kaneko_camera *kc, cons
 
 static void jnum(double v)
 {
-    if (isfinite(v)) {
-        printf("%.10g", v);
-    } else {
-        printf("null");
-    }
+    tool_jnum(stdout, v);
 }
 
 int main(int argc, char **argv)

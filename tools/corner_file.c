@@ -8,7 +8,7 @@
 #include <string.h>
 
 #define MAXTOK 16
-#define LINELEN 1024
+#define LINELEN 8192
 
 typedef struct reader {
     const char *path;
@@ -102,7 +102,7 @@ int corner_file_read(corner_file *cf, const char *path)
         int n, rc = 0;
         r.line++;
         if (strchr(buf, '\n') == NULL && !feof(f)) {
-            rc = fail(&r, "line longer than 1023 characters", NULL);
+            rc = fail(&r, "line longer than 8191 characters", NULL);
             goto done;
         }
         hash = strchr(buf, '#');
@@ -215,30 +215,43 @@ int corner_file_read(corner_file *cf, const char *path)
                 }
             }
             cf->has_axes = 1;
+            cf->axes_line = r.line;
         } else if (strcmp(tok[0], "origin") == 0) {
             if (want(&r, n, 2, "origin") || integer(&r, tok[1], &cf->origin_id)) {
                 goto fail_out;
             }
+            cf->origin_is_point = 1;
             cf->has_origin = 1;
+            cf->origin_line = r.line;
         } else if (strcmp(tok[0], "origin_uv") == 0) {
             if (want(&r, n, 3, "origin_uv") || num(&r, tok[1], &cf->origin_uv[0]) ||
                 num(&r, tok[2], &cf->origin_uv[1])) {
                 goto fail_out;
             }
-            cf->origin_id = 0;
+            cf->origin_is_point = 0;
             cf->has_origin = 1;
+            cf->origin_line = r.line;
         } else if (strcmp(tok[0], "candidates") == 0) {
             char *p;
             /* re-split without the token limit: candidates may be many */
             cf->ncand = 0;
+            cf->cand_line = r.line;
             for (k = 1; k < n; k++) {
-                if (cf->ncand == CF_MAX_POINTS || integer(&r, tok[k], &cf->cand[cf->ncand])) {
+                if (cf->ncand == CF_MAX_POINTS) {
+                    rc = fail(&r, "more than 256 candidates", NULL);
+                    goto done;
+                }
+                if (integer(&r, tok[k], &cf->cand[cf->ncand])) {
                     goto fail_out;
                 }
                 cf->ncand++;
             }
             while (n > MAXTOK && (p = strtok(NULL, " \t\r\n")) != NULL) {
-                if (cf->ncand == CF_MAX_POINTS || integer(&r, p, &cf->cand[cf->ncand])) {
+                if (cf->ncand == CF_MAX_POINTS) {
+                    rc = fail(&r, "more than 256 candidates", NULL);
+                    goto done;
+                }
+                if (integer(&r, p, &cf->cand[cf->ncand])) {
                     goto fail_out;
                 }
                 cf->ncand++;
@@ -251,6 +264,16 @@ int corner_file_read(corner_file *cf, const char *path)
             if (want(&r, n, 3, "pair") || integer(&r, tok[1], &cf->pair[0]) ||
                 integer(&r, tok[2], &cf->pair[1])) {
                 goto fail_out;
+            }
+            cf->has_pair = 1;
+            cf->pair_line = r.line;
+        } else if (strcmp(tok[0], "sigma_px") == 0) {
+            if (want(&r, n, 2, "sigma_px") || num(&r, tok[1], &cf->sigma_px)) {
+                goto fail_out;
+            }
+            if (!(cf->sigma_px > 0)) {
+                rc = fail(&r, "sigma_px must be positive", tok[1]);
+                goto done;
             }
         } else if (strcmp(tok[0], "fratio") == 0) {
             if (want(&r, n, 2, "fratio") || num(&r, tok[1], &cf->fratio)) {
@@ -322,19 +345,29 @@ int corner_file_read(corner_file *cf, const char *path)
     if (cf->npts < 2) {
         return fail(&r, "need at least two points", NULL);
     }
-    /* every id mentioned must exist */
+    if (cf->sigma_px == 0) {
+        cf->sigma_px = 1.0;
+    }
+    /* every id mentioned must exist; errors name the line of the key */
+    r.line = cf->axes_line;
     for (k = 0; k < 6; k++) {
         if (corner_file_index(cf, cf->axes[k]) < 0) {
-            return fail(&r, "'axes' names a point that is not in the points section", NULL);
+            char id[24];
+            snprintf(id, sizeof id, "%d", cf->axes[k]);
+            return fail(&r, "'axes' names a point that is not in the points section", id);
         }
     }
-    if (cf->has_origin && cf->origin_id != 0 && corner_file_index(cf, cf->origin_id) < 0) {
+    r.line = cf->origin_line;
+    if (cf->has_origin && cf->origin_is_point && corner_file_index(cf, cf->origin_id) < 0) {
         return fail(&r, "'origin' names a point that is not in the points section", NULL);
     }
+    r.line = cf->cand_line;
     for (k = 0; k < cf->ncand; k++) {
         int m;
         if (corner_file_index(cf, cf->cand[k]) < 0) {
-            return fail(&r, "'candidates' names a point that is not in the points section", NULL);
+            char id[24];
+            snprintf(id, sizeof id, "%d", cf->cand[k]);
+            return fail(&r, "'candidates' names a point that is not in the points section", id);
         }
         for (m = 0; m < k; m++) {
             if (cf->cand[m] == cf->cand[k]) {
@@ -342,7 +375,8 @@ int corner_file_read(corner_file *cf, const char *path)
             }
         }
     }
-    if ((cf->pair[0] != 0 || cf->pair[1] != 0) &&
+    r.line = cf->pair_line;
+    if (cf->has_pair &&
         (corner_file_index(cf, cf->pair[0]) < 0 || corner_file_index(cf, cf->pair[1]) < 0 ||
          cf->pair[0] == cf->pair[1])) {
         return fail(&r, "'pair' must name two different points of the points section", NULL);

@@ -13,12 +13,16 @@ typedef struct corner_file {
     int has_psi, has_phi, has_rat;
     int axes[6];           /* point ids: X from axes[0] to axes[1], Y, Z likewise */
     int has_axes;
-    int origin_id;         /* point whose image-4 position is the world origin's; 0: use origin_uv */
+    int origin_id;         /* point whose image-4 position is the world origin's (origin_is_point) */
+    int origin_is_point;   /* 1: 'origin ID'; 0: origin_uv (default 0 0) */
     double origin_uv[2];
     int has_origin;
     int cand[CF_MAX_POINTS];
     int ncand;
-    int pair[2];           /* reported pair (ids), 0 0: the best-ranked */
+    int pair[2];           /* reported pair (ids) when has_pair; else the best-ranked */
+    int has_pair;
+    double sigma_px;       /* expected image noise (px, > 0; default 1) for the consistency check */
+    int axes_line, origin_line, cand_line, pair_line; /* where those keys were given */
     double fratio, t_min_mm;
     int t_min_count;
     int radial;            /* method radial (eq 24) instead of full */

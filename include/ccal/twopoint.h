@@ -109,6 +109,13 @@ typedef struct ccal_corner_screen_cfg {
     ccal_real fratio_max;   /* larger/smaller of f4, f3 at most this (0: 1.5) */
     ccal_real t_min_mm;     /* translation component at least this (0: 500 mm) */
     int t_min_count;        /* in at least this many of x, y, z, for T4 and T3 (0: 2) */
+    /* A solve whose reciprocal condition (ccal_fukada_frame4_t.rcond, and
+     * frame 3's) is below this is CCAL_E_DEGENERATE: its f and T are decided
+     * by the data's rounding, not by the geometry (e.g. a pair through the
+     * world origin, which frame 4 puts on the optical axis). The solution's
+     * relative error is about (relative error of the data) / rcond.
+     * 0: 1e-6 (double), 3e-5 (float). */
+    ccal_real rcond_min;
 } ccal_corner_screen_cfg;
 
 typedef struct ccal_corner_pair_t {
@@ -123,7 +130,8 @@ typedef struct ccal_corner_pair_t {
 } ccal_corner_pair_t;
 
 /* Solves one pair and evaluates it against every point of the setup.
- * Returns the solve's status (also stored in out->status); a pair with
+ * Returns the solve's status (also stored in out->status): CCAL_E_DEGENERATE
+ * also for a solve below cfg->rcond_min (then never accepted); a pair with
  * f <= 0 is solved (and not accepted), not an error. */
 ccal_status ccal_corner_pair_solve(ccal_corner_pair_t *out, const ccal_corner_setup *s, int i,
                                    int j, const ccal_corner_screen_cfg *cfg);
@@ -157,9 +165,10 @@ ccal_status ccal_corner_screen(ccal_corner_pair_t *pairs, int max_pairs, int *np
 typedef struct ccal_corner_summary_t {
     int naccepted;
     ccal_real mean4[2], mean3[2];
-    int most_near;            /* index into pairs */
-    ccal_real most_near_ratio;
-    ccal_real mean_dT[3];
+    int most_near;            /* index into pairs; -1 when no accepted pair has f3 > 0
+                                 (a setup without image 3) */
+    ccal_real most_near_ratio; /* 0 when most_near is -1 */
+    ccal_real mean_dT[3];     /* meaningful only with image 3 */
 } ccal_corner_summary_t;
 
 ccal_status ccal_corner_summarise(ccal_corner_summary_t *out, const ccal_corner_pair_t *pairs,

@@ -1,0 +1,49 @@
+/* Output helpers shared by the host tools (see out.h). */
+#define _POSIX_C_SOURCE 200809L /* stat */
+#include "out.h"
+
+#include <errno.h>
+#include <math.h>
+#include <string.h>
+#include <sys/stat.h>
+
+void tool_jnum(FILE *f, double v)
+{
+    if (isfinite(v)) {
+        fprintf(f, "%.17g", v);
+    } else {
+        fputs("null", f);
+    }
+}
+
+int tool_close_stdout(const char *prog)
+{
+    int bad = fflush(stdout) != 0 || ferror(stdout);
+    int e = errno;
+    if (fclose(stdout) != 0 && !bad) {
+        bad = 1;
+        e = errno;
+    }
+    if (bad) {
+        fprintf(stderr, "%s: writing standard output: %s\n", prog, e ? strerror(e) : "write error");
+        return -1;
+    }
+    return 0;
+}
+
+int tool_check_dev_path(const char *prog, const char *path)
+{
+    struct stat st;
+    if (strncmp(path, "/dev/", 5) != 0) {
+        return 0;
+    }
+    if (stat(path, &st) != 0) {
+        fprintf(stderr, "%s: %s: %s (a device path must exist)\n", prog, path, strerror(errno));
+        return -1;
+    }
+    if (!S_ISCHR(st.st_mode)) {
+        fprintf(stderr, "%s: %s: not a character device\n", prog, path);
+        return -1;
+    }
+    return 0;
+}

@@ -1,0 +1,21 @@
+/* Output helpers shared by the host tools: JSON numbers at round-trip
+ * precision, checked closing of standard output, device paths. */
+#ifndef CCAL_TOOLS_OUT_H
+#define CCAL_TOOLS_OUT_H
+
+#include <stdio.h>
+
+/* Prints v to f with 17 significant digits (reads back to the same double),
+ * or null when v is not finite. */
+void tool_jnum(FILE *f, double v);
+
+/* Flushes and closes standard output; on a write error (disk full, closed
+ * pipe) prints "prog: writing standard output: reason" and returns -1. */
+int tool_close_stdout(const char *prog);
+
+/* A path under /dev must name an existing character device (so that a
+ * missing /dev/ttyUSB0 is not created as a regular file). 0 ok, else -1
+ * with a message. */
+int tool_check_dev_path(const char *prog, const char *path);
+
+#endif
