@@ -31,7 +31,12 @@ static inline ccal_status ccal_camera_jac_(const ccal_camera_prep *prep, const c
     ccal_real z = R[6] * X0 + R[7] * X1 + R[8] * X2 + c->t[2];
     ccal_real iz, xn, yn, fz, fpz;
     int k;
-    if (!(z > CCAL_R(0))) {
+    /* z must stand above its own rounding (8 eps times the sum of the
+     * magnitudes of its terms): a point at the lens centre has z of rounding
+     * size and a meaningless direction */
+    if (!(z > CCAL_R(8) * CCAL_EPS_ *
+                  (ccal_fabs_(R[6] * X0) + ccal_fabs_(R[7] * X1) + ccal_fabs_(R[8] * X2) +
+                   ccal_fabs_(c->t[2])))) {
         return CCAL_E_BEHIND;
     }
     iz = CCAL_R(1) / z;
@@ -39,6 +44,11 @@ static inline ccal_status ccal_camera_jac_(const ccal_camera_prep *prep, const c
     yn = y * iz;
     uv[0] = c->cu + c->f * xn;
     uv[1] = c->cv + c->f * c->p * yn;
+    if (!(ccal_fabs_(uv[0]) <= CCAL_REAL_MAX_ && ccal_fabs_(uv[1]) <= CCAL_REAL_MAX_ &&
+          ccal_fabs_(c->f * iz * xn) <= CCAL_REAL_MAX_ &&
+          ccal_fabs_(c->f * iz * yn) <= CCAL_REAL_MAX_)) {
+        return CCAL_E_BEHIND; /* so close to the camera plane that u, v or d/dz overflow */
+    }
     if (J0 == NULL) {
         return CCAL_OK;
     }

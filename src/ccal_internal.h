@@ -20,6 +20,7 @@
 #define ccal_asin_ asinf
 #define ccal_fabs_ fabsf
 #define CCAL_EPS_ FLT_EPSILON
+#define CCAL_REAL_MAX_ FLT_MAX
 #define CCAL_ORTHO_TOL_ CCAL_R(1e-4)
 #define CCAL_GIMBAL_TOL_ CCAL_R(1e-6)
 #else
@@ -30,6 +31,7 @@
 #define ccal_asin_ asin
 #define ccal_fabs_ fabs
 #define CCAL_EPS_ DBL_EPSILON
+#define CCAL_REAL_MAX_ DBL_MAX
 #define CCAL_ORTHO_TOL_ CCAL_R(1e-9)
 #define CCAL_GIMBAL_TOL_ CCAL_R(1e-12)
 #endif
@@ -63,6 +65,11 @@
 
 /* 1 when all n values are finite. */
 int ccal_finite_n_(const ccal_real *x, size_t n);
+
+/* 1 when the n x n matrix at C (leading dimension ld) can be a covariance:
+ * finite, diagonal >= 0, every |correlation| <= 1 (0.1 % slack for
+ * rounding). Not a full positive-semidefiniteness test. */
+int ccal_cov_ok_(const ccal_real *C, int n, int ld);
 
 /* 3-vector and 3x3 (row-major) kernels; outputs may not alias inputs
  * unless stated. */

@@ -259,6 +259,9 @@ ccal_status ccal_rodrigues(ccal_real R[9], ccal_real dR_dr[27], const ccal_real 
     CCAL_CHECK_(R != NULL && r != NULL && ccal_finite_n_(r, 3));
     t2 = ccal_v3_dot_(r, r);
     t = ccal_sqrt_(t2);
+    /* beyond CCAL_ROTVEC_MAX the angle is lost to rounding (t eps) or t2
+     * overflows */
+    CCAL_CHECK_(t2 <= CCAL_R(CCAL_ROTVEC_MAX) * CCAL_R(CCAL_ROTVEC_MAX));
     if (t < CCAL_R(0.1)) {
         ccal_real t4 = t2 * t2, t6 = t4 * t2;
         a = CCAL_R(1) - t2 / CCAL_R(6) + t4 / CCAL_R(120) - t6 / CCAL_R(5040);

@@ -179,6 +179,10 @@ ccal_status ccal_rat_physical(ccal_real *sx_mm, ccal_real *sy_mm, ccal_real *rat
     /* §6.2.3: the digitiser's window covers digitiser/camera of the line */
     sx = width_mm * (digitiser_us / camera_line_us) / (ccal_real)samples_per_line;
     sy = height_mm / (ccal_real)lines;
+    if (!(isfinite(sx) && isfinite(sy) && sx > CCAL_R(0) && sy > CCAL_R(0) && isfinite(sy / sx) &&
+          sy / sx > CCAL_R(0))) {
+        return CCAL_E_RANGE; /* overflow or underflow */
+    }
     if (sx_mm != NULL) {
         *sx_mm = sx;
     }

@@ -535,6 +535,11 @@ ccal_status ccal_kaneko_estimate(ccal_kaneko_problem *pb, ccal_kaneko_result *re
 #else
     res->ill_conditioned = res->rcond < CCAL_R(1e-6);
 #endif
+    /* singular at the estimate (rcond at rounding level): the data do not
+     * determine the answer, e.g. every observation the same pixel */
+    if (s == CCAL_OK && !(res->rcond > CCAL_R(16) * CCAL_EPS_)) {
+        s = CCAL_E_DEGENERATE;
+    }
     return done_(res, s);
 }
 

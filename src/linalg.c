@@ -12,6 +12,27 @@ int ccal_finite_n_(const ccal_real *x, size_t n)
     return 1;
 }
 
+int ccal_cov_ok_(const ccal_real *C, int n, int ld)
+{
+    int i, j;
+    for (i = 0; i < n; i++) {
+        if (!ccal_finite_n_(C + (size_t)ld * (size_t)i, (size_t)n) || !(C[ld * i + i] >= CCAL_R(0))) {
+            return 0;
+        }
+    }
+    for (i = 0; i < n; i++) {
+        for (j = 0; j < i; j++) {
+            /* |correlation| <= 1, with room for rounding (0.1 %) */
+            ccal_real a = C[ld * i + j], b = C[ld * j + i];
+            ccal_real lim = CCAL_R(1.001) * ccal_sqrt_(C[ld * i + i]) * ccal_sqrt_(C[ld * j + j]);
+            if (!(ccal_fabs_(a) <= lim && ccal_fabs_(b) <= lim)) {
+                return 0;
+            }
+        }
+    }
+    return 1;
+}
+
 ccal_real ccal_rank_tol_(int n)
 {
     /* About n^2 * eps for a product of n pivots; 1e-10 relative in double,

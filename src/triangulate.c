@@ -194,7 +194,9 @@ ccal_status ccal_triangulate(ccal_real X[3], ccal_real cov[9], ccal_tri_result *
     ccal_status s = CCAL_E_NOT_CONVERGED;
     CCAL_CHECK_(X != NULL && res != NULL && views_ok_(cams, uv, k));
     CCAL_CHECK_(isfinite(sigma_px) && sigma_px >= CCAL_R(0) && max_iter >= 0);
-    CCAL_CHECK_(cam_cov == NULL || ccal_finite_n_(cam_cov, (size_t)k * 100u));
+    for (i = 0; cam_cov != NULL && i < k; i++) {
+        CCAL_CHECK_(ccal_cov_ok_(cam_cov + 100 * i, 10, 10));
+    }
     memset(&r, 0, sizeof r);
     CCAL_TRY_(ccal_triangulate_linear(x, cams, uv, k));
     if (max_iter == 0) {

@@ -42,9 +42,7 @@ ccal_status ccal_visual_line_cov(ccal_real S[4], ccal_real *trace, const ccal_re
 {
     int i, j, k, l;
     CCAL_CHECK_(S != NULL && G != NULL && cov != NULL && ld >= 4 && ccal_finite_n_(G, 8));
-    for (k = 0; k < 4; k++) {
-        CCAL_CHECK_(ccal_finite_n_(cov + ld * k, 4));
-    }
+    CCAL_CHECK_(ccal_cov_ok_(cov, 4, ld));
     for (i = 0; i < 2; i++) {
         for (j = 0; j < 2; j++) {
             ccal_real s = CCAL_R(0);
@@ -56,6 +54,9 @@ ccal_status ccal_visual_line_cov(ccal_real S[4], ccal_real *trace, const ccal_re
             S[2 * i + j] = s; /* eq (17) */
         }
     }
+    if (!(ccal_finite_n_(S, 4) && S[0] >= CCAL_R(0) && S[3] >= CCAL_R(0))) {
+        return CCAL_E_RANGE;
+    }
     if (trace != NULL) {
         *trace = S[0] + S[3]; /* eq (20) */
     }
@@ -66,7 +67,7 @@ ccal_status ccal_visual_line_noncalib(ccal_real S[4], ccal_real F, ccal_real P,
                                       const ccal_real SigmaU[4])
 {
     ccal_real a, b;
-    CCAL_CHECK_(S != NULL && SigmaU != NULL && ccal_finite_n_(SigmaU, 4) && isfinite(F) &&
+    CCAL_CHECK_(S != NULL && SigmaU != NULL && ccal_cov_ok_(SigmaU, 2, 2) && isfinite(F) &&
                 isfinite(P) && F > CCAL_R(0) && P > CCAL_R(0));
     a = CCAL_R(1) / F;
     b = CCAL_R(1) / (F * P);
@@ -157,11 +158,16 @@ ccal_status ccal_stereo_depth(ccal_real *Z1, ccal_real *X1, ccal_real *var_Z1, c
     CCAL_CHECK_(isfinite(b) && isfinite(t1) && isfinite(t2) && isfinite(var1) && isfinite(var2) &&
                 var1 >= CCAL_R(0) && var2 >= CCAL_R(0));
     d = t1 - t2;
-    if (d == CCAL_R(0)) {
-        return CCAL_E_DEGENERATE;
+    if (d == CCAL_R(0) || b == CCAL_R(0)) {
+        return CCAL_E_DEGENERATE; /* parallel lines, or no baseline */
     }
     z = b / d; /* (A2) */
     d4 = d * d * d * d;
+    if (!(isfinite(z) && isfinite(z * t1) && d4 > CCAL_R(0) && isfinite(b * b / d4) &&
+          isfinite(b * b * (var1 + var2) / d4) && isfinite(z * z * var1) &&
+          isfinite(b * b * (t2 * t2 * var1 + t1 * t1 * var2) / d4))) {
+        return CCAL_E_RANGE;
+    }
     if (Z1 != NULL) {
         *Z1 = z;
     }
@@ -206,6 +212,9 @@ ccal_status ccal_twoplane_make(ccal_twoplane *s, ccal_real F, ccal_real M, ccal_
     o.I = I;
     o.Tz = F / (M * Res);
     o.Tc = (M - CCAL_R(1)) * o.Tz;
+    if (!(isfinite(o.Tz) && isfinite(o.Tc) && o.Tz > CCAL_R(0) && o.Tc > CCAL_R(0))) {
+        return CCAL_E_RANGE;
+    }
     *s = o;
     return CCAL_OK;
 }

@@ -231,7 +231,12 @@ ccal_status ccal_wire_from_px(int32_t *q, ccal_real px)
         return CCAL_E_RANGE;
     }
     s = px * CCAL_R(CCAL_WIRE_FIXED_ONE);
-    *q = (int32_t)(s >= CCAL_R(0) ? s + CCAL_R(0.5) : s - CCAL_R(0.5));
+    s = s >= CCAL_R(0) ? s + CCAL_R(0.5) : s - CCAL_R(0.5);
+    /* the rounded value must fit: 2097151.9999 px rounds to 2^31 */
+    if (!(s < CCAL_R(2147483648.0) && s > CCAL_R(-2147483649.0))) {
+        return CCAL_E_RANGE;
+    }
+    *q = (int32_t)s;
     return CCAL_OK;
 }
 

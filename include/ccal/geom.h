@@ -68,9 +68,14 @@ ccal_status ccal_nomura_rot(ccal_real R[9], ccal_real phi, ccal_real theta,
 ccal_status ccal_nomura_angles(ccal_real *phi, ccal_real *theta,
                                ccal_real *psi, const ccal_real R[9]);
 
+/* Largest rotation-vector length (rad) accepted: beyond it the angle's
+ * rounding (|r| eps) is no longer small, and |r|^2 may overflow. */
+#define CCAL_ROTVEC_MAX 1000
+
 /* Rotation vector (axis * angle) to matrix (Rodrigues). dR_dr, if not NULL,
  * receives the derivatives: dR_dr[9*k + 3*i + j] = d R[i][j] / d r[k]
- * (shape (3,3,3)); exact for every r, including r = 0. */
+ * (shape (3,3,3)); exact for every r, including r = 0. CCAL_E_INVALID for
+ * |r| > CCAL_ROTVEC_MAX. */
 ccal_status ccal_rodrigues(ccal_real R[9], ccal_real dR_dr[27],
                            const ccal_real r[3]);
 

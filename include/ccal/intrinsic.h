@@ -55,7 +55,8 @@ ccal_status ccal_f_two_images(ccal_real *fx, ccal_real *fy, const ccal_real p1[2
  * digitised over the active height:
  *   s_x = width * (digitiser_us / camera_line_us) / samples_per_line,
  *   s_y = height / lines,  rat = s_y / s_x.
- * Any output may be NULL. CCAL_E_INVALID for non-positive inputs. */
+ * Any output may be NULL. CCAL_E_INVALID for non-positive inputs;
+ * CCAL_E_RANGE when s_x, s_y or rat overflow or underflow to 0. */
 ccal_status ccal_rat_physical(ccal_real *sx_mm, ccal_real *sy_mm, ccal_real *rat,
                               ccal_real width_mm, ccal_real height_mm,
                               ccal_real camera_line_us, ccal_real digitiser_us,

@@ -37,7 +37,9 @@ typedef struct ccal_tri_result {
  * from the cameras' covariances too: cam_cov (k,10,10) in ccal_refine order,
  * the cameras taken as independent of each other and of the pixel noise
  * (first order: (J^T J)^-1 J^T (sigma^2 I + blockdiag(J_c S_c J_c^T)) J (J^T J)^-1).
- * Statuses of ccal_triangulate_linear, plus CCAL_E_NOT_CONVERGED. */
+ * Statuses of ccal_triangulate_linear, plus CCAL_E_NOT_CONVERGED;
+ * CCAL_E_INVALID for a cam_cov block that cannot be a covariance (negative
+ * variance, |correlation| > 1). */
 ccal_status ccal_triangulate(ccal_real X[3], ccal_real cov[9], ccal_tri_result *res,
                              const ccal_camera *cams, const ccal_real *uv, int k,
                              ccal_real sigma_px, const ccal_real *cam_cov, int max_iter);

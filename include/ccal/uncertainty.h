@@ -38,12 +38,15 @@ ccal_status ccal_visual_line_G(ccal_real G[8], ccal_real Cu, ccal_real Cv, ccal_
 /* Sigma_RZ = G Sigma_in G^T (eq 17, A7) with Sigma_in the 4x4 internal block
  * found at cov with leading dimension ld (4 for a 4x4 matrix, 10 for the
  * top-left block of a ccal_refine_covariance result). trace (may be NULL)
- * receives sigma_RZ^2 (eq 20). */
+ * receives sigma_RZ^2 (eq 20). CCAL_E_INVALID when the block cannot be a
+ * covariance (negative variance, |correlation| > 1); CCAL_E_RANGE when S
+ * overflows. */
 ccal_status ccal_visual_line_cov(ccal_real S[4], ccal_real *trace, const ccal_real G[8],
                                  const ccal_real *cov, int ld);
 
 /* The calibration-independent part (A1): diag(1/F, 1/(FP)) Sigma_U diag(...),
- * Sigma_U (2,2) the image-point covariance. */
+ * Sigma_U (2,2) the image-point covariance (CCAL_E_INVALID when it cannot
+ * be one). */
 ccal_status ccal_visual_line_noncalib(ccal_real S[4], ccal_real F, ccal_real P,
                                       const ccal_real SigmaU[4]);
 
@@ -72,7 +75,8 @@ ccal_status ccal_optimal_depth_ratio_eq27(ccal_real *M, int *iterations, ccal_re
  *   var_Z1 = b^2 (var1 + var2) / (t1 - t2)^4          (A3)
  *   var_X1 = Z1^2 var1                                (A3, neglects Z1's error)
  *   var_X1_full = b^2 (t2^2 var1 + t1^2 var2) / (t1 - t2)^4 (first order, both).
- * Any output may be NULL. CCAL_E_DEGENERATE for t1 = t2 (parallel lines). */
+ * Any output may be NULL. CCAL_E_DEGENERATE for t1 = t2 (parallel lines) or
+ * b = 0; CCAL_E_RANGE when a result overflows. */
 ccal_status ccal_stereo_depth(ccal_real *Z1, ccal_real *X1, ccal_real *var_Z1,
                               ccal_real *var_X1, ccal_real *var_X1_full, ccal_real b,
                               ccal_real t1, ccal_real t2, ccal_real var1, ccal_real var2);
@@ -91,7 +95,7 @@ typedef struct ccal_twoplane {
 
 /* Fills s for F, M, Res; I = 0 takes eq (19)'s I = round(1 + 2/(M Res)),
  * I >= 2 is used as given. CCAL_E_INVALID for F <= 0, M <= 1, Res <= 0;
- * CCAL_E_RANGE when I exceeds 4096. */
+ * CCAL_E_RANGE when I exceeds 4096 or Tz, Tc overflow (or underflow to 0). */
 ccal_status ccal_twoplane_make(ccal_twoplane *s, ccal_real F, ccal_real M, ccal_real Res, int I);
 
 /* Number of points (2 I^2), and point l = i + j I + k I^2 (eq 2, 3). */

@@ -102,7 +102,8 @@ ccal_status ccal_wire_take(ccal_wire_decoder *d, ccal_wire_frame *f);
 ccal_status ccal_wire_encode(uint8_t *out, size_t cap, size_t *len, const ccal_wire_frame *f);
 
 /* Pixel coordinate <-> fixed point (round to nearest). CCAL_E_RANGE when
- * |px| >= 2^21, CCAL_E_INVALID for NaN/Inf. */
+ * the rounded value does not fit an int32_t (|px| >= 2^21 - 1/2048),
+ * CCAL_E_INVALID for NaN/Inf. */
 ccal_status ccal_wire_from_px(int32_t *q, ccal_real px);
 ccal_real ccal_wire_to_px(int32_t q);
 
