@@ -435,6 +435,26 @@ ccal_status ccal_kaneko_estimate(ccal_kaneko_problem *pb, ccal_kaneko_result *re
             return done_(res, CCAL_E_DEGENERATE);
         }
     }
+    /* a camera whose observations all fall on one pixel is undetermined
+     * (only a camera at infinity fits them) */
+    for (j = 0; j < pb->ncam; j++) {
+        ccal_real lo[2] = {CCAL_R(0), CCAL_R(0)}, hi[2] = {CCAL_R(0), CCAL_R(0)};
+        int seen = 0, a;
+        for (i = 0; i < pb->nobs; i++) {
+            if (pb->obs[i].cam != j) {
+                continue;
+            }
+            for (a = 0; a < 2; a++) {
+                ccal_real v = pb->obs[i].uv[a];
+                lo[a] = (seen && lo[a] < v) ? lo[a] : v;
+                hi[a] = (seen && hi[a] > v) ? hi[a] : v;
+            }
+            seen = 1;
+        }
+        if (hi[0] - lo[0] == CCAL_R(0) && hi[1] - lo[1] == CCAL_R(0)) {
+            return done_(res, CCAL_E_DEGENERATE);
+        }
+    }
 #if CCAL_REAL_IS_FLOAT
     ccal_lm_settings_(cfg, 200, CCAL_R(1e-6), CCAL_R(1e-6), &max_iter, &ftol, &xtol, &lambda);
 #else
@@ -535,11 +555,6 @@ ccal_status ccal_kaneko_estimate(ccal_kaneko_problem *pb, ccal_kaneko_result *re
 #else
     res->ill_conditioned = res->rcond < CCAL_R(1e-6);
 #endif
-    /* singular at the estimate (rcond at rounding level): the data do not
-     * determine the answer, e.g. every observation the same pixel */
-    if (s == CCAL_OK && !(res->rcond > CCAL_R(16) * CCAL_EPS_)) {
-        s = CCAL_E_DEGENERATE;
-    }
     return done_(res, s);
 }
 

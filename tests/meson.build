@@ -70,6 +70,14 @@ if is_variable('ccal_corner')
              'CCAL_REAL': get_option('real')},
        depends: ccal_corner, suite: 'tools', timeout: 300)
 endif
+# tools/csv.c with every allocation failed in turn (GNU ld --wrap; Linux hosts)
+if is_variable('tool_csv') and not meson.is_cross_build()
+  test_csv_alloc = executable('test_csv_alloc', 'tools' / 'test_csv_alloc.c',
+    include_directories: include_directories('../tools'),
+    link_with: tool_csv,
+    link_args: ['-Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=strdup,--wrap=getline,--wrap=free'])
+  test('csv-alloc-failure', test_csv_alloc, args: ['csv_alloc.csv'], suite: 'tools')
+endif
 if is_variable('ccal_plan')
   test('ccal-plan', find_program('tools/test-ccal-plan.sh'),
        args: [ccal_plan.full_path()],
@@ -89,6 +97,24 @@ if is_variable('ccal_capture') and is_variable('ccal_serial_tool')
        args: [ccal_capture.full_path(), ccal_serial_tool.full_path()],
        env: {'CCAL_TOOL_WRAPPER': meson.get_external_property('tool_wrapper', '')},
        depends: [ccal_capture, ccal_serial_tool], suite: 'tools', timeout: 300)
+endif
+
+# hostile input to every host tool that is built (regressions of the hardening work)
+tool_input_args = [meson.project_source_root() / 'data']
+tool_input_deps = []
+foreach t : [['ccal-project', 'ccal_project'], ['ccal-triangulate', 'ccal_triangulate'],
+             ['ccal-plan', 'ccal_plan'], ['ccal-capture', 'ccal_capture'],
+             ['ccal-serial', 'ccal_serial_tool']]
+  if is_variable(t[1])
+    tool_input_args += t[0] + '=' + get_variable(t[1]).full_path()
+    tool_input_deps += get_variable(t[1])
+  endif
+endforeach
+if tool_input_deps.length() > 0
+  test('tool-inputs', find_program('tools/test-tool-inputs.py'), args: tool_input_args,
+       env: {'CCAL_TOOL_WRAPPER': meson.get_external_property('tool_wrapper', ''),
+             'CCAL_SANITIZE': get_option('b_sanitize')},
+       depends: tool_input_deps, suite: 'tools', timeout: 300)
 endif
 
 # The v4l2 port against PipeWire's V4L2 emulation (host builds without

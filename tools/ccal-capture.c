@@ -13,6 +13,7 @@
 #include "ccal/ccal.h"
 #include "ccal_serial.h"
 #include "ccal_v4l2.h"
+#include "out.h"
 #include <linux/videodev2.h>
 
 static void usage(FILE *f)
@@ -79,6 +80,11 @@ static int pgm_int(FILE *f, long *v)
         }
         c = fgetc(f);
     }
+    if (c == '#') { /* a comment right after the number ends at its newline */
+        while (c != '\n' && c != EOF) {
+            c = fgetc(f);
+        }
+    }
     *v = x;
     return any; /* the single whitespace after maxval is consumed here */
 }
@@ -106,6 +112,23 @@ static int read_frame(image *im, const char *path, int raw_w, int raw_h)
         }
     }
     need = (size_t)w * (size_t)h;
+    {
+        /* the header alone must not make us allocate: the pixels must be there */
+        struct stat st;
+        long pos = ftell(f);
+        int reg = fstat(fileno(f), &st) == 0 && S_ISREG(st.st_mode);
+        if (reg && pos >= 0 && (st.st_size < pos || (size_t)(st.st_size - pos) < need)) {
+            fprintf(stderr, "ccal-capture: %s: short file (%ld x %ld bytes expected, %ld there)\n", path, w,
+                    h, (long)(st.st_size - pos));
+            fclose(f);
+            return 0;
+        }
+        if (!reg && need > ((size_t)1 << 26)) {
+            fprintf(stderr, "ccal-capture: %s: frames from a pipe are limited to 64 MiB\n", path);
+            fclose(f);
+            return 0;
+        }
+    }
     if (im->px == NULL || (size_t)im->w * (size_t)im->h < need) {
         free(im->px);
         im->px = malloc(need);
@@ -165,7 +188,7 @@ static void write_svg(const char *path, const image *im, const ccal_blob *b, int
     fclose(f);
 }
 
-int main(int argc, char **argv)
+static int run(int argc, char **argv)
 {
     static ccal_detect_ws ws;
     static ccal_blob blobs[CCAL_DETECT_MAX_BLOBS];
@@ -279,6 +302,9 @@ int main(int argc, char **argv)
         out = stdout;
     } else {
         struct stat sb;
+        if (tool_check_dev_path("ccal-capture", out_path) != 0) {
+            return 2; /* e.g. /dev/ttyUSB0 not plugged in: never create a file there */
+        }
         if (stat(out_path, &sb) == 0 && S_ISCHR(sb.st_mode)) { /* a device: raw mode if a tty */
             ccal_status s = ccal_serial_open(&port, out_path, baud);
             if (s != CCAL_OK) {
@@ -312,6 +338,15 @@ int main(int argc, char **argv)
         s = ccal_detect(blobs, CCAL_DETECT_MAX_BLOBS, &nb, &thr, &ws, im.px, im.w, im.h, (size_t)im.w, &cfg);
         if (s != CCAL_OK && s != CCAL_E_RANGE) {
             fprintf(stderr, "ccal-capture: %s: detection: %s\n", name, ccal_status_str(s));
+            failed = failed ? failed : 1;
+            continue;
+        }
+        if (s == CCAL_E_RANGE && nb == 0) {
+            /* more runs than CCAL_DETECT_MAX_RUNS: nothing was detected, so
+             * no frame is sent (an empty one would say "no marks") */
+            fprintf(stderr, "ccal-capture: %s: frame too busy (more than %d runs beyond the threshold);"
+                            " no frame sent\n",
+                    name, CCAL_DETECT_MAX_RUNS);
             failed = failed ? failed : 1;
             continue;
         }
@@ -359,4 +394,14 @@ int main(int argc, char **argv)
     ccal_v4l2_close(&cam);
     free(im.px);
     return failed;
+}
+
+int main(int argc, char **argv)
+{
+    int rc = run(argc, argv);
+    /* a report that could not be written is a failure (disk full, closed pipe) */
+    if (tool_close_stdout("ccal-capture") != 0 && rc == 0) {
+        rc = 2;
+    }
+    return rc;
 }

@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "ccal/ccal.h"
+#include "out.h"
 
 static void usage(FILE *f)
 {
@@ -135,7 +136,7 @@ static void svg_plot(FILE *f, double x0, const char *title, const double *M, con
     }
 }
 
-int main(int argc, char **argv)
+static int run(int argc, char **argv)
 {
     double fmm = NAN, pix = NAN, width = NAN, grid = NAN, M = NAN, sig = NAN, Res = NAN;
     int optimal = 0, json = 0, i;
@@ -297,4 +298,14 @@ int main(int argc, char **argv)
         }
     }
     return 0;
+}
+
+int main(int argc, char **argv)
+{
+    int rc = run(argc, argv);
+    /* a report that could not be written is a failure (disk full, closed pipe) */
+    if (tool_close_stdout("ccal-plan") != 0 && rc == 0) {
+        rc = 2;
+    }
+    return rc;
 }

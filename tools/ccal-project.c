@@ -9,6 +9,7 @@
 
 #include "ccal/ccal.h"
 #include "csv.h"
+#include "out.h"
 
 #define MAXCAM 16
 #define MAXPT 256
@@ -52,7 +53,7 @@ int main(int argc, char **argv)
     const char *cam_path = NULL, *pt_path = NULL, *obs_path = NULL;
     int json = 0, i, rc = 0;
     csv_table ct, pt, ot;
-    char cam_names[MAXCAM][32];
+    const char *cam_names[MAXCAM]; /* cells of ct, alive to the end */
     ccal_camera cams[MAXCAM];
     ccal_kaneko_camera kcs[MAXCAM];
     int pt_ids[MAXPT];
@@ -119,7 +120,14 @@ int main(int argc, char **argv)
             if (rc != 0) {
                 break;
             }
-            snprintf(cam_names[r], sizeof cam_names[r], "%s", csv_cell(&ct, r, cn));
+            cam_names[r] = csv_cell(&ct, r, cn);
+            for (c = 0; c < r; c++) {
+                if (strcmp(cam_names[c], cam_names[r]) == 0) {
+                    fprintf(stderr, "%s:%d: camera '%s' is listed twice\n", cam_path, ct.lineno[r],
+                            cam_names[r]);
+                    rc = 2;
+                }
+            }
             kcs[r].O[0] = (ccal_real)v[0];
             kcs[r].O[1] = (ccal_real)v[1];
             kcs[r].O[2] = (ccal_real)v[2];
@@ -135,13 +143,20 @@ int main(int argc, char **argv)
             }
         }
         for (r = 0; rc == 0 && r < pt.nrows; r++) {
-            double idv;
-            if (csv_double(&pt, r, pid, &idv) != 0 || csv_double(&pt, r, px, &pts[r][0]) != 0 ||
+            size_t q;
+            if (csv_int(&pt, r, pid, -1000000000L, 1000000000L, &pt_ids[r]) != 0 ||
+                csv_double(&pt, r, px, &pts[r][0]) != 0 ||
                 csv_double(&pt, r, py, &pts[r][1]) != 0 || csv_double(&pt, r, pz, &pts[r][2]) != 0) {
                 rc = 2;
                 break;
             }
-            pt_ids[r] = (int)idv;
+            for (q = 0; q < r; q++) {
+                if (pt_ids[q] == pt_ids[r]) {
+                    fprintf(stderr, "%s:%d: point id %d is listed twice\n", pt_path, pt.lineno[r],
+                            pt_ids[r]);
+                    rc = 2;
+                }
+            }
         }
     }
     ncam = ct.nrows;
@@ -188,9 +203,10 @@ int main(int argc, char **argv)
                 rc = 2;
             }
             for (r = 0; rc == 0 && r < ot.nrows; r++) {
-                double idv, u6, v6, upx = 0, vpx = 0;
-                int found = 0;
-                if (csv_double(&ot, r, oi, &idv) != 0 || csv_double(&ot, r, ou, &u6) != 0 ||
+                double u6, v6, upx = 0, vpx = 0;
+                int found = 0, idv;
+                if (csv_int(&ot, r, oi, -1000000000L, 1000000000L, &idv) != 0 ||
+                    csv_double(&ot, r, ou, &u6) != 0 ||
                     csv_double(&ot, r, ov, &v6) != 0 ||
                     (opu >= 0 && csv_double(&ot, r, opu, &upx) != 0) ||
                     (opv >= 0 && csv_double(&ot, r, opv, &vpx) != 0)) {
@@ -198,7 +214,7 @@ int main(int argc, char **argv)
                     break;
                 }
                 for (k = 0; k < nout; k++) {
-                    if (out[k].point_id == (int)idv &&
+                    if (out[k].point_id == idv &&
                         strcmp(cam_names[out[k].cam], csv_cell(&ot, r, oc)) == 0) {
                         out[k].has_ref = 1;
                         out[k].u_ref = u6;
@@ -217,7 +233,7 @@ int main(int argc, char **argv)
                 }
                 if (!found) {
                     fprintf(stderr, "%s:%d: point %d / camera '%s' is not among the projections\n",
-                            obs_path, ot.lineno[r], (int)idv, csv_cell(&ot, r, oc));
+                            obs_path, ot.lineno[r], idv, csv_cell(&ot, r, oc));
                     rc = 2;
                 }
             }
@@ -228,24 +244,40 @@ int main(int argc, char **argv)
         printf("{\"model\": \"kaneko2002\", \"board_centre\": %.1f, \"cameras\": [",
                CCAL_KANEKO_BOARD_CENTRE);
         for (c = 0; c < ncam; c++) {
-            printf("%s{\"name\": \"%s\", \"O\": [%.9g, %.9g, %.9g], \"theta\": %.9g, "
-                   "\"phi\": %.9g, \"alpha\": %.9g, \"B\": %.9g}",
-                   c ? ", " : "", cam_names[c], (double)kcs[c].O[0], (double)kcs[c].O[1],
-                   (double)kcs[c].O[2], (double)kcs[c].theta, (double)kcs[c].phi,
-                   (double)kcs[c].alpha, (double)kcs[c].B);
+            const double v[7] = {(double)kcs[c].O[0], (double)kcs[c].O[1], (double)kcs[c].O[2],
+                                 (double)kcs[c].theta, (double)kcs[c].phi, (double)kcs[c].alpha,
+                                 (double)kcs[c].B};
+            static const char *key[7] = {"", ", ", ", ", "], \"theta\": ", ", \"phi\": ",
+                                         ", \"alpha\": ", ", \"B\": "};
+            printf("%s{\"name\": ", c ? ", " : "");
+            tool_jstr(stdout, cam_names[c]);
+            printf(", \"O\": [");
+            for (i = 0; i < 7; i++) {
+                fputs(key[i], stdout);
+                tool_jnum(stdout, v[i]);
+            }
+            printf("}");
         }
         printf("], \"projections\": [");
         for (r = 0; r < nout; r++) {
-            printf("%s{\"id\": %d, \"camera\": \"%s\", \"xgb\": %.6f, \"zgb\": %.6f", r ? ", " : "",
-                   out[r].point_id, cam_names[out[r].cam], out[r].u, out[r].v);
+            printf("%s{\"id\": %d, \"camera\": ", r ? ", " : "", out[r].point_id);
+            tool_jstr(stdout, cam_names[out[r].cam]);
+            printf(", \"xgb\": ");
+            tool_jnum(stdout, out[r].u);
+            printf(", \"zgb\": ");
+            tool_jnum(stdout, out[r].v);
             if (out[r].has_ref) {
-                printf(", \"xgb_ref\": %.6f, \"zgb_ref\": %.6f", out[r].u_ref, out[r].v_ref);
+                printf(", \"xgb_ref\": ");
+                tool_jnum(stdout, out[r].u_ref);
+                printf(", \"zgb_ref\": ");
+                tool_jnum(stdout, out[r].v_ref);
             }
             printf("}");
         }
         printf("]");
         if (obs_path != NULL) {
-            printf(", \"max_abs_diff_px\": %.6e", worst);
+            printf(", \"max_abs_diff_px\": ");
+            tool_jnum(stdout, worst);
         }
         printf("}\n");
     } else if (rc == 0) {
@@ -282,5 +314,8 @@ int main(int argc, char **argv)
     }
     csv_free(&ct);
     csv_free(&pt);
+    if (tool_close_stdout("ccal-project") != 0 && rc == 0) {
+        rc = 2;
+    }
     return rc;
 }

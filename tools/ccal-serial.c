@@ -4,6 +4,7 @@
 #define _POSIX_C_SOURCE 200809L
 
 #include <errno.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -11,6 +12,7 @@
 #include "args.h"
 #include "ccal/ccal.h"
 #include "ccal_serial.h"
+#include "out.h"
 
 #define MAX_MARKS CCAL_DETECT_MAX_BLOBS
 
@@ -55,31 +57,60 @@ typedef struct scene {
     ccal_real X[MAX_MARKS * 3];
 } scene;
 
+/* One whole field as a finite number (or an integer in lo..hi). */
+static int field_num(const char *t, double *v)
+{
+    char *e;
+    errno = 0;
+    *v = strtod(t, &e);
+    return errno == 0 && e != t && *e == '\0' && isfinite(*v);
+}
+
+static int scene_err(const char *path, int lineno, const char *what)
+{
+    fprintf(stderr, "ccal-serial: %s:%d: %s\n", path, lineno, what);
+    return 0;
+}
+
+/* Lines of any length (getline); every field is checked whole. */
 static int read_scene(scene *sc, const char *path)
 {
     FILE *f = fopen(path, "r");
-    char line[512];
-    int lineno = 0, have_cam = 0;
+    char *line = NULL;
+    size_t cap = 0;
+    int lineno = 0, have_cam = 0, ok = 1;
     if (f == NULL) {
         fprintf(stderr, "ccal-serial: %s: %s\n", path, strerror(errno));
         return 0;
     }
     sc->n = 0;
-    while (fgets(line, sizeof line, f) != NULL) {
-        char *h = strchr(line, '#');
+    while (ok && getline(&line, &cap, f) >= 0) {
+        char *tok[12], *h = strchr(line, '#'), *p;
         double a[10];
-        int id, k;
-        char word[16];
+        int n = 0, k;
+        long id;
         lineno++;
         if (h != NULL) {
             *h = '\0';
         }
-        if (sscanf(line, "%15s", word) != 1) {
+        for (p = strtok(line, " \t\r\n"); p != NULL && n < 12; p = strtok(NULL, " \t\r\n")) {
+            tok[n++] = p;
+        }
+        if (n == 0) {
             continue;
         }
-        if (strcmp(word, "camera") == 0 &&
-            sscanf(line, "%*s %lf %lf %lf %lf %lf %lf %lf %lf %lf %lf", &a[0], &a[1], &a[2], &a[3], &a[4], &a[5],
-                   &a[6], &a[7], &a[8], &a[9]) == 10) {
+        if (strcmp(tok[0], "camera") == 0) {
+            ccal_camera_prep prep;
+            if (n != 11) {
+                ok = scene_err(path, lineno, "'camera' takes 10 numbers: CU CV F P R0 R1 R2 T0 T1 T2");
+                break;
+            }
+            for (k = 0; k < 10 && ok; k++) {
+                ok = field_num(tok[1 + k], &a[k]) || scene_err(path, lineno, "not a finite number");
+            }
+            if (!ok) {
+                break;
+            }
             sc->cam.cu = (ccal_real)a[0];
             sc->cam.cv = (ccal_real)a[1];
             sc->cam.f = (ccal_real)a[2];
@@ -88,22 +119,53 @@ static int read_scene(scene *sc, const char *path)
                 sc->cam.r[k] = (ccal_real)a[4 + k];
                 sc->cam.t[k] = (ccal_real)a[7 + k];
             }
+            if (ccal_camera_prepare(&prep, &sc->cam) != CCAL_OK) {
+                ok = scene_err(path, lineno, "not a valid camera (F and P must be positive, |r| at most 1000)");
+                break;
+            }
+            if (have_cam) {
+                ok = scene_err(path, lineno, "a second 'camera' line");
+                break;
+            }
             have_cam = 1;
-        } else if (strcmp(word, "mark") == 0 &&
-                   sscanf(line, "%*s %d %lf %lf %lf", &id, &a[0], &a[1], &a[2]) == 4 && id >= 0 &&
-                   id < 65535 && sc->n < MAX_MARKS) {
-            sc->id[sc->n] = id;
+        } else if (strcmp(tok[0], "mark") == 0) {
+            char *e;
+            if (n != 5) {
+                ok = scene_err(path, lineno, "'mark' takes an id and 3 numbers: ID X Y Z");
+                break;
+            }
+            errno = 0;
+            id = strtol(tok[1], &e, 10);
+            if (errno != 0 || e == tok[1] || *e != '\0' || id < 0 || id > 65534) {
+                ok = scene_err(path, lineno, "a mark id is an integer in 0..65534");
+                break;
+            }
+            for (k = 0; k < 3 && ok; k++) {
+                ok = field_num(tok[2 + k], &a[k]) || scene_err(path, lineno, "not a finite number");
+            }
+            for (k = 0; k < sc->n && ok; k++) {
+                ok = sc->id[k] != (int)id || scene_err(path, lineno, "duplicate mark id");
+            }
+            if (ok && sc->n == MAX_MARKS) {
+                ok = scene_err(path, lineno, "too many marks");
+            }
+            if (!ok) {
+                break;
+            }
+            sc->id[sc->n] = (int)id;
             for (k = 0; k < 3; k++) {
                 sc->X[3 * sc->n + k] = (ccal_real)a[k];
             }
             sc->n++;
         } else {
-            fprintf(stderr, "ccal-serial: %s:%d: not a camera or mark line (or too many marks)\n", path, lineno);
-            fclose(f);
-            return 0;
+            ok = scene_err(path, lineno, "not a camera or mark line");
         }
     }
+    free(line);
     fclose(f);
+    if (!ok) {
+        return 0;
+    }
     if (!have_cam || sc->n < 3) {
         fprintf(stderr, "ccal-serial: %s: needs a camera line and at least 3 marks\n", path);
         return 0;
@@ -184,7 +246,7 @@ static frame_out process(scene *sc, const ccal_wire_frame *fr, ccal_real gate, i
     return o;
 }
 
-int main(int argc, char **argv)
+static int run(int argc, char **argv)
 {
     static scene sc;
     static ccal_serial port;
@@ -279,4 +341,14 @@ int main(int argc, char **argv)
             (unsigned long)dec.count.oversize, (unsigned long)dec.count.lost);
     ccal_serial_close(&port);
     return rc != 0 ? rc : (poses > 0 ? 0 : 1);
+}
+
+int main(int argc, char **argv)
+{
+    int rc = run(argc, argv);
+    /* a report that could not be written is a failure (disk full, closed pipe) */
+    if (tool_close_stdout("ccal-serial") != 0 && rc == 0) {
+        rc = 2;
+    }
+    return rc;
 }

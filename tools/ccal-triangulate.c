@@ -347,6 +347,15 @@ static int read_input(input *in, const char *path)
                 dnum(path, line, tok[4], &obs_uv[in->nobs][1])) {
                 goto bad;
             }
+            for (k = 0; k < in->nobs; k++) {
+                if (obs_cam[k] == j && obs_id[k] == obs_id[in->nobs]) {
+                    char msg[96];
+                    snprintf(msg, sizeof msg, "camera %s already observes point %d (line %d)", tok[1],
+                             obs_id[k], obs_line[k]);
+                    perr(path, line, "duplicate observation", msg);
+                    goto bad;
+                }
+            }
             in->nobs++;
         } else if (strcmp(tok[0], "track") == 0) {
             int t, j;
@@ -376,6 +385,12 @@ static int read_input(input *in, const char *path)
             if (inum(path, line, tok[3], &o->frame) || dnum(path, line, tok[4], &o->uv[0]) ||
                 dnum(path, line, tok[5], &o->uv[1])) {
                 goto bad;
+            }
+            for (k = 0; k < in->ntobs; k++) {
+                if (in->to[k].track == t && in->to[k].cam == j && in->to[k].frame == o->frame) {
+                    perr(path, line, "duplicate track observation (same track, camera and frame)", tok[1]);
+                    goto bad;
+                }
             }
             in->ntobs++;
         } else if (strcmp(tok[0], "line") == 0) {
@@ -454,6 +469,11 @@ static int dlt_starts(input *in, const char *path)
         }
         for (k = 0; k < in->nobs; k++) {
             if (in->obs[k].cam == j && in->obs[k].point < in->nknown) {
+                if (n == MAXKNOWN) { /* cannot happen without duplicates (rejected) */
+                    fprintf(stderr, "%s: camera %s: more than %d known-point observations\n", path,
+                            in->cam_name[j], MAXKNOWN);
+                    return -1;
+                }
                 memcpy(X + 3 * n, in->Xk + 3 * in->obs[k].point, 3 * sizeof(ccal_real));
                 uv[2 * n] = in->obs[k].uv[0];
                 uv[2 * n + 1] = in->obs[k].uv[1];
@@ -518,7 +538,7 @@ static void jnum(double v)
     tool_jnum(stdout, v);
 }
 
-int main(int argc, char **argv)
+static int run(int argc, char **argv)
 {
     const char *path = NULL, *csv = NULL, *svg = NULL;
     int json = 0, i, j, k, t;
@@ -934,4 +954,14 @@ int main(int argc, char **argv)
 #undef GROW
     }
     return 0;
+}
+
+int main(int argc, char **argv)
+{
+    int rc = run(argc, argv);
+    /* a report that could not be written is a failure (disk full, closed pipe) */
+    if (tool_close_stdout("ccal-triangulate") != 0 && rc == 0) {
+        rc = 2;
+    }
+    return rc;
 }

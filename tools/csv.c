@@ -3,6 +3,7 @@
 #include "csv.h"
 
 #include <errno.h>
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -49,7 +50,6 @@ int csv_read(csv_table *t, const char *path)
     FILE *f;
     char *line = NULL;
     size_t cap = 0, rowcap = 0;
-    ssize_t len;
     int ln = 0;
     memset(t, 0, sizeof *t);
     f = fopen(path, "r");
@@ -58,9 +58,19 @@ int csv_read(csv_table *t, const char *path)
         return -1;
     }
     t->path = strdup(path);
-    while ((len = getline(&line, &cap, f)) >= 0) {
+    if (t->path == NULL) {
+        goto oom;
+    }
+    for (;;) {
         char *fields[CSV_MAXCOLS], *s;
         size_t n, i;
+        errno = 0;
+        if (getline(&line, &cap, f) < 0) {
+            if (errno == ENOMEM) {
+                goto oom;
+            }
+            break;
+        }
         ln++;
         s = trim(line);
         if (*s == '\0' || *s == '#') {
@@ -72,13 +82,15 @@ int csv_read(csv_table *t, const char *path)
             goto fail;
         }
         if (t->header == NULL) {
-            t->ncols = n;
             t->header = calloc(n, sizeof *t->header);
             if (t->header == NULL) {
                 goto oom;
             }
+            t->ncols = n; /* csv_free frees the names set so far (calloc: NULL) */
             for (i = 0; i < n; i++) {
-                t->header[i] = strdup(fields[i]);
+                if ((t->header[i] = strdup(fields[i])) == NULL) {
+                    goto oom;
+                }
             }
             continue;
         }
@@ -87,19 +99,36 @@ int csv_read(csv_table *t, const char *path)
             goto fail;
         }
         if (t->nrows == rowcap) {
+            /* each array is owned by t as soon as realloc returns it, so a
+             * failure of the second leaves nothing freed twice */
             size_t nc = rowcap ? 2 * rowcap : 16;
-            char **cells = realloc(t->cells, nc * t->ncols * sizeof *cells);
-            int *lns = realloc(t->lineno, nc * sizeof *lns);
-            if (cells == NULL || lns == NULL) {
-                free(cells != t->cells ? cells : NULL);
+            char **cells;
+            int *lns;
+            if (nc > ((size_t)-1) / (t->ncols * sizeof *cells)) {
+                goto oom;
+            }
+            cells = realloc(t->cells, nc * t->ncols * sizeof *cells);
+            if (cells == NULL) {
                 goto oom;
             }
             t->cells = cells;
+            lns = realloc(t->lineno, nc * sizeof *lns);
+            if (lns == NULL) {
+                goto oom;
+            }
             t->lineno = lns;
             rowcap = nc;
         }
         for (i = 0; i < n; i++) {
-            t->cells[t->nrows * t->ncols + i] = strdup(fields[i]);
+            char *c = strdup(fields[i]);
+            if (c == NULL) {
+                size_t k;
+                for (k = 0; k < i; k++) {
+                    free(t->cells[t->nrows * t->ncols + k]);
+                }
+                goto oom;
+            }
+            t->cells[t->nrows * t->ncols + i] = c;
         }
         t->lineno[t->nrows] = ln;
         t->nrows++;
@@ -129,7 +158,7 @@ void csv_free(csv_table *t)
     size_t i;
     if (t->header != NULL) {
         for (i = 0; i < t->ncols; i++) {
-            free(t->header[i]);
+            free(t->header[i]); /* NULL for names not yet set */
         }
     }
     if (t->cells != NULL) {
@@ -174,5 +203,21 @@ int csv_double(const csv_table *t, size_t row, int col, double *out)
         return -1;
     }
     *out = v;
+    return 0;
+}
+
+int csv_int(const csv_table *t, size_t row, int col, long lo, long hi, int *out)
+{
+    const char *s = csv_cell(t, row, col);
+    char *end;
+    long v;
+    errno = 0;
+    v = strtol(s, &end, 10);
+    if (*s == '\0' || *end != '\0' || errno != 0 || v < lo || v > hi || v < INT_MIN || v > INT_MAX) {
+        fprintf(stderr, "%s:%d: column '%s': '%s' is not an integer in %ld..%ld\n", t->path,
+                t->lineno[row], t->header[col], s, lo, hi);
+        return -1;
+    }
+    *out = (int)v;
     return 0;
 }

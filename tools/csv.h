@@ -23,5 +23,8 @@ const char *csv_cell(const csv_table *t, size_t row, int col);
 /* Parses a finite number from row/col; on failure prints path:line and
  * returns -1. */
 int csv_double(const csv_table *t, size_t row, int col, double *out);
+/* Parses an integer in lo..hi (all of the field: "1.7" and "1e308" are
+ * refused) from row/col; on failure prints path:line and returns -1. */
+int csv_int(const csv_table *t, size_t row, int col, long lo, long hi, int *out);
 
 #endif

@@ -16,6 +16,23 @@ void tool_jnum(FILE *f, double v)
     }
 }
 
+void tool_jstr(FILE *f, const char *s)
+{
+    fputc('"', f);
+    for (; *s != '\0'; s++) {
+        unsigned char c = (unsigned char)*s;
+        if (c == '"' || c == '\\') {
+            fputc('\\', f);
+            fputc(c, f);
+        } else if (c < 0x20) {
+            fprintf(f, "\\u%04x", c);
+        } else {
+            fputc(c, f);
+        }
+    }
+    fputc('"', f);
+}
+
 int tool_close_stdout(const char *prog)
 {
     int bad = fflush(stdout) != 0 || ferror(stdout);

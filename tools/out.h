@@ -9,6 +9,10 @@
  * or null when v is not finite. */
 void tool_jnum(FILE *f, double v);
 
+/* Prints s as a JSON string (quotes, backslashes and control characters
+ * escaped). */
+void tool_jstr(FILE *f, const char *s);
+
 /* Flushes and closes standard output; on a write error (disk full, closed
  * pipe) prints "prog: writing standard output: reason" and returns -1. */
 int tool_close_stdout(const char *prog);

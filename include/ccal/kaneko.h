@@ -103,11 +103,11 @@ typedef struct ccal_kaneko_result {
  * per point), Nielsen's damping update. Stopping rule and statuses as
  * ccal_refine (a zeroed cfg means its defaults, here with at most 200
  * iterations, ftol 1e-15 and xtol 1e-14 in double); CCAL_E_DEGENERATE when the problem is infeasible by count,
- * an unknown point is seen by fewer than two cameras, or the reduced system
- * is singular at the start or at the estimate (rcond <= 16 eps: the data
- * do not determine the answer, e.g. all observations at one pixel; the cams
- * and Xu then hold where the iteration stopped). On CCAL_OK /
- * CCAL_E_NOT_CONVERGED the problem's cams and Xu hold the estimate. */
+ * an unknown point is seen by fewer than two cameras, all of a camera's
+ * observations are the same pixel (only a camera at infinity fits them), or
+ * the reduced system is singular at the start. On CCAL_OK /
+ * CCAL_E_NOT_CONVERGED the problem's cams and Xu hold the estimate; check
+ * the result's ill_conditioned flag before trusting them. */
 ccal_status ccal_kaneko_estimate(ccal_kaneko_problem *pb, ccal_kaneko_result *res,
                                  ccal_kaneko_ws *ws, const ccal_refine_cfg *cfg);
 

@@ -180,9 +180,21 @@ static void test_kaneko_identical_observations(void **state)
         e.obs[i].uv[0] = R_(100);
         e.obs[i].uv[1] = R_(100);
     }
-    /* every point at one pixel: only a camera at infinity fits; was CCAL_OK */
+    /* every point at one pixel: only a camera at infinity fits (was CCAL_OK
+     * with the camera 9e9 m away); refused before iterating */
     assert_status(ccal_kaneko_estimate(&e.pb, &r, &kws, NULL), CCAL_E_DEGENERATE);
-    assert_true(r.ill_conditioned);
+    assert_int_equal(r.iterations, 0);
+    /* one camera's observations on one pixel is enough to refuse */
+    kx_init(&e, 0);
+    for (i = 0; i < e.pb.nobs; i++) {
+        if (e.obs[i].cam == 1) {
+            e.obs[i].uv[0] = R_(100);
+            e.obs[i].uv[1] = R_(100);
+        }
+    }
+    assert_status(ccal_kaneko_estimate(&e.pb, &r, &kws, NULL), CCAL_E_DEGENERATE);
+    kx_init(&e, 0);
+    assert_status(ccal_kaneko_estimate(&e.pb, &r, &kws, NULL), CCAL_OK);
 }
 
 static void test_wire_fixed_point_edges(void **state)
