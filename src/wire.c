@@ -132,6 +132,21 @@ int ccal_wire_push(ccal_wire_decoder *d, uint8_t byte)
     return 0;
 }
 
+int ccal_wire_end(ccal_wire_decoder *d)
+{
+    if (d == NULL) {
+        return -1;
+    }
+    if (!d->in_frame) {
+        return 0;
+    }
+    d->in_frame = 0;
+    d->overflow = 0;
+    d->len = 0;
+    d->count.truncated++;
+    return 1;
+}
+
 ccal_status ccal_wire_take(ccal_wire_decoder *d, ccal_wire_frame *f)
 {
     const uint8_t *b;

@@ -60,6 +60,7 @@ typedef struct ccal_wire_counters {
     uint32_t bad_frames;   /* right CRC, wrong version/type/length, or a broken COBS code */
     uint32_t lost;         /* frames missing from the sequence numbers */
     uint32_t overruns;     /* good frames replaced before ccal_wire_take read them */
+    uint32_t truncated;    /* frames cut off by the end of input (ccal_wire_end) */
 } ccal_wire_counters;
 
 /* Decoder state (caller-owned; about 2 * CCAL_WIRE_MAX_RAW bytes). */
@@ -89,6 +90,12 @@ ccal_status ccal_wire_decoder_init(ccal_wire_decoder *d);
  * ready for ccal_wire_take), 0 otherwise (a rejected frame is counted), -1
  * for d == NULL. Interrupt-safe: O(1), no floating point, no calls out. */
 int ccal_wire_push(ccal_wire_decoder *d, uint8_t byte);
+
+/* The input has ended (end of file, hang-up): a frame in progress (bytes
+ * since the last 0x00) can never complete; it is dropped and counted in
+ * count.truncated. Returns 1 when one was dropped, 0 when none was in
+ * progress, -1 for d == NULL. */
+int ccal_wire_end(ccal_wire_decoder *d);
 
 /* Parses the ready frame into f and releases it. CCAL_E_NO_SOLUTION when no
  * frame is ready, CCAL_E_INVALID for NULL. (From an interrupt-driven

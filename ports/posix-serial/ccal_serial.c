@@ -6,7 +6,9 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <poll.h>
+#include <signal.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <termios.h>
 #include <time.h>
 #include <unistd.h>
@@ -151,9 +153,15 @@ ccal_status ccal_serial_open(ccal_serial *s, const char *path, long baud)
         return CCAL_E_INVALID;
     }
     reset(s);
-    do {
-        fd = open(path, O_RDWR | O_NOCTTY | O_NONBLOCK);
-    } while (fd < 0 && errno == EINTR);
+    {
+        /* a FIFO is opened read-only: read-write would make this process a
+         * writer too, and the FIFO would never report the end of input */
+        struct stat sb;
+        int flags = (stat(path, &sb) == 0 && S_ISFIFO(sb.st_mode)) ? O_RDONLY : O_RDWR;
+        do {
+            fd = open(path, flags | O_NOCTTY | O_NONBLOCK);
+        } while (fd < 0 && errno == EINTR);
+    }
     if (fd < 0 && (errno == EACCES || errno == EISDIR || errno == EROFS)) {
         fd = open(path, O_RDONLY | O_NOCTTY | O_NONBLOCK); /* a capture file */
     }
@@ -174,9 +182,10 @@ ccal_status ccal_serial_open(ccal_serial *s, const char *path, long baud)
     return st;
 }
 
-ccal_status ccal_serial_read(ccal_serial *s, uint8_t *buf, size_t cap, size_t *got, int timeout_ms)
+/* ccal_serial_read with the time counted from t0 (the caller's start). */
+static ccal_status read_since_(ccal_serial *s, uint8_t *buf, size_t cap, size_t *got, int timeout_ms,
+                               long t0)
 {
-    long t0;
     if (got != NULL) {
         *got = 0;
     }
@@ -186,7 +195,6 @@ ccal_status ccal_serial_read(ccal_serial *s, uint8_t *buf, size_t cap, size_t *g
     if (s->eof) {
         return CCAL_E_IO;
     }
-    t0 = now_ms();
     for (;;) {
         struct pollfd p;
         ssize_t r;
@@ -227,6 +235,37 @@ ccal_status ccal_serial_read(ccal_serial *s, uint8_t *buf, size_t cap, size_t *g
     }
 }
 
+ccal_status ccal_serial_read(ccal_serial *s, uint8_t *buf, size_t cap, size_t *got, int timeout_ms)
+{
+    return read_since_(s, buf, cap, got, timeout_ms, now_ms());
+}
+
+/* write(2) with SIGPIPE blocked for this thread, so a closed reader gives
+ * EPIPE instead of killing the process; a SIGPIPE that this write raised
+ * is consumed, one that was already pending is left alone. */
+static ssize_t write_nosig_(int fd, const void *p, size_t n)
+{
+    sigset_t pipe_set, old, pending;
+    ssize_t w;
+    int e, was_pending;
+    sigemptyset(&pipe_set);
+    sigaddset(&pipe_set, SIGPIPE);
+    if (pthread_sigmask(SIG_BLOCK, &pipe_set, &old) != 0) {
+        return write(fd, p, n);
+    }
+    was_pending = sigpending(&pending) == 0 && sigismember(&pending, SIGPIPE) == 1;
+    w = write(fd, p, n);
+    e = errno;
+    if (w < 0 && e == EPIPE && !was_pending) {
+        struct timespec zero = {0, 0};
+        while (sigtimedwait(&pipe_set, NULL, &zero) < 0 && errno == EINTR) {
+        }
+    }
+    pthread_sigmask(SIG_SETMASK, &old, NULL);
+    errno = e;
+    return w;
+}
+
 ccal_status ccal_serial_write_all(ccal_serial *s, const uint8_t *buf, size_t n, int timeout_ms)
 {
     size_t done = 0;
@@ -236,15 +275,18 @@ ccal_status ccal_serial_write_all(ccal_serial *s, const uint8_t *buf, size_t n, 
     }
     t0 = now_ms();
     while (done < n) {
-        ssize_t w = write(s->fd, buf + done, n - done);
+        ssize_t w = write_nosig_(s->fd, buf + done, n - done);
         if (w > 0) {
             done += (size_t)w;
             continue;
         }
-        if (w < 0 && errno == EINTR) {
+        if (w == 0) {
+            return io_fail(s, EIO); /* accepts nothing and says no error: never retried */
+        }
+        if (errno == EINTR) {
             continue;
         }
-        if (w < 0 && errno != EAGAIN && errno != EWOULDBLOCK) {
+        if (errno != EAGAIN && errno != EWOULDBLOCK) {
             return io_fail(s, errno);
         }
         {
@@ -269,6 +311,7 @@ ccal_status ccal_serial_write_all(ccal_serial *s, const uint8_t *buf, size_t n, 
 ccal_status ccal_serial_next_frame(ccal_serial *s, ccal_wire_decoder *d, ccal_wire_frame *f,
                                    int timeout_ms)
 {
+    long t0 = now_ms();
     if (s == NULL || d == NULL || f == NULL || s->fd < 0) {
         return CCAL_E_INVALID;
     }
@@ -281,7 +324,12 @@ ccal_status ccal_serial_next_frame(ccal_serial *s, ccal_wire_decoder *d, ccal_wi
         }
         s->rx_pos = 0;
         s->rx_len = 0;
-        st = ccal_serial_read(s, s->rx, sizeof s->rx, &s->rx_len, timeout_ms);
+        /* one deadline for the whole call: a slow stream of garbage cannot
+         * stretch it */
+        st = read_since_(s, s->rx, sizeof s->rx, &s->rx_len, timeout_ms, t0);
+        if (st == CCAL_E_IO && s->eof) {
+            (void)ccal_wire_end(d); /* a frame cut off by the end is counted */
+        }
         if (st != CCAL_OK) {
             return st;
         }

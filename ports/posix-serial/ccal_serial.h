@@ -26,7 +26,8 @@ typedef struct ccal_serial {
     uint8_t rx[CCAL_SERIAL_RX];
 } ccal_serial;
 
-/* Opens path (read-write, no controlling tty, non-blocking) and, when it is
+/* Opens path (read-write, no controlling tty, non-blocking; a FIFO
+ * read-only, so that its writer closing ends the input) and, when it is
  * a terminal, sets raw mode at baud (ccal_serial_setup). baud 0 keeps the
  * rate and skips termios (for pipes and files). CCAL_E_IO with s->err on a
  * failed open or termios call; CCAL_E_INVALID for NULL or an unsupported
@@ -49,15 +50,20 @@ ccal_status ccal_serial_setup(ccal_serial *s, long baud);
  * EIO/POLLHUP after the other end of a pty closed), else with s->err. */
 ccal_status ccal_serial_read(ccal_serial *s, uint8_t *buf, size_t cap, size_t *got, int timeout_ms);
 
-/* Writes all n bytes, waiting at most timeout_ms for the device to accept
- * each chunk (EINTR retried, EAGAIN polled). CCAL_E_TIMEOUT or CCAL_E_IO. */
+/* Writes all n bytes within timeout_ms for the whole call (< 0: forever;
+ * EINTR retried, EAGAIN polled). A reader that has gone gives CCAL_E_IO with
+ * s->err = EPIPE (SIGPIPE is blocked around the write and never delivered
+ * for it); a write that accepts nothing without an error gives CCAL_E_IO
+ * with EIO. CCAL_E_TIMEOUT or CCAL_E_IO. */
 ccal_status ccal_serial_write_all(ccal_serial *s, const uint8_t *buf, size_t n, int timeout_ms);
 
 /* Feeds bytes to d until it completes a good frame, which is parsed into f.
  * Bytes after that frame stay buffered in s for the next call, so frames
- * arriving back to back are never overwritten. Waits at most timeout_ms for
- * each read. Status as ccal_serial_read; the decoder's counters say what was
- * rejected on the way. */
+ * arriving back to back are never overwritten. timeout_ms (< 0: forever)
+ * bounds the whole call, on the monotonic clock, however the bytes trickle
+ * in. Status as ccal_serial_read; the decoder's counters say what was
+ * rejected on the way, and at the end of input a frame cut off is counted in
+ * d->count.truncated (ccal_wire_end). */
 ccal_status ccal_serial_next_frame(ccal_serial *s, ccal_wire_decoder *d, ccal_wire_frame *f,
                                    int timeout_ms);
 

@@ -6,10 +6,14 @@
 
 #include <errno.h>
 #include <fcntl.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <termios.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "wire_stream.h"
@@ -129,14 +133,178 @@ static void test_pty_both_directions(void **state)
     ccal_serial_close(&sl);
 }
 
+/* A scratch path under $TMPDIR (default /tmp). */
+static void tmp_path(char *path, size_t cap, const char *name)
+{
+    const char *dir = getenv("TMPDIR");
+    snprintf(path, cap, "%s/%s", dir != NULL && dir[0] != '\0' ? dir : "/tmp", name);
+}
+
+static double now_s(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+/* One encoded frame with seq and two marks. */
+static size_t one_frame(uint8_t *out, size_t cap, uint16_t seq)
+{
+    ccal_wire_frame f;
+    size_t len = 0;
+    memset(&f, 0, sizeof f);
+    f.version = CCAL_WIRE_VERSION;
+    f.type = CCAL_WIRE_TYPE_OBS;
+    f.seq = seq;
+    f.n = 2;
+    f.obs[0].id = CCAL_WIRE_UNLABELLED;
+    f.obs[0].u = 1000;
+    f.obs[1].id = 7;
+    f.obs[1].v = -5000;
+    assert_status(ccal_wire_encode(out, cap, &len, &f), CCAL_OK);
+    return len;
+}
+
+/* The timeout bounds the whole call: a writer sending one garbage byte
+ * every 10 ms for 2 s must not hold a 200 ms call for longer (each read
+ * used to restart the clock: 2 s). */
+static void test_slow_writer_deadline(void **state)
+{
+    int p[2], status;
+    pid_t pid;
+    ccal_serial s;
+    ccal_wire_frame g;
+    double t0, dt;
+    ccal_status st;
+    (void)state;
+    assert_int_equal(pipe(p), 0);
+    pid = fork();
+    assert_true(pid >= 0);
+    if (pid == 0) {
+        int k;
+        close(p[0]);
+        for (k = 0; k < 200; k++) {
+            const struct timespec ten = {0, 10000000L};
+            uint8_t b = 0x55;
+            if (write(p[1], &b, 1) != 1) {
+                break;
+            }
+            nanosleep(&ten, NULL);
+        }
+        _exit(0);
+    }
+    close(p[1]);
+    assert_status(ccal_serial_attach(&s, p[0], 0), CCAL_OK);
+    ccal_wire_decoder_init(&dec);
+    t0 = now_s();
+    st = ccal_serial_next_frame(&s, &dec, &g, 200);
+    dt = now_s() - t0;
+    print_message("slow writer: %s after %.3f s (timeout 0.2 s), %u bytes seen\n", ccal_status_str(st), dt,
+                  (unsigned)dec.count.bytes);
+    assert_status(st, CCAL_E_TIMEOUT);
+    assert_true(dec.count.bytes > 0); /* bytes did arrive during the call */
+    assert_true(dt < 0.6);            /* 0.2 s plus scheduling slack (emulators) */
+    close(p[0]);
+    kill(pid, SIGKILL);
+    assert_int_equal(waitpid(pid, &status, 0), pid);
+}
+
+/* The writer hangs up in the middle of a frame: the good frame before it is
+ * delivered, then the end of input, and the cut frame is counted. */
+static void test_hangup_mid_frame(void **state)
+{
+    int p[2];
+    uint8_t a[CCAL_WIRE_MAX_ENCODED], b[CCAL_WIRE_MAX_ENCODED];
+    size_t na = one_frame(a, sizeof a, 1), nb = one_frame(b, sizeof b, 2);
+    ccal_serial s;
+    ccal_wire_frame g;
+    (void)state;
+    assert_int_equal(pipe(p), 0);
+    assert_int_equal(write(p[1], a, na), (ssize_t)na);
+    assert_int_equal(write(p[1], b, nb / 2), (ssize_t)(nb / 2));
+    close(p[1]);
+    assert_status(ccal_serial_attach(&s, p[0], 0), CCAL_OK);
+    ccal_wire_decoder_init(&dec);
+    assert_status(ccal_serial_next_frame(&s, &dec, &g, 1000), CCAL_OK);
+    assert_int_equal(g.seq, 1);
+    assert_status(ccal_serial_next_frame(&s, &dec, &g, 1000), CCAL_E_IO);
+    assert_int_equal(s.eof, 1);
+    assert_int_equal(dec.count.truncated, 1);
+    assert_int_equal(dec.count.frames, 1);
+    close(p[0]);
+}
+
+/* A FIFO ends when its writer closes (opened read-write, the port was a
+ * writer itself and waited for ever). */
+static void test_fifo_end_of_input(void **state)
+{
+    char path[256];
+    int go[2], status;
+    pid_t pid;
+    ccal_serial s;
+    ccal_wire_frame g;
+    char c;
+    (void)state;
+    tmp_path(path, sizeof path, "ccal-serial-fifo");
+    unlink(path);
+    assert_int_equal(mkfifo(path, 0600), 0);
+    assert_status(ccal_serial_open(&s, path, 0), CCAL_OK);
+    assert_int_equal(pipe(go), 0);
+    pid = fork();
+    assert_true(pid >= 0);
+    if (pid == 0) {
+        uint8_t a[CCAL_WIRE_MAX_ENCODED];
+        size_t na = one_frame(a, sizeof a, 9);
+        int fd = open(path, O_WRONLY);
+        close(go[0]);
+        if (fd < 0 || write(fd, a, na) != (ssize_t)na) {
+            _exit(1);
+        }
+        close(fd);
+        _exit(write(go[1], "x", 1) == 1 ? 0 : 1);
+    }
+    close(go[1]);
+    assert_int_equal(read(go[0], &c, 1), 1); /* the writer has been and gone */
+    close(go[0]);
+    ccal_wire_decoder_init(&dec);
+    assert_status(ccal_serial_next_frame(&s, &dec, &g, 2000), CCAL_OK);
+    assert_int_equal(g.seq, 9);
+    assert_status(ccal_serial_next_frame(&s, &dec, &g, 2000), CCAL_E_IO);
+    assert_int_equal(s.eof, 1);
+    ccal_serial_close(&s);
+    assert_int_equal(waitpid(pid, &status, 0), pid);
+    assert_true(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+    unlink(path);
+}
+
+/* Writing to a pipe whose reader has closed: a status, and the process
+ * lives (SIGPIPE used to kill it). */
+static void test_closed_reader(void **state)
+{
+    int p[2];
+    uint8_t a[CCAL_WIRE_MAX_ENCODED];
+    size_t na = one_frame(a, sizeof a, 3);
+    ccal_serial s;
+    (void)state;
+    assert_int_equal(pipe(p), 0);
+    close(p[0]);
+    assert_status(ccal_serial_attach(&s, p[1], 0), CCAL_OK);
+    assert_status(ccal_serial_write_all(&s, a, na, 1000), CCAL_E_IO);
+    assert_int_equal(s.err, EPIPE);
+    assert_status(ccal_serial_write_all(&s, a, na, 1000), CCAL_E_IO); /* and again */
+    close(p[1]);
+}
+
 static void test_file_input_and_errors(void **state)
 {
-    char path[] = "/tmp/ccal-serial-XXXXXX";
-    int fd = mkstemp(path), intact;
+    char path[256];
+    int fd, intact;
     ccal_serial s;
     ccal_wire_frame g;
     ccal_status st;
     (void)state;
+    tmp_path(path, sizeof path, "ccal-serial-XXXXXX");
+    fd = mkstemp(path);
     assert_true(fd >= 0);
     ws_build(&ws, 77, 0.01);
     assert_int_equal(write(fd, ws.bytes, ws.n), (ssize_t)ws.n);
@@ -172,6 +340,10 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_pty_both_directions),
         cmocka_unit_test(test_file_input_and_errors),
+        cmocka_unit_test(test_slow_writer_deadline),
+        cmocka_unit_test(test_hangup_mid_frame),
+        cmocka_unit_test(test_fifo_end_of_input),
+        cmocka_unit_test(test_closed_reader),
     };
     return cmocka_run_group_tests_name("serial", tests, NULL, NULL);
 }
