@@ -577,6 +577,28 @@ static int solve_damped_(ccal_refine_ws *ws, int nf, ccal_real lambda)
     return 1;
 }
 
+/* Largest gradient component scaled by its curvature and the cost,
+ * |g_k| / sqrt(N_kk cost): near 0 at a stationary point, whatever the
+ * parameters' units. */
+static ccal_real grad_scaled_(const ccal_real *g, const ccal_real *N, int nf, ccal_real cost)
+{
+    ccal_real gmax = CCAL_R(0);
+    int k;
+    for (k = 0; k < nf; k++) {
+        ccal_real gs = ccal_fabs_(g[k]) / ccal_sqrt_(N[nf * k + k] * (cost > CCAL_R(0) ? cost : CCAL_R(1)));
+        gmax = gs > gmax ? gs : gmax;
+    }
+    return gmax;
+}
+
+#if CCAL_REAL_IS_FLOAT
+#define GTOL_ CCAL_R(1e-3)
+#else
+#define GTOL_ CCAL_R(1e-6)
+#endif
+/* damping below which a step is (nearly) the Gauss-Newton step */
+#define LAMBDA_GN_ CCAL_R(1e-3)
+
 ccal_status ccal_refine(ccal_camera *cam, ccal_refine_result *res, ccal_refine_ws *ws,
                         const ccal_real *X, const ccal_real *uv, const ccal_real *w, int n,
                         unsigned free_mask, const ccal_refine_cfg *cfg, ccal_real *resid)
@@ -653,8 +675,12 @@ ccal_status ccal_refine(ccal_camera *cam, ccal_refine_result *res, ccal_refine_w
                     small = 0;
                 }
             }
-            if (small || (lambda <= CCAL_R(1e-3) && pred <= ftol * cost)) {
-                s = CCAL_OK; /* the model promises no further progress */
+            /* converged: a small or unpromising step that is (nearly) the
+             * undamped one, or a small gradient; a heavily damped step is
+             * small whatever the gradient */
+            if ((small || pred <= ftol * cost) &&
+                (lambda <= LAMBDA_GN_ || grad_scaled_(ws->g, ws->N, nf, cost) <= GTOL_)) {
+                s = CCAL_OK;
                 break;
             }
             if (step_(ws, cam, nf, idx, local_rot) == CCAL_OK) {
@@ -664,7 +690,7 @@ ccal_status ccal_refine(ccal_camera *cam, ccal_refine_result *res, ccal_refine_w
             }
         }
         if (accepted) {
-            ccal_real decrease = cost - ct;
+            ccal_real decrease = cost - ct, lambda_step = lambda;
             *cam = ws->trial;
             memcpy(ws->R, ws->prep.R, sizeof ws->R); /* the trial's rotation */
             memcpy(ws->N, ws->N2, sizeof(ccal_real) * (size_t)(nf * nf));
@@ -673,7 +699,9 @@ ccal_status ccal_refine(ccal_camera *cam, ccal_refine_result *res, ccal_refine_w
             cost = ct;
             ssq = st;
             lambda = (lambda > CCAL_R(1e-12)) ? lambda / CCAL_R(10) : lambda;
-            if (cost <= floor_cost || decrease <= ftol * (cost + decrease)) {
+            if (cost <= floor_cost ||
+                (decrease <= ftol * (cost + decrease) &&
+                 (lambda_step <= LAMBDA_GN_ || grad_scaled_(ws->g, ws->N, nf, cost) <= GTOL_))) {
                 s = CCAL_OK;
                 break;
             }
@@ -681,18 +709,9 @@ ccal_status ccal_refine(ccal_camera *cam, ccal_refine_result *res, ccal_refine_w
             lambda *= CCAL_R(10);
             if (lambda > CCAL_R(1e12)) {
                 /* no step lowers the cost: stationary, or stuck */
-                ccal_real gmax = CCAL_R(0);
-#if CCAL_REAL_IS_FLOAT
-                const ccal_real gtol = CCAL_R(1e-3);
-#else
-                const ccal_real gtol = CCAL_R(1e-6);
-#endif
-                for (k = 0; k < nf; k++) {
-                    ccal_real gs = ccal_fabs_(ws->g[k]) /
-                                   ccal_sqrt_(ws->N[nf * k + k] * (cost > CCAL_R(0) ? cost : CCAL_R(1)));
-                    gmax = gs > gmax ? gs : gmax;
-                }
-                s = (gmax <= gtol || cost <= floor_cost) ? CCAL_OK : CCAL_E_DIVERGED;
+                s = (grad_scaled_(ws->g, ws->N, nf, cost) <= GTOL_ || cost <= floor_cost)
+                        ? CCAL_OK
+                        : CCAL_E_DIVERGED;
                 break;
             }
         }

@@ -77,13 +77,18 @@ typedef struct ccal_refine_ws {
  *   w (n,3) per point [w_uu, w_uv, w_vv] of W_k = the inverse of the
  *     observation covariance (eq 7), or NULL for W_k = I;
  *   resid (n,2), may be NULL: residuals e_k at the estimate.
- * Stopping rule: after each accepted step, converged if the relative cost
- * decrease is <= ftol, or the step is <= xtol relative, or the cost is at
- * the rounding level of the observations (2n (8 eps (max|uv| + 1))^2); a
+ * Stopping rule: converged when the cost is at the rounding level of the
+ * observations (2n (8 eps (max|uv| + 1))^2), or when the relative cost
+ * decrease of an accepted step is <= ftol, or the step is <= xtol relative,
+ * or the predicted decrease is <= ftol relative, provided that step was
+ * (nearly) undamped (damping <= 1e-3) or the scaled gradient
+ * max_k |g_k| / sqrt(N_kk cost) is below 1e-6 (1e-3 in float): a heavily
+ * damped step is small whatever the gradient, so it proves nothing. A
  * rejected step multiplies the damping by 10 (accepted: / 10); if the
- * damping exceeds 1e12 without a lower cost, the estimate is numerically
- * stationary: converged when the scaled gradient is below 1e-6 (1e-3 in
- * float) or the cost is at that rounding level, else diverged. The damped
+ * damping exceeds 1e12 without a lower cost, converged when the scaled
+ * gradient is below that bound or the cost is at the rounding level, else
+ * diverged. So CCAL_OK always means a small gradient or a small undamped
+ * step. The damped
  * system is solved with Jacobi scaling, so mixed units are fine.
  * Returns (and stores in res->status):
  *   CCAL_OK               converged; *cam is the estimate

@@ -258,6 +258,88 @@ static void test_lens_centre_covariance_against_differences(void **state)
     }
 }
 
+/* max_k |g_k| / sqrt(N_kk cost) at cam over all ten parameters, from the
+ * camera's own Jacobians (independent of the solver's bookkeeping) */
+static double scaled_gradient(const ccal_camera *cam, int n)
+{
+    double g[10] = {0}, N[10] = {0}, cost = 0, gm = 0;
+    int i, q;
+    for (i = 0; i < n; i++) {
+        ccal_real uv[2], Ji[8], Jp[12];
+        double J[2][10], e0, e1;
+        assert_status(ccal_camera_project(cam, X + 3 * i, uv, Ji, Jp, NULL), CCAL_OK);
+        for (q = 0; q < 4; q++) {
+            J[0][q] = (double)Ji[q];
+            J[1][q] = (double)Ji[4 + q];
+        }
+        for (q = 0; q < 6; q++) {
+            J[0][4 + q] = (double)Jp[q];
+            J[1][4 + q] = (double)Jp[6 + q];
+        }
+        e0 = (double)(uv[0] - UV[2 * i]);
+        e1 = (double)(uv[1] - UV[2 * i + 1]);
+        for (q = 0; q < 10; q++) {
+            g[q] += J[0][q] * e0 + J[1][q] * e1;
+            N[q] += J[0][q] * J[0][q] + J[1][q] * J[1][q];
+        }
+        cost += e0 * e0 + e1 * e1;
+    }
+    for (q = 0; q < 10; q++) {
+        double v = fabs(g[q]) / sqrt(N[q] * (cost > 0 ? cost : 1));
+        gm = v > gm ? v : gm;
+    }
+    return gm;
+}
+
+/* CCAL_OK must mean a stationary point: from starts up to 97 degrees and 80 %
+ * off, with the damping started high (1e9 .. 1e14, float 1e2 .. 1e7; a heavily damped
+ * step's tiny decrease used to pass the relative-decrease test after one
+ * iteration at a gradient of 0.7), every OK has a small gradient. */
+static void test_ok_means_stationary(void **state)
+{
+    ccal_camera t = truth_camera();
+    int n = scene(&t, 1.6, 0.2, 0), trial, nok = 0, i;
+    double worst = 0;
+    (void)state;
+    /* deterministic noise of 1e-3 (normalised units, 1/1000 of the image):
+     * the minimum has a non-zero cost, so its gradient is what is tested */
+    for (i = 0; i < n; i++) {
+        UV[2 * i] += (ccal_real)(1e-3 * sin(7.0 * i));
+        UV[2 * i + 1] += (ccal_real)(1e-3 * cos(11.0 * i));
+    }
+    for (trial = 0; trial < 60; trial++) {
+        ccal_camera e = t;
+        ccal_refine_result r;
+        ccal_refine_cfg cfg;
+        double a = 0.3 + 1.4 * (double)(trial % 20) / 20.0, k = 0.2 + 0.6 * (double)(trial / 20) / 3.0;
+        memset(&cfg, 0, sizeof cfg);
+        cfg.max_iter = 200;
+        /* float: a step damped beyond ~1e8 lowers the cost by less than its
+         * rounding and is rejected, so there the damping starts lower */
+        cfg.lambda0 = (ccal_real)pow(10.0, TOL(9, 2) + trial % 6);
+        e.r[trial % 3] += (ccal_real)a;
+        e.r[(trial + 1) % 3] -= (ccal_real)(0.5 * a);
+        e.f *= (ccal_real)(1 + k);
+        e.p *= (ccal_real)(1 - 0.5 * k);
+        e.cu += (ccal_real)k;
+        e.cv -= (ccal_real)k;
+        e.t[2] *= (ccal_real)(1 + k);
+        if (ccal_refine(&e, &r, &ws, X, UV, NULL, n, CCAL_MASK_NOMURA10, &cfg, NULL) != CCAL_OK) {
+            continue;
+        }
+        nok++;
+        {
+            /* the solver's bound is 1e-6 (1e-3 float) on its own gradient;
+             * 10x for the independent evaluation's rounding */
+            double gs = scaled_gradient(&e, n);
+            worst = gs > worst ? gs : worst;
+            assert_true(gs <= TOL(1e-5, 1e-2));
+        }
+    }
+    print_message("far starts: %d of 60 OK, worst scaled gradient %.2e\n", nok, worst);
+    assert_true(nok >= 30);
+}
+
 static void test_status_paths(void **state)
 {
     ccal_camera t = truth_camera(), e;
@@ -325,6 +407,7 @@ int main(void)
         cmocka_unit_test(test_monte_carlo_matches_eq8),
         cmocka_unit_test(test_weights_and_covariance_modes),
         cmocka_unit_test(test_lens_centre_covariance_against_differences),
+        cmocka_unit_test(test_ok_means_stationary),
         cmocka_unit_test(test_status_paths),
     };
     return cmocka_run_group_tests_name("refine", tests, NULL, NULL);
