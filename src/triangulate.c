@@ -120,51 +120,56 @@ ccal_status ccal_triangulate_linear(ccal_real X[3], const ccal_camera *cams, con
     return CCAL_OK;
 }
 
-/* cov = N^-1 (sigma^2 N + sum_j J_xj^T J_cj S_j J_cj^T J_xj) N^-1 at x. */
+/* M = J_x^T J_c (3,10) of camera cam at x: how its ten parameters move the
+ * point's normal-equation right-hand side (J_x (2,3) of the pixel w.r.t.
+ * the point, J_c (2,10) w.r.t. [intrinsics | pose]). */
+static CCAL_NOINLINE_ ccal_status cam_m_(ccal_real M[30], const ccal_camera *cam, const ccal_real x[3])
+{
+    ccal_real p[2], Ji[8], Jp[12], Jx[6];
+    int a, d;
+    CCAL_TRY_(ccal_camera_project(cam, x, p, Ji, Jp, Jx));
+    for (a = 0; a < 3; a++) {
+        for (d = 0; d < 10; d++) {
+            ccal_real j0 = d < 4 ? Ji[d] : Jp[d - 4], j1 = d < 4 ? Ji[4 + d] : Jp[6 + d - 4];
+            M[10 * a + d] = Jx[a] * j0 + Jx[3 + a] * j1;
+        }
+    }
+    return CCAL_OK;
+}
+
+/* cov = N^-1 (sigma^2 N + sum_i sum_j M_i S_ij M_j^T) N^-1 at x, with S the
+ * cameras' joint covariance (10k,10k) and M_i = J_xi^T J_ci. The M are
+ * recomputed per pair (k^2 projections) to keep the stack small. */
 static CCAL_NOINLINE_ ccal_status tri_cov_(ccal_real cov[9], const ccal_real N[9],
                                            const ccal_camera *cams, int k, const ccal_real x[3],
                                            ccal_real sigma_px, const ccal_real *cam_cov)
 {
-    int i, a, b;
-    ccal_real L[9], Ni[9], A[9];
+    int i, j, a, b;
+    ccal_real L[9], Ni[9], A[9], Mi[30], Mj[30];
     memcpy(L, N, sizeof L);
     if (ccal_chol_(L, 3, NULL) != CCAL_OK || ccal_chol_inverse_(Ni, L, 3) != CCAL_OK) {
         return CCAL_E_DEGENERATE;
     }
-    /* A = J^T (sigma^2 I + blockdiag(J_c S_c J_c^T)) J */
     for (a = 0; a < 9; a++) {
         A[a] = sigma_px * sigma_px * N[a];
     }
-    if (cam_cov != NULL) {
-        for (i = 0; i < k; i++) {
-            ccal_real p[2], Ji[8], Jp[12], Jx[6], Jc[20], E[4];
-            const ccal_real *S = cam_cov + 100 * i;
-            int c, d;
-            CCAL_TRY_(ccal_camera_project(&cams[i], x, p, Ji, Jp, Jx));
-            for (c = 0; c < 2; c++) { /* J_c (2,10) = [J_intr | J_pose] */
-                for (d = 0; d < 4; d++) {
-                    Jc[10 * c + d] = Ji[4 * c + d];
-                }
-                for (d = 0; d < 6; d++) {
-                    Jc[10 * c + 4 + d] = Jp[6 * c + d];
-                }
-            }
-            for (c = 0; c < 2; c++) {
-                for (d = 0; d < 2; d++) {
-                    ccal_real sum = CCAL_R(0);
-                    int e, f;
-                    for (e = 0; e < 10; e++) {
-                        for (f = 0; f < 10; f++) {
-                            sum += Jc[10 * c + e] * S[10 * e + f] * Jc[10 * d + f];
-                        }
-                    }
-                    E[2 * c + d] = sum;
-                }
-            }
+    for (i = 0; cam_cov != NULL && i < k; i++) {
+        CCAL_TRY_(cam_m_(Mi, &cams[i], x));
+        for (j = 0; j < k; j++) {
+            const ccal_real *S = cam_cov + (size_t)(10 * k) * (size_t)(10 * i) + (size_t)(10 * j);
+            int e, f;
+            CCAL_TRY_(cam_m_(Mj, &cams[j], x));
             for (a = 0; a < 3; a++) {
                 for (b = 0; b < 3; b++) {
-                    A[3 * a + b] += Jx[a] * (E[0] * Jx[b] + E[1] * Jx[3 + b]) +
-                                    Jx[3 + a] * (E[2] * Jx[b] + E[3] * Jx[3 + b]);
+                    ccal_real sum = CCAL_R(0);
+                    for (e = 0; e < 10; e++) {
+                        ccal_real t = CCAL_R(0);
+                        for (f = 0; f < 10; f++) {
+                            t += S[10 * k * e + f] * Mj[10 * b + f];
+                        }
+                        sum += Mi[10 * a + e] * t;
+                    }
+                    A[3 * a + b] += sum;
                 }
             }
         }
@@ -181,6 +186,9 @@ static CCAL_NOINLINE_ ccal_status tri_cov_(ccal_real cov[9], const ccal_real N[9
             cov[3 * a + b] = sum;
         }
     }
+    if (!(ccal_finite_n_(cov, 9) && cov[0] >= CCAL_R(0) && cov[4] >= CCAL_R(0) && cov[8] >= CCAL_R(0))) {
+        return CCAL_E_RANGE;
+    }
     return CCAL_OK;
 }
 
@@ -194,9 +202,7 @@ ccal_status ccal_triangulate(ccal_real X[3], ccal_real cov[9], ccal_tri_result *
     ccal_status s = CCAL_E_NOT_CONVERGED;
     CCAL_CHECK_(X != NULL && res != NULL && views_ok_(cams, uv, k));
     CCAL_CHECK_(isfinite(sigma_px) && sigma_px >= CCAL_R(0) && max_iter >= 0);
-    for (i = 0; cam_cov != NULL && i < k; i++) {
-        CCAL_CHECK_(ccal_cov_ok_(cam_cov + 100 * i, 10, 10));
-    }
+    CCAL_CHECK_(cam_cov == NULL || ccal_cov_ok_(cam_cov, 10 * k, 10 * k));
     memset(&r, 0, sizeof r);
     CCAL_TRY_(ccal_triangulate_linear(x, cams, uv, k));
     if (max_iter == 0) {

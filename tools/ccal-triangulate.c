@@ -493,13 +493,11 @@ static int dlt_starts(input *in, const char *path)
     return 0;
 }
 
-/* covariance (10,10) of the canonical camera from the Kaneko one (7,7) by
- * the Jacobian of the adapter (central differences; host tool). */
-static void canonical_cov(ccal_real out[100], const ccal_kaneko_camera *kc, const ccal_real *S7,
-                          ccal_real c)
+/* Jacobian (10,7) of the canonical camera with respect to the Kaneko one,
+ * by central differences of the adapter (host tool). */
+static void canonical_jac(double J[10][7], const ccal_kaneko_camera *kc, ccal_real c)
 {
-    double J[10][7];
-    int a, b, q, r;
+    int a, q;
     for (a = 0; a < 7; a++) {
         ccal_kaneko_camera p = *kc, m = *kc;
         ccal_real *pp[7] = {&p.O[0], &p.O[1], &p.O[2], &p.theta, &p.phi, &p.alpha, &p.B};
@@ -520,15 +518,27 @@ static void canonical_cov(ccal_real out[100], const ccal_kaneko_camera *kc, cons
             J[q][a] = (xp[q] - xm[q]) / (2 * h);
         }
     }
-    for (q = 0; q < 10; q++) {
-        for (r = 0; r < 10; r++) {
-            double s = 0;
-            for (a = 0; a < 7; a++) {
-                for (b = 0; b < 7; b++) {
-                    s += J[q][a] * (double)S7[7 * a + b] * J[r][b];
+}
+
+/* The cameras' joint canonical covariance (10n,10n) from Kaneko's joint
+ * (7n,7n): block (i,j) = J_i C_ij J_j^T. The off-diagonal blocks matter:
+ * cameras estimated together are correlated through the shared points. */
+static void canonical_joint_cov(ccal_real *out, const ccal_real *C7, double J[][10][7], int n)
+{
+    int i, j, q, r, a, b;
+    for (i = 0; i < n; i++) {
+        for (j = 0; j < n; j++) {
+            for (q = 0; q < 10; q++) {
+                for (r = 0; r < 10; r++) {
+                    double s = 0;
+                    for (a = 0; a < 7; a++) {
+                        for (b = 0; b < 7; b++) {
+                            s += J[i][q][a] * (double)C7[(7 * n) * (7 * i + a) + 7 * j + b] * J[j][r][b];
+                        }
+                    }
+                    out[(10 * n) * (10 * i + q) + 10 * j + r] = (ccal_real)s;
                 }
             }
-            out[10 * q + r] = (ccal_real)s;
         }
     }
 }
@@ -546,7 +556,8 @@ static int run(int argc, char **argv)
     ccal_kaneko_problem pb;
     ccal_kaneko_result kr;
     static ccal_real covc[(7 * MAXCAM) * (7 * MAXCAM)], covp[(MAXUNK > 0 ? MAXUNK : 1) * 9];
-    static ccal_real canon_cov[MAXCAM * 100];
+    static ccal_real canon_cov[MAXCAM * MAXCAM * 100]; /* joint (10 ncam, 10 ncam) */
+    static double canon_jac[MAXCAM][10][7];
     ccal_camera cams[MAXCAM];
     ccal_real s2 = 0;
     int have_cov = 0;
@@ -617,15 +628,11 @@ static int run(int argc, char **argv)
             return 1;
         }
         if (have_cov) {
-            ccal_real S7[49];
-            int a, b;
-            for (a = 0; a < 7; a++) {
-                for (b = 0; b < 7; b++) {
-                    S7[7 * a + b] = covc[(7 * in->ncam) * (7 * j + a) + 7 * j + b];
-                }
-            }
-            canonical_cov(canon_cov + 100 * j, &in->cam[j], S7, (ccal_real)in->board_centre);
+            canonical_jac(canon_jac[j], &in->cam[j], (ccal_real)in->board_centre);
         }
+    }
+    if (have_cov) {
+        canonical_joint_cov(canon_cov, covc, canon_jac, in->ncam);
     }
     /* tracks: every (track, frame) seen by two or more cameras */
     NREC = 0;
@@ -656,13 +663,21 @@ static int run(int argc, char **argv)
         if (nv < 2) {
             REC[NREC].status = CCAL_E_DEGENERATE;
         } else {
-            /* the cameras' covariances in view order */
-            static ccal_real vcov[MAXCAM * 100];
-            int q = 0;
+            /* the joint covariance of the viewing cameras, in view order */
+            static ccal_real vcov[MAXCAM * MAXCAM * 100];
+            int vcam[MAXCAM], q = 0, a, b, e;
             for (m = k; m < in->ntobs && q < nv; m++) {
                 if (in->to[m].track == in->to[k].track && in->to[m].frame == in->to[k].frame) {
-                    memcpy(vcov + 100 * q, canon_cov + 100 * in->to[m].cam, 100 * sizeof(ccal_real));
-                    q++;
+                    vcam[q++] = in->to[m].cam;
+                }
+            }
+            for (a = 0; have_cov && a < nv; a++) {
+                for (b = 0; b < nv; b++) {
+                    for (e = 0; e < 10; e++) {
+                        memcpy(vcov + (10 * nv) * (10 * a + e) + 10 * b,
+                               canon_cov + (10 * in->ncam) * (10 * vcam[a] + e) + 10 * vcam[b],
+                               10 * sizeof(ccal_real));
+                    }
                 }
             }
             REC[NREC].status = ccal_triangulate(REC[NREC].X, REC[NREC].cov, &tr, vc, uv, nv,

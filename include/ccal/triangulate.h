@@ -34,12 +34,17 @@ typedef struct ccal_tri_result {
 /* The linear estimate refined by Gauss-Newton on the reprojection error (at
  * most max_iter iterations, 0: 20), the point's covariance cov (3,3) (may be
  * NULL) from isotropic pixel noise sigma_px and, when cam_cov is not NULL,
- * from the cameras' covariances too: cam_cov (k,10,10) in ccal_refine order,
- * the cameras taken as independent of each other and of the pixel noise
- * (first order: (J^T J)^-1 J^T (sigma^2 I + blockdiag(J_c S_c J_c^T)) J (J^T J)^-1).
+ * from the cameras' covariances too: cam_cov is their joint covariance
+ * (10k,10k), row-major, camera i's ten parameters (ccal_refine order) at
+ * rows and columns 10i .. 10i+9. Cameras estimated together (ccal_kaneko,
+ * a multi-camera calibration) are correlated through the points they share:
+ * pass the off-diagonal blocks, or zeros for independent cameras. First
+ * order, the calibration independent of the pixel noise:
+ *   (J^T J)^-1 J^T (sigma^2 I + J_c S J_c^T) J (J^T J)^-1.
  * Statuses of ccal_triangulate_linear, plus CCAL_E_NOT_CONVERGED;
- * CCAL_E_INVALID for a cam_cov block that cannot be a covariance (negative
- * variance, |correlation| > 1). */
+ * CCAL_E_INVALID when cam_cov cannot be a covariance (negative variance,
+ * |correlation| > 1); CCAL_E_RANGE when
+ * the result overflows. */
 ccal_status ccal_triangulate(ccal_real X[3], ccal_real cov[9], ccal_tri_result *res,
                              const ccal_camera *cams, const ccal_real *uv, int k,
                              ccal_real sigma_px, const ccal_real *cam_cov, int max_iter);

@@ -152,20 +152,19 @@ static void test_triangulate_camera_covariance(void **state)
 {
     ccal_camera cams[2] = {{R_(320), R_(240), R_(500), R_(1), {0, 0, 0}, {R_(0.2), 0, R_(2)}},
                            {R_(320), R_(240), R_(500), R_(1), {0, 0, 0}, {R_(-0.2), 0, R_(2)}}};
-    ccal_real X[3] = {R_(0.1), R_(0.05), R_(0.3)}, uv[4], Xe[3], cov[9], cc[200];
+    ccal_real X[3] = {R_(0.1), R_(0.05), R_(0.3)}, uv[4], Xe[3], cov[9], cc[400]; /* (20,20) */
     ccal_tri_result res;
     int i;
     (void)state;
     assert_status(ccal_camera_project(&cams[0], X, uv, NULL, NULL, NULL), CCAL_OK);
     assert_status(ccal_camera_project(&cams[1], X, uv + 2, NULL, NULL, NULL), CCAL_OK);
     memset(cc, 0, sizeof cc);
-    for (i = 0; i < 10; i++) {
-        cc[11 * i] = R_(1e-6);
-        cc[100 + 11 * i] = R_(1e-6);
+    for (i = 0; i < 20; i++) {
+        cc[21 * i] = R_(1e-6);
     }
     assert_status(ccal_triangulate(Xe, cov, &res, cams, uv, 2, R_(0.5), cc, 0), CCAL_OK);
     assert_true(cov[0] > 0 && cov[4] > 0 && cov[8] > 0);
-    cc[100 + 11 * 3] = R_(-1e-6); /* camera 2's variance of p negative */
+    cc[21 * 13] = R_(-1e-6); /* camera 2's variance of p negative */
     assert_status(ccal_triangulate(Xe, cov, &res, cams, uv, 2, R_(0.5), cc, 0), CCAL_E_INVALID);
 }
 

@@ -57,6 +57,70 @@ static void test_exact_recovery(void **state)
     assert_true(cov[8] > cov[0]); /* depth is the weak direction */
 }
 
+/* Cameras correlated through a joint estimate: here every camera's t moves
+ * by the same random vector (5 mm), so the joint covariance has equal
+ * off-diagonal t blocks. The prediction from the joint matrix matches 2000
+ * Monte Carlo trials within 3.5 standard errors of a sample sd
+ * (1/sqrt(2(n-1)) = 1.6 %); the block-diagonal one (the cameras taken as
+ * independent) misses by far more. */
+static void test_joint_camera_covariance(void **state)
+{
+    const int trials = 2000;
+    const double se = 1.0 / sqrt(2.0 * (trials - 1));
+    ccal_camera c[3];
+    ccal_real X[3] = {(ccal_real)0.2, (ccal_real)-0.3, (ccal_real)4.6}, uv[6], Y[3], cov[9], cov_bd[9];
+    ccal_real S[900], Sbd[900];
+    ccal_tri_result r;
+    test_rng rng = {4711};
+    double s[3] = {0, 0, 0}, s2[3] = {0, 0, 0}, worst_bd = 0;
+    int t, i, j, q;
+    (void)state;
+    three_cameras(c);
+    project_all(uv, c, 3, X);
+    memset(S, 0, sizeof S);
+    memset(Sbd, 0, sizeof Sbd);
+    for (i = 0; i < 3; i++) {
+        for (j = 0; j < 3; j++) {
+            for (q = 7; q < 10; q++) {
+                S[30 * (10 * i + q) + 10 * j + q] = (ccal_real)(0.005 * 0.005);
+                if (i == j) {
+                    Sbd[30 * (10 * i + q) + 10 * j + q] = (ccal_real)(0.005 * 0.005);
+                }
+            }
+        }
+    }
+    assert_status(ccal_triangulate(Y, cov, &r, c, uv, 3, 0, S, 0), CCAL_OK);
+    assert_status(ccal_triangulate(Y, cov_bd, &r, c, uv, 3, 0, Sbd, 0), CCAL_OK);
+    for (t = 0; t < trials; t++) {
+        ccal_camera cp[3];
+        ccal_real Z[3], d[3];
+        memcpy(cp, c, sizeof cp);
+        for (q = 0; q < 3; q++) {
+            d[q] = (ccal_real)(0.005 * test_gauss(&rng));
+        }
+        for (j = 0; j < 3; j++) {
+            for (q = 0; q < 3; q++) {
+                cp[j].t[q] += d[q];
+            }
+        }
+        assert_status(ccal_triangulate(Z, NULL, &r, cp, uv, 3, 0, NULL, 0), CCAL_OK);
+        for (q = 0; q < 3; q++) {
+            s[q] += (double)Z[q];
+            s2[q] += (double)Z[q] * (double)Z[q];
+        }
+    }
+    for (q = 0; q < 3; q++) {
+        double m = s[q] / trials, sd = sqrt((s2[q] - trials * m * m) / (trials - 1));
+        double pred = sqrt((double)cov[4 * q]), pbd = sqrt((double)cov_bd[4 * q]);
+        print_message("correlated cameras: axis %d sample sd %.3e m, joint %.3e (ratio %.3f), "
+                      "block-diagonal %.3e (ratio %.3f)\n",
+                      q, sd, pred, sd / pred, pbd, sd / pbd);
+        assert_true(fabs(sd / pred - 1) < 3.5 * se + TOL(0, 0.01));
+        worst_bd = fabs(sd / pbd - 1) > worst_bd ? fabs(sd / pbd - 1) : worst_bd;
+    }
+    assert_true(worst_bd > 10 * se); /* the test can tell the two apart */
+}
+
 static void test_covariance_predicts_scatter(void **state)
 {
     /* 2000 trials of Gaussian pixel noise (0.5 px), then of independent
@@ -65,7 +129,7 @@ static void test_covariance_predicts_scatter(void **state)
     const int trials = 2000;
     ccal_camera c[3];
     ccal_real X[3] = {(ccal_real)0.2, (ccal_real)-0.3, (ccal_real)4.6}, uv[6], obs[6], Y[3], cov[9];
-    ccal_real ccov[300];
+    ccal_real ccov[900]; /* joint (30,30) */
     ccal_tri_result r;
     test_rng rng = {31337};
     int mode, t, k;
@@ -76,7 +140,7 @@ static void test_covariance_predicts_scatter(void **state)
     for (k = 0; k < 3; k++) {
         int q;
         for (q = 7; q < 10; q++) {
-            ccov[100 * k + 11 * q] = (ccal_real)(0.005 * 0.005);
+            ccov[30 * (10 * k + q) + 10 * k + q] = (ccal_real)(0.005 * 0.005);
         }
     }
     for (mode = 0; mode < 2; mode++) {
@@ -266,6 +330,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_exact_recovery),
         cmocka_unit_test(test_covariance_predicts_scatter),
+        cmocka_unit_test(test_joint_camera_covariance),
         cmocka_unit_test(test_compensation_against_reprojection),
         cmocka_unit_test(test_degenerate_views),
         cmocka_unit_test(test_line_fit3),
