@@ -284,47 +284,94 @@ ccal_status ccal_twoplane_covariance(ccal_real cov[CCAL_REFINE_NPARAM * CCAL_REF
     return CCAL_OK;
 }
 
-static ccal_status sf2_cov_(ccal_real *s2, ccal_refine_ws *ws, ccal_real F, ccal_real M, ccal_real Res)
+/* sigma_F^2 (sigmaU2 = 1) of the set-up at M: with I = 0 the grid follows
+ * eq (19) at fixed Res; with I >= 2 the grid is fixed and fills the near
+ * image, Res = 2 / (M (I - 1)). */
+static ccal_status sf2_cov_(ccal_real *s2, ccal_refine_ws *ws, ccal_real F, ccal_real M, ccal_real Res,
+                            int I)
 {
     ccal_twoplane s;
-    CCAL_TRY_(ccal_twoplane_make(&s, F, M, Res, 0));
+    ccal_real ext;
+    if (I >= 2) {
+        Res = CCAL_R(2) / (M * (ccal_real)(I - 1));
+    }
+    CCAL_TRY_(ccal_twoplane_make(&s, F, M, Res, I));
+    CCAL_TRY_(ccal_twoplane_near_extent(&ext, &s));
+    if (ext > CCAL_R(1) + CCAL_R(64) * CCAL_EPS_) {
+        return CCAL_E_NO_SOLUTION; /* the near grid leaves the image: not a set-up */
+    }
     CCAL_TRY_(twoplane_inverse_(ws, &s));
     *s2 = ws->C[NP_ * 2 + 2];
     return CCAL_OK;
 }
 
-ccal_status ccal_optimal_depth_ratio_cov(ccal_real *M, ccal_real *s2, ccal_refine_ws *ws,
-                                         ccal_real F, ccal_real Res)
+/* Grid search of M in [lo, lo + 0.02 steps] then steps of 0.002 around the
+ * best. */
+static ccal_status search_m_(ccal_real *M, ccal_real *s2, ccal_refine_ws *ws, ccal_real F, ccal_real Res,
+                             int I, ccal_real lo, int steps)
 {
-    ccal_real best = CCAL_R(0), bestM = CCAL_R(0), v, m;
-    int k;
-    CCAL_CHECK_(M != NULL && ws != NULL && isfinite(F) && F > CCAL_R(0) && isfinite(Res) &&
-                Res > CCAL_R(0));
-    for (k = 0; k <= 60; k++) { /* M = 1.2 .. 2.4, step 0.02 */
-        m = CCAL_R(1.2) + CCAL_R(0.02) * (ccal_real)k;
-        CCAL_TRY_(sf2_cov_(&v, ws, F, m, Res));
-        if (k == 0 || v < best) {
+    ccal_real best = CCAL_R(0), bestM = CCAL_R(0), v, m, centre;
+    int k, found = 0;
+    ccal_status st;
+    for (k = 0; k <= steps; k++) {
+        m = lo + CCAL_R(0.02) * (ccal_real)k;
+        st = sf2_cov_(&v, ws, F, m, Res, I);
+        if (st == CCAL_E_NO_SOLUTION) {
+            continue; /* grid outside the image at this M */
+        }
+        CCAL_TRY_(st);
+        if (!found || v < best) {
             best = v;
             bestM = m;
+            found = 1;
         }
     }
-    {
-        ccal_real centre = bestM;
-        for (k = -10; k <= 10; k++) { /* step 0.002 around the best */
-            if (k == 0) {
-                continue;
-            }
-            m = centre + CCAL_R(0.002) * (ccal_real)k;
-            CCAL_TRY_(sf2_cov_(&v, ws, F, m, Res));
-            if (v < best) {
-                best = v;
-                bestM = m;
-            }
+    if (!found) {
+        return CCAL_E_NO_SOLUTION;
+    }
+    centre = bestM;
+    for (k = -10; k <= 10; k++) {
+        m = centre + CCAL_R(0.002) * (ccal_real)k;
+        if (k == 0 || !(m > CCAL_R(1))) {
+            continue;
+        }
+        st = sf2_cov_(&v, ws, F, m, Res, I);
+        if (st == CCAL_E_NO_SOLUTION) {
+            continue;
+        }
+        CCAL_TRY_(st);
+        if (v < best) {
+            best = v;
+            bestM = m;
         }
     }
     *M = bestM;
     if (s2 != NULL) {
         *s2 = best;
     }
+    return CCAL_OK;
+}
+
+ccal_status ccal_optimal_depth_ratio_cov(ccal_real *M, ccal_real *s2, ccal_refine_ws *ws,
+                                         ccal_real F, ccal_real Res)
+{
+    CCAL_CHECK_(M != NULL && ws != NULL && isfinite(F) && F > CCAL_R(0) && isfinite(Res) &&
+                Res > CCAL_R(0));
+    return search_m_(M, s2, ws, F, Res, 0, CCAL_R(1.2), 60); /* M = 1.2 .. 2.4 */
+}
+
+ccal_status ccal_optimal_depth_ratio_grid(ccal_real *M, ccal_real *s2, ccal_refine_ws *ws,
+                                          ccal_real F, int I)
+{
+    CCAL_CHECK_(M != NULL && ws != NULL && isfinite(F) && F > CCAL_R(0) && I >= 2 && I <= 4096);
+    return search_m_(M, s2, ws, F, CCAL_R(0), I, CCAL_R(1.1), 145); /* M = 1.1 .. 4.0 */
+}
+
+ccal_status ccal_twoplane_near_extent(ccal_real *extent, const ccal_twoplane *s)
+{
+    CCAL_CHECK_(extent != NULL && s != NULL && s->I >= 2 && isfinite(s->Tz) && s->Tz > CCAL_R(0) &&
+                isfinite(s->F) && s->F > CCAL_R(0));
+    /* the near grid's outermost mark at (I-1)/2 from the axis, imaged at F X / Tz */
+    *extent = s->F * (ccal_real)(s->I - 1) / (CCAL_R(2) * s->Tz);
     return CCAL_OK;
 }

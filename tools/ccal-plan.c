@@ -63,20 +63,29 @@ static int num(const char *opt, const char *s, double *out)
 
 typedef struct eval {
     int I, npts;
+    double Res, extent; /* far-plane spacing used; near grid's image half-width (<= 1: inside) */
     double sF, sC, sP, rz_cpp, rz_tpp;
 } eval;
 
 static ccal_refine_ws WS;
 
-static int evaluate(eval *e, double F, double M, double Res, double s2u)
+/* grid >= 2: the user's target, filling the near image (Res = 2/(M (I-1)));
+ * grid 0: the paper's fixed Res, I from eq (19) */
+static int evaluate(eval *e, double F, double M, double Res, int grid, double s2u)
 {
     ccal_twoplane s;
-    ccal_real cov[100], G[8], S[4], tr;
-    if (ccal_twoplane_make(&s, (ccal_real)F, (ccal_real)M, (ccal_real)Res, 0) != CCAL_OK ||
-        ccal_twoplane_covariance(cov, &WS, &s, (ccal_real)s2u) != CCAL_OK) {
+    ccal_real cov[100], G[8], S[4], tr, ext;
+    if (grid >= 2) {
+        Res = 2.0 / (M * (grid - 1));
+    }
+    if (ccal_twoplane_make(&s, (ccal_real)F, (ccal_real)M, (ccal_real)Res, grid) != CCAL_OK ||
+        ccal_twoplane_covariance(cov, &WS, &s, (ccal_real)s2u) != CCAL_OK ||
+        ccal_twoplane_near_extent(&ext, &s) != CCAL_OK) {
         return -1;
     }
     e->I = s.I;
+    e->Res = Res;
+    e->extent = (double)ext;
     e->npts = ccal_twoplane_count(&s);
     e->sF = sqrt((double)cov[22]);
     e->sC = sqrt((double)cov[0]);
@@ -142,6 +151,7 @@ static int run(int argc, char **argv)
     int optimal = 0, json = 0, i;
     const char *svg = NULL;
     double F, s2u, Mopt27, Mcov = NAN, sF27, sRZ31;
+    int I, inside;
     eval e;
     for (i = 1; i < argc; i++) {
         const char *a = argv[i];
@@ -183,40 +193,66 @@ static int run(int argc, char **argv)
             return 2;
         }
     }
-    if (isnan(fmm) || isnan(pix) || isnan(width) || isnan(grid) || (isnan(M) && !optimal) || isnan(sig)) {
-        fprintf(stderr, "ccal-plan: --focal-mm, --pixel-mm, --width-px, --grid, --depth-ratio and --sigma-px are required\n\n");
+    if (isnan(fmm) || isnan(pix) || isnan(width) || (isnan(grid) && isnan(Res)) || (isnan(M) && !optimal) ||
+        isnan(sig)) {
+        fprintf(stderr, "ccal-plan: --focal-mm, --pixel-mm, --width-px, --grid or --res, --depth-ratio and"
+                        " --sigma-px are required\n\n");
         usage(stderr);
         return 2;
     }
-    if (!(fmm > 0) || !(pix > 0) || !(width >= 2) || !(grid >= 2) || grid != floor(grid) ||
-        (!optimal && !(M > 1)) || !(sig > 0) || (!isnan(Res) && !(Res > 0))) {
-        fprintf(stderr, "ccal-plan: need focal, pixel, sigma > 0, width >= 2, an integer grid >= 2, "
+    if (!isnan(grid) && !isnan(Res)) {
+        fprintf(stderr, "ccal-plan: give --grid (your target: its size is fixed and it fills the near image)"
+                        " or --res (the paper's fixed far-plane spacing: the grid size follows eq 19), not"
+                        " both\n");
+        return 2;
+    }
+    if (!(fmm > 0) || !(pix > 0) || !(width >= 2) || (!isnan(grid) && (!(grid >= 2) || grid != floor(grid) ||
+        grid > 4096)) || (!optimal && !(M > 1)) || !(sig > 0) || (!isnan(Res) && !(Res > 0))) {
+        fprintf(stderr, "ccal-plan: need focal, pixel, sigma > 0, width >= 2, an integer grid in 2..4096, "
                         "depth ratio > 1, res > 0\n");
         return 2;
     }
     F = (fmm / pix) / (width / 2);
     s2u = (sig / (width / 2)) * (sig / (width / 2));
-    if (isnan(Res)) {
-        Res = 2.0 / ((optimal ? 1.6 : M) * (grid - 1));
-    }
+    I = isnan(grid) ? 0 : (int)grid;
     {
-        ccal_real m27, mc, dummy;
+        ccal_real mc, dummy;
+        if (I >= 2) {
+            /* the target is given: the optimum keeps it, filling the near image */
+            if (ccal_optimal_depth_ratio_grid(&mc, &dummy, &WS, (ccal_real)F, I) == CCAL_OK) {
+                Mcov = (double)mc;
+            }
+        } else if (ccal_optimal_depth_ratio_cov(&mc, &dummy, &WS, (ccal_real)F, (ccal_real)Res) == CCAL_OK) {
+            Mcov = (double)mc;
+        }
+    }
+    if (optimal) {
+        if (!isfinite(Mcov)) {
+            fprintf(stderr, "ccal-plan: no optimal depth ratio could be evaluated\n");
+            return 1;
+        }
+        M = Mcov;
+    }
+    if (evaluate(&e, F, M, Res, I, s2u) != 0) {
+        fprintf(stderr, "ccal-plan: the set-up (F %g, M %g) cannot be evaluated "
+                        "(too many points, or a singular normal matrix)\n", F, M);
+        return 1;
+    }
+    Res = e.Res;
+    {
+        ccal_real m27;
+        /* the paper's closed-form optimum, at this set-up's Res */
         if (ccal_optimal_depth_ratio_eq27(&m27, NULL, (ccal_real)Res) != CCAL_OK) {
             fprintf(stderr, "ccal-plan: eq (27) cannot be minimised for Res %g\n", Res);
             return 1;
         }
         Mopt27 = (double)m27;
-        if (ccal_optimal_depth_ratio_cov(&mc, &dummy, &WS, (ccal_real)F, (ccal_real)Res) == CCAL_OK) {
-            Mcov = (double)mc;
-        }
     }
-    if (optimal) {
-        M = isfinite(Mcov) ? Mcov : Mopt27;
-    }
-    if (evaluate(&e, F, M, Res, s2u) != 0) {
-        fprintf(stderr, "ccal-plan: the set-up (F %g, M %g, Res %g) cannot be evaluated "
-                        "(too many points, or a singular normal matrix)\n", F, M, Res);
-        return 1;
+    inside = e.extent <= 1.0 + 1e-6; /* rounding of the float build */
+    if (!inside) {
+        fprintf(stderr, "ccal-plan: warning: the near grid's image reaches %.3f of the half-width: its outer"
+                        " marks fall outside the image (eq 19 rounds the grid up)\n",
+                e.extent);
     }
     {
         ccal_real v;
@@ -226,30 +262,50 @@ static int run(int argc, char **argv)
         sRZ31 = sqrt((double)v);
     }
     if (json) {
-        printf("{\"F\": %.8g, \"Res\": %.8g, \"depth_ratio\": %.6g, \"grid_used\": %d, \"points\": %d, "
-               "\"sigma_U\": %.8g, \"optimal_depth_ratio\": {\"closed_form\": %.6g, \"covariance\": ",
-               F, Res, M, e.I, e.npts, sqrt(s2u), Mopt27);
-        if (isfinite(Mcov)) {
-            printf("%.6g}", Mcov);
-        } else {
-            printf("null}");
+        static const char *k1[] = {"{\"F\": ", ", \"Res\": ", ", \"depth_ratio\": "};
+        const double v1[] = {F, Res, M};
+        for (i = 0; i < 3; i++) {
+            fputs(k1[i], stdout);
+            tool_jnum(stdout, v1[i]);
         }
-        printf(", \"sigma_F\": {\"closed_form\": %.8g, \"covariance\": %.8g}"
-               ", \"sigma_C\": {\"covariance\": %.8g}, \"sigma_P\": {\"covariance\": %.8g}"
-               ", \"sigma_RZ_cpp\": {\"closed_form\": %.8g, \"covariance\": %.8g}"
-               ", \"sigma_RZ_tpp\": {\"covariance\": %.8g}"
-               ", \"units\": \"normalised: image / (width/2); sigma_RZ is a tangent (rad)\"}\n",
-               sF27, e.sF, e.sC, e.sP, sRZ31, e.rz_cpp, e.rz_tpp);
+        printf(", \"mode\": \"%s\", \"grid_used\": %d, \"points\": %d, \"near_extent\": ",
+               I >= 2 ? "grid" : "res", e.I, e.npts);
+        tool_jnum(stdout, e.extent);
+        printf(", \"inside_image\": %s, \"sigma_U\": ", inside ? "true" : "false");
+        tool_jnum(stdout, sqrt(s2u));
+        printf(", \"optimal_depth_ratio\": {\"closed_form\": ");
+        tool_jnum(stdout, Mopt27);
+        printf(", \"covariance\": ");
+        tool_jnum(stdout, Mcov);
+        printf("}, \"sigma_F\": {\"closed_form\": ");
+        tool_jnum(stdout, sF27);
+        printf(", \"covariance\": ");
+        tool_jnum(stdout, e.sF);
+        printf("}, \"sigma_C\": {\"covariance\": ");
+        tool_jnum(stdout, e.sC);
+        printf("}, \"sigma_P\": {\"covariance\": ");
+        tool_jnum(stdout, e.sP);
+        printf("}, \"sigma_RZ_cpp\": {\"closed_form\": ");
+        tool_jnum(stdout, sRZ31);
+        printf(", \"covariance\": ");
+        tool_jnum(stdout, e.rz_cpp);
+        printf("}, \"sigma_RZ_tpp\": {\"covariance\": ");
+        tool_jnum(stdout, e.rz_tpp);
+        printf("}, \"units\": \"normalised: image / (width/2); sigma_RZ is a tangent (rad)\"}\n");
     } else {
         printf("ccal-plan: two-plane calibration error budget (Nomura 2005)\n");
         printf("  F = %.4f (normalised; %.2f deg field of view), sigma_U = %.3e (%.3g px)\n", F,
                2 * atan(1 / F) * 180 / 3.14159265358979323846, sqrt(s2u), sig);
-        printf("  depth ratio M = %.4f%s, far-plane spacing Res = %.4f, grid %d x %d (%d points)\n", M,
-               optimal ? " (optimal)" : "", Res, e.I, e.I, e.npts);
+        printf("  depth ratio M = %.4f%s, far-plane spacing Res = %.4f, grid %d x %d (%d points)%s\n", M,
+               optimal ? " (optimal)" : "", Res, e.I, e.I, e.npts,
+               I >= 2 ? ", your target" : ", grid from eq (19)");
+        printf("  near grid image half-width %.4f of the image's (%s)\n", e.extent,
+               inside ? "inside" : "OUTSIDE: outer marks are not seen");
         if (isfinite(Mcov)) {
-            printf("  optimal M at this Res: %.4f (eq 27), %.4f (full covariance)\n\n", Mopt27, Mcov);
+            printf("  optimal M: %.4f (full covariance, %s), %.4f (eq 27 at this Res)\n\n", Mcov,
+                   I >= 2 ? "this target filling the near image" : "this Res", Mopt27);
         } else {
-            printf("  optimal M at this Res: %.4f (eq 27), n/a (full covariance)\n\n", Mopt27);
+            printf("  optimal M: n/a (full covariance), %.4f (eq 27 at this Res)\n\n", Mopt27);
         }
         printf("                 closed form     covariance   (normalised units)\n");
         printf("  sigma_F        %11.4e   %11.4e   (%.3f px of focal length)\n", sF27, e.sF, e.sF * width / 2);
@@ -273,11 +329,12 @@ static int run(int argc, char **argv)
             eval q;
             ccal_real v;
             Ms[k] = 1.1 + 0.02 * k;
-            ccal_sigma_f2_eq27(&v, (ccal_real)F, (ccal_real)Ms[k], (ccal_real)Res, (ccal_real)s2u);
+            ccal_sigma_f2_eq27(&v, (ccal_real)F, (ccal_real)Ms[k],
+                               (ccal_real)(I >= 2 ? 2.0 / (Ms[k] * (I - 1)) : Res), (ccal_real)s2u);
             a[k] = sqrt((double)v);
             ccal_sigma_rz2_eq31(&v, v, (ccal_real)F);
             d[k] = sqrt((double)v);
-            if (evaluate(&q, F, Ms[k], Res, s2u) == 0) {
+            if (evaluate(&q, F, Ms[k], Res, I, s2u) == 0) {
                 b[k] = q.sF;
                 c[k] = q.rz_cpp;
             } else {

@@ -117,9 +117,25 @@ ccal_status ccal_twoplane_covariance(ccal_real cov[CCAL_REFINE_NPARAM * CCAL_REF
 /* The depth ratio minimising sigma_F^2 from the full covariance at fixed
  * Res, F (grid size following eq 19 for each M): a grid over [1.2, 2.4] in
  * steps of 0.02, then steps of 0.002 around the best; 82 covariance
- * evaluations. *s2 (may be NULL) is sigma_F^2 there (sigmaU2 = 1). */
+ * evaluations. Only set-ups whose near grid stays inside the image count
+ * (eq 19's rounding can push it out, see ccal_twoplane_near_extent);
+ * CCAL_E_NO_SOLUTION when none does. *s2 (may be NULL) is sigma_F^2 there
+ * (sigmaU2 = 1). */
 ccal_status ccal_optimal_depth_ratio_cov(ccal_real *M, ccal_real *s2, ccal_refine_ws *ws,
                                          ccal_real F, ccal_real Res);
+
+/* The same at a fixed grid of I x I marks that fills the near image
+ * (Res = 2 / (M (I - 1)) for each M, so the near grid never leaves the
+ * image): M in [1.1, 4] in steps of 0.02, then 0.002 around the best (166
+ * covariance evaluations). This is the question a user with a given target
+ * asks; ccal_optimal_depth_ratio_cov is the paper's (fixed Res). */
+ccal_status ccal_optimal_depth_ratio_grid(ccal_real *M, ccal_real *s2, ccal_refine_ws *ws,
+                                          ccal_real F, int I);
+
+/* Half-width of the near grid's image, normalised (F (I - 1) / (2 Tz)):
+ * above 1 its outer marks fall outside the image. Eq (19)'s rounding of I
+ * can put them up to a quarter spacing outside. */
+ccal_status ccal_twoplane_near_extent(ccal_real *extent, const ccal_twoplane *s);
 
 #ifdef __cplusplus
 }

@@ -121,6 +121,50 @@ static void test_optimal_depth_ratio(void **state)
     assert_status(ccal_optimal_depth_ratio_eq27(&M, &it, 0), CCAL_E_INVALID);
 }
 
+/* sigma_F^2 from the full covariance of an explicit set-up (sigmaU2 = 1). */
+static double sf2_at(double F, double M, double Res, int I)
+{
+    ccal_twoplane s;
+    ccal_real cov[100];
+    assert_status(ccal_twoplane_make(&s, (ccal_real)F, (ccal_real)M, (ccal_real)Res, I), CCAL_OK);
+    assert_status(ccal_twoplane_covariance(cov, &ws, &s, 1), CCAL_OK);
+    return (double)cov[22];
+}
+
+/* The near grid must stay in the image: its image half-width is
+ * M Res (I - 1) / 2 (eq 19's rounding of I can exceed 1); the optimum at a
+ * fixed target keeps it at exactly 1 and beats its neighbours; the paper's
+ * fixed-Res optimum only counts set-ups inside the image. */
+static void test_depth_ratio_inside_the_image(void **state)
+{
+    const double F = 16 / 0.013 / 256, Res = 2.0 / (1.6 * 9);
+    ccal_twoplane s;
+    ccal_real ext, M, s2, mc;
+    double lo, hi;
+    (void)state;
+    assert_status(ccal_twoplane_make(&s, (ccal_real)F, (ccal_real)1.6, (ccal_real)Res, 0), CCAL_OK);
+    assert_status(ccal_twoplane_near_extent(&ext, &s), CCAL_OK);
+    assert_int_equal(s.I, 10);
+    assert_near(ext, 1.0, TOL(1e-12, 1e-5)); /* §5.3: the grid fills the image */
+    assert_status(ccal_twoplane_make(&s, (ccal_real)F, (ccal_real)1.69, (ccal_real)Res, 0), CCAL_OK);
+    assert_status(ccal_twoplane_near_extent(&ext, &s), CCAL_OK);
+    assert_near(ext, 1.69 * Res * 4.5, TOL(1e-12, 1e-5)); /* I rounds up to 10: outside */
+    assert_true(ext > 1);
+    assert_status(ccal_optimal_depth_ratio_grid(&M, &s2, &ws, (ccal_real)F, 10), CCAL_OK);
+    lo = sf2_at(F, (double)M - 0.01, 2.0 / (((double)M - 0.01) * 9), 10);
+    hi = sf2_at(F, (double)M + 0.01, 2.0 / (((double)M + 0.01) * 9), 10);
+    print_message("10 x 10 target: optimal M %.3f, sigma_F %.4e (neighbours %.4e, %.4e)\n", (double)M,
+                  sqrt((double)s2), sqrt(lo), sqrt(hi));
+    assert_near(s2, sf2_at(F, (double)M, 2.0 / ((double)M * 9), 10), TOL(1e-15, 1e-9));
+    assert_true((double)s2 <= lo && (double)s2 <= hi);
+    assert_true(M > (ccal_real)1.6); /* a fixed target wants more depth than eq (27)'s 1.6 */
+    assert_status(ccal_optimal_depth_ratio_cov(&mc, NULL, &ws, (ccal_real)F, (ccal_real)Res), CCAL_OK);
+    assert_status(ccal_twoplane_make(&s, (ccal_real)F, mc, (ccal_real)Res, 0), CCAL_OK);
+    assert_status(ccal_twoplane_near_extent(&ext, &s), CCAL_OK);
+    assert_true((double)ext <= 1 + TOL(1e-12, 1e-5));
+    assert_status(ccal_optimal_depth_ratio_grid(&M, &s2, &ws, (ccal_real)F, 1), CCAL_E_INVALID);
+}
+
 static void test_eq27_against_eq8(void **state)
 {
     /* eq (27) below eq (8) by 2-8 % at M = 1.6 (the paper: ~5 %) */
@@ -232,6 +276,7 @@ int main(void)
         cmocka_unit_test(test_sec53_example),
         cmocka_unit_test(test_G_against_exact_equations),
         cmocka_unit_test(test_noncalib_and_stereo),
+        cmocka_unit_test(test_depth_ratio_inside_the_image),
     };
     return cmocka_run_group_tests_name("uncertainty", tests, NULL, NULL);
 }
