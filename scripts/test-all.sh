@@ -40,6 +40,11 @@ run_config host-double -Dreal=double -Dbuildtype=debugoptimized
 run_config host-float -Dreal=float -Dbuildtype=debugoptimized
 run_config host-asan -Dreal=double -Dbuildtype=debug -Db_sanitize=address,undefined \
   -Dc_args=-fno-sanitize-recover=all -Dc_link_args=-fno-sanitize-recover=all
+# clang's UBSan as well: float-cast-overflow (a float converted to an integer
+# it does not fit) and pointer arithmetic on NULL, which gcc does not check
+CC=clang run_config host-clang-asan -Dreal=double -Dbuildtype=debug -Db_sanitize=address,undefined \
+  -Db_lundef=false "-Dc_args=-fsanitize=float-cast-overflow -fno-sanitize-recover=all" \
+  "-Dc_link_args=-fsanitize=float-cast-overflow -fno-sanitize-recover=all"
 run_config cortex-m4f --cross-file ports/cross/cortex-m4f.ini -Dreal=float \
   -Dbuildtype=release -Dstack_usage=$STACK_BOUND \
   -Dcmocka_src="$cmocka_src" -Dcmocka_config=picolibc

@@ -415,12 +415,13 @@ ccal_status ccal_sym3_eig_(ccal_real w[3], ccal_real V[9], const ccal_real A[9])
 ccal_status ccal_lstsq_(ccal_real *A, int m, int n, ccal_real *b, ccal_real *x,
                         ccal_real *work, ccal_real *rcond)
 {
-    ccal_real *scale = work;    /* n column scales */
-    ccal_real *rdiag = work + n; /* n diagonal entries of R */
+    ccal_real *scale, *rdiag;
     ccal_real rmax = CCAL_R(0), tol;
     int i, j, k;
     CCAL_CHECK_(A != NULL && b != NULL && x != NULL && work != NULL);
     CCAL_CHECK_(n >= 1 && m >= n);
+    scale = work;    /* n column scales (no arithmetic on work before the NULL check) */
+    rdiag = work + n; /* n diagonal entries of R */
     CCAL_CHECK_(ccal_finite_n_(A, (size_t)m * (size_t)n) && ccal_finite_n_(b, (size_t)m));
     /* Column scaling: unit-norm columns (conditioning, and a scale-free rank
      * decision). */

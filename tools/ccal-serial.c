@@ -320,11 +320,19 @@ static int run(int argc, char **argv)
         o = process(&sc, &fr, (ccal_real)gate, (int)min_marks, (int)max_iter);
         poses += o.status == CCAL_OK;
         if (json) {
+            const double v[7] = {(double)o.rms, (double)sc.cam.r[0], (double)sc.cam.r[1], (double)sc.cam.r[2],
+                                 (double)sc.cam.t[0], (double)sc.cam.t[1], (double)sc.cam.t[2]};
+            static const char *key[7] = {",\"rms_px\":", ",\"r\":[", ",", ",", "],\"t\":[", ",", ","};
+            int q;
             printf("{\"seq\":%u,\"time_us\":%lu,\"status\":\"%s\",\"marks\":%d,\"matched\":%d,\"ambiguous\":%d,"
-                   "\"iterations\":%d,\"rms_px\":%.6g,\"r\":[%.9g,%.9g,%.9g],\"t\":[%.9g,%.9g,%.9g]}\n",
+                   "\"iterations\":%d",
                    (unsigned)fr.seq, (unsigned long)fr.time_us, ccal_status_str(o.status), fr.n, o.matched,
-                   o.ambiguous, o.iterations, (double)o.rms, (double)sc.cam.r[0], (double)sc.cam.r[1],
-                   (double)sc.cam.r[2], (double)sc.cam.t[0], (double)sc.cam.t[1], (double)sc.cam.t[2]);
+                   o.ambiguous, o.iterations);
+            for (q = 0; q < 7; q++) {
+                fputs(key[q], stdout);
+                tool_jnum(stdout, v[q]);
+            }
+            printf("]}\n");
         } else {
             printf("seq %u t %lu us: %s, %d/%d matched, %d ambiguous, %d it, rms %.3f px, r %.6f %.6f %.6f, "
                    "t %.6f %.6f %.6f\n",
