@@ -14,6 +14,7 @@
 #include "ccal_serial.h"
 #include "ccal_v4l2.h"
 #include "out.h"
+#include "pgm.h"
 #include <linux/videodev2.h>
 
 static void usage(FILE *f)
@@ -53,100 +54,17 @@ static void usage(FILE *f)
         CCAL_WIRE_MAX_OBS, CCAL_WIRE_MAX_OBS);
 }
 
-typedef struct image {
-    int w, h;
-    uint8_t *px;
-} image;
-
-/* One whitespace-separated PGM header number (comments skipped). */
-static int pgm_int(FILE *f, long *v)
-{
-    int c;
-    long x = 0;
-    int any = 0;
-    do {
-        c = fgetc(f);
-        if (c == '#') {
-            while (c != '\n' && c != EOF) {
-                c = fgetc(f);
-            }
-        }
-    } while (c == ' ' || c == '\t' || c == '\r' || c == '\n');
-    while (c >= '0' && c <= '9') {
-        x = x * 10 + (c - '0');
-        any = 1;
-        if (x > 1000000) {
-            return 0;
-        }
-        c = fgetc(f);
-    }
-    if (c == '#') { /* a comment right after the number ends at its newline */
-        while (c != '\n' && c != EOF) {
-            c = fgetc(f);
-        }
-    }
-    *v = x;
-    return any; /* the single whitespace after maxval is consumed here */
-}
-
 static int read_frame(image *im, const char *path, int raw_w, int raw_h)
 {
     FILE *f = fopen(path, "rb");
-    long w, h, maxv;
-    size_t need;
+    int ok;
     if (f == NULL) {
         fprintf(stderr, "ccal-capture: %s: %s\n", path, strerror(errno));
         return 0;
     }
-    if (raw_w > 0) {
-        w = raw_w;
-        h = raw_h;
-    } else {
-        char m[2];
-        if (fread(m, 1, 2, f) != 2 || m[0] != 'P' || m[1] != '5' || !pgm_int(f, &w) ||
-            !pgm_int(f, &h) || !pgm_int(f, &maxv) || w < 1 || h < 1 || w > 65535 || h > 65535 ||
-            maxv < 1 || maxv > 255) {
-            fprintf(stderr, "ccal-capture: %s: not a binary 8-bit PGM (P5, maxval <= 255)\n", path);
-            fclose(f);
-            return 0;
-        }
-    }
-    need = (size_t)w * (size_t)h;
-    {
-        /* the header alone must not make us allocate: the pixels must be there */
-        struct stat st;
-        long pos = ftell(f);
-        int reg = fstat(fileno(f), &st) == 0 && S_ISREG(st.st_mode);
-        if (reg && pos >= 0 && (st.st_size < pos || (size_t)(st.st_size - pos) < need)) {
-            fprintf(stderr, "ccal-capture: %s: short file (%ld x %ld bytes expected, %ld there)\n", path, w,
-                    h, (long)(st.st_size - pos));
-            fclose(f);
-            return 0;
-        }
-        if (!reg && need > ((size_t)1 << 26)) {
-            fprintf(stderr, "ccal-capture: %s: frames from a pipe are limited to 64 MiB\n", path);
-            fclose(f);
-            return 0;
-        }
-    }
-    if (im->px == NULL || (size_t)im->w * (size_t)im->h < need) {
-        free(im->px);
-        im->px = malloc(need);
-        if (im->px == NULL) {
-            fprintf(stderr, "ccal-capture: out of memory\n");
-            fclose(f);
-            return 0;
-        }
-    }
-    im->w = (int)w;
-    im->h = (int)h;
-    if (fread(im->px, 1, need, f) != need) {
-        fprintf(stderr, "ccal-capture: %s: short file (%ld x %ld bytes expected)\n", path, w, h);
-        fclose(f);
-        return 0;
-    }
+    ok = pgm_read(im, f, path, raw_w, raw_h);
     fclose(f);
-    return 1;
+    return ok;
 }
 
 static void write_svg(const char *path, const image *im, const ccal_blob *b, int nb)

@@ -85,18 +85,26 @@ int corner_file_index(const corner_file *cf, int id)
 
 int corner_file_read(corner_file *cf, const char *path)
 {
-    FILE *f;
-    char buf[LINELEN];
+    FILE *f = fopen(path, "r");
+    int rc;
+    if (f == NULL) {
+        memset(cf, 0, sizeof *cf);
+        fprintf(stderr, "%s: cannot open: %s\n", path, strerror(errno));
+        return -1;
+    }
+    rc = corner_file_read_stream(cf, f, path);
+    fclose(f);
+    return rc;
+}
+
+int corner_file_read_stream(corner_file *cf, FILE *f, const char *path)
+{
+    static char buf[LINELEN];
     reader r;
     int in_points = 0, saw_end = 0, saw_header = 0, k;
     memset(cf, 0, sizeof *cf);
     r.path = path;
     r.line = 0;
-    f = fopen(path, "r");
-    if (f == NULL) {
-        fprintf(stderr, "%s: cannot open: %s\n", path, strerror(errno));
-        return -1;
-    }
     while (fgets(buf, sizeof buf, f) != NULL) {
         char *tok[MAXTOK + 1], *hash;
         int n, rc = 0;
@@ -322,16 +330,13 @@ int corner_file_read(corner_file *cf, const char *path)
         rc = -1;
     done:
         if (rc != 0) {
-            fclose(f);
             return -1;
         }
     }
     if (ferror(f)) {
         fprintf(stderr, "%s: read error\n", path);
-        fclose(f);
         return -1;
     }
-    fclose(f);
     r.line++;
     if (!saw_header) {
         return fail(&r, "empty file (expected 'ccal-corner 1')", NULL);

@@ -3,6 +3,8 @@
 #ifndef CCAL_TOOLS_CORNER_FILE_H
 #define CCAL_TOOLS_CORNER_FILE_H
 
+#include <stdio.h>
+
 #define CF_MAX_POINTS 256
 #define CF_VERSION 1
 
@@ -37,6 +39,8 @@ typedef struct corner_file {
 /* Reads and checks path; on error prints "path:line: reason" to stderr
  * and returns -1. */
 int corner_file_read(corner_file *cf, const char *path);
+/* The same from an open stream (not closed); path names it in messages. */
+int corner_file_read_stream(corner_file *cf, FILE *f, const char *path);
 
 /* Index of point id, or -1. */
 int corner_file_index(const corner_file *cf, int id);

@@ -47,16 +47,24 @@ static size_t split(char *line, char **fields, size_t max)
 
 int csv_read(csv_table *t, const char *path)
 {
-    FILE *f;
+    FILE *f = fopen(path, "r");
+    int rc;
+    if (f == NULL) {
+        memset(t, 0, sizeof *t);
+        fprintf(stderr, "%s: cannot open: %s\n", path, strerror(errno));
+        return -1;
+    }
+    rc = csv_read_stream(t, f, path);
+    fclose(f);
+    return rc;
+}
+
+int csv_read_stream(csv_table *t, FILE *f, const char *path)
+{
     char *line = NULL;
     size_t cap = 0, rowcap = 0;
     int ln = 0;
     memset(t, 0, sizeof *t);
-    f = fopen(path, "r");
-    if (f == NULL) {
-        fprintf(stderr, "%s: cannot open: %s\n", path, strerror(errno));
-        return -1;
-    }
     t->path = strdup(path);
     if (t->path == NULL) {
         goto oom;
@@ -142,13 +150,11 @@ int csv_read(csv_table *t, const char *path)
         goto fail;
     }
     free(line);
-    fclose(f);
     return 0;
 oom:
     fprintf(stderr, "%s:%d: out of memory\n", path, ln);
 fail:
     free(line);
-    fclose(f);
     csv_free(t);
     return -1;
 }

@@ -5,6 +5,7 @@
 #define CCAL_TOOLS_CSV_H
 
 #include <stddef.h>
+#include <stdio.h>
 
 typedef struct csv_table {
     char *path;
@@ -16,6 +17,8 @@ typedef struct csv_table {
 
 /* Reads path. On failure prints "path:line: reason" to stderr, returns -1. */
 int csv_read(csv_table *t, const char *path);
+/* The same from an open stream (not closed); path names it in messages. */
+int csv_read_stream(csv_table *t, FILE *f, const char *path);
 void csv_free(csv_table *t);
 /* Column index of name, or -1 (and a message naming the file) if absent. */
 int csv_col(const csv_table *t, const char *name);

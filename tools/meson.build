@@ -17,19 +17,19 @@ ccal_plan = executable('ccal-plan', 'ccal-plan.c',
   include_directories: ccal_inc,
   dependencies: libm,
   install: true)
-ccal_triangulate = executable('ccal-triangulate', 'ccal-triangulate.c',
+ccal_triangulate = executable('ccal-triangulate', 'ccal-triangulate.c', 'tri_file.c',
   link_with: [libccal_static, tool_common],
   include_directories: ccal_inc,
   dependencies: libm,
   install: true)
 if is_variable('ccal_serial_dep') and is_variable('ccal_v4l2_dep')
-  ccal_capture = executable('ccal-capture', 'ccal-capture.c',
+  ccal_capture = executable('ccal-capture', 'ccal-capture.c', 'pgm.c',
     link_with: tool_common,
     dependencies: [ccal_serial_dep, ccal_v4l2_dep],
     install: true)
 endif
 if is_variable('ccal_serial_dep')
-  ccal_serial_tool = executable('ccal-serial', 'ccal-serial.c',
+  ccal_serial_tool = executable('ccal-serial', 'ccal-serial.c', 'scene_file.c',
     link_with: tool_common,
     dependencies: ccal_serial_dep,
     install: true)
