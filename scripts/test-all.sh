@@ -52,12 +52,17 @@ run_config armhf --cross-file ports/cross/armhf-linux.ini -Dreal=double \
   -Dbuildtype=debugoptimized -Dcmocka_src="$cmocka_src" -Dcmocka_config=posix
 
 echo
-echo "=== fuzz-wire: libFuzzer on the wire decoder, ${CCAL_FUZZ_SECONDS:-60} s ==="
-if bash scripts/fuzz-wire.sh; then
-  total_p=$((total_p + 1)); report+=("fuzz-wire: 1 passed, 0 failed")
-else
-  total_f=$((total_f + 1)); report+=("fuzz-wire: 0 passed, 1 failed")
-fi
+echo "=== fuzz: libFuzzer on the wire decoder and every tool parser, ${CCAL_FUZZ_SECONDS:-30} s each ==="
+rebuild=1 # the instrumented library is built once, for the first target
+for name in wire corner tri csv pgm scene; do
+  if CCAL_FUZZ_REBUILD=$rebuild bash scripts/fuzz.sh "$name" > "build/fuzz-$name.log" 2>&1; then
+    total_p=$((total_p + 1)); report+=("fuzz-$name: 1 passed, 0 failed")
+  else
+    total_f=$((total_f + 1)); report+=("fuzz-$name: 0 passed, 1 failed")
+  fi
+  cat "build/fuzz-$name.log"
+  rebuild=0
+done
 
 if [ -f build/cortex-m4f/src/libcornercal.a ]; then
   echo

@@ -1,0 +1,55 @@
+/* libFuzzer target: grey frames (tools/pgm.c), then marker detection on
+ * what was accepted. Properties: an accepted frame is 1..65535 pixels on a
+ * side and its pixels were in the input (w h <= input size: nothing is
+ * allocated from the header alone); detection returns OK or RANGE, and
+ * every blob has a finite centroid inside the frame and a box that holds it.
+ * The first input byte chooses PGM or raw (then its width). */
+#include <math.h>
+#include <string.h>
+
+#include "fuzz_common.h"
+#include "ccal/ccal.h"
+#include "pgm.h"
+
+static image im;
+static ccal_detect_ws ws;
+static ccal_blob blobs[CCAL_DETECT_MAX_BLOBS];
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
+{
+    FILE *f;
+    int raw_w = 0, raw_h = 0, ok, nb = 0, thr = 0, k;
+    ccal_status st;
+    if (size < 2) {
+        return 0;
+    }
+    if (data[0] >= 0xF0) { /* raw: width 1..16 from the low bits, height from the size */
+        raw_w = 1 + (data[0] & 0x0F);
+        raw_h = (int)((size - 1) / (size_t)raw_w);
+        if (raw_h < 1) {
+            return 0;
+        }
+    }
+    f = fuzz_file(data + 1, size - 1);
+    if (f == NULL) {
+        return 0;
+    }
+    ok = pgm_read(&im, f, "fuzz", raw_w, raw_h);
+    fclose(f);
+    if (!ok) {
+        return 0;
+    }
+    FUZZ_REQUIRE(im.w >= 1 && im.h >= 1 && im.w <= 65535 && im.h <= 65535 && im.px != NULL);
+    FUZZ_REQUIRE((size_t)im.w * (size_t)im.h <= size - 1);
+    st = ccal_detect(blobs, CCAL_DETECT_MAX_BLOBS, &nb, &thr, &ws, im.px, im.w, im.h, (size_t)im.w, NULL);
+    FUZZ_REQUIRE(st == CCAL_OK || st == CCAL_E_RANGE);
+    FUZZ_REQUIRE(nb >= 0 && nb <= CCAL_DETECT_MAX_BLOBS && thr >= 0 && thr <= 255);
+    for (k = 0; k < nb; k++) {
+        const ccal_blob *b = &blobs[k];
+        FUZZ_REQUIRE(isfinite(b->cx) && isfinite(b->cy));
+        FUZZ_REQUIRE(b->x0 <= b->x1 && b->y0 <= b->y1 && b->x1 < im.w && b->y1 < im.h);
+        FUZZ_REQUIRE(b->cx >= (ccal_real)b->x0 - (ccal_real)0.5 && b->cx <= (ccal_real)b->x1 + (ccal_real)0.5);
+        FUZZ_REQUIRE(b->cy >= (ccal_real)b->y0 - (ccal_real)0.5 && b->cy <= (ccal_real)b->y1 + (ccal_real)0.5);
+    }
+    return 0;
+}

@@ -1,0 +1,60 @@
+#!/usr/bin/env python3
+"""Writes the seed corpora of the parser fuzz targets (tests/fuzz/corpus/
+corner, tri, csv, pgm, scene) from the bundled data and a few hand-made
+edge cases. Run from the repository root: python3 tests/fuzz/gen_parser_seeds.py"""
+import math, os, shutil
+
+root = os.getcwd()
+out = os.path.join(root, "tests", "fuzz", "corpus")
+
+def put(kind, name, data):
+    d = os.path.join(out, kind)
+    os.makedirs(d, exist_ok=True)
+    with open(os.path.join(d, name), "wb") as f:
+        f.write(data if isinstance(data, bytes) else data.encode())
+
+def src(path):
+    return open(os.path.join(root, path), "rb").read()
+
+# corner: the two experiments, one without image 3, an origin_uv/radial one
+for e in ("exp1", "exp2"):
+    put("corner", e, src("data/fukada1991/%s.corner" % e))
+rows, inpts = [], False
+for line in src("data/fukada1991/exp1.corner").decode().splitlines():
+    tok = line.split("#")[0].split()
+    if tok[:1] == ["points"]:
+        inpts = True
+    elif tok[:1] == ["end"]:
+        inpts = False
+    elif inpts and len(tok) == 8:
+        line = " ".join(tok[:6])
+    if tok[:1] != ["#"] and not line.startswith("#"):
+        rows.append(line)
+put("corner", "exp1-no3", "\n".join(rows) + "\n")
+put("corner", "radial", "\n".join(r.replace("origin 1", "origin_uv -4.1 3.3\nmethod radial\npair 0 2")
+                                    .replace("\n1 0 0 0", "\n0 0 0 0") for r in rows) + "\n")
+
+# tri: the bundled examples
+for e in ("example.tri", "synthetic.tri"):
+    put("tri", e, src("data/kaneko2002/" + e))
+
+# csv: the bundled tables and edge cases
+for e in ("cameras.csv", "points.csv", "observations.csv"):
+    put("csv", e, src("data/kaneko2002/" + e))
+put("csv", "blanks", "# c\n\n a , b ,c\n1,2.5e3, x \n,,\n")
+
+# pgm: first byte 0x00 = PGM, 0xF0 | (w - 1) = raw of width w
+def disc(w, h, cx, cy, r):
+    return bytes(20 + int(200 * max(0.0, min(1.0, r + 0.5 - math.hypot(x - cx, y - cy))))
+                 for y in range(h) for x in range(w))
+px = disc(16, 12, 7.3, 5.6, 3.0)
+put("pgm", "plain", b"\x00P5\n16 12\n255\n" + px)
+put("pgm", "comments", b"\x00P5 # a\n16 # b\n12\n255# c\n" + px)
+put("pgm", "dark", b"\x00P5\n16 12\n255\n" + bytes(255 - v for v in px))
+put("pgm", "raw8", b"\xf7" + disc(8, 8, 3.5, 3.5, 2.0))
+
+# scene: a camera and a few marks
+put("scene", "small", "# a scene\ncamera 240 180 600 1 0.05 -0.1 0.02 0.05 -0.03 1.5\n" +
+    "".join("mark %d %g %g %g\n" % (i, 0.1 * (i % 4) - 0.15, 0.1 * (i // 4) - 0.1, 0.02 * (i % 3))
+            for i in range(8)))
+print("seeds written to", out)
