@@ -37,6 +37,16 @@ run_config() {
 
 mkdir -p build
 run_config host-double -Dreal=double -Dbuildtype=debugoptimized
+# static analysis over src/, ports/, tools/ (clang-tidy reads host-double's compile_commands.json)
+for a in cppcheck analyzer clang-tidy; do
+  echo
+  echo "=== static analysis: $a ==="
+  if bash scripts/static-analysis.sh "$a" build/host-double; then
+    total_p=$((total_p + 1)); report+=("static-$a: 1 passed, 0 failed")
+  else
+    total_f=$((total_f + 1)); report+=("static-$a: 0 passed, 1 failed")
+  fi
+done
 run_config host-float -Dreal=float -Dbuildtype=debugoptimized
 run_config host-asan -Dreal=double -Dbuildtype=debug -Db_sanitize=address,undefined \
   -Dc_args=-fno-sanitize-recover=all -Dc_link_args=-fno-sanitize-recover=all

@@ -109,6 +109,7 @@ ccal_status ccal_camera_to_fukada(ccal_fukada_camera *fk, const ccal_camera *cam
 {
     ccal_fukada_camera o;
     CCAL_CHECK_(fk != NULL && cam_ok_(cam));
+    /* cppcheck-suppress uninitvar ; get_pose_ writes o.pose.R and o.pose.T, reads neither */
     CCAL_TRY_(get_pose_(o.pose.R, o.pose.T, cam));
     o.fx = cam->f;
     o.rat = CCAL_R(1) / cam->p;

@@ -250,11 +250,9 @@ ccal_status ccal_match(int *assign, int *nmatched, int *nambiguous, const ccal_r
         assign[i] = (cnt == 1) ? best : ((cnt > 1) ? -2 : -1);
     }
     for (i = 0; i < npred; i++) {
-        if (assign[i] == -2) {
+        /* ambiguous itself, or its detection claimed by another prediction too */
+        if (assign[i] == -2 || (assign[i] >= 0 && dcount[assign[i]] > 1)) {
             assign[i] = -1;
-            amb++;
-        } else if (assign[i] >= 0 && dcount[assign[i]] > 1) {
-            assign[i] = -1; /* the detection is claimed by another prediction too */
             amb++;
         } else if (assign[i] >= 0) {
             m++;

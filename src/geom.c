@@ -393,6 +393,7 @@ ccal_status ccal_rigid_invert(ccal_rigid *T_b_a, const ccal_rigid *T_a_b)
     /* x_b = R^T (x_a - t) */
     ccal_m3_transpose_(out.R, T_a_b->R);
     ccal_m3_apply_(out.t, out.R, T_a_b->t);
+    /* cppcheck-suppress uninitvar ; out.t was written by ccal_m3_apply_ just above */
     out.t[0] = -out.t[0];
     out.t[1] = -out.t[1];
     out.t[2] = -out.t[2];

@@ -109,7 +109,7 @@ ccal_status ccal_image_centre(ccal_real centre[2], ccal_real *rms_px, const ccal
         off = 0;
         for (k = 0; k < ntraj; k++) {
             ccal_real p[2], dir[2], e;
-            (void)ccal_line_fit(p, dir, NULL, uv + 2 * off, counts[k]);
+            CCAL_TRY_(ccal_line_fit(p, dir, NULL, uv + 2 * off, counts[k])); /* succeeded above */
             off += counts[k];
             e = -dir[1] * (c0 - p[0]) + dir[0] * (c1 - p[1]);
             ss += e * e;

@@ -220,6 +220,7 @@ static ccal_status build_(ccal_kaneko_ws *ws, ccal_real *cost, const ccal_kaneko
         const int unk = o->point >= pb->nknown, pi = o->point - pb->nknown;
         ccal_real uv[2], Jc[14], Jp[6], e[2];
         ccal_real *U = ws->U + NC_ * NC_ * o->cam, *g = ws->gc + NC_ * o->cam;
+        /* cppcheck-suppress legacyUninitvar ; Jp is an output, written when passed */
         CCAL_TRY_(ccal_kaneko_project(&pb->cams[o->cam], pb->board_centre,
                                       point_(pb, pb->Xu, o->point), uv, Jc, unk ? Jp : NULL));
         e[0] = uv[0] - o->uv[0];

@@ -239,6 +239,7 @@ ccal_status ccal_corner_reproject(ccal_real *calc4, ccal_real *diff4, ccal_real 
     CCAL_TRY_(ccal_fukada_rot(R43, s->phi, s->psi, CCAL_R(0)));
     for (k = 0; k < s->n; k++) {
         ccal_real c4[2], c3[2];
+        /* cppcheck-suppress legacyUninitvar ; c3 is an output of project_ */
         CCAL_TRY_(project_(c4, with3 ? c3 : NULL, s, p, R43, k));
         if (calc4 != NULL) {
             calc4[2 * k] = c4[0];

@@ -69,11 +69,10 @@ static int end_(ccal_wire_decoder *d)
     }
     if (d->overflow) {
         d->count.oversize++;
-    } else if (d->code_left != 0 || d->last_code == 0xFF) {
-        /* truncated COBS block, or a final full block (the encoder always
-         * closes with a shorter one: one encoding per frame) */
-        d->count.bad_frames++;
-    } else if (d->len < CCAL_WIRE_HEADER + 2) {
+        /* NOLINTNEXTLINE(bugprone-branch-clone): bad framing and a bad header both count as bad, the CRC test between them */
+    } else if (d->code_left != 0 || d->last_code == 0xFF || d->len < CCAL_WIRE_HEADER + 2) {
+        /* truncated COBS block, a final full block (the encoder always
+         * closes with a shorter one: one encoding per frame), or too short */
         d->count.bad_frames++;
     } else if (d->crc != 0) {
         /* the CRC over data and its own big-endian CRC is 0 */

@@ -19,7 +19,7 @@
 
 static void usage(FILE *f)
 {
-    fprintf(f,
+    (void)fprintf(f,
         "usage: ccal-capture [options] FRAME...\n"
         "       ccal-capture [options] --device /dev/videoN [--count N] [--size WxH] [--yuyv]\n"
         "\n"
@@ -59,24 +59,24 @@ static int read_frame(image *im, const char *path, int raw_w, int raw_h)
     FILE *f = fopen(path, "rb");
     int ok;
     if (f == NULL) {
-        fprintf(stderr, "ccal-capture: %s: %s\n", path, strerror(errno));
+        (void)fprintf(stderr, "ccal-capture: %s: %s\n", path, strerror(errno));
         return 0;
     }
     ok = pgm_read(im, f, path, raw_w, raw_h);
-    fclose(f);
+    (void)fclose(f); /* read only */
     return ok;
 }
 
-static void write_svg(const char *path, const image *im, const ccal_blob *b, int nb)
+static int write_svg(const char *path, const image *im, const ccal_blob *b, int nb)
 {
     FILE *f = fopen(path, "w");
     int k;
     if (f == NULL) {
-        fprintf(stderr, "ccal-capture: %s: %s\n", path, strerror(errno));
-        return;
+        (void)fprintf(stderr, "ccal-capture: %s: %s\n", path, strerror(errno));
+        return -1;
     }
     /* the frame as a grid of 4x4 block means (keeps the SVG small) */
-    fprintf(f, "<svg xmlns='http://www.w3.org/2000/svg' viewBox='0 0 %d %d' width='%d' height='%d'>\n",
+    (void)fprintf(f, "<svg xmlns='http://www.w3.org/2000/svg' viewBox='0 0 %d %d' width='%d' height='%d'>\n",
             im->w, im->h, im->w, im->h);
     {
         int x, y, dx, dy;
@@ -90,20 +90,20 @@ static void write_svg(const char *path, const image *im, const ccal_blob *b, int
                     }
                 }
                 s /= n;
-                fprintf(f, "<rect x='%d' y='%d' width='4' height='4' fill='rgb(%u,%u,%u)'/>\n", x, y, s, s, s);
+                (void)fprintf(f, "<rect x='%d' y='%d' width='4' height='4' fill='rgb(%u,%u,%u)'/>\n", x, y, s, s, s);
             }
         }
     }
     for (k = 0; k < nb; k++) {
-        fprintf(f,
+        (void)fprintf(f,
                 "<rect x='%d' y='%d' width='%d' height='%d' fill='none' stroke='#0a0' stroke-width='0.7'/>\n"
                 "<circle cx='%.3f' cy='%.3f' r='1.5' fill='#e00'/>\n"
                 "<text x='%d' y='%d' font-size='8' fill='#fd0'>%d</text>\n",
                 b[k].x0, b[k].y0, b[k].x1 - b[k].x0 + 1, b[k].y1 - b[k].y0 + 1, (double)b[k].cx,
                 (double)b[k].cy, b[k].x1 + 2, b[k].y0, k);
     }
-    fprintf(f, "</svg>\n");
-    fclose(f);
+    (void)fprintf(f, "</svg>\n");
+    return tool_close_written(f, "ccal-capture", path);
 }
 
 static int run(int argc, char **argv)
@@ -128,6 +128,9 @@ static int run(int argc, char **argv)
     cfg.reject_border = 1;
     for (i = 1; i < argc; i++) {
         const char *a = argv[i], *n = i + 1 < argc ? argv[i + 1] : NULL;
+        if (a == NULL) {
+            break; /* argv[argc] is NULL; never before it */
+        }
         if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
             usage(stdout);
             return 0;
@@ -137,12 +140,13 @@ static int run(int argc, char **argv)
             yuyv = 1;
         } else if (n != NULL && strcmp(a, "--device") == 0) {
             device = argv[++i];
+            /* NOLINTNEXTLINE(bugprone-branch-clone): one branch per option, each only consumes its value */
         } else if (n != NULL && strcmp(a, "--count") == 0 && tool_parse_long(n, 1, 1000000000, &count)) {
             i++;
         } else if (n != NULL && strcmp(a, "--size") == 0) {
             if (sscanf(n, "%dx%d", &cap_w, &cap_h) != 2 || cap_w < 1 || cap_h < 1 || cap_w > 16384 ||
                 cap_h > 16384) {
-                fprintf(stderr, "ccal-capture: --size wants WxH\n");
+                (void)fprintf(stderr, "ccal-capture: --size wants WxH\n");
                 return 2;
             }
             i++;
@@ -155,7 +159,7 @@ static int run(int argc, char **argv)
         } else if (n != NULL && strcmp(a, "--raw") == 0) {
             if (sscanf(n, "%dx%d", &raw_w, &raw_h) != 2 || raw_w < 1 || raw_h < 1 || raw_w > 65535 ||
                 raw_h > 65535) {
-                fprintf(stderr, "ccal-capture: --raw wants WxH\n");
+                (void)fprintf(stderr, "ccal-capture: --raw wants WxH\n");
                 return 2;
             }
             i++;
@@ -176,13 +180,13 @@ static int run(int argc, char **argv)
             char *e;
             double r = strtod(n, &e);
             if (e == n || *e != '\0' || !(r >= 0 && r <= 1)) {
-                fprintf(stderr, "ccal-capture: --min-roundness wants 0..1\n");
+                (void)fprintf(stderr, "ccal-capture: --min-roundness wants 0..1\n");
                 return 2;
             }
             cfg.min_roundness = (ccal_real)r;
             i++;
         } else if (a[0] == '-' && a[1] != '\0') {
-            fprintf(stderr, "ccal-capture: bad option or value: %s\n", a);
+            (void)fprintf(stderr, "ccal-capture: bad option or value: %s\n", a);
             usage(stderr);
             return 2;
         } else {
@@ -200,7 +204,7 @@ static int run(int argc, char **argv)
         ccal_status s = ccal_v4l2_open(&cam, NULL, device, (uint32_t)cap_w, (uint32_t)cap_h,
                                        yuyv ? V4L2_PIX_FMT_YUYV : V4L2_PIX_FMT_GREY, 4);
         if (s != CCAL_OK) {
-            fprintf(stderr, "ccal-capture: %s: %s: %s failed (%s)\n", device, ccal_status_str(s),
+            (void)fprintf(stderr, "ccal-capture: %s: %s: %s failed (%s)\n", device, ccal_status_str(s),
                     cam.failed != NULL ? cam.failed : "argument check", strerror(cam.err));
             return 2;
         }
@@ -212,7 +216,7 @@ static int run(int argc, char **argv)
             return 2;
         }
         nframes = (int)count;
-        fprintf(stderr, "ccal-capture: %s: %ux%u %s, %d buffers\n", device, (unsigned)cam.width,
+        (void)fprintf(stderr, "ccal-capture: %s: %ux%u %s, %d buffers\n", device, (unsigned)cam.width,
                 (unsigned)cam.height, yuyv ? "YUYV" : "GREY", cam.nbufs);
     }
     port.fd = -1;
@@ -221,17 +225,20 @@ static int run(int argc, char **argv)
     } else {
         struct stat sb;
         if (tool_check_dev_path("ccal-capture", out_path) != 0) {
-            return 2; /* e.g. /dev/ttyUSB0 not plugged in: never create a file there */
+            failed = 2;
+            goto done; /* e.g. /dev/ttyUSB0 not plugged in: never create a file there */
         }
         if (stat(out_path, &sb) == 0 && S_ISCHR(sb.st_mode)) { /* a device: raw mode if a tty */
             ccal_status s = ccal_serial_open(&port, out_path, baud);
             if (s != CCAL_OK) {
-                fprintf(stderr, "ccal-capture: %s: %s (%s)\n", out_path, ccal_status_str(s), strerror(port.err));
-                return 2;
+                (void)fprintf(stderr, "ccal-capture: %s: %s (%s)\n", out_path, ccal_status_str(s), strerror(port.err));
+                failed = 2;
+                goto done;
             }
         } else if ((out = fopen(out_path, "wb")) == NULL) {
-            fprintf(stderr, "ccal-capture: %s: %s\n", out_path, strerror(errno));
-            return 2;
+            (void)fprintf(stderr, "ccal-capture: %s: %s\n", out_path, strerror(errno));
+            failed = 2;
+            goto done;
         }
     }
     for (i = 0; i < nframes; i++) {
@@ -244,7 +251,7 @@ static int run(int argc, char **argv)
         if (device != NULL) {
             s = ccal_v4l2_grab(&cam, im.px, (size_t)im.w * (size_t)im.h, NULL, 2000);
             if (s != CCAL_OK) {
-                fprintf(stderr, "ccal-capture: %s: frame %d: %s (%s %s)\n", device, i, ccal_status_str(s),
+                (void)fprintf(stderr, "ccal-capture: %s: frame %d: %s (%s %s)\n", device, i, ccal_status_str(s),
                         cam.failed != NULL ? cam.failed : "", strerror(cam.err));
                 failed = 1;
                 break;
@@ -255,21 +262,21 @@ static int run(int argc, char **argv)
         }
         s = ccal_detect(blobs, CCAL_DETECT_MAX_BLOBS, &nb, &thr, &ws, im.px, im.w, im.h, (size_t)im.w, &cfg);
         if (s != CCAL_OK && s != CCAL_E_RANGE) {
-            fprintf(stderr, "ccal-capture: %s: detection: %s\n", name, ccal_status_str(s));
+            (void)fprintf(stderr, "ccal-capture: %s: detection: %s\n", name, ccal_status_str(s));
             failed = failed ? failed : 1;
             continue;
         }
         if (s == CCAL_E_RANGE && nb == 0) {
             /* more runs than CCAL_DETECT_MAX_RUNS: nothing was detected, so
              * no frame is sent (an empty one would say "no marks") */
-            fprintf(stderr, "ccal-capture: %s: frame too busy (more than %d runs beyond the threshold);"
+            (void)fprintf(stderr, "ccal-capture: %s: frame too busy (more than %d runs beyond the threshold);"
                             " no frame sent\n",
                     name, CCAL_DETECT_MAX_RUNS);
             failed = failed ? failed : 1;
             continue;
         }
         if (s == CCAL_E_RANGE || nb > CCAL_WIRE_MAX_OBS) {
-            fprintf(stderr, "ccal-capture: %s: warning: more marks than fit; sending the first %d\n", name,
+            (void)fprintf(stderr, "ccal-capture: %s: warning: more marks than fit; sending the first %d\n", name,
                     CCAL_WIRE_MAX_OBS);
         }
         memset(&fr, 0, sizeof fr);
@@ -291,23 +298,28 @@ static int run(int argc, char **argv)
         if (port.fd >= 0) {
             s = ccal_serial_write_all(&port, bytes, len, 2000);
             if (s != CCAL_OK) {
-                fprintf(stderr, "ccal-capture: %s: %s (%s)\n", out_path, ccal_status_str(s), strerror(port.err));
-                return 1;
+                (void)fprintf(stderr, "ccal-capture: %s: %s (%s)\n", out_path, ccal_status_str(s), strerror(port.err));
+                failed = 1;
+                goto done;
             }
-        } else if (fwrite(bytes, 1, len, out) != len || fflush(out) != 0) {
-            fprintf(stderr, "ccal-capture: write: %s\n", strerror(errno));
-            return 1;
+        } else if (out == NULL || fwrite(bytes, 1, len, out) != len || fflush(out) != 0) {
+            (void)fprintf(stderr, "ccal-capture: write: %s\n", strerror(errno));
+            failed = 1;
+            goto done;
         }
-        fprintf(stderr, "%s: seq %u, %d marks, threshold %d\n", name, (unsigned)fr.seq, fr.n, thr);
+        (void)fprintf(stderr, "%s: seq %u, %d marks, threshold %d\n", name, (unsigned)fr.seq, fr.n, thr);
         last_nb = nb < CCAL_DETECT_MAX_BLOBS ? nb : CCAL_DETECT_MAX_BLOBS;
     }
     if (svg != NULL && im.px != NULL) {
-        write_svg(svg, &im, blobs, last_nb);
+        if (write_svg(svg, &im, blobs, last_nb) != 0) {
+            failed = 2;
+        }
     }
+done:
     if (port.fd >= 0) {
         ccal_serial_close(&port);
-    } else if (out != NULL && out != stdout) {
-        fclose(out);
+    } else if (out != NULL && out != stdout && tool_close_written(out, "ccal-capture", out_path) != 0) {
+        failed = failed ? failed : 1;
     }
     ccal_v4l2_close(&cam);
     free(im.px);

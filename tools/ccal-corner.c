@@ -23,7 +23,7 @@
 
 static void usage(FILE *f)
 {
-    fprintf(f,
+    (void)fprintf(f,
         "usage: ccal-corner [--json] [--svg FILE] OBSERVATIONS\n"
         "\n"
         "Calibrates a camera from a room or building corner (Fukada 1991): the\n"
@@ -100,7 +100,7 @@ static int solve(run *r, const char *path)
     }
     s = ccal_corner_rotation(&r->rot, d);
     if (s != CCAL_OK) {
-        fprintf(stderr, "%s: rotation from the axis images: %s\n", path, status_name(s));
+        (void)fprintf(stderr, "%s: rotation from the axis images: %s\n", path, status_name(s));
         return 1;
     }
     {
@@ -111,7 +111,7 @@ static int solve(run *r, const char *path)
             s = ccal_fukada_angles(&r->a3[0], &r->a3[1], &r->a3[2], R3);
         }
         if (s != CCAL_OK) {
-            fprintf(stderr, "%s: frame-3 rotation: %s\n", path, status_name(s));
+            (void)fprintf(stderr, "%s: frame-3 rotation: %s\n", path, status_name(s));
             return 1;
         }
     }
@@ -143,7 +143,7 @@ static int solve(run *r, const char *path)
     }
     s = ccal_corner_screen(r->pairs, MAXPAIRS, &r->npairs, &r->best, &r->setup, cand, cf->ncand, &cfg);
     if (s != CCAL_OK && s != CCAL_E_NO_SOLUTION) {
-        fprintf(stderr, "%s: pair screening: %s\n", path, status_name(s));
+        (void)fprintf(stderr, "%s: pair screening: %s\n", path, status_name(s));
         return 1;
     }
     r->have_summary = ccal_corner_summarise(&r->summary, r->pairs, r->npairs) == CCAL_OK;
@@ -151,7 +151,7 @@ static int solve(run *r, const char *path)
         int i = corner_file_index(cf, cf->pair[0]), j = corner_file_index(cf, cf->pair[1]);
         s = ccal_corner_pair_solve(&r->chosen, &r->setup, i, j, &cfg);
         if (s != CCAL_OK) {
-            fprintf(stderr, "%s: the named pair (%d,%d): %s\n", path, cf->pair[0], cf->pair[1],
+            (void)fprintf(stderr, "%s: the named pair (%d,%d): %s\n", path, cf->pair[0], cf->pair[1],
                     status_name(s));
             return 1;
         }
@@ -165,7 +165,7 @@ static int solve(run *r, const char *path)
     s = ccal_corner_reproject(r->calc4, r->diff4, cf->has_image3 ? r->calc3 : NULL,
                               cf->has_image3 ? r->diff3 : NULL, &r->setup, &r->chosen);
     if (s != CCAL_OK) {
-        fprintf(stderr, "%s: reprojection of the reported pair: %s\n", path, status_name(s));
+        (void)fprintf(stderr, "%s: reprojection of the reported pair: %s\n", path, status_name(s));
         return 1;
     }
     /* consistency: the reported pair's mean |residual| against the mean
@@ -600,30 +600,30 @@ static void svg_panel(FILE *f, const run *r, int image3, double x0)
     const ccal_real *calc = image3 ? r->calc3 : r->calc4;
     const double w = 512, h = 480, cx = x0 + 20 + w / 2, cy = 40 + h / 2;
     int i;
-    fprintf(f, "<clipPath id='c%d'><rect x='%.0f' y='40' width='%.0f' height='%.0f'/></clipPath>\n",
+    (void)fprintf(f, "<clipPath id='c%d'><rect x='%.0f' y='40' width='%.0f' height='%.0f'/></clipPath>\n",
             image3, x0 + 20, w, h);
-    fprintf(f, "<rect x='%.0f' y='40' width='%.0f' height='%.0f' fill='#fafafa' stroke='#888'/>\n",
+    (void)fprintf(f, "<rect x='%.0f' y='40' width='%.0f' height='%.0f' fill='#fafafa' stroke='#888'/>\n",
             x0 + 20, w, h);
-    fprintf(f, "<line x1='%.1f' y1='%.1f' x2='%.1f' y2='%.1f' stroke='#ccc'/>\n", cx - w / 2, cy,
+    (void)fprintf(f, "<line x1='%.1f' y1='%.1f' x2='%.1f' y2='%.1f' stroke='#ccc'/>\n", cx - w / 2, cy,
             cx + w / 2, cy);
-    fprintf(f, "<line x1='%.1f' y1='%.1f' x2='%.1f' y2='%.1f' stroke='#ccc'/>\n", cx, cy - h / 2, cx,
+    (void)fprintf(f, "<line x1='%.1f' y1='%.1f' x2='%.1f' y2='%.1f' stroke='#ccc'/>\n", cx, cy - h / 2, cx,
             cy + h / 2);
-    fprintf(f, "<text x='%.0f' y='28' font-family='sans-serif' font-size='14'>image %d: measured (o), "
+    (void)fprintf(f, "<text x='%.0f' y='28' font-family='sans-serif' font-size='14'>image %d: measured (o), "
                "calculated (+), difference x10 (red)</text>\n",
             x0 + 20, image3 ? 3 : 4);
-    fprintf(f, "<g clip-path='url(#c%d)'>\n", image3);
+    (void)fprintf(f, "<g clip-path='url(#c%d)'>\n", image3);
     for (i = 0; i < cf->npts; i++) {
         double mu = cx + (double)meas[2 * i], mv = cy + (double)meas[2 * i + 1];
         double cu = cx + (double)calc[2 * i], cvv = cy + (double)calc[2 * i + 1];
-        fprintf(f, "<circle cx='%.2f' cy='%.2f' r='3' fill='none' stroke='#1f5fbf'/>\n", mu, mv);
-        fprintf(f, "<path d='M%.2f %.2fh8M%.2f %.2fv8' stroke='#000' transform='translate(-4 -4)'/>\n",
+        (void)fprintf(f, "<circle cx='%.2f' cy='%.2f' r='3' fill='none' stroke='#1f5fbf'/>\n", mu, mv);
+        (void)fprintf(f, "<path d='M%.2f %.2fh8M%.2f %.2fv8' stroke='#000' transform='translate(-4 -4)'/>\n",
                 cu, cvv + 4, cu + 4, cvv);
-        fprintf(f, "<line x1='%.2f' y1='%.2f' x2='%.2f' y2='%.2f' stroke='#d22' stroke-width='1.5'/>\n",
+        (void)fprintf(f, "<line x1='%.2f' y1='%.2f' x2='%.2f' y2='%.2f' stroke='#d22' stroke-width='1.5'/>\n",
                 mu, mv, mu + 10 * (cu - mu), mv + 10 * (cvv - mv));
-        fprintf(f, "<text x='%.1f' y='%.1f' font-family='sans-serif' font-size='9' fill='#555'>%d</text>\n",
+        (void)fprintf(f, "<text x='%.1f' y='%.1f' font-family='sans-serif' font-size='9' fill='#555'>%d</text>\n",
                 mu + 5, mv - 5, cf->id[i]);
     }
-    fprintf(f, "</g>\n");
+    (void)fprintf(f, "</g>\n");
 }
 
 static int write_svg(const run *r, const char *file)
@@ -634,20 +634,19 @@ static int write_svg(const run *r, const char *file)
         perror(file);
         return -1;
     }
-    fprintf(f, "<svg xmlns='http://www.w3.org/2000/svg' width='%d' height='560' viewBox='0 0 %d 560'>\n",
+    (void)fprintf(f, "<svg xmlns='http://www.w3.org/2000/svg' width='%d' height='560' viewBox='0 0 %d 560'>\n",
             40 + 532 * panels, 40 + 532 * panels);
-    fprintf(f, "<rect width='100%%' height='100%%' fill='white'/>\n");
+    (void)fprintf(f, "<rect width='100%%' height='100%%' fill='white'/>\n");
     svg_panel(f, r, 0, 0);
     if (panels == 2) {
         svg_panel(f, r, 1, 532);
     }
-    fprintf(f, "<text x='20' y='545' font-family='sans-serif' font-size='12'>pair (%d,%d): f4 %.3f px,"
+    (void)fprintf(f, "<text x='20' y='545' font-family='sans-serif' font-size='12'>pair (%d,%d): f4 %.3f px,"
                " T4 (%.1f, %.1f, %.1f) mm; u right, v down, origin at the image centre</text>\n",
             pid(r, r->chosen.i), pid(r, r->chosen.j), (double)r->chosen.f4.f,
             (double)r->chosen.f4.T[0], (double)r->chosen.f4.T[1], (double)r->chosen.f4.T[2]);
-    fprintf(f, "</svg>\n");
-    if (fclose(f) != 0) {
-        perror(file);
+    (void)fprintf(f, "</svg>\n");
+    if (tool_close_written(f, "ccal-corner", file) != 0) {
         return -1;
     }
     return 0;
@@ -666,7 +665,7 @@ int main(int argc, char **argv)
         } else if (strcmp(argv[i], "--svg") == 0 && i + 1 < argc) {
             svg = argv[++i];
         } else if (argv[i][0] == '-' || path != NULL) {
-            fprintf(stderr, "ccal-corner: unexpected argument '%s'\n\n", argv[i]);
+            (void)fprintf(stderr, "ccal-corner: unexpected argument '%s'\n\n", argv[i]);
             usage(stderr);
             return 2;
         } else {
@@ -682,7 +681,7 @@ int main(int argc, char **argv)
     }
     rc = solve(&R, path);
     if (rc == NO_PAIR) {
-        fprintf(stderr, "%s: no pair of candidate points passed the screening\n", path);
+        (void)fprintf(stderr, "%s: no pair of candidate points passed the screening\n", path);
         return 1;
     }
     if (rc != 0) {
@@ -700,7 +699,7 @@ int main(int argc, char **argv)
         return 2;
     }
     if (!R.consistent) {
-        fprintf(stderr,
+        (void)fprintf(stderr,
                 "%s: the residuals are %.1f times the noise expected from sigma_px %g: the data do not"
                 " fit the model (check the axes, the point ids and rat)\n",
                 path, R.consistency, R.cf.sigma_px);

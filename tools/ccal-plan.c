@@ -13,7 +13,7 @@
 
 static void usage(FILE *f)
 {
-    fprintf(f,
+    (void)fprintf(f,
         "usage: ccal-plan [--json] [--svg FILE] --focal-mm F --pixel-mm S --width-px N\n"
         "                 --grid I --depth-ratio M|optimal --sigma-px s [--res R]\n"
         "\n"
@@ -55,7 +55,7 @@ static int num(const char *opt, const char *s, double *out)
     errno = 0;
     *out = strtod(s, &end);
     if (*s == '\0' || *end != '\0' || errno != 0 || !isfinite(*out)) {
-        fprintf(stderr, "ccal-plan: %s: '%s' is not a number\n", opt, s);
+        (void)fprintf(stderr, "ccal-plan: %s: '%s' is not a number\n", opt, s);
         return -1;
     }
     return 0;
@@ -115,32 +115,32 @@ static void svg_plot(FILE *f, double x0, const char *title, const double *M, con
         }
     }
     ymax *= 1.05;
-    fprintf(f, "<rect x='%.0f' y='%.0f' width='%.0f' height='%.0f' fill='#fafafa' stroke='#888'/>\n",
+    (void)fprintf(f, "<rect x='%.0f' y='%.0f' width='%.0f' height='%.0f' fill='#fafafa' stroke='#888'/>\n",
             left, top, w, h);
-    fprintf(f, "<text x='%.0f' y='28' font-family='sans-serif' font-size='14'>%s</text>\n", left, title);
+    (void)fprintf(f, "<text x='%.0f' y='28' font-family='sans-serif' font-size='14'>%s</text>\n", left, title);
     for (k = 0; k <= 4; k++) {
         double y = top + h - h * k / 4.0;
-        fprintf(f, "<text x='%.0f' y='%.1f' font-family='sans-serif' font-size='10' text-anchor='end'>%.2e</text>\n",
+        (void)fprintf(f, "<text x='%.0f' y='%.1f' font-family='sans-serif' font-size='10' text-anchor='end'>%.2e</text>\n",
                 left - 4, y + 3, ymax * k / 4.0);
     }
     for (k = 0; k <= 4; k++) {
         double m = M[0] + (M[n - 1] - M[0]) * k / 4.0, x = left + w * k / 4.0;
-        fprintf(f, "<text x='%.1f' y='%.0f' font-family='sans-serif' font-size='10' text-anchor='middle'>%.2f</text>\n",
+        (void)fprintf(f, "<text x='%.1f' y='%.0f' font-family='sans-serif' font-size='10' text-anchor='middle'>%.2f</text>\n",
                 x, top + h + 14, m);
     }
-    fprintf(f, "<text x='%.0f' y='%.0f' font-family='sans-serif' font-size='11'>depth ratio M</text>\n",
+    (void)fprintf(f, "<text x='%.0f' y='%.0f' font-family='sans-serif' font-size='11'>depth ratio M</text>\n",
             left + w / 2 - 30, top + h + 30);
     for (int c = 0; c < (b ? 2 : 1); c++) {
         const double *v = c ? b : a;
-        fprintf(f, "<polyline fill='none' stroke='%s' stroke-width='1.5' points='", c ? "#d22" : "#1f5fbf");
+        (void)fprintf(f, "<polyline fill='none' stroke='%s' stroke-width='1.5' points='", c ? "#d22" : "#1f5fbf");
         for (k = 0; k < n; k++) {
             if (isfinite(v[k])) {
-                fprintf(f, "%.1f,%.1f ", left + w * (M[k] - M[0]) / (M[n - 1] - M[0]),
+                (void)fprintf(f, "%.1f,%.1f ", left + w * (M[k] - M[0]) / (M[n - 1] - M[0]),
                         top + h - h * v[k] / ymax);
             }
         }
-        fprintf(f, "'/>\n");
-        fprintf(f, "<text x='%.0f' y='%.0f' font-family='sans-serif' font-size='11' fill='%s'>%s</text>\n",
+        (void)fprintf(f, "'/>\n");
+        (void)fprintf(f, "<text x='%.0f' y='%.0f' font-family='sans-serif' font-size='11' fill='%s'>%s</text>\n",
                 left + w - 150, top + 16 + 14 * c, c ? "#d22" : "#1f5fbf", c ? lb : la);
     }
 }
@@ -185,7 +185,7 @@ static int run(int argc, char **argv)
             dst = &Res;
         }
         if (dst == NULL || i + 1 >= argc) {
-            fprintf(stderr, "ccal-plan: unexpected argument '%s'\n\n", a);
+            (void)fprintf(stderr, "ccal-plan: unexpected argument '%s'\n\n", a);
             usage(stderr);
             return 2;
         }
@@ -195,20 +195,20 @@ static int run(int argc, char **argv)
     }
     if (isnan(fmm) || isnan(pix) || isnan(width) || (isnan(grid) && isnan(Res)) || (isnan(M) && !optimal) ||
         isnan(sig)) {
-        fprintf(stderr, "ccal-plan: --focal-mm, --pixel-mm, --width-px, --grid or --res, --depth-ratio and"
+        (void)fprintf(stderr, "ccal-plan: --focal-mm, --pixel-mm, --width-px, --grid or --res, --depth-ratio and"
                         " --sigma-px are required\n\n");
         usage(stderr);
         return 2;
     }
     if (!isnan(grid) && !isnan(Res)) {
-        fprintf(stderr, "ccal-plan: give --grid (your target: its size is fixed and it fills the near image)"
+        (void)fprintf(stderr, "ccal-plan: give --grid (your target: its size is fixed and it fills the near image)"
                         " or --res (the paper's fixed far-plane spacing: the grid size follows eq 19), not"
                         " both\n");
         return 2;
     }
     if (!(fmm > 0) || !(pix > 0) || !(width >= 2) || (!isnan(grid) && (!(grid >= 2) || grid != floor(grid) ||
         grid > 4096)) || (!optimal && !(M > 1)) || !(sig > 0) || (!isnan(Res) && !(Res > 0))) {
-        fprintf(stderr, "ccal-plan: need focal, pixel, sigma > 0, width >= 2, an integer grid in 2..4096, "
+        (void)fprintf(stderr, "ccal-plan: need focal, pixel, sigma > 0, width >= 2, an integer grid in 2..4096, "
                         "depth ratio > 1, res > 0\n");
         return 2;
     }
@@ -228,13 +228,13 @@ static int run(int argc, char **argv)
     }
     if (optimal) {
         if (!isfinite(Mcov)) {
-            fprintf(stderr, "ccal-plan: no optimal depth ratio could be evaluated\n");
+            (void)fprintf(stderr, "ccal-plan: no optimal depth ratio could be evaluated\n");
             return 1;
         }
         M = Mcov;
     }
     if (evaluate(&e, F, M, Res, I, s2u) != 0) {
-        fprintf(stderr, "ccal-plan: the set-up (F %g, M %g) cannot be evaluated "
+        (void)fprintf(stderr, "ccal-plan: the set-up (F %g, M %g) cannot be evaluated "
                         "(too many points, or a singular normal matrix)\n", F, M);
         return 1;
     }
@@ -243,14 +243,14 @@ static int run(int argc, char **argv)
         ccal_real m27;
         /* the paper's closed-form optimum, at this set-up's Res */
         if (ccal_optimal_depth_ratio_eq27(&m27, NULL, (ccal_real)Res) != CCAL_OK) {
-            fprintf(stderr, "ccal-plan: eq (27) cannot be minimised for Res %g\n", Res);
+            (void)fprintf(stderr, "ccal-plan: eq (27) cannot be minimised for Res %g\n", Res);
             return 1;
         }
         Mopt27 = (double)m27;
     }
     inside = e.extent <= 1.0 + 1e-6; /* rounding of the float build */
     if (!inside) {
-        fprintf(stderr, "ccal-plan: warning: the near grid's image reaches %.3f of the half-width: its outer"
+        (void)fprintf(stderr, "ccal-plan: warning: the near grid's image reaches %.3f of the half-width: its outer"
                         " marks fall outside the image (eq 19 rounds the grid up)\n",
                 e.extent);
     }
@@ -265,7 +265,7 @@ static int run(int argc, char **argv)
         static const char *k1[] = {"{\"F\": ", ", \"Res\": ", ", \"depth_ratio\": "};
         const double v1[] = {F, Res, M};
         for (i = 0; i < 3; i++) {
-            fputs(k1[i], stdout);
+            (void)fputs(k1[i], stdout);
             tool_jnum(stdout, v1[i]);
         }
         printf(", \"mode\": \"%s\", \"grid_used\": %d, \"points\": %d, \"near_extent\": ",
@@ -342,15 +342,14 @@ static int run(int argc, char **argv)
                 c[k] = NAN;
             }
         }
-        fprintf(f, "<svg xmlns='http://www.w3.org/2000/svg' width='1040' height='400' viewBox='0 0 1040 400'>\n");
-        fprintf(f, "<rect width='100%%' height='100%%' fill='white'/>\n");
+        (void)fprintf(f, "<svg xmlns='http://www.w3.org/2000/svg' width='1040' height='400' viewBox='0 0 1040 400'>\n");
+        (void)fprintf(f, "<rect width='100%%' height='100%%' fill='white'/>\n");
         svg_plot(f, 0, "sigma_F against depth ratio (Fig. 6)", Ms, a, b, NM, "eq (27)", "eq (8), covariance");
         svg_plot(f, 520, "sigma_RZ (CPP) against depth ratio (Fig. 7)", Ms, d, c, NM, "eq (31)", "eq (8), covariance");
-        fprintf(f, "<text x='60' y='390' font-family='sans-serif' font-size='12'>F = %.3f, Res = %.4f, sigma_U = %.3e "
+        (void)fprintf(f, "<text x='60' y='390' font-family='sans-serif' font-size='12'>F = %.3f, Res = %.4f, sigma_U = %.3e "
                    "(normalised); the grid size follows eq (19) for each M (the steps: whole marks)</text>\n", F, Res, sqrt(s2u));
-        fprintf(f, "</svg>\n");
-        if (fclose(f) != 0) {
-            perror(svg);
+        (void)fprintf(f, "</svg>\n");
+        if (tool_close_written(f, "ccal-plan", svg) != 0) {
             return 2;
         }
     }

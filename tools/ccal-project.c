@@ -16,7 +16,7 @@
 
 static void usage(FILE *f)
 {
-    fprintf(f,
+    (void)fprintf(f,
         "usage: ccal-project [--json] [--compare OBS.csv] --kaneko CAMERAS.csv POINTS.csv\n"
         "\n"
         "Projects every point of POINTS.csv through every camera of CAMERAS.csv with\n"
@@ -40,11 +40,11 @@ static void usage(FILE *f)
 }
 
 typedef struct proj {
+    double u, v;
+    double u_ref, v_ref, u_px, v_px;
     int point_id;
     int cam;
-    double u, v;
     int has_ref;
-    double u_ref, v_ref, u_px, v_px;
     int has_px;
 } proj;
 
@@ -74,13 +74,13 @@ int main(int argc, char **argv)
             cam_path = argv[++i];
             pt_path = argv[++i];
         } else {
-            fprintf(stderr, "ccal-project: unexpected argument '%s'\n\n", argv[i]);
+            (void)fprintf(stderr, "ccal-project: unexpected argument '%s'\n\n", argv[i]);
             usage(stderr);
             return 2;
         }
     }
     if (cam_path == NULL) {
-        fprintf(stderr, "ccal-project: --kaneko CAMERAS.csv POINTS.csv is required\n\n");
+        (void)fprintf(stderr, "ccal-project: --kaneko CAMERAS.csv POINTS.csv is required\n\n");
         usage(stderr);
         return 2;
     }
@@ -106,7 +106,7 @@ int main(int argc, char **argv)
             rc = 2;
         }
         if (ct.nrows == 0 || ct.nrows > MAXCAM || pt.nrows == 0 || pt.nrows > MAXPT) {
-            fprintf(stderr, "ccal-project: need 1..%d cameras and 1..%d points\n", MAXCAM, MAXPT);
+            (void)fprintf(stderr, "ccal-project: need 1..%d cameras and 1..%d points\n", MAXCAM, MAXPT);
             rc = 2;
         }
         for (r = 0; rc == 0 && r < ct.nrows; r++) {
@@ -123,7 +123,7 @@ int main(int argc, char **argv)
             cam_names[r] = csv_cell(&ct, r, cn);
             for (c = 0; c < r; c++) {
                 if (strcmp(cam_names[c], cam_names[r]) == 0) {
-                    fprintf(stderr, "%s:%d: camera '%s' is listed twice\n", cam_path, ct.lineno[r],
+                    (void)fprintf(stderr, "%s:%d: camera '%s' is listed twice\n", cam_path, ct.lineno[r],
                             cam_names[r]);
                     rc = 2;
                 }
@@ -137,7 +137,7 @@ int main(int argc, char **argv)
             kcs[r].B = (ccal_real)v[6];
             s = ccal_camera_from_kaneko(&cams[r], &kcs[r], (ccal_real)CCAL_KANEKO_BOARD_CENTRE);
             if (s != CCAL_OK) {
-                fprintf(stderr, "%s:%d: camera '%s': %s\n", cam_path, ct.lineno[r],
+                (void)fprintf(stderr, "%s:%d: camera '%s': %s\n", cam_path, ct.lineno[r],
                         cam_names[r], ccal_status_str(s));
                 rc = 2;
             }
@@ -152,7 +152,7 @@ int main(int argc, char **argv)
             }
             for (q = 0; q < r; q++) {
                 if (pt_ids[q] == pt_ids[r]) {
-                    fprintf(stderr, "%s:%d: point id %d is listed twice\n", pt_path, pt.lineno[r],
+                    (void)fprintf(stderr, "%s:%d: point id %d is listed twice\n", pt_path, pt.lineno[r],
                             pt_ids[r]);
                     rc = 2;
                 }
@@ -170,7 +170,7 @@ int main(int argc, char **argv)
             X[2] = (ccal_real)pts[r][2];
             s = ccal_camera_project(&cams[c], X, uv, NULL, NULL, NULL);
             if (s != CCAL_OK) {
-                fprintf(stderr, "ccal-project: point %d in camera %s: %s\n", pt_ids[r],
+                (void)fprintf(stderr, "ccal-project: point %d in camera %s: %s\n", pt_ids[r],
                         cam_names[c], ccal_status_str(s));
                 rc = 1;
                 break;
@@ -232,7 +232,7 @@ int main(int argc, char **argv)
                     }
                 }
                 if (!found) {
-                    fprintf(stderr, "%s:%d: point %d / camera '%s' is not among the projections\n",
+                    (void)fprintf(stderr, "%s:%d: point %d / camera '%s' is not among the projections\n",
                             obs_path, ot.lineno[r], idv, csv_cell(&ot, r, oc));
                     rc = 2;
                 }
@@ -253,7 +253,7 @@ int main(int argc, char **argv)
             tool_jstr(stdout, cam_names[c]);
             printf(", \"O\": [");
             for (i = 0; i < 7; i++) {
-                fputs(key[i], stdout);
+                (void)fputs(key[i], stdout);
                 tool_jnum(stdout, v[i]);
             }
             printf("}");

@@ -18,7 +18,7 @@
 
 static void usage(FILE *f)
 {
-    fprintf(f,
+    (void)fprintf(f,
         "usage: ccal-serial --scene FILE [options] INPUT\n"
         "\n"
         "Reads wire frames (docs/wire.md) from INPUT, a serial device (set to raw\n"
@@ -55,11 +55,11 @@ static int read_scene(scene *sc, const char *path)
     FILE *f = fopen(path, "r");
     int ok;
     if (f == NULL) {
-        fprintf(stderr, "ccal-serial: %s: %s\n", path, strerror(errno));
+        (void)fprintf(stderr, "ccal-serial: %s: %s\n", path, strerror(errno));
         return 0;
     }
     ok = scene_file_read(sc, f, path);
-    fclose(f);
+    (void)fclose(f); /* read only */
     return ok;
 }
 
@@ -147,6 +147,9 @@ static int run(int argc, char **argv)
     ccal_status s;
     for (i = 1; i < argc; i++) {
         const char *a = argv[i], *n = i + 1 < argc ? argv[i + 1] : NULL;
+        if (a == NULL) {
+            break; /* argv[argc] is NULL; never before it */
+        }
         if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
             usage(stdout);
             return 0;
@@ -154,6 +157,7 @@ static int run(int argc, char **argv)
             json = 1;
         } else if (n != NULL && strcmp(a, "--scene") == 0) {
             scene_path = argv[++i];
+            /* NOLINTNEXTLINE(bugprone-branch-clone): one branch per option, each only consumes its value */
         } else if (n != NULL && strcmp(a, "--baud") == 0 && tool_parse_long(n, 1, 4000000, &baud)) {
             i++;
         } else if (n != NULL && strcmp(a, "--gate") == 0 && tool_parse_long(n, 1, 10000, &gate)) {
@@ -167,13 +171,13 @@ static int run(int argc, char **argv)
         } else if (n != NULL && strcmp(a, "--frames") == 0 && tool_parse_long(n, 1, 1000000000, &max_frames)) {
             i++;
         } else if (a[0] == '-' && a[1] != '\0') {
-            fprintf(stderr, "ccal-serial: bad option or value: %s\n", a);
+            (void)fprintf(stderr, "ccal-serial: bad option or value: %s\n", a);
             usage(stderr);
             return 2;
         } else if (input == NULL) {
             input = a;
         } else {
-            fprintf(stderr, "ccal-serial: one INPUT only\n");
+            (void)fprintf(stderr, "ccal-serial: one INPUT only\n");
             return 2;
         }
     }
@@ -186,7 +190,7 @@ static int run(int argc, char **argv)
     }
     s = ccal_serial_open(&port, input, baud);
     if (s != CCAL_OK) {
-        fprintf(stderr, "ccal-serial: %s: %s (%s)\n", input, ccal_status_str(s), strerror(port.err));
+        (void)fprintf(stderr, "ccal-serial: %s: %s (%s)\n", input, ccal_status_str(s), strerror(port.err));
         return 2;
     }
     ccal_wire_decoder_init(&dec);
@@ -202,7 +206,7 @@ static int run(int argc, char **argv)
             break;
         }
         if (s != CCAL_OK) {
-            fprintf(stderr, "ccal-serial: %s: %s (%s)\n", input, ccal_status_str(s), strerror(port.err));
+            (void)fprintf(stderr, "ccal-serial: %s: %s (%s)\n", input, ccal_status_str(s), strerror(port.err));
             rc = 1;
             break;
         }
@@ -219,7 +223,7 @@ static int run(int argc, char **argv)
                    (unsigned)fr.seq, (unsigned long)fr.time_us, ccal_status_str(o.status), fr.n, o.matched,
                    o.ambiguous, o.iterations);
             for (q = 0; q < 7; q++) {
-                fputs(key[q], stdout);
+                (void)fputs(key[q], stdout);
                 tool_jnum(stdout, v[q]);
             }
             printf("]}\n");
@@ -230,9 +234,12 @@ static int run(int argc, char **argv)
                    o.ambiguous, o.iterations, (double)o.rms, (double)sc.cam.r[0], (double)sc.cam.r[1],
                    (double)sc.cam.r[2], (double)sc.cam.t[0], (double)sc.cam.t[1], (double)sc.cam.t[2]);
         }
-        fflush(stdout);
+        if (fflush(stdout) != 0) {
+            rc = 2; /* stdout is gone: stop (reported at the close) */
+            break;
+        }
     }
-    fprintf(stderr, "ccal-serial: %d frames, %d poses; decoder: %lu bytes, %lu good, %lu CRC errors, %lu bad, "
+    (void)fprintf(stderr, "ccal-serial: %d frames, %d poses; decoder: %lu bytes, %lu good, %lu CRC errors, %lu bad, "
                     "%lu oversize, %lu lost\n",
             frames, poses, (unsigned long)dec.count.bytes, (unsigned long)dec.count.frames,
             (unsigned long)dec.count.crc_errors, (unsigned long)dec.count.bad_frames,

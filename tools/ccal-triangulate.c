@@ -27,7 +27,7 @@ static int NREC;
 
 static void usage(FILE *f)
 {
-    fprintf(f,
+    (void)fprintf(f,
         "usage: ccal-triangulate [--json] [--csv FILE] [--svg FILE] INPUT\n"
         "\n"
         "Estimates several 7-parameter cameras (lens centre, three angles, magnification B;\n"
@@ -56,11 +56,11 @@ static int read_input(input *in, const char *path)
     FILE *f = fopen(path, "r");
     int rc;
     if (f == NULL) {
-        fprintf(stderr, "%s: cannot open: %s\n", path, strerror(errno));
+        (void)fprintf(stderr, "%s: cannot open: %s\n", path, strerror(errno));
         return -1;
     }
     rc = tri_file_read(in, f, path);
-    fclose(f);
+    (void)fclose(f); /* read only */
     return rc;
 }
 
@@ -80,7 +80,7 @@ static int dlt_starts(input *in, const char *path)
         for (k = 0; k < in->nobs; k++) {
             if (in->obs[k].cam == j && in->obs[k].point < in->nknown) {
                 if (n == MAXKNOWN) { /* cannot happen without duplicates (rejected) */
-                    fprintf(stderr, "%s: camera %s: more than %d known-point observations\n", path,
+                    (void)fprintf(stderr, "%s: camera %s: more than %d known-point observations\n", path,
                             in->cam_name[j], MAXKNOWN);
                     return -1;
                 }
@@ -95,7 +95,7 @@ static int dlt_starts(input *in, const char *path)
             s = ccal_dlt_kaneko(&in->cam[j], L);
         }
         if (s != CCAL_OK) {
-            fprintf(stderr, "%s: camera %s: DLT start from %d known points: %s\n", path, in->cam_name[j], n,
+            (void)fprintf(stderr, "%s: camera %s: DLT start from %d known points: %s\n", path, in->cam_name[j], n,
                     n < 6 ? "needs at least 6" : ccal_status_str(s));
             return -1;
         }
@@ -177,7 +177,8 @@ static int run(int argc, char **argv)
         ccal_status status;
         int n;
     } lines[MAXTRK];
-
+    memset(lines, 0, sizeof lines); /* every entry is set below; zeroed for the analysers */
+    memset(cams, 0, sizeof cams);
     for (i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
             usage(stdout);
@@ -189,7 +190,7 @@ static int run(int argc, char **argv)
         } else if (strcmp(argv[i], "--svg") == 0 && i + 1 < argc) {
             svg = argv[++i];
         } else if (argv[i][0] == '-' || path != NULL) {
-            fprintf(stderr, "ccal-triangulate: unexpected argument '%s'\n\n", argv[i]);
+            (void)fprintf(stderr, "ccal-triangulate: unexpected argument '%s'\n\n", argv[i]);
             usage(stderr);
             return 2;
         } else {
@@ -220,21 +221,21 @@ static int run(int argc, char **argv)
         cfg.max_iter = 2000;
         ccal_kaneko_feasible(&cnt, in->nknown, in->nunk, in->ncam);
         if (!cnt.feasible) {
-            fprintf(stderr, "%s: %d equations for %d unknowns: add %d known points, or %d cameras, or %d "
+            (void)fprintf(stderr, "%s: %d equations for %d unknowns: add %d known points, or %d cameras, or %d "
                             "unknown points (-1: that alone never suffices)\n",
                     path, cnt.equations, cnt.unknowns, cnt.more_known, cnt.more_cameras, cnt.more_unknown);
             return 1;
         }
         st = ccal_kaneko_estimate(&pb, &kr, &KWS, &cfg);
         if (st != CCAL_OK && st != CCAL_E_NOT_CONVERGED) {
-            fprintf(stderr, "%s: joint estimation: %s\n", path, ccal_status_str(st));
+            (void)fprintf(stderr, "%s: joint estimation: %s\n", path, ccal_status_str(st));
             return 1;
         }
         have_cov = ccal_kaneko_covariance(covc, covp, &s2, &pb, &KWS, (ccal_real)in->sigma_px) == CCAL_OK;
     }
     for (j = 0; j < in->ncam; j++) {
         if (ccal_camera_from_kaneko(&cams[j], &in->cam[j], (ccal_real)in->board_centre) != CCAL_OK) {
-            fprintf(stderr, "%s: camera %s is not valid\n", path, in->cam_name[j]);
+            (void)fprintf(stderr, "%s: camera %s is not valid\n", path, in->cam_name[j]);
             return 1;
         }
         if (have_cov) {
@@ -275,7 +276,7 @@ static int run(int argc, char **argv)
         } else {
             /* the joint covariance of the viewing cameras, in view order */
             static ccal_real vcov[MAXCAM * MAXCAM * 100];
-            int vcam[MAXCAM], q = 0, a, b, e;
+            int vcam[MAXCAM] = {0}, q = 0, a, b, e;
             for (m = k; m < in->ntobs && q < nv; m++) {
                 if (in->to[m].track == in->to[k].track && in->to[m].frame == in->to[k].frame) {
                     vcam[q++] = in->to[m].cam;
@@ -491,22 +492,21 @@ static int run(int argc, char **argv)
             perror(csv);
             return 2;
         }
-        fprintf(f, "kind,name,id,x,y,z,sx,sy,sz\n");
+        (void)fprintf(f, "kind,name,id,x,y,z,sx,sy,sz\n");
         for (i = 0; i < in->nunk; i++) {
-            fprintf(f, "unknown,,%d,%.9g,%.9g,%.9g,%.6g,%.6g,%.6g\n", in->unk_id[i], (double)in->Xu[3 * i],
+            (void)fprintf(f, "unknown,,%d,%.9g,%.9g,%.9g,%.6g,%.6g,%.6g\n", in->unk_id[i], (double)in->Xu[3 * i],
                     (double)in->Xu[3 * i + 1], (double)in->Xu[3 * i + 2],
                     have_cov ? sqrt((double)covp[9 * i]) : (double)NAN, have_cov ? sqrt((double)covp[9 * i + 4]) : (double)NAN,
                     have_cov ? sqrt((double)covp[9 * i + 8]) : (double)NAN);
         }
         for (k = 0; k < NREC; k++) {
             if (REC[k].status == CCAL_OK) {
-                fprintf(f, "track,%s,%d,%.9g,%.9g,%.9g,%.6g,%.6g,%.6g\n", in->trk_name[REC[k].track], REC[k].frame,
+                (void)fprintf(f, "track,%s,%d,%.9g,%.9g,%.9g,%.6g,%.6g,%.6g\n", in->trk_name[REC[k].track], REC[k].frame,
                         (double)REC[k].X[0], (double)REC[k].X[1], (double)REC[k].X[2], sqrt((double)REC[k].cov[0]),
                         sqrt((double)REC[k].cov[4]), sqrt((double)REC[k].cov[8]));
             }
         }
-        if (fclose(f) != 0) {
-            perror(csv);
+        if (tool_close_written(f, "ccal-triangulate", csv) != 0) {
             return 2;
         }
     }
@@ -532,7 +532,7 @@ static int run(int argc, char **argv)
             span = hi[k] - lo[k] > span ? hi[k] - lo[k] : span;
         }
         span = span > 0 ? span * 1.1 : 1;
-        fprintf(f, "<svg xmlns='http://www.w3.org/2000/svg' width='1020' height='380' viewBox='0 0 1020 380'>\n"
+        (void)fprintf(f, "<svg xmlns='http://www.w3.org/2000/svg' width='1020' height='380' viewBox='0 0 1020 380'>\n"
                    "<rect width='100%%' height='100%%' fill='white'/>\n");
         for (pnl = 0; pnl < 3; pnl++) {
             const double x0 = 20 + 335 * pnl, y0 = 40, w = 315;
@@ -540,40 +540,39 @@ static int run(int argc, char **argv)
             double ca = 0.5 * (lo[a] + hi[a]), cb = 0.5 * (lo[b] + hi[b]);
 #define PX(v) (x0 + w / 2 + ((v) - ca) / span * w)
 #define PY(v) (y0 + w / 2 - ((v) - cb) / span * w)
-            fprintf(f, "<rect x='%.0f' y='%.0f' width='%.0f' height='%.0f' fill='#fafafa' stroke='#888'/>\n", x0, y0, w, w);
-            fprintf(f, "<text x='%.0f' y='28' font-family='sans-serif' font-size='13'>%s (scale: %.3g per panel)</text>\n",
+            (void)fprintf(f, "<rect x='%.0f' y='%.0f' width='%.0f' height='%.0f' fill='#fafafa' stroke='#888'/>\n", x0, y0, w, w);
+            (void)fprintf(f, "<text x='%.0f' y='28' font-family='sans-serif' font-size='13'>%s (scale: %.3g per panel)</text>\n",
                     x0, names[pnl], span);
             for (j = 0; j < in->ncam; j++) {
-                fprintf(f, "<rect x='%.1f' y='%.1f' width='8' height='8' fill='#333'/><text x='%.1f' y='%.1f' "
+                (void)fprintf(f, "<rect x='%.1f' y='%.1f' width='8' height='8' fill='#333'/><text x='%.1f' y='%.1f' "
                            "font-family='sans-serif' font-size='10'>%s</text>\n",
                         PX((double)in->cam[j].O[a]) - 4, PY((double)in->cam[j].O[b]) - 4, PX((double)in->cam[j].O[a]) + 6,
                         PY((double)in->cam[j].O[b]) - 6, in->cam_name[j]);
             }
             for (i = 0; i < in->nknown; i++) {
-                fprintf(f, "<circle cx='%.1f' cy='%.1f' r='3' fill='#1f5fbf'/>\n", PX((double)in->Xk[3 * i + a]),
+                (void)fprintf(f, "<circle cx='%.1f' cy='%.1f' r='3' fill='#1f5fbf'/>\n", PX((double)in->Xk[3 * i + a]),
                         PY((double)in->Xk[3 * i + b]));
             }
             for (i = 0; i < in->nunk; i++) {
                 double sa = have_cov ? 3 * sqrt((double)covp[9 * i + 4 * a]) / span * w : 0;
                 double sb = have_cov ? 3 * sqrt((double)covp[9 * i + 4 * b]) / span * w : 0;
-                fprintf(f, "<ellipse cx='%.1f' cy='%.1f' rx='%.2f' ry='%.2f' fill='none' stroke='#d22'/>"
+                (void)fprintf(f, "<ellipse cx='%.1f' cy='%.1f' rx='%.2f' ry='%.2f' fill='none' stroke='#d22'/>"
                            "<circle cx='%.1f' cy='%.1f' r='2.5' fill='#d22'/>\n",
                         PX((double)in->Xu[3 * i + a]), PY((double)in->Xu[3 * i + b]), sa, sb, PX((double)in->Xu[3 * i + a]),
                         PY((double)in->Xu[3 * i + b]));
             }
             for (i = 0; i < NREC; i++) {
                 if (REC[i].status == CCAL_OK) {
-                    fprintf(f, "<circle cx='%.1f' cy='%.1f' r='1.5' fill='#2a2'/>\n", PX((double)REC[i].X[a]),
+                    (void)fprintf(f, "<circle cx='%.1f' cy='%.1f' r='1.5' fill='#2a2'/>\n", PX((double)REC[i].X[a]),
                             PY((double)REC[i].X[b]));
                 }
             }
 #undef PX
 #undef PY
         }
-        fprintf(f, "<text x='20' y='372' font-family='sans-serif' font-size='12'>cameras (squares), known points "
+        (void)fprintf(f, "<text x='20' y='372' font-family='sans-serif' font-size='12'>cameras (squares), known points "
                    "(blue), unknown points with 3-sigma ellipses (red), track points (green)</text>\n</svg>\n");
-        if (fclose(f) != 0) {
-            perror(svg);
+        if (tool_close_written(f, "ccal-triangulate", svg) != 0) {
             return 2;
         }
 #undef GROW

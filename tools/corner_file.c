@@ -17,7 +17,7 @@ typedef struct reader {
 
 static int fail(const reader *r, const char *what, const char *arg)
 {
-    fprintf(stderr, "%s:%d: %s%s%s\n", r->path, r->line, what, arg ? ": " : "", arg ? arg : "");
+    (void)fprintf(stderr, "%s:%d: %s%s%s\n", r->path, r->line, what, arg ? ": " : "", arg ? arg : "");
     return -1;
 }
 
@@ -65,7 +65,7 @@ static int want(const reader *r, int n, int expected, const char *key)
 {
     if (n != expected) {
         char msg[96];
-        snprintf(msg, sizeof msg, "'%s' takes %d value%s", key, expected - 1,
+        (void)snprintf(msg, sizeof msg, "'%s' takes %d value%s", key, expected - 1,
                  expected == 2 ? "" : "s");
         return fail(r, msg, NULL);
     }
@@ -89,11 +89,11 @@ int corner_file_read(corner_file *cf, const char *path)
     int rc;
     if (f == NULL) {
         memset(cf, 0, sizeof *cf);
-        fprintf(stderr, "%s: cannot open: %s\n", path, strerror(errno));
+        (void)fprintf(stderr, "%s: cannot open: %s\n", path, strerror(errno));
         return -1;
     }
     rc = corner_file_read_stream(cf, f, path);
-    fclose(f);
+    (void)fclose(f); /* read only */
     return rc;
 }
 
@@ -334,7 +334,7 @@ int corner_file_read_stream(corner_file *cf, FILE *f, const char *path)
         }
     }
     if (ferror(f)) {
-        fprintf(stderr, "%s: read error\n", path);
+        (void)fprintf(stderr, "%s: read error\n", path);
         return -1;
     }
     r.line++;
@@ -358,7 +358,7 @@ int corner_file_read_stream(corner_file *cf, FILE *f, const char *path)
     for (k = 0; k < 6; k++) {
         if (corner_file_index(cf, cf->axes[k]) < 0) {
             char id[24];
-            snprintf(id, sizeof id, "%d", cf->axes[k]);
+            (void)snprintf(id, sizeof id, "%d", cf->axes[k]);
             return fail(&r, "'axes' names a point that is not in the points section", id);
         }
     }
@@ -371,7 +371,7 @@ int corner_file_read_stream(corner_file *cf, FILE *f, const char *path)
         int m;
         if (corner_file_index(cf, cf->cand[k]) < 0) {
             char id[24];
-            snprintf(id, sizeof id, "%d", cf->cand[k]);
+            (void)snprintf(id, sizeof id, "%d", cf->cand[k]);
             return fail(&r, "'candidates' names a point that is not in the points section", id);
         }
         for (m = 0; m < k; m++) {

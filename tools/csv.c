@@ -51,11 +51,11 @@ int csv_read(csv_table *t, const char *path)
     int rc;
     if (f == NULL) {
         memset(t, 0, sizeof *t);
-        fprintf(stderr, "%s: cannot open: %s\n", path, strerror(errno));
+        (void)fprintf(stderr, "%s: cannot open: %s\n", path, strerror(errno));
         return -1;
     }
     rc = csv_read_stream(t, f, path);
-    fclose(f);
+    (void)fclose(f); /* read only */
     return rc;
 }
 
@@ -86,7 +86,7 @@ int csv_read_stream(csv_table *t, FILE *f, const char *path)
         }
         n = split(s, fields, CSV_MAXCOLS);
         if (n > CSV_MAXCOLS) {
-            fprintf(stderr, "%s:%d: more than %d fields\n", path, ln, CSV_MAXCOLS);
+            (void)fprintf(stderr, "%s:%d: more than %d fields\n", path, ln, CSV_MAXCOLS);
             goto fail;
         }
         if (t->header == NULL) {
@@ -103,7 +103,7 @@ int csv_read_stream(csv_table *t, FILE *f, const char *path)
             continue;
         }
         if (n != t->ncols) {
-            fprintf(stderr, "%s:%d: %zu fields, the header has %zu\n", path, ln, n, t->ncols);
+            (void)fprintf(stderr, "%s:%d: %zu fields, the header has %zu\n", path, ln, n, t->ncols);
             goto fail;
         }
         if (t->nrows == rowcap) {
@@ -112,7 +112,7 @@ int csv_read_stream(csv_table *t, FILE *f, const char *path)
             size_t nc = rowcap ? 2 * rowcap : 16;
             char **cells;
             int *lns;
-            if (nc > ((size_t)-1) / (t->ncols * sizeof *cells)) {
+            if (t->ncols == 0 || nc > ((size_t)-1) / (t->ncols * sizeof *cells)) {
                 goto oom;
             }
             cells = realloc(t->cells, nc * t->ncols * sizeof *cells);
@@ -142,17 +142,17 @@ int csv_read_stream(csv_table *t, FILE *f, const char *path)
         t->nrows++;
     }
     if (ferror(f)) {
-        fprintf(stderr, "%s: read error\n", path);
+        (void)fprintf(stderr, "%s: read error\n", path);
         goto fail;
     }
     if (t->header == NULL) {
-        fprintf(stderr, "%s: no header line\n", path);
+        (void)fprintf(stderr, "%s: no header line\n", path);
         goto fail;
     }
     free(line);
     return 0;
 oom:
-    fprintf(stderr, "%s:%d: out of memory\n", path, ln);
+    (void)fprintf(stderr, "%s:%d: out of memory\n", path, ln);
 fail:
     free(line);
     csv_free(t);
@@ -187,7 +187,7 @@ int csv_col(const csv_table *t, const char *name)
             return (int)i;
         }
     }
-    fprintf(stderr, "%s: no column '%s'\n", t->path, name);
+    (void)fprintf(stderr, "%s: no column '%s'\n", t->path, name);
     return -1;
 }
 
@@ -204,7 +204,7 @@ int csv_double(const csv_table *t, size_t row, int col, double *out)
     errno = 0;
     v = strtod(s, &end);
     if (*s == '\0' || *end != '\0' || errno != 0 || !isfinite(v)) {
-        fprintf(stderr, "%s:%d: column '%s': '%s' is not a finite number\n", t->path,
+        (void)fprintf(stderr, "%s:%d: column '%s': '%s' is not a finite number\n", t->path,
                 t->lineno[row], t->header[col], s);
         return -1;
     }
@@ -220,7 +220,7 @@ int csv_int(const csv_table *t, size_t row, int col, long lo, long hi, int *out)
     errno = 0;
     v = strtol(s, &end, 10);
     if (*s == '\0' || *end != '\0' || errno != 0 || v < lo || v > hi || v < INT_MIN || v > INT_MAX) {
-        fprintf(stderr, "%s:%d: column '%s': '%s' is not an integer in %ld..%ld\n", t->path,
+        (void)fprintf(stderr, "%s:%d: column '%s': '%s' is not an integer in %ld..%ld\n", t->path,
                 t->lineno[row], t->header[col], s, lo, hi);
         return -1;
     }

@@ -10,27 +10,27 @@
 void tool_jnum(FILE *f, double v)
 {
     if (isfinite(v)) {
-        fprintf(f, "%.17g", v);
+        (void)fprintf(f, "%.17g", v);
     } else {
-        fputs("null", f);
+        (void)fputs("null", f);
     }
 }
 
 void tool_jstr(FILE *f, const char *s)
 {
-    fputc('"', f);
+    (void)fputc('"', f);
     for (; *s != '\0'; s++) {
         unsigned char c = (unsigned char)*s;
         if (c == '"' || c == '\\') {
-            fputc('\\', f);
-            fputc(c, f);
+            (void)fputc('\\', f);
+            (void)fputc(c, f);
         } else if (c < 0x20) {
-            fprintf(f, "\\u%04x", c);
+            (void)fprintf(f, "\\u%04x", c);
         } else {
-            fputc(c, f);
+            (void)fputc(c, f);
         }
     }
-    fputc('"', f);
+    (void)fputc('"', f);
 }
 
 int tool_close_stdout(const char *prog)
@@ -42,7 +42,20 @@ int tool_close_stdout(const char *prog)
         e = errno;
     }
     if (bad) {
-        fprintf(stderr, "%s: writing standard output: %s\n", prog, e ? strerror(e) : "write error");
+        (void)fprintf(stderr, "%s: writing standard output: %s\n", prog, e ? strerror(e) : "write error");
+        return -1;
+    }
+    return 0;
+}
+
+int tool_close_written(FILE *f, const char *prog, const char *path)
+{
+    int bad = ferror(f) != 0;
+    if (fclose(f) != 0) {
+        bad = 1;
+    }
+    if (bad) {
+        (void)fprintf(stderr, "%s: %s: write error: %s\n", prog, path, strerror(errno));
         return -1;
     }
     return 0;
@@ -55,11 +68,11 @@ int tool_check_dev_path(const char *prog, const char *path)
         return 0;
     }
     if (stat(path, &st) != 0) {
-        fprintf(stderr, "%s: %s: %s (a device path must exist)\n", prog, path, strerror(errno));
+        (void)fprintf(stderr, "%s: %s: %s (a device path must exist)\n", prog, path, strerror(errno));
         return -1;
     }
     if (!S_ISCHR(st.st_mode)) {
-        fprintf(stderr, "%s: %s: not a character device\n", prog, path);
+        (void)fprintf(stderr, "%s: %s: not a character device\n", prog, path);
         return -1;
     }
     return 0;

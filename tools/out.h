@@ -17,6 +17,10 @@ void tool_jstr(FILE *f, const char *s);
  * pipe) prints "prog: writing standard output: reason" and returns -1. */
 int tool_close_stdout(const char *prog);
 
+/* Closes a file that was written; a write error on the way (ferror) or at
+ * the close is reported as "prog: path: reason". 0 ok, -1 not. */
+int tool_close_written(FILE *f, const char *prog, const char *path);
+
 /* A path under /dev must name an existing character device (so that a
  * missing /dev/ttyUSB0 is not created as a regular file). 0 ok, else -1
  * with a message. */

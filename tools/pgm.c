@@ -45,7 +45,7 @@ int pgm_read(image *im, FILE *f, const char *path, int raw_w, int raw_h)
         w = raw_w;
         h = raw_h;
         if (raw_h < 1 || raw_w > 65535 || raw_h > 65535) {
-            fprintf(stderr, "%s: raw frames are 1..65535 pixels on a side\n", path);
+            (void)fprintf(stderr, "%s: raw frames are 1..65535 pixels on a side\n", path);
             return 0;
         }
     } else {
@@ -53,7 +53,7 @@ int pgm_read(image *im, FILE *f, const char *path, int raw_w, int raw_h)
         if (fread(m, 1, 2, f) != 2 || m[0] != 'P' || m[1] != '5' || !pgm_int(f, &w) ||
             !pgm_int(f, &h) || !pgm_int(f, &maxv) || w < 1 || h < 1 || w > 65535 || h > 65535 ||
             maxv < 1 || maxv > 255) {
-            fprintf(stderr, "%s: not a binary 8-bit PGM (P5, maxval <= 255)\n", path);
+            (void)fprintf(stderr, "%s: not a binary 8-bit PGM (P5, maxval <= 255)\n", path);
             return 0;
         }
     }
@@ -64,19 +64,19 @@ int pgm_read(image *im, FILE *f, const char *path, int raw_w, int raw_h)
         long pos = ftell(f);
         int reg = fstat(fileno(f), &st) == 0 && S_ISREG(st.st_mode);
         if (reg && pos >= 0 && (st.st_size < pos || (size_t)(st.st_size - pos) < need)) {
-            fprintf(stderr, "%s: short file (%ld x %ld bytes expected, %ld there)\n", path, w, h,
+            (void)fprintf(stderr, "%s: short file (%ld x %ld bytes expected, %ld there)\n", path, w, h,
                     (long)(st.st_size - pos));
             return 0;
         }
         if (!reg && need > ((size_t)1 << 26)) {
-            fprintf(stderr, "%s: frames from a pipe are limited to 64 MiB\n", path);
+            (void)fprintf(stderr, "%s: frames from a pipe are limited to 64 MiB\n", path);
             return 0;
         }
     }
     if (im->px == NULL || (size_t)im->w * (size_t)im->h < need) {
         uint8_t *p = realloc(im->px, need);
         if (p == NULL) {
-            fprintf(stderr, "%s: out of memory\n", path);
+            (void)fprintf(stderr, "%s: out of memory\n", path);
             return 0;
         }
         im->px = p;
@@ -84,7 +84,7 @@ int pgm_read(image *im, FILE *f, const char *path, int raw_w, int raw_h)
     im->w = (int)w;
     im->h = (int)h;
     if (fread(im->px, 1, need, f) != need) {
-        fprintf(stderr, "%s: short file (%ld x %ld bytes expected)\n", path, w, h);
+        (void)fprintf(stderr, "%s: short file (%ld x %ld bytes expected)\n", path, w, h);
         return 0;
     }
     return 1;

@@ -19,7 +19,7 @@ static int field_num(const char *t, double *v)
 
 static int scene_err(const char *path, int lineno, const char *what)
 {
-    fprintf(stderr, "ccal-serial: %s:%d: %s\n", path, lineno, what);
+    (void)fprintf(stderr, "ccal-serial: %s:%d: %s\n", path, lineno, what);
     return 0;
 }
 
@@ -112,7 +112,7 @@ int scene_file_read(scene *sc, FILE *f, const char *path)
         return 0;
     }
     if (!have_cam || sc->n < 3) {
-        fprintf(stderr, "ccal-serial: %s: needs a camera line and at least 3 marks\n", path);
+        (void)fprintf(stderr, "ccal-serial: %s: needs a camera line and at least 3 marks\n", path);
         return 0;
     }
     return 1;

@@ -8,7 +8,7 @@
 
 static int perr(const char *path, int line, const char *what, const char *arg)
 {
-    fprintf(stderr, "%s:%d: %s%s%s\n", path, line, what, arg ? ": " : "", arg ? arg : "");
+    (void)fprintf(stderr, "%s:%d: %s%s%s\n", path, line, what, arg ? ": " : "", arg ? arg : "");
     return -1;
 }
 
@@ -80,7 +80,7 @@ static int want(const char *path, int line, int n, int expected, const char *key
     if (n == expected) {
         return 0;
     }
-    snprintf(msg, sizeof msg, "'%s' takes %d fields", key, expected - 1);
+    (void)snprintf(msg, sizeof msg, "'%s' takes %d fields", key, expected - 1);
     return perr(path, line, msg, NULL);
 }
 
@@ -181,7 +181,7 @@ int tri_file_read(tri_input *in, FILE *f, const char *path)
                 perr(path, line, "camera name too long or used twice", tok[1]);
                 goto bad;
             }
-            strcpy(in->cam_name[j], tok[1]);
+            memcpy(in->cam_name[j], tok[1], strlen(tok[1]) + 1); /* length checked above */
             if (n == 3) {
                 if (strcmp(tok[2], "dlt") != 0) {
                     perr(path, line, "expected 'dlt' or seven numbers", tok[2]);
@@ -265,7 +265,7 @@ int tri_file_read(tri_input *in, FILE *f, const char *path)
             for (k = 0; k < in->nobs; k++) {
                 if (obs_cam[k] == j && obs_id[k] == obs_id[in->nobs]) {
                     char msg[96];
-                    snprintf(msg, sizeof msg, "camera %s already observes point %d (line %d)", tok[1],
+                    (void)snprintf(msg, sizeof msg, "camera %s already observes point %d (line %d)", tok[1],
                              obs_id[k], obs_line[k]);
                     perr(path, line, "duplicate observation", msg);
                     goto bad;
@@ -287,7 +287,7 @@ int tri_file_read(tri_input *in, FILE *f, const char *path)
                     perr(path, line, "too many tracks, or the name is too long", tok[1]);
                     goto bad;
                 }
-                strcpy(in->trk_name[in->ntrk], tok[1]);
+                memcpy(in->trk_name[in->ntrk], tok[1], strlen(tok[1]) + 1); /* length checked above */
                 t = in->ntrk++;
             }
             if (in->ntobs == MAXTOBS) {
