@@ -34,6 +34,10 @@ ccal_status ccal_camera_project_prepared(const ccal_camera_prep *prep, const cca
     int k;
     CCAL_CHECK_(prep != NULL && X != NULL && uv != NULL && ccal_finite_n_(X, 3));
     CCAL_TRY_(ccal_camera_jac_(prep, X, uv, J0, J1, 0));
+    if ((J_intr != NULL || J_pose != NULL || J_point != NULL) &&
+        !(ccal_finite_n_(J0, 10) && ccal_finite_n_(J1, 10))) {
+        return CCAL_E_RANGE; /* the Jacobian overflows (a point of enormous coordinates) */
+    }
     if (J_intr != NULL) {
         for (k = 0; k < 4; k++) {
             J_intr[k] = J0[k];
@@ -101,6 +105,9 @@ ccal_status ccal_camera_from_fukada(ccal_camera *cam, const ccal_fukada_camera *
     c.f = fk->fx;
     c.p = CCAL_R(1) / fk->rat;
     CCAL_TRY_(set_pose_(&c, fk->pose.R, fk->pose.T));
+    if (!cam_ok_(&c)) {
+        return CCAL_E_RANGE; /* 1 / rat or t overflowed */
+    }
     *cam = c;
     return CCAL_OK;
 }
@@ -115,6 +122,9 @@ ccal_status ccal_camera_to_fukada(ccal_fukada_camera *fk, const ccal_camera *cam
     o.rat = CCAL_R(1) / cam->p;
     o.uc = cam->cu;
     o.vc = cam->cv;
+    if (!(isfinite(o.rat) && o.rat > CCAL_R(0) && ccal_finite_n_(o.pose.T, 3))) {
+        return CCAL_E_RANGE; /* 1 / p or the lens centre overflowed */
+    }
     *fk = o;
     return CCAL_OK;
 }
@@ -136,6 +146,9 @@ ccal_status ccal_camera_from_kaneko(ccal_camera *cam, const ccal_kaneko_camera *
     c.f = kc->B;
     c.p = CCAL_R(1);
     CCAL_TRY_(set_pose_(&c, R, kc->O));
+    if (!cam_ok_(&c)) {
+        return CCAL_E_RANGE;
+    }
     *cam = c;
     return CCAL_OK;
 }
@@ -162,6 +175,9 @@ ccal_status ccal_camera_to_kaneko(ccal_kaneko_camera *kc, const ccal_camera *cam
     M[6] = -R[3]; M[7] = -R[4]; M[8] = -R[5];
     CCAL_TRY_(ccal_kaneko_angles(&o.theta, &o.phi, &o.alpha, M));
     o.B = cam->f;
+    if (!ccal_finite_n_(o.O, 3)) {
+        return CCAL_E_RANGE; /* the lens centre overflowed */
+    }
     *kc = o;
     return CCAL_OK;
 }
@@ -182,6 +198,9 @@ ccal_status ccal_camera_from_nomura(ccal_camera *cam, const ccal_nomura_camera *
     c.p = nc->P;
     CCAL_TRY_(ccal_rodrigues_inv(c.r, R));
     memcpy(c.t, nc->T, sizeof c.t);
+    if (!cam_ok_(&c)) {
+        return CCAL_E_RANGE; /* the pixel scaling overflowed */
+    }
     *cam = c;
     return CCAL_OK;
 }
@@ -199,6 +218,9 @@ ccal_status ccal_camera_to_nomura(ccal_nomura_camera *nc, const ccal_camera *cam
     o.F = cam->f / half_width;
     o.P = cam->p;
     memcpy(o.T, cam->t, sizeof o.T);
+    if (!(isfinite(o.Cu) && isfinite(o.Cv) && isfinite(o.F) && o.F > CCAL_R(0))) {
+        return CCAL_E_RANGE; /* the normalisation overflowed or underflowed */
+    }
     *nc = o;
     return CCAL_OK;
 }

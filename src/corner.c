@@ -30,9 +30,17 @@ ccal_status ccal_corner_edge_direction(ccal_real dir[2], const ccal_real *uv, in
     ccal_real suu = CCAL_R(0), svv = CCAL_R(0), suv = CCAL_R(0), su = CCAL_R(0), sv = CCAL_R(0);
     ccal_real l1, du, dv;
     int k;
+    ccal_real scale = CCAL_R(0);
     CCAL_CHECK_(dir != NULL && uv != NULL && n >= 1 && ccal_finite_n_(uv, (size_t)n * 2u));
+    for (k = 0; k < 2 * n; k++) {
+        scale = ccal_fabs_(uv[k]) > scale ? ccal_fabs_(uv[k]) : scale;
+    }
+    if (!(scale > CCAL_R(0))) {
+        return CCAL_E_DEGENERATE;
+    }
+    /* moments of the points scaled to at most 1: no overflow, the same line */
     for (k = 0; k < n; k++) {
-        ccal_real a = uv[2 * k], b = uv[2 * k + 1];
+        ccal_real a = uv[2 * k] / scale, b = uv[2 * k + 1] / scale;
         suu += a * a;
         svv += b * b;
         suv += a * b;
@@ -378,6 +386,9 @@ ccal_status ccal_corner_psi_from_trials(ccal_corner_psi_t *out, ccal_real u3, cc
     }
     if (r.nmatch == 0) {
         return CCAL_E_NO_SOLUTION;
+    }
+    if (!(isfinite(r.psi) && isfinite(r.f3) && isfinite(r.x1) && isfinite(r.x2) && ccal_finite_n_(r.roots, 2))) {
+        return CCAL_E_RANGE; /* the trial data overflow the solve */
     }
     *out = r;
     return CCAL_OK;

@@ -368,7 +368,7 @@ ccal_status ccal_rodrigues_inv(ccal_real r[3], const ccal_real R[9])
 
 static int rigid_ok_(const ccal_rigid *T)
 {
-    return T != NULL && ccal_finite_n_(T->R, 9) && ccal_finite_n_(T->t, 3);
+    return T != NULL && ccal_is_rotation_(T->R) && ccal_finite_n_(T->t, 3);
 }
 
 ccal_status ccal_rigid_compose(ccal_rigid *T_a_c, const ccal_rigid *T_a_b,
@@ -382,6 +382,9 @@ ccal_status ccal_rigid_compose(ccal_rigid *T_a_c, const ccal_rigid *T_a_b,
     out.t[0] += T_a_b->t[0];
     out.t[1] += T_a_b->t[1];
     out.t[2] += T_a_b->t[2];
+    if (!ccal_finite_n_(out.t, 3)) {
+        return CCAL_E_RANGE;
+    }
     *T_a_c = out;
     return CCAL_OK;
 }
@@ -404,17 +407,31 @@ ccal_status ccal_rigid_invert(ccal_rigid *T_b_a, const ccal_rigid *T_a_b)
 ccal_status ccal_rigid_apply(ccal_real x_a[3], const ccal_rigid *T_a_b, const ccal_real x_b[3])
 {
     CCAL_CHECK_(x_a != NULL && x_b != NULL && rigid_ok_(T_a_b) && ccal_finite_n_(x_b, 3));
-    ccal_m3_apply_(x_a, T_a_b->R, x_b);
-    x_a[0] += T_a_b->t[0];
-    x_a[1] += T_a_b->t[1];
-    x_a[2] += T_a_b->t[2];
+    {
+        ccal_real y[3];
+        ccal_m3_apply_(y, T_a_b->R, x_b);
+        y[0] += T_a_b->t[0];
+        y[1] += T_a_b->t[1];
+        y[2] += T_a_b->t[2];
+        if (!ccal_finite_n_(y, 3)) {
+            return CCAL_E_RANGE;
+        }
+        memcpy(x_a, y, sizeof y);
+    }
     return CCAL_OK;
 }
 
 ccal_status ccal_rigid_apply_dir(ccal_real d_a[3], const ccal_rigid *T_a_b, const ccal_real d_b[3])
 {
     CCAL_CHECK_(d_a != NULL && d_b != NULL && rigid_ok_(T_a_b) && ccal_finite_n_(d_b, 3));
-    ccal_m3_apply_(d_a, T_a_b->R, d_b);
+    {
+        ccal_real y[3];
+        ccal_m3_apply_(y, T_a_b->R, d_b);
+        if (!ccal_finite_n_(y, 3)) {
+            return CCAL_E_RANGE;
+        }
+        memcpy(d_a, y, sizeof y);
+    }
     return CCAL_OK;
 }
 

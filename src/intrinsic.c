@@ -132,7 +132,13 @@ ccal_status ccal_rat_single(ccal_real *rat, const ccal_real p[2], const ccal_rea
     if (dX == CCAL_R(0) || dY == CCAL_R(0) || du == CCAL_R(0) || dv == CCAL_R(0)) {
         return CCAL_E_DEGENERATE;
     }
-    *rat = dY * du / (dX * dv); /* eq (12) */
+    {
+        ccal_real r = dY * du / (dX * dv); /* eq (12) */
+        if (!(isfinite(r) && r != CCAL_R(0))) {
+            return CCAL_E_RANGE; /* overflow or underflow */
+        }
+        *rat = r;
+    }
     return CCAL_OK;
 }
 
@@ -157,12 +163,18 @@ ccal_status ccal_f_two_images(ccal_real *fx, ccal_real *fy, const ccal_real p1[2
             return CCAL_E_DEGENERATE;
         }
         *fx = dZ * du1 * du2 / (dX * (du2 - du1));
+        if (!isfinite(*fx) || !isfinite(du2 - du1)) {
+            return CCAL_E_RANGE;
+        }
     }
     if (fy != NULL) {
         if (dY == CCAL_R(0) || dv2 == dv1) {
             return CCAL_E_DEGENERATE;
         }
         *fy = dZ * dv1 * dv2 / (dY * (dv2 - dv1));
+        if (!isfinite(*fy) || !isfinite(dv2 - dv1)) {
+            return CCAL_E_RANGE;
+        }
     }
     return CCAL_OK;
 }

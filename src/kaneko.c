@@ -139,6 +139,10 @@ ccal_status ccal_kaneko_project(const ccal_kaneko_camera *cam, ccal_real board_c
             J_point[3 + i] = dv_dq[1] * M[3 + i] + dv_dq[2] * M[6 + i];
         }
     }
+    if (!(ccal_finite_n_(uv, 2) && (J_cam == NULL || ccal_finite_n_(J_cam, 14)) &&
+          (J_point == NULL || ccal_finite_n_(J_point, 6)))) {
+        return CCAL_E_RANGE; /* overflow: enormous coordinates or magnification */
+    }
     return CCAL_OK;
 }
 

@@ -170,6 +170,9 @@ ccal_status ccal_twopoint_back(ccal_fukada_pose *pose2, ccal_real *f2, ccal_fuka
     for (i = 0; i < 3; i++) {
         p1.T[i] = p2.T[i] + a[i] - b[i];
     }
+    if (!(ccal_finite_n_(p2.T, 3) && ccal_finite_n_(p1.T, 3) && isfinite(f3 - dz))) {
+        return CCAL_E_RANGE;
+    }
     if (pose2 != NULL) {
         *pose2 = p2;
     }

@@ -34,6 +34,9 @@ ccal_status ccal_visual_line_G(ccal_real G[8], ccal_real Cu, ccal_real Cv, ccal_
         G[0] = CCAL_R(-1) / F;
         G[5] = CCAL_R(-1) / (F * P);
     }
+    if (!ccal_finite_n_(G, 8)) {
+        return CCAL_E_RANGE; /* F or P so small, or U, V so large, that G overflows */
+    }
     return CCAL_OK;
 }
 
@@ -280,6 +283,9 @@ ccal_status ccal_twoplane_covariance(ccal_real cov[CCAL_REFINE_NPARAM * CCAL_REF
     /* eq (8) with Sigma_U = sigmaU2 I */
     for (k = 0; k < NP_ * NP_; k++) {
         cov[k] = sigmaU2 * ws->C[k];
+    }
+    if (!ccal_finite_n_(cov, (size_t)(NP_ * NP_))) {
+        return CCAL_E_RANGE;
     }
     return CCAL_OK;
 }

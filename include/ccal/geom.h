@@ -91,7 +91,10 @@ typedef struct ccal_rigid {
     ccal_real t[3]; /* (3) translation */
 } ccal_rigid;
 
-/* T_a_c = T_a_b * T_b_c. The output may alias either input. */
+/* The rigid functions: CCAL_E_INVALID when R is not a rotation (as for
+ * ccal_fukada_angles) or a value is not finite, CCAL_E_RANGE when a result
+ * overflows; the outputs are then untouched.
+ * T_a_c = T_a_b * T_b_c. The output may alias either input. */
 ccal_status ccal_rigid_compose(ccal_rigid *T_a_c, const ccal_rigid *T_a_b,
                                const ccal_rigid *T_b_c);
 /* T_b_a = inverse of T_a_b. The output may alias the input. */

@@ -35,6 +35,7 @@ ccal_status ccal_image_centre(ccal_real centre[2], ccal_real *rms_px, const ccal
  * facing the camera with world offsets dX = X_P - X_Q, dY = Y_P - Y_Q, images
  * p, q (centred u', v'). rat = dY (u'_p - u'_q) / (dX (v'_p - v'_q)).
  * CCAL_E_DEGENERATE when dX, dY or the image differences vanish. */
+/* (CCAL_E_RANGE when the result overflows or underflows to 0.) */
 ccal_status ccal_rat_single(ccal_real *rat, const ccal_real p[2], const ccal_real q[2],
                             ccal_real dX, ccal_real dY);
 
@@ -43,6 +44,7 @@ ccal_status ccal_rat_single(ccal_real *rat, const ccal_real p[2], const ccal_rea
  * (eq 14). p1, q1 in image 1, p2, q2 in image 2. Either output may be NULL.
  * CCAL_E_DEGENERATE when the image differences do not change between the
  * images, or dX, dY, dZ vanish. */
+/* (CCAL_E_RANGE when a result overflows.) */
 ccal_status ccal_f_two_images(ccal_real *fx, ccal_real *fy, const ccal_real p1[2],
                               const ccal_real q1[2], const ccal_real p2[2],
                               const ccal_real q2[2], ccal_real dX, ccal_real dY,

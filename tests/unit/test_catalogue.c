@@ -1,0 +1,568 @@
+/* The rule "finite inputs whose result would be non-finite give a status,
+ * never CCAL_OK", checked function by function: each public function with
+ * real-valued inputs gets a nominal call (which must succeed) and then, one
+ * input at a time, every extreme value of the real type (+-largest, the
+ * square root of the largest, +-smallest normal, a subnormal, 0, -1, 1e6).
+ * Whatever the status, a CCAL_OK must come with every output finite.
+ * Functions taking structures with counts and indices (screening, refine,
+ * Kaneko estimate, detection) have their own extreme cases in test_extreme.c
+ * and in their module's tests. */
+#include <float.h>
+#include <string.h>
+
+#include "test_util.h"
+#include "ccal/ccal.h"
+
+#define R_(x) ((ccal_real)(x))
+#define MAXIN 40
+#define MAXOUT 64
+
+#if CCAL_REAL_IS_FLOAT
+static const double extremes[] = {FLT_MAX, -FLT_MAX, 1.8e19, FLT_MIN, -FLT_MIN, 1e-45, 0, -1, 1e6};
+#else
+static const double extremes[] = {DBL_MAX, -DBL_MAX, 1.3e154, DBL_MIN, -DBL_MIN, 4.9e-324, 0, -1, 1e6};
+#endif
+#define NEXT ((int)(sizeof extremes / sizeof extremes[0]))
+
+typedef ccal_status (*adapter)(const ccal_real *in, ccal_real *out, int *nout);
+
+typedef struct entry {
+    const char *name;
+    adapter fn;
+    int nin;
+    double nominal[MAXIN];
+} entry;
+
+static ccal_refine_ws ws;
+
+/* One call of a group: a failure ends the group; the group then counts as
+ * OK when earlier calls succeeded (their outputs, all finite, are checked),
+ * else it returns the failure. The third argument documents the count so far. */
+#define STEP_(expr, n, count)                                                  \
+    do {                                                                       \
+        ccal_status s_ = (expr);                                               \
+        (void)(count);                                                         \
+        if (s_ != CCAL_OK) {                                                   \
+            return *(n) > 0 ? CCAL_OK : s_;                                    \
+        }                                                                      \
+    } while (0)
+
+static void put(ccal_real *out, int *n, const ccal_real *v, int k)
+{
+    memcpy(out + *n, v, sizeof(ccal_real) * (size_t)k);
+    *n += k;
+}
+
+/* ---- geom ---- */
+static ccal_status a_rot_x(const ccal_real *in, ccal_real *out, int *n)
+{
+    *n = 9;
+    return ccal_rot_x(out, in[0]);
+}
+static ccal_status a_fukada_rot(const ccal_real *in, ccal_real *out, int *n)
+{
+    *n = 9;
+    return ccal_fukada_rot(out, in[0], in[1], in[2]);
+}
+static ccal_status a_kaneko_rot(const ccal_real *in, ccal_real *out, int *n)
+{
+    *n = 9;
+    return ccal_kaneko_rot(out, in[0], in[1], in[2]);
+}
+static ccal_status a_nomura_rot(const ccal_real *in, ccal_real *out, int *n)
+{
+    *n = 9;
+    return ccal_nomura_rot(out, in[0], in[1], in[2]);
+}
+static ccal_status a_fukada_angles(const ccal_real *in, ccal_real *out, int *n)
+{
+    *n = 3;
+    return ccal_fukada_angles(out, out + 1, out + 2, in);
+}
+static ccal_status a_kaneko_angles(const ccal_real *in, ccal_real *out, int *n)
+{
+    *n = 3;
+    return ccal_kaneko_angles(out, out + 1, out + 2, in);
+}
+static ccal_status a_nomura_angles(const ccal_real *in, ccal_real *out, int *n)
+{
+    *n = 3;
+    return ccal_nomura_angles(out, out + 1, out + 2, in);
+}
+static ccal_status a_rodrigues(const ccal_real *in, ccal_real *out, int *n)
+{
+    *n = 36;
+    return ccal_rodrigues(out, out + 9, in);
+}
+static ccal_status a_rodrigues_inv(const ccal_real *in, ccal_real *out, int *n)
+{
+    *n = 3;
+    return ccal_rodrigues_inv(out, in);
+}
+static ccal_status a_rigid(const ccal_real *in, ccal_real *out, int *n)
+{
+    /* in: R (9), t (3), x (3) */
+    ccal_rigid T, Ti, C;
+    ccal_status s;
+    memcpy(T.R, in, sizeof T.R);
+    memcpy(T.t, in + 9, sizeof T.t);
+    *n = 0;
+    s = ccal_rigid_apply(out, &T, in + 12);
+    if (s != CCAL_OK) {
+        return s;
+    }
+    *n = 3;
+    STEP_(ccal_rigid_apply_dir(out + 3, &T, in + 12), n, 6);
+    STEP_(ccal_rigid_invert(&Ti, &T), n, 6);
+    put(out, n, Ti.t, 3);
+    STEP_(ccal_rigid_compose(&C, &T, &Ti), n, 9);
+    put(out, n, C.R, 9);
+    put(out, n, C.t, 3);
+    return CCAL_OK;
+}
+
+/* ---- camera ---- */
+static void cam_from(ccal_camera *c, const ccal_real *in)
+{
+    c->cu = in[0];
+    c->cv = in[1];
+    c->f = in[2];
+    c->p = in[3];
+    memcpy(c->r, in + 4, 3 * sizeof(ccal_real));
+    memcpy(c->t, in + 7, 3 * sizeof(ccal_real));
+}
+static ccal_status a_project(const ccal_real *in, ccal_real *out, int *n)
+{
+    ccal_camera c;
+    cam_from(&c, in);
+    *n = 28;
+    return ccal_camera_project(&c, in + 10, out, out + 2, out + 10, out + 22);
+}
+static ccal_status a_cam_adapters(const ccal_real *in, ccal_real *out, int *n)
+{
+    ccal_camera c, c2;
+    ccal_fukada_camera fk;
+    ccal_kaneko_camera kc;
+    ccal_nomura_camera nc;
+    ccal_real cov[100], covT[9];
+    int k;
+    cam_from(&c, in);
+    *n = 0;
+    STEP_(ccal_camera_to_fukada(&fk, &c), n, 0);
+    put(out, n, fk.pose.R, 9);
+    put(out, n, fk.pose.T, 3);
+    out[(*n)++] = fk.fx;
+    out[(*n)++] = fk.rat;
+    STEP_(ccal_camera_from_fukada(&c2, &fk), n, *n);
+    put(out, n, c2.t, 3);
+    STEP_(ccal_camera_to_kaneko(&kc, &c, in[10]), n, *n);
+    put(out, n, kc.O, 3);
+    out[(*n)++] = kc.B;
+    STEP_(ccal_camera_from_kaneko(&c2, &kc, in[10]), n, *n);
+    put(out, n, c2.t, 3);
+    STEP_(ccal_camera_to_nomura(&nc, &c, in[11]), n, *n);
+    out[(*n)++] = nc.F;
+    out[(*n)++] = nc.Cu;
+    STEP_(ccal_camera_from_nomura(&c2, &nc, in[11]), n, *n);
+    put(out, n, c2.t, 3);
+    memset(cov, 0, sizeof cov);
+    for (k = 0; k < 10; k++) {
+        cov[11 * k] = R_(1e-6);
+    }
+    STEP_(ccal_camera_centre_cov(covT, &c, cov), n, *n);
+    put(out, n, covT, 9);
+    return CCAL_OK;
+}
+
+/* ---- intrinsic ---- */
+static ccal_status a_line_fit(const ccal_real *in, ccal_real *out, int *n)
+{
+    *n = 5;
+    return ccal_line_fit(out, out + 2, out + 4, in, 4);
+}
+static ccal_status a_image_centre(const ccal_real *in, ccal_real *out, int *n)
+{
+    static const int counts[2] = {3, 3};
+    *n = 3;
+    return ccal_image_centre(out, out + 2, in, counts, 2);
+}
+static ccal_status a_rat_single(const ccal_real *in, ccal_real *out, int *n)
+{
+    *n = 1;
+    return ccal_rat_single(out, in, in + 2, in[4], in[5]);
+}
+static ccal_status a_f_two_images(const ccal_real *in, ccal_real *out, int *n)
+{
+    *n = 2;
+    return ccal_f_two_images(out, out + 1, in, in + 2, in + 4, in + 6, in[8], in[9], in[10]);
+}
+static ccal_status a_rat_physical(const ccal_real *in, ccal_real *out, int *n)
+{
+    *n = 3;
+    return ccal_rat_physical(out, out + 1, out + 2, in[0], in[1], in[2], in[3], 640, 480);
+}
+
+/* ---- corner ---- */
+static ccal_status a_edge_direction(const ccal_real *in, ccal_real *out, int *n)
+{
+    *n = 2;
+    return ccal_corner_edge_direction(out, in, 3);
+}
+static ccal_status a_corner_rotation(const ccal_real *in, ccal_real *out, int *n)
+{
+    ccal_corner_rotation_t r;
+    ccal_status s = ccal_corner_rotation(&r, in);
+    *n = 0;
+    if (s == CCAL_OK) {
+        put(out, n, r.R, 9);
+        out[(*n)++] = r.alpha;
+        out[(*n)++] = r.sign_margin;
+        out[(*n)++] = r.min_sine;
+    }
+    return s;
+}
+static ccal_status a_corner_rotation_known_f(const ccal_real *in, ccal_real *out, int *n)
+{
+    ccal_corner_rotation_t r;
+    ccal_status s = ccal_corner_rotation_known_f(&r, in, in + 2, in[8]);
+    *n = 0;
+    if (s == CCAL_OK) {
+        put(out, n, r.R, 9);
+        out[(*n)++] = r.sign_margin;
+    }
+    return s;
+}
+static ccal_status a_r1w(const ccal_real *in, ccal_real *out, int *n)
+{
+    *n = 9;
+    return ccal_corner_r1w(out, in, in[9], in[10], in[11], in[12]);
+}
+static ccal_status a_psi_trials(const ccal_real *in, ccal_real *out, int *n)
+{
+    ccal_corner_psi_t r;
+    ccal_status s = ccal_corner_psi_from_trials(&r, in[0], in[1], in + 2);
+    *n = 0;
+    if (s == CCAL_OK) {
+        out[0] = r.psi;
+        out[1] = r.f3;
+        out[2] = r.x1;
+        out[3] = r.x2;
+        *n = 4;
+    }
+    return s;
+}
+static ccal_status a_phi_trials(const ccal_real *in, ccal_real *out, int *n)
+{
+    ccal_corner_phi_t r;
+    ccal_status s = ccal_corner_phi_from_trials(&r, in[0], in[1], in + 2);
+    *n = 0;
+    if (s == CCAL_OK) {
+        out[0] = r.phi;
+        out[1] = r.a;
+        out[2] = r.b;
+        *n = 3;
+    }
+    return s;
+}
+static ccal_status a_psi_phi_known_f(const ccal_real *in, ccal_real *out, int *n)
+{
+    *n = 2;
+    return ccal_corner_psi_phi_known_f(out, out + 1, in[0], in[1], in[2]);
+}
+
+/* ---- twopoint ---- */
+static ccal_status a_frame4(const ccal_real *in, ccal_real *out, int *n)
+{
+    ccal_fukada_frame4_t r;
+    ccal_fukada_frame3_t r3;
+    ccal_status s = ccal_twopoint_frame4(&r, in, in + 9, in + 15, CCAL_TWOPOINT_FULL);
+    *n = 0;
+    if (s != CCAL_OK) {
+        return s;
+    }
+    out[(*n)++] = r.f;
+    put(out, n, r.T, 3);
+    out[(*n)++] = r.rcond;
+    s = ccal_twopoint_frame3(&r3, &r, in, in[19], in[20], in + 9, in + 15, CCAL_TWOPOINT_FULL);
+    if (s == CCAL_OK) {
+        out[(*n)++] = r3.f;
+        put(out, n, r3.T, 3);
+        put(out, n, r3.t3, 3);
+    }
+    return CCAL_OK; /* frame 3's status is its own (a degenerate image 3 is fine here) */
+}
+static ccal_status a_twopoint_back(const ccal_real *in, ccal_real *out, int *n)
+{
+    ccal_fukada_pose p3, p2, p1;
+    ccal_real f2, f1;
+    memcpy(p3.R, in, sizeof p3.R);
+    memcpy(p3.T, in + 9, sizeof p3.T);
+    *n = 0;
+    STEP_(ccal_twopoint_back(&p2, &f2, &p1, &f1, &p3, in + 12, in[15], in[16], in[17], in[18]), n,
+                   0);
+    put(out, n, p2.T, 3);
+    put(out, n, p1.T, 3);
+    put(out, n, p1.R, 9);
+    out[(*n)++] = f2;
+    out[(*n)++] = f1;
+    return CCAL_OK;
+}
+
+/* ---- uncertainty ---- */
+static ccal_status a_visual_line(const ccal_real *in, ccal_real *out, int *n)
+{
+    ccal_real G[8], cov[16], S[4], tr;
+    int k;
+    *n = 0;
+    STEP_(ccal_visual_line_G(G, in[0], in[1], in[2], in[3], in[4], in[5], CCAL_VL_CPP), n, 0);
+    put(out, n, G, 8);
+    memset(cov, 0, sizeof cov);
+    for (k = 0; k < 4; k++) {
+        cov[5 * k] = in[6];
+    }
+    STEP_(ccal_visual_line_cov(S, &tr, G, cov, 4), n, *n);
+    put(out, n, S, 4);
+    out[(*n)++] = tr;
+    {
+        ccal_real SU[4] = {in[6], 0, 0, in[6]};
+        STEP_(ccal_visual_line_noncalib(S, in[2], in[3], SU), n, *n);
+        put(out, n, S, 4);
+    }
+    return CCAL_OK;
+}
+static ccal_status a_closed_forms(const ccal_real *in, ccal_real *out, int *n)
+{
+    *n = 0;
+    STEP_(ccal_sigma_f2_eq27(out, in[0], in[1], in[2], in[3]), n, 1);
+    STEP_(ccal_sigma_f2_eq28(out + 1, in[0], in[1], in[2], in[3]), n, 2);
+    STEP_(ccal_sigma_rz2_eq31(out + 2, out[0], in[0]), n, 3);
+    return CCAL_OK;
+}
+static ccal_status a_optimal_eq27(const ccal_real *in, ccal_real *out, int *n)
+{
+    int it;
+    *n = 1;
+    return ccal_optimal_depth_ratio_eq27(out, &it, in[0]);
+}
+static ccal_status a_stereo(const ccal_real *in, ccal_real *out, int *n)
+{
+    *n = 5;
+    return ccal_stereo_depth(out, out + 1, out + 2, out + 3, out + 4, in[0], in[1], in[2], in[3], in[4]);
+}
+static ccal_status a_twoplane(const ccal_real *in, ccal_real *out, int *n)
+{
+    ccal_twoplane s;
+    ccal_camera c;
+    ccal_real X[3], ext, cov[100];
+    *n = 0;
+    STEP_(ccal_twoplane_make(&s, in[0], in[1], in[2], 3), n, 0);
+    out[(*n)++] = s.Tz;
+    out[(*n)++] = s.Tc;
+    STEP_(ccal_twoplane_point(X, &s, ccal_twoplane_count(&s) - 1), n, *n);
+    put(out, n, X, 3);
+    STEP_(ccal_twoplane_camera(&c, &s), n, *n);
+    put(out, n, c.t, 3);
+    STEP_(ccal_twoplane_near_extent(&ext, &s), n, *n);
+    out[(*n)++] = ext;
+    STEP_(ccal_twoplane_covariance(cov, &ws, &s, in[3]), n, *n);
+    put(out, n, cov, 40);
+    return CCAL_OK;
+}
+
+/* ---- triangulate, dlt, kaneko ---- */
+static ccal_status a_triangulate(const ccal_real *in, ccal_real *out, int *n)
+{
+    ccal_camera c[2];
+    ccal_tri_result r;
+    ccal_real X[3], cov[9];
+    cam_from(&c[0], in);
+    c[1] = c[0];
+    c[1].t[0] = in[10];
+    *n = 0;
+    STEP_(ccal_triangulate_linear(X, c, in + 11, 2), n, 0);
+    put(out, n, X, 3);
+    STEP_(ccal_triangulate(X, cov, &r, c, in + 11, 2, in[15], NULL, 0), n, *n);
+    put(out, n, X, 3);
+    put(out, n, cov, 9);
+    out[(*n)++] = r.rms_px;
+    out[(*n)++] = r.angle_rad;
+    return CCAL_OK;
+}
+static ccal_status a_line_fit3(const ccal_real *in, ccal_real *out, int *n)
+{
+    *n = 9;
+    return ccal_line_fit3(out, out + 3, out + 6, out + 7, out + 8, in, 4);
+}
+static ccal_status a_dlt(const ccal_real *in, ccal_real *out, int *n)
+{
+    ccal_dlt_ws dws;
+    ccal_real L[11], rms, skew;
+    ccal_camera c;
+    ccal_kaneko_camera kc;
+    *n = 0;
+    STEP_(ccal_dlt_solve(L, &rms, &dws, in, in + 18, 6), n, 0);
+    put(out, n, L, 11);
+    out[(*n)++] = rms;
+    if (ccal_dlt_camera(&c, &skew, L) == CCAL_OK) {
+        out[(*n)++] = c.f;
+        out[(*n)++] = skew;
+        put(out, n, c.t, 3);
+    }
+    if (ccal_dlt_kaneko(&kc, L) == CCAL_OK) {
+        put(out, n, kc.O, 3);
+        out[(*n)++] = kc.B;
+    }
+    return CCAL_OK;
+}
+static ccal_status a_kaneko_project(const ccal_real *in, ccal_real *out, int *n)
+{
+    ccal_kaneko_camera kc;
+    memcpy(kc.O, in, sizeof kc.O);
+    kc.theta = in[3];
+    kc.phi = in[4];
+    kc.alpha = in[5];
+    kc.B = in[6];
+    *n = 22;
+    return ccal_kaneko_project(&kc, in[7], in + 8, out, out + 2, out + 16);
+}
+static ccal_status a_compensated(const ccal_real *in, ccal_real *out, int *n)
+{
+    ccal_kaneko_camera A, B;
+    int it;
+    memcpy(A.O, in, sizeof A.O);
+    A.theta = in[3];
+    A.phi = in[4];
+    A.alpha = in[5];
+    A.B = in[6];
+    B = A;
+    B.O[0] = in[7];
+    *n = 7;
+    return ccal_triangulate_compensated(out, out + 3, &it, &A, &B, in + 8, in + 10, R_(255.5), 0);
+}
+static ccal_status a_wire_px(const ccal_real *in, ccal_real *out, int *n)
+{
+    int32_t q;
+    ccal_status s = ccal_wire_from_px(&q, in[0]);
+    *n = 0;
+    if (s == CCAL_OK) {
+        out[0] = ccal_wire_to_px(q);
+        *n = 1;
+    }
+    return s;
+}
+static ccal_status a_match(const ccal_real *in, ccal_real *out, int *n)
+{
+    int assign[3], m, amb, k;
+    ccal_status s = ccal_match(assign, &m, &amb, in, 3, in + 6, 3, in[12]);
+    *n = 0;
+    (void)out;
+    if (s == CCAL_OK) {
+        for (k = 0; k < 3; k++) {
+            assert_true(assign[k] >= -1 && assign[k] < 3);
+        }
+    }
+    return s;
+}
+
+/* nominal values: rotations from angles written out, cameras in front */
+#define ROT_A 0.93575480327791882, -0.30293271340263711, -0.18054007669439776, 0.28316496056507373, 0.95058061790609139, -0.12733457491763028, 0.21019170595074288, 0.06803131640494002, 0.97529030895304569 /* Rodrigues of (0.1, -0.2, 0.3) */
+static const entry table[] = {
+    {"ccal_rot_x", a_rot_x, 1, {0.3}},
+    {"ccal_fukada_rot", a_fukada_rot, 3, {0.1, 0.2, 0.3}},
+    {"ccal_kaneko_rot", a_kaneko_rot, 3, {-3.11, -0.133, 0.08}},
+    {"ccal_nomura_rot", a_nomura_rot, 3, {0.1, 0.2, 0.3}},
+    {"ccal_fukada_angles", a_fukada_angles, 9, {ROT_A}},
+    {"ccal_kaneko_angles", a_kaneko_angles, 9, {ROT_A}},
+    {"ccal_nomura_angles", a_nomura_angles, 9, {ROT_A}},
+    {"ccal_rodrigues", a_rodrigues, 3, {0.1, -0.2, 0.3}},
+    {"ccal_rodrigues_inv", a_rodrigues_inv, 9, {ROT_A}},
+    {"ccal_rigid_*", a_rigid, 15, {ROT_A, 0.1, 0.2, 3, 1, 2, 3}},
+    {"ccal_camera_project", a_project, 13, {320, 240, 500, 1.01, 0.1, -0.2, 0.05, 0.1, 0.2, 3, 0.3, -0.2, 1}},
+    {"ccal_camera_to/from_*", a_cam_adapters, 12, {320, 240, 500, 1.01, 0.1, -0.2, 0.05, 0.1, 0.2, 3, 255.5, 320}},
+    {"ccal_line_fit", a_line_fit, 8, {0, 0, 1, 1.1, 2, 1.9, 3, 3.05}},
+    {"ccal_image_centre", a_image_centre, 12, {10, 10, 20, 20, 30, 30, -10, 10, -20, 20, -30, 30}},
+    {"ccal_rat_single", a_rat_single, 6, {0, 0, 100, 95, 10, 10}},
+    {"ccal_f_two_images", a_f_two_images, 11, {-50, -40, 50, 40, -60, -48, 60, 48, 10, 8, 100}},
+    {"ccal_rat_physical", a_rat_physical, 4, {6.4, 4.8, 52, 52}},
+    {"ccal_corner_edge_direction", a_edge_direction, 6, {1, 0.1, 2, 0.2, 3, 0.31}},
+    {"ccal_corner_rotation", a_corner_rotation, 6, {0.99, 0.12, 0.02, 0.99, -0.97, 0.23}},
+    {"ccal_corner_rotation_known_f", a_corner_rotation_known_f, 9, {5, 3, 0.99, 0.12, 0.02, 0.99, -0.97, 0.23, 4000}},
+    {"ccal_corner_r1w", a_r1w, 13, {ROT_A, 0.1, 0.05, 0.02, 0.01}},
+    /* from the synthetic pan/tilt scene of test_corner.c */
+    {"ccal_corner_psi_from_trials", a_psi_trials, 8, {-81.430625686024101, 109.17793343464449, -0.087266462599716474,
+                                                      212.06311205399524, 109.31689080662362, -0.20943951023931956,
+                                                      629.04894081919997, 110.89762048095761}},
+    {"ccal_corner_phi_from_trials", a_phi_trials, 6, {109.13504866183997, 3441.0000000003197, 0.069813170079773182,
+                                                      344.93668566922042, 0.15707963267948966, 644.72252064335953}},
+    {"ccal_corner_psi_phi_known_f", a_psi_phi_known_f, 3, {-90, 110, 4000}},
+    {"ccal_twopoint_frame4/3", a_frame4, 21, {ROT_A, 150, -50, 0, 0, -50, 150, 57, -70, -150, -60, 0.02, 0.03}},
+    {"ccal_twopoint_back", a_twopoint_back, 19, {ROT_A, -1600, 450, -1900, 10, 20, 30, 4000, 50, 0.01, 0.02}},
+    {"ccal_visual_line_*", a_visual_line, 7, {1, 1, 4.8, 1, 0, 0, 1e-6}},
+    {"ccal_sigma_*", a_closed_forms, 4, {4.8, 1.6, 0.14, 1.5e-5}},
+    {"ccal_optimal_depth_ratio_eq27", a_optimal_eq27, 1, {0.14}},
+    {"ccal_stereo_depth", a_stereo, 5, {0.1, 0.1, -0.1, 1e-6, 1e-6}},
+    {"ccal_twoplane_*", a_twoplane, 4, {1.5, 1.6, 0.2, 1e-6}},
+    {"ccal_triangulate*", a_triangulate, 16, {320, 240, 500, 1, 0, 0, 0, 0.2, 0, 2, -0.2, 352, 245, 302, 245, 0.5}},
+    {"ccal_line_fit3", a_line_fit3, 12, {0, 0, 0, 1, 1.1, 0.9, 2, 1.9, 2.1, 3, 3.05, 2.95}},
+    {"ccal_dlt_*", a_dlt, 30, {0, 0, 1, 1, 0, 0, 0, 1, 0, 1, 1, 1, 0.5, 0.2, 2, 0.3, 0.8, 0.4,
+                               100, 120, 180, 115, 110, 60, 190, 50, 140, 95, 150, 30}},
+    {"ccal_kaneko_project", a_kaneko_project, 11, {1.46, 9.72, 1.84, -3.11, -0.133, 0.08, 790, 255.5, 0.75, 0, 1.09}},
+    {"ccal_triangulate_compensated", a_compensated, 12, {1.46, 9.72, 1.84, -3.11, -0.133, 0.08, 790, 1.9, 334.4557, 204.9195, 370.3090, 202.1329}},
+    {"ccal_wire_from_px/to_px", a_wire_px, 1, {123.456}},
+    {"ccal_match", a_match, 13, {10, 10, 50, 50, 90, 90, 11, 10, 50, 51, 89, 90, 5}},
+};
+
+static void test_every_function_every_extreme(void **state)
+{
+    size_t e;
+    int total_ok = 0, total = 0, bad = 0;
+    (void)state;
+    for (e = 0; e < sizeof table / sizeof table[0]; e++) {
+        const entry *t = &table[e];
+        ccal_real in[MAXIN], out[MAXOUT];
+        int k, v, n = 0, nok = 0, q;
+        ccal_status s;
+        for (k = 0; k < t->nin; k++) {
+            in[k] = (ccal_real)t->nominal[k];
+        }
+        s = t->fn(in, out, &n);
+        if (s != CCAL_OK) {
+            fail_msg("%s: the nominal call gives %s", t->name, ccal_status_str(s));
+        }
+        for (k = 0; k < t->nin; k++) {
+            for (v = 0; v < NEXT; v++) {
+                for (q = 0; q < t->nin; q++) {
+                    in[q] = (ccal_real)t->nominal[q];
+                }
+                in[k] = (ccal_real)extremes[v];
+                n = 0;
+                s = t->fn(in, out, &n);
+                total++;
+                if (s != CCAL_OK) {
+                    continue;
+                }
+                nok++;
+                for (q = 0; q < n; q++) {
+                    if (!isfinite(out[q])) {
+                        print_message("VIOLATION %s: input %d = %g gives CCAL_OK with output %d = %g\n", t->name,
+                                      k, extremes[v], q, (double)out[q]);
+                        bad++;
+                        break;
+                    }
+                }
+            }
+        }
+        total_ok += nok;
+    }
+    print_message("%d functions' groups, %d extreme calls, %d of them OK with finite outputs\n",
+                  (int)(sizeof table / sizeof table[0]), total, total_ok);
+    assert_int_equal(bad, 0);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_every_function_every_extreme),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
