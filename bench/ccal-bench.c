@@ -126,8 +126,12 @@ static double now_s(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-static void report(const char *name, const problem *p, int calls, int timing)
+/* 0 when the run converged to the same minimum as a tight solve from the
+ * truth, else 1 (the benchmark then fails: a fast wrong answer is not a
+ * result). */
+static int report(const char *name, const problem *p, int calls, int timing)
 {
+    int bad = 0;
     ccal_camera c;
     ccal_refine_result res;
     ccal_status s = CCAL_OK;
@@ -163,8 +167,16 @@ static void report(const char *name, const problem *p, int calls, int timing)
             double d = fabs(x[k] - y[k]) / (fabs(y[k]) > 1e-3 ? fabs(y[k]) : 1e-3);
             worst = d > worst ? d : worst;
         }
-        printf("  largest relative difference from a tight solve started at the truth: %.1e (%s)\n",
-               worst, worst < 5e-5 ? "the same minimum to 4 significant digits" : "NOT the same minimum");
+        {
+            /* the parameters agree to 4 digits; in float, where a flat valley
+             * (f against t_z) lets them wander by the rounding of the cost,
+             * the costs must agree to 1e-5 instead */
+            double dc = fabs((double)res.cost - (double)rr.cost) / (double)rr.cost;
+            int same = worst < 5e-5 || (CCAL_REAL_IS_FLOAT && dc < 1e-5);
+            printf("  largest relative difference from a tight solve started at the truth: %.1e, cost %.1e (%s)\n",
+                   worst, dc, same ? "the same minimum" : "NOT the same minimum");
+            bad = !same || s != CCAL_OK || rr.status != CCAL_OK;
+        }
     }
     if (timing) {
         int reps = 0;
@@ -178,12 +190,13 @@ static void report(const char *name, const problem *p, int calls, int timing)
         } while (t1 - t0 < 0.5);
         printf("  time per call: %.2f us (%d calls)\n", 1e6 * (t1 - t0) / reps, reps);
     }
+    return bad;
 }
 
 int main(int argc, char **argv)
 {
     const char *dir = "bench/data", *which = "all";
-    int calls = 1, timing = 0, i;
+    int calls = 1, timing = 0, i, bad = 0;
     static problem pose22, calib;
     for (i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--data") == 0 && i + 1 < argc) {
@@ -212,13 +225,13 @@ int main(int argc, char **argv)
         if (load(&pose22, dir, "pnp_22.csv", 0) != 0) {
             return 2;
         }
-        report("pose refinement, pnp_22", &pose22, calls, timing);
+        bad |= report("pose refinement, pnp_22", &pose22, calls, timing);
     }
     if (strcmp(which, "all") == 0 || strcmp(which, "calib") == 0) {
         if (load(&calib, dir, "calib_twoplane_1view.csv", 1) != 0) {
             return 2;
         }
-        report("two-plane calibration, 10 parameters", &calib, calls, timing);
+        bad |= report("two-plane calibration, 10 parameters", &calib, calls, timing);
     }
-    return 0;
+    return bad;
 }

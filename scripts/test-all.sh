@@ -30,13 +30,18 @@ run_config() {
     total_f=$((total_f + 1)); report+=("$name: build failed"); return
   fi
   meson test -C "$dir" --print-errorlogs --num-processes 2 || true
-  read -r p f < <(python3 scripts/count-tests.py "$dir/meson-logs/testlog.json")
+  local listed p f
+  listed=$(meson test -C "$dir" --list 2>/dev/null | grep -c ' / ')
+  if ! read -r p f < <(python3 scripts/count-tests.py "$dir/meson-logs/testlog.json" \
+                         --expect "$listed" --min "${MIN_TESTS:-1}") || [ -z "${f:-}" ]; then
+    p=0; f=1; echo "=== $name: counting the tests failed ==="
+  fi
   total_p=$((total_p + p)); total_f=$((total_f + f))
   report+=("$name: $p passed, $f failed")
 }
 
 mkdir -p build
-run_config host-double -Dreal=double -Dbuildtype=debugoptimized
+MIN_TESTS=29 run_config host-double -Dreal=double -Dbuildtype=debugoptimized -Dtests=enabled
 # static analysis over src/, ports/, tools/ (clang-tidy reads host-double's compile_commands.json)
 for a in cppcheck analyzer clang-tidy; do
   echo
@@ -47,18 +52,18 @@ for a in cppcheck analyzer clang-tidy; do
     total_f=$((total_f + 1)); report+=("static-$a: 0 passed, 1 failed")
   fi
 done
-run_config host-float -Dreal=float -Dbuildtype=debugoptimized
-run_config host-asan -Dreal=double -Dbuildtype=debug -Db_sanitize=address,undefined \
+MIN_TESTS=29 run_config host-float -Dreal=float -Dbuildtype=debugoptimized -Dtests=enabled
+MIN_TESTS=28 run_config host-asan -Dreal=double -Dbuildtype=debug -Dtests=enabled -Db_sanitize=address,undefined \
   -Dc_args=-fno-sanitize-recover=all -Dc_link_args=-fno-sanitize-recover=all
 # clang's UBSan as well: float-cast-overflow (a float converted to an integer
 # it does not fit) and pointer arithmetic on NULL, which gcc does not check
-CC=clang run_config host-clang-asan -Dreal=double -Dbuildtype=debug -Db_sanitize=address,undefined \
+MIN_TESTS=28 CC=clang run_config host-clang-asan -Dreal=double -Dbuildtype=debug -Dtests=enabled -Db_sanitize=address,undefined \
   -Db_lundef=false "-Dc_args=-fsanitize=float-cast-overflow -fno-sanitize-recover=all" \
   "-Dc_link_args=-fsanitize=float-cast-overflow -fno-sanitize-recover=all"
-run_config cortex-m4f --cross-file ports/cross/cortex-m4f.ini -Dreal=float \
+MIN_TESTS=18 run_config cortex-m4f -Dtests=enabled --cross-file ports/cross/cortex-m4f.ini -Dreal=float \
   -Dbuildtype=release -Dstack_usage=$STACK_BOUND \
   -Dcmocka_src="$cmocka_src" -Dcmocka_config=picolibc
-run_config armhf --cross-file ports/cross/armhf-linux.ini -Dreal=double \
+MIN_TESTS=25 run_config armhf -Dtests=enabled --cross-file ports/cross/armhf-linux.ini -Dreal=double \
   -Dbuildtype=debugoptimized -Dcmocka_src="$cmocka_src" -Dcmocka_config=posix
 
 echo

@@ -12,7 +12,7 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 import discs
 
 capture = sys.argv[1]
-W, H, NREP = 320, 240, 240   # 240 identical frames = 8 s at 30 fps
+W, H, NREP = 320, 240, 1800  # 1800 identical frames = 60 s at 30 fps: far more than 5 are needed
 centres = [(30.3 + 50 * (k % 6) + 0.17 * k, 60.6 + 110 * (k // 6) + 0.09 * k) for k in range(12)]
 
 def cobs_frames(data):
@@ -66,7 +66,10 @@ try:
     if not wait_for(lambda: subprocess.run(["pw-cli", "info", "0"], env=env, capture_output=True).returncode == 0, 10):
         raise SystemExit("pipewire did not start: " + open(os.path.join(tmp, "pipewire.log")).read())
     start(["wireplumber"], "wireplumber.log")
-    time.sleep(1)
+    # event, not a fixed sleep: the session manager has connected as a client
+    if not wait_for(lambda: "wireplumber" in subprocess.run(["pw-cli", "ls", "Client"], env=env, capture_output=True,
+                                                            text=True).stdout, 20):
+        raise SystemExit("wireplumber did not connect: " + open(os.path.join(tmp, "wireplumber.log")).read())
     for fmt, caps in (("GREY", None), ("YUYV", "YUY2")):
         chain = ["gst-launch-1.0", "-q", "filesrc", "location=" + os.path.join(tmp, "frames.gray"), "!",
                  "rawvideoparse", "format=gray8", "width=%d" % W, "height=%d" % H, "framerate=30/1", "!"]

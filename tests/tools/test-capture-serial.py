@@ -51,6 +51,8 @@ def check(cond, what):
         print("FAIL:", what)
 
 tmp = tempfile.mkdtemp()
+import atexit, shutil
+atexit.register(shutil.rmtree, tmp, True)  # the frames and logs go, whatever happens
 rng = random.Random(5)
 frames = []
 for i in range(NF):
@@ -82,7 +84,9 @@ deadline = time.time() + 20
 while time.time() < deadline and termios.tcgetattr(slave)[3] & termios.ICANON:
     time.sleep(0.01)
 check(not termios.tcgetattr(slave)[3] & termios.ICANON, "ccal-serial set raw mode")
-os.write(master, wire)
+sent = 0
+while sent < len(wire):  # a pty may take less than all of it at once
+    sent += os.write(master, wire[sent:])
 out, err = proc.communicate(timeout=120)
 os.close(master)
 os.close(slave)
