@@ -12,7 +12,7 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 import discs
 
 capture = sys.argv[1]
-W, H, NREP = 320, 240, 1800  # 1800 identical frames = 60 s at 30 fps: far more than 5 are needed
+W, H, NREP = 320, 240, 600   # 600 identical frames = 20 s at 30 fps: far more than the 5 needed
 centres = [(30.3 + 50 * (k % 6) + 0.17 * k, 60.6 + 110 * (k // 6) + 0.09 * k) for k in range(12)]
 
 def cobs_frames(data):
