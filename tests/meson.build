@@ -78,6 +78,12 @@ if is_variable('tool_csv') and not meson.is_cross_build()
     link_args: ['-Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=strdup,--wrap=getline,--wrap=free'])
   test('csv-alloc-failure', test_csv_alloc, args: ['csv_alloc.csv'], suite: 'tools')
 endif
+if is_variable('ccal_triangulate') and is_variable('ccal_project')
+  test('triangulate-montecarlo', find_program('tools/test-triangulate-montecarlo.py'),
+       args: [ccal_triangulate.full_path(), ccal_project.full_path()],
+       env: {'CCAL_TOOL_WRAPPER': meson.get_external_property('tool_wrapper', '')},
+       depends: [ccal_triangulate, ccal_project], suite: 'tools', timeout: 600)
+endif
 if is_variable('ccal_plan')
   test('ccal-plan', find_program('tools/test-ccal-plan.sh'),
        args: [ccal_plan.full_path()],
