@@ -66,9 +66,13 @@ try:
     if not wait_for(lambda: subprocess.run(["pw-cli", "info", "0"], env=env, capture_output=True).returncode == 0, 10):
         raise SystemExit("pipewire did not start: " + open(os.path.join(tmp, "pipewire.log")).read())
     start(["wireplumber"], "wireplumber.log")
-    # event, not a fixed sleep: the session manager has connected as a client
-    if not wait_for(lambda: "wireplumber" in subprocess.run(["pw-cli", "ls", "Client"], env=env, capture_output=True,
-                                                            text=True).stdout, 20):
+    # event, not a fixed sleep: the session manager has connected (its client
+    # is "WirePlumber") and published the default metadata
+    def wp_up():
+        clients = subprocess.run(["pw-cli", "ls", "Client"], env=env, capture_output=True, text=True).stdout
+        meta = subprocess.run(["pw-cli", "ls", "Metadata"], env=env, capture_output=True, text=True).stdout
+        return "wireplumber" in clients.lower() and 'metadata.name = "default"' in meta
+    if not wait_for(wp_up, 20):
         raise SystemExit("wireplumber did not connect: " + open(os.path.join(tmp, "wireplumber.log")).read())
     for fmt, caps in (("GREY", None), ("YUYV", "YUY2")):
         chain = ["gst-launch-1.0", "-q", "filesrc", "location=" + os.path.join(tmp, "frames.gray"), "!",
