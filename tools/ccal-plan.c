@@ -273,26 +273,17 @@ static int run(int argc, char **argv)
         printf(", \"mode\": \"%s\", \"grid_used\": %d, \"points\": %d, \"near_extent\": ",
                I >= 2 ? "grid" : "res", e.I, e.npts);
         tool_jnum(stdout, e.extent);
-        printf(", \"inside_image\": %s, \"sigma_U\": ", inside ? "true" : "false");
-        tool_jnum(stdout, sqrt(s2u));
-        printf(", \"optimal_depth_ratio\": {\"closed_form\": ");
-        tool_jnum(stdout, Mopt27);
-        printf(", \"covariance\": ");
-        tool_jnum(stdout, Mcov);
-        printf("}, \"sigma_F\": {\"closed_form\": ");
-        tool_jnum(stdout, sF27);
-        printf(", \"covariance\": ");
-        tool_jnum(stdout, e.sF);
-        printf("}, \"sigma_C\": {\"covariance\": ");
-        tool_jnum(stdout, e.sC);
-        printf("}, \"sigma_P\": {\"covariance\": ");
-        tool_jnum(stdout, e.sP);
-        printf("}, \"sigma_RZ_cpp\": {\"closed_form\": ");
-        tool_jnum(stdout, sRZ31);
-        printf(", \"covariance\": ");
-        tool_jnum(stdout, e.rz_cpp);
-        printf("}, \"sigma_RZ_tpp\": {\"covariance\": ");
-        tool_jnum(stdout, e.rz_tpp);
+        printf(", \"inside_image\": %s", inside ? "true" : "false");
+        tool_jkey(stdout, ", \"sigma_U\": ", sqrt(s2u));
+        tool_jkey(stdout, ", \"optimal_depth_ratio\": {\"closed_form\": ", Mopt27);
+        tool_jkey(stdout, ", \"covariance\": ", Mcov);
+        tool_jkey(stdout, "}, \"sigma_F\": {\"closed_form\": ", sF27);
+        tool_jkey(stdout, ", \"covariance\": ", e.sF);
+        tool_jkey(stdout, "}, \"sigma_C\": {\"covariance\": ", e.sC);
+        tool_jkey(stdout, "}, \"sigma_P\": {\"covariance\": ", e.sP);
+        tool_jkey(stdout, "}, \"sigma_RZ_cpp\": {\"closed_form\": ", sRZ31);
+        tool_jkey(stdout, ", \"covariance\": ", e.rz_cpp);
+        tool_jkey(stdout, "}, \"sigma_RZ_tpp\": {\"covariance\": ", e.rz_tpp);
         printf("}, \"units\": \"normalised: image / (width/2); sigma_RZ is a tangent (rad)\"}\n");
     } else {
         printf("ccal-plan: two-plane calibration error budget (Nomura 2005)\n");

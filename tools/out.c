@@ -16,6 +16,12 @@ void tool_jnum(FILE *f, double v)
     }
 }
 
+void tool_jkey(FILE *f, const char *text, double v)
+{
+    (void)fputs(text, f);
+    tool_jnum(f, v);
+}
+
 void tool_jstr(FILE *f, const char *s)
 {
     (void)fputc('"', f);

@@ -9,6 +9,9 @@
  * or null when v is not finite. */
 void tool_jnum(FILE *f, double v);
 
+/* Prints text (a key and its punctuation) and then v as tool_jnum does. */
+void tool_jkey(FILE *f, const char *text, double v);
+
 /* Prints s as a JSON string (quotes, backslashes and control characters
  * escaped). */
 void tool_jstr(FILE *f, const char *s);

@@ -26,6 +26,13 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
  * use libFuzzer's -close_fd_mask=2 (the target's stderr closed, libFuzzer's
  * own reports kept). */
 
+/* The bytes as a read-only text stream; NULL for an empty input (nothing to
+ * parse) or when the system refuses. */
+static inline FILE *fuzz_text(const uint8_t *data, size_t size)
+{
+    return size == 0 ? NULL : fmemopen((void *)(uintptr_t)data, size, "r");
+}
+
 /* The bytes as a regular file (memfd), positioned at 0: fstat works on it as
  * on a file from disk. NULL when the system refuses. */
 static inline FILE *fuzz_file(const uint8_t *data, size_t size)

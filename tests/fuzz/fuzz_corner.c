@@ -20,16 +20,13 @@ static ccal_real X[CF_MAX_POINTS * 3], uv4[CF_MAX_POINTS * 2], uv3[CF_MAX_POINTS
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
-    FILE *f = fmemopen((void *)(uintptr_t)data, size, "r");
+    FILE *f = fuzz_text(data, size);
     ccal_corner_rotation_t rot;
     ccal_corner_setup s;
     ccal_real d[6];
     int k, m, cand[CF_MAX_POINTS], npairs = 0, best = -1, rc;
     ccal_status st;
-    if (size == 0 || f == NULL) {
-        if (f != NULL) {
-            fclose(f);
-        }
+    if (f == NULL) {
         return 0;
     }
     rc = corner_file_read_stream(&cf, f, "fuzz");

@@ -13,14 +13,11 @@
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
-    FILE *f = fmemopen((void *)(uintptr_t)data, size, "r");
+    FILE *f = fuzz_text(data, size);
     csv_table t;
     size_t r;
     int c, rc;
-    if (size == 0 || f == NULL) {
-        if (f != NULL) {
-            fclose(f);
-        }
+    if (f == NULL) {
         return 0;
     }
     rc = csv_read_stream(&t, f, "fuzz");

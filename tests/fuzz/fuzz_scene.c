@@ -12,13 +12,10 @@ static scene sc;
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
-    FILE *f = fmemopen((void *)(uintptr_t)data, size, "r");
+    FILE *f = fuzz_text(data, size);
     ccal_camera_prep prep;
     int k, m, ok;
-    if (size == 0 || f == NULL) {
-        if (f != NULL) {
-            fclose(f);
-        }
+    if (f == NULL) {
         return 0;
     }
     ok = scene_file_read(&sc, f, "fuzz");

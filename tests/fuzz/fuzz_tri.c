@@ -13,13 +13,10 @@ static tri_input in;
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
-    FILE *f = fmemopen((void *)(uintptr_t)data, size, "r");
+    FILE *f = fuzz_text(data, size);
     ccal_kaneko_count cnt;
     int k, m, rc;
-    if (size == 0 || f == NULL) {
-        if (f != NULL) {
-            fclose(f);
-        }
+    if (f == NULL) {
         return 0;
     }
     rc = tri_file_read(&in, f, "fuzz");
