@@ -119,8 +119,17 @@ static void test_table2_six_digit_exact_root(void **state)
     /* rcond ~3e-7 is below what a float factorisation resolves: the result
      * must say it is ill-conditioned, and the covariance refuses */
     assert_true(r.ill_conditioned);
-    if (ccal_kaneko_covariance(cc, cp, &s2, &e.pb, &ws, (ccal_real)sigma) != CCAL_OK) {
-        return;
+    {
+        /* the refusal is the documented one, never another failure; when a
+         * target's rounding lets the covariance through, the 3 sigma checks
+         * below run on it */
+        ccal_status st = ccal_kaneko_covariance(cc, cp, &s2, &e.pb, &ws, (ccal_real)sigma);
+        if (st != CCAL_OK) {
+            assert_status(st, CCAL_E_DEGENERATE);
+            print_message("float: the covariance is refused as degenerate (rcond %.2e)\n", (double)r.rcond);
+            return;
+        }
+        print_message("float: the covariance is given; checking it\n");
     }
 #else
     assert_status(ccal_kaneko_covariance(cc, cp, &s2, &e.pb, &ws, (ccal_real)sigma), CCAL_OK);
