@@ -284,6 +284,10 @@ static void test_nomura_adapter(void **state)
     assert_status(ccal_camera_to_nomura(&back, &cam, (ccal_real)h), CCAL_OK);
     assert_near(back.F, nc.F, TOL(1e-14, 1e-6));
     assert_near(back.Cu, nc.Cu, TOL(1e-14, 1e-6));
+    assert_near(back.Cv, nc.Cv, TOL(1e-14, 1e-6)); /* Cu != Cv: each from its own */
+    assert_near(back.P, nc.P, TOL(1e-14, 1e-6));
+    assert_near(back.T[0], nc.T[0], TOL(1e-14, 1e-6));
+    assert_near(back.T[1], nc.T[1], TOL(1e-14, 1e-6));
     assert_near(back.phi, nc.phi, TOL(1e-13, 2e-6));
     assert_near(back.theta, nc.theta, TOL(1e-13, 2e-6));
     assert_near(back.psi, nc.psi, TOL(1e-13, 2e-6));

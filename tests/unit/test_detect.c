@@ -188,6 +188,59 @@ static void test_uniform_frames_and_limits(void **state)
     assert_status(ccal_detect(b, CCAL_DETECT_MAX_BLOBS, &nb, &thr, &ws, img, W, H, W, &cfg), CCAL_E_INVALID);
 }
 
+/* Hard-edged two-level frames, where every number is known exactly: a
+ * square of 200 on 20 with a fixed threshold 100 has mass 100 per pixel; a
+ * blob on the bottom row is on the border; with the automatic threshold the
+ * dark squares of a two-level frame (50 on 200) are all found (the dark
+ * threshold is Otsu's split + 1, so the pixels at the split count). */
+static void test_two_level_frames_exactly(void **state)
+{
+    ccal_blob b[8];
+    ccal_detect_cfg cfg;
+    int nb = 0, thr = 0, x, y;
+    (void)state;
+    memset(img, 20, sizeof img);
+    for (y = 10; y < 15; y++) {
+        for (x = 20; x < 26; x++) {
+            img[y * W + x] = 200;
+        }
+    }
+    for (y = H - 3; y < H; y++) { /* touching the bottom row */
+        for (x = 50; x < 54; x++) {
+            img[y * W + x] = 200;
+        }
+    }
+    memset(&cfg, 0, sizeof cfg);
+    cfg.threshold = 100;
+    assert_status(ccal_detect(b, 8, &nb, &thr, &ws, img, W, H, W, &cfg), CCAL_OK);
+    assert_int_equal(nb, 2);
+    assert_int_equal(thr, 100);
+    {
+        const ccal_blob *sq = b[0].y0 == 10 ? &b[0] : &b[1], *bt = b[0].y0 == 10 ? &b[1] : &b[0];
+        assert_int_equal(sq->area, 30);
+        assert_near(sq->mass, 30 * 100, 1e-3);
+        assert_near(sq->cx, 22.5, TOL(1e-12, 1e-5));
+        assert_near(sq->cy, 12, TOL(1e-12, 1e-5));
+        assert_int_equal(sq->on_border, 0);
+        assert_int_equal(bt->on_border, 1);
+        assert_int_equal(bt->y1, H - 1);
+    }
+    /* dark squares of 50 on 200, automatic threshold */
+    memset(img, 200, sizeof img);
+    for (y = 10; y < 15; y++) {
+        for (x = 20; x < 26; x++) {
+            img[y * W + x] = 50;
+            img[(y + 20) * W + x + 30] = 50;
+        }
+    }
+    memset(&cfg, 0, sizeof cfg);
+    cfg.dark = 1;
+    assert_status(ccal_detect(b, 8, &nb, &thr, &ws, img, W, H, W, &cfg), CCAL_OK);
+    assert_int_equal(nb, 2);
+    assert_int_equal(b[0].area + b[1].area, 60);
+    assert_true(thr > 50 && thr <= 200);
+}
+
 static void test_match_gate_and_ambiguity(void **state)
 {
     ccal_real pred[8] = {10, 10, 50, 50, 90, 20, 200, 200};
@@ -223,6 +276,7 @@ int main(void)
         cmocka_unit_test(test_touching_border_dark_and_shape),
         cmocka_unit_test(test_uniform_frames_and_limits),
         cmocka_unit_test(test_match_gate_and_ambiguity),
+        cmocka_unit_test(test_two_level_frames_exactly),
     };
     return cmocka_run_group_tests_name("detect", tests, NULL, NULL);
 }

@@ -340,6 +340,34 @@ static void test_ok_means_stationary(void **state)
     assert_true(nok >= 30);
 }
 
+/* CCAL_COV_ESTIMATED scales by s^2 = cost / (2n - nfree), the residual
+ * variance with the free parameters' degrees of freedom taken out; the
+ * returned scale is checked against the residuals of the estimate. */
+static void test_estimated_scale_degrees_of_freedom(void **state)
+{
+    ccal_camera t = truth_camera(), e;
+    ccal_refine_result res;
+    ccal_real resid[MAXN * 2], cov[100], cov1[100], s2 = 0;
+    int n = scene(&t, 1.6, 0.2, 0), i, k;
+    double ss = 0;
+    (void)state;
+    for (i = 0; i < n; i++) {
+        UV[2 * i] += (ccal_real)(2e-3 * sin(3.0 * i));
+        UV[2 * i + 1] += (ccal_real)(2e-3 * cos(5.0 * i));
+    }
+    e = t;
+    assert_status(ccal_refine(&e, &res, &ws, X, UV, NULL, n, CCAL_MASK_NOMURA10, NULL, resid), CCAL_OK);
+    for (k = 0; k < 2 * n; k++) {
+        ss += (double)resid[k] * (double)resid[k];
+    }
+    assert_status(ccal_refine_covariance(cov, &s2, &ws, &e, X, UV, NULL, n, CCAL_MASK_NOMURA10, CCAL_COV_ESTIMATED),
+                  CCAL_OK);
+    assert_near((double)s2 / (ss / (2 * n - 10)), 1, TOL(1e-9, 1e-3));
+    assert_status(ccal_refine_covariance(cov1, NULL, &ws, &e, X, UV, NULL, n, CCAL_MASK_NOMURA10, CCAL_COV_GIVEN),
+                  CCAL_OK);
+    assert_near((double)cov[22] / ((double)s2 * (double)cov1[22]), 1, TOL(1e-12, 1e-5));
+}
+
 static void test_status_paths(void **state)
 {
     ccal_camera t = truth_camera(), e;
@@ -408,6 +436,7 @@ int main(void)
         cmocka_unit_test(test_weights_and_covariance_modes),
         cmocka_unit_test(test_lens_centre_covariance_against_differences),
         cmocka_unit_test(test_ok_means_stationary),
+        cmocka_unit_test(test_estimated_scale_degrees_of_freedom),
         cmocka_unit_test(test_status_paths),
     };
     return cmocka_run_group_tests_name("refine", tests, NULL, NULL);

@@ -6,6 +6,7 @@
 #include "test_util.h"
 #include "ccal/camera.h"
 #include "ccal/triangulate.h"
+#include "ccal/kaneko.h"
 #include "kaneko2002.h"
 
 static void three_cameras(ccal_camera c[3])
@@ -173,7 +174,8 @@ static void test_covariance_predicts_scatter(void **state)
             double pred = sqrt((double)cov[4 * k]);
             print_message("%s: axis %d sample sd %.3e m, predicted %.3e m (ratio %.3f)\n",
                           mode ? "camera translation noise" : "pixel noise", k, sd, pred, sd / pred);
-            assert_true(fabs(sd / pred - 1) < 0.15);
+            /* 3.5 standard errors of a sample sd at 2000 trials (1.6 %) */
+            assert_true(fabs(sd / pred - 1) < 3.5 / sqrt(2.0 * (trials - 1)) + TOL(0, 0.01));
         }
     }
 }
@@ -243,6 +245,112 @@ static void test_compensation_against_reprojection(void **state)
     /* to first order the literal compensation is the reprojection refinement */
     assert_true(dmax < TOL(1e-4, 5e-3));
     assert_true(e_rep / n < 0.01 && e_cmp / n < 0.01); /* millimetres, not centimetres */
+}
+
+/* The reported numbers against independent derivations: the ray angle
+ * from the lens centres, the RMS from the residuals of the estimate, the
+ * compensated corrections from reprojecting the compensated point, and the
+ * line fit's RMS from the points' distances to the fitted line. */
+static void test_reported_numbers_independently(void **state)
+{
+    ccal_camera c[3];
+    ccal_real X[3] = {(ccal_real)-0.4, (ccal_real)0.3, (ccal_real)5.2}, uv[6], Y[3];
+    ccal_tri_result r;
+    double C[3][3], best = 0, ss = 0;
+    int i, j, k;
+    (void)state;
+    three_cameras(c);
+    project_all(uv, c, 3, X);
+    uv[0] += (ccal_real)0.7; /* residuals to measure */
+    uv[3] -= (ccal_real)0.4;
+    uv[4] += (ccal_real)0.3;
+    assert_status(ccal_triangulate(Y, NULL, &r, c, uv, 3, (ccal_real)0.5, NULL, 0), CCAL_OK);
+    for (j = 0; j < 3; j++) {
+        /* lens centre -R^T t by ccal_rodrigues */
+        ccal_real R[9];
+        assert_status(ccal_rodrigues(R, NULL, c[j].r), CCAL_OK);
+        for (k = 0; k < 3; k++) {
+            C[j][k] = -((double)R[k] * (double)c[j].t[0] + (double)R[3 + k] * (double)c[j].t[1] +
+                        (double)R[6 + k] * (double)c[j].t[2]);
+        }
+    }
+    for (i = 0; i < 3; i++) {
+        for (j = i + 1; j < 3; j++) {
+            double a[3], b[3], na = 0, nb = 0, d = 0;
+            for (k = 0; k < 3; k++) {
+                a[k] = (double)Y[k] - C[i][k];
+                b[k] = (double)Y[k] - C[j][k];
+                na += a[k] * a[k];
+                nb += b[k] * b[k];
+                d += a[k] * b[k];
+            }
+            d = acos(fmin(1.0, d / sqrt(na * nb)));
+            best = d > best ? d : best;
+        }
+    }
+    assert_near(r.angle_rad, best, TOL(1e-9, 1e-4));
+    for (j = 0; j < 3; j++) {
+        ccal_real p[2];
+        assert_status(ccal_camera_project(&c[j], Y, p, NULL, NULL, NULL), CCAL_OK);
+        ss += pow((double)(p[0] - uv[2 * j]), 2) + pow((double)(p[1] - uv[2 * j + 1]), 2);
+    }
+    assert_near(r.rms_px, sqrt(ss / 6), TOL(1e-9, 1e-4)); /* per coordinate: 2k values */
+    {
+        /* compensation: the corrected observations are the projections of
+         * the compensated point (u + du, v + dv on the image board) */
+        ccal_kaneko_camera kc[2];
+        ccal_real uvk[4], W[3], corr[4], q[2];
+        int it;
+        for (j = 0; j < 2; j++) {
+            kc[j].O[0] = (ccal_real)kaneko_cameras[j][0];
+            kc[j].O[1] = (ccal_real)kaneko_cameras[j][1];
+            kc[j].O[2] = (ccal_real)kaneko_cameras[j][2];
+            kc[j].theta = (ccal_real)kaneko_cameras[j][3];
+            kc[j].phi = (ccal_real)kaneko_cameras[j][4];
+            kc[j].alpha = (ccal_real)kaneko_cameras[j][5];
+            kc[j].B = (ccal_real)kaneko_cameras[j][6];
+        }
+        X[0] = (ccal_real)1.2;
+        X[1] = (ccal_real)3.0;
+        X[2] = (ccal_real)1.1;
+        for (j = 0; j < 2; j++) {
+            assert_status(ccal_kaneko_project(&kc[j], (ccal_real)255.5, X, uvk + 2 * j, NULL, NULL), CCAL_OK);
+            uvk[2 * j] = (ccal_real)floor((double)uvk[2 * j] + 0.5);
+            uvk[2 * j + 1] = (ccal_real)floor((double)uvk[2 * j + 1] + 0.5);
+        }
+        assert_status(ccal_triangulate_compensated(W, corr, &it, &kc[0], &kc[1], uvk, uvk + 2,
+                                                   (ccal_real)255.5, 0),
+                      CCAL_OK);
+        for (j = 0; j < 2; j++) {
+            assert_status(ccal_kaneko_project(&kc[j], (ccal_real)255.5, W, q, NULL, NULL), CCAL_OK);
+            assert_near(q[0], uvk[2 * j] + corr[2 * j], TOL(1e-6, 2e-2));
+            assert_near(q[1], uvk[2 * j + 1] + corr[2 * j + 1], TOL(1e-6, 2e-2));
+        }
+    }
+    {
+        /* line fit: rms = sqrt(mean squared distance to the fitted line) */
+        ccal_real P[15], point[3], dir[3], th, ph, rms;
+        static const double pts[5][3] = {{0, 0, 0}, {1, 0.1, 0}, {2, -0.1, 0.05}, {3, 0.05, -0.1}, {4, 0, 0.1}};
+        double s2 = 0;
+        for (i = 0; i < 5; i++) {
+            for (k = 0; k < 3; k++) {
+                P[3 * i + k] = (ccal_real)pts[i][k];
+            }
+        }
+        assert_status(ccal_line_fit3(point, dir, &th, &ph, &rms, P, 5), CCAL_OK);
+        for (i = 0; i < 5; i++) {
+            double v[3], along = 0, d2 = 0;
+            for (k = 0; k < 3; k++) {
+                v[k] = pts[i][k] - (double)point[k];
+                along += v[k] * (double)dir[k];
+            }
+            for (k = 0; k < 3; k++) {
+                d2 += pow(v[k] - along * (double)dir[k], 2);
+            }
+            s2 += d2;
+        }
+        assert_near(rms, sqrt(s2 / 5), TOL(1e-12, 1e-5));
+    }
 }
 
 static void test_degenerate_views(void **state)
@@ -332,6 +440,7 @@ int main(void)
         cmocka_unit_test(test_covariance_predicts_scatter),
         cmocka_unit_test(test_joint_camera_covariance),
         cmocka_unit_test(test_compensation_against_reprojection),
+        cmocka_unit_test(test_reported_numbers_independently),
         cmocka_unit_test(test_degenerate_views),
         cmocka_unit_test(test_line_fit3),
     };

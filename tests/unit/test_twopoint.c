@@ -24,6 +24,44 @@ static void setup_exp(ccal_corner_setup *s, fk_exp *e, int which)
 /* relative closeness with a floor of 1 on the scale */
 #define assert_rel(a, b, tol) assert_near_rel(a, b, tol)
 
+/* The screening's f-ratio limit is sharp: pair (14,17) of experiment 1 is
+ * accepted at a limit just above its own f4/f3 ratio and refused just below
+ * it; its score is the mean |residual| over all points in u and v of both
+ * images, from ccal_corner_reproject's differences. */
+static void test_screening_ratio_and_score(void **state)
+{
+    fk_exp e;
+    ccal_corner_setup s;
+    ccal_corner_pair_t p;
+    ccal_corner_screen_cfg cfg;
+    ccal_real diff4[44], diff3[44];
+    double ratio, m[4] = {0, 0, 0, 0};
+    int k;
+    (void)state;
+    setup_exp(&s, &e, 1);
+    assert_status(ccal_corner_pair_solve(&p, &s, 13, 16, NULL), CCAL_OK);
+    ratio = p.f4.f > p.f3.f ? (double)p.f4.f / (double)p.f3.f : (double)p.f3.f / (double)p.f4.f;
+    memset(&cfg, 0, sizeof cfg);
+    cfg.fratio_max = (ccal_real)(ratio * (1 + 1e-4));
+    assert_status(ccal_corner_pair_solve(&p, &s, 13, 16, &cfg), CCAL_OK);
+    assert_true(p.accepted);
+    cfg.fratio_max = (ccal_real)(ratio * (1 - 1e-3));
+    if ((double)cfg.fratio_max >= 1) {
+        assert_status(ccal_corner_pair_solve(&p, &s, 13, 16, &cfg), CCAL_OK);
+        assert_false(p.accepted);
+    }
+    assert_status(ccal_corner_pair_solve(&p, &s, 13, 16, NULL), CCAL_OK);
+    assert_status(ccal_corner_reproject(NULL, diff4, NULL, diff3, &s, &p), CCAL_OK);
+    for (k = 0; k < s.n; k++) {
+        m[0] += fabs((double)diff4[2 * k]) / s.n;
+        m[1] += fabs((double)diff4[2 * k + 1]) / s.n;
+        m[2] += fabs((double)diff3[2 * k]) / s.n;
+        m[3] += fabs((double)diff3[2 * k + 1]) / s.n;
+    }
+    assert_near(p.score, m[0] + m[1] + m[2] + m[3], TOL(1e-9, 1e-3));
+    assert_true(m[2] > 0.1 && m[3] > 0.1); /* image 3 counts: a dropped term would show */
+}
+
 static void test_table3_and_5_pair_14_17(void **state)
 {
     fk_exp e;
@@ -452,6 +490,7 @@ int main(void)
         cmocka_unit_test(test_frame_chain_back),
         cmocka_unit_test(test_degenerate_pairs_and_bad_input),
         cmocka_unit_test(test_corner_refinement_exp1_exp2),
+        cmocka_unit_test(test_screening_ratio_and_score),
     };
     return cmocka_run_group_tests_name("twopoint", tests, NULL, NULL);
 }

@@ -179,7 +179,11 @@ static void test_eq27_against_eq8(void **state)
     /* eq (28) is the small-M Res limit of (27) */
     assert_status(ccal_sigma_f2_eq28(&e28, 1, (ccal_real)1.6, (ccal_real)1e-4, 1), CCAL_OK);
     assert_status(ccal_sigma_f2_eq27(&e27, 1, (ccal_real)1.6, (ccal_real)1e-4, 1), CCAL_OK);
-    assert_near_rel(e27, e28, 2e-4);
+    /* relative: the values are ~1e-8, so an absolute band would pass anything;
+     * (27) and (28) differ at first order in M Res (measured 2 M Res): 3 M Res */
+    assert_near((double)e27 / (double)e28, 1, 3 * 1.6 * 1e-4);
+    /* and eq (28) itself: 3/8 (M^4 + 1) M^2 / (M - 1)^2 F^2 Res^2 sigma^2 */
+    assert_near((double)e28 / (3.0 / 8 * (pow(1.6, 4) + 1) * 1.6 * 1.6 / (0.6 * 0.6) * 1e-8), 1, TOL(1e-12, 1e-5));
     assert_status(ccal_sigma_f2_eq27(&e27, 1, 1, (ccal_real)0.04, 1), CCAL_E_INVALID);
 }
 
@@ -192,8 +196,11 @@ static void test_sec53_example(void **state)
                                      (ccal_real)(1.0 / 65536.0)),
                   CCAL_OK);
     assert_status(ccal_sigma_rz2_eq31(&rz2, s2, (ccal_real)4.8), CCAL_OK);
-    assert_near_rel(sqrt((double)s2), 9.58e-3, 0.01 * 9.58e-3);
-    assert_near_rel(sqrt((double)rz2), 5.88e-4, 0.01 * 5.88e-4);
+    /* the paper prints 3 digits: 9.58e-3 is [9.575, 9.585], 5.88e-4 is
+     * [5.875, 5.885]; the half-widths 0.052 % and 0.085 % are the bands */
+    assert_near(sqrt((double)s2) / 9.58e-3, 1, 0.00053 + TOL(0, 1e-4));
+    assert_near(sqrt((double)rz2) / 5.88e-4, 1, 0.00086 + TOL(0, 1e-4));
+    assert_near((double)rz2 / (2 * (double)s2 / pow(4.8, 4)), 1, TOL(1e-14, 1e-6)); /* eq (31) */
     assert_status(ccal_sigma_rz2_eq31(&rz2, s2, 0), CCAL_E_INVALID);
 }
 

@@ -111,6 +111,102 @@ static void test_corrupted_stream_with_garbage(void **state)
     assert_true(dec.count.crc_errors + dec.count.bad_frames > 0);
 }
 
+/* COBS of n bytes, framed 0x00 .. 0x00, written here independently of the
+ * library's encoder (code = distance to the next zero, at most 0xFF). */
+static size_t cobs_frame(uint8_t *out, const uint8_t *raw, size_t n)
+{
+    size_t o = 1, code_at = 1, i;
+    out[0] = 0x00;
+    o = 2;
+    for (i = 0; i < n; i++) {
+        if (raw[i] == 0x00) {
+            out[code_at] = (uint8_t)(o - code_at);
+            code_at = o++;
+        } else {
+            out[o++] = raw[i];
+            if (o - code_at == 0xFF) {
+                out[code_at] = 0xFF;
+                code_at = o++;
+            }
+        }
+    }
+    out[code_at] = (uint8_t)(o - code_at);
+    out[o++] = 0x00;
+    return o;
+}
+
+/* The decoder's bounds, exactly: CCAL_WIRE_MAX_RAW decoded bytes fit,
+ * one more is oversize; a frame one byte longer than its count n says,
+ * with a valid CRC, is bad; the encoder refuses a buffer one byte short. */
+static void test_bounds_exactly(void **state)
+{
+    static uint8_t raw[CCAL_WIRE_MAX_RAW + 8], out[2 * CCAL_WIRE_MAX_ENCODED];
+    ccal_wire_frame f, g;
+    size_t i, n, len;
+    uint16_t crc;
+    test_rng r = {99};
+    (void)state;
+    /* k codes 0x01 decode to k - 1 zero bytes */
+    ccal_wire_decoder_init(&dec);
+    ccal_wire_push(&dec, 0);
+    for (i = 0; i < CCAL_WIRE_MAX_RAW + 1; i++) {
+        ccal_wire_push(&dec, 0x01);
+    }
+    ccal_wire_push(&dec, 0);
+    assert_int_equal(dec.count.oversize, 0); /* MAX_RAW bytes: fits (a CRC error) */
+    assert_int_equal(dec.count.crc_errors, 1);
+    for (i = 0; i < CCAL_WIRE_MAX_RAW + 2; i++) {
+        ccal_wire_push(&dec, 0x01);
+    }
+    ccal_wire_push(&dec, 0);
+    assert_int_equal(dec.count.oversize, 1); /* MAX_RAW + 1: oversize */
+    /* header n = 1, one record, one byte too many, a CRC that matches */
+    memset(raw, 0, sizeof raw);
+    raw[0] = CCAL_WIRE_VERSION;
+    raw[1] = CCAL_WIRE_TYPE_OBS;
+    raw[2] = 5;
+    raw[8] = 1;
+    for (i = CCAL_WIRE_HEADER; i < CCAL_WIRE_HEADER + CCAL_WIRE_RECORD + 1; i++) {
+        raw[i] = (uint8_t)(i * 7 + 1);
+    }
+    n = CCAL_WIRE_HEADER + CCAL_WIRE_RECORD + 1;
+    crc = ccal_crc16_update(0xFFFFu, raw, n);
+    raw[n++] = (uint8_t)(crc >> 8);
+    raw[n++] = (uint8_t)(crc & 0xFF);
+    ccal_wire_decoder_init(&dec);
+    len = cobs_frame(out, raw, n);
+    for (i = 0; i < len; i++) {
+        ccal_wire_push(&dec, out[i]);
+    }
+    assert_int_equal(dec.count.bad_frames, 1);
+    assert_int_equal(dec.count.frames, 0);
+    /* the same without the extra byte is a good frame: the test's encoder is right */
+    n = CCAL_WIRE_HEADER + CCAL_WIRE_RECORD;
+    crc = ccal_crc16_update(0xFFFFu, raw, n);
+    raw[n++] = (uint8_t)(crc >> 8);
+    raw[n++] = (uint8_t)(crc & 0xFF);
+    len = cobs_frame(out, raw, n);
+    for (i = 0; i < len; i++) {
+        ccal_wire_push(&dec, out[i]);
+    }
+    assert_int_equal(dec.count.frames, 1);
+    assert_status(ccal_wire_take(&dec, &g), CCAL_OK);
+    assert_int_equal(g.seq, 5);
+    /* a full frame (32 records: more than 254 raw bytes, so COBS adds a code) */
+    random_frame(&f, &r, 1);
+    f.n = CCAL_WIRE_MAX_OBS;
+    for (i = 0; i < f.n; i++) {
+        f.obs[i].id = (uint16_t)(0x0101 + i);
+        f.obs[i].u = 0x01010101;
+        f.obs[i].v = 0x02020202;
+        f.obs[i].quality = 9;
+    }
+    assert_status(ccal_wire_encode(out, sizeof out, &len, &f), CCAL_OK);
+    assert_status(ccal_wire_encode(out, len, &n, &f), CCAL_OK);
+    assert_int_equal(n, len);
+    assert_status(ccal_wire_encode(out, len - 1, &n, &f), CCAL_E_RANGE);
+}
+
 static void test_oversize_and_truncated(void **state)
 {
     ccal_wire_frame f, g;
@@ -226,6 +322,7 @@ int main(void)
         cmocka_unit_test(test_round_trip_random_batches),
         cmocka_unit_test(test_corrupted_stream_with_garbage),
         cmocka_unit_test(test_oversize_and_truncated),
+        cmocka_unit_test(test_bounds_exactly),
         cmocka_unit_test(test_one_encoding_per_frame),
         cmocka_unit_test(test_fixed_point),
     };

@@ -1,0 +1,94 @@
+#!/usr/bin/env python3
+"""Mutation testing of src/ against the host-double test suite.
+
+Each mutant in tests/mutation/mutants.jsonl replaces one exact, unique piece
+of a source file (a sign flipped, a bound moved, a term dropped, a constant
+moved by 1 %). The runner copies the tracked files to a scratch directory,
+builds host-double once, then per mutant: applies it, rebuilds, runs the unit
+and tool suites (ports and benchmarks left out), restores the file. A mutant
+is killed when the build or any test fails; a mutant marked
+"expect": "equivalent" carries the argument that it cannot change any output.
+Prints the score per module and lists the survivors.
+
+Usage: python3 scripts/mutate.py [--sample N] [--seed S] [--ids a,b] [--strict]
+  --sample N   only N mutants, chosen by the seed (the test command's subset)
+  --strict     exit 1 if a mutant not marked equivalent survives
+Linux host, meson and ninja; the scratch build lives in build/mutation."""
+import argparse, json, os, random, shutil, subprocess, sys, time
+
+top = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ap = argparse.ArgumentParser()
+ap.add_argument("--sample", type=int, default=0)
+ap.add_argument("--seed", type=int, default=1)
+ap.add_argument("--ids", default="")
+ap.add_argument("--strict", action="store_true")
+args = ap.parse_args()
+
+mutants = [json.loads(l) for l in open(os.path.join(top, "tests", "mutation", "mutants.jsonl")) if l.strip()]
+if args.ids:
+    want = set(args.ids.split(","))
+    mutants = [m for m in mutants if m["id"] in want]
+if args.sample:
+    mutants = random.Random(args.seed).sample(mutants, min(args.sample, len(mutants)))
+
+scratch = os.path.join(top, "build", "mutation")
+src = os.path.join(scratch, "src-tree")
+bld = os.path.join(scratch, "build")
+shutil.rmtree(scratch, ignore_errors=True)
+os.makedirs(src)
+files = subprocess.run(["git", "ls-files"], cwd=top, capture_output=True, text=True, check=True).stdout.split()
+for f in files:
+    os.makedirs(os.path.dirname(os.path.join(src, f)) or src, exist_ok=True)
+    shutil.copy2(os.path.join(top, f), os.path.join(src, f))
+
+def sh(cmd, **kw):
+    return subprocess.run(cmd, cwd=src, capture_output=True, text=True, **kw)
+
+r = sh(["meson", "setup", bld, "-Dreal=double", "-Dbuildtype=debugoptimized", "-Dtests=enabled"])
+if r.returncode != 0:
+    sys.exit("mutate: meson setup failed:\n" + r.stdout[-2000:] + r.stderr[-2000:])
+SUITES = ["--suite", "unit", "--suite", "tools"]
+if sh(["ninja", "-C", bld]).returncode != 0 or \
+        sh(["meson", "test", "-C", bld, "--num-processes", "2"] + SUITES).returncode != 0:
+    sys.exit("mutate: the unmutated suite does not pass; nothing to measure")
+
+results = []
+for m in mutants:
+    path = os.path.join(src, m["file"])
+    text = open(path).read()
+    if text.count(m["find"]) != 1:
+        sys.exit("mutate: %s: the text to replace occurs %d times in %s" % (m["id"], text.count(m["find"]), m["file"]))
+    t0 = time.time()
+    open(path, "w").write(text.replace(m["find"], m["replace"]))
+    try:
+        b = sh(["ninja", "-C", bld])
+        if b.returncode != 0:
+            outcome, by = "killed", "build"
+        else:
+            t = sh(["meson", "test", "-C", bld, "--num-processes", "2", "--timeout-multiplier", "0.2"] + SUITES)
+            failed = [l.split("/")[-1].split()[0] for l in t.stdout.splitlines() if " FAIL " in l or "TIMEOUT" in l]
+            outcome, by = ("killed", ",".join(failed)) if t.returncode != 0 else ("survived", "")
+    finally:
+        open(path, "w").write(text)
+    results.append((m, outcome, by))
+    print("%-24s %-8s %-40s %5.1f s  %s" % (m["id"], outcome, by[:40], time.time() - t0, m["what"]), flush=True)
+sh(["ninja", "-C", bld])  # leave the scratch build unmutated
+
+mods = {}
+for m, outcome, _ in results:
+    mod = os.path.basename(m["file"])
+    k, n = mods.get(mod, (0, 0))
+    mods[mod] = (k + (outcome == "killed" or m.get("expect") == "equivalent"), n + 1)
+print("\nscore per module (killed or argued equivalent / mutants):")
+for mod in sorted(mods):
+    k, n = mods[mod]
+    print("  %-28s %d / %d" % (mod, k, n))
+killed = sum(k for k, _ in mods.values())
+print("total: %d / %d (%.0f %%)" % (killed, len(results), 100.0 * killed / max(1, len(results))))
+surv = [m for m, o, _ in results if o == "survived" and m.get("expect") != "equivalent"]
+for m in surv:
+    print("SURVIVOR %s (%s): %s" % (m["id"], m["file"], m["what"]))
+eq = [m for m, o, _ in results if o == "survived" and m.get("expect") == "equivalent"]
+for m in eq:
+    print("equivalent %s: %s" % (m["id"], m.get("why", "")))
+sys.exit(1 if (args.strict and surv) else 0)
