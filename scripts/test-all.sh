@@ -67,6 +67,14 @@ MIN_TESTS=25 run_config armhf -Dtests=enabled --cross-file ports/cross/armhf-lin
   -Dbuildtype=debugoptimized -Dcmocka_src="$cmocka_src" -Dcmocka_config=posix
 
 echo
+echo "=== coverage of src/ by the host-double unit and tool suites (gcovr) ==="
+if bash scripts/coverage.sh; then
+  total_p=$((total_p + 1)); report+=("coverage: 1 passed, 0 failed")
+else
+  total_f=$((total_f + 1)); report+=("coverage: 0 passed, 1 failed")
+fi
+
+echo
 echo "=== mutation: a sample of tests/mutation/mutants.jsonl against host-double (full run: scripts/mutate.py) ==="
 if python3 scripts/mutate.py --sample "${CCAL_MUTANTS:-6}" --seed "$(date +%j)" --strict; then
   total_p=$((total_p + 1)); report+=("mutation-sample: 1 passed, 0 failed")
