@@ -70,7 +70,18 @@ tool "$data/exp1.corner" > "$tmp/exp1.txt"
 grep -q "chosen A1: frame 4 alpha' 10.14" "$tmp/exp1.txt"
 grep -q "Solution from pair (14,17) (named in the file)" "$tmp/exp1.txt"
 if [ "$real" = double ]; then
-  grep -q "mean |diff|: image 4 (1.349814, 2.899297), image 3 (0.968542, 2.484175)" "$tmp/exp1.txt"
+  # the text report against Table 4's printed means (not against this
+  # program's own output): ours are 1.3498140, 2.8992968, 0.9685417,
+  # 2.4841749; the paper prints 0.968543 for the third, 1.3e-6 px from ours,
+  # which is the size of the rounding of the 6-decimal input coordinates
+  # (+-5e-7 px each), so the band is 2e-6 px
+  python3 - "$tmp/exp1.txt" <<'PY'
+import re, sys
+line = next(l for l in open(sys.argv[1]) if l.strip().startswith("mean |diff|: image 4"))
+got = [float(x) for x in re.findall(r"-?\d+\.\d+", line)]
+for a, v in zip(got, (1.349814, 2.899297, 0.968543, 2.484175)):
+    assert abs(a - v) <= 2e-6, (a, v)
+PY
 fi
 
 # malformed input: exit 2, file:line message, nothing on stdout
