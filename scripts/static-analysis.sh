@@ -23,9 +23,12 @@ case "$which" in
     ;;
   analyzer)
     : > "$log"
+    obj=$(mktemp -d) # objects go here: never -o /dev/null (run as root, a tool that
+                     # replaces its output file would replace the device)
     for f in "${files[@]}"; do
-      gcc -std=c99 -fanalyzer -O1 -c -o /dev/null "${incs[@]}" "$f" >> "$log" 2>&1
+      gcc -std=c99 -fanalyzer -O1 -c -o "$obj/a.o" "${incs[@]}" "$f" >> "$log" 2>&1
     done
+    rm -rf "$obj"
     n=$(grep -c 'warning:' "$log")
     ;;
   clang-tidy)
