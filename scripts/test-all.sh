@@ -3,6 +3,7 @@
 # runs every test in each; prints "N passed, N failed" over all of them last.
 # Exit status non-zero if anything failed. Usage: bash scripts/test-all.sh
 set -uo pipefail
+exec < /dev/null # nothing reads the terminal (meson's compiler probes read stdin)
 top=$(cd "$(dirname "$0")/.." && pwd)
 cd "$top"
 bash scripts/deps.sh test || { echo "test-all: installing packages failed"; echo "0 passed, 1 failed"; exit 1; }
