@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
-"""Writes the ccal-triangulate example files of this folder from
-../shared/data/kaneko2002 (Kaneko & Ikemoto 2002, Tables 1-2) and, for the
-synthetic one, Table 1's two cameras projecting a wider scene.
+"""Writes the ccal-triangulate example files of this folder from the
+tables of Kaneko & Ikemoto 2002 (Table 1's cameras, §2.4's points, Table 2's
+observations, the values of cameras.csv, points.csv and observations.csv
+here) and, for the synthetic one, Table 1's two cameras projecting a wider
+scene.
 Usage: python3 data/kaneko2002/gen_examples.py"""
 import math, os
 here = os.path.dirname(os.path.abspath(__file__))
