@@ -42,18 +42,17 @@ static inline ccal_status ccal_camera_jac_(const ccal_camera_prep *prep, const c
     iz = CCAL_R(1) / z;
     xn = x * iz;
     yn = y * iz;
+    fz = c->f * iz;
     uv[0] = c->cu + c->f * xn;
     uv[1] = c->cv + c->f * c->p * yn;
     if (!(ccal_fabs_(uv[0]) <= CCAL_REAL_MAX_ && ccal_fabs_(uv[1]) <= CCAL_REAL_MAX_ &&
-          ccal_fabs_(c->f * iz * xn) <= CCAL_REAL_MAX_ &&
-          ccal_fabs_(c->f * iz * yn) <= CCAL_REAL_MAX_)) {
+          ccal_fabs_(fz * xn) <= CCAL_REAL_MAX_ && ccal_fabs_(fz * yn) <= CCAL_REAL_MAX_)) {
         return CCAL_E_BEHIND; /* so close to the camera plane that u, v or d/dz overflow */
     }
     if (J0 == NULL) {
         return CCAL_OK;
     }
     /* d[u v]/d x_cam = [f/z, 0, -f x/z^2; 0, f p/z, -f p y/z^2] */
-    fz = c->f * iz;
     fpz = fz * c->p;
     J0[0] = CCAL_R(1); J0[1] = CCAL_R(0); J0[2] = xn; J0[3] = CCAL_R(0);
     J1[0] = CCAL_R(0); J1[1] = CCAL_R(1); J1[2] = c->p * yn; J1[3] = c->f * yn;

@@ -443,20 +443,19 @@ ccal_status ccal_kaneko_estimate(ccal_kaneko_problem *pb, ccal_kaneko_result *re
     /* a camera whose observations all fall on one pixel is undetermined
      * (only a camera at infinity fits them) */
     for (j = 0; j < pb->ncam; j++) {
-        ccal_real lo[2] = {CCAL_R(0), CCAL_R(0)}, hi[2] = {CCAL_R(0), CCAL_R(0)};
-        int seen = 0, a;
-        for (i = 0; i < pb->nobs; i++) {
+        const ccal_real *first = NULL;
+        int differs = 0;
+        for (i = 0; i < pb->nobs && !differs; i++) {
             if (pb->obs[i].cam != j) {
                 continue;
             }
-            for (a = 0; a < 2; a++) {
-                ccal_real v = pb->obs[i].uv[a];
-                lo[a] = (seen && lo[a] < v) ? lo[a] : v;
-                hi[a] = (seen && hi[a] > v) ? hi[a] : v;
+            if (first == NULL) {
+                first = pb->obs[i].uv;
+            } else {
+                differs = pb->obs[i].uv[0] != first[0] || pb->obs[i].uv[1] != first[1];
             }
-            seen = 1;
         }
-        if (hi[0] - lo[0] == CCAL_R(0) && hi[1] - lo[1] == CCAL_R(0)) {
+        if (!differs) {
             return done_(res, CCAL_E_DEGENERATE);
         }
     }

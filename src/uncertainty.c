@@ -157,7 +157,7 @@ ccal_status ccal_stereo_depth(ccal_real *Z1, ccal_real *X1, ccal_real *var_Z1, c
                               ccal_real *var_X1_full, ccal_real b, ccal_real t1, ccal_real t2,
                               ccal_real var1, ccal_real var2)
 {
-    ccal_real d, z, d4;
+    ccal_real d, z, d4, r[5];
     CCAL_CHECK_(isfinite(b) && isfinite(t1) && isfinite(t2) && isfinite(var1) && isfinite(var2) &&
                 var1 >= CCAL_R(0) && var2 >= CCAL_R(0));
     d = t1 - t2;
@@ -166,25 +166,28 @@ ccal_status ccal_stereo_depth(ccal_real *Z1, ccal_real *X1, ccal_real *var_Z1, c
     }
     z = b / d; /* (A2) */
     d4 = d * d * d * d;
-    if (!(isfinite(z) && isfinite(z * t1) && d4 > CCAL_R(0) && isfinite(b * b / d4) &&
-          isfinite(b * b * (var1 + var2) / d4) && isfinite(z * z * var1) &&
-          isfinite(b * b * (t2 * t2 * var1 + t1 * t1 * var2) / d4))) {
+    r[0] = z;
+    r[1] = z * t1;
+    r[2] = b * b * (var1 + var2) / d4; /* (A3) */
+    r[3] = z * z * var1;
+    r[4] = b * b * (t2 * t2 * var1 + t1 * t1 * var2) / d4;
+    if (!(d4 > CCAL_R(0) && ccal_finite_n_(r, 5))) {
         return CCAL_E_RANGE;
     }
     if (Z1 != NULL) {
-        *Z1 = z;
+        *Z1 = r[0];
     }
     if (X1 != NULL) {
-        *X1 = z * t1;
+        *X1 = r[1];
     }
     if (var_Z1 != NULL) {
-        *var_Z1 = b * b * (var1 + var2) / d4; /* (A3) */
+        *var_Z1 = r[2];
     }
     if (var_X1 != NULL) {
-        *var_X1 = z * z * var1;
+        *var_X1 = r[3];
     }
     if (var_X1_full != NULL) {
-        *var_X1_full = b * b * (t2 * t2 * var1 + t1 * t1 * var2) / d4;
+        *var_X1_full = r[4];
     }
     return CCAL_OK;
 }
@@ -311,26 +314,34 @@ static ccal_status sf2_cov_(ccal_real *s2, ccal_refine_ws *ws, ccal_real F, ccal
     return CCAL_OK;
 }
 
+/* Evaluates M and keeps it in *best / *bestM when lower; a set-up whose near
+ * grid leaves the image is skipped (CCAL_OK, nothing kept). */
+static ccal_status try_m_(ccal_real *best, ccal_real *bestM, int *found, ccal_refine_ws *ws, ccal_real F,
+                          ccal_real m, ccal_real Res, int I)
+{
+    ccal_real v;
+    ccal_status st = sf2_cov_(&v, ws, F, m, Res, I);
+    if (st == CCAL_E_NO_SOLUTION) {
+        return CCAL_OK;
+    }
+    CCAL_TRY_(st);
+    if (!*found || v < *best) {
+        *best = v;
+        *bestM = m;
+        *found = 1;
+    }
+    return CCAL_OK;
+}
+
 /* Grid search of M in [lo, lo + 0.02 steps] then steps of 0.002 around the
  * best. */
 static ccal_status search_m_(ccal_real *M, ccal_real *s2, ccal_refine_ws *ws, ccal_real F, ccal_real Res,
                              int I, ccal_real lo, int steps)
 {
-    ccal_real best = CCAL_R(0), bestM = CCAL_R(0), v, m, centre;
+    ccal_real best = CCAL_R(0), bestM = CCAL_R(0), m, centre;
     int k, found = 0;
-    ccal_status st;
     for (k = 0; k <= steps; k++) {
-        m = lo + CCAL_R(0.02) * (ccal_real)k;
-        st = sf2_cov_(&v, ws, F, m, Res, I);
-        if (st == CCAL_E_NO_SOLUTION) {
-            continue; /* grid outside the image at this M */
-        }
-        CCAL_TRY_(st);
-        if (!found || v < best) {
-            best = v;
-            bestM = m;
-            found = 1;
-        }
+        CCAL_TRY_(try_m_(&best, &bestM, &found, ws, F, lo + CCAL_R(0.02) * (ccal_real)k, Res, I));
     }
     if (!found) {
         return CCAL_E_NO_SOLUTION;
@@ -338,17 +349,8 @@ static ccal_status search_m_(ccal_real *M, ccal_real *s2, ccal_refine_ws *ws, cc
     centre = bestM;
     for (k = -10; k <= 10; k++) {
         m = centre + CCAL_R(0.002) * (ccal_real)k;
-        if (k == 0 || !(m > CCAL_R(1))) {
-            continue;
-        }
-        st = sf2_cov_(&v, ws, F, m, Res, I);
-        if (st == CCAL_E_NO_SOLUTION) {
-            continue;
-        }
-        CCAL_TRY_(st);
-        if (v < best) {
-            best = v;
-            bestM = m;
+        if (k != 0 && m > CCAL_R(1)) {
+            CCAL_TRY_(try_m_(&best, &bestM, &found, ws, F, m, Res, I));
         }
     }
     *M = bestM;

@@ -139,9 +139,7 @@ int ccal_wire_end(ccal_wire_decoder *d)
     if (!d->in_frame) {
         return 0;
     }
-    d->in_frame = 0;
-    d->overflow = 0;
-    d->len = 0;
+    restart_(d);
     d->count.truncated++;
     return 1;
 }

@@ -128,7 +128,8 @@ ccal_status ccal_optimal_depth_ratio_cov(ccal_real *M, ccal_real *s2, ccal_refin
  * (Res = 2 / (M (I - 1)) for each M, so the near grid never leaves the
  * image): M in [1.1, 4] in steps of 0.02, then 0.002 around the best (166
  * covariance evaluations). This is the question a user with a given target
- * asks; ccal_optimal_depth_ratio_cov is the paper's (fixed Res). */
+ * asks; ccal_optimal_depth_ratio_cov is the paper's (fixed Res).
+ * CCAL_E_INVALID for NULL, F <= 0 or I outside 2 .. 4096. */
 ccal_status ccal_optimal_depth_ratio_grid(ccal_real *M, ccal_real *s2, ccal_refine_ws *ws,
                                           ccal_real F, int I);
 
