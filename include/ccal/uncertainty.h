@@ -135,7 +135,8 @@ ccal_status ccal_optimal_depth_ratio_grid(ccal_real *M, ccal_real *s2, ccal_refi
 
 /* Half-width of the near grid's image, normalised (F (I - 1) / (2 Tz)):
  * above 1 its outer marks fall outside the image. Eq (19)'s rounding of I
- * can put them up to a quarter spacing outside. */
+ * can put them up to a quarter spacing outside. CCAL_E_INVALID for NULL or a
+ * set-up not made by ccal_twoplane_make. */
 ccal_status ccal_twoplane_near_extent(ccal_real *extent, const ccal_twoplane *s);
 
 #ifdef __cplusplus

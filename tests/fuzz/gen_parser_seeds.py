@@ -2,7 +2,9 @@
 """Writes the seed corpora of the parser fuzz targets (tests/fuzz/corpus/
 corner, tri, csv, pgm, scene) from the bundled data and a few hand-made
 edge cases. Run from the repository root: python3 tests/fuzz/gen_parser_seeds.py"""
-import math, os, shutil
+import math, os, shutil, sys
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
+import cornerfile
 
 root = os.getcwd()
 out = os.path.join(root, "tests", "fuzz", "corpus")
@@ -19,17 +21,8 @@ def src(path):
 # corner: the two experiments, one without image 3, an origin_uv/radial one
 for e in ("exp1", "exp2"):
     put("corner", e, src("data/fukada1991/%s.corner" % e))
-rows, inpts = [], False
-for line in src("data/fukada1991/exp1.corner").decode().splitlines():
-    tok = line.split("#")[0].split()
-    if tok[:1] == ["points"]:
-        inpts = True
-    elif tok[:1] == ["end"]:
-        inpts = False
-    elif inpts and len(tok) == 8:
-        line = " ".join(tok[:6])
-    if tok[:1] != ["#"] and not line.startswith("#"):
-        rows.append(line)
+rows = [l for l in cornerfile.without_image3(src("data/fukada1991/exp1.corner").decode()).splitlines()
+        if not l.startswith("#")]
 put("corner", "exp1-no3", "\n".join(rows) + "\n")
 put("corner", "radial", "\n".join(r.replace("origin 1", "origin_uv -4.1 3.3\nmethod radial\npair 0 2")
                                     .replace("\n1 0 0 0", "\n0 0 0 0") for r in rows) + "\n")

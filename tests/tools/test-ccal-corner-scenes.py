@@ -4,6 +4,8 @@ tests for a crash, rounding-noise pairs, undetected axis mix-ups and file-check
 messages). Usage: test-ccal-corner-scenes.py TOOL DATA_DIR; CCAL_TOOL_WRAPPER
 runs the tool under an emulator, CCAL_REAL is the build's precision."""
 import json, math, os, random, shlex, subprocess, sys, tempfile
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
+import cornerfile
 
 tool, data = sys.argv[1], sys.argv[2]
 wrapper = shlex.split(os.environ.get("CCAL_TOOL_WRAPPER", ""))
@@ -28,17 +30,7 @@ def write(name, text):
     return path
 
 # -- exp. 1 without its image-3 columns: text, --json and --svg all work
-rows, inpts = [], False
-for line in open(os.path.join(data, "exp1.corner")):
-    tok = line.split("#")[0].split()
-    if tok[:1] == ["points"]:
-        inpts = True
-    elif tok[:1] == ["end"]:
-        inpts = False
-    elif inpts and len(tok) == 8:
-        line = " ".join(tok[:6]) + "\n"
-    rows.append(line)
-no3 = write("exp1-no3.corner", "".join(rows))
+no3 = write("exp1-no3.corner", cornerfile.without_image3(open(os.path.join(data, "exp1.corner")).read()))
 r = run(no3)
 check(r.returncode == 0 and "Solution from pair (14,17)" in r.stdout, "exp1 without image 3, text: rc %d %s" % (r.returncode, r.stderr))
 r = run("--json", "--svg", os.path.join(tmp, "no3.svg"), no3)

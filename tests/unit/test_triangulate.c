@@ -28,6 +28,22 @@ static void three_cameras(ccal_camera c[3])
     c[2].t[1] = (ccal_real)-0.2;
 }
 
+/* Running sums of a Monte Carlo's 3-D points, and the sample sd of one axis. */
+static void mc_add(double s[3], double s2[3], const ccal_real Z[3])
+{
+    int q;
+    for (q = 0; q < 3; q++) {
+        s[q] += (double)Z[q];
+        s2[q] += (double)Z[q] * (double)Z[q];
+    }
+}
+
+static double mc_sd(double s, double s2, int n)
+{
+    double m = s / n;
+    return sqrt((s2 - n * m * m) / (n - 1));
+}
+
 static void project_all(ccal_real *uv, const ccal_camera *c, int k, const ccal_real X[3])
 {
     int j;
@@ -105,13 +121,10 @@ static void test_joint_camera_covariance(void **state)
             }
         }
         assert_status(ccal_triangulate(Z, NULL, &r, cp, uv, 3, 0, NULL, 0), CCAL_OK);
-        for (q = 0; q < 3; q++) {
-            s[q] += (double)Z[q];
-            s2[q] += (double)Z[q] * (double)Z[q];
-        }
+        mc_add(s, s2, Z);
     }
     for (q = 0; q < 3; q++) {
-        double m = s[q] / trials, sd = sqrt((s2[q] - trials * m * m) / (trials - 1));
+        double sd = mc_sd(s[q], s2[q], trials);
         double pred = sqrt((double)cov[4 * q]), pbd = sqrt((double)cov_bd[4 * q]);
         print_message("correlated cameras: axis %d sample sd %.3e m, joint %.3e (ratio %.3f), "
                       "block-diagonal %.3e (ratio %.3f)\n",
@@ -164,13 +177,10 @@ static void test_covariance_predicts_scatter(void **state)
                 }
             }
             assert_status(ccal_triangulate(Z, NULL, &r, cp, obs, 3, 0, NULL, 0), CCAL_OK);
-            for (k = 0; k < 3; k++) {
-                s[k] += (double)Z[k];
-                s2[k] += (double)Z[k] * (double)Z[k];
-            }
+            mc_add(s, s2, Z);
         }
         for (k = 0; k < 3; k++) {
-            double m = s[k] / trials, sd = sqrt((s2[k] - trials * m * m) / (trials - 1));
+            double sd = mc_sd(s[k], s2[k], trials);
             double pred = sqrt((double)cov[4 * k]);
             print_message("%s: axis %d sample sd %.3e m, predicted %.3e m (ratio %.3f)\n",
                           mode ? "camera translation noise" : "pixel noise", k, sd, pred, sd / pred);
