@@ -212,6 +212,140 @@ static void test_weights_and_covariance_modes(void **state)
     assert_status(ccal_refine(&e1, &r1, &ws, X, obs, W, n, CCAL_MASK_NOMURA10, NULL, NULL), CCAL_E_INVALID);
 }
 
+/* the ten parameters in the order of refine.h, as doubles (the test's own
+ * packing, independent of src/refine.c) */
+static void cam_to_x(double x[10], const ccal_camera *c)
+{
+    x[0] = c->cu; x[1] = c->cv; x[2] = c->f; x[3] = c->p;
+    x[4] = c->r[0]; x[5] = c->r[1]; x[6] = c->r[2];
+    x[7] = c->t[0]; x[8] = c->t[1]; x[9] = c->t[2];
+}
+
+static ccal_camera x_to_cam(const double x[10])
+{
+    ccal_camera c;
+    c.cu = (ccal_real)x[0]; c.cv = (ccal_real)x[1]; c.f = (ccal_real)x[2]; c.p = (ccal_real)x[3];
+    c.r[0] = (ccal_real)x[4]; c.r[1] = (ccal_real)x[5]; c.r[2] = (ccal_real)x[6];
+    c.t[0] = (ccal_real)x[7]; c.t[1] = (ccal_real)x[8]; c.t[2] = (ccal_real)x[9];
+    return c;
+}
+
+/* eq (7) summed by the test: sum_k e_k^T W_k e_k, in double */
+static double weighted_cost(const double x[10], const ccal_real *obs, const ccal_real *w, int n)
+{
+    ccal_camera c = x_to_cam(x);
+    double s = 0;
+    int k;
+    for (k = 0; k < n; k++) {
+        ccal_real uv[2];
+        double eu, ev;
+        assert_status(ccal_camera_project(&c, X + 3 * k, uv, NULL, NULL, NULL), CCAL_OK);
+        eu = (double)uv[0] - (double)obs[2 * k];
+        ev = (double)uv[1] - (double)obs[2 * k + 1];
+        s += (double)w[3 * k] * eu * eu + 2 * (double)w[3 * k + 1] * eu * ev + (double)w[3 * k + 2] * ev * ev;
+    }
+    return s;
+}
+
+static void test_weighted_against_independent_references(void **state)
+{
+    /* (a) isotropic integer weights W_k = m_k I equal an unweighted solve in
+     * which point k appears m_k times: same estimate, same eq (8)
+     * covariance. (b) anisotropic weights with cross terms: at the
+     * estimate, the test's own cost (eq 7) is stationary and its curvature
+     * along d_i = cov e_i / sqrt(cov_ii) is d_i^T N d_i = 1 (N = J^T W J =
+     * cov^-1), measured by central differences of that cost. */
+    static ccal_real Xd[3 * MAXN * 3], UVd[3 * MAXN * 2], obs[MAXN * 2], wd[MAXN * 3];
+    ccal_camera t = truth_camera(), e1, e2;
+    ccal_refine_result r1, r2;
+    ccal_real c1[100], c2[100];
+    const double sig = 0.002;
+    double x[10], worst_g = 0, worst_c = 0;
+    test_rng rng = {4242};
+    int n = scene(&t, 1.6, 0.2, 0), nd = 0, k, m, i;
+    (void)state;
+    assert_true(3 * n <= 3 * MAXN);
+    for (k = 0; k < 2 * n; k++) {
+        obs[k] = UV[k] + (ccal_real)(sig * test_gauss(&rng));
+    }
+    for (k = 0; k < n; k++) {
+        const int mk = 1 + k % 3;
+        W[3 * k] = (ccal_real)mk;
+        W[3 * k + 1] = 0;
+        W[3 * k + 2] = (ccal_real)mk;
+        for (m = 0; m < mk; m++, nd++) {
+            memcpy(Xd + 3 * nd, X + 3 * k, 3 * sizeof(ccal_real));
+            memcpy(UVd + 2 * nd, obs + 2 * k, 2 * sizeof(ccal_real));
+        }
+    }
+    e1 = t;
+    perturb(&e1);
+    e2 = e1;
+    assert_status(ccal_refine(&e1, &r1, &ws, X, obs, W, n, CCAL_MASK_NOMURA10, NULL, NULL), CCAL_OK);
+    assert_status(ccal_refine(&e2, &r2, &ws, Xd, UVd, NULL, nd, CCAL_MASK_NOMURA10, NULL, NULL), CCAL_OK);
+    /* both runs stop within the stopping rule of the same minimum: the
+     * estimates agree to the rule's resolution, not to eps */
+    check_recovery(&e1, &e2, TOL(1e-8, 1e-4));
+    assert_near_rel(r1.cost, r2.cost, TOL(1e-9, 1e-4));
+    assert_status(ccal_refine_covariance(c1, NULL, &ws, &e1, X, obs, W, n, CCAL_MASK_NOMURA10,
+                                         CCAL_COV_GIVEN), CCAL_OK);
+    assert_status(ccal_refine_covariance(c2, NULL, &ws, &e1, Xd, UVd, NULL, nd, CCAL_MASK_NOMURA10,
+                                         CCAL_COV_GIVEN), CCAL_OK);
+    /* the same N summed in another order: the correlation matrix of this
+     * set-up has condition number 2.2e3 (its eigenvalues 1.3e-3 .. 2.94),
+     * so the inverses agree to a small multiple of 2.2e3 EPS */
+    for (k = 0; k < 100; k++) {
+        assert_near(c1[k], c2[k], 10 * 2.2e3 * EPS * sqrt((double)c2[11 * (k / 10)] * (double)c2[11 * (k % 10)]));
+    }
+
+    /* (b): Sigma_k = sig^2 [a c; c b] with |corr| up to 0.8, W_k = Sigma_k^-1 */
+    for (k = 0; k < n; k++) {
+        const double a = 1 + test_uniform(&rng), b = 1 + test_uniform(&rng);
+        const double c = 0.8 * sqrt(a * b) * (2 * test_uniform(&rng) - 1);
+        const double det = (a * b - c * c) * sig * sig;
+        wd[3 * k] = (ccal_real)(b / det);
+        wd[3 * k + 1] = (ccal_real)(-c / det);
+        wd[3 * k + 2] = (ccal_real)(a / det);
+    }
+    e1 = t;
+    perturb(&e1);
+    assert_status(ccal_refine(&e1, &r1, &ws, X, obs, wd, n, CCAL_MASK_NOMURA10, NULL, NULL), CCAL_OK);
+    assert_status(ccal_refine_covariance(c1, NULL, &ws, &e1, X, obs, wd, n, CCAL_MASK_NOMURA10,
+                                         CCAL_COV_GIVEN), CCAL_OK);
+    cam_to_x(x, &e1);
+    {
+        const double C0 = weighted_cost(x, obs, wd, n), h = TOL(0.01, 0.3);
+        assert_near_rel(C0, r1.cost, TOL(1e-9, 1e-4));
+        for (i = 0; i < 10; i++) {
+            double xp[10], xm[10], xq[10], xr[10], g, curv;
+            const double s = sqrt((double)c1[11 * i]);
+            for (k = 0; k < 10; k++) {
+                xp[k] = x[k] + (double)c1[10 * k + i] / s;
+                xm[k] = x[k] - (double)c1[10 * k + i] / s;
+            }
+            /* gradient by a step of h sigma (cubic terms scale as h^2) */
+            for (k = 0; k < 10; k++) {
+                xq[k] = x[k] + h * (xp[k] - x[k]);
+                xr[k] = x[k] - h * (xp[k] - x[k]);
+            }
+            g = (weighted_cost(xq, obs, wd, n) - weighted_cost(xr, obs, wd, n)) / (2 * h);
+            curv = (weighted_cost(xp, obs, wd, n) + weighted_cost(xm, obs, wd, n) - 2 * C0) / 2;
+            worst_g = fmax(worst_g, fabs(g));
+            worst_c = fmax(worst_c, fabs(curv - 1));
+        }
+    }
+    print_message("weighted: stationarity |dC| %.2e per sigma step, curvature |d^T N d - 1| %.2e\n",
+                  worst_g, worst_c);
+    /* bounds: the gradient per sigma step is 0 at the minimum up to the
+     * stopping rule and the cubic term (7e-3 h^2 here); in float the 2n
+     * residuals carry EPS |uv| / sig = 3e-5 each, 1e-3 on the difference of
+     * two costs, divided by 2h = 0.6. The curvature's 2.7e-3 is the
+     * residual (non-Gauss-Newton) term. A 5 % covariance error gives 5e-2,
+     * J^T W J without W's cross term 1e-1. */
+    assert_true(worst_g < TOL(1e-4, 2e-2));
+    assert_true(worst_c < TOL(1e-2, 2e-2));
+}
+
 static void test_lens_centre_covariance_against_differences(void **state)
 {
     /* covT = J cov J^T with J = dT/d(r, t) by central differences */
@@ -434,6 +568,7 @@ int main(void)
         cmocka_unit_test(test_pose_and_fukada7_recovery),
         cmocka_unit_test(test_monte_carlo_matches_eq8),
         cmocka_unit_test(test_weights_and_covariance_modes),
+        cmocka_unit_test(test_weighted_against_independent_references),
         cmocka_unit_test(test_lens_centre_covariance_against_differences),
         cmocka_unit_test(test_ok_means_stationary),
         cmocka_unit_test(test_estimated_scale_degrees_of_freedom),

@@ -3,6 +3,7 @@
 #ifndef CCAL_TEST_UTIL_H
 #define CCAL_TEST_UTIL_H
 
+#include <float.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -12,11 +13,15 @@
 
 #include "ccal/config.h"
 
-/* Tolerance chosen per precision: TOL(double_value, float_value). */
+/* Tolerance chosen per precision: TOL(double_value, float_value); EPS is
+ * the unit roundoff's double (machine epsilon) of the precision built, for
+ * bounds derived as (condition number) x EPS. */
 #if CCAL_REAL_IS_FLOAT
 #define TOL(d, f) (f)
+#define EPS ((double)FLT_EPSILON)
 #else
 #define TOL(d, f) (d)
+#define EPS DBL_EPSILON
 #endif
 
 #define PI_D 3.14159265358979323846
