@@ -148,7 +148,42 @@ static void test_known_f_off_origin_synthetic(void **state)
     for (k = 0; k < 9; k++) {
         assert_near(r.R[k], R[k], TOL(1e-10, 2e-4));
     }
-    assert_true((double)r.sign_margin > 0.99);
+    /* exact data: the chosen candidate predicts every measured direction,
+     * min_cos = cos(angle error) = 1 to rounding */
+    assert_near(r.sign_margin, 1, TOL(1e-12, 1e-5));
+    {
+        /* every candidate's min_cos and the runner-up, from the test's own
+         * prediction: world axis i images along (R_xi - u0 R_zi / f,
+         * R_yi - v0 R_zi / f) at the corner (u0, v0) */
+        double runner = -2, smin = 2, dn[3][2];
+        int c, j;
+        for (i = 0; i < 3; i++) {
+            const double l = hypot((double)d[2 * i], (double)d[2 * i + 1]);
+            dn[i][0] = (double)d[2 * i] / l;
+            dn[i][1] = (double)d[2 * i + 1] / l;
+        }
+        for (i = 0; i < 3; i++) {
+            for (j = i + 1; j < 3; j++) {
+                smin = fmin(smin, fabs(dn[i][0] * dn[j][1] - dn[i][1] * dn[j][0]));
+            }
+        }
+        assert_near(r.min_sine, smin, TOL(1e-12, 1e-5));
+        for (c = 0; c < r.ncand; c++) {
+            const ccal_real *Rc = r.cand[c].R;
+            double mc = 2;
+            for (i = 0; i < 3; i++) {
+                const double px = (double)Rc[i] - (double)corner[0] * (double)Rc[6 + i] / (double)f;
+                const double py = (double)Rc[3 + i] - (double)corner[1] * (double)Rc[6 + i] / (double)f;
+                mc = fmin(mc, (px * dn[i][0] + py * dn[i][1]) / hypot(px, py));
+            }
+            assert_near(r.cand[c].min_cos, mc, TOL(1e-12, 1e-5));
+            if (c != r.chosen) {
+                runner = fmax(runner, mc);
+            }
+        }
+        assert_near(r.runner_up, runner, TOL(1e-12, 1e-5));
+        assert_true(runner < 0.5); /* the other seven are far from matching */
+    }
     assert_status(ccal_corner_rotation_known_f(&r, corner, d, 0), CCAL_E_INVALID);
 }
 
