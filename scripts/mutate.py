@@ -1,16 +1,21 @@
 #!/usr/bin/env python3
 """Mutation testing of src/ against the host-double test suite.
 
-Each mutant in tests/mutation/mutants.jsonl replaces one exact, unique piece
-of a source file (a sign flipped, a bound moved, a term dropped, a constant
-moved by 1 %). The runner copies the tracked files to a scratch directory,
-builds host-double once, then per mutant: applies it, rebuilds, runs the unit
-and tool suites (ports and benchmarks left out), restores the file. A mutant
-is killed when the build or any test fails; a mutant marked
-"expect": "equivalent" carries the argument that it cannot change any output.
-Prints the score per module and lists the survivors.
+Two catalogues: tests/mutation/mutants.jsonl, written by hand (a term
+dropped, arguments swapped, a constant moved by 1 %, the survivor classes
+found by review), and tests/mutation/operators.jsonl, the operator sweep that
+scripts/gen-mutants.py writes (relational, logical and arithmetic swaps, sign
+flips, constants x 1.01, index offsets +1). A mutant replaces one exact,
+unique piece of a source file, or one line when it names its "line". The
+runner copies the tracked files to a scratch directory, builds host-double
+once, then per mutant: applies it, rebuilds, runs the unit suite and, if that
+passes, the tool suite (ports and benchmarks left out), restores the file. A
+mutant is killed when the build or any test fails; a mutant marked
+"expect": "equivalent" carries the argument ("why") that it cannot change
+any output. Prints the score per module and lists the survivors.
 
-Usage: python3 scripts/mutate.py [--sample N] [--seed S] [--ids a,b] [--strict]
+Usage: python3 scripts/mutate.py [--catalogue hand|operators|all] [--sample N]
+                                 [--seed S] [--ids a,b] [--strict]
   --sample N   only N mutants, chosen by the seed (the test command's subset)
   --strict     exit 1 if a mutant not marked equivalent survives
 Linux host, meson and ninja; the scratch build lives in build/mutation."""
@@ -22,9 +27,14 @@ ap.add_argument("--sample", type=int, default=0)
 ap.add_argument("--seed", type=int, default=1)
 ap.add_argument("--ids", default="")
 ap.add_argument("--strict", action="store_true")
+ap.add_argument("--catalogue", choices=["hand", "operators", "all"], default="all")
 args = ap.parse_args()
 
-mutants = [json.loads(l) for l in open(os.path.join(top, "tests", "mutation", "mutants.jsonl")) if l.strip()]
+mutants = []
+for cat in (["mutants", "operators"] if args.catalogue == "all" else
+            ["mutants" if args.catalogue == "hand" else "operators"]):
+    path = os.path.join(top, "tests", "mutation", cat + ".jsonl")
+    mutants += [json.loads(l) for l in open(path) if l.strip()]
 if args.ids:
     want = set(args.ids.split(","))
     mutants = [m for m in mutants if m["id"] in want]
@@ -47,7 +57,7 @@ def sh(cmd, **kw):
 r = sh(["meson", "setup", bld, "-Dreal=double", "-Dbuildtype=debugoptimized", "-Dtests=enabled"])
 if r.returncode != 0:
     sys.exit("mutate: meson setup failed:\n" + r.stdout[-2000:] + r.stderr[-2000:])
-SUITES = ["--suite", "unit", "--suite", "tools"]
+SUITES = ["--suite", "unit", "--suite", "tools"]  # the unmutated check
 if sh(["ninja", "-C", bld]).returncode != 0 or \
         sh(["meson", "test", "-C", bld, "--num-processes", "2"] + SUITES).returncode != 0:
     sys.exit("mutate: the unmutated suite does not pass; nothing to measure")
@@ -56,16 +66,27 @@ results = []
 for m in mutants:
     path = os.path.join(src, m["file"])
     text = open(path).read()
-    if text.count(m["find"]) != 1:
+    if "line" in m:
+        lines = text.split("\n")
+        if lines[m["line"] - 1] != m["find"]:
+            sys.exit("mutate: %s: line %d of %s has changed; run scripts/gen-mutants.py" %
+                     (m["id"], m["line"], m["file"]))
+        lines[m["line"] - 1] = m["replace"]
+        mutated = "\n".join(lines)
+    elif text.count(m["find"]) != 1:
         sys.exit("mutate: %s: the text to replace occurs %d times in %s" % (m["id"], text.count(m["find"]), m["file"]))
+    else:
+        mutated = text.replace(m["find"], m["replace"])
     t0 = time.time()
-    open(path, "w").write(text.replace(m["find"], m["replace"]))
+    open(path, "w").write(mutated)
     try:
         b = sh(["ninja", "-C", bld])
         if b.returncode != 0:
             outcome, by = "killed", "build"
         else:
-            t = sh(["meson", "test", "-C", bld, "--num-processes", "2", "--timeout-multiplier", "0.2"] + SUITES)
+            t = sh(["meson", "test", "-C", bld, "--num-processes", "2", "--timeout-multiplier", "0.2", "--suite", "unit"])
+            if t.returncode == 0:
+                t = sh(["meson", "test", "-C", bld, "--num-processes", "2", "--timeout-multiplier", "0.2", "--suite", "tools"])
             failed = [l.split("/")[-1].split()[0] for l in t.stdout.splitlines() if " FAIL " in l or "TIMEOUT" in l]
             outcome, by = ("killed", ",".join(failed)) if t.returncode != 0 else ("survived", "")
     finally:

@@ -1,0 +1,121 @@
+#!/usr/bin/env python3
+"""Writes the operator sweep of the mutation catalogue,
+tests/mutation/operators.jsonl, from the sources in src/.
+
+Every code line (comments and preprocessor lines left out) is scanned for
+these operator sites; each site gives one mutant that changes only it:
+  rel    <  <=  >  >=  ==  !=   (each to its neighbour: < to <=, == to != ...)
+  logic  && to ||, || to &&
+  arith  binary + - * / and += -= to the opposite operator
+  sign   a unary minus removed
+  const  CCAL_R(c) to CCAL_R(c x 1.01) (c not 0), an index [.. + k] to k + 1
+A fixed-seed sample of at most --per-module sites per file is kept, so the
+catalogue is reproducible; ids name the file, line and column at generation.
+Annotations already in the file ("expect": "equivalent" and its "why") are
+kept for mutants whose line is unchanged.
+
+Usage: python3 scripts/gen-mutants.py [--per-module N] [--seed S]"""
+import argparse, json, os, random, re
+
+top = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ap = argparse.ArgumentParser()
+ap.add_argument("--per-module", type=int, default=20)
+ap.add_argument("--seed", type=int, default=2026)
+args = ap.parse_args()
+out = os.path.join(top, "tests", "mutation", "operators.jsonl")
+
+old = {}
+if os.path.exists(out):
+    for l in open(out):
+        if l.strip():
+            m = json.loads(l)
+            old[(m["file"], m["find"], m["replace"])] = m
+
+REL = {"<=": "<", ">=": ">", "==": "!=", "!=": "=="}
+
+
+def code_part(line, in_comment):
+    """The line with comments blanked (same length), and the comment state."""
+    s = list(line)
+    i = 0
+    while i < len(s):
+        if in_comment:
+            j = line.find("*/", i)
+            end = len(s) if j < 0 else j + 2
+            for k in range(i, end):
+                s[k] = " "
+            if j < 0:
+                return "".join(s), True
+            in_comment, i = False, end
+        elif line.startswith("/*", i):
+            in_comment = True
+        elif line.startswith("//", i):
+            for k in range(i, len(s)):
+                s[k] = " "
+            break
+        elif s[i] == '"':
+            j = i + 1
+            while j < len(s) and s[j] != '"':
+                j += 2 if s[j] == "\\" else 1
+            for k in range(i, min(j + 1, len(s))):
+                s[k] = " "
+            i = j + 1
+        else:
+            i += 1
+    return "".join(s), in_comment
+
+
+def sites(code):
+    """(column, length, replacement, operator) for each site in a code line."""
+    res = []
+    for m in re.finditer(r"<=|>=|==|!=", code):
+        res.append((m.start(), 2, REL[m.group()], "rel"))
+    for m in re.finditer(r"(?<![<>\-=])([<>])(?![<>=])", code):
+        c = m.start()
+        if code[c] == ">" and c > 0 and code[c - 1] == "-":
+            continue
+        res.append((c, 1, code[c] + "=", "rel"))
+    for m in re.finditer(r"&&|\|\|", code):
+        res.append((m.start(), 2, "||" if m.group() == "&&" else "&&", "logic"))
+    for m in re.finditer(r"(?<=[\w\)\]]) ([-+*/]) (?=[\w(\-])", code):
+        op = m.group(1)
+        res.append((m.start(1), 1, {"+": "-", "-": "+", "*": "/", "/": "*"}[op], "arith"))
+    for m in re.finditer(r" ([-+])= ", code):
+        res.append((m.start(1), 1, "-" if m.group(1) == "+" else "+", "arith"))
+    for m in re.finditer(r"(?:[(=,]|return) ?(-)(?=[A-Za-z_(])", code):
+        res.append((m.start(1), 1, "", "sign"))
+    for m in re.finditer(r"CCAL_R\(([0-9.eE+-]+)\)", code):
+        v = float(m.group(1))
+        if v != 0:
+            res.append((m.start(), len(m.group()), "CCAL_R(%.17g)" % (v * 1.01), "const"))
+    for m in re.finditer(r"(\[[^\[\]]*[+-] )([0-9]+)\]", code):
+        c = m.start(2)
+        res.append((c, len(m.group(2)), str(int(m.group(2)) + 1), "const"))
+    return res
+
+
+cat = []
+for name in sorted(os.listdir(os.path.join(top, "src"))):
+    if not name.endswith(".c") or name == "status.c":
+        continue
+    rel = "src/" + name
+    lines = open(os.path.join(top, rel)).read().split("\n")
+    found, in_c = [], False
+    for ln, line in enumerate(lines, 1):
+        code, in_c = code_part(line, in_c)
+        if not code.strip() or code.lstrip().startswith("#"):
+            continue
+        for col, n, rep, op in sites(code):
+            found.append((ln, col, line, line[:col] + rep + line[col + n:], op))
+    random.Random("%s:%d" % (name, args.seed)).shuffle(found)
+    for ln, col, line, mut, op in sorted(found[:args.per_module]):
+        m = {"id": "%s:%d:%d" % (name[:-2], ln, col + 1), "file": rel, "line": ln,
+             "find": line, "replace": mut, "what": "%s at line %d col %d" % (op, ln, col + 1)}
+        prev = old.get((rel, line, mut))
+        if prev and "expect" in prev:
+            m["expect"], m["why"] = prev["expect"], prev.get("why", "")
+        cat.append(m)
+with open(out, "w") as f:
+    for m in cat:
+        f.write(json.dumps(m) + "\n")
+print("gen-mutants: %d mutants in %d modules -> %s" % (len(cat), len({m["file"] for m in cat}), out))
