@@ -9,7 +9,7 @@ case "${1:-}" in
               qemu-user gcc-arm-linux-gnueabihf libc6-dev-armhf-cross binutils-arm-linux-gnueabihf
               clang libclang-rt-14-dev clang-tidy cppcheck gcovr
               pipewire pipewire-bin pipewire-v4l2 wireplumber gstreamer1.0-pipewire gstreamer1.0-tools
-              gstreamer1.0-plugins-base dbus-daemon) ;;
+              gstreamer1.0-plugins-base dbus-daemon python3-opencv python3-numpy) ;;
   *) echo "usage: $0 demo|test" >&2; exit 2 ;;
 esac
 missing=()

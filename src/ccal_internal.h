@@ -17,6 +17,7 @@
 #define ccal_sin_ sinf
 #define ccal_cos_ cosf
 #define ccal_atan2_ atan2f
+#define ccal_tan_ tanf
 #define ccal_asin_ asinf
 #define ccal_fabs_ fabsf
 #define CCAL_EPS_ FLT_EPSILON
@@ -28,6 +29,7 @@
 #define ccal_sin_ sin
 #define ccal_cos_ cos
 #define ccal_atan2_ atan2
+#define ccal_tan_ tan
 #define ccal_asin_ asin
 #define ccal_fabs_ fabs
 #define CCAL_EPS_ DBL_EPSILON

@@ -5,6 +5,7 @@
 #include "ccal/config.h"
 #include "ccal/status.h"
 #include "ccal/geom.h"
+#include "ccal/lens.h"
 #include "ccal/camera.h"
 #include "ccal/intrinsic.h"
 #include "ccal/corner.h"
