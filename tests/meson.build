@@ -105,6 +105,15 @@ if is_variable('ccal_capture') and is_variable('ccal_serial_tool')
        depends: [ccal_capture, ccal_serial_tool], suite: 'tools', timeout: 300)
 endif
 
+# the lens models against OpenCV (python3-opencv) on the host
+if hosted and not meson.is_cross_build() or meson.get_external_property('tool_wrapper', '') != ''
+  lens_probe = executable('lens_probe', 'tools' / 'lens_probe.c',
+    include_directories: ccal_inc, link_with: libccal_static, dependencies: libm)
+  test('lens-opencv', find_program('tools/test-lens-opencv.py'), args: [lens_probe.full_path()],
+       env: {'CCAL_TOOL_WRAPPER': meson.get_external_property('tool_wrapper', '')},
+       depends: lens_probe, suite: 'tools', timeout: 300)
+endif
+
 # hostile input to every host tool that is built (regressions of the hardening work)
 tool_input_args = [meson.project_source_root() / 'data']
 tool_input_deps = []
