@@ -90,6 +90,18 @@ static void test_projection_near_the_camera_plane(void **state)
     X[2] = BIG / R_(5e2);
     assert_status(ccal_camera_project(&c, X, uv, NULL, NULL, NULL), CCAL_OK);
     assert_near(uv[1], 250, TOL(1e-10, 1e-3));
+    /* a finite projection whose Jacobian overflows: u = f x/z = 1e200
+     * (1e30), du/dr ~ u x/z. RANGE whichever Jacobian is asked for (they
+     * are formed together), OK when none is */
+    c.f = R_(1);
+    X[0] = TOL(1e200, 1e30);
+    X[1] = 0;
+    X[2] = R_(1);
+    assert_status(ccal_camera_project(&c, X, uv, NULL, NULL, NULL), CCAL_OK);
+    assert_near_rel(uv[0], X[0], TOL(1e-12, 1e-5));
+    assert_status(ccal_camera_project(&c, X, uv, Ji, NULL, NULL), CCAL_E_RANGE);
+    assert_status(ccal_camera_project(&c, X, uv, NULL, Jp, NULL), CCAL_E_RANGE);
+    assert_status(ccal_camera_project(&c, X, uv, NULL, NULL, Jx), CCAL_E_RANGE);
 }
 
 static void test_stereo_and_plan_overflow(void **state)

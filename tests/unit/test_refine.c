@@ -346,6 +346,51 @@ static void test_weighted_against_independent_references(void **state)
     assert_true(worst_c < TOL(1e-2, 2e-2));
 }
 
+static void test_unrolled_paths_against_the_general_one(void **state)
+{
+    /* w = NULL takes the unrolled accumulators (pose, seven, ten) and the
+     * fused pose path; w = I takes the general weighted loop. Same start,
+     * same data: the same estimate and the same full covariance (every
+     * entry, not only the diagonal) to the rounding of the sums. */
+    static const unsigned masks[4] = {CCAL_MASK_POSE, CCAL_MASK_FUKADA7, CCAL_MASK_NOMURA10,
+                                      CCAL_P_F | CCAL_P_CU | CCAL_P_T};
+    ccal_camera t = truth_camera();
+    ccal_real obs[MAXN * 2], ca[100], cb[100];
+    test_rng rng = {99};
+    int n = scene(&t, 1.6, 0.2, 0), k, m;
+    (void)state;
+    for (k = 0; k < 2 * n; k++) {
+        obs[k] = UV[k] + (ccal_real)(0.002 * test_gauss(&rng));
+    }
+    for (k = 0; k < n; k++) {
+        W[3 * k] = 1;
+        W[3 * k + 1] = 0;
+        W[3 * k + 2] = 1;
+    }
+    for (m = 0; m < 4; m++) {
+        ccal_camera ea = t, eb = t;
+        ccal_refine_result ra, rb;
+        ea.r[0] += (ccal_real)0.01;
+        ea.t[2] += (ccal_real)0.2;
+        ea.f *= (ccal_real)1.01;
+        eb = ea;
+        assert_status(ccal_refine(&ea, &ra, &ws, X, obs, NULL, n, masks[m], NULL, NULL), CCAL_OK);
+        assert_status(ccal_refine(&eb, &rb, &ws, X, obs, W, n, masks[m], NULL, NULL), CCAL_OK);
+        /* the two stop within the rule of one minimum */
+        check_recovery(&ea, &eb, TOL(1e-9, 1e-4));
+        assert_status(ccal_refine_covariance(ca, NULL, &ws, &ea, X, obs, NULL, n, masks[m], CCAL_COV_GIVEN),
+                      CCAL_OK);
+        assert_status(ccal_refine_covariance(cb, NULL, &ws, &ea, X, obs, W, n, masks[m], CCAL_COV_GIVEN),
+                      CCAL_OK);
+        /* same sums in another order, inverted with condition <= 2.2e3
+         * (the ten-parameter set-up, see above) */
+        for (k = 0; k < 100; k++) {
+            const double s = sqrt(fabs((double)cb[11 * (k / 10)] * (double)cb[11 * (k % 10)]));
+            assert_near(ca[k], cb[k], 10 * 2.2e3 * EPS * s);
+        }
+    }
+}
+
 static void test_lens_centre_covariance_against_differences(void **state)
 {
     /* covT = J cov J^T with J = dT/d(r, t) by central differences */
@@ -569,6 +614,7 @@ int main(void)
         cmocka_unit_test(test_monte_carlo_matches_eq8),
         cmocka_unit_test(test_weights_and_covariance_modes),
         cmocka_unit_test(test_weighted_against_independent_references),
+        cmocka_unit_test(test_unrolled_paths_against_the_general_one),
         cmocka_unit_test(test_lens_centre_covariance_against_differences),
         cmocka_unit_test(test_ok_means_stationary),
         cmocka_unit_test(test_estimated_scale_degrees_of_freedom),
