@@ -8,7 +8,7 @@ scripts/gen-mutants.py writes (relational, logical and arithmetic swaps, sign
 flips, constants x 1.01, index offsets +1). A mutant replaces one exact,
 unique piece of a source file, or one line when it names its "line". The
 runner copies the tracked files to a scratch directory, builds host-double
-once, then per mutant: applies it, rebuilds, runs the unit suite and, if that
+(with ASan and UBSan) once, then per mutant: applies it, rebuilds, runs the unit suite and, if that
 passes, the tool suite (ports and benchmarks left out), restores the file. A
 mutant is killed when the build or any test fails; a mutant marked
 "expect": "equivalent" carries the argument ("why") that it cannot change
@@ -54,7 +54,11 @@ for f in files:
 def sh(cmd, **kw):
     return subprocess.run(cmd, cwd=src, capture_output=True, text=True, **kw)
 
-r = sh(["meson", "setup", bld, "-Dreal=double", "-Dbuildtype=debugoptimized", "-Dtests=enabled"])
+# AddressSanitizer and UBSan (no recovery): an out-of-bounds index or an
+# undefined operation is a kill, not a silent pass
+os.environ["UBSAN_OPTIONS"] = "halt_on_error=1:print_stacktrace=1"
+r = sh(["meson", "setup", bld, "-Dreal=double", "-Dbuildtype=debugoptimized", "-Dtests=enabled",
+        "-Db_sanitize=address,undefined", "-Dc_args=-fno-sanitize-recover=all"])
 if r.returncode != 0:
     sys.exit("mutate: meson setup failed:\n" + r.stdout[-2000:] + r.stderr[-2000:])
 SUITES = ["--suite", "unit", "--suite", "tools"]  # the unmutated check

@@ -399,9 +399,30 @@ static void test_r1w_eq20(void **state)
     assert_status(ccal_corner_r1w(back, R4, 0, 0, 0, 0), CCAL_E_INVALID);
 }
 
+static void test_edge_direction_steep_and_flat(void **state)
+{
+    /* points on one side of the corner along angles from 0 to 350 degrees:
+     * the direction is the angle's, oriented towards the points, whichever
+     * component dominates */
+    int a, k;
+    (void)state;
+    for (a = 0; a < 36; a++) {
+        const double ang = a * 10.0 * PI_D / 180.0;
+        ccal_real uv[8], dir[2];
+        for (k = 0; k < 4; k++) {
+            uv[2 * k] = (ccal_real)((20.0 + 15 * k) * cos(ang));
+            uv[2 * k + 1] = (ccal_real)((20.0 + 15 * k) * sin(ang));
+        }
+        assert_status(ccal_corner_edge_direction(dir, uv, 4), CCAL_OK);
+        assert_near(dir[0], cos(ang), TOL(1e-12, 1e-5));
+        assert_near(dir[1], sin(ang), TOL(1e-12, 1e-5));
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_edge_direction_steep_and_flat),
         cmocka_unit_test(test_table2_exp1),
         cmocka_unit_test(test_table8_exp2),
         cmocka_unit_test(test_known_f_solver_agrees_with_app_b),

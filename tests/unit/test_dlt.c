@@ -90,9 +90,64 @@ static void test_dlt_bad_geometry(void **state)
     assert_status(ccal_dlt_solve(NULL, NULL, &ws, X, uv, n), CCAL_E_INVALID);
 }
 
+static void test_dlt_camera_either_sign_of_P(void **state)
+{
+    /* L = P / P_34 from the test's own P = K [R | t]: with the world origin
+     * behind the camera (t_z < 0) L is -P up to scale and det of its left
+     * 3x3 is negative; the decomposition must give the camera either way */
+    test_rng g = {31};
+    int i, k, negative = 0;
+    (void)state;
+    for (i = 0; i < 200; i++) {
+        ccal_camera t, e;
+        ccal_real R[9], L[11], skew;
+        double P[12], K[9] = {0};
+        t.cu = (ccal_real)test_range(&g, 200, 400);
+        t.cv = (ccal_real)test_range(&g, 150, 300);
+        t.f = (ccal_real)test_range(&g, 300, 1500);
+        t.p = (ccal_real)test_range(&g, 0.9, 1.1);
+        for (k = 0; k < 3; k++) {
+            t.r[k] = (ccal_real)test_range(&g, -1, 1);
+            t.t[k] = (ccal_real)test_range(&g, -1, 1);
+        }
+        t.t[2] = (ccal_real)((test_uniform(&g) < 0.5 ? -1 : 1) * test_range(&g, 2, 10));
+        negative += t.t[2] < 0;
+        assert_status(ccal_rodrigues(R, NULL, t.r), CCAL_OK);
+        K[0] = (double)t.f;
+        K[2] = (double)t.cu;
+        K[4] = (double)t.f * (double)t.p;
+        K[5] = (double)t.cv;
+        K[8] = 1;
+        for (k = 0; k < 3; k++) {
+            int j;
+            for (j = 0; j < 4; j++) {
+                double s = 0;
+                int m;
+                for (m = 0; m < 3; m++) {
+                    s += K[3 * k + m] * (j < 3 ? (double)R[3 * m + j] : (double)t.t[m]);
+                }
+                P[4 * k + j] = s;
+            }
+        }
+        for (k = 0; k < 11; k++) {
+            L[k] = (ccal_real)(P[k] / P[11]);
+        }
+        assert_status(ccal_dlt_camera(&e, &skew, L), CCAL_OK);
+        assert_near(skew, 0, TOL(1e-9, 1e-3));
+        assert_near_rel(e.f, t.f, TOL(1e-9, 1e-3));
+        assert_near_rel(e.p, t.p, TOL(1e-9, 1e-3));
+        assert_near_rel(e.cu, t.cu, TOL(1e-9, 1e-3));
+        for (k = 0; k < 3; k++) {
+            assert_near(e.t[k], t.t[k], TOL(1e-8, 1e-3));
+        }
+    }
+    assert_true(negative > 50 && negative < 150);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_dlt_camera_either_sign_of_P),
         cmocka_unit_test(test_dlt_recovers_camera),
         cmocka_unit_test(test_dlt_bad_geometry),
     };

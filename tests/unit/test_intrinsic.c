@@ -120,9 +120,59 @@ static void test_sensor_data_sec623(void **state)
     assert_status(ccal_rat_physical(NULL, NULL, NULL, 1, 1, (ccal_real)NAN, 1, 1, 1), CCAL_E_INVALID);
 }
 
+static void test_line_fit_orientation_first_to_last(void **state)
+{
+    /* n = 5 points on a line through (10, -4) at angle a, listed from one
+     * end to the other: dir points from the first towards the last, for
+     * both listing orders and every quadrant */
+    int a, k, rev;
+    (void)state;
+    for (a = 0; a < 12; a++) {
+        const double ang = (a * 30.0 + 7.0) * PI_D / 180.0;
+        for (rev = 0; rev < 2; rev++) {
+            ccal_real uv[10], point[2], dir[2], rms;
+            const double sg = rev ? -1 : 1;
+            for (k = 0; k < 5; k++) {
+                const double s = sg * (k - 2) * 3.0 + (k == 1 ? 0.5 : 0);
+                uv[2 * k] = (ccal_real)(10 + s * cos(ang));
+                uv[2 * k + 1] = (ccal_real)(-4 + s * sin(ang));
+            }
+            assert_status(ccal_line_fit(point, dir, &rms, uv, 5), CCAL_OK);
+            assert_near(dir[0], sg * cos(ang), TOL(1e-12, 1e-5));
+            assert_near(dir[1], sg * sin(ang), TOL(1e-12, 1e-5));
+        }
+    }
+    {
+        /* noisy: slope -0.005 while the last point sits above the first, so
+         * only the whole first-to-last vector (40, 0.1) orients the line */
+        const ccal_real uv[10] = {0, 0, 10, (ccal_real)0.3, 20, (ccal_real)0.1, 30, (ccal_real)-0.4,
+                                  40, (ccal_real)0.1};
+        ccal_real point[2], dir[2];
+        assert_status(ccal_line_fit(point, dir, NULL, uv, 5), CCAL_OK);
+        double mu = 0, mv = 0, suu = 0, suv = 0, svv = 0, th;
+        int j;
+        assert_true((double)dir[0] > 0.99);
+        /* total least squares: the principal axis, 1/2 atan2(2 suv, suu - svv) */
+        for (j = 0; j < 5; j++) {
+            mu += (double)uv[2 * j] / 5;
+            mv += (double)uv[2 * j + 1] / 5;
+        }
+        for (j = 0; j < 5; j++) {
+            const double du = (double)uv[2 * j] - mu, dv = (double)uv[2 * j + 1] - mv;
+            suu += du * du;
+            suv += du * dv;
+            svv += dv * dv;
+        }
+        th = 0.5 * atan2(2 * suv, suu - svv);
+        assert_near(dir[0], cos(th), TOL(1e-12, 1e-6));
+        assert_near(dir[1], sin(th), TOL(1e-12, 1e-6));
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_line_fit_orientation_first_to_last),
         cmocka_unit_test(test_line_fit),
         cmocka_unit_test(test_image_centre_from_zoom_trajectories),
         cmocka_unit_test(test_aspect_ratio_single_and_two_images),

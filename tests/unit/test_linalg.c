@@ -400,9 +400,28 @@ static void test_lstsq(void **state)
     assert_status(ccal_lstsq_(A, M, N, b, x, NULL, NULL), CCAL_E_INVALID);
 }
 
+static void test_chol_core_pivot_extremes(void **state)
+{
+    /* pivots by hand: [4 2 0; 2 2 0; 0 0 3] gives d = 4, 2 - 2^2/4 = 1, 3:
+     * the smallest is in the middle, the largest first */
+    ccal_real A[9] = {4, 2, 0, 2, 2, 0, 0, 0, 3}, B[9] = {3, 0, 0, 0, 1, 0, 0, 0, 4};
+    ccal_real pmin = -1, pmax = -1;
+    int rank = -1;
+    (void)state;
+    assert_int_equal(ccal_chol_core_(A, 3, (ccal_real)1e-6, &rank, &pmin, &pmax), 1);
+    assert_int_equal(rank, 3);
+    assert_near(pmin, 1, 8 * EPS);
+    assert_near(pmax, 4, 8 * EPS);
+    /* diag(3, 1, 4): the largest last */
+    assert_int_equal(ccal_chol_core_(B, 3, (ccal_real)1e-6, &rank, &pmin, &pmax), 1);
+    assert_near(pmin, 1, 0);
+    assert_near(pmax, 4, 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_chol_core_pivot_extremes),
         cmocka_unit_test(test_chol_known_factor),
         cmocka_unit_test(test_chol_random_spd_solve_and_inverse),
         cmocka_unit_test(test_chol_singular_indefinite_nan),
