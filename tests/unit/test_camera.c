@@ -298,9 +298,29 @@ static void test_nomura_adapter(void **state)
     assert_status(ccal_camera_to_nomura(NULL, &cam, 1), CCAL_E_INVALID);
 }
 
+static void test_to_kaneko_tolerance_edge(void **state)
+{
+    /* the principal point must sit within tol (1 + |c|) of the board centre
+     * c (tol 1e-6, 1e-4 in float): at c = 0, 0.5 % inside and outside */
+    ccal_kaneko_camera kc, back;
+    ccal_camera cam;
+    const double tol = TOL(1e-6, 1e-4);
+    (void)state;
+    kaneko_from_table(&kc, 0);
+    assert_status(ccal_camera_from_kaneko(&cam, &kc, 0), CCAL_OK);
+    cam.cu = (ccal_real)(0.995 * tol);
+    assert_status(ccal_camera_to_kaneko(&back, &cam, 0), CCAL_OK);
+    cam.cu = (ccal_real)(1.005 * tol);
+    assert_status(ccal_camera_to_kaneko(&back, &cam, 0), CCAL_E_RANGE);
+    cam.cu = 0;
+    cam.cv = (ccal_real)(-1.005 * tol);
+    assert_status(ccal_camera_to_kaneko(&back, &cam, 0), CCAL_E_RANGE);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_to_kaneko_tolerance_edge),
         cmocka_unit_test(test_jacobians_match_central_differences),
         cmocka_unit_test(test_projection_formula_and_behind),
         cmocka_unit_test(test_kaneko_table2_from_table1),

@@ -354,9 +354,40 @@ static void test_status_paths(void **state)
     assert_status(ccal_kaneko_coarse_angles(&c, &cost, &e.pb, 0, 1000, 1000, 1), CCAL_E_RANGE);
 }
 
+static void test_one_observation(void **state)
+{
+    /* a problem of one camera with one observation of one known point is
+     * well-formed: the estimate is infeasible by count (DEGENERATE), the
+     * coarse search can score it */
+    ccal_kaneko_camera cam;
+    ccal_real X[3] = {(ccal_real)1.5, (ccal_real)2.5, (ccal_real)2.5}, cost = -1;
+    ccal_kaneko_obs o;
+    ccal_kaneko_problem pb;
+    ccal_kaneko_result r;
+    (void)state;
+    kx_truth_camera(&cam, 0);
+    assert_status(ccal_kaneko_project(&cam, (ccal_real)255.5, X, o.uv, NULL, NULL), CCAL_OK);
+    o.cam = 0;
+    o.point = 0;
+    memset(&pb, 0, sizeof pb);
+    pb.ncam = 1;
+    pb.cams = &cam;
+    pb.nknown = 1;
+    pb.Xk = X;
+    pb.nobs = 1;
+    pb.obs = &o;
+    pb.board_centre = (ccal_real)255.5;
+    assert_status(ccal_kaneko_coarse_angles(&cam, &cost, &pb, 0, 8, 3, (ccal_real)0.1), CCAL_OK);
+    assert_true(isfinite(cost) && cost >= 0);
+    assert_status(ccal_kaneko_estimate(&pb, &r, &ws, NULL), CCAL_E_DEGENERATE);
+    pb.nobs = 0;
+    assert_status(ccal_kaneko_estimate(&pb, &r, &ws, NULL), CCAL_E_INVALID);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_one_observation),
         cmocka_unit_test(test_feasibility_counts),
         cmocka_unit_test(test_projection_and_jacobians),
         cmocka_unit_test(test_table2_six_digit_exact_root),

@@ -443,9 +443,29 @@ static void test_line_fit3(void **state)
     assert_status(ccal_line_fit3(point, dir, NULL, NULL, NULL, X, 1), CCAL_E_INVALID);
 }
 
+static void test_linear_with_aspect(void **state)
+{
+    /* cameras whose v focal length differs from u's (p = 1.25, 0.8): the
+     * linear solution still meets the exact point */
+    ccal_camera c[3];
+    ccal_real X[3] = {(ccal_real)0.3, (ccal_real)-0.45, (ccal_real)4.6}, uv[6], Y[3];
+    int k;
+    (void)state;
+    three_cameras(c);
+    c[0].p = (ccal_real)1.25;
+    c[1].p = (ccal_real)0.8;
+    c[2].p = (ccal_real)1.1;
+    project_all(uv, c, 3, X);
+    assert_status(ccal_triangulate_linear(Y, c, uv, 3), CCAL_OK);
+    for (k = 0; k < 3; k++) {
+        assert_near(Y[k], X[k], TOL(1e-9, 1e-3));
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_linear_with_aspect),
         cmocka_unit_test(test_exact_recovery),
         cmocka_unit_test(test_covariance_predicts_scatter),
         cmocka_unit_test(test_joint_camera_covariance),

@@ -100,6 +100,28 @@ static void test_table3_and_5_pair_14_17(void **state)
         assert_true((double)p.f3.t3_residual > 0.5);
     }
     assert_status(ccal_corner_reproject(calc4, diff4, calc3, diff3, &s, &p), CCAL_OK);
+    {
+        /* t3_residual = |t3 (I - R43) - s| / |s| by the test's own product
+         * (t3 a row vector, R43 = fukada_rot(phi, psi, 0)) */
+        ccal_real R43[9], c3b[44];
+        double e2 = 0, s2 = 0;
+        int i, j;
+        assert_status(ccal_fukada_rot(R43, s.phi, s.psi, 0), CCAL_OK);
+        for (j = 0; j < 3; j++) {
+            double c = 0;
+            for (i = 0; i < 3; i++) {
+                c += (double)p.f3.t3[i] * ((i == j ? 1.0 : 0.0) - (double)R43[3 * i + j]);
+            }
+            e2 += (c - (double)p.f3.s[j]) * (c - (double)p.f3.s[j]);
+            s2 += (double)p.f3.s[j] * (double)p.f3.s[j];
+        }
+        assert_near_rel(p.f3.t3_residual, sqrt(e2 / s2), TOL(1e-10, 1e-4));
+        /* image-3 positions alone (no differences asked for) are the same */
+        assert_status(ccal_corner_reproject(NULL, NULL, c3b, NULL, &s, &p), CCAL_OK);
+        for (i = 0; i < 44; i++) {
+            assert_near(c3b[i], calc3[i], 0);
+        }
+    }
     for (k = 0; k < 22; k++) {
         for (m = 0; m < 2; m++) {
             double w4 = fabs((double)calc4[2 * k + m] - fk_table3_calc[k][m]);

@@ -273,9 +273,75 @@ static void test_noncalib_and_stereo(void **state)
     assert_status(ccal_visual_line_noncalib(S, 2, 1, SU), CCAL_E_INVALID);
 }
 
+static void test_eq27_optimum_against_a_grid(void **state)
+{
+    /* the minimiser of eq (27) by the test's own search: the best of a grid
+     * of step 1e-3 on [1.05, 4], then the vertex of the parabola through it
+     * and its neighbours (error ~ step^2 |f3 / f2|, well below 1e-6) */
+    static const double Res[3] = {0.01, 0.04, 0.14};
+    int r;
+    (void)state;
+    for (r = 0; r < 3; r++) {
+        double best = 1e300, Mb = 0, y[3], Mv;
+        ccal_real M, v;
+        int i, it;
+        for (i = 0; i <= 2950; i++) {
+            const double m = 1.05 + 1e-3 * i;
+            assert_status(ccal_sigma_f2_eq27(&v, 1, (ccal_real)m, (ccal_real)Res[r], 1), CCAL_OK);
+            if ((double)v < best) {
+                best = (double)v;
+                Mb = m;
+            }
+        }
+        for (i = 0; i < 3; i++) {
+            assert_status(ccal_sigma_f2_eq27(&v, 1, (ccal_real)(Mb + 1e-3 * (i - 1)), (ccal_real)Res[r], 1),
+                          CCAL_OK);
+            y[i] = (double)v;
+        }
+        Mv = Mb + 1e-3 * 0.5 * (y[0] - y[2]) / (y[0] - 2 * y[1] + y[2]);
+        assert_status(ccal_optimal_depth_ratio_eq27(&M, &it, (ccal_real)Res[r]), CCAL_OK);
+        print_message("eq (27) optimum at Res %.2f: %.7f (grid %.7f)\n", Res[r], (double)M, Mv);
+        /* golden section to 1e-6; in float eq (27) is flat to its rounding
+         * over sqrt(2 EPS |f / f2|) ~ 1e-3 around the minimum */
+        assert_near(M, Mv, TOL(3e-6, 3e-3));
+    }
+}
+
+static void test_twoplane_covariance_smallest_grid(void **state)
+{
+    /* I = 2, the smallest grid allowed: 8 points, 16 observations for ten
+     * parameters; the covariance exists and is larger than with I = 3 (in
+     * double) */
+    ccal_twoplane s2, s3;
+    ccal_real c2[100], c3[100];
+    int k;
+    (void)state;
+    assert_status(ccal_twoplane_make(&s2, 1, (ccal_real)1.6, (ccal_real)0.04, 2), CCAL_OK);
+    assert_int_equal(s2.I, 2);
+#if CCAL_REAL_IS_FLOAT
+    /* the double build's correlation matrix here has condition 8.4e6, about
+     * 1 / FLT_EPSILON: in float the normal matrix has no trustworthy inverse
+     * and the library says so */
+    assert_status(ccal_twoplane_covariance(c2, &ws, &s2, 1), CCAL_E_DEGENERATE);
+    (void)s3;
+    (void)c3;
+    (void)k;
+#else
+    assert_status(ccal_twoplane_covariance(c2, &ws, &s2, 1), CCAL_OK);
+    assert_status(ccal_twoplane_make(&s3, 1, (ccal_real)1.6, (ccal_real)0.04, 3), CCAL_OK);
+    assert_status(ccal_twoplane_covariance(c3, &ws, &s3, 1), CCAL_OK);
+    for (k = 0; k < 10; k++) {
+        assert_true(c2[11 * k] > c3[11 * k]);
+    }
+#endif
+    assert_status(ccal_twoplane_make(&s2, 1, (ccal_real)1.6, (ccal_real)0.04, 1), CCAL_E_INVALID);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_twoplane_covariance_smallest_grid),
+        cmocka_unit_test(test_eq27_optimum_against_a_grid),
         cmocka_unit_test(test_twoplane_geometry_eq19),
         cmocka_unit_test(test_characteristics_sec42),
         cmocka_unit_test(test_optimal_depth_ratio),

@@ -314,9 +314,30 @@ static void test_fixed_point(void **state)
     assert_status(ccal_wire_from_px(&q, (ccal_real)NAN), CCAL_E_INVALID);
 }
 
+static void test_from_px_rounds_to_nearest(void **state)
+{
+    /* q = round(px * 1024), halves away from zero: fractions of a unit just
+     * below and above one half, on both sides of zero (in float only below
+     * 4096 units, where the spacing of px * 1024 is 2^-11, finer than 0.003) */
+    static const int32_t ks[4] = {0, 7, TOL(123456, 1234), TOL(2000000, 4000)};
+    int i, sgn;
+    (void)state;
+    for (i = 0; i < 4; i++) {
+        for (sgn = -1; sgn <= 1; sgn += 2) {
+            int32_t q;
+            const double k = (double)ks[i];
+            assert_status(ccal_wire_from_px(&q, (ccal_real)(sgn * (k + 0.497) / CCAL_WIRE_FIXED_ONE)), CCAL_OK);
+            assert_int_equal(q, (int32_t)(sgn * ks[i]));
+            assert_status(ccal_wire_from_px(&q, (ccal_real)(sgn * (k + 0.503) / CCAL_WIRE_FIXED_ONE)), CCAL_OK);
+            assert_int_equal(q, (int32_t)(sgn * (ks[i] + 1)));
+        }
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_from_px_rounds_to_nearest),
         cmocka_unit_test(test_crc_check_value),
         cmocka_unit_test(test_cobs_framing_by_hand),
         cmocka_unit_test(test_round_trip_random_batches),
