@@ -136,6 +136,7 @@ static int report(const char *name, const problem *p, int calls, int timing)
     ccal_refine_result res;
     ccal_status s = CCAL_OK;
     int k;
+    memset(&c, 0, sizeof c);
     for (k = 0; k < calls; k++) {
         s = solve(p, &c, &res);
     }

@@ -10,7 +10,7 @@ static int cam_ok_(const ccal_camera *c)
 {
     return c != NULL && isfinite(c->cu) && isfinite(c->cv) && isfinite(c->f) &&
            isfinite(c->p) && c->f > CCAL_R(0) && c->p > CCAL_R(0) && ccal_finite_n_(c->r, 3) &&
-           ccal_finite_n_(c->t, 3);
+           ccal_finite_n_(c->t, 3) && ccal_lens_ok_(&c->lens) && c->width >= 0 && c->height >= 0;
 }
 
 ccal_status ccal_camera_prepare(ccal_camera_prep *prep, const ccal_camera *cam)
@@ -22,7 +22,55 @@ ccal_status ccal_camera_prepare_(ccal_camera_prep *prep, const ccal_camera *cam,
 {
     CCAL_CHECK_(prep != NULL && cam_ok_(cam));
     CCAL_TRY_(ccal_rodrigues(prep->R, with_dR ? prep->dR_dr : NULL, cam->r));
+    prep->r_valid2 = CCAL_REAL_MAX_;
+    if (cam->lens.model != CCAL_LENS_NONE) {
+        ccal_real rv;
+        CCAL_TRY_(ccal_lens_check(&cam->lens, &rv));
+        prep->r_valid2 = rv * rv;
+    }
     prep->cam = *cam;
+    return CCAL_OK;
+}
+
+ccal_status ccal_camera_jac_lens_(const ccal_camera_prep *prep, const ccal_real X[3],
+                                  const ccal_real xc[3], ccal_real uv[2], ccal_real J0[10],
+                                  ccal_real J1[10], ccal_real K0[CCAL_LENS_NK],
+                                  ccal_real K1[CCAL_LENS_NK], int local_rot)
+{
+    const ccal_camera *c = &prep->cam;
+    const ccal_real iz = CCAL_R(1) / xc[2];
+    ccal_real xn[2], xd[2], Jx[4], Jk[2 * CCAL_LENS_NK], A0[10], A1[10];
+    const ccal_real fp = c->f * c->p;
+    int k;
+    xn[0] = xc[0] * iz;
+    xn[1] = xc[1] * iz;
+    if (!(xn[0] * xn[0] + xn[1] * xn[1] <= prep->r_valid2)) {
+        return CCAL_E_RANGE; /* beyond the valid radius: the lens folds back */
+    }
+    CCAL_TRY_(ccal_lens_distort(&c->lens, xn, xd, J0 != NULL ? Jx : NULL, K0 != NULL ? Jk : NULL));
+    uv[0] = c->cu + c->f * xd[0];
+    uv[1] = c->cv + fp * xd[1];
+    if (!(ccal_fabs_(uv[0]) <= CCAL_REAL_MAX_ && ccal_fabs_(uv[1]) <= CCAL_REAL_MAX_)) {
+        return CCAL_E_BEHIND;
+    }
+    if (K0 != NULL) {
+        for (k = 0; k < CCAL_LENS_NK; k++) {
+            K0[k] = c->f * Jk[k];
+            K1[k] = fp * Jk[CCAL_LENS_NK + k];
+        }
+    }
+    if (J0 == NULL) {
+        return CCAL_OK;
+    }
+    /* the normalised point's rows (the pinhole ones with f = p = 1), then
+     * through the lens: d[u v] = diag(f, f p) J_x d[x y] */
+    ccal_camera_pose_rows_(prep, X, xc, xn[0], xn[1], iz, iz, A0, A1, local_rot);
+    J0[0] = CCAL_R(1); J0[1] = CCAL_R(0); J0[2] = xd[0]; J0[3] = CCAL_R(0);
+    J1[0] = CCAL_R(0); J1[1] = CCAL_R(1); J1[2] = c->p * xd[1]; J1[3] = c->f * xd[1];
+    for (k = 4; k < 10; k++) {
+        J0[k] = c->f * (Jx[0] * A0[k] + Jx[1] * A1[k]);
+        J1[k] = fp * (Jx[2] * A0[k] + Jx[3] * A1[k]);
+    }
     return CCAL_OK;
 }
 
@@ -30,13 +78,32 @@ ccal_status ccal_camera_project_prepared(const ccal_camera_prep *prep, const cca
                                          ccal_real uv[2], ccal_real J_intr[8], ccal_real J_pose[12],
                                          ccal_real J_point[6])
 {
-    ccal_real J0[10], J1[10];
+    return ccal_camera_project_full(prep, X, uv, J_intr, J_pose, J_point, NULL);
+}
+
+ccal_status ccal_camera_project_full(const ccal_camera_prep *prep, const ccal_real X[3],
+                                     ccal_real uv[2], ccal_real J_intr[8], ccal_real J_pose[12],
+                                     ccal_real J_point[6], ccal_real J_dist[2 * CCAL_LENS_NK])
+{
+    ccal_real J0[10], J1[10], K[2 * CCAL_LENS_NK];
     int k;
     CCAL_CHECK_(prep != NULL && X != NULL && uv != NULL && ccal_finite_n_(X, 3));
-    CCAL_TRY_(ccal_camera_jac_(prep, X, uv, J0, J1, 0));
-    if ((J_intr != NULL || J_pose != NULL || J_point != NULL) &&
+    if (J_dist != NULL) {
+        memset(K, 0, sizeof K);
+        if (prep->cam.lens.model != CCAL_LENS_NONE) {
+            CCAL_TRY_(ccal_camera_jack_(prep, X, uv, J0, J1, K, K + CCAL_LENS_NK, 0));
+        } else {
+            CCAL_TRY_(ccal_camera_jac_(prep, X, uv, J0, J1, 0));
+        }
+    } else {
+        CCAL_TRY_(ccal_camera_jac_(prep, X, uv, J0, J1, 0));
+    }
+    if ((J_intr != NULL || J_pose != NULL || J_point != NULL || J_dist != NULL) &&
         !(ccal_finite_n_(J0, 10) && ccal_finite_n_(J1, 10))) {
         return CCAL_E_RANGE; /* the Jacobian overflows (a point of enormous coordinates) */
+    }
+    if (J_dist != NULL) {
+        memcpy(J_dist, K, sizeof K);
     }
     if (J_intr != NULL) {
         for (k = 0; k < 4; k++) {
@@ -54,11 +121,26 @@ ccal_status ccal_camera_project_prepared(const ccal_camera_prep *prep, const cca
         /* d x_cam / d X = R: the translation columns times R */
         const ccal_real *R = prep->R;
         for (k = 0; k < 3; k++) {
-            J_point[k] = J0[7] * R[k] + J0[9] * R[6 + k];
-            J_point[3 + k] = J1[8] * R[3 + k] + J1[9] * R[6 + k];
+            J_point[k] = J0[7] * R[k] + J0[8] * R[3 + k] + J0[9] * R[6 + k];
+            J_point[3 + k] = J1[7] * R[k] + J1[8] * R[3 + k] + J1[9] * R[6 + k];
         }
     }
     return CCAL_OK;
+}
+
+ccal_status ccal_camera_normalise(const ccal_camera_prep *prep, const ccal_real uv[2],
+                                  ccal_real xn[2], int max_iter, int *iterations)
+{
+    const ccal_camera *c;
+    ccal_real xd[2];
+    CCAL_CHECK_(prep != NULL && uv != NULL && xn != NULL && ccal_finite_n_(uv, 2) && max_iter >= 1);
+    c = &prep->cam;
+    xd[0] = (uv[0] - c->cu) / c->f;
+    xd[1] = (uv[1] - c->cv) / (c->f * c->p);
+    if (!ccal_finite_n_(xd, 2)) {
+        return CCAL_E_RANGE;
+    }
+    return ccal_lens_undistort(&c->lens, ccal_sqrt_(prep->r_valid2), xd, xn, max_iter, iterations);
 }
 
 ccal_status ccal_camera_project(const ccal_camera *cam, const ccal_real X[3], ccal_real uv[2],
@@ -95,6 +177,7 @@ static ccal_status get_pose_(ccal_real R[9], ccal_real T[3], const ccal_camera *
 ccal_status ccal_camera_from_fukada(ccal_camera *cam, const ccal_fukada_camera *fk)
 {
     ccal_camera c;
+    memset(&c, 0, sizeof c); /* CCAL_LENS_NONE, size not known */
     CCAL_CHECK_(cam != NULL && fk != NULL);
     CCAL_CHECK_(isfinite(fk->fx) && isfinite(fk->rat) && isfinite(fk->uc) && isfinite(fk->vc));
     CCAL_CHECK_(fk->fx > CCAL_R(0) && fk->rat > CCAL_R(0));
@@ -134,6 +217,7 @@ ccal_status ccal_camera_from_kaneko(ccal_camera *cam, const ccal_kaneko_camera *
 {
     ccal_camera c;
     ccal_real M[9], R[9];
+    memset(&c, 0, sizeof c); /* CCAL_LENS_NONE, size not known */
     CCAL_CHECK_(cam != NULL && kc != NULL && isfinite(board_centre));
     CCAL_CHECK_(ccal_finite_n_(kc->O, 3) && isfinite(kc->B) && kc->B > CCAL_R(0));
     CCAL_TRY_(ccal_kaneko_rot(M, kc->theta, kc->phi, kc->alpha));
@@ -187,6 +271,7 @@ ccal_status ccal_camera_from_nomura(ccal_camera *cam, const ccal_nomura_camera *
 {
     ccal_camera c;
     ccal_real R[9];
+    memset(&c, 0, sizeof c); /* CCAL_LENS_NONE, size not known */
     CCAL_CHECK_(cam != NULL && nc != NULL && isfinite(half_width) && half_width > CCAL_R(0));
     CCAL_CHECK_(isfinite(nc->Cu) && isfinite(nc->Cv) && isfinite(nc->F) && isfinite(nc->P));
     CCAL_CHECK_(nc->F > CCAL_R(0) && nc->P > CCAL_R(0) && ccal_finite_n_(nc->T, 3));

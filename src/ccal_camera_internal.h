@@ -7,9 +7,15 @@
 
 /* Projection without input checks (the caller validated prep and X), with
  * the Jacobian rows over [cu cv f p r0 r1 r2 t0 t1 t2]: J0 for u, J1 for v
- * (both NULL for the value only). local_rot: the rotation columns are with
- * respect to a left perturbation R <- exp([d]x) R instead of r (no dR_dr
- * needed). CCAL_E_BEHIND when z <= 0. */
+ * (both NULL for the value only) and, with a lens, K0, K1 over its
+ * coefficients (may be NULL; untouched without a lens). local_rot: the
+ * rotation columns are with respect to a left perturbation
+ * R <- exp([d]x) R instead of r (no dR_dr needed). CCAL_E_BEHIND when
+ * z <= 0, CCAL_E_RANGE beyond the lens's valid radius. */
+static inline ccal_status ccal_camera_jack_(const ccal_camera_prep *prep, const ccal_real X[3],
+                                            ccal_real uv[2], ccal_real J0[10], ccal_real J1[10],
+                                            ccal_real K0[CCAL_LENS_NK], ccal_real K1[CCAL_LENS_NK],
+                                            int local_rot);
 static inline ccal_status ccal_camera_jac_(const ccal_camera_prep *prep, const ccal_real X[3],
                                            ccal_real uv[2], ccal_real J0[10], ccal_real J1[10],
                                            int local_rot);
@@ -17,31 +23,76 @@ static inline ccal_status ccal_camera_jac_(const ccal_camera_prep *prep, const c
 /* ccal_camera_prepare, with_dR = 0 skipping the rotation derivatives. */
 ccal_status ccal_camera_prepare_(ccal_camera_prep *prep, const ccal_camera *cam, int with_dR);
 
+/* The lens path of ccal_camera_jack_ (src/camera.c), from the camera-frame
+ * point xc (z already checked). */
+ccal_status ccal_camera_jac_lens_(const ccal_camera_prep *prep, const ccal_real X[3],
+                                  const ccal_real xc[3], ccal_real uv[2], ccal_real J0[10],
+                                  ccal_real J1[10], ccal_real K0[CCAL_LENS_NK],
+                                  ccal_real K1[CCAL_LENS_NK], int local_rot);
+
+/* Pose columns 4..9 of the rows of f_u x/z (J0) and f_v y/z (J1) for the
+ * camera-frame point (x, y, z), xn = x/z, yn = y/z, a = f_u / z,
+ * b = f_v / z: the pinhole's with (f, f p), the normalised point's with
+ * f_u = f_v = 1. */
+static inline void ccal_camera_pose_rows_(const ccal_camera_prep *prep, const ccal_real X[3],
+                                          const ccal_real xc[3], ccal_real xn, ccal_real yn,
+                                          ccal_real a, ccal_real b, ccal_real J0[10],
+                                          ccal_real J1[10], int local_rot)
+{
+    int k;
+    if (local_rot) {
+        /* R <- exp([d]x) R: d x_cam / d d_k = e_k x y with y = R X */
+        const ccal_real *t = prep->cam.t;
+        const ccal_real y0 = xc[0] - t[0], y1 = xc[1] - t[1], y2 = xc[2] - t[2];
+        J0[4] = -a * xn * y1;
+        J1[4] = -b * (y2 + yn * y1);
+        J0[5] = a * (y2 + xn * y0);
+        J1[5] = b * yn * y0;
+        J0[6] = -a * y1;
+        J1[6] = b * y0;
+    } else {
+        for (k = 0; k < 3; k++) {
+            /* d x_cam / d r_k = (dR/dr_k) X */
+            const ccal_real *D = prep->dR_dr + 9 * k;
+            ccal_real dx = D[0] * X[0] + D[1] * X[1] + D[2] * X[2];
+            ccal_real dy = D[3] * X[0] + D[4] * X[1] + D[5] * X[2];
+            ccal_real dz = D[6] * X[0] + D[7] * X[1] + D[8] * X[2];
+            J0[4 + k] = a * (dx - xn * dz);
+            J1[4 + k] = b * (dy - yn * dz);
+        }
+    }
+    /* d x_cam / d t = I */
+    J0[7] = a; J0[8] = CCAL_R(0); J0[9] = -a * xn;
+    J1[7] = CCAL_R(0); J1[8] = b; J1[9] = -b * yn;
+}
 
 /* inline: it is the inner loop of every solver */
-static inline ccal_status ccal_camera_jac_(const ccal_camera_prep *prep, const ccal_real X[3],
-                                           ccal_real uv[2], ccal_real J0[10], ccal_real J1[10],
-                                           int local_rot)
+static inline ccal_status ccal_camera_jack_(const ccal_camera_prep *prep, const ccal_real X[3],
+                                            ccal_real uv[2], ccal_real J0[10], ccal_real J1[10],
+                                            ccal_real K0[CCAL_LENS_NK], ccal_real K1[CCAL_LENS_NK],
+                                            int local_rot)
 {
     const ccal_camera *c = &prep->cam;
     const ccal_real *R = prep->R;
     const ccal_real X0 = X[0], X1 = X[1], X2 = X[2];
-    ccal_real x = R[0] * X0 + R[1] * X1 + R[2] * X2 + c->t[0];
-    ccal_real y = R[3] * X0 + R[4] * X1 + R[5] * X2 + c->t[1];
-    ccal_real z = R[6] * X0 + R[7] * X1 + R[8] * X2 + c->t[2];
-    ccal_real iz, xn, yn, fz, fpz;
-    int k;
+    ccal_real xc[3], iz, xn, yn, fz;
+    xc[0] = R[0] * X0 + R[1] * X1 + R[2] * X2 + c->t[0];
+    xc[1] = R[3] * X0 + R[4] * X1 + R[5] * X2 + c->t[1];
+    xc[2] = R[6] * X0 + R[7] * X1 + R[8] * X2 + c->t[2];
     /* z must stand above its own rounding (8 eps times the sum of the
      * magnitudes of its terms): a point at the lens centre has z of rounding
      * size and a meaningless direction */
-    if (!(z > CCAL_R(8) * CCAL_EPS_ *
-                  (ccal_fabs_(R[6] * X0) + ccal_fabs_(R[7] * X1) + ccal_fabs_(R[8] * X2) +
-                   ccal_fabs_(c->t[2])))) {
+    if (!(xc[2] > CCAL_R(8) * CCAL_EPS_ *
+                      (ccal_fabs_(R[6] * X0) + ccal_fabs_(R[7] * X1) + ccal_fabs_(R[8] * X2) +
+                       ccal_fabs_(c->t[2])))) {
         return CCAL_E_BEHIND;
     }
-    iz = CCAL_R(1) / z;
-    xn = x * iz;
-    yn = y * iz;
+    if (c->lens.model != CCAL_LENS_NONE) {
+        return ccal_camera_jac_lens_(prep, X, xc, uv, J0, J1, K0, K1, local_rot);
+    }
+    iz = CCAL_R(1) / xc[2];
+    xn = xc[0] * iz;
+    yn = xc[1] * iz;
     fz = c->f * iz;
     uv[0] = c->cu + c->f * xn;
     uv[1] = c->cv + c->f * c->p * yn;
@@ -53,33 +104,17 @@ static inline ccal_status ccal_camera_jac_(const ccal_camera_prep *prep, const c
         return CCAL_OK;
     }
     /* d[u v]/d x_cam = [f/z, 0, -f x/z^2; 0, f p/z, -f p y/z^2] */
-    fpz = fz * c->p;
     J0[0] = CCAL_R(1); J0[1] = CCAL_R(0); J0[2] = xn; J0[3] = CCAL_R(0);
     J1[0] = CCAL_R(0); J1[1] = CCAL_R(1); J1[2] = c->p * yn; J1[3] = c->f * yn;
-    if (local_rot) {
-        /* R <- exp([d]x) R: d x_cam / d d_k = e_k x y with y = R X */
-        const ccal_real y0 = x - c->t[0], y1 = y - c->t[1], y2 = z - c->t[2];
-        J0[4] = -fz * xn * y1;
-        J1[4] = -fpz * (y2 + yn * y1);
-        J0[5] = fz * (y2 + xn * y0);
-        J1[5] = fpz * yn * y0;
-        J0[6] = -fz * y1;
-        J1[6] = fpz * y0;
-    } else {
-        for (k = 0; k < 3; k++) {
-            /* d x_cam / d r_k = (dR/dr_k) X */
-            const ccal_real *D = prep->dR_dr + 9 * k;
-            ccal_real dx = D[0] * X0 + D[1] * X1 + D[2] * X2;
-            ccal_real dy = D[3] * X0 + D[4] * X1 + D[5] * X2;
-            ccal_real dz = D[6] * X0 + D[7] * X1 + D[8] * X2;
-            J0[4 + k] = fz * (dx - xn * dz);
-            J1[4 + k] = fpz * (dy - yn * dz);
-        }
-    }
-    /* d x_cam / d t = I */
-    J0[7] = fz; J0[8] = CCAL_R(0); J0[9] = -fz * xn;
-    J1[7] = CCAL_R(0); J1[8] = fpz; J1[9] = -fpz * yn;
+    ccal_camera_pose_rows_(prep, X, xc, xn, yn, fz, fz * c->p, J0, J1, local_rot);
     return CCAL_OK;
+}
+
+static inline ccal_status ccal_camera_jac_(const ccal_camera_prep *prep, const ccal_real X[3],
+                                           ccal_real uv[2], ccal_real J0[10], ccal_real J1[10],
+                                           int local_rot)
+{
+    return ccal_camera_jack_(prep, X, uv, J0, J1, NULL, NULL, local_rot);
 }
 
 #endif

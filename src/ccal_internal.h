@@ -68,6 +68,11 @@
 /* 1 when all n values are finite. */
 int ccal_finite_n_(const ccal_real *x, size_t n);
 
+/* A lens of a known model with finite coefficients, the unused ones 0
+ * (cheap: no valid-radius search; src/lens.c). */
+struct ccal_lens;
+int ccal_lens_ok_(const struct ccal_lens *lens);
+
 /* 1 when the n x n matrix at C (leading dimension ld) can be a covariance:
  * finite, diagonal >= 0, every |correlation| <= 1 (0.1 % slack for
  * rounding). Not a full positive-semidefiniteness test. */

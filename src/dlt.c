@@ -141,6 +141,7 @@ ccal_status ccal_dlt_camera(ccal_camera *cam, ccal_real *skew, const ccal_real L
     ccal_real M[9], p4[3], K[9], R[9], r3[3], r2[3], r1[3], a, b, e, s, c, d, det, O[3], sg;
     ccal_camera o;
     int k;
+    memset(&o, 0, sizeof o); /* CCAL_LENS_NONE, size not known */
     CCAL_CHECK_(cam != NULL && L != NULL && ccal_finite_n_(L, 11));
     for (k = 0; k < 3; k++) {
         M[k] = L[k];

@@ -20,7 +20,7 @@ int ccal_lens_ncoef(ccal_lens_model model)
 }
 
 /* known model, finite coefficients, the unused ones 0 */
-static int lens_ok_(const ccal_lens *lens)
+int ccal_lens_ok_(const ccal_lens *lens)
 {
     int k, nk;
     if (lens == NULL || !ccal_finite_n_(lens->k, CCAL_LENS_NK)) {
@@ -79,7 +79,7 @@ ccal_status ccal_lens_check(const ccal_lens *lens, ccal_real *r_valid)
 {
     ccal_real smax, lo = CCAL_R(0), hi, rv;
     int i;
-    CCAL_CHECK_(lens_ok_(lens));
+    CCAL_CHECK_(ccal_lens_ok_(lens));
     if (lens->model == CCAL_LENS_NONE) {
         if (r_valid != NULL) {
             *r_valid = CCAL_R(CCAL_LENS_R_MAX);
@@ -131,7 +131,7 @@ ccal_status ccal_lens_distort(const ccal_lens *lens, const ccal_real xn[2], ccal
 {
     const ccal_real *k;
     ccal_real x, y, r2, o[2], Jx[4], Jk[2 * CCAL_LENS_NK];
-    CCAL_CHECK_(lens_ok_(lens) && xn != NULL && xd != NULL && ccal_finite_n_(xn, 2));
+    CCAL_CHECK_(ccal_lens_ok_(lens) && xn != NULL && xd != NULL && ccal_finite_n_(xn, 2));
     k = lens->k;
     x = xn[0];
     y = xn[1];
@@ -271,7 +271,7 @@ ccal_status ccal_lens_undistort(const ccal_lens *lens, ccal_real r_valid, const 
     ccal_real x[2], f[2], J[4];
     ccal_status st = CCAL_E_NOT_CONVERGED;
     int it, used = 0;
-    CCAL_CHECK_(lens_ok_(lens) && xd != NULL && xn != NULL && ccal_finite_n_(xd, 2) &&
+    CCAL_CHECK_(ccal_lens_ok_(lens) && xd != NULL && xn != NULL && ccal_finite_n_(xd, 2) &&
                 isfinite(r_valid) && r_valid > CCAL_R(0) && max_iter >= 1);
     if (lens->model == CCAL_LENS_NONE) {
         xn[0] = xd[0];

@@ -387,7 +387,8 @@ static ccal_status eval_(ccal_real *N, ccal_real *g, ccal_real *cost, ccal_real 
         memset(N, 0, sizeof(ccal_real) * (size_t)(nf * nf));
         memset(g, 0, sizeof(ccal_real) * (size_t)nf);
     }
-    if (N != NULL && local_rot && w == NULL && nf == 6 && idx[0] == 4) {
+    if (N != NULL && local_rot && w == NULL && nf == 6 && idx[0] == 4 &&
+        cam->lens.model == CCAL_LENS_NONE) { /* the fused path is the pinhole's */
         for (i = 0; i < n; i++) {
             CCAL_TRY_(accum_pose_(N, g, cost, prep, X + 3 * i, uv + 2 * i));
         }
@@ -521,6 +522,7 @@ static ccal_status step_(ccal_refine_ws *ws, const ccal_camera *cam, int nf, con
             x[idx[k]] += dx[k];
         }
     }
+    *trial = *cam; /* the lens and image size carried over */
     ccal_cam_set_(trial, x);
     if (local_rot) {
         ccal_real d[3], *E = ws->A, *Rn = ws->A + 9; /* A is free here */

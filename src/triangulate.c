@@ -6,6 +6,9 @@
 #include "ccal/geom.h"
 #include "ccal/triangulate.h"
 #include "ccal_internal.h"
+
+/* undistortion steps per observation (Newton converges in < 20) */
+#define CCAL_TRI_UNDISTORT_ITER_ 50
 #include "ccal_linalg.h"
 
 #if CCAL_REAL_IS_FLOAT
@@ -87,8 +90,16 @@ ccal_status ccal_triangulate_linear(ccal_real X[3], const ccal_camera *cams, con
         }
         dist = ccal_v3_norm_(cams[i].t) > dist ? ccal_v3_norm_(cams[i].t) : dist;
         /* (u - cu) (R2.X + t2) = f (R0.X + t0), divided by f; likewise v */
-        du = (uv[2 * i] - cams[i].cu) / cams[i].f;
-        dv = (uv[2 * i + 1] - cams[i].cv) / (cams[i].f * cams[i].p);
+        if (cams[i].lens.model != CCAL_LENS_NONE) {
+            /* the ray of the undistorted pixel */
+            ccal_real xn[2];
+            CCAL_TRY_(ccal_camera_normalise(&p, uv + 2 * i, xn, CCAL_TRI_UNDISTORT_ITER_, NULL));
+            du = xn[0];
+            dv = xn[1];
+        } else {
+            du = (uv[2 * i] - cams[i].cu) / cams[i].f;
+            dv = (uv[2 * i + 1] - cams[i].cv) / (cams[i].f * cams[i].p);
+        }
         for (a = 0; a < 3; a++) {
             r0[a] = du * R[6 + a] - R[a];
             r1[a] = dv * R[6 + a] - R[3 + a];
@@ -287,37 +298,51 @@ static void ray_point_(ccal_real p[3], ccal_real D[9], const ccal_kaneko_camera 
     }
 }
 
-ccal_status ccal_triangulate_compensated(ccal_real X[3], ccal_real corr[4], int *iterations,
-                                         const ccal_kaneko_camera *A, const ccal_kaneko_camera *B,
-                                         const ccal_real uvA[2], const ccal_real uvB[2],
-                                         ccal_real board_centre, int max_iter)
+/* The start of ccal_triangulate_compensated: the linear point of the two
+ * Kaneko cameras and its depths Y* along each (z[4], z[5]); its own frame,
+ * so the cameras do not sit on the iteration's stack. */
+static CCAL_NOINLINE_ ccal_status compensated_start_(ccal_real p0[3], ccal_real z[6],
+                                                     const ccal_kaneko_camera *A,
+                                                     const ccal_kaneko_camera *B,
+                                                     const ccal_real uvA[2], const ccal_real uvB[2],
+                                                     ccal_real board_centre)
 {
     ccal_camera cams[2];
-    ccal_real uv[4], p0[3], z[6], z0[6];
-    int it, a, b, done = 0;
-    CCAL_CHECK_(X != NULL && A != NULL && B != NULL && uvA != NULL && uvB != NULL);
-    CCAL_CHECK_(ccal_finite_n_(uvA, 2) && ccal_finite_n_(uvB, 2) && isfinite(board_centre) &&
-                max_iter >= 0);
+    ccal_real uv[4], M[9], d[3], q[3];
+    const ccal_kaneko_camera *cc[2];
+    int a, b;
     CCAL_TRY_(ccal_camera_from_kaneko(&cams[0], A, board_centre));
     CCAL_TRY_(ccal_camera_from_kaneko(&cams[1], B, board_centre));
     uv[0] = uvA[0];
     uv[1] = uvA[1];
     uv[2] = uvB[0];
     uv[3] = uvB[1];
-    /* start: the measured image coordinates (eq 5) and the linear depths */
     CCAL_TRY_(ccal_triangulate_linear(p0, cams, uv, 2));
-    {
-        ccal_real M[9], d[3], q[3];
-        const ccal_kaneko_camera *cc[2] = {A, B};
-        for (b = 0; b < 2; b++) {
-            (void)ccal_kaneko_rot(M, cc[b]->theta, cc[b]->phi, cc[b]->alpha);
-            for (a = 0; a < 3; a++) {
-                d[a] = p0[a] - cc[b]->O[a];
-            }
-            ccal_m3_apply_(q, M, d);
-            z[4 + b] = q[1]; /* depth Y* */
+    cc[0] = A;
+    cc[1] = B;
+    for (b = 0; b < 2; b++) {
+        (void)ccal_kaneko_rot(M, cc[b]->theta, cc[b]->phi, cc[b]->alpha);
+        for (a = 0; a < 3; a++) {
+            d[a] = p0[a] - cc[b]->O[a];
         }
+        ccal_m3_apply_(q, M, d);
+        z[4 + b] = q[1]; /* depth Y* */
     }
+    return CCAL_OK;
+}
+
+ccal_status ccal_triangulate_compensated(ccal_real X[3], ccal_real corr[4], int *iterations,
+                                         const ccal_kaneko_camera *A, const ccal_kaneko_camera *B,
+                                         const ccal_real uvA[2], const ccal_real uvB[2],
+                                         ccal_real board_centre, int max_iter)
+{
+    ccal_real p0[3], z[6], z0[6];
+    int it, a, b, done = 0;
+    CCAL_CHECK_(X != NULL && A != NULL && B != NULL && uvA != NULL && uvB != NULL);
+    CCAL_CHECK_(ccal_finite_n_(uvA, 2) && ccal_finite_n_(uvB, 2) && isfinite(board_centre) &&
+                max_iter >= 0);
+    /* start: the measured image coordinates (eq 5) and the linear depths */
+    CCAL_TRY_(compensated_start_(p0, z, A, B, uvA, uvB, board_centre));
     z[0] = uvA[0] - board_centre;
     z[1] = board_centre - uvA[1];
     z[2] = uvB[0] - board_centre;

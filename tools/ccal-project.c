@@ -58,6 +58,7 @@ int main(int argc, char **argv)
     ccal_kaneko_camera kcs[MAXCAM];
     int pt_ids[MAXPT];
     double pts[MAXPT][3];
+    memset(cams, 0, sizeof cams);
     static proj out[MAXCAM * MAXPT];
     size_t ncam, npt, nout = 0, r, c;
     double worst = 0;

@@ -113,6 +113,8 @@ static void canonical_jac(double J[10][7], const ccal_kaneko_camera *kc, ccal_re
         ccal_real *pp[7] = {&p.O[0], &p.O[1], &p.O[2], &p.theta, &p.phi, &p.alpha, &p.B};
         ccal_real *pm[7] = {&m.O[0], &m.O[1], &m.O[2], &m.theta, &m.phi, &m.alpha, &m.B};
         ccal_camera cp, cm;
+        memset(&cp, 0, sizeof cp);
+        memset(&cm, 0, sizeof cm);
         double h = (a == 6) ? 1e-3 : 1e-6, xp[10], xm[10];
         *pp[a] += (ccal_real)h;
         *pm[a] -= (ccal_real)h;
@@ -172,6 +174,7 @@ static int run(int argc, char **argv)
     ccal_real s2 = 0;
     int have_cov = 0;
     ccal_status st = CCAL_OK;
+    memset(cams, 0, sizeof cams);
     struct {
         ccal_real point[3], dir[3], theta, phi, rms;
         ccal_status status;
@@ -252,6 +255,7 @@ static int run(int argc, char **argv)
         ccal_real uv[2 * MAXCAM];
         ccal_tri_result tr;
         int m, nv = 0, dup = 0;
+        memset(vc, 0, sizeof vc);
         for (m = 0; m < k; m++) {
             if (in->to[m].track == in->to[k].track && in->to[m].frame == in->to[k].frame) {
                 dup = 1;

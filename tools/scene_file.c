@@ -30,6 +30,7 @@ int scene_file_read(scene *sc, FILE *f, const char *path)
     size_t cap = 0;
     int lineno = 0, have_cam = 0, ok = 1;
     sc->n = 0;
+    memset(&sc->cam, 0, sizeof sc->cam); /* no lens in a scene file */
     while (ok && getline(&line, &cap, f) >= 0) {
         char *tok[12], *h = strchr(line, '#'), *p;
         double a[10];

@@ -1,13 +1,22 @@
-/* cornercal camera: one canonical pinhole model with analytic Jacobians, and
- * adapters to each paper's parameterisation.
+/* cornercal camera: one canonical camera model (pinhole and an OpenCV lens)
+ * with analytic Jacobians, and adapters to each paper's parameterisation.
  *
  * Canonical model (column vectors, pixels):
- *   x_c = R(r) X + t,  u = cu + f x_c/z_c,  v = cv + f p y_c/z_c
+ *   x_c = R(r) X + t,  (x, y) = (x_c/z_c, y_c/z_c),
+ *   (xd, yd) = the lens's distortion of (x, y)      (ccal/lens.h),
+ *   u = cu + f xd,  v = cv + f p yd
  * with r the rotation vector of R_cam_world (see ccal_rodrigues), t the
  * translation, (cu, cv) the principal point, f the focal length in u pixels
- * and p the aspect (f_v = f p). The optimisation parameter order is
+ * and p the aspect (f_v = f p). These are exactly OpenCV's conventions:
+ * rvec = r, tvec = t, fx = f, fy = f p, cx = cu, cy = cv, distCoeffs = the
+ * lens's k[] (pixel centres at integer coordinates, (0, 0) the centre of the
+ * top-left pixel). The optimisation parameter order is
  * [cu cv f p | r0 r1 r2 | t0 t1 t2]; Nomura 2005's (U = C + F [X/Z, P Y/Z])
- * is this model in normalised units.
+ * is this model in normalised units with no lens.
+ *
+ * Start every ccal_camera from zero (memset, = {0} or a ccal_camera_from_*
+ * adapter): a zero lens is CCAL_LENS_NONE, the ideal pinhole, and a zero
+ * image size means "not known".
  */
 #ifndef CCAL_CAMERA_H
 #define CCAL_CAMERA_H
@@ -15,6 +24,7 @@
 #include "ccal/config.h"
 #include "ccal/status.h"
 #include "ccal/geom.h"
+#include "ccal/lens.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -26,6 +36,8 @@ typedef struct ccal_camera {
     ccal_real p;      /* aspect: focal length along v is f * p */
     ccal_real r[3];   /* rotation vector of R_cam_world */
     ccal_real t[3];   /* x_cam = R X + t */
+    ccal_lens lens;   /* distortion (zero: CCAL_LENS_NONE) */
+    int width, height; /* image size in pixels (0: not known) */
 } ccal_camera;
 
 /* A camera with its rotation matrix and the matrix's derivatives evaluated
@@ -34,10 +46,12 @@ typedef struct ccal_camera_prep {
     ccal_camera cam;
     ccal_real R[9];      /* (3,3) */
     ccal_real dR_dr[27]; /* (3,3,3), as from ccal_rodrigues */
+    ccal_real r_valid2;  /* squared valid radius of the lens (ccal_lens_check) */
 } ccal_camera_prep;
 
-/* Validates cam (finite values, f > 0, p > 0) and fills prep.
- * CCAL_E_INVALID otherwise. */
+/* Validates cam (finite values, f > 0, p > 0, a lens ccal_lens_check
+ * accepts, width and height >= 0) and fills prep. CCAL_E_INVALID
+ * otherwise; CCAL_E_RANGE for a lens that folds at once (ccal_lens_check). */
 ccal_status ccal_camera_prepare(ccal_camera_prep *prep, const ccal_camera *cam);
 
 /* Projects world point X. Each Jacobian may be NULL:
@@ -45,11 +59,30 @@ ccal_status ccal_camera_prepare(ccal_camera_prep *prep, const ccal_camera *cam);
  *   J_pose  (2,6): d[u v] / d[r0 r1 r2 t0 t1 t2]
  *   J_point (2,3): d[u v] / d[X0 X1 X2]
  * Row-major: J[ncols*row + col]. Returns CCAL_E_BEHIND when z_c <= 0
- * (nothing written), CCAL_E_INVALID for NULL/non-finite input. */
+ * (nothing written), CCAL_E_RANGE when the point lies beyond the lens's
+ * valid radius (x^2 + y^2 > r_valid^2: the distortion folds back there) or
+ * a Jacobian asked for overflows, CCAL_E_INVALID for NULL/non-finite
+ * input. */
 ccal_status ccal_camera_project_prepared(const ccal_camera_prep *prep,
                                          const ccal_real X[3], ccal_real uv[2],
                                          ccal_real J_intr[8], ccal_real J_pose[12],
                                          ccal_real J_point[6]);
+
+/* As ccal_camera_project_prepared, plus J_dist (2, CCAL_LENS_NK), may be
+ * NULL: d[u v] / d k in the order of the lens's k[] (columns past the
+ * model's count are 0). */
+ccal_status ccal_camera_project_full(const ccal_camera_prep *prep, const ccal_real X[3],
+                                     ccal_real uv[2], ccal_real J_intr[8], ccal_real J_pose[12],
+                                     ccal_real J_point[6], ccal_real J_dist[2 * CCAL_LENS_NK]);
+
+/* The normalised undistorted coordinates xn = (x, y) of the ray that a pixel
+ * (u, v) sees: the inverse of the intrinsics and of the lens
+ * (ccal_lens_undistort with max_iter steps; *iterations may be NULL). The
+ * closed-form methods (two-point solve, DLT, linear triangulation) take
+ * these, times f, when a camera has a lens. Statuses as ccal_lens_undistort;
+ * CCAL_E_INVALID also for a camera ccal_camera_prepare refuses. */
+ccal_status ccal_camera_normalise(const ccal_camera_prep *prep, const ccal_real uv[2],
+                                  ccal_real xn[2], int max_iter, int *iterations);
 
 /* One-shot form: prepares cam and projects one point. */
 ccal_status ccal_camera_project(const ccal_camera *cam, const ccal_real X[3],

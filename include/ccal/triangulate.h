@@ -20,7 +20,9 @@ extern "C" {
  * cams (k), uv (k,2), 2 <= k <= CCAL_TRI_MAX_VIEWS.
  * CCAL_E_DEGENERATE when the cameras share (nearly) one centre (baseline below
  * 1e-9 of the distance, 1e-5 in float) or the rays are (nearly) parallel;
- * CCAL_E_BEHIND when the point is behind a camera. */
+ * CCAL_E_BEHIND when the point is behind a camera. A camera with a lens
+ * has its observation undistorted first (ccal_camera_normalise, at most 50
+ * steps): CCAL_E_RANGE / CCAL_E_NOT_CONVERGED from there. */
 ccal_status ccal_triangulate_linear(ccal_real X[3], const ccal_camera *cams, const ccal_real *uv,
                                     int k);
 

@@ -13,6 +13,7 @@
  * frames and hands every byte to the same hook the interrupt would call,
  * ccal_ex_rx_byte(). It prints one line per frame and exits 0 when every
  * pose is within tolerance of the truth. */
+#include <string.h>
 #include <stdint.h>
 #include <stdio.h>
 
@@ -148,6 +149,7 @@ static void send_frame(int i)
     ccal_camera truth;
     size_t len = 0, b;
     int k;
+    memset(&truth, 0, sizeof truth);
     truth_at(&truth, i);
     f.version = CCAL_WIRE_VERSION;
     f.type = CCAL_WIRE_TYPE_OBS;
@@ -192,6 +194,7 @@ int main(void)
         ccal_camera truth;
         double er = 0, et = 0;
         int k, nm = 0;
+        memset(&truth, 0, sizeof truth);
         send_frame(i);
         irq_off();
         ts = ccal_wire_take(&rx_dec, &st.frame);

@@ -120,6 +120,84 @@ print("OpenCV's undistortion did not reach 1e-14 for %d radtan, %d rational, %d 
 if max(cv_failed.values()) > N // 10:
     sys.exit("FAIL: OpenCV failed in too many cases for the comparison to mean much")
 bad = [n for n, w in worst.items() if not w <= tol]
+
+# the whole camera (ccal_camera_project_full) against cv2.projectPoints with
+# K = [f 0 cu; 0 f p cv; 0 0 1], rvec = r, tvec = t: pixels and every
+# Jacobian OpenCV returns (rvec, tvec, fx fy cx cy, dist); our J_intr
+# d/d(cu, cv, f, p) is OpenCV's (cx, cy, fx + p fy, f fy) columns. The point
+# Jacobian (not in OpenCV) against central differences of OpenCV's pixels.
+ccases = []
+for model in (0, 1, 2, 3):
+    for _ in range(N):
+        k = lens(model) if model else [0.0] * 8
+        f = rng.uniform(300, 1500)
+        cam = [rng.uniform(200, 440), rng.uniform(150, 330), f, rng.uniform(0.9, 1.1),
+               rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1),
+               rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5), rng.uniform(2, 6)]
+        ccases.append((model, k, cam))
+_, crow0 = run(["%d %s 0 0\n" % (m if m else 1, " ".join("%.17g" % c for c in (k if m else [0.0] * 8)))
+                for m, k, _ in ccases])
+lines = []
+pts3 = []
+for (m, k, cam), r0 in zip(ccases, crow0):
+    # a world point whose ray lies inside the valid radius
+    rv = min(r0[1], 1.0) * 0.9 if m else 1.0
+    a, rr, z = rng.uniform(0, 2 * np.pi), rv * rng.random() ** 0.5, rng.uniform(1, 8)
+    R, _ = cv2.Rodrigues(np.array(cam[4:7]))
+    xc = np.array([rr * np.cos(a) * z, rr * np.sin(a) * z, z])
+    X = R.T @ (xc - np.array(cam[7:10]))
+    pts3.append(X)
+    lines.append("c %d %s %s %s\n" % (m, " ".join("%.17g" % c for c in k), " ".join("%.17g" % c for c in cam),
+                                      " ".join("%.17g" % c for c in X)))
+_, crows = run(lines)
+cw = {"uv": 0.0, "J_intr": 0.0, "J_pose": 0.0, "J_dist": 0.0, "J_point": 0.0, "normalise": 0.0}
+
+
+def cv_project(m, k, cam, X):
+    Kc = np.array([[cam[2], 0, cam[0]], [0, cam[2] * cam[3], cam[1]], [0, 0, 1.0]])
+    rvec, tvec = np.array(cam[4:7]), np.array(cam[7:10])
+    if m == 3:
+        ip, jac = cv2.fisheye.projectPoints(X.reshape(1, 1, 3), rvec, tvec, Kc, np.array(k[:4]))
+        return ip.reshape(2), jac[:, 8:11], jac[:, 11:14], jac[:, 0:4], jac[:, 4:8]
+    nk = {0: 5, 1: 5, 2: 8}[m]
+    ip, jac = cv2.projectPoints(X.reshape(1, 3), rvec, tvec, Kc, np.array(k[:nk]))
+    return ip.reshape(2), jac[:, 0:3], jac[:, 3:6], jac[:, 6:10], jac[:, 10:10 + nk]
+
+
+for (m, k, cam), X, row in zip(ccases, pts3, crows):
+    assert row[0] == 0, "ccal_camera_project_full status %d, model %d" % (row[0], m)
+    uv = np.array(row[1:3])
+    Ji = np.array(row[3:11]).reshape(2, 4)
+    Jp = np.array(row[11:23]).reshape(2, 6)
+    Jx = np.array(row[23:29]).reshape(2, 3)
+    Jd = np.array(row[29:45]).reshape(2, 8)
+    ip, jr, jt, jK, jd = cv_project(m, k, cam, X)
+    fxy = jK[:, 0:2]
+    ji = np.column_stack([jK[:, 2], jK[:, 3], fxy[:, 0] + cam[3] * fxy[:, 1], cam[2] * fxy[:, 1]])
+    sc = 1 + abs(ip).max()
+    cw["uv"] = max(cw["uv"], abs(uv - ip).max() / sc)
+    # d/dp = f yd: its natural scale is f (yd may be near 0)
+    cw["J_intr"] = max(cw["J_intr"], abs((Ji - ji) / np.array([1, 1, 1, cam[2]])).max() / 2)
+    cw["J_pose"] = max(cw["J_pose"], abs(Jp - np.column_stack([jr, jt])).max() / (1 + abs(jr).max() + abs(jt).max()))
+    if m:
+        nk = jd.shape[1]
+        cw["J_dist"] = max(cw["J_dist"], abs(Jd[:, :nk] - jd).max() / (1 + abs(jd).max()))
+        assert nk == 8 or abs(Jd[:, nk:]).max() == 0
+    # d(u, v)/dX by central differences of OpenCV's pixels: truncation and
+    # rounding balanced at h = 1e-5 |X|, about 1e-9 relative
+    h = 1e-5 * (1 + abs(X).max())
+    fd = np.column_stack([(cv_project(m, k, cam, X + h * e)[0] - cv_project(m, k, cam, X - h * e)[0]) / (2 * h)
+                          for e in np.eye(3)])
+    cw["J_point"] = max(cw["J_point"], abs(Jx - fd).max() / (1 + abs(fd).max()))
+    assert row[45] == 0, "ccal_camera_normalise status %d, model %d" % (row[45], m)
+    R, _ = cv2.Rodrigues(np.array(cam[4:7]))
+    xc = R @ X + np.array(cam[7:10])
+    cw["normalise"] = max(cw["normalise"], abs(np.array(row[46:48]) - xc[:2] / xc[2]).max())
+print("camera vs OpenCV over %d cameras (none, radtan, rational, fisheye): worst %s" % (
+    len(ccases), ", ".join("%s %.2e" % kv for kv in cw.items())))
+ctol = {"uv": tol, "J_intr": tol, "J_pose": tol, "J_dist": tol, "normalise": tol,
+        "J_point": 1e-7 if real == "double" else 1e-4}
+bad += [n for n, w in cw.items() if not w <= ctol[n]]
 if bad:
-    sys.exit("FAIL: %s beyond %.0e" % (", ".join(bad), tol))
+    sys.exit("FAIL: %s beyond the bounds" % ", ".join(bad))
 print("OK")

@@ -3,12 +3,14 @@
 #include <string.h>
 
 #include "test_util.h"
+#include "lens_ref.h"
 #include "ccal/camera.h"
 #include "kaneko2002.h"
 
 static ccal_camera sample_camera(void)
 {
     ccal_camera c;
+    memset(&c, 0, sizeof c);
     c.cu = (ccal_real)320.5;
     c.cv = (ccal_real)241.25;
     c.f = (ccal_real)812.0;
@@ -142,6 +144,7 @@ static void test_kaneko_table2_from_table1(void **state)
         ccal_kaneko_camera kc;
         ccal_camera cam;
         ccal_real M[9];
+        memset(&cam, 0, sizeof cam);
         kaneko_from_table(&kc, j);
         assert_status(ccal_camera_from_kaneko(&cam, &kc, (ccal_real)CCAL_KANEKO_BOARD_CENTRE),
                       CCAL_OK);
@@ -186,6 +189,7 @@ static void test_kaneko_adapter_round_trip(void **state)
     ccal_kaneko_camera kc, back;
     ccal_camera cam;
     int j;
+    memset(&cam, 0, sizeof cam);
     (void)state;
     for (j = 0; j < 2; j++) {
         kaneko_from_table(&kc, j);
@@ -222,6 +226,7 @@ static void test_fukada_adapter(void **state)
     ccal_real Xr[3], uv[2];
     double xc[3];
     int i;
+    memset(&cam, 0, sizeof cam);
     (void)state;
     ccal_fukada_rot(fk.pose.R, (ccal_real)0.177, (ccal_real)0.6954, (ccal_real)0.0226);
     fk.pose.T[0] = (ccal_real)-1613.473;
@@ -268,6 +273,7 @@ static void test_nomura_adapter(void **state)
     double c[3];
     const double h = 256.0;
     int i;
+    memset(&cam, 0, sizeof cam);
     (void)state;
     nc.Cu = (ccal_real)1.01; nc.Cv = (ccal_real)0.98; nc.F = (ccal_real)4.8; nc.P = (ccal_real)1.02;
     nc.T[0] = (ccal_real)0.2; nc.T[1] = (ccal_real)-0.1; nc.T[2] = (ccal_real)34.0;
@@ -305,6 +311,7 @@ static void test_to_kaneko_tolerance_edge(void **state)
     ccal_kaneko_camera kc, back;
     ccal_camera cam;
     const double tol = TOL(1e-6, 1e-4);
+    memset(&cam, 0, sizeof cam);
     (void)state;
     kaneko_from_table(&kc, 0);
     assert_status(ccal_camera_from_kaneko(&cam, &kc, 0), CCAL_OK);
@@ -317,9 +324,170 @@ static void test_to_kaneko_tolerance_edge(void **state)
     assert_status(ccal_camera_to_kaneko(&back, &cam, 0), CCAL_E_RANGE);
 }
 
+/* a camera of each lens model: radtan, rational, fisheye */
+static ccal_camera lens_camera(ccal_lens_model m)
+{
+    ccal_camera c = sample_camera();
+    c.lens.model = m;
+    if (m == CCAL_LENS_FISHEYE) {
+        c.lens.k[0] = (ccal_real)0.08;
+        c.lens.k[1] = (ccal_real)-0.02;
+        c.lens.k[2] = (ccal_real)0.004;
+        c.lens.k[3] = (ccal_real)-0.001;
+    } else {
+        c.lens.k[0] = (ccal_real)-0.28;
+        c.lens.k[1] = (ccal_real)0.09;
+        c.lens.k[2] = (ccal_real)0.0012;
+        c.lens.k[3] = (ccal_real)-0.0007;
+        c.lens.k[4] = (ccal_real)-0.015;
+        if (m == CCAL_LENS_RATIONAL) {
+            c.lens.k[5] = (ccal_real)0.1;
+            c.lens.k[6] = (ccal_real)-0.02;
+            c.lens.k[7] = (ccal_real)0.003;
+        }
+    }
+    return c;
+}
+
+static void test_lens_camera_against_double_differences(void **state)
+{
+    /* every Jacobian of ccal_camera_project_full against central
+     * differences of the test's own double projection (lens_ref.h), step
+     * 1e-6 relative: the truncation h^2 |f'''| / 6 reaches 5e-8 relative
+     * here, so the double bound is 1e-6; in float the analytic values carry a few roundings
+     * per term with cancellation (60 EPS seen), bound 256 EPS */
+    static const ccal_lens_model models[3] = {CCAL_LENS_RADTAN, CCAL_LENS_RATIONAL, CCAL_LENS_FISHEYE};
+    test_rng rng = {7};
+    double worst = 0;
+    int m, trial, k, row;
+    (void)state;
+    for (m = 0; m < 3; m++) {
+        for (trial = 0; trial < 50; trial++) {
+            ccal_camera c = lens_camera(models[m]);
+            ccal_camera_prep prep;
+            ccal_real X[3], uv[2], Ji[8], Jp[12], Jx[6], Jd[2 * CCAL_LENS_NK];
+            double Xd[3], ref[2];
+            for (k = 0; k < 3; k++) {
+                c.r[k] = (ccal_real)test_range(&rng, -1, 1);
+                X[k] = (ccal_real)test_range(&rng, -1.5, 1.5);
+                Xd[k] = (double)X[k];
+            }
+            assert_status(ccal_camera_prepare(&prep, &c), CCAL_OK);
+            if (ccal_camera_project_full(&prep, X, uv, Ji, Jp, Jx, Jd) == CCAL_E_RANGE) {
+                continue; /* beyond the valid radius (checked below) */
+            }
+            ref_project(&c, Xd, ref);
+            for (row = 0; row < 2; row++) {
+                /* u = cu + f xd cancels: the scale is |cu| + |f xd| */
+                assert_near(uv[row], ref[row], 64 * EPS * (1 + fabs((double)c.cu) + fabs((double)c.cv) +
+                                                          fabs(ref[0]) + fabs(ref[1])));
+            }
+            /* the 10 camera parameters, the 8 coefficients, the 3 point coordinates */
+            for (k = 0; k < 21; k++) {
+                ccal_camera cp = c, cm = c;
+                double Xp[3], Xm[3], up[2], um[2], h;
+                memcpy(Xp, Xd, sizeof Xp);
+                memcpy(Xm, Xd, sizeof Xm);
+                if (k < 10) {
+                    h = 1e-6 * (1 + fabs((double)*param(&c, k)));
+                } else if (k < 18) {
+                    if (k - 10 >= ccal_lens_ncoef(c.lens.model)) {
+                        assert_near(Jd[k - 10], 0, 0);
+                        assert_near(Jd[CCAL_LENS_NK + k - 10], 0, 0);
+                        continue;
+                    }
+                    h = 1e-6;
+                } else {
+                    h = 1e-6 * (1 + fabs(Xd[k - 18]));
+                }
+                if (k < 18) {
+                    /* perturb the camera's own (ccal_real) values and
+                     * divide by the step actually taken */
+                    ccal_real *qp = k < 10 ? param(&cp, k) : &cp.lens.k[k - 10];
+                    ccal_real *qm = k < 10 ? param(&cm, k) : &cm.lens.k[k - 10];
+                    *qp += (ccal_real)h;
+                    *qm -= (ccal_real)h;
+                    h = 0.5 * ((double)*qp - (double)*qm);
+                } else {
+                    Xp[k - 18] += h;
+                    Xm[k - 18] -= h;
+                }
+                ref_project(&cp, Xp, up);
+                ref_project(&cm, Xm, um);
+                for (row = 0; row < 2; row++) {
+                    const double fd = (up[row] - um[row]) / (2 * h);
+                    const double an = k < 4 ? (double)Ji[4 * row + k]
+                                    : k < 10 ? (double)Jp[6 * row + k - 4]
+                                    : k < 18 ? (double)Jd[CCAL_LENS_NK * row + k - 10]
+                                             : (double)Jx[3 * row + k - 18];
+                    const double e = fabs(an - fd) / (1 + fabs(fd));
+                    worst = fmax(worst, e);
+                    assert_true(e < TOL(1e-6, 256 * EPS));
+                }
+            }
+        }
+    }
+    print_message("lens cameras: worst Jacobian error %.2e relative\n", worst);
+}
+
+static void test_lens_camera_range_and_normalise(void **state)
+{
+    /* a point just inside and just outside the valid radius (radtan with
+     * k1 = -0.5 only: r_valid = sqrt(2/3)); ccal_camera_normalise inverts
+     * the projection; a pinhole's J_dist is zero */
+    ccal_camera c = sample_camera();
+    ccal_camera_prep prep;
+    const double rv = sqrt(2.0 / 3.0);
+    ccal_real X[3], uv[2], xn[2], Jd[2 * CCAL_LENS_NK];
+    int it, k;
+    (void)state;
+    memset(c.r, 0, sizeof c.r);
+    memset(c.t, 0, sizeof c.t);
+    c.lens.model = CCAL_LENS_RADTAN;
+    c.lens.k[0] = (ccal_real)-0.5;
+    assert_status(ccal_camera_prepare(&prep, &c), CCAL_OK);
+    X[0] = (ccal_real)(0.999 * rv * 2);
+    X[1] = 0;
+    X[2] = 2;
+    assert_status(ccal_camera_project_full(&prep, X, uv, NULL, NULL, NULL, NULL), CCAL_OK);
+    assert_status(ccal_camera_normalise(&prep, uv, xn, 50, &it), CCAL_OK);
+    /* near the fold the map's slope 1 - 1.5 r^2 is 0.002: the inverse
+     * amplifies the pixel's rounding by its reciprocal */
+    assert_near(xn[0], 0.999 * rv, 16 * EPS * (1 + fabs((double)uv[0] / (double)c.f)) /
+                                       (1 - 1.5 * 0.999 * 0.999 * rv * rv));
+    assert_near(xn[1], 0, TOL(1e-12, 1e-6));
+    X[0] = (ccal_real)(1.001 * rv * 2);
+    assert_status(ccal_camera_project_full(&prep, X, uv, NULL, NULL, NULL, NULL), CCAL_E_RANGE);
+    /* a pixel beyond the image of the valid disc */
+    uv[0] = c.cu + c.f * (ccal_real)0.6;
+    uv[1] = c.cv;
+    assert_status(ccal_camera_normalise(&prep, uv, xn, 50, &it), CCAL_E_RANGE);
+    /* a lens the camera refuses */
+    c.lens.k[6] = (ccal_real)0.1; /* k5 is the rational model's */
+    assert_status(ccal_camera_prepare(&prep, &c), CCAL_E_INVALID);
+    c.lens.k[6] = 0;
+    c.width = -1;
+    assert_status(ccal_camera_prepare(&prep, &c), CCAL_E_INVALID);
+    /* the pinhole */
+    c = sample_camera();
+    assert_status(ccal_camera_prepare(&prep, &c), CCAL_OK);
+    X[0] = (ccal_real)0.3;
+    X[1] = (ccal_real)-0.2;
+    X[2] = (ccal_real)1.0;
+    memset(Jd, 0x55, sizeof Jd);
+    assert_status(ccal_camera_project_full(&prep, X, uv, NULL, NULL, NULL, Jd), CCAL_OK);
+    for (k = 0; k < 2 * CCAL_LENS_NK; k++) {
+        assert_near(Jd[k], 0, 0);
+    }
+    assert_status(ccal_camera_normalise(&prep, uv, xn, 1, &it), CCAL_OK);
+    assert_int_equal(it, 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_lens_camera_range_and_normalise),
+        cmocka_unit_test(test_lens_camera_against_double_differences),
         cmocka_unit_test(test_to_kaneko_tolerance_edge),
         cmocka_unit_test(test_jacobians_match_central_differences),
         cmocka_unit_test(test_projection_formula_and_behind),

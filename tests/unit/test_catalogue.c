@@ -134,6 +134,7 @@ static void cam_from(ccal_camera *c, const ccal_real *in)
 static ccal_status a_project(const ccal_real *in, ccal_real *out, int *n)
 {
     ccal_camera c;
+    memset(&c, 0, sizeof c);
     cam_from(&c, in);
     *n = 28;
     return ccal_camera_project(&c, in + 10, out, out + 2, out + 10, out + 22);
@@ -146,6 +147,8 @@ static ccal_status a_cam_adapters(const ccal_real *in, ccal_real *out, int *n)
     ccal_nomura_camera nc;
     ccal_real cov[100], covT[9];
     int k;
+    memset(&c, 0, sizeof c);
+    memset(&c2, 0, sizeof c2);
     cam_from(&c, in);
     *n = 0;
     STEP_(ccal_camera_to_fukada(&fk, &c), n, 0);
@@ -354,6 +357,7 @@ static ccal_status a_twoplane(const ccal_real *in, ccal_real *out, int *n)
     ccal_twoplane s;
     ccal_camera c;
     ccal_real X[3], ext, cov[100];
+    memset(&c, 0, sizeof c);
     *n = 0;
     STEP_(ccal_twoplane_make(&s, in[0], in[1], in[2], 3), n, 0);
     out[(*n)++] = s.Tz;
@@ -375,6 +379,7 @@ static ccal_status a_triangulate(const ccal_real *in, ccal_real *out, int *n)
     ccal_camera c[2];
     ccal_tri_result r;
     ccal_real X[3], cov[9];
+    memset(c, 0, sizeof c);
     cam_from(&c[0], in);
     c[1] = c[0];
     c[1].t[0] = in[10];
@@ -399,6 +404,7 @@ static ccal_status a_dlt(const ccal_real *in, ccal_real *out, int *n)
     ccal_real L[11], rms, skew;
     ccal_camera c;
     ccal_kaneko_camera kc;
+    memset(&c, 0, sizeof c);
     *n = 0;
     STEP_(ccal_dlt_solve(L, &rms, &dws, in, in + 18, 6), n, 0);
     put(out, n, L, 11);

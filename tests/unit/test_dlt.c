@@ -10,6 +10,7 @@ static ccal_dlt_ws ws;
 static ccal_camera scene_camera(void)
 {
     ccal_camera c;
+    memset(&c, 0, sizeof c);
     c.cu = (ccal_real)300.5;
     c.cv = (ccal_real)251.25;
     c.f = (ccal_real)812.0;
@@ -102,6 +103,8 @@ static void test_dlt_camera_either_sign_of_P(void **state)
         ccal_camera t, e;
         ccal_real R[9], L[11], skew;
         double P[12], K[9] = {0};
+        memset(&t, 0, sizeof t);
+        memset(&e, 0, sizeof e);
         t.cu = (ccal_real)test_range(&g, 200, 400);
         t.cv = (ccal_real)test_range(&g, 150, 300);
         t.f = (ccal_real)test_range(&g, 300, 1500);

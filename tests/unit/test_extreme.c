@@ -52,7 +52,7 @@ static void test_rodrigues_extremes(void **state)
 static void test_projection_near_the_camera_plane(void **state)
 {
     ccal_camera c = {R_(320), R_(240), R_(500), R_(1), {R_(0.3), R_(-0.2), R_(0.1)},
-                     {R_(0.1), R_(0.2), R_(3)}};
+                     {R_(0.1), R_(0.2), R_(3)}, {CCAL_LENS_NONE, {0}}, 0, 0};
     ccal_real R[9], T[3], X[3], uv[2], Ji[8], Jp[12], Jx[6];
     int i;
     (void)state;
@@ -162,8 +162,8 @@ static void test_covariance_inputs(void **state)
 
 static void test_triangulate_camera_covariance(void **state)
 {
-    ccal_camera cams[2] = {{R_(320), R_(240), R_(500), R_(1), {0, 0, 0}, {R_(0.2), 0, R_(2)}},
-                           {R_(320), R_(240), R_(500), R_(1), {0, 0, 0}, {R_(-0.2), 0, R_(2)}}};
+    ccal_camera cams[2] = {{R_(320), R_(240), R_(500), R_(1), {0, 0, 0}, {R_(0.2), 0, R_(2)}, {CCAL_LENS_NONE, {0}}, 0, 0},
+                           {R_(320), R_(240), R_(500), R_(1), {0, 0, 0}, {R_(-0.2), 0, R_(2)}, {CCAL_LENS_NONE, {0}}, 0, 0}};
     ccal_real X[3] = {R_(0.1), R_(0.05), R_(0.3)}, uv[4], Xe[3], cov[9], cc[400]; /* (20,20) */
     ccal_tri_result res;
     int i;

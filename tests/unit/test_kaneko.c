@@ -50,6 +50,7 @@ static void test_projection_and_jacobians(void **state)
     ccal_real p[3] = {(ccal_real)2.06250, (ccal_real)5.75781, (ccal_real)0.96875}, uv[2], uv2[2];
     ccal_real Jc[14], Jp[6];
     int k, r;
+    memset(&cam, 0, sizeof cam);
     (void)state;
     kx_truth_camera(&c, 0);
     assert_status(ccal_kaneko_project(&c, (ccal_real)255.5, p, uv, Jc, Jp), CCAL_OK);

@@ -6,32 +6,7 @@
 
 #include "test_util.h"
 #include "ccal/lens.h"
-
-/* the formulas of lens.h evaluated in double by the test */
-static void ref_distort(const ccal_lens *L, const double xn[2], double xd[2])
-{
-    const double x = xn[0], y = xn[1], r2 = x * x + y * y;
-    double k[CCAL_LENS_NK];
-    int i;
-    for (i = 0; i < CCAL_LENS_NK; i++) {
-        k[i] = (double)L->k[i];
-    }
-    if (L->model == CCAL_LENS_NONE) {
-        xd[0] = x;
-        xd[1] = y;
-    } else if (L->model == CCAL_LENS_FISHEYE) {
-        const double r = sqrt(r2), th = atan(r), t2 = th * th;
-        const double td = th * (1 + k[0] * t2 + k[1] * t2 * t2 + k[2] * t2 * t2 * t2 + k[3] * t2 * t2 * t2 * t2);
-        const double s = r > 0 ? td / r : 1;
-        xd[0] = s * x;
-        xd[1] = s * y;
-    } else {
-        const double q = (1 + k[0] * r2 + k[1] * r2 * r2 + k[4] * r2 * r2 * r2) /
-                         (1 + k[5] * r2 + k[6] * r2 * r2 + k[7] * r2 * r2 * r2);
-        xd[0] = x * q + 2 * k[2] * x * y + k[3] * (r2 + 2 * x * x);
-        xd[1] = y * q + k[2] * (r2 + 2 * y * y) + 2 * k[3] * x * y;
-    }
-}
+#include "lens_ref.h"
 
 /* a random lens of a model, coefficients of real lenses' size */
 static ccal_lens random_lens(test_rng *g, ccal_lens_model m)

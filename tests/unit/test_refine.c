@@ -16,6 +16,7 @@ static ccal_refine_ws ws;
 static ccal_camera truth_camera(void)
 {
     ccal_camera c;
+    memset(&c, 0, sizeof c);
     c.cu = (ccal_real)1.02;
     c.cv = (ccal_real)0.97;
     c.f = (ccal_real)1.5;
@@ -224,6 +225,7 @@ static void cam_to_x(double x[10], const ccal_camera *c)
 static ccal_camera x_to_cam(const double x[10])
 {
     ccal_camera c;
+    memset(&c, 0, sizeof c);
     c.cu = (ccal_real)x[0]; c.cv = (ccal_real)x[1]; c.f = (ccal_real)x[2]; c.p = (ccal_real)x[3];
     c.r[0] = (ccal_real)x[4]; c.r[1] = (ccal_real)x[5]; c.r[2] = (ccal_real)x[6];
     c.t[0] = (ccal_real)x[7]; c.t[1] = (ccal_real)x[8]; c.t[2] = (ccal_real)x[9];
@@ -606,9 +608,38 @@ static void test_status_paths(void **state)
     }
 }
 
+static void test_lens_camera_recovery(void **state)
+{
+    /* a camera with a known lens (radtan, fisheye): pose only and all ten
+     * parameters recover the truth from noise-free data, the lens held */
+    static const ccal_lens_model models[2] = {CCAL_LENS_RADTAN, CCAL_LENS_FISHEYE};
+    int m, n;
+    (void)state;
+    for (m = 0; m < 2; m++) {
+        ccal_camera t = truth_camera(), e;
+        ccal_refine_result res;
+        t.lens.model = models[m];
+        t.lens.k[0] = (ccal_real)(m ? 0.05 : -0.25);
+        t.lens.k[1] = (ccal_real)(m ? -0.01 : 0.08);
+        n = scene(&t, 1.6, 0.2, 0);
+        e = t;
+        e.r[0] += (ccal_real)0.03;
+        e.t[2] -= (ccal_real)0.5;
+        e.t[0] += (ccal_real)0.1;
+        assert_status(ccal_refine(&e, &res, &ws, X, UV, NULL, n, CCAL_MASK_POSE, NULL, NULL), CCAL_OK);
+        check_recovery(&e, &t, TOL(1e-10, 1e-3));
+        e = t;
+        perturb(&e);
+        assert_status(ccal_refine(&e, &res, &ws, X, UV, NULL, n, CCAL_MASK_NOMURA10, NULL, NULL), CCAL_OK);
+        check_recovery(&e, &t, TOL(1e-9, 2e-3));
+        assert_near(e.lens.k[0], t.lens.k[0], 0);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_lens_camera_recovery),
         cmocka_unit_test(test_nomura10_noise_free_recovery),
         cmocka_unit_test(test_pose_and_fukada7_recovery),
         cmocka_unit_test(test_monte_carlo_matches_eq8),

@@ -462,9 +462,38 @@ static void test_linear_with_aspect(void **state)
     }
 }
 
+static void test_lens_cameras(void **state)
+{
+    /* three cameras with barrel distortion (k1 = -0.3, k2 = 0.1; up to 20 px
+     * at the corners here): the linear solution undistorts and meets the
+     * exact point, and the refined one keeps it */
+    ccal_camera c[3];
+    ccal_real X[3] = {(ccal_real)0.9, (ccal_real)-0.6, (ccal_real)4.0}, uv[6], Y[3], cov[9];
+    ccal_tri_result r;
+    int j, k;
+    (void)state;
+    three_cameras(c);
+    for (j = 0; j < 3; j++) {
+        c[j].lens.model = CCAL_LENS_RADTAN;
+        c[j].lens.k[0] = (ccal_real)-0.3;
+        c[j].lens.k[1] = (ccal_real)0.1;
+    }
+    project_all(uv, c, 3, X);
+    assert_status(ccal_triangulate_linear(Y, c, uv, 3), CCAL_OK);
+    for (k = 0; k < 3; k++) {
+        assert_near(Y[k], X[k], TOL(1e-9, 1e-3));
+    }
+    assert_status(ccal_triangulate(Y, cov, &r, c, uv, 3, (ccal_real)0.5, NULL, 0), CCAL_OK);
+    for (k = 0; k < 3; k++) {
+        assert_near(Y[k], X[k], TOL(1e-10, 1e-3));
+    }
+    assert_near(r.rms_px, 0, TOL(1e-9, 1e-2));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_lens_cameras),
         cmocka_unit_test(test_linear_with_aspect),
         cmocka_unit_test(test_exact_recovery),
         cmocka_unit_test(test_covariance_predicts_scatter),

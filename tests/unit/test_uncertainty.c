@@ -1,5 +1,6 @@
 /* Visual-line error, closed forms and the two-plane set-up against
  * Nomura 2005's stated characteristics (§4.2, §5) and independent checks. */
+#include <string.h>
 #include "test_util.h"
 #include "ccal/uncertainty.h"
 
@@ -20,6 +21,7 @@ static void test_twoplane_geometry_eq19(void **state)
     ccal_twoplane s;
     ccal_camera cam;
     ccal_real X[3], uv0[2], uv1[2];
+    memset(&cam, 0, sizeof cam);
     (void)state;
     assert_status(ccal_twoplane_make(&s, 2, (ccal_real)1.6, (ccal_real)0.125, 0), CCAL_OK);
     assert_int_equal(s.I, 11); /* 1 + 2/(1.6 * 0.125) = 11 */
