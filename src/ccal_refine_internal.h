@@ -18,8 +18,8 @@ void ccal_lm_settings_(const ccal_refine_cfg *cfg, int def_iter, ccal_real def_f
 ccal_real ccal_floor_cost_(ccal_real uvmax, int n);
 
 /* Free parameter indices of a mask (ascending); returns their number, or -1
- * for an empty mask or bits beyond 9. */
-int ccal_mask_indices_(int idx[10], unsigned mask);
+ * for an empty mask or bits beyond 17. */
+int ccal_mask_indices_(int idx[CCAL_REFINE_NPARAM], unsigned mask);
 
 /* Adds one observation to N (nf,nf; upper triangle), g (nf) and the costs:
  * e = project(X) - uv (uv NULL: e = 0, only N is meaningful), weighted by
@@ -32,9 +32,9 @@ ccal_status ccal_refine_accum_(ccal_real *N, ccal_real *g, ccal_real *cost, ccal
                                const ccal_real *uv, const ccal_real *w, const int *idx, int nf,
                                int local_rot);
 
-/* Parameter vector [cu cv f p r t] of a camera and back. */
-void ccal_cam_get_(ccal_real x[10], const ccal_camera *c);
-void ccal_cam_set_(ccal_camera *c, const ccal_real x[10]);
+/* Parameter vector [cu cv f p r t k] of a camera and back. */
+void ccal_cam_get_(ccal_real x[CCAL_REFINE_NPARAM], const ccal_camera *c);
+void ccal_cam_set_(ccal_camera *c, const ccal_real x[CCAL_REFINE_NPARAM]);
 
 /* Inverts the symmetric positive-definite nf x nf matrix N (upper triangle
  * filled) into inv, via a scaled Cholesky; A is scratch (nf*nf).

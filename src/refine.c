@@ -33,7 +33,7 @@ ccal_real ccal_floor_cost_(ccal_real uvmax, int n)
     return (ccal_real)(2 * n) * f * f;
 }
 
-int ccal_mask_indices_(int idx[10], unsigned mask)
+int ccal_mask_indices_(int idx[CCAL_REFINE_NPARAM], unsigned mask)
 {
     int k, n = 0;
     if (mask == 0u || (mask >> NP_) != 0u) {
@@ -47,18 +47,27 @@ int ccal_mask_indices_(int idx[10], unsigned mask)
     return n;
 }
 
-void ccal_cam_get_(ccal_real x[10], const ccal_camera *c)
+void ccal_cam_get_(ccal_real x[CCAL_REFINE_NPARAM], const ccal_camera *c)
 {
     x[0] = c->cu; x[1] = c->cv; x[2] = c->f; x[3] = c->p;
     x[4] = c->r[0]; x[5] = c->r[1]; x[6] = c->r[2];
     x[7] = c->t[0]; x[8] = c->t[1]; x[9] = c->t[2];
+    memcpy(x + CCAL_CAM_NPARAM, c->lens.k, sizeof c->lens.k);
 }
 
-void ccal_cam_set_(ccal_camera *c, const ccal_real x[10])
+void ccal_cam_set_(ccal_camera *c, const ccal_real x[CCAL_REFINE_NPARAM])
 {
     c->cu = x[0]; c->cv = x[1]; c->f = x[2]; c->p = x[3];
     c->r[0] = x[4]; c->r[1] = x[5]; c->r[2] = x[6];
     c->t[0] = x[7]; c->t[1] = x[8]; c->t[2] = x[9];
+    memcpy(c->lens.k, x + CCAL_CAM_NPARAM, sizeof c->lens.k);
+}
+
+/* the mask's lens bits name coefficients the camera's lens has */
+static int lens_bits_ok_(unsigned mask, const ccal_camera *cam)
+{
+    const int nk = ccal_lens_ncoef(cam->lens.model);
+    return nk >= 0 && (mask >> (CCAL_CAM_NPARAM + nk)) == 0u;
 }
 
 /* N += A0^T A0 + A1^T A1 (upper triangle), g += A0^T e0 + A1^T e1 for 6
@@ -251,7 +260,13 @@ ccal_status ccal_refine_accum_(ccal_real *N, ccal_real *g, ccal_real *cost, ccal
 {
     ccal_real p[2], F0[NP_], F1[NP_], J0[NP_], J1[NP_], e0 = CCAL_R(0), e1 = CCAL_R(0);
     int k, l;
-    ccal_status s = ccal_camera_jac_(prep, X, p, N ? F0 : NULL, N ? F1 : NULL, local_rot);
+    ccal_status s;
+    if (N != NULL && nf > 0 && idx[nf - 1] >= CCAL_CAM_NPARAM) {
+        /* lens coefficients free: their columns follow the camera's ten */
+        s = ccal_camera_jack_(prep, X, p, F0, F1, F0 + CCAL_CAM_NPARAM, F1 + CCAL_CAM_NPARAM, local_rot);
+    } else {
+        s = ccal_camera_jac_(prep, X, p, N ? F0 : NULL, N ? F1 : NULL, local_rot);
+    }
     if (s != CCAL_OK) {
         return s;
     }
@@ -269,7 +284,7 @@ ccal_status ccal_refine_accum_(ccal_real *N, ccal_real *g, ccal_real *cost, ccal
          * contiguous free parameters need no gather */
         if (nf == 6 && idx[0] == 4) { /* pose */
             accum6_(N, g, F0 + 4, F1 + 4, e0, e1);
-        } else if (nf == 10) { /* all ten */
+        } else if (nf == 10 && idx[9] == 9) { /* the camera's ten */
             accum10_(N, g, F0, F1, e0, e1);
         } else {
             for (k = 0; k < nf; k++) {
@@ -541,7 +556,7 @@ static ccal_status step_(ccal_refine_ws *ws, const ccal_camera *cam, int nf, con
 /* Solves (N + lambda diag N) dx = -g with Jacobi scaling D = diag(N)^-1/2
  * (so that parameters of any units -- px, rad, mm -- meet the pivot test on
  * equal terms): (D N D + lambda I) y = -D g, dx = D y, by an in-place
- * Cholesky of the nf <= 10 system. Returns 0 when a pivot is not positive. */
+ * Cholesky of the nf <= CCAL_REFINE_NPARAM system. Returns 0 when a pivot is not positive. */
 static int solve_damped_(ccal_refine_ws *ws, int nf, ccal_real lambda)
 {
     ccal_real *A = ws->A, *d = ws->xt, *y = ws->dx;
@@ -612,7 +627,7 @@ ccal_status ccal_refine(ccal_camera *cam, ccal_refine_result *res, ccal_refine_w
     CCAL_CHECK_(ccal_finite_n_(X, (size_t)n * 3u) && ccal_finite_n_(uv, (size_t)n * 2u));
     CCAL_CHECK_(weights_ok_(w, n));
     nf = ccal_mask_indices_(idx, free_mask);
-    CCAL_CHECK_(nf > 0);
+    CCAL_CHECK_(nf > 0 && lens_bits_ok_(free_mask, cam));
     CCAL_CHECK_(ccal_lm_cfg_ok_(cfg));
     memset(res, 0, sizeof *res);
     res->nfree = nf;
@@ -747,7 +762,7 @@ ccal_status ccal_refine_covariance(ccal_real cov[CCAL_REFINE_NPARAM * CCAL_REFIN
     CCAL_CHECK_(ccal_finite_n_(X, (size_t)n * 3u) && ccal_finite_n_(uv, (size_t)n * 2u));
     CCAL_CHECK_(weights_ok_(w, n) && (mode == CCAL_COV_GIVEN || mode == CCAL_COV_ESTIMATED));
     nf = ccal_mask_indices_(idx, free_mask);
-    CCAL_CHECK_(nf > 0);
+    CCAL_CHECK_(nf > 0 && lens_bits_ok_(free_mask, cam));
     CCAL_TRY_(eval_(ws->N, ws->g, &cost, &ssq, &ws->prep, cam, X, uv, w, n, idx, nf, 0));
     if (mode == CCAL_COV_ESTIMATED) {
         if (2 * n <= nf) {

@@ -6,7 +6,7 @@
 #include "ccal_internal.h"
 #include "ccal_refine_internal.h"
 
-#define NP_ CCAL_REFINE_NPARAM
+#define NP_ CCAL_CAM_NPARAM /* the two-plane analysis is the pinhole's ten */
 
 ccal_status ccal_visual_line_G(ccal_real G[8], ccal_real Cu, ccal_real Cv, ccal_real F,
                                ccal_real P, ccal_real U, ccal_real V, ccal_vl_ref ref)
@@ -261,7 +261,7 @@ ccal_status ccal_twoplane_camera(ccal_camera *cam, const ccal_twoplane *s)
 static ccal_status twoplane_inverse_(ccal_refine_ws *ws, const ccal_twoplane *s)
 {
     ccal_real cost = CCAL_R(0), ssq = CCAL_R(0);
-    int idx[NP_], l, n;
+    int idx[CCAL_REFINE_NPARAM], l, n;
     CCAL_TRY_(ccal_twoplane_camera(&ws->trial, s));
     CCAL_TRY_(ccal_camera_prepare(&ws->prep, &ws->trial));
     (void)ccal_mask_indices_(idx, CCAL_MASK_NOMURA10);
@@ -276,7 +276,7 @@ static ccal_status twoplane_inverse_(ccal_refine_ws *ws, const ccal_twoplane *s)
     return ccal_spd_inverse_(ws->C, ws->A, ws->N, NP_, NULL);
 }
 
-ccal_status ccal_twoplane_covariance(ccal_real cov[CCAL_REFINE_NPARAM * CCAL_REFINE_NPARAM],
+ccal_status ccal_twoplane_covariance(ccal_real cov[CCAL_CAM_NPARAM * CCAL_CAM_NPARAM],
                                      ccal_refine_ws *ws, const ccal_twoplane *s, ccal_real sigmaU2)
 {
     int k;

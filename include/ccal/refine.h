@@ -1,10 +1,16 @@
 /* cornercal refine: damped Gauss-Newton (Levenberg-Marquardt) refinement of
  * one canonical camera (ccal/camera.h) from points of known position, with
- * any subset of its ten parameters held fixed, optional per-observation
+ * any subset of its parameters held fixed, optional per-observation
  * weights (Nomura 2005 eq 7) and the covariance of the estimate (eq 8).
  *
  * Parameter order (bit k of a mask = parameter k):
- *   0 cu, 1 cv, 2 f, 3 p, 4-6 rotation vector r, 7-9 translation t.
+ *   0 cu, 1 cv, 2 f, 3 p, 4-6 rotation vector r, 7-9 translation t,
+ *   10-17 the lens coefficients k[0..7] in OpenCV's order (radtan: k1 k2 p1
+ *   p2 k3; rational: ... k4 k5 k6; fisheye: k1 k2 k3 k4 as bits 10-13).
+ * A lens bit is allowed only for a coefficient the camera's lens model has
+ * (ccal_lens_ncoef); the pinhole's ten are the first ten, so masks and
+ * covariances of pinhole cameras read as before with stride
+ * CCAL_REFINE_NPARAM.
  * Nothing is stored per point inside the library: the caller's arrays are
  * read each iteration, so n is not bounded by a compile-time limit. */
 #ifndef CCAL_REFINE_H
@@ -18,7 +24,8 @@
 extern "C" {
 #endif
 
-#define CCAL_REFINE_NPARAM 10
+#define CCAL_REFINE_NPARAM 18 /* 10 camera parameters + CCAL_LENS_NK lens coefficients */
+#define CCAL_CAM_NPARAM 10    /* the pinhole camera's: cu cv f p r t */
 
 #define CCAL_P_CU 0x001u
 #define CCAL_P_CV 0x002u
@@ -32,6 +39,11 @@ extern "C" {
 #define CCAL_MASK_NOMURA10 (CCAL_P_CU | CCAL_P_CV | CCAL_P_F | CCAL_P_P | CCAL_MASK_POSE)
 /* Fukada 1991's seven: f and pose (rat and image centre fixed) */
 #define CCAL_MASK_FUKADA7 (CCAL_P_F | CCAL_MASK_POSE)
+/* lens coefficient j (0-based index into ccal_lens.k) */
+#define CCAL_P_K(j) (0x400u << (j))
+/* OpenCV's default five (k1 k2 p1 p2 k3) and its usual k3 fixed */
+#define CCAL_P_DIST5 (CCAL_P_K(0) | CCAL_P_K(1) | CCAL_P_K(2) | CCAL_P_K(3) | CCAL_P_K(4))
+#define CCAL_P_DIST4 (CCAL_P_K(0) | CCAL_P_K(1) | CCAL_P_K(2) | CCAL_P_K(3))
 
 /* Stopping rule and damping. A zeroed struct means the defaults. */
 typedef struct ccal_refine_cfg {
@@ -102,7 +114,8 @@ typedef struct ccal_refine_ws {
  *                         *cam is the best estimate so far
  *   CCAL_E_BEHIND         a point is behind the starting camera; *cam unchanged
  *   CCAL_E_INVALID        NULL, n < 1, NaN/Inf input, a weight matrix that is
- *                         not positive definite, free_mask 0 or beyond bit 9. */
+ *                         not positive definite, free_mask 0, beyond bit 17,
+ *                         or a lens bit the lens model does not have. */
 ccal_status ccal_refine(ccal_camera *cam, ccal_refine_result *res, ccal_refine_ws *ws,
                         const ccal_real *X, const ccal_real *uv, const ccal_real *w, int n,
                         unsigned free_mask, const ccal_refine_cfg *cfg, ccal_real *resid);
@@ -117,8 +130,9 @@ typedef enum ccal_cov_mode {
     CCAL_COV_ESTIMATED = 1
 } ccal_cov_mode;
 
-/* Covariance of the estimate at *cam (eq 8), cov (10,10) in the parameter
- * order above with zero rows and columns for the fixed parameters; *scale
+/* Covariance of the estimate at *cam (eq 8), cov (CCAL_REFINE_NPARAM,
+ * CCAL_REFINE_NPARAM) in the parameter order above with zero rows and
+ * columns for the fixed parameters; *scale
  * (may be NULL) receives the factor applied (1 for CCAL_COV_GIVEN, s^2 for
  * CCAL_COV_ESTIMATED). CCAL_E_DEGENERATE when J^T W J is singular over the
  * free parameters or 2n <= nfree with CCAL_COV_ESTIMATED. */
@@ -128,7 +142,8 @@ ccal_status ccal_refine_covariance(ccal_real cov[CCAL_REFINE_NPARAM * CCAL_REFIN
                                    int n, unsigned free_mask, ccal_cov_mode mode);
 
 /* Covariance (3,3) of the lens centre T = -R^T t in world coordinates from a
- * camera covariance (10,10) (first-order propagation through r and t). */
+ * covariance of ccal_refine_covariance's layout (first-order propagation
+ * through r and t). */
 ccal_status ccal_camera_centre_cov(ccal_real covT[9], const ccal_camera *cam,
                                    const ccal_real cov[CCAL_REFINE_NPARAM * CCAL_REFINE_NPARAM]);
 

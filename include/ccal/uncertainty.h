@@ -110,7 +110,7 @@ ccal_status ccal_twoplane_camera(ccal_camera *cam, const ccal_twoplane *s);
  * 2 I^2 points with isotropic image noise sigmaU2 (normalised units^2),
  * accumulated point by point (no point storage). The internal 4x4 block is
  * Nomura's Sigma_x(in) of the full 10-parameter problem. */
-ccal_status ccal_twoplane_covariance(ccal_real cov[CCAL_REFINE_NPARAM * CCAL_REFINE_NPARAM],
+ccal_status ccal_twoplane_covariance(ccal_real cov[CCAL_CAM_NPARAM * CCAL_CAM_NPARAM],
                                      ccal_refine_ws *ws, const ccal_twoplane *s,
                                      ccal_real sigmaU2);
 

@@ -145,7 +145,7 @@ static ccal_status a_cam_adapters(const ccal_real *in, ccal_real *out, int *n)
     ccal_fukada_camera fk;
     ccal_kaneko_camera kc;
     ccal_nomura_camera nc;
-    ccal_real cov[100], covT[9];
+    ccal_real cov[CCAL_REFINE_NPARAM * CCAL_REFINE_NPARAM], covT[9];
     int k;
     memset(&c, 0, sizeof c);
     memset(&c2, 0, sizeof c2);
@@ -170,7 +170,7 @@ static ccal_status a_cam_adapters(const ccal_real *in, ccal_real *out, int *n)
     put(out, n, c2.t, 3);
     memset(cov, 0, sizeof cov);
     for (k = 0; k < 10; k++) {
-        cov[11 * k] = R_(1e-6);
+        cov[(CCAL_REFINE_NPARAM + 1) * k] = R_(1e-6);
     }
     STEP_(ccal_camera_centre_cov(covT, &c, cov), n, *n);
     put(out, n, covT, 9);

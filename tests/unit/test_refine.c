@@ -7,6 +7,8 @@
 #include "ccal/uncertainty.h"
 
 #define MAXN 400
+#define NPC CCAL_REFINE_NPARAM /* covariance stride */
+#define NC2 (NPC * NPC)
 
 static ccal_real X[MAXN * 3], UV[MAXN * 2], W[MAXN * 3];
 static ccal_refine_ws ws;
@@ -126,7 +128,7 @@ static void test_monte_carlo_matches_eq8(void **state)
     const int trials = 500;
     const double sigma = 0.002;
     ccal_camera t = truth_camera();
-    ccal_real cov[100], obs[MAXN * 2];
+    ccal_real cov[NC2], obs[MAXN * 2];
     double sum[4] = {0, 0, 0, 0}, sum2[4] = {0, 0, 0, 0};
     test_rng rng = {0x5eed};
     int n = scene(&t, 1.6, 0.2, 0), k, tr, bad = 0;
@@ -157,7 +159,7 @@ static void test_monte_carlo_matches_eq8(void **state)
         static const char *name[4] = {"F", "Cu", "Cv", "P"};
         for (k = 0; k < 4; k++) {
             double mean = sum[k] / trials, sd = sqrt((sum2[k] - trials * mean * mean) / (trials - 1));
-            double pred = sigma * sqrt((double)cov[11 * ci[k]]);
+            double pred = sigma * sqrt((double)cov[(NPC + 1) * ci[k]]);
             print_message("Monte Carlo %-2s: sample sd %.4e, eq (8) %.4e, ratio %.3f\n", name[k], sd,
                           pred, sd / pred);
             assert_true(fabs(sd / pred - 1) < 0.10);
@@ -171,7 +173,7 @@ static void test_weights_and_covariance_modes(void **state)
      * covariance unchanged and divides the GIVEN covariance by 4 */
     ccal_camera t = truth_camera(), e1, e2;
     ccal_refine_result r1, r2;
-    ccal_real c1[100], c2[100], g1[100], g2[100], s1, s2, obs[MAXN * 2];
+    ccal_real c1[NC2], c2[NC2], g1[NC2], g2[NC2], s1, s2, obs[MAXN * 2];
     test_rng rng = {77};
     int n = scene(&t, 1.6, 0.2, 0), k;
     (void)state;
@@ -204,7 +206,7 @@ static void test_weights_and_covariance_modes(void **state)
     assert_status(ccal_refine_covariance(c1, &s1, &ws, &e1, X, obs, W, n, CCAL_MASK_NOMURA10,
                                          CCAL_COV_ESTIMATED), CCAL_OK);
     assert_near_rel(s2, 4 * (double)s1, TOL(1e-9, 1e-3));
-    for (k = 0; k < 100; k += 11) {
+    for (k = 0; k < NC2; k += NPC + 1) {
         assert_near_rel(g2[k] * 4, g1[k], TOL(1e-8, 1e-2));
         assert_near_rel(c2[k], c1[k], TOL(1e-8, 1e-2));
     }
@@ -260,7 +262,7 @@ static void test_weighted_against_independent_references(void **state)
     static ccal_real Xd[3 * MAXN * 3], UVd[3 * MAXN * 2], obs[MAXN * 2], wd[MAXN * 3];
     ccal_camera t = truth_camera(), e1, e2;
     ccal_refine_result r1, r2;
-    ccal_real c1[100], c2[100];
+    ccal_real c1[NC2], c2[NC2];
     const double sig = 0.002;
     double x[10], worst_g = 0, worst_c = 0;
     test_rng rng = {4242};
@@ -296,8 +298,8 @@ static void test_weighted_against_independent_references(void **state)
     /* the same N summed in another order: the correlation matrix of this
      * set-up has condition number 2.2e3 (its eigenvalues 1.3e-3 .. 2.94),
      * so the inverses agree to a small multiple of 2.2e3 EPS */
-    for (k = 0; k < 100; k++) {
-        assert_near(c1[k], c2[k], 10 * 2.2e3 * EPS * sqrt((double)c2[11 * (k / 10)] * (double)c2[11 * (k % 10)]));
+    for (k = 0; k < NC2; k++) {
+        assert_near(c1[k], c2[k], 10 * 2.2e3 * EPS * sqrt((double)c2[(NPC + 1) * (k / NPC)] * (double)c2[(NPC + 1) * (k % NPC)]));
     }
 
     /* (b): Sigma_k = sig^2 [a c; c b] with |corr| up to 0.8, W_k = Sigma_k^-1 */
@@ -320,10 +322,10 @@ static void test_weighted_against_independent_references(void **state)
         assert_near_rel(C0, r1.cost, TOL(1e-9, 1e-4));
         for (i = 0; i < 10; i++) {
             double xp[10], xm[10], xq[10], xr[10], g, curv;
-            const double s = sqrt((double)c1[11 * i]);
+            const double s = sqrt((double)c1[(NPC + 1) * i]);
             for (k = 0; k < 10; k++) {
-                xp[k] = x[k] + (double)c1[10 * k + i] / s;
-                xm[k] = x[k] - (double)c1[10 * k + i] / s;
+                xp[k] = x[k] + (double)c1[NPC * k + i] / s;
+                xm[k] = x[k] - (double)c1[NPC * k + i] / s;
             }
             /* gradient by a step of h sigma (cubic terms scale as h^2) */
             for (k = 0; k < 10; k++) {
@@ -357,7 +359,7 @@ static void test_unrolled_paths_against_the_general_one(void **state)
     static const unsigned masks[4] = {CCAL_MASK_POSE, CCAL_MASK_FUKADA7, CCAL_MASK_NOMURA10,
                                       CCAL_P_F | CCAL_P_CU | CCAL_P_T};
     ccal_camera t = truth_camera();
-    ccal_real obs[MAXN * 2], ca[100], cb[100];
+    ccal_real obs[MAXN * 2], ca[NC2], cb[NC2];
     test_rng rng = {99};
     int n = scene(&t, 1.6, 0.2, 0), k, m;
     (void)state;
@@ -386,8 +388,8 @@ static void test_unrolled_paths_against_the_general_one(void **state)
                       CCAL_OK);
         /* same sums in another order, inverted with condition <= 2.2e3
          * (the ten-parameter set-up, see above) */
-        for (k = 0; k < 100; k++) {
-            const double s = sqrt(fabs((double)cb[11 * (k / 10)] * (double)cb[11 * (k % 10)]));
+        for (k = 0; k < NC2; k++) {
+            const double s = sqrt(fabs((double)cb[(NPC + 1) * (k / NPC)] * (double)cb[(NPC + 1) * (k % NPC)]));
             assert_near(ca[k], cb[k], 10 * 2.2e3 * EPS * s);
         }
     }
@@ -397,7 +399,7 @@ static void test_lens_centre_covariance_against_differences(void **state)
 {
     /* covT = J cov J^T with J = dT/d(r, t) by central differences */
     ccal_camera t = truth_camera();
-    ccal_real cov[100], covT[9];
+    ccal_real cov[NC2], covT[9];
     double J[3][6], ref;
     int n = scene(&t, 1.6, 0.2, 0), i, j, k, l;
     (void)state;
@@ -431,7 +433,7 @@ static void test_lens_centre_covariance_against_differences(void **state)
             ref = 0;
             for (k = 0; k < 6; k++) {
                 for (l = 0; l < 6; l++) {
-                    ref += J[i][k] * (double)cov[10 * (4 + k) + 4 + l] * J[j][l];
+                    ref += J[i][k] * (double)cov[NPC * (4 + k) + 4 + l] * J[j][l];
                 }
             }
             assert_near(covT[3 * i + j], ref, TOL(1e-6, 5e-2) * (fabs(ref) + 1e-3));
@@ -528,7 +530,7 @@ static void test_estimated_scale_degrees_of_freedom(void **state)
 {
     ccal_camera t = truth_camera(), e;
     ccal_refine_result res;
-    ccal_real resid[MAXN * 2], cov[100], cov1[100], s2 = 0;
+    ccal_real resid[MAXN * 2], cov[NC2], cov1[NC2], s2 = 0;
     int n = scene(&t, 1.6, 0.2, 0), i, k;
     double ss = 0;
     (void)state;
@@ -546,7 +548,7 @@ static void test_estimated_scale_degrees_of_freedom(void **state)
     assert_near((double)s2 / (ss / (2 * n - 10)), 1, TOL(1e-9, 1e-3));
     assert_status(ccal_refine_covariance(cov1, NULL, &ws, &e, X, UV, NULL, n, CCAL_MASK_NOMURA10, CCAL_COV_GIVEN),
                   CCAL_OK);
-    assert_near((double)cov[22] / ((double)s2 * (double)cov1[22]), 1, TOL(1e-12, 1e-5));
+    assert_near((double)cov[(NPC + 1) * 2] / ((double)s2 * (double)cov1[(NPC + 1) * 2]), 1, TOL(1e-12, 1e-5));
 }
 
 static void test_status_paths(void **state)
@@ -565,7 +567,7 @@ static void test_status_paths(void **state)
     assert_true(res.rank < 10);
     assert_int_equal(res.status, CCAL_E_DEGENERATE);
     {
-        ccal_real cov[100];
+        ccal_real cov[NC2];
         assert_status(ccal_refine_covariance(cov, NULL, &ws, &t, X, UV, NULL, n, CCAL_MASK_NOMURA10,
                                              CCAL_COV_GIVEN), CCAL_E_DEGENERATE);
     }
@@ -636,9 +638,83 @@ static void test_lens_camera_recovery(void **state)
     }
 }
 
+static void test_distortion_free(void **state)
+{
+    /* the lens coefficients as parameters: (a) noise-free recovery of the
+     * ten and k1 k2 p1 p2 from a start with no distortion at all; (b) a
+     * Monte Carlo of 500 trials (noise 0.002) whose sample sd of f, cu, k1,
+     * k2, p1 are within 10 % of eq (8) (the sd's own standard error is
+     * 1 / sqrt(2 x 500) = 3 %); (c) lens bits the model lacks are refused */
+    const unsigned mask = CCAL_MASK_NOMURA10 | CCAL_P_DIST4;
+    const int trials = 500;
+    const double sigma = 0.002;
+    static const int ci[5] = {2, 0, 10, 11, 12};
+    static const char *name[5] = {"f", "cu", "k1", "k2", "p1"};
+    ccal_camera t = truth_camera(), e;
+    ccal_refine_result res;
+    ccal_real cov[NC2], obs[MAXN * 2], x[NPC];
+    double sum[5] = {0}, sum2[5] = {0};
+    test_rng rng = {0xd157};
+    int n, k, tr, bad = 0;
+    (void)state;
+    t.lens.model = CCAL_LENS_RADTAN;
+    t.lens.k[0] = (ccal_real)-0.22;
+    t.lens.k[1] = (ccal_real)0.07;
+    t.lens.k[2] = (ccal_real)0.002;
+    t.lens.k[3] = (ccal_real)-0.001;
+    n = scene(&t, 1.6, 0.2, 0);
+    e = t;
+    perturb(&e);
+    memset(e.lens.k, 0, sizeof e.lens.k);
+    assert_status(ccal_refine(&e, &res, &ws, X, UV, NULL, n, mask, NULL, NULL), CCAL_OK);
+    assert_int_equal(res.nfree, 14);
+    check_recovery(&e, &t, TOL(1e-9, 2e-3));
+    for (k = 0; k < 4; k++) {
+        assert_near(e.lens.k[k], t.lens.k[k], TOL(1e-9, 1e-3));
+    }
+    assert_near(e.lens.k[4], 0, 0); /* k3 held */
+    assert_status(ccal_refine_covariance(cov, NULL, &ws, &t, X, UV, NULL, n, mask, CCAL_COV_GIVEN), CCAL_OK);
+    for (tr = 0; tr < trials; tr++) {
+        e = t;
+        for (k = 0; k < 2 * n; k++) {
+            obs[k] = UV[k] + (ccal_real)(sigma * test_gauss(&rng));
+        }
+        if (ccal_refine(&e, &res, &ws, X, obs, NULL, n, mask, NULL, NULL) != CCAL_OK) {
+            bad++;
+            continue;
+        }
+        x[0] = e.cu; x[2] = e.f;
+        memcpy(x + 10, e.lens.k, sizeof e.lens.k);
+        for (k = 0; k < 5; k++) {
+            const double v = (double)x[ci[k]];
+            sum[k] += v;
+            sum2[k] += v * v;
+        }
+    }
+    assert_int_equal(bad, 0);
+    for (k = 0; k < 5; k++) {
+        const double mean = sum[k] / trials, sd = sqrt((sum2[k] - trials * mean * mean) / (trials - 1));
+        const double pred = sigma * sqrt((double)cov[(NPC + 1) * ci[k]]);
+        print_message("distortion free, Monte Carlo %-2s: sample sd %.4e, eq (8) %.4e, ratio %.3f\n",
+                      name[k], sd, pred, sd / pred);
+        assert_true(fabs(sd / pred - 1) < 0.10);
+    }
+    /* k4 belongs to the rational model, k2 to no lens at all */
+    e = t;
+    assert_status(ccal_refine(&e, &res, &ws, X, UV, NULL, n, mask | CCAL_P_K(5), NULL, NULL), CCAL_E_INVALID);
+    assert_status(ccal_refine_covariance(cov, NULL, &ws, &t, X, UV, NULL, n, mask | CCAL_P_K(5),
+                                         CCAL_COV_GIVEN), CCAL_E_INVALID);
+    e.lens.model = CCAL_LENS_NONE;
+    memset(e.lens.k, 0, sizeof e.lens.k);
+    assert_status(ccal_refine(&e, &res, &ws, X, UV, NULL, n, CCAL_MASK_POSE | CCAL_P_K(1), NULL, NULL),
+                  CCAL_E_INVALID);
+    assert_status(ccal_refine(&e, &res, &ws, X, UV, NULL, n, 1u << 18, NULL, NULL), CCAL_E_INVALID);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_distortion_free),
         cmocka_unit_test(test_lens_camera_recovery),
         cmocka_unit_test(test_nomura10_noise_free_recovery),
         cmocka_unit_test(test_pose_and_fukada7_recovery),
