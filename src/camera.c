@@ -64,7 +64,7 @@ ccal_status ccal_camera_jac_lens_(const ccal_camera_prep *prep, const ccal_real 
     }
     /* the normalised point's rows (the pinhole ones with f = p = 1), then
      * through the lens: d[u v] = diag(f, f p) J_x d[x y] */
-    ccal_camera_pose_rows_(prep, X, xc, xn[0], xn[1], iz, iz, A0, A1, local_rot);
+    ccal_camera_pose_rows_(prep, X, xc[0], xc[1], xc[2], xn[0], xn[1], iz, iz, A0, A1, local_rot);
     J0[0] = CCAL_R(1); J0[1] = CCAL_R(0); J0[2] = xd[0]; J0[3] = CCAL_R(0);
     J1[0] = CCAL_R(0); J1[1] = CCAL_R(1); J1[2] = c->p * xd[1]; J1[3] = c->f * xd[1];
     for (k = 4; k < 10; k++) {
@@ -91,7 +91,7 @@ ccal_status ccal_camera_project_full(const ccal_camera_prep *prep, const ccal_re
     if (J_dist != NULL) {
         memset(K, 0, sizeof K);
         if (prep->cam.lens.model != CCAL_LENS_NONE) {
-            CCAL_TRY_(ccal_camera_jack_(prep, X, uv, J0, J1, K, K + CCAL_LENS_NK, 0));
+            CCAL_TRY_(ccal_camera_jack_(prep, X, uv, J0, J1, K, K + CCAL_LENS_NK, 0, 1));
         } else {
             CCAL_TRY_(ccal_camera_jac_(prep, X, uv, J0, J1, 0));
         }

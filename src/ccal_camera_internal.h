@@ -10,12 +10,14 @@
  * (both NULL for the value only) and, with a lens, K0, K1 over its
  * coefficients (may be NULL; untouched without a lens). local_rot: the
  * rotation columns are with respect to a left perturbation
- * R <- exp([d]x) R instead of r (no dR_dr needed). CCAL_E_BEHIND when
+ * R <- exp([d]x) R instead of r (no dR_dr needed). with_lens: 0 when the
+ * caller knows the camera is a pinhole (the hot loops decide once, so the
+ * pinhole code stays as lean as it was), else 1. CCAL_E_BEHIND when
  * z <= 0, CCAL_E_RANGE beyond the lens's valid radius. */
-static inline ccal_status ccal_camera_jack_(const ccal_camera_prep *prep, const ccal_real X[3],
+static CCAL_INLINE_ALWAYS_ ccal_status ccal_camera_jack_(const ccal_camera_prep *prep, const ccal_real X[3],
                                             ccal_real uv[2], ccal_real J0[10], ccal_real J1[10],
                                             ccal_real K0[CCAL_LENS_NK], ccal_real K1[CCAL_LENS_NK],
-                                            int local_rot);
+                                            int local_rot, int with_lens);
 static inline ccal_status ccal_camera_jac_(const ccal_camera_prep *prep, const ccal_real X[3],
                                            ccal_real uv[2], ccal_real J0[10], ccal_real J1[10],
                                            int local_rot);
@@ -35,15 +37,15 @@ ccal_status ccal_camera_jac_lens_(const ccal_camera_prep *prep, const ccal_real 
  * b = f_v / z: the pinhole's with (f, f p), the normalised point's with
  * f_u = f_v = 1. */
 static inline void ccal_camera_pose_rows_(const ccal_camera_prep *prep, const ccal_real X[3],
-                                          const ccal_real xc[3], ccal_real xn, ccal_real yn,
-                                          ccal_real a, ccal_real b, ccal_real J0[10],
+                                          ccal_real x, ccal_real y, ccal_real z, ccal_real xn,
+                                          ccal_real yn, ccal_real a, ccal_real b, ccal_real J0[10],
                                           ccal_real J1[10], int local_rot)
 {
     int k;
     if (local_rot) {
         /* R <- exp([d]x) R: d x_cam / d d_k = e_k x y with y = R X */
         const ccal_real *t = prep->cam.t;
-        const ccal_real y0 = xc[0] - t[0], y1 = xc[1] - t[1], y2 = xc[2] - t[2];
+        const ccal_real y0 = x - t[0], y1 = y - t[1], y2 = z - t[2];
         J0[4] = -a * xn * y1;
         J1[4] = -b * (y2 + yn * y1);
         J0[5] = a * (y2 + xn * y0);
@@ -67,32 +69,33 @@ static inline void ccal_camera_pose_rows_(const ccal_camera_prep *prep, const cc
 }
 
 /* inline: it is the inner loop of every solver */
-static inline ccal_status ccal_camera_jack_(const ccal_camera_prep *prep, const ccal_real X[3],
+static CCAL_INLINE_ALWAYS_ ccal_status ccal_camera_jack_(const ccal_camera_prep *prep, const ccal_real X[3],
                                             ccal_real uv[2], ccal_real J0[10], ccal_real J1[10],
                                             ccal_real K0[CCAL_LENS_NK], ccal_real K1[CCAL_LENS_NK],
-                                            int local_rot)
+                                            int local_rot, int with_lens)
 {
     const ccal_camera *c = &prep->cam;
     const ccal_real *R = prep->R;
     const ccal_real X0 = X[0], X1 = X[1], X2 = X[2];
-    ccal_real xc[3], iz, xn, yn, fz;
-    xc[0] = R[0] * X0 + R[1] * X1 + R[2] * X2 + c->t[0];
-    xc[1] = R[3] * X0 + R[4] * X1 + R[5] * X2 + c->t[1];
-    xc[2] = R[6] * X0 + R[7] * X1 + R[8] * X2 + c->t[2];
+    const ccal_real x = R[0] * X0 + R[1] * X1 + R[2] * X2 + c->t[0];
+    const ccal_real y = R[3] * X0 + R[4] * X1 + R[5] * X2 + c->t[1];
+    const ccal_real z = R[6] * X0 + R[7] * X1 + R[8] * X2 + c->t[2];
+    ccal_real iz, xn, yn, fz;
     /* z must stand above its own rounding (8 eps times the sum of the
      * magnitudes of its terms): a point at the lens centre has z of rounding
      * size and a meaningless direction */
-    if (!(xc[2] > CCAL_R(8) * CCAL_EPS_ *
-                      (ccal_fabs_(R[6] * X0) + ccal_fabs_(R[7] * X1) + ccal_fabs_(R[8] * X2) +
-                       ccal_fabs_(c->t[2])))) {
+    if (!(z > CCAL_R(8) * CCAL_EPS_ *
+                  (ccal_fabs_(R[6] * X0) + ccal_fabs_(R[7] * X1) + ccal_fabs_(R[8] * X2) +
+                   ccal_fabs_(c->t[2])))) {
         return CCAL_E_BEHIND;
     }
-    if (c->lens.model != CCAL_LENS_NONE) {
+    if (with_lens && c->lens.model != CCAL_LENS_NONE) {
+        const ccal_real xc[3] = {x, y, z};
         return ccal_camera_jac_lens_(prep, X, xc, uv, J0, J1, K0, K1, local_rot);
     }
-    iz = CCAL_R(1) / xc[2];
-    xn = xc[0] * iz;
-    yn = xc[1] * iz;
+    iz = CCAL_R(1) / z;
+    xn = x * iz;
+    yn = y * iz;
     fz = c->f * iz;
     uv[0] = c->cu + c->f * xn;
     uv[1] = c->cv + c->f * c->p * yn;
@@ -106,7 +109,7 @@ static inline ccal_status ccal_camera_jack_(const ccal_camera_prep *prep, const 
     /* d[u v]/d x_cam = [f/z, 0, -f x/z^2; 0, f p/z, -f p y/z^2] */
     J0[0] = CCAL_R(1); J0[1] = CCAL_R(0); J0[2] = xn; J0[3] = CCAL_R(0);
     J1[0] = CCAL_R(0); J1[1] = CCAL_R(1); J1[2] = c->p * yn; J1[3] = c->f * yn;
-    ccal_camera_pose_rows_(prep, X, xc, xn, yn, fz, fz * c->p, J0, J1, local_rot);
+    ccal_camera_pose_rows_(prep, X, x, y, z, xn, yn, fz, fz * c->p, J0, J1, local_rot);
     return CCAL_OK;
 }
 
@@ -114,7 +117,7 @@ static inline ccal_status ccal_camera_jac_(const ccal_camera_prep *prep, const c
                                            ccal_real uv[2], ccal_real J0[10], ccal_real J1[10],
                                            int local_rot)
 {
-    return ccal_camera_jack_(prep, X, uv, J0, J1, NULL, NULL, local_rot);
+    return ccal_camera_jack_(prep, X, uv, J0, J1, NULL, NULL, local_rot, 1);
 }
 
 #endif

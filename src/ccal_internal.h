@@ -48,6 +48,14 @@
 #define CCAL_NOINLINE_
 #endif
 
+/* Inlines a helper whatever its size, so a constant argument (e.g. "no
+ * lens") specialises it. */
+#if defined(__GNUC__)
+#define CCAL_INLINE_ALWAYS_ __inline__ __attribute__((always_inline))
+#else
+#define CCAL_INLINE_ALWAYS_ inline
+#endif
+
 /* Returns from the calling function with CCAL_E_INVALID when cond fails. */
 #define CCAL_CHECK_(cond)                                                      \
     do {                                                                       \

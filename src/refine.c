@@ -253,20 +253,18 @@ static void accum10_(ccal_real *N, ccal_real *g, const ccal_real *A0, const ccal
         g[k] += a0 * e0 + a1 * e1;                                                                 \
     }
 
-ccal_status ccal_refine_accum_(ccal_real *N, ccal_real *g, ccal_real *cost, ccal_real *ssq,
-                               const ccal_camera_prep *prep, const ccal_real X[3],
-                               const ccal_real *uv, const ccal_real *w, const int *idx, int nf,
-                               int local_rot)
+static CCAL_INLINE_ALWAYS_ ccal_status accum_(ccal_real *N, ccal_real *g, ccal_real *cost, ccal_real *ssq,
+                                 const ccal_camera_prep *prep, const ccal_real X[3],
+                                 const ccal_real *uv, const ccal_real *w, const int *idx, int nf,
+                                 int local_rot, int with_lens)
 {
     ccal_real p[2], F0[NP_], F1[NP_], J0[NP_], J1[NP_], e0 = CCAL_R(0), e1 = CCAL_R(0);
     int k, l;
     ccal_status s;
-    if (N != NULL && nf > 0 && idx[nf - 1] >= CCAL_CAM_NPARAM) {
-        /* lens coefficients free: their columns follow the camera's ten */
-        s = ccal_camera_jack_(prep, X, p, F0, F1, F0 + CCAL_CAM_NPARAM, F1 + CCAL_CAM_NPARAM, local_rot);
-    } else {
-        s = ccal_camera_jac_(prep, X, p, N ? F0 : NULL, N ? F1 : NULL, local_rot);
-    }
+    /* with a lens its coefficients' columns follow the camera's ten (a
+     * pinhole leaves them alone) */
+    s = ccal_camera_jack_(prep, X, p, N ? F0 : NULL, N ? F1 : NULL, N ? F0 + CCAL_CAM_NPARAM : NULL,
+                          N ? F1 + CCAL_CAM_NPARAM : NULL, local_rot, with_lens);
     if (s != CCAL_OK) {
         return s;
     }
@@ -319,6 +317,35 @@ ccal_status ccal_refine_accum_(ccal_real *N, ccal_real *g, ccal_real *cost, ccal
         }
     }
     return CCAL_OK;
+}
+
+/* accum_ specialised: the pinhole's copy has no lens code in its way */
+static CCAL_NOINLINE_ ccal_status accum_pin_(ccal_real *N, ccal_real *g, ccal_real *cost,
+                                             ccal_real *ssq, const ccal_camera_prep *prep,
+                                             const ccal_real X[3], const ccal_real *uv,
+                                             const ccal_real *w, const int *idx, int nf,
+                                             int local_rot)
+{
+    return accum_(N, g, cost, ssq, prep, X, uv, w, idx, nf, local_rot, 0);
+}
+
+static CCAL_NOINLINE_ ccal_status accum_lens_(ccal_real *N, ccal_real *g, ccal_real *cost,
+                                              ccal_real *ssq, const ccal_camera_prep *prep,
+                                              const ccal_real X[3], const ccal_real *uv,
+                                              const ccal_real *w, const int *idx, int nf,
+                                              int local_rot)
+{
+    return accum_(N, g, cost, ssq, prep, X, uv, w, idx, nf, local_rot, 1);
+}
+
+ccal_status ccal_refine_accum_(ccal_real *N, ccal_real *g, ccal_real *cost, ccal_real *ssq,
+                               const ccal_camera_prep *prep, const ccal_real X[3],
+                               const ccal_real *uv, const ccal_real *w, const int *idx, int nf,
+                               int local_rot)
+{
+    return prep->cam.lens.model == CCAL_LENS_NONE
+               ? accum_pin_(N, g, cost, ssq, prep, X, uv, w, idx, nf, local_rot)
+               : accum_lens_(N, g, cost, ssq, prep, X, uv, w, idx, nf, local_rot);
 }
 
 /* The pose-only, unweighted, local-rotation case fused (the hot path of
@@ -409,9 +436,13 @@ static ccal_status eval_(ccal_real *N, ccal_real *g, ccal_real *cost, ccal_real 
         }
         *ssq = *cost; /* unweighted */
     } else {
+        /* the pinhole's loop without any lens code in its way */
+        const int with_lens = cam->lens.model != CCAL_LENS_NONE;
         for (i = 0; i < n; i++) {
-            CCAL_TRY_(ccal_refine_accum_(N, g, cost, ssq, prep, X + 3 * i, uv + 2 * i,
-                                         w ? w + 3 * i : NULL, idx, nf, local_rot));
+            CCAL_TRY_(with_lens ? accum_lens_(N, g, cost, ssq, prep, X + 3 * i, uv + 2 * i,
+                                              w ? w + 3 * i : NULL, idx, nf, local_rot)
+                                : accum_pin_(N, g, cost, ssq, prep, X + 3 * i, uv + 2 * i,
+                                             w ? w + 3 * i : NULL, idx, nf, local_rot));
         }
     }
     if (!isfinite(*cost)) {
