@@ -114,6 +114,15 @@ if hosted and not meson.is_cross_build() or meson.get_external_property('tool_wr
        depends: lens_probe, suite: 'tools', timeout: 300)
 endif
 
+# camera files against OpenCV and a YAML parser (needs the tools' libyaml)
+if is_variable('ccal_project') and is_variable('ccal_corner') and yaml_dep.found()
+  test('camera-files', find_program('tools/test-camera-files.py'),
+       args: [ccal_project.full_path(), ccal_corner.full_path(), meson.project_source_root() / 'data'],
+       env: {'CCAL_TOOL_WRAPPER': meson.get_external_property('tool_wrapper', ''),
+             'CCAL_REAL': get_option('real')},
+       depends: [ccal_project, ccal_corner], suite: 'tools', timeout: 300)
+endif
+
 # hostile input to every host tool that is built (regressions of the hardening work)
 tool_input_args = [meson.project_source_root() / 'data']
 tool_input_deps = []

@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "ccal/ccal.h"
+#include "camera_file.h"
 #include "corner_file.h"
 #include "out.h"
 
@@ -24,7 +25,7 @@
 static void usage(FILE *f)
 {
     (void)fprintf(f,
-        "usage: ccal-corner [--json] [--svg FILE] OBSERVATIONS\n"
+        "usage: ccal-corner [--json] [--svg FILE] [--out CAMERA.yaml [--ros]] OBSERVATIONS\n"
         "\n"
         "Calibrates a camera from a room or building corner (Fukada 1991): the\n"
         "rotation from the images of the corner's three edges (8 candidates, one\n"
@@ -40,6 +41,11 @@ static void usage(FILE *f)
         "  --json        print one JSON object (keys in docs/corner-file.md)\n"
         "  --svg FILE    draw measured (o) and calculated (+) points and their\n"
         "                differences (x10) for the reported pair, as Figs. 11-14\n"
+        "  --out CAMERA.yaml\n"
+        "                write the image-4 camera refined over every point (f, pose;\n"
+        "                no lens; pixel coordinates as in the file) as an OpenCV\n"
+        "                FileStorage YAML camera file with rvec/tvec (world units mm),\n"
+        "                for ccal-project --camera; with --ros, ROS camera_info YAML\n"
         "  --help        this text\n"
         "\n"
         "Exit status: 0 ok; 1 no solution (no rotation, or no pair accepted and none\n"
@@ -654,8 +660,8 @@ static int write_svg(const run *r, const char *file)
 
 int main(int argc, char **argv)
 {
-    const char *path = NULL, *svg = NULL;
-    int json = 0, i, rc;
+    const char *path = NULL, *svg = NULL, *out = NULL;
+    int json = 0, ros = 0, i, rc;
     for (i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
             usage(stdout);
@@ -664,6 +670,10 @@ int main(int argc, char **argv)
             json = 1;
         } else if (strcmp(argv[i], "--svg") == 0 && i + 1 < argc) {
             svg = argv[++i];
+        } else if (strcmp(argv[i], "--out") == 0 && i + 1 < argc) {
+            out = argv[++i];
+        } else if (strcmp(argv[i], "--ros") == 0) {
+            ros = 1;
         } else if (argv[i][0] == '-' || path != NULL) {
             (void)fprintf(stderr, "ccal-corner: unexpected argument '%s'\n\n", argv[i]);
             usage(stderr);
@@ -672,7 +682,7 @@ int main(int argc, char **argv)
             path = argv[i];
         }
     }
-    if (path == NULL) {
+    if (path == NULL || (ros && out == NULL)) {
         usage(stderr);
         return 2;
     }
@@ -694,6 +704,20 @@ int main(int argc, char **argv)
     }
     if (svg != NULL && write_svg(&R, svg) != 0) {
         return 2;
+    }
+    if (out != NULL) {
+        camfile cam;
+        if (R.ref4_status != CCAL_OK) {
+            (void)fprintf(stderr, "ccal-corner: %s: the refinement gave %s; no camera written\n", out,
+                          ccal_status_str(R.ref4_status));
+            return 1;
+        }
+        memset(&cam, 0, sizeof cam);
+        cam.cam = R.ref4.cam;
+        cam.has_pose = 1;
+        if (camfile_write(&cam, ros ? CAMFILE_ROS : CAMFILE_OPENCV, "ccal-corner", out) != 0) {
+            return 2;
+        }
     }
     if (tool_close_stdout("ccal-corner") != 0) {
         return 2;

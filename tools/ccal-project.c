@@ -1,13 +1,14 @@
-/* ccal-project: projects world points through cameras given in a paper's
- * parameterisation and compares with reference image coordinates.
- * At this stage it speaks Kaneko & Ikemoto 2002 (the README demo: Table 2
- * from Table 1's cameras). Host tool. */
+/* ccal-project: projects world points through a camera file's camera (with
+ * its lens and pose), or through cameras in Kaneko & Ikemoto 2002's
+ * parameterisation compared with reference image coordinates (the README
+ * demo: Table 2 from Table 1's cameras). Host tool. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "ccal/ccal.h"
+#include "camera_file.h"
 #include "csv.h"
 #include "out.h"
 
@@ -17,11 +18,22 @@
 static void usage(FILE *f)
 {
     (void)fprintf(f,
-        "usage: ccal-project [--json] [--compare OBS.csv] --kaneko CAMERAS.csv POINTS.csv\n"
+        "usage: ccal-project [--json] --camera CAMERA.yaml [--out FILE.yaml [--ros]] [POINTS.csv]\n"
+        "       ccal-project [--json] [--compare OBS.csv] --kaneko CAMERAS.csv POINTS.csv\n"
         "\n"
-        "Projects every point of POINTS.csv through every camera of CAMERAS.csv with\n"
-        "the Kaneko & Ikemoto 2002 model (eq 1, 4, 5: 512 x 512 image board, centre\n"
-        "255.5) and prints the image-board coordinates XGB, ZGB.\n"
+        "  --camera CAMERA.yaml POINTS.csv\n"
+        "      projects every point through the camera of an OpenCV (FileStorage) or\n"
+        "      ROS (camera_info) YAML file, lens included, at the file's pose (rvec,\n"
+        "      tvec: x_cam = R(rvec) X + tvec, OpenCV's convention), and prints id, u, v\n"
+        "      in pixels. POINTS.csv columns: id,X,Y,Z (world units of tvec).\n"
+        "      --json: {\"points\": [{\"id\", \"u\", \"v\"}]}, and {\"id\", \"status\"} for a\n"
+        "      point that cannot be projected (behind the camera, beyond the lens's\n"
+        "      valid radius).\n"
+        "  --out FILE.yaml  also write the camera read (converted: OpenCV YAML, or ROS\n"
+        "      camera_info with --ros); POINTS.csv is then optional\n"
+        "  Without --camera: every point of POINTS.csv through every camera of\n"
+        "  CAMERAS.csv with the Kaneko & Ikemoto 2002 model (eq 1, 4, 5: 512 x 512\n"
+        "  image board, centre 255.5), printing the image-board coordinates XGB, ZGB.\n"
         "\n"
         "  --kaneko CAMERAS.csv POINTS.csv\n"
         "      CAMERAS.csv columns: camera,Ox,Oy,Oz,theta,phi,alpha,B\n"
@@ -34,7 +46,8 @@ static void usage(FILE *f)
         "  --help   this text\n"
         "\n"
         "'#' lines are comments. Exit status: 0 ok, 1 a point could not be\n"
-        "projected (behind a camera), 2 bad usage or input (message names file:line).\n"
+        "projected (behind a camera, beyond the valid radius), 2 bad usage or input\n"
+        "(message names file:line).\n"
         "Example: ccal-project --compare data/kaneko2002/observations.csv \\\n"
         "           --kaneko data/kaneko2002/cameras.csv data/kaneko2002/points.csv\n");
 }
@@ -48,10 +61,103 @@ typedef struct proj {
     int has_px;
 } proj;
 
+/* --camera: the points of pt_path (may be NULL) through the camera file's
+ * camera; out (may be NULL): the camera written again */
+static int camera_mode(const char *cam_file, const char *pt_path, int json, const char *out, int ros)
+{
+    camfile cf;
+    csv_table pt;
+    ccal_camera_prep prep;
+    int rc = 0, ci[4] = {-1, -1, -1, -1}, k, first = 1;
+    size_t r, c;
+    static const char *names[4][2] = {{"id", "id"}, {"X", "x"}, {"Y", "y"}, {"Z", "z"}};
+    if (camfile_read(&cf, "ccal-project", cam_file) != 0) {
+        return 2;
+    }
+    if (out != NULL && camfile_write(&cf, ros ? CAMFILE_ROS : CAMFILE_OPENCV, "ccal-project", out) != 0) {
+        return 2;
+    }
+    if (pt_path == NULL) {
+        return 0;
+    }
+    if (!cf.has_pose) {
+        (void)fprintf(stderr, "ccal-project: %s: no pose (rvec, tvec) to project with\n", cam_file);
+        return 2;
+    }
+    if (ccal_camera_prepare(&prep, &cf.cam) != CCAL_OK || csv_read(&pt, pt_path) != 0) {
+        return 2;
+    }
+    for (k = 0; k < 4; k++) {
+        for (c = 0; c < pt.ncols; c++) {
+            if (strcmp(pt.header[c], names[k][0]) == 0 || strcmp(pt.header[c], names[k][1]) == 0) {
+                ci[k] = (int)c;
+            }
+        }
+        if (ci[k] < 0) {
+            (void)fprintf(stderr, "ccal-project: %s: no column '%s'\n", pt_path, names[k][0]);
+            csv_free(&pt);
+            return 2;
+        }
+    }
+    for (r = 0; r < pt.nrows; r++) {
+        double v[3];
+        int id;
+        if (csv_int(&pt, r, ci[0], -1000000000L, 1000000000L, &id) != 0 || csv_double(&pt, r, ci[1], &v[0]) != 0 ||
+            csv_double(&pt, r, ci[2], &v[1]) != 0 || csv_double(&pt, r, ci[3], &v[2]) != 0) {
+            csv_free(&pt);
+            return 2;
+        }
+    }
+    if (json) {
+        (void)printf("{\"camera\": ");
+        tool_jstr(stdout, cam_file);
+        (void)printf(", \"points\": [");
+    }
+    for (r = 0; r < pt.nrows; r++) {
+        ccal_real X[3], uv[2];
+        double v[3];
+        int id;
+        ccal_status s;
+        (void)csv_int(&pt, r, ci[0], -1000000000L, 1000000000L, &id);
+        for (k = 0; k < 3; k++) {
+            (void)csv_double(&pt, r, ci[1 + k], &v[k]);
+            X[k] = (ccal_real)v[k];
+        }
+        s = ccal_camera_project_prepared(&prep, X, uv, NULL, NULL, NULL);
+        if (s != CCAL_OK) {
+            rc = 1;
+        }
+        if (json) {
+            (void)printf("%s\n  {\"id\": %d, ", first ? "" : ",", id);
+            if (s == CCAL_OK) {
+                tool_jkey(stdout, "\"u\": ", (double)uv[0]);
+                tool_jkey(stdout, ", \"v\": ", (double)uv[1]);
+            } else {
+                (void)printf("\"status\": ");
+                tool_jstr(stdout, ccal_status_str(s));
+            }
+            (void)printf("}");
+        } else if (s == CCAL_OK) {
+            (void)printf("%d %.17g %.17g\n", id, (double)uv[0], (double)uv[1]);
+        } else {
+            (void)printf("%d %s\n", id, ccal_status_str(s));
+        }
+        first = 0;
+    }
+    if (json) {
+        (void)printf("\n]}\n");
+    }
+    csv_free(&pt);
+    if (tool_close_stdout("ccal-project") != 0) {
+        return 2;
+    }
+    return rc;
+}
+
 int main(int argc, char **argv)
 {
-    const char *cam_path = NULL, *pt_path = NULL, *obs_path = NULL;
-    int json = 0, i, rc = 0;
+    const char *cam_path = NULL, *pt_path = NULL, *obs_path = NULL, *cam_file = NULL, *out_path = NULL;
+    int json = 0, ros = 0, i, rc = 0;
     csv_table ct, pt, ot;
     const char *cam_names[MAXCAM]; /* cells of ct, alive to the end */
     ccal_camera cams[MAXCAM];
@@ -71,6 +177,14 @@ int main(int argc, char **argv)
             json = 1;
         } else if (strcmp(argv[i], "--compare") == 0 && i + 1 < argc) {
             obs_path = argv[++i];
+        } else if (strcmp(argv[i], "--camera") == 0 && i + 1 < argc) {
+            cam_file = argv[++i];
+        } else if (strcmp(argv[i], "--out") == 0 && i + 1 < argc) {
+            out_path = argv[++i];
+        } else if (strcmp(argv[i], "--ros") == 0) {
+            ros = 1;
+        } else if (argv[i][0] != '-' && cam_path == NULL && pt_path == NULL) {
+            pt_path = argv[i]; /* POINTS.csv of --camera */
         } else if (strcmp(argv[i], "--kaneko") == 0 && i + 2 < argc) {
             cam_path = argv[++i];
             pt_path = argv[++i];
@@ -80,8 +194,23 @@ int main(int argc, char **argv)
             return 2;
         }
     }
+    if (cam_file != NULL) {
+        if (cam_path != NULL || obs_path != NULL || (pt_path == NULL && out_path == NULL) ||
+            (ros && out_path == NULL)) {
+            (void)fprintf(stderr, "ccal-project: --camera FILE takes POINTS.csv and/or --out FILE "
+                                  "(not --kaneko, --compare)\n\n");
+            usage(stderr);
+            return 2;
+        }
+        return camera_mode(cam_file, pt_path, json, out_path, ros);
+    }
+    if (out_path != NULL || ros || (pt_path != NULL && cam_path == NULL)) {
+        (void)fprintf(stderr, "ccal-project: --out, --ros and a lone POINTS.csv need --camera\n\n");
+        usage(stderr);
+        return 2;
+    }
     if (cam_path == NULL) {
-        (void)fprintf(stderr, "ccal-project: --kaneko CAMERAS.csv POINTS.csv is required\n\n");
+        (void)fprintf(stderr, "ccal-project: --camera CAMERA.yaml POINTS.csv or --kaneko CAMERAS.csv POINTS.csv is required\n\n");
         usage(stderr);
         return 2;
     }

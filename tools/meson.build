@@ -2,15 +2,22 @@
 tool_csv = static_library('ccal_tool_csv', 'csv.c', include_directories: ccal_inc)
 # what every tool needs: option parsing, JSON numbers, checked output
 tool_common = static_library('ccal_tool_common', 'args.c', 'out.c')
+# camera files (OpenCV and ROS YAML) through Debian's libyaml: required on
+# the host; a cross build without the target's libyaml builds the tools
+# with camera files refused at run time (and registers no camera-file test)
+yaml_dep = dependency('yaml-0.1', required: not meson.is_cross_build())
+tool_camfile = static_library('ccal_tool_camfile', 'camera_file.c', include_directories: ccal_inc,
+  c_args: ['-DCCAL_HAVE_YAML=@0@'.format(yaml_dep.found() ? 1 : 0)],
+  link_with: libccal_static, dependencies: [yaml_dep, libm])
 ccal_project = executable('ccal-project', 'ccal-project.c',
-  link_with: [libccal_static, tool_csv, tool_common],
+  link_with: [libccal_static, tool_csv, tool_common, tool_camfile],
   include_directories: ccal_inc,
-  dependencies: libm,
+  dependencies: [libm, yaml_dep],
   install: true)
 ccal_corner = executable('ccal-corner', 'ccal-corner.c', 'corner_file.c',
-  link_with: [libccal_static, tool_common],
+  link_with: [libccal_static, tool_common, tool_camfile],
   include_directories: ccal_inc,
-  dependencies: libm,
+  dependencies: [libm, yaml_dep],
   install: true)
 ccal_plan = executable('ccal-plan', 'ccal-plan.c',
   link_with: [libccal_static, tool_common],
