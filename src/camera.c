@@ -39,7 +39,7 @@ ccal_status ccal_camera_jac_lens_(const ccal_camera_prep *prep, const ccal_real 
 {
     const ccal_camera *c = &prep->cam;
     const ccal_real iz = CCAL_R(1) / xc[2];
-    ccal_real xn[2], xd[2], Jx[4], Jk[2 * CCAL_LENS_NK], A0[10], A1[10];
+    ccal_real xn[2], xd[2], Jx[4] = {0, 0, 0, 0}, Jk[2 * CCAL_LENS_NK] = {0}, A0[10], A1[10];
     const ccal_real fp = c->f * c->p;
     int k;
     xn[0] = xc[0] * iz;

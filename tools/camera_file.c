@@ -64,7 +64,7 @@ static int num_(rd *r, yaml_node_t *n, const char *key, double *v)
 
 static int int_(rd *r, yaml_node_t *n, const char *key, int *v)
 {
-    double d;
+    double d = 0;
     if (num_(r, n, key, &d) != 0) {
         return -1;
     }
@@ -112,7 +112,7 @@ static int matrix_(rd *r, yaml_node_t *m, const char *key, double *v, int cap, i
 static int vec3_(rd *r, yaml_node_t *m, const char *key, ccal_real out[3])
 {
     double v[3];
-    int rows, cols, n, k;
+    int rows = 0, cols = 0, n = 0, k;
     if (matrix_(r, m, key, v, 3, &rows, &cols, &n) != 0) {
         return -1;
     }
@@ -206,7 +206,7 @@ int camfile_read(camfile *out, const char *prog, const char *path)
     rd r;
     yaml_node_t *root, *n, *rv, *tv;
     double K[9], D[16];
-    int rows, cols, nd = 0, rc = -1, k;
+    int rows = 0, cols = 0, nd = 0, rc = -1, k;
     size_t len = 0;
     char *buf = slurp_(prog, path, &len);
     ccal_camera_prep prep;
