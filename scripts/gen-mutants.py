@@ -11,25 +11,28 @@ these operator sites; each site gives one mutant that changes only it:
   const  CCAL_R(c) to CCAL_R(c x 1.01) (c not 0), an index [.. + k] to k + 1
 A fixed-seed sample of at most --per-module sites per file is kept, so the
 catalogue is reproducible; ids name the file, line and column at generation.
-Annotations already in the file ("expect": "equivalent" and its "why") are
-kept for mutants whose line is unchanged.
+An existing catalogue is updated, not redrawn: a mutant whose line text is
+still at its line, or elsewhere in its file (the nearest copy of a repeated
+line), keeps its id and annotations ("expect":
+"equivalent" and its "why") with the line number moved; one whose line is
+gone is dropped; a module with fewer than --per-module mutants (a new file,
+or after drops) gets new sites from the same seeded draw.
 
-Usage: python3 scripts/gen-mutants.py [--per-module N] [--seed S]"""
+Usage: python3 scripts/gen-mutants.py [--per-module N] [--seed S] [--redraw]
+  --redraw   ignore the existing catalogue and draw every module afresh"""
 import argparse, json, os, random, re
 
 top = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 ap = argparse.ArgumentParser()
 ap.add_argument("--per-module", type=int, default=20)
 ap.add_argument("--seed", type=int, default=2026)
+ap.add_argument("--redraw", action="store_true")
 args = ap.parse_args()
 out = os.path.join(top, "tests", "mutation", "operators.jsonl")
 
-old = {}
-if os.path.exists(out):
-    for l in open(out):
-        if l.strip():
-            m = json.loads(l)
-            old[(m["file"], m["find"], m["replace"])] = m
+old = []
+if os.path.exists(out) and not args.redraw:
+    old = [json.loads(l) for l in open(out) if l.strip()]
 
 REL = {"<=": "<", ">=": ">", "==": "!=", "!=": "=="}
 
@@ -100,6 +103,19 @@ for name in sorted(os.listdir(os.path.join(top, "src"))):
         continue
     rel = "src/" + name
     lines = open(os.path.join(top, rel)).read().split("\n")
+    kept = []
+    for m in old:
+        if m["file"] != rel:
+            continue
+        hits = [i for i, l in enumerate(lines, 1) if l == m["find"]]
+        near = sorted(hits, key=lambda h: abs(h - m["line"]))
+        if m["line"] in hits:
+            kept.append(m)  # where it was
+        elif len(hits) == 1 or (len(near) > 1 and abs(near[0] - m["line"]) < abs(near[1] - m["line"])):
+            m["line"] = near[0]  # moved: the nearest copy of its text
+            kept.append(m)
+        else:
+            print("gen-mutants: dropped %s (its line is %s)" % (m["id"], "gone" if not hits else "repeated"))
     found, in_c = [], False
     for ln, line in enumerate(lines, 1):
         code, in_c = code_part(line, in_c)
@@ -108,13 +124,21 @@ for name in sorted(os.listdir(os.path.join(top, "src"))):
         for col, n, rep, op in sites(code):
             found.append((ln, col, line, line[:col] + rep + line[col + n:], op))
     random.Random("%s:%d" % (name, args.seed)).shuffle(found)
-    for ln, col, line, mut, op in sorted(found[:args.per_module]):
-        m = {"id": "%s:%d:%d" % (name[:-2], ln, col + 1), "file": rel, "line": ln,
-             "find": line, "replace": mut, "what": "%s at line %d col %d" % (op, ln, col + 1)}
-        prev = old.get((rel, line, mut))
-        if prev and "expect" in prev:
-            m["expect"], m["why"] = prev["expect"], prev.get("why", "")
-        cat.append(m)
+    have = {(m["find"], m["replace"]) for m in kept}
+    ids = {m["id"] for m in kept}
+    for ln, col, line, mut, op in found:
+        if len(kept) >= args.per_module:
+            break
+        if (line, mut) in have:
+            continue
+        mid = "%s:%d:%d" % (name[:-2], ln, col + 1)
+        while mid in ids:
+            mid += "+"
+        kept.append({"id": mid, "file": rel, "line": ln, "find": line, "replace": mut,
+                     "what": "%s at line %d col %d" % (op, ln, col + 1)})
+        have.add((line, mut))
+        ids.add(mid)
+    cat += sorted(kept, key=lambda m: m["line"])
 with open(out, "w") as f:
     for m in cat:
         f.write(json.dumps(m) + "\n")

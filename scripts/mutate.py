@@ -72,10 +72,15 @@ for m in mutants:
     text = open(path).read()
     if "line" in m:
         lines = text.split("\n")
-        if lines[m["line"] - 1] != m["find"]:
-            sys.exit("mutate: %s: line %d of %s has changed; run scripts/gen-mutants.py" %
-                     (m["id"], m["line"], m["file"]))
-        lines[m["line"] - 1] = m["replace"]
+        at = m["line"] - 1
+        if at >= len(lines) or lines[at] != m["find"]:
+            # the line moved: the nearest copy of its text
+            hits = sorted((i for i, l in enumerate(lines) if l == m["find"]), key=lambda h: abs(h - at))
+            if not hits or (len(hits) > 1 and abs(hits[0] - at) == abs(hits[1] - at)):
+                sys.exit("mutate: %s: the line of %s is gone or ambiguous; run scripts/gen-mutants.py" %
+                         (m["id"], m["file"]))
+            at = hits[0]
+        lines[at] = m["replace"]
         mutated = "\n".join(lines)
     elif text.count(m["find"]) != 1:
         sys.exit("mutate: %s: the text to replace occurs %d times in %s" % (m["id"], text.count(m["find"]), m["file"]))

@@ -361,36 +361,46 @@ static void test_unrolled_paths_against_the_general_one(void **state)
     ccal_camera t = truth_camera();
     ccal_real obs[MAXN * 2], ca[NC2], cb[NC2];
     test_rng rng = {99};
-    int n = scene(&t, 1.6, 0.2, 0), k, m;
+    int n = scene(&t, 1.6, 0.2, 0), k, m, lens;
     (void)state;
-    for (k = 0; k < 2 * n; k++) {
-        obs[k] = UV[k] + (ccal_real)(0.002 * test_gauss(&rng));
-    }
-    for (k = 0; k < n; k++) {
-        W[3 * k] = 1;
-        W[3 * k + 1] = 0;
-        W[3 * k + 2] = 1;
-    }
-    for (m = 0; m < 4; m++) {
-        ccal_camera ea = t, eb = t;
-        ccal_refine_result ra, rb;
-        ea.r[0] += (ccal_real)0.01;
-        ea.t[2] += (ccal_real)0.2;
-        ea.f *= (ccal_real)1.01;
-        eb = ea;
-        assert_status(ccal_refine(&ea, &ra, &ws, X, obs, NULL, n, masks[m], NULL, NULL), CCAL_OK);
-        assert_status(ccal_refine(&eb, &rb, &ws, X, obs, W, n, masks[m], NULL, NULL), CCAL_OK);
-        /* the two stop within the rule of one minimum */
-        check_recovery(&ea, &eb, TOL(1e-9, 1e-4));
-        assert_status(ccal_refine_covariance(ca, NULL, &ws, &ea, X, obs, NULL, n, masks[m], CCAL_COV_GIVEN),
-                      CCAL_OK);
-        assert_status(ccal_refine_covariance(cb, NULL, &ws, &ea, X, obs, W, n, masks[m], CCAL_COV_GIVEN),
-                      CCAL_OK);
-        /* same sums in another order, inverted with condition <= 2.2e3
-         * (the ten-parameter set-up, see above) */
-        for (k = 0; k < NC2; k++) {
-            const double s = sqrt(fabs((double)cb[(NPC + 1) * (k / NPC)] * (double)cb[(NPC + 1) * (k % NPC)]));
-            assert_near(ca[k], cb[k], 10 * 2.2e3 * EPS * s);
+    for (lens = 0; lens < 2; lens++) {
+        /* and with a lens, whose distortion couples u to t_y and v to t_x */
+        if (lens) {
+            t.lens.model = CCAL_LENS_RADTAN;
+            t.lens.k[0] = (ccal_real)-0.2;
+            t.lens.k[2] = (ccal_real)0.004;
+            t.lens.k[3] = (ccal_real)-0.003;
+            n = scene(&t, 1.6, 0.2, 0);
+        }
+        for (k = 0; k < 2 * n; k++) {
+            obs[k] = UV[k] + (ccal_real)(0.002 * test_gauss(&rng));
+        }
+        for (k = 0; k < n; k++) {
+            W[3 * k] = 1;
+            W[3 * k + 1] = 0;
+            W[3 * k + 2] = 1;
+        }
+        for (m = 0; m < 4; m++) {
+            ccal_camera ea = t, eb = t;
+            ccal_refine_result ra, rb;
+            ea.r[0] += (ccal_real)0.01;
+            ea.t[2] += (ccal_real)0.2;
+            ea.f *= (ccal_real)1.01;
+            eb = ea;
+            assert_status(ccal_refine(&ea, &ra, &ws, X, obs, NULL, n, masks[m], NULL, NULL), CCAL_OK);
+            assert_status(ccal_refine(&eb, &rb, &ws, X, obs, W, n, masks[m], NULL, NULL), CCAL_OK);
+            /* the two stop within the rule of one minimum */
+            check_recovery(&ea, &eb, TOL(1e-9, 1e-4));
+            assert_status(ccal_refine_covariance(ca, NULL, &ws, &ea, X, obs, NULL, n, masks[m], CCAL_COV_GIVEN),
+                          CCAL_OK);
+            assert_status(ccal_refine_covariance(cb, NULL, &ws, &ea, X, obs, W, n, masks[m], CCAL_COV_GIVEN),
+                          CCAL_OK);
+            /* same sums in another order, inverted with condition <= 2.2e3
+             * (the ten-parameter set-up, see above) */
+            for (k = 0; k < NC2; k++) {
+                const double s = sqrt(fabs((double)cb[(NPC + 1) * (k / NPC)] * (double)cb[(NPC + 1) * (k % NPC)]));
+                assert_near(ca[k], cb[k], 10 * 2.2e3 * EPS * s);
+            }
         }
     }
 }
