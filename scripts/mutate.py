@@ -12,12 +12,15 @@ runner copies the tracked files to a scratch directory, builds host-double
 passes, the tool suite (ports and benchmarks left out), restores the file. A
 mutant is killed when the build or any test fails; a mutant marked
 "expect": "equivalent" carries the argument ("why") that it cannot change
-any output. Prints the score per module and lists the survivors.
+any output; one marked "expect": "survives" is a known survivor, not
+equivalent, with the reason no test kills it yet ("why"): it counts against
+the score but does not fail --strict. Prints the score per module and lists the survivors.
 
 Usage: python3 scripts/mutate.py [--catalogue hand|operators|all] [--sample N]
                                  [--seed S] [--ids a,b] [--strict]
   --sample N   only N mutants, chosen by the seed (the test command's subset)
-  --strict     exit 1 if a mutant not marked equivalent survives
+  --strict     exit 1 if a mutant survives that is marked neither equivalent
+               nor a known survivor, or a mutant marked equivalent is killed
 Linux host, meson and ninja; the scratch build lives in build/mutation."""
 import argparse, json, os, random, shutil, subprocess, sys, time
 
@@ -115,7 +118,15 @@ for mod in sorted(mods):
     print("  %-28s %d / %d" % (mod, k, n))
 killed = sum(k for k, _ in mods.values())
 print("total: %d / %d (%.0f %%)" % (killed, len(results), 100.0 * killed / max(1, len(results))))
-surv = [m for m, o, _ in results if o == "survived" and m.get("expect") != "equivalent"]
+surv = [m for m, o, _ in results if o == "survived" and m.get("expect") not in ("equivalent", "survives")]
+known = [m for m, o, _ in results if o == "survived" and m.get("expect") == "survives"]
+for m in known:
+    print("known survivor %s: %s" % (m["id"], m.get("why", "")))
+# an "equivalent" mutant that a test kills was not equivalent: the argument is wrong
+wrong = [m for m, o, _ in results if o == "killed" and m.get("expect") == "equivalent"]
+for m in wrong:
+    print("KILLED BUT MARKED EQUIVALENT %s: %s" % (m["id"], m.get("why", "")))
+surv += wrong
 for m in surv:
     print("SURVIVOR %s (%s): %s" % (m["id"], m["file"], m["what"]))
 eq = [m for m, o, _ in results if o == "survived" and m.get("expect") == "equivalent"]
