@@ -6,11 +6,25 @@
 #include "ccal_internal.h"
 #include "ccal_camera_internal.h"
 
+/* the pinhole's lens: every coefficient 0 (cheaper than ccal_lens_ok_ on
+ * the hot path of every solver iteration) */
+static int no_lens_(const ccal_lens *l)
+{
+    int k;
+    for (k = 0; k < CCAL_LENS_NK; k++) {
+        if (l->k[k] != CCAL_R(0)) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
 static int cam_ok_(const ccal_camera *c)
 {
     return c != NULL && isfinite(c->cu) && isfinite(c->cv) && isfinite(c->f) &&
            isfinite(c->p) && c->f > CCAL_R(0) && c->p > CCAL_R(0) && ccal_finite_n_(c->r, 3) &&
-           ccal_finite_n_(c->t, 3) && ccal_lens_ok_(&c->lens) && c->width >= 0 && c->height >= 0;
+           ccal_finite_n_(c->t, 3) && c->width >= 0 && c->height >= 0 &&
+           (c->lens.model == CCAL_LENS_NONE ? no_lens_(&c->lens) : ccal_lens_ok_(&c->lens));
 }
 
 ccal_status ccal_camera_prepare(ccal_camera_prep *prep, const ccal_camera *cam)

@@ -568,8 +568,10 @@ static ccal_status step_(ccal_refine_ws *ws, const ccal_camera *cam, int nf, con
             x[idx[k]] += dx[k];
         }
     }
-    *trial = *cam; /* the lens and image size carried over */
-    ccal_cam_set_(trial, x);
+    ccal_cam_set_(trial, x); /* the parameters, lens coefficients included */
+    trial->lens.model = cam->lens.model;
+    trial->width = cam->width;
+    trial->height = cam->height;
     if (local_rot) {
         ccal_real d[3], *E = ws->A, *Rn = ws->A + 9; /* A is free here */
         for (k = 0; k < nf; k++) {
