@@ -16,8 +16,8 @@ meson test -C "$dir" --suite unit --suite tools --num-processes 2 > build/covera
   || { grep -E 'FAIL|TIMEOUT' build/coverage.test.log | head; exit 1; }
 cd "$dir"
 # per file: lines, then branches (gcovr 5.2: -b for the branch table)
-gcovr -r ../.. --filter '../../src/' --object-directory . -s 2>/dev/null | tee ../coverage.txt | tail -n 30
-gcovr -r ../.. --filter '../../src/' --object-directory . -b 2>/dev/null | tail -n 22
+gcovr -r ../.. --filter '../../src/' --object-directory . -s . 2>/dev/null | tee ../coverage.txt | tail -n 30
+gcovr -r ../.. --filter '../../src/' --object-directory . -b . 2>/dev/null | tail -n 22
 lines=$(grep -E '^lines:' ../coverage.txt | sed -E 's/lines: ([0-9.]+)%.*/\1/')
 min=${CCAL_MIN_LINES:-95}
 if ! python3 -c "import sys; sys.exit(0 if float('$lines') >= float('$min') else 1)"; then

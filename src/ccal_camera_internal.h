@@ -13,14 +13,8 @@
  * R <- exp([d]x) R instead of r (no dR_dr needed). with_lens: 0 when the
  * caller knows the camera is a pinhole (the hot loops decide once, so the
  * pinhole code stays as lean as it was), else 1. CCAL_E_BEHIND when
- * z <= 0, CCAL_E_RANGE beyond the lens's valid radius. */
-static CCAL_INLINE_ALWAYS_ ccal_status ccal_camera_jack_(const ccal_camera_prep *prep, const ccal_real X[3],
-                                            ccal_real uv[2], ccal_real J0[10], ccal_real J1[10],
-                                            ccal_real K0[CCAL_LENS_NK], ccal_real K1[CCAL_LENS_NK],
-                                            int local_rot, int with_lens);
-static inline ccal_status ccal_camera_jac_(const ccal_camera_prep *prep, const ccal_real X[3],
-                                           ccal_real uv[2], ccal_real J0[10], ccal_real J1[10],
-                                           int local_rot);
+ * z <= 0, CCAL_E_RANGE beyond the lens's valid radius. Defined below.
+ * ccal_camera_jac_: the same without lens columns. */
 
 /* ccal_camera_prepare, with_dR = 0 skipping the rotation derivatives. */
 ccal_status ccal_camera_prepare_(ccal_camera_prep *prep, const ccal_camera *cam, int with_dR);
