@@ -4,7 +4,7 @@
 # named one for CCAL_FUZZ_SECONDS (default 30) from its seed corpus in
 # tests/fuzz/corpus/NAME (copied: the repository's corpus is not modified).
 # Every seed is first run on its own. Exit status 0 when no property failed.
-# Usage: bash scripts/fuzz.sh NAME...   (wire corner tri csv pgm scene)
+# Usage: bash scripts/fuzz.sh NAME...   (wire corner tri csv pgm scene camfile)
 set -euo pipefail
 top=$(cd "$(dirname "$0")/.." && pwd)
 cd "$top"
@@ -29,6 +29,7 @@ tools_of() {
     csv) echo "tools/csv.c" ;;
     pgm) echo "tools/pgm.c" ;;
     scene) echo "tools/scene_file.c" ;;
+    camfile) echo "tools/camera_file.c tools/out.c -DCCAL_HAVE_YAML=1 -lyaml" ;;
     *) echo "fuzz.sh: unknown target $1" >&2; return 1 ;;
   esac
 }

@@ -86,7 +86,7 @@ fi
 echo
 echo "=== fuzz: libFuzzer on the wire decoder and every tool parser, ${CCAL_FUZZ_SECONDS:-30} s each ==="
 rebuild=1 # the instrumented library is built once, for the first target
-for name in wire corner tri csv pgm scene; do
+for name in wire corner tri csv pgm scene camfile; do
   if CCAL_FUZZ_REBUILD=$rebuild bash scripts/fuzz.sh "$name" > "build/fuzz-$name.log" 2>&1; then
     total_p=$((total_p + 1)); report+=("fuzz-$name: 1 passed, 0 failed")
   else

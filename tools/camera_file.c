@@ -148,8 +148,7 @@ static int model_of_(rd *r, yaml_node_t *n, ccal_lens_model *m)
                   "distortion_model");
 }
 
-/* the whole file, with OpenCV's "%YAML:1.0" first line (not YAML 1.1
- * syntax) turned into a comment */
+/* the whole file, NUL-terminated */
 static char *slurp_(const char *prog, const char *path, size_t *len)
 {
     FILE *f = fopen(path, "rb");
@@ -193,33 +192,41 @@ static char *slurp_(const char *prog, const char *path, size_t *len)
     }
     (void)fclose(f);
     buf[n] = '\0';
-    if (strncmp(buf, "%YAML:", 6) == 0) {
-        buf[0] = '#';
-    }
     *len = n;
     return buf;
 }
 
 int camfile_read(camfile *out, const char *prog, const char *path)
 {
+    size_t len = 0;
+    char *buf = slurp_(prog, path, &len);
+    int rc;
+    if (buf == NULL) {
+        memset(out, 0, sizeof *out);
+        return -1;
+    }
+    rc = camfile_parse(out, prog, path, buf, len);
+    free(buf);
+    return rc;
+}
+
+int camfile_parse(camfile *out, const char *prog, const char *path, char *buf, size_t len)
+{
     yaml_parser_t parser;
     rd r;
     yaml_node_t *root, *n, *rv, *tv;
     double K[9], D[16];
     int rows = 0, cols = 0, nd = 0, rc = -1, k;
-    size_t len = 0;
-    char *buf = slurp_(prog, path, &len);
     ccal_camera_prep prep;
     ccal_lens_model model = CCAL_LENS_NONE;
     int have_model = 0;
-    if (buf == NULL) {
-        return -1;
-    }
     memset(out, 0, sizeof *out);
+    if (len >= 6 && strncmp(buf, "%YAML:", 6) == 0) {
+        buf[0] = '#'; /* OpenCV's first line is not YAML 1.1 syntax */
+    }
     r.prog = prog;
     r.path = path;
     if (!yaml_parser_initialize(&parser)) {
-        free(buf);
         (void)fprintf(stderr, "%s: out of memory\n", prog);
         return -1;
     }
@@ -229,7 +236,6 @@ int camfile_read(camfile *out, const char *prog, const char *path)
                       (unsigned long)parser.problem_mark.line + 1,
                       parser.problem ? parser.problem : "parse error");
         yaml_parser_delete(&parser);
-        free(buf);
         return -1;
     }
     root = yaml_document_get_root_node(&r.doc);
@@ -354,16 +360,22 @@ int camfile_read(camfile *out, const char *prog, const char *path)
 done:
     yaml_document_delete(&r.doc);
     yaml_parser_delete(&parser);
-    free(buf);
     return rc;
 }
 
 #else /* built without libyaml (a cross build): camera files cannot be read */
-int camfile_read(camfile *out, const char *prog, const char *path)
+int camfile_parse(camfile *out, const char *prog, const char *path, char *buf, size_t len)
 {
+    (void)buf;
+    (void)len;
     memset(out, 0, sizeof *out);
     (void)fprintf(stderr, "%s: %s: this build has no YAML reader (libyaml was not found)\n", prog, path);
     return -1;
+}
+
+int camfile_read(camfile *out, const char *prog, const char *path)
+{
+    return camfile_parse(out, prog, path, NULL, 0);
 }
 #endif
 

@@ -4,6 +4,8 @@
 #ifndef CCAL_TOOLS_CAMERA_FILE_H
 #define CCAL_TOOLS_CAMERA_FILE_H
 
+#include <stddef.h>
+
 #include "ccal/camera.h"
 
 typedef enum camfile_format {
@@ -28,6 +30,10 @@ typedef struct camfile {
  * matrix size, skew, an unknown model, non-finite numbers, a lens the
  * library refuses). */
 int camfile_read(camfile *out, const char *prog, const char *path);
+
+/* The same from buf[0..len) (NUL at buf[len]; the first byte may be
+ * changed); path names it in messages. */
+int camfile_parse(camfile *out, const char *prog, const char *path, char *buf, size_t len);
 
 /* Writes cf to path ("-" is standard output) in the format; the pose only
  * when cf->has_pose. Numbers at round-trip precision (17 digits). 0 ok, -1

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Writes the seed corpora of the parser fuzz targets (tests/fuzz/corpus/
-corner, tri, csv, pgm, scene) from the bundled data and a few hand-made
+corner, tri, csv, pgm, scene, camfile) from the bundled data and a few hand-made
 edge cases. Run from the repository root: python3 tests/fuzz/gen_parser_seeds.py"""
 import math, os, shutil, sys
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
@@ -51,3 +51,23 @@ put("scene", "small", "# a scene\ncamera 240 180 600 1 0.05 -0.1 0.02 0.05 -0.03
     "".join("mark %d %g %g %g\n" % (i, 0.1 * (i % 4) - 0.15, 0.1 * (i // 4) - 0.1, 0.02 * (i % 3))
             for i in range(8)))
 print("seeds written to", out)
+
+# camfile: OpenCV and ROS camera files, each lens model, with and without a pose
+def mat(key, rows, cols, data, cv):
+    nums = ", ".join(repr(float(v)) for v in data)
+    if cv:
+        return "%s: !!opencv-matrix\n   rows: %d\n   cols: %d\n   dt: d\n   data: [ %s ]\n" % (key, rows, cols, nums)
+    return "%s:\n  rows: %d\n  cols: %d\n  data: [%s]\n" % (key, rows, cols, nums)
+K = [500, 0, 320, 0, 510, 240, 0, 0, 1]
+for cv in (1, 0):
+    for model, d in (("plumb_bob", [-0.25, 0.08, 0.001, -0.0005, 0.01]),
+                     ("rational_polynomial", [-0.2, 0.05, 0.001, 0.001, 0.0, 0.1, 0.01, 0.001]),
+                     ("equidistant", [0.05, -0.01, 0.002, -0.0005]), ("none", [])):
+        text = ("%YAML:1.0\n---\n" if cv else "camera_name: cam\n") + "image_width: 640\nimage_height: 480\n"
+        text += mat("camera_matrix", 3, 3, K, cv) + "distortion_model: %s\n" % model
+        if d:
+            text += mat("distortion_coefficients", 1, len(d), d, cv)
+        if model != "none":
+            text += mat("rvec", 3, 1, [0.1, -0.2, 0.05], cv) + mat("tvec", 3, 1, [0.1, 0.2, 3.0], cv)
+        put("camfile", "%s-%s" % ("opencv" if cv else "ros", model), text)
+
