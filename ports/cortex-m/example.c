@@ -12,7 +12,10 @@
  * main() plays the co-processor: it renders a slowly moving scene, encodes
  * frames and hands every byte to the same hook the interrupt would call,
  * ccal_ex_rx_byte(). It prints one line per frame and exits 0 when every
- * pose is within tolerance of the truth. */
+ * pose is within tolerance of the truth. The camera has a cheap lens's
+ * barrel distortion (radtan, up to several pixels at these marks), known
+ * from its calibration: prediction, matching and refinement all project
+ * through it. */
 #include <string.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -140,6 +143,12 @@ static void truth_at(ccal_camera *c, int i)
     c->t[0] = (ccal_real)(0.05 + 0.004 * i);
     c->t[1] = (ccal_real)-0.03;
     c->t[2] = (ccal_real)(1.5 - 0.005 * i);
+    c->lens.model = CCAL_LENS_RADTAN; /* k1 k2 p1 p2 k3 of the calibration */
+    c->lens.k[0] = (ccal_real)-0.28;
+    c->lens.k[1] = (ccal_real)0.09;
+    c->lens.k[2] = (ccal_real)0.0008;
+    c->lens.k[3] = (ccal_real)-0.0005;
+    c->lens.k[4] = (ccal_real)0.0;
 }
 
 static void send_frame(int i)
@@ -186,6 +195,23 @@ int main(void)
     make_marks();
     (void)ccal_wire_decoder_init(&rx_dec);
     truth_at(&st.cam, 0);
+    {
+        /* how far the lens moves the marks: why the pinhole would not do */
+        ccal_camera pin = st.cam;
+        double worst = 0;
+        int k;
+        pin.lens.model = CCAL_LENS_NONE;
+        memset(pin.lens.k, 0, sizeof pin.lens.k);
+        for (k = 0; k < NMARK; k++) {
+            ccal_real a[2], b[2];
+            if (ccal_camera_project(&st.cam, marks + 3 * k, a, NULL, NULL, NULL) == CCAL_OK &&
+                ccal_camera_project(&pin, marks + 3 * k, b, NULL, NULL, NULL) == CCAL_OK) {
+                double d = absd((double)(a[0] - b[0])) + absd((double)(a[1] - b[1]));
+                worst = d > worst ? d : worst;
+            }
+        }
+        printf("lens: radtan, moves the marks by up to %.1f px (|du| + |dv|)\n", worst);
+    }
     st.cam.r[1] += (ccal_real)0.01; /* the last calibration: ~0.6 deg and 2 cm off */
     st.cam.t[0] += (ccal_real)0.02;
     for (i = 0; i < NFRAMES; i++) {
