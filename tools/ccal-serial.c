@@ -13,6 +13,7 @@
 #include "ccal/ccal.h"
 #include "ccal_serial.h"
 #include "out.h"
+#include "camera_file.h"
 #include "scene_file.h"
 
 
@@ -33,6 +34,9 @@ static void usage(FILE *f)
         "                     camera CU CV F P R0 R1 R2 T0 T1 T2   (x_cam = R(r) X + t)\n"
         "                     mark ID X Y Z\n"
         "                   ('#' starts a comment; at most %d marks, ids 0..65534)\n"
+        "  --camera FILE    the calibrated camera (OpenCV or ROS YAML camera file,\n"
+        "                   lens included): its intrinsics and lens replace the\n"
+        "                   scene's; its pose, if it has one, is the starting pose\n"
         "  --baud B         baud rate for a tty (default 115200)\n"
         "  --gate PX        match gate in pixels (default 10)\n"
         "  --min-marks N    fewest matched marks to refine (default 6, at least 3)\n"
@@ -141,7 +145,7 @@ static int run(int argc, char **argv)
     static scene sc;
     static ccal_serial port;
     static ccal_wire_decoder dec;
-    const char *scene_path = NULL, *input = NULL;
+    const char *scene_path = NULL, *input = NULL, *cam_path = NULL;
     long baud = 115200, gate = 10, min_marks = 6, max_iter = 30, timeout = 2000, max_frames = -1;
     int json = 0, i, poses = 0, frames = 0, rc;
     ccal_status s;
@@ -157,6 +161,8 @@ static int run(int argc, char **argv)
             json = 1;
         } else if (n != NULL && strcmp(a, "--scene") == 0) {
             scene_path = argv[++i];
+        } else if (n != NULL && strcmp(a, "--camera") == 0) {
+            cam_path = argv[++i];
             /* NOLINTNEXTLINE(bugprone-branch-clone): one branch per option, each only consumes its value */
         } else if (n != NULL && strcmp(a, "--baud") == 0 && tool_parse_long(n, 1, 4000000, &baud)) {
             i++;
@@ -187,6 +193,27 @@ static int run(int argc, char **argv)
     }
     if (!read_scene(&sc, scene_path)) {
         return 2;
+    }
+    if (cam_path != NULL) {
+        camfile cf;
+        ccal_camera c = sc.cam;
+        if (camfile_read(&cf, "ccal-serial", cam_path) != 0) {
+            return 2;
+        }
+        if (cf.has_pose) {
+            c = cf.cam; /* intrinsics, lens and pose */
+        } else {
+            memcpy(c.r, sc.cam.r, sizeof c.r); /* the scene's starting pose */
+            memcpy(c.t, sc.cam.t, sizeof c.t);
+            c.cu = cf.cam.cu;
+            c.cv = cf.cam.cv;
+            c.f = cf.cam.f;
+            c.p = cf.cam.p;
+            c.lens = cf.cam.lens;
+            c.width = cf.cam.width;
+            c.height = cf.cam.height;
+        }
+        sc.cam = c;
     }
     s = ccal_serial_open(&port, input, baud);
     if (s != CCAL_OK) {

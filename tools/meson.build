@@ -37,7 +37,7 @@ if is_variable('ccal_serial_dep') and is_variable('ccal_v4l2_dep')
 endif
 if is_variable('ccal_serial_dep')
   ccal_serial_tool = executable('ccal-serial', 'ccal-serial.c', 'scene_file.c',
-    link_with: tool_common,
-    dependencies: ccal_serial_dep,
+    link_with: [tool_common, tool_camfile],
+    dependencies: [ccal_serial_dep, yaml_dep],
     install: true)
 endif

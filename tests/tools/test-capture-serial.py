@@ -112,6 +112,59 @@ with open(wf, "wb") as f:
 again = run([serial, "--scene", os.path.join(tmp, "scene.txt"), "--json", wf])
 check(again.returncode == 0 and [json.loads(l) for l in again.stdout.decode().splitlines()] == lines,
       "file input gives the same poses")
+# a camera with a lens (radtan, a cheap wide lens): frames rendered through
+# it; ccal-serial --camera with the calibrated camera file recovers the poses
+# as well as the pinhole run above, and the same frames without the file
+# (the pinhole scene camera) leave residuals of pixels
+K1, K2, P1, P2 = -0.30, 0.10, 0.001, -0.0008
+
+def project_lens(r, t, X):
+    R = rodrigues(r)
+    x = [sum(R[i][j] * X[j] for j in range(3)) + t[i] for i in range(3)]
+    a, b = x[0] / x[2], x[1] / x[2]
+    r2 = a * a + b * b
+    q = 1 + K1 * r2 + K2 * r2 * r2
+    ad = a * q + 2 * P1 * a * b + P2 * (r2 + 2 * a * a)
+    bd = b * q + P1 * (r2 + 2 * b * b) + 2 * P2 * a * b
+    return CU + F * ad, CV + F * bd
+
+lframes = []
+for i in range(NF):
+    r, t = truth(i)
+    p = os.path.join(tmp, "l%02d.pgm" % i)
+    render_pgm(p, [project_lens(r, t, X) for X in marks], rng)
+    lframes.append(p)
+lwire = run([capture] + lframes)
+check(lwire.returncode == 0, "ccal-capture of the lens frames: %s" % lwire.stderr.decode())
+lwf = os.path.join(tmp, "lens.bin")
+with open(lwf, "wb") as f:
+    f.write(lwire.stdout)
+cam = os.path.join(tmp, "cam.yaml")
+with open(cam, "w") as f:
+    f.write("%%YAML:1.0\n---\nimage_width: %d\nimage_height: %d\n" % (W, H))
+    f.write("camera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n"
+            "   data: [ %r, 0., %r, 0., %r, %r, 0., 0., 1. ]\n" % (F, CU, F, CV))
+    f.write("distortion_model: plumb_bob\ndistortion_coefficients: !!opencv-matrix\n   rows: 1\n   cols: 5\n"
+            "   dt: d\n   data: [ %r, %r, %r, %r, 0. ]\n" % (K1, K2, P1, P2))
+probe = run([serial, "--scene", os.path.join(tmp, "scene.txt"), "--camera", cam, "--json", lwf])
+if b"no YAML reader" in probe.stderr:
+    print("lens run skipped: this cross build has no libyaml for the target")
+else:
+    check(probe.returncode == 0, "ccal-serial --camera exit status %d: %s" % (probe.returncode, probe.stderr.decode()))
+    ll = [json.loads(l) for l in probe.stdout.decode().splitlines() if l.strip()]
+    wr = wt = wrms = 0.0
+    for d in ll:
+        r, t = truth(d["seq"])
+        check(d["status"] == "ok", "lens frame %d: %s" % (d["seq"], d["status"]))
+        wr = max([wr] + [abs(a - b) for a, b in zip(d["r"], r)])
+        wt = max([wt] + [abs(a - b) for a, b in zip(d["t"], t)])
+        wrms = max(wrms, d["rms_px"])
+    pin = run([serial, "--scene", os.path.join(tmp, "scene.txt"), "--json", lwf])
+    prms = max([json.loads(l)["rms_px"] for l in pin.stdout.decode().splitlines() if l.strip()] or [float("inf")])
+    print("lens frames: with --camera %d poses, worst |dr| %.2e rad, |dt| %.2f mm, rms %.3f px; "
+          "the pinhole's worst rms %.2f px" % (len(ll), wr, wt * 1e3, wrms, prms))
+    check(len(ll) == NF and wr < 5e-4 and wt < 5e-4 and wrms < 0.05, "lens poses within tolerance")
+    check(prms > 10 * wrms, "without the lens the residuals are much larger")
 # usage errors
 for args in ([capture], [capture, "--bogus", frames[0]], [serial, wf], [serial, "--scene", "/nonexistent", wf],
              [capture, os.path.join(tmp, "scene.txt")]):
