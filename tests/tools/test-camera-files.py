@@ -18,15 +18,9 @@
 Usage: test-camera-files.py CCAL_PROJECT CCAL_CORNER DATA_DIR"""
 import json, os, random, subprocess, sys, tempfile
 
-try:
-    import cv2
-    import numpy as np
-    import yaml
-except ImportError:
-    if os.path.exists("/usr/bin/python3") and sys.executable != "/usr/bin/python3":
-        os.execv("/usr/bin/python3", ["/usr/bin/python3"] + sys.argv)
-    print("SKIP: python3-opencv and python3-yaml are not installed (scripts/deps.sh test)")
-    sys.exit(77)
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
+import peer
+cv2, np, yaml = peer.require("cv2", "numpy", "yaml")
 
 project, corner, data = sys.argv[1], sys.argv[2], sys.argv[3]
 wrapper = os.environ.get("CCAL_TOOL_WRAPPER", "").split()

@@ -54,12 +54,18 @@ tmp = tempfile.mkdtemp()
 import atexit, shutil
 atexit.register(shutil.rmtree, tmp, True)  # the frames and logs go, whatever happens
 rng = random.Random(5)
-frames = []
-for i in range(NF):
-    r, t = truth(i)
-    p = os.path.join(tmp, "f%02d.pgm" % i)
-    render_pgm(p, [project(r, t, X) for X in marks], rng)
-    frames.append(p)
+
+def render_frames(proj, prefix):
+    """NF frames of the moving scene through the projection proj."""
+    paths = []
+    for i in range(NF):
+        r, t = truth(i)
+        p = os.path.join(tmp, "%s%02d.pgm" % (prefix, i))
+        render_pgm(p, [proj(r, t, X) for X in marks], rng)
+        paths.append(p)
+    return paths
+
+frames = render_frames(project, "f")
 r0, t0 = truth(0)
 with open(os.path.join(tmp, "scene.txt"), "w") as f:
     # the starting camera: the last calibration, ~0.6 degrees and 2 cm off
@@ -128,12 +134,7 @@ def project_lens(r, t, X):
     bd = b * q + P1 * (r2 + 2 * b * b) + 2 * P2 * a * b
     return CU + F * ad, CV + F * bd
 
-lframes = []
-for i in range(NF):
-    r, t = truth(i)
-    p = os.path.join(tmp, "l%02d.pgm" % i)
-    render_pgm(p, [project_lens(r, t, X) for X in marks], rng)
-    lframes.append(p)
+lframes = render_frames(project_lens, "l")
 lwire = run([capture] + lframes)
 check(lwire.returncode == 0, "ccal-capture of the lens frames: %s" % lwire.stderr.decode())
 lwf = os.path.join(tmp, "lens.bin")

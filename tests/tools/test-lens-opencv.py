@@ -19,14 +19,9 @@ conditioning of these lenses). Usage: test-lens-opencv.py LENS_PROBE
 Runs with the system's /usr/bin/python3 when the first python3 has no cv2."""
 import os, random, subprocess, sys
 
-try:
-    import cv2
-    import numpy as np
-except ImportError:
-    if os.path.exists("/usr/bin/python3") and sys.executable != "/usr/bin/python3":
-        os.execv("/usr/bin/python3", ["/usr/bin/python3"] + sys.argv)
-    print("SKIP: python3-opencv (cv2, numpy) is not installed (scripts/deps.sh test)")
-    sys.exit(77)
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
+import peer
+cv2, np = peer.require("cv2", "numpy")
 
 probe = sys.argv[1]
 wrapper = os.environ.get("CCAL_TOOL_WRAPPER", "").split()

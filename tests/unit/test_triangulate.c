@@ -52,23 +52,32 @@ static void project_all(ccal_real *uv, const ccal_camera *c, int k, const ccal_r
     }
 }
 
+/* exact data through the cameras c (k of them): the linear solution and
+ * the refined one (views 0..nref-1) meet X; r and cov of the refined one */
+static void exact_through(const ccal_camera *c, int k, int nref, const ccal_real X[3],
+                          ccal_tri_result *r, ccal_real cov[9])
+{
+    ccal_real uv[6], Y[3];
+    int q;
+    project_all(uv, c, k, X);
+    assert_status(ccal_triangulate_linear(Y, c, uv, k), CCAL_OK);
+    for (q = 0; q < 3; q++) {
+        assert_near(Y[q], X[q], TOL(1e-9, 1e-3));
+    }
+    assert_status(ccal_triangulate(Y, cov, r, c, uv, nref, (ccal_real)0.5, NULL, 0), CCAL_OK);
+    for (q = 0; q < 3; q++) {
+        assert_near(Y[q], X[q], TOL(1e-10, 1e-3));
+    }
+}
+
 static void test_exact_recovery(void **state)
 {
     ccal_camera c[3];
-    ccal_real X[3] = {(ccal_real)-0.4, (ccal_real)0.3, (ccal_real)5.2}, uv[6], Y[3], cov[9];
+    ccal_real X[3] = {(ccal_real)-0.4, (ccal_real)0.3, (ccal_real)5.2}, cov[9];
     ccal_tri_result r;
-    int k;
     (void)state;
     three_cameras(c);
-    project_all(uv, c, 3, X);
-    assert_status(ccal_triangulate_linear(Y, c, uv, 3), CCAL_OK);
-    for (k = 0; k < 3; k++) {
-        assert_near(Y[k], X[k], TOL(1e-9, 1e-3));
-    }
-    assert_status(ccal_triangulate(Y, cov, &r, c, uv, 2, (ccal_real)0.5, NULL, 0), CCAL_OK);
-    for (k = 0; k < 3; k++) {
-        assert_near(Y[k], X[k], TOL(1e-10, 1e-3));
-    }
+    exact_through(c, 3, 2, X, &r, cov);
     assert_near(r.rms_px, 0, TOL(1e-7, 1e-2));
     assert_true((double)r.angle_rad > 0.05);
     assert_true(cov[8] > cov[0]); /* depth is the weak direction */
@@ -468,9 +477,9 @@ static void test_lens_cameras(void **state)
      * at the corners here): the linear solution undistorts and meets the
      * exact point, and the refined one keeps it */
     ccal_camera c[3];
-    ccal_real X[3] = {(ccal_real)0.9, (ccal_real)-0.6, (ccal_real)4.0}, uv[6], Y[3], cov[9];
+    ccal_real X[3] = {(ccal_real)0.9, (ccal_real)-0.6, (ccal_real)4.0}, cov[9];
     ccal_tri_result r;
-    int j, k;
+    int j;
     (void)state;
     three_cameras(c);
     for (j = 0; j < 3; j++) {
@@ -478,15 +487,7 @@ static void test_lens_cameras(void **state)
         c[j].lens.k[0] = (ccal_real)-0.3;
         c[j].lens.k[1] = (ccal_real)0.1;
     }
-    project_all(uv, c, 3, X);
-    assert_status(ccal_triangulate_linear(Y, c, uv, 3), CCAL_OK);
-    for (k = 0; k < 3; k++) {
-        assert_near(Y[k], X[k], TOL(1e-9, 1e-3));
-    }
-    assert_status(ccal_triangulate(Y, cov, &r, c, uv, 3, (ccal_real)0.5, NULL, 0), CCAL_OK);
-    for (k = 0; k < 3; k++) {
-        assert_near(Y[k], X[k], TOL(1e-10, 1e-3));
-    }
+    exact_through(c, 3, 3, X, &r, cov);
     assert_near(r.rms_px, 0, TOL(1e-9, 1e-2));
 }
 
