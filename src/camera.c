@@ -213,6 +213,9 @@ ccal_status ccal_camera_to_fukada(ccal_fukada_camera *fk, const ccal_camera *cam
 {
     ccal_fukada_camera o;
     CCAL_CHECK_(fk != NULL && cam_ok_(cam));
+    if (cam->lens.model != CCAL_LENS_NONE) {
+        return CCAL_E_RANGE; /* the paper's model has no lens */
+    }
     /* cppcheck-suppress uninitvar ; get_pose_ writes o.pose.R and o.pose.T, reads neither */
     CCAL_TRY_(get_pose_(o.pose.R, o.pose.T, cam));
     o.fx = cam->f;
@@ -257,6 +260,9 @@ ccal_status ccal_camera_to_kaneko(ccal_kaneko_camera *kc, const ccal_camera *cam
     ccal_kaneko_camera o;
     ccal_real R[9], M[9], tol;
     CCAL_CHECK_(kc != NULL && cam_ok_(cam) && isfinite(board_centre));
+    if (cam->lens.model != CCAL_LENS_NONE) {
+        return CCAL_E_RANGE; /* the paper's model has no lens */
+    }
 #if CCAL_REAL_IS_FLOAT
     tol = CCAL_R(1e-4);
 #else
@@ -310,6 +316,9 @@ ccal_status ccal_camera_to_nomura(ccal_nomura_camera *nc, const ccal_camera *cam
     ccal_nomura_camera o;
     ccal_real R[9];
     CCAL_CHECK_(nc != NULL && cam_ok_(cam) && isfinite(half_width) && half_width > CCAL_R(0));
+    if (cam->lens.model != CCAL_LENS_NONE) {
+        return CCAL_E_RANGE; /* the paper's model has no lens */
+    }
     CCAL_TRY_(ccal_rodrigues(R, NULL, cam->r));
     CCAL_TRY_(ccal_nomura_angles(&o.phi, &o.theta, &o.psi, R));
     o.Cu = cam->cu / half_width;

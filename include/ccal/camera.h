@@ -101,7 +101,9 @@ typedef struct ccal_fukada_camera {
 } ccal_fukada_camera;
 
 /* CCAL_E_INVALID for non-finite values, fx <= 0, rat <= 0 or a pose matrix
- * that is not a rotation. */
+ * that is not a rotation. The papers' cameras are pinholes: every "from"
+ * adapter gives a camera with no lens, and every "to" adapter returns
+ * CCAL_E_RANGE for a camera with one (rather than silently dropping it). */
 ccal_status ccal_camera_from_fukada(ccal_camera *cam, const ccal_fukada_camera *fk);
 ccal_status ccal_camera_to_fukada(ccal_fukada_camera *fk, const ccal_camera *cam);
 

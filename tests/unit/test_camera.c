@@ -483,9 +483,31 @@ static void test_lens_camera_range_and_normalise(void **state)
     assert_int_equal(it, 0);
 }
 
+static void test_adapters_refuse_a_lens(void **state)
+{
+    /* the papers' parameterisations have no lens: converting a camera with
+     * one is RANGE, not a silently pinhole answer */
+    ccal_camera c = sample_camera();
+    ccal_fukada_camera fk;
+    ccal_kaneko_camera kc;
+    ccal_nomura_camera nc;
+    (void)state;
+    c.p = 1;
+    c.cu = c.cv = (ccal_real)CCAL_KANEKO_BOARD_CENTRE;
+    assert_status(ccal_camera_to_fukada(&fk, &c), CCAL_OK);
+    assert_status(ccal_camera_to_kaneko(&kc, &c, (ccal_real)CCAL_KANEKO_BOARD_CENTRE), CCAL_OK);
+    assert_status(ccal_camera_to_nomura(&nc, &c, 256), CCAL_OK);
+    c.lens.model = CCAL_LENS_FISHEYE;
+    c.lens.k[0] = (ccal_real)0.01;
+    assert_status(ccal_camera_to_fukada(&fk, &c), CCAL_E_RANGE);
+    assert_status(ccal_camera_to_kaneko(&kc, &c, (ccal_real)CCAL_KANEKO_BOARD_CENTRE), CCAL_E_RANGE);
+    assert_status(ccal_camera_to_nomura(&nc, &c, 256), CCAL_E_RANGE);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_adapters_refuse_a_lens),
         cmocka_unit_test(test_lens_camera_range_and_normalise),
         cmocka_unit_test(test_lens_camera_against_double_differences),
         cmocka_unit_test(test_to_kaneko_tolerance_edge),
