@@ -76,7 +76,7 @@ else
 fi
 
 echo
-echo "=== mutation: a sample of tests/mutation/mutants.jsonl against host-double (full run: scripts/mutate.py) ==="
+echo "=== mutation: a sample of tests/mutation/{mutants,operators}.jsonl against host-double with ASan (full run: scripts/mutate.py) ==="
 if python3 scripts/mutate.py --sample "${CCAL_MUTANTS:-6}" --seed "$(date +%j)" --strict; then
   total_p=$((total_p + 1)); report+=("mutation-sample: 1 passed, 0 failed")
 else
