@@ -6,7 +6,11 @@
  * Units: Nomura's normalised ones unless said otherwise -- image coordinates
  * divided by n_u/2 (the image spans 0..2, F = 1 is a 90 degree field of
  * view), 3-D coordinates divided by the grid spacing. Internal parameters are
- * ordered [Cu Cv F P]. */
+ * ordered [Cu Cv F P].
+ *
+ * Every closed form here, and the two-plane covariance, assume the papers'
+ * ideal pinhole (no lens): for a camera with distortion, ccal_refine_covariance
+ * over its lens coefficients (ccal/refine.h) is the error estimate. */
 #ifndef CCAL_UNCERTAINTY_H
 #define CCAL_UNCERTAINTY_H
 
