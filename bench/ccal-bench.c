@@ -194,6 +194,53 @@ static int report(const char *name, const problem *p, int calls, int timing)
     return bad;
 }
 
+/* projection of 100 points (a 10 x 10 grid) through a radtan camera with
+ * every Jacobian (intrinsics, pose, point, lens), K times; prints a checksum
+ * so the work cannot be optimised away */
+static int project100(int calls)
+{
+    static ccal_real X[300], out[100 * 46];
+    ccal_camera c;
+    ccal_camera_prep prep;
+    double sum = 0;
+    int k, call;
+    memset(&c, 0, sizeof c);
+    c.cu = 320;
+    c.cv = 240;
+    c.f = 800;
+    c.p = 1;
+    c.r[0] = (ccal_real)0.1;
+    c.r[1] = (ccal_real)-0.2;
+    c.r[2] = (ccal_real)0.05;
+    c.t[2] = 2;
+    c.lens.model = CCAL_LENS_RADTAN;
+    c.lens.k[0] = (ccal_real)-0.25;
+    c.lens.k[1] = (ccal_real)0.08;
+    c.lens.k[2] = (ccal_real)0.001;
+    c.lens.k[3] = (ccal_real)-0.0005;
+    for (k = 0; k < 100; k++) {
+        X[3 * k] = (ccal_real)(-0.45 + 0.1 * (k % 10));
+        X[3 * k + 1] = (ccal_real)(-0.45 + 0.1 * (k / 10));
+        X[3 * k + 2] = (ccal_real)(0.05 * (k % 3));
+    }
+    for (call = 0; call < calls; call++) {
+        if (ccal_camera_prepare(&prep, &c) != CCAL_OK) {
+            return 1;
+        }
+        for (k = 0; k < 100; k++) {
+            ccal_real *o = out + 46 * k;
+            if (ccal_camera_project_full(&prep, X + 3 * k, o, o + 2, o + 10, o + 22, o + 28) != CCAL_OK) {
+                return 1;
+            }
+        }
+    }
+    for (k = 0; k < 100 * 46; k++) {
+        sum += (double)out[k];
+    }
+    printf("projection, 100 points, radtan, every Jacobian: checksum %.6f\n", sum);
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     const char *dir = "bench/data", *which = "all";
@@ -209,9 +256,10 @@ int main(int argc, char **argv)
         } else if (strcmp(argv[i], "--time") == 0) {
             timing = 1;
         } else if (strcmp(argv[i], "--help") == 0) {
-            printf("usage: ccal-bench [--data DIR] [--case pose|calib|all] [--calls K] [--time]\n"
+            printf("usage: ccal-bench [--data DIR] [--case pose|calib|project|all] [--calls K] [--time]\n"
                    "Runs pose refinement (pnp_22.csv) and the 10-parameter two-plane calibration\n"
-                   "(calib_twoplane_1view.csv) K times each and prints the estimate; --time also\n"
+                   "(calib_twoplane_1view.csv) K times each and prints the estimate; project:\n"
+                   "100 points through a radtan camera with every Jacobian; --time also\n"
                    "measures the time per call. Instruction counts: bench/run-callgrind.sh.\n");
             return 0;
         } else {
@@ -233,6 +281,9 @@ int main(int argc, char **argv)
             return 2;
         }
         bad |= report("two-plane calibration, 10 parameters", &calib, calls, timing);
+    }
+    if (strcmp(which, "all") == 0 || strcmp(which, "project") == 0) {
+        bad |= project100(calls);
     }
     return bad;
 }

@@ -19,6 +19,22 @@ static int no_lens_(const ccal_lens *l)
     return 1;
 }
 
+#define CCAL_PREP_LENS_MAGIC_ 0x4c454e53u /* prep->r_valid2 belongs to prep->cam.lens */
+
+static int same_lens_(const ccal_lens *a, const ccal_lens *b)
+{
+    int k;
+    if (a->model != b->model) {
+        return 0;
+    }
+    for (k = 0; k < CCAL_LENS_NK; k++) {
+        if (a->k[k] != b->k[k]) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
 static int cam_ok_(const ccal_camera *c)
 {
     return c != NULL && isfinite(c->cu) && isfinite(c->cv) && isfinite(c->f) &&
@@ -36,11 +52,16 @@ ccal_status ccal_camera_prepare_(ccal_camera_prep *prep, const ccal_camera *cam,
 {
     CCAL_CHECK_(prep != NULL && cam_ok_(cam));
     CCAL_TRY_(ccal_rodrigues(prep->R, with_dR ? prep->dR_dr : NULL, cam->r));
-    prep->r_valid2 = CCAL_REAL_MAX_;
-    if (cam->lens.model != CCAL_LENS_NONE) {
+    if (cam->lens.model == CCAL_LENS_NONE) {
+        prep->r_valid2 = CCAL_REAL_MAX_;
+    } else if (!(prep->lens_magic == CCAL_PREP_LENS_MAGIC_ && same_lens_(&prep->cam.lens, &cam->lens))) {
+        /* the valid-radius search, once per lens (a refinement re-prepares
+         * the camera at every step, the lens unchanged unless it is free) */
         ccal_real rv;
+        prep->lens_magic = 0;
         CCAL_TRY_(ccal_lens_check(&cam->lens, &rv));
         prep->r_valid2 = rv * rv;
+        prep->lens_magic = CCAL_PREP_LENS_MAGIC_;
     }
     prep->cam = *cam;
     return CCAL_OK;
@@ -61,7 +82,7 @@ ccal_status ccal_camera_jac_lens_(const ccal_camera_prep *prep, const ccal_real 
     if (!(xn[0] * xn[0] + xn[1] * xn[1] <= prep->r_valid2)) {
         return CCAL_E_RANGE; /* beyond the valid radius: the lens folds back */
     }
-    CCAL_TRY_(ccal_lens_distort(&c->lens, xn, xd, J0 != NULL ? Jx : NULL, K0 != NULL ? Jk : NULL));
+    CCAL_TRY_(ccal_lens_distort_(&c->lens, xn, xd, J0 != NULL ? Jx : NULL, K0 != NULL ? Jk : NULL));
     uv[0] = c->cu + c->f * xd[0];
     uv[1] = c->cv + fp * xd[1];
     if (!(ccal_fabs_(uv[0]) <= CCAL_REAL_MAX_ && ccal_fabs_(uv[1]) <= CCAL_REAL_MAX_)) {

@@ -8,6 +8,7 @@
 
 #include "ccal/config.h"
 #include "ccal/status.h"
+#include "ccal/lens.h"
 
 /* A literal of type ccal_real: no double arithmetic in float builds. */
 #define CCAL_R(x) ((ccal_real)(x))
@@ -78,8 +79,11 @@ int ccal_finite_n_(const ccal_real *x, size_t n);
 
 /* A lens of a known model with finite coefficients, the unused ones 0
  * (cheap: no valid-radius search; src/lens.c). */
-struct ccal_lens;
-int ccal_lens_ok_(const struct ccal_lens *lens);
+int ccal_lens_ok_(const ccal_lens *lens);
+/* ccal_lens_distort without its input checks (the camera validated the lens
+ * when it was prepared and the point is finite) */
+ccal_status ccal_lens_distort_(const ccal_lens *lens, const ccal_real xn[2], ccal_real xd[2],
+                               ccal_real J_x[4], ccal_real J_k[2 * CCAL_LENS_NK]);
 
 /* 1 when the n x n matrix at C (leading dimension ld) can be a covariance:
  * finite, diagonal >= 0, every |correlation| <= 1 (0.1 % slack for

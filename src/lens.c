@@ -129,9 +129,15 @@ ccal_status ccal_lens_check(const ccal_lens *lens, ccal_real *r_valid)
 ccal_status ccal_lens_distort(const ccal_lens *lens, const ccal_real xn[2], ccal_real xd[2],
                               ccal_real J_x[4], ccal_real J_k[2 * CCAL_LENS_NK])
 {
+    CCAL_CHECK_(ccal_lens_ok_(lens) && xn != NULL && xd != NULL && ccal_finite_n_(xn, 2));
+    return ccal_lens_distort_(lens, xn, xd, J_x, J_k);
+}
+
+ccal_status ccal_lens_distort_(const ccal_lens *lens, const ccal_real xn[2], ccal_real xd[2],
+                               ccal_real J_x[4], ccal_real J_k[2 * CCAL_LENS_NK])
+{
     const ccal_real *k;
     ccal_real x, y, r2, o[2], Jx[4], Jk[2 * CCAL_LENS_NK];
-    CCAL_CHECK_(ccal_lens_ok_(lens) && xn != NULL && xd != NULL && ccal_finite_n_(xn, 2));
     k = lens->k;
     x = xn[0];
     y = xn[1];
@@ -200,7 +206,9 @@ ccal_status ccal_lens_distort(const ccal_lens *lens, const ccal_real xn[2], ccal
             Jk[7] = -x * q * r6 / D;     Jk[CCAL_LENS_NK + 7] = -y * q * r6 / D;
         }
     }
-    if (!ccal_finite_n_(o, 2) || !ccal_finite_n_(Jx, 4) || !ccal_finite_n_(Jk, 2 * CCAL_LENS_NK)) {
+    /* only what is asked for must be finite */
+    if (!(isfinite(o[0]) && isfinite(o[1])) || (J_x != NULL && !ccal_finite_n_(Jx, 4)) ||
+        (J_k != NULL && !ccal_finite_n_(Jk, 2 * CCAL_LENS_NK))) {
         return CCAL_E_RANGE;
     }
     xd[0] = o[0];

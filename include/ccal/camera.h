@@ -47,6 +47,8 @@ typedef struct ccal_camera_prep {
     ccal_real R[9];      /* (3,3) */
     ccal_real dR_dr[27]; /* (3,3,3), as from ccal_rodrigues */
     ccal_real r_valid2;  /* squared valid radius of the lens (ccal_lens_check) */
+    unsigned lens_magic; /* r_valid2 is cam.lens's: preparing the same lens again
+                            skips the search (a refinement re-prepares at every step) */
 } ccal_camera_prep;
 
 /* Validates cam (finite values, f > 0, p > 0, a lens ccal_lens_check

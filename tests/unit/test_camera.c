@@ -504,9 +504,36 @@ static void test_adapters_refuse_a_lens(void **state)
     assert_status(ccal_camera_to_nomura(&nc, &c, 256), CCAL_E_RANGE);
 }
 
+static void test_prepare_reuses_the_valid_radius_only_for_the_same_lens(void **state)
+{
+    /* radtan with k1 only folds at r^2 = -1 / (3 k1): one prep re-prepared
+     * with another lens (or from garbage) must search again */
+    ccal_camera c = sample_camera();
+    ccal_camera_prep prep;
+    (void)state;
+    memset(&prep, 0x55, sizeof prep);
+    c.lens.model = CCAL_LENS_RADTAN;
+    c.lens.k[0] = (ccal_real)-0.5;
+    assert_status(ccal_camera_prepare(&prep, &c), CCAL_OK);
+    assert_near(prep.r_valid2, 2.0 / 3.0, 16 * EPS);
+    c.t[2] += 1; /* the pose changes, the lens does not */
+    assert_status(ccal_camera_prepare(&prep, &c), CCAL_OK);
+    assert_near(prep.r_valid2, 2.0 / 3.0, 16 * EPS);
+    c.lens.k[0] = (ccal_real)-0.2;
+    assert_status(ccal_camera_prepare(&prep, &c), CCAL_OK);
+    assert_near(prep.r_valid2, 5.0 / 3.0, 16 * EPS);
+    c.lens.model = CCAL_LENS_RATIONAL; /* same numbers, another model: the denominator 1 */
+    assert_status(ccal_camera_prepare(&prep, &c), CCAL_OK);
+    assert_near(prep.r_valid2, 5.0 / 3.0, 16 * EPS);
+    c.lens.k[5] = (ccal_real)-1; /* now the denominator 1 - r^2 vanishes first */
+    assert_status(ccal_camera_prepare(&prep, &c), CCAL_OK);
+    assert_near(prep.r_valid2, 1, 16 * EPS);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_prepare_reuses_the_valid_radius_only_for_the_same_lens),
         cmocka_unit_test(test_adapters_refuse_a_lens),
         cmocka_unit_test(test_lens_camera_range_and_normalise),
         cmocka_unit_test(test_lens_camera_against_double_differences),
