@@ -306,6 +306,9 @@ ccal_status ccal_lens_undistort(const ccal_lens *lens, ccal_real r_valid, const 
             x[1] *= CCAL_R(0.99) * r_valid / r0;
         }
     }
+    if (iterations != NULL) {
+        *iterations = 0;
+    }
     if (ccal_lens_distort(lens, x, f, J, NULL) != CCAL_OK) {
         return CCAL_E_NOT_CONVERGED;
     }
