@@ -139,6 +139,51 @@ static ccal_status a_project(const ccal_real *in, ccal_real *out, int *n)
     *n = 28;
     return ccal_camera_project(&c, in + 10, out, out + 2, out + 10, out + 22);
 }
+/* in: model selector (0 radtan 1 rational 2 fisheye, rounded), 8
+ * coefficients, a point x y: distortion with its Jacobians, the valid
+ * radius, the undistortion of the result */
+static ccal_status a_lens(const ccal_real *in, ccal_real *out, int *n)
+{
+    static const ccal_lens_model m[3] = {CCAL_LENS_RADTAN, CCAL_LENS_RATIONAL, CCAL_LENS_FISHEYE};
+    ccal_lens L;
+    ccal_real rv, xd[2];
+    int k, sel = in[0] > R_(1.5) ? 2 : in[0] > R_(0.5) ? 1 : 0;
+    memset(&L, 0, sizeof L);
+    L.model = m[sel];
+    for (k = 0; k < ccal_lens_ncoef(L.model); k++) {
+        L.k[k] = in[1 + k];
+    }
+    *n = 0;
+    STEP_(ccal_lens_check(&L, &rv), n, 0);
+    out[(*n)++] = rv;
+    STEP_(ccal_lens_distort(&L, in + 9, xd, out + 1, out + 5), n, *n);
+    out[21] = xd[0];
+    out[22] = xd[1];
+    *n = 23; /* rv, J_x (4), J_k (16), xd (2) */
+    STEP_(ccal_lens_undistort(&L, rv, xd, out + 23, 50, NULL), n, *n);
+    *n = 25;
+    return CCAL_OK;
+}
+
+/* a camera (10 numbers), a radtan lens (5), a point (3): projection with
+ * every Jacobian, and the normalised ray of the pixel */
+static ccal_status a_project_lens(const ccal_real *in, ccal_real *out, int *n)
+{
+    ccal_camera c;
+    ccal_camera_prep prep;
+    memset(&c, 0, sizeof c);
+    cam_from(&c, in);
+    c.lens.model = CCAL_LENS_RADTAN;
+    memcpy(c.lens.k, in + 10, 5 * sizeof(ccal_real));
+    *n = 0;
+    STEP_(ccal_camera_prepare(&prep, &c), n, 0);
+    STEP_(ccal_camera_project_full(&prep, in + 15, out, out + 2, out + 10, out + 22, out + 28), n, 0);
+    *n = 44;
+    STEP_(ccal_camera_normalise(&prep, out, out + 44, 50, NULL), n, *n);
+    *n = 46;
+    return CCAL_OK;
+}
+
 static ccal_status a_cam_adapters(const ccal_real *in, ccal_real *out, int *n)
 {
     ccal_camera c, c2;
@@ -484,6 +529,11 @@ static const entry table[] = {
     {"ccal_rodrigues_inv", a_rodrigues_inv, 9, {ROT_A}},
     {"ccal_rigid_*", a_rigid, 15, {ROT_A, 0.1, 0.2, 3, 1, 2, 3}},
     {"ccal_camera_project", a_project, 13, {320, 240, 500, 1.01, 0.1, -0.2, 0.05, 0.1, 0.2, 3, 0.3, -0.2, 1}},
+    {"ccal_lens_*", a_lens, 11, {0, -0.25, 0.08, 0.001, -0.0005, 0.01, 0, 0, 0, 0.3, -0.2}},
+    {"ccal_lens_* (rational)", a_lens, 11, {1, -0.2, 0.05, 0.001, 0.001, 0, 0.1, 0.01, 0.001, 0.3, -0.2}},
+    {"ccal_lens_* (fisheye)", a_lens, 11, {2, 0.05, -0.01, 0.002, -0.0005, 0, 0, 0, 0, 0.3, -0.2}},
+    {"ccal_camera_project_full/normalise", a_project_lens, 18,
+     {320, 240, 500, 1.01, 0.1, -0.2, 0.05, 0.1, 0.2, 3, -0.25, 0.08, 0.001, -0.0005, 0.01, 0.3, -0.2, 1}},
     {"ccal_camera_to/from_*", a_cam_adapters, 12, {320, 240, 500, 1.01, 0.1, -0.2, 0.05, 0.1, 0.2, 3, 255.5, 320}},
     {"ccal_line_fit", a_line_fit, 8, {0, 0, 1, 1.1, 2, 1.9, 3, 3.05}},
     {"ccal_image_centre", a_image_centre, 12, {10, 10, 20, 20, 30, 30, -10, 10, -20, 20, -30, 30}},
