@@ -53,7 +53,7 @@ ccal_status ccal_corner_edge_direction(ccal_real dir[2], const ccal_real *uv, in
 /* Image 4 (§4.2, App. B): the images of the world X, Y, Z axes pass through
  * the image origin with directions dirs (3,2) (any length, pointing along
  * the positive axes). Computes the eight candidates of (B4)-(B6), with (B5)'s
- * denominator corrected to (a2 a3 + b2 b3) (PAPER-NOTES §1.2), and picks the
+ * denominator corrected to (a2 a3 + b2 b3) (docs/papers.md §1.2), and picks the
  * only candidate whose predicted directions (R[0][i], R[1][i]) all point like
  * the measured ones.
  * Status: CCAL_E_DEGENERATE for an axis direction of (near) zero length or
@@ -84,7 +84,7 @@ ccal_status ccal_corner_r1w(ccal_real R1w[9], const ccal_real R4w[9], ccal_real 
  * (u3, v3); after turning the camera about its Y axis by trial[k][0] (rad,
  * about the rotation centre) it is seen at (trial[k][1], trial[k][2]).
  * Solves (C6)-(C7) for x1 = t_x'/Y3 and x2 = (Z3 + t_z')/Y3, (C9) for f3,
- * and the unsquared form of (C10) (coefficients as derived in PAPER-NOTES
+ * and the unsquared form of (C10) (coefficients as derived in docs/papers.md
  * §1.5, not as printed): P cos psi - Q sin psi = x1 with P = u3/v3 + x1,
  * Q = x2. Its two roots are in roots[0..1]; *psi is the one whose sign
  * matches u3 (the paper's rule), the smaller |psi| if both do; *nmatch says

@@ -57,7 +57,7 @@ ccal_status ccal_triangulate(ccal_real X[3], ccal_real cov[9], ccal_tri_result *
  * and the minimum-norm Gauss-Newton correction is iterated from the
  * measured values (which is what the paper's DFP from them does). corr (4)
  * (may be NULL) receives the image corrections (px); X = p_A. To first order
- * this is the reprojection refinement of ccal_triangulate (PAPER-NOTES
+ * this is the reprojection refinement of ccal_triangulate (docs/papers.md
  * §2.4). At most max_iter iterations (0: 50). */
 ccal_status ccal_triangulate_compensated(ccal_real X[3], ccal_real corr[4], int *iterations,
                                          const ccal_kaneko_camera *A, const ccal_kaneko_camera *B,

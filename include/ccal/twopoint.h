@@ -59,7 +59,7 @@ typedef struct ccal_fukada_frame3_t {
      * s = t3 (I - R43) cannot be inverted: I - R43 has rank 2, so t3's
      * component along the rotation axis is unobservable from one rotation,
      * and a fitted s is in general not in the range. t3 here is the paper's
-     * program's choice t3 = s (I - R43)^T (PAPER-NOTES §1.3), which
+     * program's choice t3 = s (I - R43)^T (docs/papers.md §1.3), which
      * reproduces its tables; t3_residual = |t3 (I - R43) - s| / |s| tells how
      * far that choice is from satisfying s = t3 (I - R43). */
     ccal_real t3[3];

@@ -31,7 +31,7 @@ typedef enum ccal_vl_ref {
 
 /* G (2,4) = d(R/Z) / d[Cu Cv F P] at the image point (U, V), u = U - Cu,
  * v = V - Cv, derived from eq (11)-(14) / (A4) to first order (the printed
- * signs of (18) and (A5)-(A8) are not consistent; PAPER-NOTES §3.2):
+ * signs of (18) and (A5)-(A8) are not consistent; docs/papers.md §3.2):
  *   CPP: [ u^2/F^3, 0, -u/F^2, 0 ;  0, v^2/(F^3 P^3), -v/(F^2 P), -v/(F P^2) ]
  *   TPP: [ -1/F, 0, -u/F^2, 0 ;  0, -1/(F P), -v/(F^2 P), -v/(F P^2) ]
  * Valid for any set-up (any C, F, P, point). CCAL_E_INVALID for F <= 0 or
@@ -65,7 +65,7 @@ ccal_status ccal_sigma_f2_eq28(ccal_real *s2, ccal_real F, ccal_real M, ccal_rea
                                ccal_real sigmaU2);
 /* Eq (31): sigma_RZ^2 (CPP, at a corner with U - Cu = V - Cv = 1, P = 1)
  * ~ 2 sigma_F^2 / F^4; neglects the C and P terms of (30) and all
- * correlations (at F = 1 the C term is 40 % of the F term: PAPER-NOTES §3.2). */
+ * correlations (at F = 1 the C term is 40 % of the F term: docs/papers.md §3.2). */
 ccal_status ccal_sigma_rz2_eq31(ccal_real *s2, ccal_real sigmaF2, ccal_real F);
 
 /* The depth ratio M in [1.05, 4] that minimises eq (27) at fixed Res, by
@@ -88,7 +88,7 @@ ccal_status ccal_stereo_depth(ccal_real *Z1, ccal_real *X1, ccal_real *var_Z1,
 /* The two-plane target (§2.1, eq 1-3) in the standard set-up (§4.1, eq 19):
  * an I x I grid of unit spacing centred on the world origin at z = 0 (near)
  * and the same grid at z = Tc (far), seen by a camera with R = identity and
- * T = (0, 0, Tz), Tz = F / (M Res), Tc = (M - 1) Tz (PAPER-NOTES §3.1's
+ * T = (0, 0, Tz), Tz = F / (M Res), Tc = (M - 1) Tz (docs/papers.md §3.1's
  * reading of the misprinted eq 19). */
 typedef struct ccal_twoplane {
     ccal_real F, P, Cu, Cv; /* normalised intrinsics (standard: P = Cu = Cv = 1) */

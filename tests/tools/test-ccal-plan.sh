@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # ccal-plan on Nomura 2005's §5.3 example: eq (27) sigma_F and eq (31)
 # sigma_RZ within 1 % of 9.58e-3 / 5.88e-4, the full covariance of the
-# 10 x 10 set-up (PAPER-NOTES §3.3: 9.68e-3, 6.25e-4), an optimum near 1.6,
+# 10 x 10 set-up (docs/papers.md §3.3: 9.68e-3, 6.25e-4), an optimum near 1.6,
 # --svg, and usage errors.
 set -euo pipefail
 wrapper=${CCAL_TOOL_WRAPPER:-}

@@ -158,7 +158,7 @@ static void test_table2_six_digit_exact_root(void **state)
         }
     }
 #if !CCAL_REAL_IS_FLOAT
-    /* PAPER-NOTES §2.3: up to ~2.4 cm, 0.13 deg, 0.24 % from the truth */
+    /* docs/papers.md §2.3: up to ~2.4 cm, 0.13 deg, 0.24 % from the truth */
     assert_near((double)e.cams[0].O[1] - 9.72, -0.0235, 0.002);
     assert_near((double)e.cams[0].B / 790 - 1, -0.0024, 0.0003);
     assert_near(((double)e.cams[1].theta - 2.46) * 180 / PI_D, -0.133, 0.01);

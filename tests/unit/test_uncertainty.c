@@ -91,7 +91,7 @@ static void test_characteristics_sec42(void **state)
         assert_near_rel(f2[k], f2[0], TOL(1e-6, 2e-3));
         assert_near_rel(p2[k], p2[0], TOL(1e-6, 2e-3));
     }
-    /* the values of PAPER-NOTES §3.3 */
+    /* the values of docs/papers.md §3.3 */
     assert_near_rel(f2[0], 3.0346e-2, TOL(1e-4, 1e-3));
     assert_near_rel(p2[0], 4.0222e-3, TOL(1e-4, 1e-3));
 #if !CCAL_REAL_IS_FLOAT
@@ -118,7 +118,7 @@ static void test_optimal_depth_ratio(void **state)
         assert_true(M >= (ccal_real)1.5 && M <= (ccal_real)1.7);
     }
     assert_status(ccal_optimal_depth_ratio_eq27(&M, &it, (ccal_real)0.04), CCAL_OK);
-    assert_near(M, 1.598, 2e-3); /* PAPER-NOTES §3.3 */
+    assert_near(M, 1.598, 2e-3); /* docs/papers.md §3.3 */
     assert_true(it > 10 && it <= 100);
     assert_status(ccal_optimal_depth_ratio_eq27(&M, &it, 0), CCAL_E_INVALID);
 }
