@@ -5,7 +5,7 @@
 #include "test_util.h"
 #include "lens_ref.h"
 #include "ccal/camera.h"
-#include "kaneko2002.h"
+#include "kaneko_fixture.h"
 
 static ccal_camera sample_camera(void)
 {
@@ -124,17 +124,6 @@ static void test_projection_formula_and_behind(void **state)
     assert_status(ccal_camera_project(&c, X, NULL, NULL, NULL, NULL), CCAL_E_INVALID);
 }
 
-static void kaneko_from_table(ccal_kaneko_camera *k, int j)
-{
-    k->O[0] = (ccal_real)kaneko_cameras[j][0];
-    k->O[1] = (ccal_real)kaneko_cameras[j][1];
-    k->O[2] = (ccal_real)kaneko_cameras[j][2];
-    k->theta = (ccal_real)kaneko_cameras[j][3];
-    k->phi = (ccal_real)kaneko_cameras[j][4];
-    k->alpha = (ccal_real)kaneko_cameras[j][5];
-    k->B = (ccal_real)kaneko_cameras[j][6];
-}
-
 static void test_kaneko_table2_from_table1(void **state)
 {
     double worst = 0;
@@ -145,7 +134,7 @@ static void test_kaneko_table2_from_table1(void **state)
         ccal_camera cam;
         ccal_real M[9];
         memset(&cam, 0, sizeof cam);
-        kaneko_from_table(&kc, j);
+        kx_truth_camera(&kc, j);
         assert_status(ccal_camera_from_kaneko(&cam, &kc, (ccal_real)CCAL_KANEKO_BOARD_CENTRE),
                       CCAL_OK);
         ccal_kaneko_rot(M, kc.theta, kc.phi, kc.alpha);
@@ -192,7 +181,7 @@ static void test_kaneko_adapter_round_trip(void **state)
     memset(&cam, 0, sizeof cam);
     (void)state;
     for (j = 0; j < 2; j++) {
-        kaneko_from_table(&kc, j);
+        kx_truth_camera(&kc, j);
         ccal_camera_from_kaneko(&cam, &kc, (ccal_real)255.5);
         assert_status(ccal_camera_to_kaneko(&back, &cam, (ccal_real)255.5), CCAL_OK);
         assert_near(back.O[0], kc.O[0], TOL(1e-12, 1e-5));
@@ -210,7 +199,7 @@ static void test_kaneko_adapter_round_trip(void **state)
     assert_status(ccal_camera_to_kaneko(&back, &cam, (ccal_real)255.5), CCAL_E_RANGE);
     kc.B = 0;
     assert_status(ccal_camera_from_kaneko(&cam, &kc, (ccal_real)255.5), CCAL_E_INVALID);
-    kaneko_from_table(&kc, 0);
+    kx_truth_camera(&kc, 0);
     kc.O[1] = (ccal_real)NAN;
     assert_status(ccal_camera_from_kaneko(&cam, &kc, (ccal_real)255.5), CCAL_E_INVALID);
     assert_status(ccal_camera_from_kaneko(NULL, &kc, (ccal_real)255.5), CCAL_E_INVALID);
@@ -313,7 +302,7 @@ static void test_to_kaneko_tolerance_edge(void **state)
     const double tol = TOL(1e-6, 1e-4);
     memset(&cam, 0, sizeof cam);
     (void)state;
-    kaneko_from_table(&kc, 0);
+    kx_truth_camera(&kc, 0);
     assert_status(ccal_camera_from_kaneko(&cam, &kc, 0), CCAL_OK);
     cam.cu = (ccal_real)(0.995 * tol);
     assert_status(ccal_camera_to_kaneko(&back, &cam, 0), CCAL_OK);

@@ -7,7 +7,7 @@
 #include "ccal/camera.h"
 #include "ccal/triangulate.h"
 #include "ccal/kaneko.h"
-#include "kaneko2002.h"
+#include "kaneko_fixture.h"
 
 static void three_cameras(ccal_camera c[3])
 {
@@ -214,13 +214,7 @@ static void test_compensation_against_reprojection(void **state)
     int l, i, j, k, n = 0;
     (void)state;
     for (j = 0; j < 2; j++) {
-        kc[j].O[0] = (ccal_real)kaneko_cameras[j][0];
-        kc[j].O[1] = (ccal_real)kaneko_cameras[j][1];
-        kc[j].O[2] = (ccal_real)kaneko_cameras[j][2];
-        kc[j].theta = (ccal_real)kaneko_cameras[j][3];
-        kc[j].phi = (ccal_real)kaneko_cameras[j][4];
-        kc[j].alpha = (ccal_real)kaneko_cameras[j][5];
-        kc[j].B = (ccal_real)kaneko_cameras[j][6];
+        kx_truth_camera(&kc[j], j);
         assert_status(ccal_camera_from_kaneko(&c[j], &kc[j], (ccal_real)255.5), CCAL_OK);
     }
     for (l = 0; l < 3; l++) {
@@ -321,13 +315,7 @@ static void test_reported_numbers_independently(void **state)
         ccal_real uvk[4], W[3], corr[4], q[2];
         int it;
         for (j = 0; j < 2; j++) {
-            kc[j].O[0] = (ccal_real)kaneko_cameras[j][0];
-            kc[j].O[1] = (ccal_real)kaneko_cameras[j][1];
-            kc[j].O[2] = (ccal_real)kaneko_cameras[j][2];
-            kc[j].theta = (ccal_real)kaneko_cameras[j][3];
-            kc[j].phi = (ccal_real)kaneko_cameras[j][4];
-            kc[j].alpha = (ccal_real)kaneko_cameras[j][5];
-            kc[j].B = (ccal_real)kaneko_cameras[j][6];
+            kx_truth_camera(&kc[j], j);
         }
         X[0] = (ccal_real)1.2;
         X[1] = (ccal_real)3.0;
