@@ -1,20 +1,23 @@
 #!/usr/bin/env python3
-"""Generates fukada1991.h (committed) from the maintainers' transcriptions of
-Fukada 1991, which are not part of this repository: the cleaned tables
-(../shared/data/fukada1991/) and the paper's text (../shared/seeds/000_*.txt,
-Tables 3, 4, 5, 9, 10, 11, 15). Users never need to run it.
+"""Generates fukada1991.h (committed) from a transcription of Fukada 1991 that
+is not part of this repository: a directory SRC holding the paper's text as
+SRC/seeds/000_*.txt (Tables 3, 4, 5, 9, 10, 11, 15) and its cleaned tables as
+SRC/data/fukada1991/*.csv. Users never need to run it: the header it wrote is
+committed, and docs/papers.md says which table entries were repaired.
 
 A calculated value of Tables 3/5/9/11/15 is kept only when it agrees with the
 true measured value (from the cleaned CSV) plus the printed difference to
 1.6e-3 px; others (OCR damage) become NAN and the tests skip them.
-Usage: python3 tests/data/gen_fukada1991.py [SHARED_DIR] > tests/data/fukada1991.h"""
+Usage: python3 tests/data/gen_fukada1991.py SRC > tests/data/fukada1991.h"""
 import csv
 import glob
 import os
 import re
 import sys
 
-shared = sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(__file__), '..', '..', '..', 'shared')
+if len(sys.argv) != 2:
+    sys.exit(__doc__)
+shared = sys.argv[1]
 lines = open(glob.glob(os.path.join(shared, 'seeds', '000_*.txt'))[0], encoding='utf-8').read().split('\n')
 D = os.path.join(shared, 'data', 'fukada1991')
 
