@@ -790,8 +790,9 @@ ccal_status ccal_refine_covariance(ccal_real cov[CCAL_REFINE_NPARAM * CCAL_REFIN
 {
     int idx[NP_], nf, k, l;
     ccal_real cost, ssq, s2 = CCAL_R(1);
-    ccal_real *inv = ws->C;
+    ccal_real *inv;
     CCAL_CHECK_(cov != NULL && ws != NULL && cam != NULL && X != NULL && uv != NULL && n >= 1);
+    inv = ws->C;
     CCAL_CHECK_(ccal_finite_n_(X, (size_t)n * 3u) && ccal_finite_n_(uv, (size_t)n * 2u));
     CCAL_CHECK_(weights_ok_(w, n) && (mode == CCAL_COV_GIVEN || mode == CCAL_COV_ESTIMATED));
     nf = ccal_mask_indices_(idx, free_mask);
@@ -825,6 +826,7 @@ ccal_status ccal_camera_centre_cov(ccal_real covT[9], const ccal_camera *cam,
     CCAL_CHECK_(covT != NULL && cam != NULL && cov != NULL);
     CCAL_CHECK_(ccal_finite_n_(cov, NP_ * NP_) && ccal_finite_n_(cam->r, 3) &&
                 ccal_finite_n_(cam->t, 3));
+    CCAL_CHECK_(ccal_cov_ok_(cov + NP_ * 4 + 4, 6, NP_)); /* the pose block */
     CCAL_TRY_(ccal_rodrigues(R, dR, cam->r));
     for (i = 0; i < 3; i++) {
         for (k = 0; k < 3; k++) {
@@ -846,6 +848,9 @@ ccal_status ccal_camera_centre_cov(ccal_real covT[9], const ccal_camera *cam,
             }
             covT[3 * i + j] = s;
         }
+    }
+    if (!(ccal_finite_n_(covT, 9) && covT[0] >= CCAL_R(0) && covT[4] >= CCAL_R(0) && covT[8] >= CCAL_R(0))) {
+        return CCAL_E_RANGE; /* |t| so large that the propagation overflowed */
     }
     return CCAL_OK;
 }

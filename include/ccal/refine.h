@@ -143,7 +143,9 @@ ccal_status ccal_refine_covariance(ccal_real cov[CCAL_REFINE_NPARAM * CCAL_REFIN
 
 /* Covariance (3,3) of the lens centre T = -R^T t in world coordinates from a
  * covariance of ccal_refine_covariance's layout (first-order propagation
- * through r and t). */
+ * through r and t). CCAL_E_INVALID when the pose block of cov is not a
+ * covariance (a non-finite entry, a negative variance, |correlation| > 1);
+ * CCAL_E_RANGE when the propagation overflows. */
 ccal_status ccal_camera_centre_cov(ccal_real covT[9], const ccal_camera *cam,
                                    const ccal_real cov[CCAL_REFINE_NPARAM * CCAL_REFINE_NPARAM]);
 

@@ -31,7 +31,12 @@ typedef struct entry {
     adapter fn;
     int nin;
     double nominal[MAXIN];
+    unsigned long unused; /* bit k: input k is not passed on as a real (a selector, an unused coefficient) */
 } entry;
+
+/* The first failing status of a group whose later calls were skipped or
+ * whose status was set aside (a group still returns CCAL_OK then). */
+static ccal_status first_fail_;
 
 static ccal_refine_ws ws;
 
@@ -43,6 +48,7 @@ static ccal_refine_ws ws;
         ccal_status s_ = (expr);                                               \
         (void)(count);                                                         \
         if (s_ != CCAL_OK) {                                                   \
+            first_fail_ = s_;                                                  \
             return *(n) > 0 ? CCAL_OK : s_;                                    \
         }                                                                      \
     } while (0)
@@ -188,8 +194,6 @@ static ccal_status a_cam_adapters(const ccal_real *in, ccal_real *out, int *n)
 {
     ccal_camera c, c2;
     ccal_fukada_camera fk;
-    ccal_kaneko_camera kc;
-    ccal_nomura_camera nc;
     ccal_real cov[CCAL_REFINE_NPARAM * CCAL_REFINE_NPARAM], covT[9];
     int k;
     memset(&c, 0, sizeof c);
@@ -203,6 +207,26 @@ static ccal_status a_cam_adapters(const ccal_real *in, ccal_real *out, int *n)
     out[(*n)++] = fk.rat;
     STEP_(ccal_camera_from_fukada(&c2, &fk), n, *n);
     put(out, n, c2.t, 3);
+    memset(cov, 0, sizeof cov);
+    for (k = 0; k < 10; k++) {
+        cov[(CCAL_REFINE_NPARAM + 1) * k] = R_(1e-6);
+    }
+    STEP_(ccal_camera_centre_cov(covT, &c, cov), n, *n);
+    put(out, n, covT, 9);
+    return CCAL_OK;
+}
+
+/* the papers' cameras 001 and 002: a square-pixel camera (p = 1, the
+ * centre on the board centre, in[10]) and the half width (in[11]) */
+static ccal_status a_cam_papers(const ccal_real *in, ccal_real *out, int *n)
+{
+    ccal_camera c, c2;
+    ccal_kaneko_camera kc;
+    ccal_nomura_camera nc;
+    memset(&c, 0, sizeof c);
+    memset(&c2, 0, sizeof c2);
+    cam_from(&c, in);
+    *n = 0;
     STEP_(ccal_camera_to_kaneko(&kc, &c, in[10]), n, *n);
     put(out, n, kc.O, 3);
     out[(*n)++] = kc.B;
@@ -213,12 +237,6 @@ static ccal_status a_cam_adapters(const ccal_real *in, ccal_real *out, int *n)
     out[(*n)++] = nc.Cu;
     STEP_(ccal_camera_from_nomura(&c2, &nc, in[11]), n, *n);
     put(out, n, c2.t, 3);
-    memset(cov, 0, sizeof cov);
-    for (k = 0; k < 10; k++) {
-        cov[(CCAL_REFINE_NPARAM + 1) * k] = R_(1e-6);
-    }
-    STEP_(ccal_camera_centre_cov(covT, &c, cov), n, *n);
-    put(out, n, covT, 9);
     return CCAL_OK;
 }
 
@@ -336,6 +354,8 @@ static ccal_status a_frame4(const ccal_real *in, ccal_real *out, int *n)
         out[(*n)++] = r3.f;
         put(out, n, r3.T, 3);
         put(out, n, r3.t3, 3);
+    } else {
+        first_fail_ = s;
     }
     return CCAL_OK; /* frame 3's status is its own (a degenerate image 3 is fine here) */
 }
@@ -458,7 +478,7 @@ static ccal_status a_dlt(const ccal_real *in, ccal_real *out, int *n)
         out[(*n)++] = c.f;
         out[(*n)++] = skew;
         put(out, n, c.t, 3);
-    }
+    } /* (a status of the decomposition is the camera's, not the input's) */
     if (ccal_dlt_kaneko(&kc, L) == CCAL_OK) {
         put(out, n, kc.O, 3);
         out[(*n)++] = kc.B;
@@ -518,54 +538,56 @@ static ccal_status a_match(const ccal_real *in, ccal_real *out, int *n)
 /* nominal values: rotations from angles written out, cameras in front */
 #define ROT_A 0.93575480327791882, -0.30293271340263711, -0.18054007669439776, 0.28316496056507373, 0.95058061790609139, -0.12733457491763028, 0.21019170595074288, 0.06803131640494002, 0.97529030895304569 /* Rodrigues of (0.1, -0.2, 0.3) */
 static const entry table[] = {
-    {"ccal_rot_x", a_rot_x, 1, {0.3}},
-    {"ccal_fukada_rot", a_fukada_rot, 3, {0.1, 0.2, 0.3}},
-    {"ccal_kaneko_rot", a_kaneko_rot, 3, {-3.11, -0.133, 0.08}},
-    {"ccal_nomura_rot", a_nomura_rot, 3, {0.1, 0.2, 0.3}},
-    {"ccal_fukada_angles", a_fukada_angles, 9, {ROT_A}},
-    {"ccal_kaneko_angles", a_kaneko_angles, 9, {ROT_A}},
-    {"ccal_nomura_angles", a_nomura_angles, 9, {ROT_A}},
-    {"ccal_rodrigues", a_rodrigues, 3, {0.1, -0.2, 0.3}},
-    {"ccal_rodrigues_inv", a_rodrigues_inv, 9, {ROT_A}},
-    {"ccal_rigid_*", a_rigid, 15, {ROT_A, 0.1, 0.2, 3, 1, 2, 3}},
-    {"ccal_camera_project", a_project, 13, {320, 240, 500, 1.01, 0.1, -0.2, 0.05, 0.1, 0.2, 3, 0.3, -0.2, 1}},
-    {"ccal_lens_*", a_lens, 11, {0, -0.25, 0.08, 0.001, -0.0005, 0.01, 0, 0, 0, 0.3, -0.2}},
-    {"ccal_lens_* (rational)", a_lens, 11, {1, -0.2, 0.05, 0.001, 0.001, 0, 0.1, 0.01, 0.001, 0.3, -0.2}},
-    {"ccal_lens_* (fisheye)", a_lens, 11, {2, 0.05, -0.01, 0.002, -0.0005, 0, 0, 0, 0, 0.3, -0.2}},
+    {"ccal_rot_x", a_rot_x, 1, {0.3}, 0},
+    {"ccal_fukada_rot", a_fukada_rot, 3, {0.1, 0.2, 0.3}, 0},
+    {"ccal_kaneko_rot", a_kaneko_rot, 3, {-3.11, -0.133, 0.08}, 0},
+    {"ccal_nomura_rot", a_nomura_rot, 3, {0.1, 0.2, 0.3}, 0},
+    {"ccal_fukada_angles", a_fukada_angles, 9, {ROT_A}, 0},
+    {"ccal_kaneko_angles", a_kaneko_angles, 9, {ROT_A}, 0},
+    {"ccal_nomura_angles", a_nomura_angles, 9, {ROT_A}, 0},
+    {"ccal_rodrigues", a_rodrigues, 3, {0.1, -0.2, 0.3}, 0},
+    {"ccal_rodrigues_inv", a_rodrigues_inv, 9, {ROT_A}, 0},
+    {"ccal_rigid_*", a_rigid, 15, {ROT_A, 0.1, 0.2, 3, 1, 2, 3}, 0},
+    {"ccal_camera_project", a_project, 13, {320, 240, 500, 1.01, 0.1, -0.2, 0.05, 0.1, 0.2, 3, 0.3, -0.2, 1}, 0},
+    {"ccal_lens_*", a_lens, 11, {0, -0.25, 0.08, 0.001, -0.0005, 0.01, 0, 0, 0, 0.3, -0.2}, 0x1C1ul},
+    {"ccal_lens_* (rational)", a_lens, 11, {1, -0.2, 0.05, 0.001, 0.001, 0, 0.1, 0.01, 0.001, 0.3, -0.2}, 0x1ul},
+    {"ccal_lens_* (fisheye)", a_lens, 11, {2, 0.05, -0.01, 0.002, -0.0005, 0, 0, 0, 0, 0.3, -0.2}, 0x1E1ul},
     {"ccal_camera_project_full/normalise", a_project_lens, 18,
-     {320, 240, 500, 1.01, 0.1, -0.2, 0.05, 0.1, 0.2, 3, -0.25, 0.08, 0.001, -0.0005, 0.01, 0.3, -0.2, 1}},
-    {"ccal_camera_to/from_*", a_cam_adapters, 12, {320, 240, 500, 1.01, 0.1, -0.2, 0.05, 0.1, 0.2, 3, 255.5, 320}},
-    {"ccal_line_fit", a_line_fit, 8, {0, 0, 1, 1.1, 2, 1.9, 3, 3.05}},
-    {"ccal_image_centre", a_image_centre, 12, {10, 10, 20, 20, 30, 30, -10, 10, -20, 20, -30, 30}},
-    {"ccal_rat_single", a_rat_single, 6, {0, 0, 100, 95, 10, 10}},
-    {"ccal_f_two_images", a_f_two_images, 11, {-50, -40, 50, 40, -60, -48, 60, 48, 10, 8, 100}},
-    {"ccal_rat_physical", a_rat_physical, 4, {6.4, 4.8, 52, 52}},
-    {"ccal_corner_edge_direction", a_edge_direction, 6, {1, 0.1, 2, 0.2, 3, 0.31}},
-    {"ccal_corner_rotation", a_corner_rotation, 6, {0.99, 0.12, 0.02, 0.99, -0.97, 0.23}},
-    {"ccal_corner_rotation_known_f", a_corner_rotation_known_f, 9, {5, 3, 0.99, 0.12, 0.02, 0.99, -0.97, 0.23, 4000}},
-    {"ccal_corner_r1w", a_r1w, 13, {ROT_A, 0.1, 0.05, 0.02, 0.01}},
+     {320, 240, 500, 1.01, 0.1, -0.2, 0.05, 0.1, 0.2, 3, -0.25, 0.08, 0.001, -0.0005, 0.01, 0.3, -0.2, 1}, 0},
+    {"ccal_camera_to/from_fukada, centre_cov", a_cam_adapters, 10, {320, 240, 500, 1.01, 0.1, -0.2, 0.05, 0.1, 0.2, 3}, 0},
+    {"ccal_camera_to/from_kaneko/nomura", a_cam_papers, 12,
+     {255.5, 255.5, 790, 1, 0.1, -0.2, 0.05, 0.1, 0.2, 3, 255.5, 320}, 0},
+    {"ccal_line_fit", a_line_fit, 8, {0, 0, 1, 1.1, 2, 1.9, 3, 3.05}, 0},
+    {"ccal_image_centre", a_image_centre, 12, {10, 10, 20, 20, 30, 30, -10, 10, -20, 20, -30, 30}, 0},
+    {"ccal_rat_single", a_rat_single, 6, {0, 0, 100, 95, 10, 10}, 0},
+    {"ccal_f_two_images", a_f_two_images, 11, {-50, -40, 50, 40, -60, -48, 60, 48, 10, 8, 100}, 0},
+    {"ccal_rat_physical", a_rat_physical, 4, {6.4, 4.8, 52, 52}, 0},
+    {"ccal_corner_edge_direction", a_edge_direction, 6, {1, 0.1, 2, 0.2, 3, 0.31}, 0},
+    {"ccal_corner_rotation", a_corner_rotation, 6, {0.99, 0.12, 0.02, 0.99, -0.97, 0.23}, 0},
+    {"ccal_corner_rotation_known_f", a_corner_rotation_known_f, 9, {5, 3, 0.99, 0.12, 0.02, 0.99, -0.97, 0.23, 4000}, 0},
+    {"ccal_corner_r1w", a_r1w, 13, {ROT_A, 0.1, 0.05, 0.02, 0.01}, 0},
     /* from the synthetic pan/tilt scene of test_corner.c */
     {"ccal_corner_psi_from_trials", a_psi_trials, 8, {-81.430625686024101, 109.17793343464449, -0.087266462599716474,
                                                       212.06311205399524, 109.31689080662362, -0.20943951023931956,
-                                                      629.04894081919997, 110.89762048095761}},
+                                                      629.04894081919997, 110.89762048095761}, 0},
     {"ccal_corner_phi_from_trials", a_phi_trials, 6, {109.13504866183997, 3441.0000000003197, 0.069813170079773182,
-                                                      344.93668566922042, 0.15707963267948966, 644.72252064335953}},
-    {"ccal_corner_psi_phi_known_f", a_psi_phi_known_f, 3, {-90, 110, 4000}},
-    {"ccal_twopoint_frame4/3", a_frame4, 21, {ROT_A, 150, -50, 0, 0, -50, 150, 57, -70, -150, -60, 0.02, 0.03}},
-    {"ccal_twopoint_back", a_twopoint_back, 19, {ROT_A, -1600, 450, -1900, 10, 20, 30, 4000, 50, 0.01, 0.02}},
-    {"ccal_visual_line_*", a_visual_line, 7, {1, 1, 4.8, 1, 0, 0, 1e-6}},
-    {"ccal_sigma_*", a_closed_forms, 4, {4.8, 1.6, 0.14, 1.5e-5}},
-    {"ccal_optimal_depth_ratio_eq27", a_optimal_eq27, 1, {0.14}},
-    {"ccal_stereo_depth", a_stereo, 5, {0.1, 0.1, -0.1, 1e-6, 1e-6}},
-    {"ccal_twoplane_*", a_twoplane, 4, {1.5, 1.6, 0.2, 1e-6}},
-    {"ccal_triangulate*", a_triangulate, 16, {320, 240, 500, 1, 0, 0, 0, 0.2, 0, 2, -0.2, 352, 245, 302, 245, 0.5}},
-    {"ccal_line_fit3", a_line_fit3, 12, {0, 0, 0, 1, 1.1, 0.9, 2, 1.9, 2.1, 3, 3.05, 2.95}},
+                                                      344.93668566922042, 0.15707963267948966, 644.72252064335953}, 0},
+    {"ccal_corner_psi_phi_known_f", a_psi_phi_known_f, 3, {-90, 110, 4000}, 0},
+    {"ccal_twopoint_frame4/3", a_frame4, 21, {ROT_A, 150, -50, 0, 0, -50, 150, 57, -70, -150, -60, 0.02, 0.03}, 0},
+    {"ccal_twopoint_back", a_twopoint_back, 19, {ROT_A, -1600, 450, -1900, 10, 20, 30, 4000, 50, 0.01, 0.02}, 0},
+    {"ccal_visual_line_*", a_visual_line, 7, {1, 1, 4.8, 1, 0, 0, 1e-6}, 0},
+    {"ccal_sigma_*", a_closed_forms, 4, {4.8, 1.6, 0.14, 1.5e-5}, 0},
+    {"ccal_optimal_depth_ratio_eq27", a_optimal_eq27, 1, {0.14}, 0},
+    {"ccal_stereo_depth", a_stereo, 5, {0.1, 0.1, -0.1, 1e-6, 1e-6}, 0},
+    {"ccal_twoplane_*", a_twoplane, 4, {1.5, 1.6, 0.2, 1e-6}, 0},
+    {"ccal_triangulate*", a_triangulate, 16, {320, 240, 500, 1, 0, 0, 0, 0.2, 0, 2, -0.2, 352, 245, 302, 245, 0.5}, 0},
+    {"ccal_line_fit3", a_line_fit3, 12, {0, 0, 0, 1, 1.1, 0.9, 2, 1.9, 2.1, 3, 3.05, 2.95}, 0},
     {"ccal_dlt_*", a_dlt, 30, {0, 0, 1, 1, 0, 0, 0, 1, 0, 1, 1, 1, 0.5, 0.2, 2, 0.3, 0.8, 0.4,
-                               100, 120, 180, 115, 110, 60, 190, 50, 140, 95, 150, 30}},
-    {"ccal_kaneko_project", a_kaneko_project, 11, {1.46, 9.72, 1.84, -3.11, -0.133, 0.08, 790, 255.5, 0.75, 0, 1.09}},
-    {"ccal_triangulate_compensated", a_compensated, 12, {1.46, 9.72, 1.84, -3.11, -0.133, 0.08, 790, 1.9, 334.4557, 204.9195, 370.3090, 202.1329}},
-    {"ccal_wire_from_px/to_px", a_wire_px, 1, {123.456}},
-    {"ccal_match", a_match, 13, {10, 10, 50, 50, 90, 90, 11, 10, 50, 51, 89, 90, 5}},
+                               100, 120, 180, 115, 110, 60, 190, 50, 140, 95, 150, 30}, 0},
+    {"ccal_kaneko_project", a_kaneko_project, 11, {1.46, 9.72, 1.84, -3.11, -0.133, 0.08, 790, 255.5, 0.75, 0, 1.09}, 0},
+    {"ccal_triangulate_compensated", a_compensated, 12, {1.46, 9.72, 1.84, -3.11, -0.133, 0.08, 790, 1.9, 334.4557, 204.9195, 370.3090, 202.1329}, 0},
+    {"ccal_wire_from_px/to_px", a_wire_px, 1, {123.456}, 0},
+    {"ccal_match", a_match, 13, {10, 10, 50, 50, 90, 90, 11, 10, 50, 51, 89, 90, 5}, 0},
 };
 
 static void test_every_function_every_extreme(void **state)
@@ -581,9 +603,10 @@ static void test_every_function_every_extreme(void **state)
         for (k = 0; k < t->nin; k++) {
             in[k] = (ccal_real)t->nominal[k];
         }
+        first_fail_ = CCAL_OK;
         s = t->fn(in, out, &n);
-        if (s != CCAL_OK) {
-            fail_msg("%s: the nominal call gives %s", t->name, ccal_status_str(s));
+        if (s != CCAL_OK || first_fail_ != CCAL_OK) {
+            fail_msg("%s: the nominal call gives %s", t->name, ccal_status_str(s != CCAL_OK ? s : first_fail_));
         }
         for (k = 0; k < t->nin; k++) {
             for (v = 0; v < NEXT; v++) {
@@ -615,10 +638,53 @@ static void test_every_function_every_extreme(void **state)
     assert_int_equal(bad, 0);
 }
 
+/* Non-finite inputs are CCAL_E_INVALID (status.h), one input at a time:
+ * NaN, +Inf and -Inf in each real input of each group, every element of
+ * every array (a check over too short a length fails here). */
+static void test_every_function_non_finite(void **state)
+{
+    static const double nonfinite[3] = {NAN, INFINITY, -INFINITY};
+    size_t e;
+    int total = 0, bad = 0;
+    (void)state;
+    for (e = 0; e < sizeof table / sizeof table[0]; e++) {
+        const entry *t = &table[e];
+        ccal_real in[MAXIN], out[MAXOUT];
+        int k, v, q, n;
+        for (k = 0; k < t->nin; k++) {
+            if ((t->unused >> k) & 1ul) {
+                continue;
+            }
+            for (v = 0; v < 3; v++) {
+                ccal_status s;
+                for (q = 0; q < t->nin; q++) {
+                    in[q] = (ccal_real)t->nominal[q];
+                }
+                in[k] = (ccal_real)nonfinite[v];
+                first_fail_ = CCAL_OK;
+                n = 0;
+                s = t->fn(in, out, &n);
+                if (s == CCAL_OK) {
+                    s = first_fail_;
+                }
+                total++;
+                if (s != CCAL_E_INVALID) {
+                    print_message("VIOLATION %s: input %d = %g gives %s\n", t->name, k, nonfinite[v],
+                                  ccal_status_str(s));
+                    bad++;
+                }
+            }
+        }
+    }
+    print_message("%d non-finite calls\n", total);
+    assert_int_equal(bad, 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_every_function_every_extreme),
+        cmocka_unit_test(test_every_function_non_finite),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

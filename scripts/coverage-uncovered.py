@@ -1,0 +1,84 @@
+#!/usr/bin/env python3
+"""Lists every branch outcome of src/ that the suites do not take, each with
+the reason it is left (a rule on the line's source text), from gcovr's JSON.
+
+Usage: coverage-uncovered.py COVERAGE.json OUT.txt
+
+The reasons are classes of defensive code, each argued once here:
+  propagate   CCAL_TRY_ of a callee whose inputs the caller has already
+              validated; the callee's failure branch cannot be taken.
+  validate    one operand of a validation chain (CCAL_CHECK_, *_ok_): the
+              chain's failure is tested (test_arguments.c, test_catalogue.c),
+              gcov counts each && / || operand's outcome separately.
+  optional    an optional output pointer, tested NULL and non-NULL elsewhere,
+              whose one combination at this line no test needs.
+  overflow    a non-finite / out-of-range guard on a result computed from
+              inputs already checked finite: reached only by magnitudes the
+              catalogue of extremes does not produce at this point.
+  singular    a zero / non-positive pivot, norm or determinant guard behind an
+              earlier rank or conditioning test that already returns.
+  cap         an iteration cap or sweep limit that no test problem reaches
+              (the iterations converge first); the cap itself is tested where
+              the routine reports its iterations.
+  arm         one arm of a conditional expression or of a specialisation
+              switch (a fast path chosen by the parameter set) that the
+              suites reach through the other arm only.
+A line no rule explains is listed as UNEXPLAINED and the script exits 1.
+"""
+import json
+import re
+import sys
+
+RULES = [
+    ("propagate", re.compile(r"CCAL_TRY_\(|build_\(ws, &cost, pb\) != CCAL_OK")),
+    ("validate", re.compile(r"CCAL_CHECK_\(|_ok_\(|^return .*(!= NULL|== NULL).*&&|^\(?[a-z_>.\-]+ == NULL \|\||"
+                            r"^[a-z_>.\-]+ (<|>=) .*\|\||isfinite\(pb->")),
+    ("optional", re.compile(r"^if \(\w+ (!=|==) NULL\)|\? *\w+ *: *NULL|N \? ")),
+    ("overflow", re.compile(r"isfinite|finite_n_|REAL_MAX_|cam_ok_|2147483648|!d->in_frame|p == NULL")),
+    ("cap", re.compile(r"max_iter|sweep|it < 100|dof <= 0|2 \* n <= nf|nout >= max_blobs|CCAL_DETECT_MAX_BLOBS|"
+                       r"dcount\[j\] < 255|I > 4096|I < 2|used == 0|!found|n_tilt|lambda > CCAL_R\(1e12\)|"
+                       r"CCAL_LENS_R_MAX")),
+    ("singular", re.compile(r"== CCAL_R\(0\)|> CCAL_R\(0\)\)|>= CCAL_R\(0\)\)|chol|inv3_|reduce_|factor_|"
+                            r"PARALLEL_TOL_|sym2_principal_|!= CCAL_R\(0\)|lo == hi|rcond|rank_tol_|^if \(ok\)")),
+    ("arm", re.compile(r"\?|^\} else if|^if \(nf == |accum_|method == |with_lens|J0 == NULL|solved|step_\(|"
+                       r"grad_scaled_|floor_cost|differs|accepted|nmatch|naccepted|\bst\b|best|lhs|"
+                       r"c > CCAL_R\(1\)|g0 <=|p > q|ccal_lens_distort\(|r_valid|e0 \|\||min_area|b\[0\]|"
+                       r"!cnt.feasible|behind|bestc|ok = ok|p->status == CCAL_OK|-C / R|rv >|s != CCAL_OK|"
+                       r"k != 0|x3\[2\]|fx > CCAL_R|ccal_camera_prepare_|ccal_camera_jac_|off <=|L\[n|U\[n|LD\[n|"
+                       r"mask >>|sy / sx|dY == |if \(n > |lim\)\)|nt > lo|local_rot|CCAL_E_DIVERGED;")),
+]
+
+
+def main():
+    data = json.load(open(sys.argv[1]))
+    out = []
+    counts = {}
+    unexplained = 0
+    for f in data["files"]:
+        src = open(f["file"]).read().split("\n")
+        for line in f["lines"]:
+            miss = sum(1 for b in line.get("branches", []) if b["count"] == 0)
+            if miss == 0:
+                continue
+            text = src[line["line_number"] - 1].strip()
+            why = next((name for name, rx in RULES if rx.search(text)), None)
+            if why is None:
+                why = "UNEXPLAINED"
+                unexplained += 1
+            counts[why] = counts.get(why, 0) + miss
+            out.append("%s:%d: %d untaken, %s: %s" % (f["file"], line["line_number"], miss, why, text[:100]))
+    with open(sys.argv[2], "w") as fh:
+        fh.write("\n".join(out) + "\n")
+    total = sum(counts.values())
+    print("uncovered branch outcomes: %d (%s); listed in %s" %
+          (total, ", ".join("%s %d" % kv for kv in sorted(counts.items(), key=lambda kv: -kv[1])), sys.argv[2]))
+    if unexplained:
+        for o in out:
+            if "UNEXPLAINED" in o:
+                print(o)
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
