@@ -16,7 +16,7 @@
      --camera gives the same pixels as OpenCV.
   4. Bad files: each refused with exit 2 and a FILE:LINE (or FILE:) message.
 Usage: test-camera-files.py CCAL_PROJECT CCAL_CORNER DATA_DIR"""
-import json, os, random, subprocess, sys, tempfile
+import atexit, json, os, random, shutil, subprocess, sys, tempfile
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
 import peer
@@ -28,6 +28,7 @@ real = os.environ.get("CCAL_REAL", "double")
 tol = 1e-12 if real == "double" else 1e-5
 rng = random.Random(7)
 tmp = tempfile.mkdtemp(prefix="ccal-camfile-")
+atexit.register(shutil.rmtree, tmp, True)  # also on sys.exit
 fails = []
 
 

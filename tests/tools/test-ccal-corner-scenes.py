@@ -3,7 +3,7 @@
 tests for a crash, rounding-noise pairs, undetected axis mix-ups and file-check
 messages). Usage: test-ccal-corner-scenes.py TOOL DATA_DIR; CCAL_TOOL_WRAPPER
 runs the tool under an emulator, CCAL_REAL is the build's precision."""
-import json, math, os, random, shlex, subprocess, sys, tempfile
+import atexit, json, math, os, random, shlex, shutil, subprocess, sys, tempfile
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
 import cornerfile
 
@@ -12,6 +12,7 @@ wrapper = shlex.split(os.environ.get("CCAL_TOOL_WRAPPER", ""))
 flt = os.environ.get("CCAL_REAL", "double") == "float"
 EPS = 2.0 ** -23 if flt else 2.0 ** -52
 tmp = tempfile.mkdtemp()
+atexit.register(shutil.rmtree, tmp, True)  # also on sys.exit
 failures = []
 
 def run(*args, stdout=subprocess.PIPE):

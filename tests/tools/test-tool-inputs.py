@@ -4,7 +4,7 @@ every case once crashed, overflowed, hung or exited 0 with a wrong answer.
 Usage: test-tool-inputs.py DATA_DIR NAME=PATH... (tools: ccal-project,
 ccal-triangulate, ccal-plan, ccal-capture, ccal-serial; any may be absent).
 CCAL_TOOL_WRAPPER names an emulator for cross builds."""
-import json, os, resource, shlex, subprocess, sys, tempfile
+import atexit, json, os, resource, shlex, shutil, subprocess, sys, tempfile
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
 import discs
 
@@ -12,6 +12,7 @@ data = sys.argv[1]
 tools = dict(a.split("=", 1) for a in sys.argv[2:])
 wrapper = shlex.split(os.environ.get("CCAL_TOOL_WRAPPER", ""))
 tmp = tempfile.mkdtemp()
+atexit.register(shutil.rmtree, tmp, True)  # also on sys.exit
 failures = []
 
 def check(cond, what):
