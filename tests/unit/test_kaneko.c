@@ -385,10 +385,238 @@ static void test_one_observation(void **state)
     assert_status(ccal_kaneko_estimate(&pb, &r, &ws, NULL), CCAL_E_INVALID);
 }
 
+/* An independent, dense implementation of the documented iteration
+ * (kaneko.h: damped Gauss-Newton, Marquardt's diag(N) damping, Nielsen's
+ * update, ccal_refine's stopping rule and defaults), without the Schur
+ * complement: all 7 ncam + 3 nunknown parameters in one system, solved by
+ * plain Cholesky. Returns the iterations and the status; pb's parameters
+ * are updated as the library updates them. */
+#define RP_ 20
+typedef struct ref_lm {
+    double N[RP_ * RP_], g[RP_], x[RP_], xt[RP_], d[RP_];
+} ref_lm;
+
+static void ref_unpack(ccal_kaneko_camera *cams, ccal_real *Xu, const double *x, int nc, int nu)
+{
+    int j, i;
+    for (j = 0; j < nc; j++) {
+        const double *c = x + 7 * j;
+        cams[j].O[0] = (ccal_real)c[0];
+        cams[j].O[1] = (ccal_real)c[1];
+        cams[j].O[2] = (ccal_real)c[2];
+        cams[j].theta = (ccal_real)c[3];
+        cams[j].phi = (ccal_real)c[4];
+        cams[j].alpha = (ccal_real)c[5];
+        cams[j].B = (ccal_real)c[6];
+    }
+    for (i = 0; i < 3 * nu; i++) {
+        Xu[i] = (ccal_real)x[7 * nc + i];
+    }
+}
+
+/* cost (sum of squares), and N = J^T J, g = J^T e when N != NULL; -1 when a
+ * point is behind a camera */
+static int ref_build(double *cost, double *N, double *g, const ccal_kaneko_problem *pb, const double *x)
+{
+    ccal_kaneko_camera cams[CCAL_MAX_CAMERAS];
+    ccal_real Xu[6], uv[2], Jc[14], Jp[6];
+    const int nc = pb->ncam, np = 7 * nc + 3 * pb->nunknown;
+    int i, a, b;
+    ref_unpack(cams, Xu, x, nc, pb->nunknown);
+    *cost = 0;
+    if (N != NULL) {
+        memset(N, 0, sizeof(double) * RP_ * RP_);
+        memset(g, 0, sizeof(double) * RP_);
+    }
+    for (i = 0; i < pb->nobs; i++) {
+        const ccal_kaneko_obs *o = &pb->obs[i];
+        const int unk = o->point >= pb->nknown;
+        const ccal_real *P = unk ? Xu + 3 * (o->point - pb->nknown) : pb->Xk + 3 * o->point;
+        double J[2][RP_], e[2];
+        if (ccal_kaneko_project(&cams[o->cam], pb->board_centre, P, uv, Jc, unk ? Jp : NULL) != CCAL_OK) {
+            return -1;
+        }
+        e[0] = (double)uv[0] - (double)o->uv[0];
+        e[1] = (double)uv[1] - (double)o->uv[1];
+        *cost += e[0] * e[0] + e[1] * e[1];
+        if (N == NULL) {
+            continue;
+        }
+        memset(J, 0, sizeof J);
+        for (a = 0; a < 7; a++) {
+            J[0][7 * o->cam + a] = (double)Jc[a];
+            J[1][7 * o->cam + a] = (double)Jc[7 + a];
+        }
+        if (unk) {
+            for (a = 0; a < 3; a++) {
+                J[0][7 * nc + 3 * (o->point - pb->nknown) + a] = (double)Jp[a];
+                J[1][7 * nc + 3 * (o->point - pb->nknown) + a] = (double)Jp[3 + a];
+            }
+        }
+        for (a = 0; a < np; a++) {
+            for (b = 0; b < np; b++) {
+                N[RP_ * a + b] += J[0][a] * J[0][b] + J[1][a] * J[1][b];
+            }
+            g[a] += J[0][a] * e[0] + J[1][a] * e[1];
+        }
+    }
+    return 0;
+}
+
+/* (N + lambda diag N) d = -g by Cholesky; 0 when not positive definite */
+static int ref_solve(double *d, const double *N, const double *g, double lambda, int np)
+{
+    double L[RP_ * RP_], y[RP_];
+    int i, j, k;
+    for (i = 0; i < np; i++) {
+        for (j = 0; j <= i; j++) {
+            double s = N[RP_ * i + j] + (i == j ? lambda * N[RP_ * i + i] : 0.0);
+            for (k = 0; k < j; k++) {
+                s -= L[RP_ * i + k] * L[RP_ * j + k];
+            }
+            if (i == j) {
+                if (!(s > 0)) {
+                    return 0;
+                }
+                L[RP_ * i + i] = sqrt(s);
+            } else {
+                L[RP_ * i + j] = s / L[RP_ * j + j];
+            }
+        }
+    }
+    for (i = 0; i < np; i++) {
+        double s = -g[i];
+        for (k = 0; k < i; k++) {
+            s -= L[RP_ * i + k] * y[k];
+        }
+        y[i] = s / L[RP_ * i + i];
+    }
+    for (i = np - 1; i >= 0; i--) {
+        double s = y[i];
+        for (k = i + 1; k < np; k++) {
+            s -= L[RP_ * k + i] * d[k];
+        }
+        d[i] = s / L[RP_ * i + i];
+    }
+    return 1;
+}
+
+static ccal_status ref_estimate(int *iterations, ccal_kaneko_problem *pb, ref_lm *w)
+{
+    const int nc = pb->ncam, np = 7 * nc + 3 * pb->nunknown;
+    const double ftol = 1e-15, xtol = 1e-14, eps = DBL_EPSILON;
+    double cost, ct, lambda = 1e-3, nu = 2, uvmax = 0, fl;
+    int i, it;
+    ccal_status s = CCAL_E_NOT_CONVERGED;
+    for (i = 0; i < nc; i++) {
+        double *c = w->x + 7 * i;
+        c[0] = pb->cams[i].O[0];
+        c[1] = pb->cams[i].O[1];
+        c[2] = pb->cams[i].O[2];
+        c[3] = pb->cams[i].theta;
+        c[4] = pb->cams[i].phi;
+        c[5] = pb->cams[i].alpha;
+        c[6] = pb->cams[i].B;
+    }
+    for (i = 0; i < 3 * pb->nunknown; i++) {
+        w->x[7 * nc + i] = pb->Xu[i];
+    }
+    for (i = 0; i < pb->nobs; i++) {
+        uvmax = fmax(uvmax, fmax(fabs((double)pb->obs[i].uv[0]), fabs((double)pb->obs[i].uv[1])));
+    }
+    /* the residual floor: 8 eps of the largest coordinate in every residual */
+    fl = 2.0 * pb->nobs * (8 * eps * (uvmax + 1)) * (8 * eps * (uvmax + 1));
+    assert_int_equal(ref_build(&cost, w->N, w->g, pb, w->x), 0);
+    *iterations = 0;
+    for (it = 0; it < 200; it++) {
+        int small = 1, accepted = 0;
+        double pred = 0;
+        if (cost <= fl) {
+            s = CCAL_OK;
+            break;
+        }
+        *iterations = it + 1;
+        if (ref_solve(w->d, w->N, w->g, lambda, np)) {
+            for (i = 0; i < np; i++) {
+                pred += lambda * w->N[RP_ * i + i] * w->d[i] * w->d[i] - w->g[i] * w->d[i];
+                small = small && fabs(w->d[i]) <= xtol * (fabs(w->x[i]) + xtol);
+                w->xt[i] = w->x[i] + w->d[i];
+            }
+            accepted = ref_build(&ct, NULL, NULL, pb, w->xt) == 0 && ct < cost;
+        }
+        if (accepted) {
+            double dec = cost - ct, rho = pred > 0 ? dec / pred : 1, t = 2 * rho - 1;
+            lambda *= fmax(1 - t * t * t, 1.0 / 3.0);
+            lambda = fmax(lambda, 1e-15);
+            nu = 2;
+            memcpy(w->x, w->xt, sizeof w->x);
+            assert_int_equal(ref_build(&cost, w->N, w->g, pb, w->x), 0);
+            if (cost <= fl || dec <= ftol * (cost + dec) || small) {
+                s = CCAL_OK;
+                break;
+            }
+        } else {
+            lambda *= nu;
+            nu *= 2;
+            if (lambda > 1e12) {
+                s = small ? CCAL_OK : CCAL_E_DIVERGED;
+                break;
+            }
+        }
+    }
+    ref_unpack(pb->cams, pb->Xu, w->x, nc, pb->nunknown);
+    return s;
+}
+
+/* The library's Schur-complement iteration follows the documented one step
+ * for step: the same status, the same number of iterations (the damping
+ * schedule decides it: a gain ratio or damping factor off by a sign or 1 %
+ * changes it) and the same estimate, on both data sets of Table 2 (the
+ * 6-digit data converge in tens of iterations, the whole-pixel data crawl
+ * along a narrow valley for nearly two hundred). Double only: the path is
+ * compared step by step, and on this problem (rcond 3e-7) float rounding
+ * changes accept/reject decisions, so float builds compare the end point
+ * in the Table-2 tests above instead. */
+static void test_iteration_matches_dense_reference(void **state)
+{
+#if CCAL_REAL_IS_FLOAT
+    (void)state;
+    skip();
+#else
+    static kx e, r;
+    static ref_lm w;
+    ccal_kaneko_result res;
+    int px, it_ref, j, k;
+    (void)state;
+    for (px = 0; px < 2; px++) {
+        ccal_status s_ref;
+        kx_init(&e, px);
+        kx_init(&r, px);
+        assert_status(ccal_kaneko_estimate(&e.pb, &res, &ws, NULL), CCAL_OK);
+        s_ref = ref_estimate(&it_ref, &r.pb, &w);
+        print_message("data %d: %d iterations (reference %d, %s)\n", px, res.iterations, it_ref,
+                      ccal_status_str(s_ref));
+        assert_status(s_ref, CCAL_OK);
+        assert_int_equal(res.iterations, it_ref);
+        for (j = 0; j < 2; j++) {
+            assert_near_rel(e.cams[j].B, r.cams[j].B, 1e-9);
+            assert_near(e.cams[j].theta, r.cams[j].theta, 1e-9);
+            for (k = 0; k < 3; k++) {
+                assert_near(e.cams[j].O[k], r.cams[j].O[k], 1e-9);
+            }
+        }
+        for (k = 0; k < 6; k++) {
+            assert_near(e.Xu[k], r.Xu[k], 1e-9);
+        }
+    }
+#endif
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_one_observation),
+        cmocka_unit_test(test_iteration_matches_dense_reference),
         cmocka_unit_test(test_feasibility_counts),
         cmocka_unit_test(test_projection_and_jacobians),
         cmocka_unit_test(test_table2_six_digit_exact_root),
