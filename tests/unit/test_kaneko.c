@@ -385,6 +385,7 @@ static void test_one_observation(void **state)
     assert_status(ccal_kaneko_estimate(&pb, &r, &ws, NULL), CCAL_E_INVALID);
 }
 
+#if !CCAL_REAL_IS_FLOAT
 /* An independent, dense implementation of the documented iteration
  * (kaneko.h: damped Gauss-Newton, Marquardt's diag(N) damping, Nielsen's
  * update, ccal_refine's stopping rule and defaults), without the Schur
@@ -567,6 +568,8 @@ static ccal_status ref_estimate(int *iterations, ccal_kaneko_problem *pb, ref_lm
     ref_unpack(pb->cams, pb->Xu, w->x, nc, pb->nunknown);
     return s;
 }
+
+#endif
 
 /* The library's Schur-complement iteration follows the documented one step
  * for step: the same status, the same number of iterations (the damping
