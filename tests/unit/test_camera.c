@@ -54,7 +54,7 @@ static void test_jacobians_match_central_differences(void **state)
         for (k = 0; k < 10; k++) {
             ccal_camera cp = c, cm = c;
             ccal_real up[2], um[2];
-            const double h = TOL(1e-6, 1e-2) * (k < 3 ? 100.0 : 1.0);
+            const double h = TOL(1e-6, 1e-2) * (k < 3 ? 100.0 : 1.0); /* ~EPS^(1/3): FD_TOL */
             *param(&cp, k) += (ccal_real)h;
             *param(&cm, k) -= (ccal_real)h;
             assert_status(ccal_camera_project(&cp, X, up, NULL, NULL, NULL), CCAL_OK);
@@ -62,12 +62,12 @@ static void test_jacobians_match_central_differences(void **state)
             for (row = 0; row < 2; row++) {
                 double fd = ((double)up[row] - (double)um[row]) / (2 * h);
                 double an = (k < 4) ? Ji[4 * row + k] : Jp[6 * row + (k - 4)];
-                assert_near(an, fd, TOL(1e-5, 2.0) * (1 + fabs(fd)) * 1e-2);
+                assert_near(an, fd, FD_TOL(h, 1024, k < 4 ? 0 : 1024)); /* cu cv f p: linear */
             }
         }
         for (k = 0; k < 3; k++) {
             ccal_real Xp[3], Xm[3], up[2], um[2];
-            const double h = TOL(1e-6, 1e-2);
+            const double h = TOL(1e-6, 1e-2); /* ~EPS^(1/3): FD_TOL */
             memcpy(Xp, X, sizeof Xp);
             memcpy(Xm, X, sizeof Xm);
             Xp[k] += (ccal_real)h;
@@ -76,7 +76,7 @@ static void test_jacobians_match_central_differences(void **state)
             ccal_camera_project(&c, Xm, um, NULL, NULL, NULL);
             for (row = 0; row < 2; row++) {
                 double fd = ((double)up[row] - (double)um[row]) / (2 * h);
-                assert_near(Jx[3 * row + k], fd, TOL(1e-5, 2.0) * (1 + fabs(fd)) * 1e-2);
+                assert_near(Jx[3 * row + k], fd, FD_TOL(h, 1024, 1024));
             }
         }
     }
@@ -96,8 +96,8 @@ static void test_projection_formula_and_behind(void **state)
         xc[i] = prep.R[3 * i] * X[0] + prep.R[3 * i + 1] * X[1] + prep.R[3 * i + 2] * X[2] + c.t[i];
     }
     assert_status(ccal_camera_project_prepared(&prep, X, uv, NULL, NULL, NULL), CCAL_OK);
-    assert_near(uv[0], c.cu + c.f * xc[0] / xc[2], TOL(1e-10, 1e-3));
-    assert_near(uv[1], c.cv + c.f * c.p * xc[1] / xc[2], TOL(1e-10, 1e-3));
+    assert_near_rel(uv[0], c.cu + c.f * xc[0] / xc[2], TOLK(5));
+    assert_near_rel(uv[1], c.cv + c.f * c.p * xc[1] / xc[2], TOLK(5));
     /* a point behind (and one on) the camera plane */
     c.t[2] = (ccal_real)-5.0;
     assert_status(ccal_camera_project(&c, X, uv, NULL, NULL, NULL), CCAL_E_BEHIND);
@@ -154,11 +154,11 @@ static void test_kaneko_table2_from_table1(void **state)
             }
             xgb = kaneko_cameras[j][6] * q[0] / q[1] + 255.5;
             zgb = 255.5 - kaneko_cameras[j][6] * q[2] / q[1];
-            assert_near(uv[0], xgb, TOL(1e-9, 5e-3));
-            assert_near(uv[1], zgb, TOL(1e-9, 5e-3));
+            assert_near_rel(uv[0], xgb, TOLK(500));
+            assert_near_rel(uv[1], zgb, TOLK(100));
             /* Table 2, 6 significant digits: within 0.001 px */
-            assert_near(uv[0], kaneko_table2[i][j][0], TOL(1e-3, 6e-3));
-            assert_near(uv[1], kaneko_table2[i][j][1], TOL(1e-3, 6e-3));
+            assert_near(uv[0], kaneko_table2[i][j][0], TOLP(1e-3, 20000));
+            assert_near(uv[1], kaneko_table2[i][j][1], TOLP(1e-3, 20000));
             /* "read by pixel unit" = round() of the model */
             assert_near(floor((double)uv[0] + 0.5), kaneko_table2[i][j][2], 0);
             assert_near(floor((double)uv[1] + 0.5), kaneko_table2[i][j][3], 0);
@@ -184,13 +184,13 @@ static void test_kaneko_adapter_round_trip(void **state)
         kx_truth_camera(&kc, j);
         ccal_camera_from_kaneko(&cam, &kc, (ccal_real)255.5);
         assert_status(ccal_camera_to_kaneko(&back, &cam, (ccal_real)255.5), CCAL_OK);
-        assert_near(back.O[0], kc.O[0], TOL(1e-12, 1e-5));
-        assert_near(back.O[1], kc.O[1], TOL(1e-12, 2e-5));
-        assert_near(back.O[2], kc.O[2], TOL(1e-12, 1e-5));
-        assert_near(back.theta, kc.theta, TOL(1e-12, 2e-6));
-        assert_near(back.phi, kc.phi, TOL(1e-12, 2e-6));
-        assert_near(back.alpha, kc.alpha, TOL(1e-12, 2e-6));
-        assert_near(back.B, kc.B, TOL(1e-12, 1e-4));
+        assert_near_rel(back.O[0], kc.O[0], TOLK(50));
+        assert_near_rel(back.O[1], kc.O[1], TOLK(10));
+        assert_near_rel(back.O[2], kc.O[2], TOLK(50));
+        assert_near_rel(back.theta, kc.theta, TOLK(10));
+        assert_near_rel(back.phi, kc.phi, TOLK(5));
+        assert_near_rel(back.alpha, kc.alpha, TOLK(10));
+        assert_near_rel(back.B, kc.B, TOLK(5));
     }
     cam.p = (ccal_real)1.01;
     assert_status(ccal_camera_to_kaneko(&back, &cam, (ccal_real)255.5), CCAL_E_RANGE);
@@ -233,17 +233,17 @@ static void test_fukada_adapter(void **state)
         Xr[i] = (ccal_real)X[i];
     }
     assert_status(ccal_camera_project(&cam, Xr, uv, NULL, NULL, NULL), CCAL_OK);
-    assert_near(uv[0], 282.3459 + 4150.03 * xc[0] / xc[2], TOL(1e-8, 0.05));
-    assert_near(uv[1], 219.7091 + 4150.03 / 0.94 * xc[1] / xc[2], TOL(1e-8, 0.05));
+    assert_near_rel(uv[0], 282.3459 + 4150.03 * xc[0] / xc[2], TOLK(10));
+    assert_near_rel(uv[1], 219.7091 + 4150.03 / 0.94 * xc[1] / xc[2], TOLK(20));
     assert_status(ccal_camera_to_fukada(&back, &cam), CCAL_OK);
     for (i = 0; i < 3; i++) {
-        assert_near_rel(back.pose.T[i], fk.pose.T[i], TOL(1e-12, 2e-5));
+        assert_near_rel(back.pose.T[i], fk.pose.T[i], TOLK(10));
     }
     for (i = 0; i < 9; i++) {
-        assert_near(back.pose.R[i], fk.pose.R[i], TOL(1e-13, 2e-6));
+        assert_near_rel(back.pose.R[i], fk.pose.R[i], TOLK(10));
     }
-    assert_near_rel(back.fx, fk.fx, TOL(1e-14, 1e-6));
-    assert_near(back.rat, fk.rat, TOL(1e-14, 1e-6));
+    assert_near_rel(back.fx, fk.fx, TOLK(5));
+    assert_near_rel(back.rat, fk.rat, TOLK(5));
     fk.rat = 0;
     assert_status(ccal_camera_from_fukada(&cam, &fk), CCAL_E_INVALID);
     fk.rat = (ccal_real)0.94;
@@ -274,19 +274,19 @@ static void test_nomura_adapter(void **state)
                (double)R[3 * i + 2] * (double)w[2] + (double)nc.T[i];
     }
     assert_status(ccal_camera_project(&cam, w, uv, NULL, NULL, NULL), CCAL_OK);
-    assert_near((double)uv[0] / h, 1.01 + 4.8 * c[0] / c[2], TOL(1e-13, 1e-5));
-    assert_near((double)uv[1] / h, 0.98 + 4.8 * 1.02 * c[1] / c[2], TOL(1e-13, 1e-5));
+    assert_near_rel((double)uv[0] / h, 1.01 + 4.8 * c[0] / c[2], TOLK(5));
+    assert_near_rel((double)uv[1] / h, 0.98 + 4.8 * 1.02 * c[1] / c[2], TOLK(5));
     assert_status(ccal_camera_to_nomura(&back, &cam, (ccal_real)h), CCAL_OK);
-    assert_near(back.F, nc.F, TOL(1e-14, 1e-6));
-    assert_near(back.Cu, nc.Cu, TOL(1e-14, 1e-6));
-    assert_near(back.Cv, nc.Cv, TOL(1e-14, 1e-6)); /* Cu != Cv: each from its own */
-    assert_near(back.P, nc.P, TOL(1e-14, 1e-6));
-    assert_near(back.T[0], nc.T[0], TOL(1e-14, 1e-6));
-    assert_near(back.T[1], nc.T[1], TOL(1e-14, 1e-6));
-    assert_near(back.phi, nc.phi, TOL(1e-13, 2e-6));
-    assert_near(back.theta, nc.theta, TOL(1e-13, 2e-6));
-    assert_near(back.psi, nc.psi, TOL(1e-13, 2e-6));
-    assert_near(back.T[2], nc.T[2], TOL(1e-13, 1e-5));
+    assert_near_rel(back.F, nc.F, TOLK(5));
+    assert_near_rel(back.Cu, nc.Cu, TOLK(5));
+    assert_near_rel(back.Cv, nc.Cv, TOLK(5)); /* Cu != Cv: each from its own */
+    assert_near_rel(back.P, nc.P, TOLK(5));
+    assert_near_rel(back.T[0], nc.T[0], TOLK(5));
+    assert_near_rel(back.T[1], nc.T[1], TOLK(5));
+    assert_near_rel(back.phi, nc.phi, TOLK(5));
+    assert_near_rel(back.theta, nc.theta, TOLK(5));
+    assert_near_rel(back.psi, nc.psi, TOLK(5));
+    assert_near_rel(back.T[2], nc.T[2], TOLK(5));
     assert_status(ccal_camera_from_nomura(&cam, &nc, 0), CCAL_E_INVALID);
     nc.F = -1;
     assert_status(ccal_camera_from_nomura(&cam, &nc, 1), CCAL_E_INVALID);
@@ -299,7 +299,7 @@ static void test_to_kaneko_tolerance_edge(void **state)
      * c (tol 1e-6, 1e-4 in float): at c = 0, 0.5 % inside and outside */
     ccal_kaneko_camera kc, back;
     ccal_camera cam;
-    const double tol = TOL(1e-6, 1e-4);
+    const double tol = TOL(1e-6, 1e-4); /* camera.c's own acceptance, per precision */
     memset(&cam, 0, sizeof cam);
     (void)state;
     kx_truth_camera(&kc, 0);
@@ -411,6 +411,9 @@ static void test_lens_camera_against_double_differences(void **state)
                                              : (double)Jx[3 * row + k - 18];
                     const double e = fabs(an - fd) / (1 + fabs(fd));
                     worst = fmax(worst, e);
+                    /* double: the difference's own error EPS |uv| / h ~ 1e-7 (|uv| < 500,
+                     * h = 1e-6); float: the float Jacobian's roundoff
+                     * against the double difference */
                     assert_true(e < TOL(1e-6, 256 * EPS));
                 }
             }
@@ -444,7 +447,7 @@ static void test_lens_camera_range_and_normalise(void **state)
      * amplifies the pixel's rounding by its reciprocal */
     assert_near(xn[0], 0.999 * rv, 16 * EPS * (1 + fabs((double)uv[0] / (double)c.f)) /
                                        (1 - 1.5 * 0.999 * 0.999 * rv * rv));
-    assert_near(xn[1], 0, TOL(1e-12, 1e-6));
+    assert_near_rel(xn[1], 0, TOLK(5));
     X[0] = (ccal_real)(1.001 * rv * 2);
     assert_status(ccal_camera_project_full(&prep, X, uv, NULL, NULL, NULL, NULL), CCAL_E_RANGE);
     /* a pixel beyond the image of the valid disc */

@@ -46,9 +46,9 @@ static void check_table2(int which, const table2_ref *t)
     assert_status(ccal_corner_rotation(&r, d), CCAL_OK);
     assert_int_equal(r.ncand, 8);
     assert_int_equal(r.chosen, 0); /* A1, as in both experiments */
-    assert_near(deg(r.alpha), t->a4[0], TOL(1e-5, 2e-3));
-    assert_near(deg(r.beta), t->a4[1], TOL(1e-5, 2e-3));
-    assert_near(deg(r.gamma), t->a4[2], TOL(1e-5, 2e-3));
+    assert_near(deg(r.alpha), t->a4[0], TOLP(1e-5, 100));
+    assert_near(deg(r.beta), t->a4[1], TOLP(1e-5, 200));
+    assert_near(deg(r.gamma), t->a4[2], TOLP(1e-5, 50));
     for (k = 0; k < 8; k++) {
         double beta0 = t->cand_beta, bk = cb[k] > 0 ? (cb[k] < 90 ? beta0 : 180 - beta0)
                                                       : (cb[k] > -90 ? -beta0 : beta0 - 180);
@@ -61,22 +61,22 @@ static void check_table2(int which, const table2_ref *t)
         }
     }
     for (i = 0; i < 3; i++) {
-        assert_near(r.dirs[2 * i], t->img[i][0], TOL(6e-7, 2e-6));
-        assert_near(r.dirs[2 * i + 1], t->img[i][1], TOL(6e-7, 2e-6));
-        assert_near(r.cand[0].R[i], t->axis[i][0], TOL(6e-7, 3e-5));
-        assert_near(r.cand[0].R[3 + i], t->axis[i][1], TOL(6e-7, 3e-5));
+        assert_near(r.dirs[2 * i], t->img[i][0], TOLP(6e-7, 12));
+        assert_near(r.dirs[2 * i + 1], t->img[i][1], TOLP(6e-7, 12));
+        assert_near(r.cand[0].R[i], t->axis[i][0], TOLP(6e-7, 50));
+        assert_near(r.cand[0].R[3 + i], t->axis[i][1], TOLP(6e-7, 50));
         /* projected unit vectors of A1 equal the image unit vectors (B1-B3) */
-        assert_near(r.cand[0].proj[2 * i], t->img[i][0], TOL(6e-7, 3e-5));
-        assert_near(r.cand[0].proj[2 * i + 1], t->img[i][1], TOL(6e-7, 3e-5));
+        assert_near(r.cand[0].proj[2 * i], t->img[i][0], TOLP(6e-7, 50));
+        assert_near(r.cand[0].proj[2 * i + 1], t->img[i][1], TOLP(6e-7, 50));
     }
-    assert_near(r.sign_margin, 1.0, TOL(1e-9, 1e-4));
+    assert_near_rel(r.sign_margin, 1.0, TOLK(5));
     assert_true(r.runner_up < 0);
     /* frame 3: R3w = R43^-1 R4w */
     assert_status(ccal_corner_r1w(R3, r.R, (ccal_real)e.psi, (ccal_real)e.phi, 0, 0), CCAL_OK);
     assert_status(ccal_fukada_angles(&a, &b, &g, R3), CCAL_OK);
-    assert_near(deg(a), t->a3[0], TOL(1e-5, 2e-3));
-    assert_near(deg(b), t->a3[1], TOL(1e-5, 2e-3));
-    assert_near(deg(g), t->a3[2], TOL(1e-5, 2e-3));
+    assert_near(deg(a), t->a3[0], TOLP(1e-5, 100));
+    assert_near(deg(b), t->a3[1], TOLP(1e-5, 200));
+    assert_near(deg(g), t->a3[2], TOLP(1e-5, 50));
     print_message("exp %d: alpha' beta' gamma' = %.6f %.6f %.6f (paper %.6f %.6f %.6f)\n", which,
                   deg(r.alpha), deg(r.beta), deg(r.gamma), t->a4[0], t->a4[1], t->a4[2]);
 }
@@ -109,7 +109,7 @@ static void test_known_f_solver_agrees_with_app_b(void **state)
         assert_status(ccal_corner_rotation(&rb, d), CCAL_OK);
         assert_status(ccal_corner_rotation_known_f(&rf, origin, d, (ccal_real)4000), CCAL_OK);
         for (k = 0; k < 9; k++) {
-            assert_near(rf.R[k], rb.R[k], TOL(1e-12, 1e-4));
+            assert_near_rel(rf.R[k], rb.R[k], TOLK(10));
         }
     }
 }
@@ -146,11 +146,11 @@ static void test_known_f_off_origin_synthetic(void **state)
     }
     assert_status(ccal_corner_rotation_known_f(&r, corner, d, f), CCAL_OK);
     for (k = 0; k < 9; k++) {
-        assert_near(r.R[k], R[k], TOL(1e-10, 2e-4));
+        assert_near_rel(r.R[k], R[k], TOLK(20));
     }
     /* exact data: the chosen candidate predicts every measured direction,
      * min_cos = cos(angle error) = 1 to rounding */
-    assert_near(r.sign_margin, 1, TOL(1e-12, 1e-5));
+    assert_near_rel(r.sign_margin, 1, TOLK(5));
     {
         /* every candidate's min_cos and the runner-up, from the test's own
          * prediction: world axis i images along (R_xi - u0 R_zi / f,
@@ -167,7 +167,7 @@ static void test_known_f_off_origin_synthetic(void **state)
                 smin = fmin(smin, fabs(dn[i][0] * dn[j][1] - dn[i][1] * dn[j][0]));
             }
         }
-        assert_near(r.min_sine, smin, TOL(1e-12, 1e-5));
+        assert_near_rel(r.min_sine, smin, TOLK(5));
         for (c = 0; c < r.ncand; c++) {
             const ccal_real *Rc = r.cand[c].R;
             double mc = 2;
@@ -176,12 +176,12 @@ static void test_known_f_off_origin_synthetic(void **state)
                 const double py = (double)Rc[3 + i] - (double)corner[1] * (double)Rc[6 + i] / (double)f;
                 mc = fmin(mc, (px * dn[i][0] + py * dn[i][1]) / hypot(px, py));
             }
-            assert_near(r.cand[c].min_cos, mc, TOL(1e-12, 1e-5));
+            assert_near_rel(r.cand[c].min_cos, mc, TOLK(10));
             if (c != r.chosen) {
                 runner = fmax(runner, mc);
             }
         }
-        assert_near(r.runner_up, runner, TOL(1e-12, 1e-5));
+        assert_near_rel(r.runner_up, runner, TOLK(10));
         assert_true(runner < 0.5); /* the other seven are far from matching */
     }
     assert_status(ccal_corner_rotation_known_f(&r, corner, d, 0), CCAL_E_INVALID);
@@ -299,7 +299,7 @@ static void test_psi_phi_from_trials_synthetic(void **state)
     trial[0] = (ccal_real)(-5.0 * DEG); trial[1] = uvA[0]; trial[2] = uvA[1];
     trial[3] = (ccal_real)(-12.0 * DEG); trial[4] = uvB[0]; trial[5] = uvB[1];
     assert_status(ccal_corner_psi_from_trials(&ps, uv3[0], uv3[1], trial), CCAL_OK);
-    assert_near(ps.f3, f3, TOL(1e-6, 5.0));
+    assert_near_rel(ps.f3, f3, TOLK(5000));
     /* x1 = t_x'/Y3 */
     {
         ccal_real xc[3];
@@ -307,13 +307,13 @@ static void test_psi_phi_from_trials_synthetic(void **state)
         for (k = 0; k < 3; k++) {
             xc[k] = -(p3.R[3 * k] * p3.T[0] + p3.R[3 * k + 1] * p3.T[1] + p3.R[3 * k + 2] * p3.T[2]);
         }
-        assert_near(ps.x1, (double)t[0] / (double)xc[1], TOL(1e-9, 1e-3));
-        assert_near(ps.x2, ((double)xc[2] + (double)t[2]) / (double)xc[1], TOL(1e-9, 1e-2));
+        assert_near_rel(ps.x1, (double)t[0] / (double)xc[1], TOLK(8000));
+        assert_near_rel(ps.x2, ((double)xc[2] + (double)t[2]) / (double)xc[1], TOLK(100));
     }
     /* the pan by psi puts the origin on the V axis */
     ccal_fukada_pan(&pM, &p3, t, ps.psi, 0);
     project_origin(uvM, &pM, f3);
-    assert_near(uvM[0], 0, TOL(1e-7, 5e-2));
+    assert_near_rel(uvM[0], 0, TOLK(20000));
     assert_true(ps.nmatch >= 1);
     assert_true((ps.psi < 0) == (uv3[0] < 0));
     /* two trial tilts about X (App. D) */
@@ -326,8 +326,8 @@ static void test_psi_phi_from_trials_synthetic(void **state)
     assert_status(ccal_corner_phi_from_trials(&ph, uvM[1], ps.f3, trial2), CCAL_OK);
     ccal_fukada_pan(&p4, &pM, t, 0, ph.phi);
     project_origin(uv4, &p4, f3);
-    assert_near(uv4[0], 0, TOL(1e-7, 5e-2));
-    assert_near(uv4[1], 0, TOL(1e-7, 5e-2));
+    assert_near_rel(uv4[0], 0, TOLK(20000));
+    assert_near_rel(uv4[1], 0, TOLK(50000));
     print_message("App. C/D: psi %.6f deg, phi %.6f deg, f3 %.6f (true %.1f)\n", deg(ps.psi),
                   deg(ph.phi), (double)ps.f3, f3);
     /* degenerate trials */
@@ -355,8 +355,8 @@ static void test_psi_phi_known_f(void **state)
     ccal_fukada_pan(&pM, &p3, zero, psi, 0);
     ccal_fukada_pan(&p4, &pM, zero, 0, phi);
     project_origin(uv4, &p4, f);
-    assert_near(uv4[0], 0, TOL(1e-8, 1e-2));
-    assert_near(uv4[1], 0, TOL(1e-8, 1e-2));
+    assert_near_rel(uv4[0], 0, TOLK(50000));
+    assert_near_rel(uv4[1], 0, TOLK(10000));
     assert_status(ccal_corner_psi_phi_known_f(&psi, &phi, uv3[0], uv3[1], 0), CCAL_E_INVALID);
     assert_status(ccal_corner_psi_phi_known_f(NULL, &phi, uv3[0], uv3[1], 1), CCAL_E_INVALID);
 }
@@ -393,7 +393,7 @@ static void test_r1w_eq20(void **state)
                                   (ccal_real)-0.05),
                   CCAL_OK);
     for (k = 0; k < 9; k++) {
-        assert_near(back[k], R1[k], TOL(1e-14, 1e-6));
+        assert_near_rel(back[k], R1[k], TOLK(5));
     }
     R4[0] = (ccal_real)NAN;
     assert_status(ccal_corner_r1w(back, R4, 0, 0, 0, 0), CCAL_E_INVALID);
@@ -414,8 +414,8 @@ static void test_edge_direction_steep_and_flat(void **state)
             uv[2 * k + 1] = (ccal_real)((20.0 + 15 * k) * sin(ang));
         }
         assert_status(ccal_corner_edge_direction(dir, uv, 4), CCAL_OK);
-        assert_near(dir[0], cos(ang), TOL(1e-12, 1e-5));
-        assert_near(dir[1], sin(ang), TOL(1e-12, 1e-5));
+        assert_near_rel(dir[0], cos(ang), TOLK(5));
+        assert_near_rel(dir[1], sin(ang), TOLK(5));
     }
 }
 

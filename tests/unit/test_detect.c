@@ -219,8 +219,8 @@ static void test_two_level_frames_exactly(void **state)
         const ccal_blob *sq = b[0].y0 == 10 ? &b[0] : &b[1], *bt = b[0].y0 == 10 ? &b[1] : &b[0];
         assert_int_equal(sq->area, 30);
         assert_near(sq->mass, 30 * 100, 1e-3);
-        assert_near(sq->cx, 22.5, TOL(1e-12, 1e-5));
-        assert_near(sq->cy, 12, TOL(1e-12, 1e-5));
+        assert_near_rel(sq->cx, 22.5, TOLK(5));
+        assert_near_rel(sq->cy, 12, TOLK(5));
         assert_int_equal(sq->on_border, 0);
         assert_int_equal(bt->on_border, 1);
         assert_int_equal(bt->y1, H - 1);

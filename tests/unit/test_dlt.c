@@ -42,23 +42,23 @@ static void test_dlt_recovers_camera(void **state)
     int n = make_points(X, uv, &t, 0), k;
     (void)state;
     assert_status(ccal_dlt_solve(L, &rms, &ws, X, uv, n), CCAL_OK);
-    assert_near(rms, 0, TOL(1e-8, 2e-2));
+    assert_near_rel(rms, 0, TOLK(5000));
     /* L reprojects every point (eq 14) */
     for (k = 0; k < n; k++) {
         const double p0 = (double)X[3 * k], p1 = (double)X[3 * k + 1], p2 = (double)X[3 * k + 2];
         double den = (double)L[8] * p0 + (double)L[9] * p1 + (double)L[10] * p2 + 1;
         double u = ((double)L[0] * p0 + (double)L[1] * p1 + (double)L[2] * p2 + (double)L[3]) / den;
-        assert_near(u, uv[2 * k], TOL(1e-8, 5e-2));
+        assert_near_rel(u, uv[2 * k], TOLK(20));
     }
     assert_status(ccal_dlt_camera(&e, &skew, L), CCAL_OK);
-    assert_near(skew, 0, TOL(1e-9, 1e-3));
-    assert_near_rel(e.cu, t.cu, TOL(1e-9, 2e-3));
-    assert_near_rel(e.cv, t.cv, TOL(1e-9, 2e-3));
-    assert_near_rel(e.f, t.f, TOL(1e-9, 2e-3));
-    assert_near_rel(e.p, t.p, TOL(1e-9, 2e-3));
+    assert_near_rel(skew, 0, TOLK(10));
+    assert_near_rel(e.cu, t.cu, TOLK(100));
+    assert_near_rel(e.cv, t.cv, TOLK(100));
+    assert_near_rel(e.f, t.f, TOLK(50));
+    assert_near_rel(e.p, t.p, TOLK(20));
     for (k = 0; k < 3; k++) {
-        assert_near(e.r[k], t.r[k], TOL(1e-9, 2e-3));
-        assert_near_rel(e.t[k], t.t[k], TOL(1e-9, 2e-3));
+        assert_near_rel(e.r[k], t.r[k], TOLK(50));
+        assert_near_rel(e.t[k], t.t[k], TOLK(500));
     }
     {
         /* the Kaneko start keeps the pose and puts B between f and f p */
@@ -68,7 +68,7 @@ static void test_dlt_recovers_camera(void **state)
         ccal_rodrigues(R, NULL, t.r);
         for (k = 0; k < 3; k++) {
             T[k] = -(R[k] * t.t[0] + R[3 + k] * t.t[1] + R[6 + k] * t.t[2]); /* ccal_real throughout */
-            assert_near(kc.O[k], T[k], TOL(1e-9, 1e-3));
+            assert_near_rel(kc.O[k], T[k], TOLK(100));
         }
         assert_true(kc.B > t.f && kc.B < t.f * t.p);
     }
@@ -136,12 +136,12 @@ static void test_dlt_camera_either_sign_of_P(void **state)
             L[k] = (ccal_real)(P[k] / P[11]);
         }
         assert_status(ccal_dlt_camera(&e, &skew, L), CCAL_OK);
-        assert_near(skew, 0, TOL(1e-9, 1e-3));
-        assert_near_rel(e.f, t.f, TOL(1e-9, 1e-3));
-        assert_near_rel(e.p, t.p, TOL(1e-9, 1e-3));
-        assert_near_rel(e.cu, t.cu, TOL(1e-9, 1e-3));
+        assert_near_rel(skew, 0, TOLK(20));
+        assert_near_rel(e.f, t.f, TOLK(20));
+        assert_near_rel(e.p, t.p, TOLK(20));
+        assert_near_rel(e.cu, t.cu, TOLK(100));
         for (k = 0; k < 3; k++) {
-            assert_near(e.t[k], t.t[k], TOL(1e-8, 1e-3));
+            assert_near_rel(e.t[k], t.t[k], TOLK(200));
         }
     }
     assert_true(negative > 50 && negative < 150);

@@ -37,15 +37,15 @@ static void test_rodrigues_extremes(void **state)
     for (i = 0; i < 27; i++) {
         assert_true(isfinite(dR[i]));
     }
-    assert_near(R[0], 1, TOL(1e-15, 1e-6));
-    assert_near(R[4] * R[4] + R[5] * R[5], 1, TOL(1e-13, 1e-5));
+    assert_near_rel(R[0], 1, TOLK(5));
+    assert_near_rel(R[4] * R[4] + R[5] * R[5], 1, TOLK(5));
     /* a subnormal rotation vector is the identity */
     r[0] = SUBN;
     r[1] = -SUBN;
     r[2] = TINY;
     assert_status(ccal_rodrigues(R, dR, r), CCAL_OK);
     for (i = 0; i < 9; i++) {
-        assert_near(R[i], i % 4 == 0 ? 1 : 0, TOL(1e-300, 1e-37));
+        assert_near(R[i], i % 4 == 0 ? 1 : 0, 4 * (double)TINY); /* of the order of |r| */
     }
 }
 
@@ -68,7 +68,7 @@ static void test_projection_near_the_camera_plane(void **state)
         X[i] = T[i] + R_(1e-3) * R[6 + i] + R_(1e-3) * R[i];
     }
     assert_status(ccal_camera_project(&c, X, uv, Ji, Jp, Jx), CCAL_OK);
-    assert_near(uv[0], 320 + 500, TOL(1e-6, 2e1));
+    assert_near_rel(uv[0], 320 + 500, TOLK(20000));
     /* the identity camera: a point at depth 1e-300 (1e-38) with x = 1
      * projects to 1e302: overflow is a status */
     memset(&c, 0, sizeof c);
@@ -83,22 +83,22 @@ static void test_projection_near_the_camera_plane(void **state)
     X[1] = TINY * R_(1e3);
     X[2] = TINY * R_(2e3);
     assert_status(ccal_camera_project(&c, X, uv, NULL, NULL, NULL), CCAL_OK);
-    assert_near(uv[0], 250, TOL(1e-10, 1e-3));
+    assert_near_rel(uv[0], 250, TOLK(5));
     /* and at a huge scale */
     X[0] = BIG / R_(1e3);
     X[1] = BIG / R_(1e3);
     X[2] = BIG / R_(5e2);
     assert_status(ccal_camera_project(&c, X, uv, NULL, NULL, NULL), CCAL_OK);
-    assert_near(uv[1], 250, TOL(1e-10, 1e-3));
+    assert_near_rel(uv[1], 250, TOLK(5));
     /* a finite projection whose Jacobian overflows: u = f x/z = 1e200
      * (1e30), du/dr ~ u x/z. RANGE whichever Jacobian is asked for (they
      * are formed together), OK when none is */
     c.f = R_(1);
-    X[0] = TOL(1e200, 1e30);
+    X[0] = TOL(1e200, 1e30); /* finite, its square is not (in either precision) */
     X[1] = 0;
     X[2] = R_(1);
     assert_status(ccal_camera_project(&c, X, uv, NULL, NULL, NULL), CCAL_OK);
-    assert_near_rel(uv[0], X[0], TOL(1e-12, 1e-5));
+    assert_near_rel(uv[0], X[0], TOLK(5));
     assert_status(ccal_camera_project(&c, X, uv, Ji, NULL, NULL), CCAL_E_RANGE);
     assert_status(ccal_camera_project(&c, X, uv, NULL, Jp, NULL), CCAL_E_RANGE);
     assert_status(ccal_camera_project(&c, X, uv, NULL, NULL, Jx), CCAL_E_RANGE);
@@ -120,17 +120,17 @@ static void test_stereo_and_plan_overflow(void **state)
     assert_status(ccal_stereo_depth(&Z, &X, &vz, NULL, NULL, R_(0.1), R_(0.1), R_(-0.1), R_(1e-6),
                                     R_(1e-6)),
                   CCAL_OK);
-    assert_near(Z, 0.5, TOL(1e-15, 1e-6));
+    assert_near_rel(Z, 0.5, TOLK(5));
     assert_true(vz > 0);
     assert_status(ccal_twoplane_make(&tp, BIG, R_(2), R_(1) / BIG * R_(1e3), 10), CCAL_E_RANGE);
     assert_status(ccal_twoplane_make(&tp, TINY, R_(2), BIG, 10), CCAL_E_RANGE); /* Tz -> 0 */
     assert_status(ccal_twoplane_make(&tp, R_(1), R_(2), R_(0.01), 0), CCAL_OK);
-    assert_near(tp.Tz, 50, TOL(1e-12, 1e-4));
+    assert_near_rel(tp.Tz, 50, TOLK(5));
     assert_status(ccal_rat_physical(&sx, &sy, &rat, BIG, TINY, TINY, BIG, 1, 1), CCAL_E_RANGE);
     assert_status(ccal_rat_physical(&sx, &sy, &rat, TINY, BIG, BIG, TINY, 1, 1), CCAL_E_RANGE);
     assert_status(ccal_rat_physical(&sx, &sy, &rat, R_(6.4), R_(4.8), R_(52), R_(52), 640, 480),
                   CCAL_OK);
-    assert_near(rat, 1, TOL(1e-15, 1e-6));
+    assert_near_rel(rat, 1, TOLK(5));
 }
 
 static void test_covariance_inputs(void **state)
@@ -268,7 +268,7 @@ static void test_twopoint_pair_through_the_origin(void **state)
     assert_status(ccal_corner_pair_solve(&p, &s, 0, 1, NULL), CCAL_E_DEGENERATE);
     assert_false(p.accepted);
     assert_status(ccal_corner_pair_solve(&p, &s, 1, 2, NULL), CCAL_OK);
-    assert_near_rel(p.f4.f, f, TOL(1e-9, 1e-3));
+    assert_near_rel(p.f4.f, f, TOLK(2000));
     {
         ccal_corner_screen_cfg cfg;
         memset(&cfg, 0, sizeof cfg);

@@ -4,7 +4,7 @@
 #include "test_util.h"
 #include "ccal/geom.h"
 
-#define TOL_R TOL(1e-13, 2e-6)
+#define TOL_R TOLK(32) /* entries of products of a few rotations: 12 eps seen in double, 2.3 in float */
 
 static void m3mul(ccal_real C[9], const ccal_real A[9], const ccal_real B[9])
 {
@@ -123,11 +123,11 @@ static void test_fukada_rot_product_and_round_trip(void **state)
                 assert_status(ccal_fukada_angles(&a, &b, &g, R), CCAL_OK);
                 assert_true((double)a >= -PI_D / 2 - 1e-6 && (double)a <= PI_D / 2 + 1e-6);
                 ccal_fukada_rot(R2, a, b, g);
-                assert_m3_near(R2, R, TOL(1e-12, 5e-6));
+                assert_m3_near(R2, R, TOL_R);
                 if (fabs(cos(al)) > 1e-3) {
-                    assert_near(a, al, TOL(1e-12, 1e-5));
-                    assert_near(angdiff(b, be), 0, TOL(1e-12, 1e-5));
-                    assert_near(angdiff(g, ga), 0, TOL(1e-12, 1e-5));
+                    assert_near_rel(a, al, TOLK(10));
+                    assert_near_rel(angdiff(b, be), 0, TOLK(20));
+                    assert_near_rel(angdiff(g, ga), 0, TOLK(20));
                 } else if (fabs(cos(al)) < 1e-15) {
                     assert_near(g, 0, 0); /* documented gimbal choice (exact lock) */
                 }
@@ -157,11 +157,11 @@ static void test_kaneko_rot_product_and_round_trip(void **state)
                 assert_near(M[5], sin(ph), TOL_R); /* the (2,3) entry sin(phi) of eq (1) */
                 assert_status(ccal_kaneko_angles(&t, &p, &a, M), CCAL_OK);
                 ccal_kaneko_rot(M2, t, p, a);
-                assert_m3_near(M2, M, TOL(1e-12, 5e-6));
+                assert_m3_near(M2, M, TOL_R);
                 if (fabs(cos(ph)) > 1e-3) {
-                    assert_near(p, ph, TOL(1e-12, 1e-5));
-                    assert_near(angdiff(t, th), 0, TOL(1e-12, 1e-5));
-                    assert_near(angdiff(a, al), 0, TOL(1e-12, 1e-5));
+                    assert_near_rel(p, ph, TOLK(10));
+                    assert_near_rel(angdiff(t, th), 0, TOLK(20));
+                    assert_near_rel(angdiff(a, al), 0, TOLK(20));
                 }
             }
         }
@@ -187,11 +187,11 @@ static void test_nomura_rot_product_and_round_trip(void **state)
                 assert_m3_near(R, Q, TOL_R);
                 assert_status(ccal_nomura_angles(&f, &t, &s, R), CCAL_OK);
                 ccal_nomura_rot(R2, f, t, s);
-                assert_m3_near(R2, R, TOL(1e-12, 5e-6));
+                assert_m3_near(R2, R, TOL_R);
                 if (fabs(cos(th)) > 1e-3) {
-                    assert_near(t, th, TOL(1e-12, 1e-5));
-                    assert_near(angdiff(f, ph), 0, TOL(1e-12, 1e-5));
-                    assert_near(angdiff(s, ps), 0, TOL(1e-12, 1e-5));
+                    assert_near_rel(t, th, TOLK(10));
+                    assert_near_rel(angdiff(f, ph), 0, TOLK(20));
+                    assert_near_rel(angdiff(s, ps), 0, TOLK(20));
                 }
             }
         }
@@ -265,22 +265,22 @@ static void test_rodrigues_against_independent_and_round_trip(void **state)
             assert_status(ccal_rodrigues(R, NULL, r), CCAL_OK);
             assert_orthonormal(R);
             axis_angle_independent(Ri, axis, mags[i]);
-            assert_m3_near(R, Ri, TOL(1e-13, 3e-6));
+            assert_m3_near(R, Ri, TOL_R);
             assert_status(ccal_rodrigues_inv(r2, R), CCAL_OK);
             if (mags[i] > PI_D - 1e-4) {
                 /* near pi both r and the opposite vector 2 pi - |r| close: the
                  * matrix must round-trip */
                 ccal_real R2[9];
                 ccal_rodrigues(R2, NULL, r2);
-                assert_m3_near(R2, R, TOL(1e-12, 5e-6));
+                assert_m3_near(R2, R, TOL_R);
                 if (mags[i] < PI_D) {
                     for (k = 0; k < 3; k++) {
-                        assert_near(r2[k], rd[k], TOL(1e-9, 2e-3));
+                        assert_near_rel(r2[k], rd[k], TOLK(10));
                     }
                 }
             } else {
                 for (k = 0; k < 3; k++) {
-                    assert_near(r2[k], rd[k], TOL(1e-13 + 1e-13 * mags[i], 3e-6));
+                    assert_near(r2[k], rd[k], TOLK(32) * (1 + mags[i]));
                 }
             }
         }
@@ -297,7 +297,7 @@ static void test_rodrigues_derivative_matches_finite_differences(void **state)
     for (i = 0; i < sizeof rs / sizeof rs[0]; i++) {
         ccal_real r[3], R[9], dR[27];
         int k, e;
-        const double h = TOL(1e-6, 1e-2);
+        const double h = TOL(1e-6, 1e-2); /* ~EPS^(1/3): FD_TOL */
         for (k = 0; k < 3; k++) {
             r[k] = (ccal_real)rs[i][k];
         }
@@ -312,7 +312,7 @@ static void test_rodrigues_derivative_matches_finite_differences(void **state)
             ccal_rodrigues(Rm, NULL, rm);
             for (e = 0; e < 9; e++) {
                 double fd = ((double)Rp[e] - (double)Rm[e]) / (2 * h);
-                assert_near(dR[9 * k + e], fd, TOL(1e-8, 2e-3));
+                assert_near(dR[9 * k + e], fd, TOLP(1e-8, 2000));
             }
         }
     }
@@ -346,32 +346,32 @@ static void test_rigid_compose_invert_apply(void **state)
     ccal_rigid_apply(x_a, &Tab, x_b);
     ccal_rigid_apply(y_a, &Tac, x_c);
     for (k = 0; k < 3; k++) {
-        assert_near(y_a[k], x_a[k], TOL(1e-14, 2e-6) * 10);
+        assert_near(y_a[k], x_a[k], TOLK(64) /* |x| < 8: 8 roundoffs */);
     }
     assert_status(ccal_rigid_invert(&Tba, &Tab), CCAL_OK);
     ccal_rigid_apply(back, &Tba, x_a);
     for (k = 0; k < 3; k++) {
-        assert_near(back[k], x_b[k], TOL(1e-14, 2e-6) * 10);
+        assert_near(back[k], x_b[k], TOLK(64) /* |x| < 8: 8 roundoffs */);
     }
     ccal_rigid_compose(&I, &Tab, &Tba);
     for (k = 0; k < 9; k++) {
         assert_near(I.R[k], (k % 4 == 0) ? 1 : 0, TOL_R);
     }
     for (k = 0; k < 3; k++) {
-        assert_near(I.t[k], 0, TOL(1e-14, 2e-6) * 10);
+        assert_near(I.t[k], 0, TOLK(64) /* |x| < 8: 8 roundoffs */);
     }
     /* directions ignore t */
     assert_status(ccal_rigid_apply_dir(d, &Tab, x_c), CCAL_OK);
     ccal_rigid_apply(y_a, &Tab, x_c);
     for (k = 0; k < 3; k++) {
-        assert_near(d[k], y_a[k] - Tab.t[k], TOL(1e-14, 2e-6) * 10);
+        assert_near(d[k], y_a[k] - Tab.t[k], TOLK(64) /* |x| < 8: 8 roundoffs */);
     }
     /* aliasing is allowed */
     Tac = Tab;
     assert_status(ccal_rigid_compose(&Tac, &Tac, &Tbc), CCAL_OK);
     ccal_rigid_apply(y_a, &Tac, x_c);
     for (k = 0; k < 3; k++) {
-        assert_near(y_a[k], x_a[k], TOL(1e-14, 2e-6) * 10);
+        assert_near(y_a[k], x_a[k], TOLK(64) /* |x| < 8: 8 roundoffs */);
     }
     Tbc.t[1] = (ccal_real)NAN;
     assert_status(ccal_rigid_compose(&Tac, &Tab, &Tbc), CCAL_E_INVALID);
@@ -412,8 +412,8 @@ static void test_fukada_frame_chain_pointwise(void **state)
     }
     assert_status(ccal_fukada_pan(&p2, &p1, tc, (ccal_real)nu, (ccal_real)mu), CCAL_OK);
     assert_status(ccal_fukada_zoom(&p3, &p2, (ccal_real)dz, &f, tc), CCAL_OK);
-    assert_near(f, 1035, TOL(1e-12, 1e-4));
-    assert_near(tc[2], t[2] + dz, TOL(1e-12, 1e-4)); /* eq (5) */
+    assert_near_rel(f, 1035, TOLK(5));
+    assert_near_rel(tc[2], t[2] + dz, TOLK(5)); /* eq (5) */
     assert_status(ccal_fukada_pan(&p4, &p3, tc, (ccal_real)psi, (ccal_real)phi), CCAL_OK);
     ccal_fukada_rot(Rmn, (ccal_real)mu, (ccal_real)nu, 0);
     ccal_fukada_rot(R43, (ccal_real)phi, (ccal_real)psi, 0);
@@ -438,9 +438,9 @@ static void test_fukada_frame_chain_pointwise(void **state)
     cam_to_world(w3, &p3, P3);
     cam_to_world(w4, &p4, P4);
     for (j = 0; j < 3; j++) {
-        assert_near(w2[j], w1[j], TOL(1e-9, 5e-2));
-        assert_near(w3[j], w1[j], TOL(1e-9, 5e-2));
-        assert_near(w4[j], w1[j], TOL(1e-9, 5e-2));
+        assert_near_rel(w2[j], w1[j], TOLK(10));
+        assert_near_rel(w3[j], w1[j], TOLK(10));
+        assert_near_rel(w4[j], w1[j], TOLK(10));
     }
     /* rigid round trip */
     {
@@ -449,7 +449,7 @@ static void test_fukada_frame_chain_pointwise(void **state)
         assert_status(ccal_fukada_pose_to_rigid(&T, &p4), CCAL_OK);
         assert_status(ccal_fukada_pose_from_rigid(&back, &T), CCAL_OK);
         for (j = 0; j < 3; j++) {
-            assert_near(back.T[j], p4.T[j], TOL(1e-10, 1e-2));
+            assert_near_rel(back.T[j], p4.T[j], TOLK(20));
         }
     }
     p1.T[1] = (ccal_real)NAN;

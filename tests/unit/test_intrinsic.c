@@ -21,11 +21,11 @@ static void test_line_fit(void **state)
         pts[2 * k + 1] = (ccal_real)(-1 + 0.8 * (k - 2) * 10);
     }
     assert_status(ccal_line_fit(p, d, &rms, pts, 5), CCAL_OK);
-    assert_near(p[0], 3, TOL(1e-12, 1e-5));
-    assert_near(p[1], -1, TOL(1e-12, 1e-5));
-    assert_near(d[0], 0.6, TOL(1e-12, 1e-6));
-    assert_near(d[1], 0.8, TOL(1e-12, 1e-6));
-    assert_near(rms, 0, TOL(1e-6, 1e-2));
+    assert_near_rel(p[0], 3, TOLK(5));
+    assert_near_rel(p[1], -1, TOLK(5));
+    assert_near_rel(d[0], 0.6, TOLK(5));
+    assert_near_rel(d[1], 0.8, TOLK(5));
+    assert_near_rel(rms, 0, TOLK(5));
     pts[2] = pts[0]; /* still a line, two points coincide */
     pts[3] = pts[1];
     assert_status(ccal_line_fit(p, d, &rms, pts, 2), CCAL_E_DEGENERATE);
@@ -51,9 +51,9 @@ static void test_image_centre_from_zoom_trajectories(void **state)
         }
     }
     assert_status(ccal_image_centre(c, &rms, uv, counts, 4), CCAL_OK);
-    assert_near(c[0], cu, TOL(1e-8, 5e-3));
-    assert_near(c[1], cv, TOL(1e-8, 5e-3));
-    assert_near(rms, 0, TOL(1e-8, 5e-3));
+    assert_near_rel(c[0], cu, TOLK(20));
+    assert_near_rel(c[1], cv, TOLK(5));
+    assert_near_rel(rms, 0, TOLK(5000));
     for (k = 0; k < 40; k++) {
         uv[k] += (ccal_real)test_range(&rng, -0.3, 0.3);
     }
@@ -86,13 +86,13 @@ static void test_aspect_ratio_single_and_two_images(void **state)
     image(q2, cu, cv, fx, fy, Q[0], Q[1], Z2);
     assert_status(ccal_rat_single(&rat, p1, q1, (ccal_real)(P[0] - Q[0]), (ccal_real)(P[1] - Q[1])),
                   CCAL_OK);
-    assert_near(rat, fx / fy, TOL(1e-12, 1e-5));
+    assert_near_rel(rat, fx / fy, TOLK(5));
     assert_status(ccal_f_two_images(&gx, &gy, p1, q1, p2, q2, (ccal_real)(P[0] - Q[0]),
                                     (ccal_real)(P[1] - Q[1]), (ccal_real)(Z1 - Z2)),
                   CCAL_OK);
-    assert_near_rel(gx, fx, TOL(1e-10, 1e-3));
-    assert_near_rel(gy, fy, TOL(1e-10, 1e-3));
-    assert_near((double)gx / (double)gy, fx / fy, TOL(1e-10, 1e-3)); /* eq (14) */
+    assert_near_rel(gx, fx, TOLK(5));
+    assert_near_rel(gy, fy, TOLK(50));
+    assert_near_rel((double)gx / (double)gy, fx / fy, TOLK(50)); /* eq (14) */
     assert_status(ccal_rat_single(&rat, p1, p1, 1, 1), CCAL_E_DEGENERATE);
     assert_status(ccal_rat_single(&rat, p1, q1, 0, 1), CCAL_E_DEGENERATE);
     assert_status(ccal_f_two_images(&gx, &gy, p1, q1, p1, q1, 1, 1, 1), CCAL_E_DEGENERATE);
@@ -111,9 +111,9 @@ static void test_sensor_data_sec623(void **state)
     assert_status(ccal_rat_physical(&sx, &sy, &rat, (ccal_real)8.832, (ccal_real)6.597,
                                     (ccal_real)51.40, (ccal_real)41.80, 512, 496),
                   CCAL_OK);
-    assert_near(sx, 0.014028, TOL(1e-6, 1e-5));
-    assert_near(sy, 0.013301, TOL(1e-6, 1e-5));
-    assert_near(rat, 0.948, TOL(1e-3, 1e-3));
+    assert_near(sx, 0.014028, TOLP(1e-6, 20));
+    assert_near(sy, 0.013301, TOLP(1e-6, 50));
+    assert_near(rat, 0.948, TOLP(1e-3, 16)); /* the paper prints 3 digits */
     assert_near(rat, 0.95, 0.005); /* the paper's rounded figure */
     assert_status(ccal_rat_physical(&sx, &sy, &rat, 0, 1, 1, 1, 1, 1), CCAL_E_INVALID);
     assert_status(ccal_rat_physical(&sx, &sy, &rat, 1, 1, 1, 1, 0, 1), CCAL_E_INVALID);
@@ -138,8 +138,8 @@ static void test_line_fit_orientation_first_to_last(void **state)
                 uv[2 * k + 1] = (ccal_real)(-4 + s * sin(ang));
             }
             assert_status(ccal_line_fit(point, dir, &rms, uv, 5), CCAL_OK);
-            assert_near(dir[0], sg * cos(ang), TOL(1e-12, 1e-5));
-            assert_near(dir[1], sg * sin(ang), TOL(1e-12, 1e-5));
+            assert_near_rel(dir[0], sg * cos(ang), TOLK(10));
+            assert_near_rel(dir[1], sg * sin(ang), TOLK(10));
         }
     }
     {
@@ -164,8 +164,8 @@ static void test_line_fit_orientation_first_to_last(void **state)
             svv += dv * dv;
         }
         th = 0.5 * atan2(2 * suv, suu - svv);
-        assert_near(dir[0], cos(th), TOL(1e-12, 1e-6));
-        assert_near(dir[1], sin(th), TOL(1e-12, 1e-6));
+        assert_near_rel(dir[0], cos(th), TOLK(5));
+        assert_near_rel(dir[1], sin(th), TOLK(5));
     }
 }
 

@@ -57,27 +57,27 @@ static void test_projection_and_jacobians(void **state)
     /* equals the canonical adapter's projection and Table 2 */
     ccal_camera_from_kaneko(&cam, &c, (ccal_real)255.5);
     ccal_camera_project(&cam, p, uv2, NULL, NULL, NULL);
-    assert_near(uv[0], uv2[0], TOL(1e-10, 1e-3));
-    assert_near(uv[1], uv2[1], TOL(1e-10, 1e-3));
-    assert_near(uv[0], 168.188, TOL(1e-3, 6e-3));
+    assert_near_rel(uv[0], uv2[0], TOLK(200));
+    assert_near_rel(uv[1], uv2[1], TOLK(100));
+    assert_near(uv[0], 168.188, TOLP(1e-3, 10000));
     for (k = 0; k < 7; k++) {
         ccal_kaneko_camera a = c, b = c;
         ccal_real ua[2], ub[2];
         ccal_real *pa[7] = {&a.O[0], &a.O[1], &a.O[2], &a.theta, &a.phi, &a.alpha, &a.B};
         ccal_real *pb[7] = {&b.O[0], &b.O[1], &b.O[2], &b.theta, &b.phi, &b.alpha, &b.B};
-        const double h = TOL(1e-6, 1e-3) * (k == 6 ? 100 : 1);
+        const double h = TOL(1e-6, 1e-3) * (k == 6 ? 100 : 1); /* ~EPS^(1/3): FD_TOL */
         *pa[k] += (ccal_real)h;
         *pb[k] -= (ccal_real)h;
         ccal_kaneko_project(&a, (ccal_real)255.5, p, ua, NULL, NULL);
         ccal_kaneko_project(&b, (ccal_real)255.5, p, ub, NULL, NULL);
         for (r = 0; r < 2; r++) {
             double fd = ((double)ua[r] - (double)ub[r]) / (2 * h);
-            assert_near(Jc[7 * r + k], fd, TOL(1e-5, 0.5) * (1 + fabs(fd)) * 1e-2);
+            assert_near(Jc[7 * r + k], fd, FD_TOL(h, 1024, k == 6 ? 0 : 1024)); /* B: linear */
         }
     }
     for (k = 0; k < 3; k++) {
         ccal_real pa[3], pb[3], ua[2], ub[2];
-        const double h = TOL(1e-6, 1e-3);
+        const double h = TOL(1e-6, 1e-3); /* ~EPS^(1/3): FD_TOL */
         memcpy(pa, p, sizeof pa);
         memcpy(pb, p, sizeof pb);
         pa[k] += (ccal_real)h;
@@ -86,7 +86,7 @@ static void test_projection_and_jacobians(void **state)
         ccal_kaneko_project(&c, (ccal_real)255.5, pb, ub, NULL, NULL);
         for (r = 0; r < 2; r++) {
             double fd = ((double)ua[r] - (double)ub[r]) / (2 * h);
-            assert_near(Jp[3 * r + k], fd, TOL(1e-5, 0.5) * (1 + fabs(fd)) * 1e-2);
+            assert_near(Jp[3 * r + k], fd, FD_TOL(h, 1024, 1024));
         }
     }
     /* behind the camera */
@@ -349,8 +349,8 @@ static void test_status_paths(void **state)
         assert_status(ccal_kaneko_estimate(&ref.pb, &r2, &ws, NULL), CCAL_OK);
         e.cams[0] = c;
         assert_status(ccal_kaneko_estimate(&e.pb, &r, &ws, NULL), CCAL_OK);
-        assert_near(e.cams[0].B, ref.cams[0].B, TOL(1e-5, 0.5));
-        assert_near(e.cams[1].O[0], ref.cams[1].O[0], TOL(1e-7, 5e-3)); /* float: ill-conditioned */
+        assert_near(e.cams[0].B, ref.cams[0].B, TOLP(1e-5, 2000000));
+        assert_near(e.cams[1].O[0], ref.cams[1].O[0], TOLP(1e-7, 20000)); /* float: ill-conditioned */
     }
     assert_status(ccal_kaneko_coarse_angles(&c, &cost, &e.pb, 0, 1000, 1000, 1), CCAL_E_RANGE);
 }

@@ -296,7 +296,7 @@ static void test_bad_lenses(void **state)
     assert_status(ccal_lens_distort(&L, NULL, xd, NULL, NULL), CCAL_E_INVALID);
     /* finite but absurd: the polynomial overflows */
     L.model = CCAL_LENS_RADTAN;
-    L.k[4] = (ccal_real)TOL(1e300, 1e30);
+    L.k[4] = (ccal_real)TOL(1e300, 1e30); /* finite, near the top of each precision */
     xn[0] = (ccal_real)1e3;
     assert_status(ccal_lens_distort(&L, xn, xd, NULL, NULL), CCAL_E_RANGE);
     /* the rational model at its pole */

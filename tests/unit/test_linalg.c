@@ -56,7 +56,7 @@ static void test_chol_known_factor(void **state)
     assert_status(ccal_chol_(a, 4, &rank), CCAL_OK);
     assert_int_equal(rank, 4);
     for (i = 0; i < 16; i++) {
-        assert_near(a[i], L[i], TOL(1e-14, 2e-6) * 10);
+        assert_near(a[i], L[i], TOLK(64) /* entries < 8 */);
     }
 }
 
@@ -87,7 +87,7 @@ static void test_chol_random_spd_solve_and_inverse(void **state)
             assert_int_equal(rank, n);
             assert_status(ccal_chol_solve_(L, n, bb), CCAL_OK);
             for (i = 0; i < n; i++) {
-                assert_near(bb[i], x[i], TOL(1e-10, 2e-3));
+                assert_near_rel(bb[i], x[i], TOLK(100));
             }
             assert_status(ccal_chol_inverse_(inv, L, n), CCAL_OK);
             for (i = 0; i < n; i++) { /* A * inv = I */
@@ -97,7 +97,7 @@ static void test_chol_random_spd_solve_and_inverse(void **state)
                     for (k = 0; k < n; k++) {
                         s += A[n * i + k] * (double)inv[n * k + j];
                     }
-                    assert_near(s, i == j ? 1.0 : 0.0, TOL(1e-10, 2e-3));
+                    assert_near_rel(s, i == j ? 1.0 : 0.0, TOLK(50));
                 }
             }
         }
@@ -154,9 +154,9 @@ static void test_triangular_solves(void **state)
     assert_status(ccal_trsv_lower_t_(L, 3, b2), CCAL_OK);
     assert_status(ccal_trsv_upper_(U, 3, b3), CCAL_OK);
     for (i = 0; i < 3; i++) {
-        assert_near(b1[i], x[i], TOL(1e-15, 1e-6));
-        assert_near(b2[i], x[i], TOL(1e-15, 1e-6));
-        assert_near(b3[i], x[i], TOL(1e-15, 1e-6));
+        assert_near_rel(b1[i], x[i], TOLK(5));
+        assert_near_rel(b2[i], x[i], TOLK(5));
+        assert_near_rel(b3[i], x[i], TOLK(5));
     }
     L[4] = 0;
     assert_status(ccal_trsv_lower_(L, 3, b1), CCAL_E_DEGENERATE);
@@ -206,7 +206,7 @@ static void test_ldlt_indefinite_and_semidefinite(void **state)
             assert_int_equal(rank, n);
             assert_status(ccal_ldlt_solve_(a, n, piv, bb), CCAL_OK);
             for (i = 0; i < n; i++) {
-                assert_near(bb[i], x[i], TOL(1e-9, 5e-3));
+                assert_near_rel(bb[i], x[i], TOLK(100));
             }
         }
     }
@@ -256,27 +256,27 @@ static void test_sym3_eig(void **state)
     assert_status(ccal_sym3_eig_(w, E, A), CCAL_OK);
     for (k = 0; k < 3; k++) {
         double dot = 0;
-        assert_near(w[k], w_true[k], TOL(1e-13, 2e-5));
+        assert_near_rel(w[k], w_true[k], TOLK(10));
         for (i = 0; i < 3; i++) {
             dot += (double)E[3 * i + k] * V[3 * i + k];
         }
-        assert_near(fabs(dot), 1.0, TOL(1e-12, 1e-5)); /* same direction up to sign */
+        assert_near_rel(fabs(dot), 1.0, TOLK(5)); /* same direction up to sign */
     }
     {
         /* repeated eigenvalue: diag(2, 2, 5) rotated; eigenvectors must stay
          * orthonormal */
         ccal_real B[9] = {3.5, 1.5, 0, 1.5, 3.5, 0, 0, 0, 2};
         assert_status(ccal_sym3_eig_(w, E, B), CCAL_OK);
-        assert_near(w[0], 2, TOL(1e-14, 1e-6));
-        assert_near(w[1], 2, TOL(1e-14, 1e-6));
-        assert_near(w[2], 5, TOL(1e-14, 1e-6));
+        assert_near_rel(w[0], 2, TOLK(5));
+        assert_near_rel(w[1], 2, TOLK(5));
+        assert_near_rel(w[2], 5, TOLK(5));
         for (i = 0; i < 3; i++) {
             for (j = 0; j < 3; j++) {
                 double s = 0;
                 for (k = 0; k < 3; k++) {
                     s += (double)E[3 * k + i] * (double)E[3 * k + j];
                 }
-                assert_near(s, i == j ? 1.0 : 0.0, TOL(1e-14, 1e-6));
+                assert_near_rel(s, i == j ? 1.0 : 0.0, TOLK(10));
             }
         }
         B[4] = (ccal_real)NAN;
@@ -307,7 +307,7 @@ static void test_lstsq(void **state)
     to_real(b, bd, M);
     assert_status(ccal_lstsq_(A, M, N, b, x, work, NULL), CCAL_OK);
     for (j = 0; j < N; j++) {
-        assert_near_rel(x[j], x_true[j], TOL(1e-10, 1e-3));
+        assert_near_rel(x[j], x_true[j], TOLK(50));
     }
     /* Inconsistent: compare with the normal equations solved independently
      * (here in double with Cramer-free elimination via ccal_chol_ in double
@@ -366,15 +366,15 @@ static void test_lstsq(void **state)
         assert_status(ccal_lstsq_(A, M, N, b, x, work, NULL), CCAL_OK);
         for (j = 0; j < N; j++) {
             double xj = aug[j][N] / aug[j][j] / colscale[j];
-            assert_near_rel(x[j], xj, TOL(1e-9, 1e-3));
+            assert_near_rel(x[j], xj, TOLK(50));
         }
     }
     /* rcond: 1 for orthogonal columns, small for nearly dependent ones */
     {
         ccal_real Q[12] = {2, 0, 0, 0, 3, 0, 0, 0, 4, 0, 0, 0}, q[4] = {2, 3, 4, 1}, xq[3], wq[6], rc;
         assert_status(ccal_lstsq_(Q, 4, 3, q, xq, wq, &rc), CCAL_OK);
-        assert_near(rc, 1, TOL(1e-14, 1e-6));
-        assert_near(xq[0], 1, TOL(1e-14, 1e-6));
+        assert_near_rel(rc, 1, TOLK(5));
+        assert_near_rel(xq[0], 1, TOLK(5));
         Q[0] = 1; Q[1] = 1; Q[3] = 1; Q[4] = (ccal_real)1.001; Q[8] = 1;
         Q[2] = Q[5] = Q[6] = Q[7] = Q[9] = Q[10] = Q[11] = 0;
         q[0] = 1; q[1] = 1; q[2] = 1; q[3] = 0;

@@ -57,6 +57,9 @@ static void perturb(ccal_camera *c)
     c->t[2] += (ccal_real)0.3;
 }
 
+/* every parameter within rel of the truth, relative to max(1, |truth|);
+ * the callers pass TOLK(k) with k the roundoff growth of the iteration on
+ * that problem (stopped by xtol, scaled by its conditioning) */
 static void check_recovery(const ccal_camera *e, const ccal_camera *t, double rel)
 {
     assert_near_rel(e->cu, t->cu, rel);
@@ -86,9 +89,9 @@ static void test_nomura10_noise_free_recovery(void **state)
     assert_int_equal(res.rank, 10);
     assert_true(res.iterations >= 2 && res.iterations <= 50);
     assert_true(res.cost < res.cost0);
-    check_recovery(&e, &t, TOL(1e-9, 2e-3));
+    check_recovery(&e, &t, TOLK(16000));
     for (k = 0; k < 2 * n; k++) {
-        assert_near(resid[k], 0, TOL(1e-9, 1e-4));
+        assert_near_rel(resid[k], 0, TOLK(500));
     }
     print_message("10 parameters, %d points: %d iterations, cost %.3e -> %.3e, |df/f| %.2e\n", n,
                   res.iterations, (double)res.cost0, (double)res.cost,
@@ -108,7 +111,7 @@ static void test_pose_and_fukada7_recovery(void **state)
     e.t[0] += (ccal_real)0.1;
     assert_status(ccal_refine(&e, &res, &ws, X, UV, NULL, n, CCAL_MASK_POSE, NULL, NULL), CCAL_OK);
     assert_int_equal(res.nfree, 6);
-    check_recovery(&e, &t, TOL(1e-10, 1e-3));
+    check_recovery(&e, &t, TOLK(100));
     /* Fukada's seven: f and pose; centre and aspect fixed (at the truth) */
     e = t;
     e.f *= (ccal_real)0.95;
@@ -116,7 +119,7 @@ static void test_pose_and_fukada7_recovery(void **state)
     e.t[2] += (ccal_real)0.4;
     assert_status(ccal_refine(&e, &res, &ws, X, UV, NULL, n, CCAL_MASK_FUKADA7, NULL, NULL), CCAL_OK);
     assert_int_equal(res.nfree, 7);
-    check_recovery(&e, &t, TOL(1e-10, 1e-3));
+    check_recovery(&e, &t, TOLK(50));
     assert_near(e.cu, t.cu, 0); /* fixed parameters untouched */
     assert_near(e.p, t.p, 0);
 }
@@ -192,7 +195,7 @@ static void test_weights_and_covariance_modes(void **state)
         W[k] *= 4;
     }
     assert_status(ccal_refine(&e2, &r2, &ws, X, obs, W, n, CCAL_MASK_NOMURA10, NULL, NULL), CCAL_OK);
-    check_recovery(&e2, &e1, TOL(1e-8, 1e-3));
+    check_recovery(&e2, &e1, TOLK(4));
     assert_status(ccal_refine_covariance(g2, &s2, &ws, &e2, X, obs, W, n, CCAL_MASK_NOMURA10,
                                          CCAL_COV_GIVEN), CCAL_OK);
     assert_near(s2, 1, 0);
@@ -205,10 +208,10 @@ static void test_weights_and_covariance_modes(void **state)
                                          CCAL_COV_GIVEN), CCAL_OK);
     assert_status(ccal_refine_covariance(c1, &s1, &ws, &e1, X, obs, W, n, CCAL_MASK_NOMURA10,
                                          CCAL_COV_ESTIMATED), CCAL_OK);
-    assert_near_rel(s2, 4 * (double)s1, TOL(1e-9, 1e-3));
+    assert_near_rel(s2, 4 * (double)s1, TOLK(5));
     for (k = 0; k < NC2; k += NPC + 1) {
-        assert_near_rel(g2[k] * 4, g1[k], TOL(1e-8, 1e-2));
-        assert_near_rel(c2[k], c1[k], TOL(1e-8, 1e-2));
+        assert_near_rel(g2[k] * 4, g1[k], TOLK(5));
+        assert_near_rel(c2[k], c1[k], TOLK(5));
     }
     /* a weight matrix that is not positive definite is refused */
     W[1] = 2;
@@ -289,8 +292,8 @@ static void test_weighted_against_independent_references(void **state)
     assert_status(ccal_refine(&e2, &r2, &ws, Xd, UVd, NULL, nd, CCAL_MASK_NOMURA10, NULL, NULL), CCAL_OK);
     /* both runs stop within the stopping rule of the same minimum: the
      * estimates agree to the rule's resolution, not to eps */
-    check_recovery(&e1, &e2, TOL(1e-8, 1e-4));
-    assert_near_rel(r1.cost, r2.cost, TOL(1e-9, 1e-4));
+    check_recovery(&e1, &e2, TOLK(200));
+    assert_near_rel(r1.cost, r2.cost, TOLK(5));
     assert_status(ccal_refine_covariance(c1, NULL, &ws, &e1, X, obs, W, n, CCAL_MASK_NOMURA10,
                                          CCAL_COV_GIVEN), CCAL_OK);
     assert_status(ccal_refine_covariance(c2, NULL, &ws, &e1, Xd, UVd, NULL, nd, CCAL_MASK_NOMURA10,
@@ -319,7 +322,7 @@ static void test_weighted_against_independent_references(void **state)
     cam_to_x(x, &e1);
     {
         const double C0 = weighted_cost(x, obs, wd, n), h = TOL(0.01, 0.3);
-        assert_near_rel(C0, r1.cost, TOL(1e-9, 1e-4));
+        assert_near_rel(C0, r1.cost, TOLK(20));
         for (i = 0; i < 10; i++) {
             double xp[10], xm[10], xq[10], xr[10], g, curv;
             const double s = sqrt((double)c1[(NPC + 1) * i]);
@@ -390,7 +393,7 @@ static void test_unrolled_paths_against_the_general_one(void **state)
             assert_status(ccal_refine(&ea, &ra, &ws, X, obs, NULL, n, masks[m], NULL, NULL), CCAL_OK);
             assert_status(ccal_refine(&eb, &rb, &ws, X, obs, W, n, masks[m], NULL, NULL), CCAL_OK);
             /* the two stop within the rule of one minimum */
-            check_recovery(&ea, &eb, TOL(1e-9, 1e-4));
+            check_recovery(&ea, &eb, TOLK(4));
             assert_status(ccal_refine_covariance(ca, NULL, &ws, &ea, X, obs, NULL, n, masks[m], CCAL_COV_GIVEN),
                           CCAL_OK);
             assert_status(ccal_refine_covariance(cb, NULL, &ws, &ea, X, obs, W, n, masks[m], CCAL_COV_GIVEN),
@@ -411,6 +414,7 @@ static void test_lens_centre_covariance_against_differences(void **state)
     ccal_camera t = truth_camera();
     ccal_real cov[NC2], covT[9];
     double J[3][6], ref;
+    const double h_fd = TOL(1e-6, 1e-2); /* about EPS^(1/3) */
     int n = scene(&t, 1.6, 0.2, 0), i, j, k, l;
     (void)state;
     assert_status(ccal_refine_covariance(cov, NULL, &ws, &t, X, UV, NULL, n, CCAL_MASK_NOMURA10,
@@ -419,7 +423,7 @@ static void test_lens_centre_covariance_against_differences(void **state)
     for (k = 0; k < 6; k++) {
         ccal_camera a = t, b = t;
         ccal_real Ra[9], Rb[9];
-        const double h = TOL(1e-6, 1e-2);
+        const double h = h_fd;
         double Ta[3], Tb[3];
         if (k < 3) {
             a.r[k] += (ccal_real)h;
@@ -446,7 +450,7 @@ static void test_lens_centre_covariance_against_differences(void **state)
                     ref += J[i][k] * (double)cov[NPC * (4 + k) + 4 + l] * J[j][l];
                 }
             }
-            assert_near(covT[3 * i + j], ref, TOL(1e-6, 5e-2) * (fabs(ref) + 1e-3));
+            assert_near(covT[3 * i + j], ref, FD_TOL(h_fd, 8, 8) * (fabs(ref) + 1e-3)); /* |T| < 8 */
         }
     }
 }
@@ -555,10 +559,10 @@ static void test_estimated_scale_degrees_of_freedom(void **state)
     }
     assert_status(ccal_refine_covariance(cov, &s2, &ws, &e, X, UV, NULL, n, CCAL_MASK_NOMURA10, CCAL_COV_ESTIMATED),
                   CCAL_OK);
-    assert_near((double)s2 / (ss / (2 * n - 10)), 1, TOL(1e-9, 1e-3));
+    assert_near_rel((double)s2 / (ss / (2 * n - 10)), 1, TOLK(50));
     assert_status(ccal_refine_covariance(cov1, NULL, &ws, &e, X, UV, NULL, n, CCAL_MASK_NOMURA10, CCAL_COV_GIVEN),
                   CCAL_OK);
-    assert_near((double)cov[(NPC + 1) * 2] / ((double)s2 * (double)cov1[(NPC + 1) * 2]), 1, TOL(1e-12, 1e-5));
+    assert_near_rel((double)cov[(NPC + 1) * 2] / ((double)s2 * (double)cov1[(NPC + 1) * 2]), 1, TOLK(5));
 }
 
 static void test_status_paths(void **state)
@@ -639,11 +643,11 @@ static void test_lens_camera_recovery(void **state)
         e.t[2] -= (ccal_real)0.5;
         e.t[0] += (ccal_real)0.1;
         assert_status(ccal_refine(&e, &res, &ws, X, UV, NULL, n, CCAL_MASK_POSE, NULL, NULL), CCAL_OK);
-        check_recovery(&e, &t, TOL(1e-10, 1e-3));
+        check_recovery(&e, &t, TOLK(1000));
         e = t;
         perturb(&e);
         assert_status(ccal_refine(&e, &res, &ws, X, UV, NULL, n, CCAL_MASK_NOMURA10, NULL, NULL), CCAL_OK);
-        check_recovery(&e, &t, TOL(1e-9, 2e-3));
+        check_recovery(&e, &t, TOLK(16000));
         assert_near(e.lens.k[0], t.lens.k[0], 0);
     }
 }
@@ -678,9 +682,9 @@ static void test_distortion_free(void **state)
     memset(e.lens.k, 0, sizeof e.lens.k);
     assert_status(ccal_refine(&e, &res, &ws, X, UV, NULL, n, mask, NULL, NULL), CCAL_OK);
     assert_int_equal(res.nfree, 14);
-    check_recovery(&e, &t, TOL(1e-9, 2e-3));
+    check_recovery(&e, &t, TOLK(16000));
     for (k = 0; k < 4; k++) {
-        assert_near(e.lens.k[k], t.lens.k[k], TOL(1e-9, 1e-3));
+        assert_near_rel(e.lens.k[k], t.lens.k[k], TOLK(500));
     }
     assert_near(e.lens.k[4], 0, 0); /* k3 held */
     assert_status(ccal_refine_covariance(cov, NULL, &ws, &t, X, UV, NULL, n, mask, CCAL_COV_GIVEN), CCAL_OK);

@@ -62,11 +62,11 @@ static void exact_through(const ccal_camera *c, int k, int nref, const ccal_real
     project_all(uv, c, k, X);
     assert_status(ccal_triangulate_linear(Y, c, uv, k), CCAL_OK);
     for (q = 0; q < 3; q++) {
-        assert_near(Y[q], X[q], TOL(1e-9, 1e-3));
+        assert_near_rel(Y[q], X[q], TOLK(200));
     }
     assert_status(ccal_triangulate(Y, cov, r, c, uv, nref, (ccal_real)0.5, NULL, 0), CCAL_OK);
     for (q = 0; q < 3; q++) {
-        assert_near(Y[q], X[q], TOL(1e-10, 1e-3));
+        assert_near_rel(Y[q], X[q], TOLK(50));
     }
 }
 
@@ -78,7 +78,7 @@ static void test_exact_recovery(void **state)
     (void)state;
     three_cameras(c);
     exact_through(c, 3, 2, X, &r, cov);
-    assert_near(r.rms_px, 0, TOL(1e-7, 1e-2));
+    assert_near_rel(r.rms_px, 0, TOLK(2000));
     assert_true((double)r.angle_rad > 0.05);
     assert_true(cov[8] > cov[0]); /* depth is the weak direction */
 }
@@ -138,7 +138,7 @@ static void test_joint_camera_covariance(void **state)
         print_message("correlated cameras: axis %d sample sd %.3e m, joint %.3e (ratio %.3f), "
                       "block-diagonal %.3e (ratio %.3f)\n",
                       q, sd, pred, sd / pred, pbd, sd / pbd);
-        assert_true(fabs(sd / pred - 1) < 3.5 * se + TOL(0, 0.01));
+        assert_true(fabs(sd / pred - 1) < 3.5 * se);
         worst_bd = fabs(sd / pbd - 1) > worst_bd ? fabs(sd / pbd - 1) : worst_bd;
     }
     assert_true(worst_bd > 10 * se); /* the test can tell the two apart */
@@ -194,7 +194,7 @@ static void test_covariance_predicts_scatter(void **state)
             print_message("%s: axis %d sample sd %.3e m, predicted %.3e m (ratio %.3f)\n",
                           mode ? "camera translation noise" : "pixel noise", k, sd, pred, sd / pred);
             /* 3.5 standard errors of a sample sd at 2000 trials (1.6 %) */
-            assert_true(fabs(sd / pred - 1) < 3.5 / sqrt(2.0 * (trials - 1)) + TOL(0, 0.01));
+            assert_true(fabs(sd / pred - 1) < 3.5 / sqrt(2.0 * (trials - 1)));
         }
     }
 }
@@ -256,7 +256,7 @@ static void test_compensation_against_reprojection(void **state)
                   "reprojection| %.1e m\n",
                   1000 * e_lin / n, 1000 * e_rep / n, 1000 * e_cmp / n, dmax);
     /* to first order the literal compensation is the reprojection refinement */
-    assert_true(dmax < TOL(1e-4, 5e-3));
+    assert_true(dmax < 1e-4); /* second order in the noise: 2.5e-5 m, in float too */
     assert_true(e_rep / n < 0.01 && e_cmp / n < 0.01); /* millimetres, not centimetres */
 }
 
@@ -301,13 +301,13 @@ static void test_reported_numbers_independently(void **state)
             best = d > best ? d : best;
         }
     }
-    assert_near(r.angle_rad, best, TOL(1e-9, 1e-4));
+    assert_near_rel(r.angle_rad, best, TOLK(10));
     for (j = 0; j < 3; j++) {
         ccal_real p[2];
         assert_status(ccal_camera_project(&c[j], Y, p, NULL, NULL, NULL), CCAL_OK);
         ss += pow((double)(p[0] - uv[2 * j]), 2) + pow((double)(p[1] - uv[2 * j + 1]), 2);
     }
-    assert_near(r.rms_px, sqrt(ss / 6), TOL(1e-9, 1e-4)); /* per coordinate: 2k values */
+    assert_near_rel(r.rms_px, sqrt(ss / 6), TOLK(5)); /* per coordinate: 2k values */
     {
         /* compensation: the corrected observations are the projections of
          * the compensated point (u + du, v + dv on the image board) */
@@ -330,8 +330,8 @@ static void test_reported_numbers_independently(void **state)
                       CCAL_OK);
         for (j = 0; j < 2; j++) {
             assert_status(ccal_kaneko_project(&kc[j], (ccal_real)255.5, W, q, NULL, NULL), CCAL_OK);
-            assert_near(q[0], uvk[2 * j] + corr[2 * j], TOL(1e-6, 2e-2));
-            assert_near(q[1], uvk[2 * j + 1] + corr[2 * j + 1], TOL(1e-6, 2e-2));
+            assert_near_rel(q[0], uvk[2 * j] + corr[2 * j], TOLK(50));
+            assert_near_rel(q[1], uvk[2 * j + 1] + corr[2 * j + 1], TOLK(5));
         }
     }
     {
@@ -356,7 +356,7 @@ static void test_reported_numbers_independently(void **state)
             }
             s2 += d2;
         }
-        assert_near(rms, sqrt(s2 / 5), TOL(1e-12, 1e-5));
+        assert_near_rel(rms, sqrt(s2 / 5), TOLK(5));
     }
 }
 
@@ -455,7 +455,7 @@ static void test_linear_with_aspect(void **state)
     project_all(uv, c, 3, X);
     assert_status(ccal_triangulate_linear(Y, c, uv, 3), CCAL_OK);
     for (k = 0; k < 3; k++) {
-        assert_near(Y[k], X[k], TOL(1e-9, 1e-3));
+        assert_near_rel(Y[k], X[k], TOLK(50));
     }
 }
 
@@ -476,7 +476,7 @@ static void test_lens_cameras(void **state)
         c[j].lens.k[1] = (ccal_real)0.1;
     }
     exact_through(c, 3, 3, X, &r, cov);
-    assert_near(r.rms_px, 0, TOL(1e-9, 1e-2));
+    assert_near_rel(r.rms_px, 0, TOLK(2000));
 }
 
 int main(void)

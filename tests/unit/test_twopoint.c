@@ -58,7 +58,7 @@ static void test_screening_ratio_and_score(void **state)
         m[2] += fabs((double)diff3[2 * k]) / s.n;
         m[3] += fabs((double)diff3[2 * k + 1]) / s.n;
     }
-    assert_near(p.score, m[0] + m[1] + m[2] + m[3], TOL(1e-9, 1e-3));
+    assert_near_rel(p.score, m[0] + m[1] + m[2] + m[3], TOLK(10));
     assert_true(m[2] > 0.1 && m[3] > 0.1); /* image 3 counts: a dropped term would show */
 }
 
@@ -74,19 +74,19 @@ static void test_table3_and_5_pair_14_17(void **state)
     setup_exp(&s, &e, 1);
     assert_status(ccal_corner_pair_solve(&p, &s, 13, 16, NULL), CCAL_OK);
     /* Table 3 (T4, f4x at 6 decimals from Table 13) */
-    assert_rel(p.f4.f, 4150.030025, TOL(1e-5, 5e-4));
-    assert_rel(p.f4.T[0], -1613.473515, TOL(1e-5, 5e-4));
-    assert_rel(p.f4.T[1], 448.988004, TOL(1e-5, 5e-4));
-    assert_rel(p.f4.T[2], -1931.999921, TOL(1e-5, 5e-4));
+    assert_rel(p.f4.f, 4150.030025, TOLP(1e-5, 500));
+    assert_rel(p.f4.T[0], -1613.473515, TOLP(1e-5, 500));
+    assert_rel(p.f4.T[1], 448.988004, TOLP(1e-5, 500));
+    assert_rel(p.f4.T[2], -1931.999921, TOLP(1e-5, 500));
     /* "4th row of RT matrix for T4": -0.933 -1.242 -2556.855 */
-    assert_near(p.f4.Tr[0], -0.933, TOL(6e-4, 0.05));
-    assert_near(p.f4.Tr[1], -1.242, TOL(6e-4, 0.05));
-    assert_near(p.f4.Tr[2], -2556.855, TOL(2.6e-3, 1.0)); /* 1e-6 relative: single-precision original */
+    assert_near(p.f4.Tr[0], -0.933, TOLP(6e-4, 5000));
+    assert_near(p.f4.Tr[1], -1.242, TOLP(6e-4, 50000));
+    assert_near(p.f4.Tr[2], -2556.855, TOLP(2.6e-3, 2000000)); /* 1e-6 relative: single-precision original */
     /* Table 5: T3, f3x; s, t3, (t4), (t3) (3 decimals) */
-    assert_rel(p.f3.f, 3441.012690, TOL(1e-5, 5e-4));
-    assert_rel(p.f3.T[0], -1613.010460, TOL(1e-5, 5e-4));
-    assert_rel(p.f3.T[1], 448.851045, TOL(1e-5, 5e-4));
-    assert_rel(p.f3.T[2], -1931.439030, TOL(1e-5, 5e-4));
+    assert_rel(p.f3.f, 3441.012690, TOLP(1e-5, 1000));
+    assert_rel(p.f3.T[0], -1613.010460, TOLP(1e-5, 500));
+    assert_rel(p.f3.T[1], 448.851045, TOLP(1e-5, 500));
+    assert_rel(p.f3.T[2], -1931.439030, TOLP(1e-5, 500));
     if (!CCAL_REAL_IS_FLOAT) {
         static const double s_ref[3] = {-6.746, 15.738, 452.452}, t3_ref[3] = {-11.188, 14.484, -0.300};
         static const double t4w[3] = {-7.423, 14.058, 9.073}, t3w[3] = {-6.960, 13.921, 9.633};
@@ -115,7 +115,7 @@ static void test_table3_and_5_pair_14_17(void **state)
             e2 += (c - (double)p.f3.s[j]) * (c - (double)p.f3.s[j]);
             s2 += (double)p.f3.s[j] * (double)p.f3.s[j];
         }
-        assert_near_rel(p.f3.t3_residual, sqrt(e2 / s2), TOL(1e-10, 1e-4));
+        assert_near_rel(p.f3.t3_residual, sqrt(e2 / s2), TOLK(5));
         /* image-3 positions alone (no differences asked for) are the same */
         assert_status(ccal_corner_reproject(NULL, NULL, c3b, NULL, &s, &p), CCAL_OK);
         for (i = 0; i < 44; i++) {
@@ -125,31 +125,32 @@ static void test_table3_and_5_pair_14_17(void **state)
     for (k = 0; k < 22; k++) {
         for (m = 0; m < 2; m++) {
             double w4 = fabs((double)calc4[2 * k + m] - fk_table3_calc[k][m]);
-            assert_near(calc4[2 * k + m], fk_table3_calc[k][m], TOL(2e-3, 2e-2));
+            assert_near(calc4[2 * k + m], fk_table3_calc[k][m], TOLP(2e-3, 50000));
             worst4 = w4 > worst4 ? w4 : worst4;
             if (!isnan(fk_table5_calc[k][m])) {
                 double w3 = fabs((double)calc3[2 * k + m] - fk_table5_calc[k][m]);
-                assert_near(calc3[2 * k + m], fk_table5_calc[k][m], TOL(2e-3, 2e-2));
+                assert_near(calc3[2 * k + m], fk_table5_calc[k][m], TOLP(2e-3, 50000));
                 worst3 = w3 > worst3 ? w3 : worst3;
                 n3++;
             }
         }
         /* Table 4: per-point |difference| (image 4 u, v; image 3 u) */
-        assert_near(fabs((double)diff4[2 * k]), fk_table4_absdiff[k][0], TOL(2e-3, 2e-2));
-        assert_near(fabs((double)diff4[2 * k + 1]), fk_table4_absdiff[k][1], TOL(2e-3, 2e-2));
-        assert_near(fabs((double)diff3[2 * k]), fk_table4_absdiff[k][2], TOL(2e-3, 2e-2));
+        assert_near(fabs((double)diff4[2 * k]), fk_table4_absdiff[k][0], TOLP(2e-3, 5000));
+        assert_near(fabs((double)diff4[2 * k + 1]), fk_table4_absdiff[k][1], TOLP(2e-3, 5000));
+        assert_near(fabs((double)diff3[2 * k]), fk_table4_absdiff[k][2], TOLP(2e-3, 20000));
     }
-    /* the two reference points fit exactly */
-    assert_near(diff4[2 * 13], 0, TOL(1e-9, 2e-3));
-    assert_near(diff4[2 * 16 + 1], 0, TOL(1e-9, 2e-3));
+    /* the two reference points fit exactly: to the roundoff of coordinates
+     * below 512 px (8 of them) */
+    assert_near(diff4[2 * 13], 0, TOLK(8 * 512));
+    assert_near(diff4[2 * 16 + 1], 0, TOLK(8 * 512));
     /* Table 4's means */
-    assert_near(p.mean4[0], 1.349814, TOL(1e-5, 1e-3));
-    assert_near(p.mean4[1], 2.899297, TOL(1e-5, 1e-3));
-    assert_near(p.mean3[0], 0.968543, TOL(1e-5, 1e-3));
-    assert_near(p.mean3[1], 2.484175, TOL(1e-5, 1e-3));
+    assert_near(p.mean4[0], 1.349814, TOLP(1e-5, 500));
+    assert_near(p.mean4[1], 2.899297, TOLP(1e-5, 500));
+    assert_near(p.mean3[0], 0.968543, TOLP(1e-5, 2000));
+    assert_near(p.mean3[1], 2.484175, TOLP(1e-5, 2000));
     /* T4 - T3 of Table 4 */
-    assert_near(fabs((double)(p.f4.T[0] - p.f3.T[0])), 0.463055, TOL(1e-4, 0.05));
-    assert_near(fabs((double)(p.f4.T[2] - p.f3.T[2])), 0.560891, TOL(1e-4, 0.05));
+    assert_near(fabs((double)(p.f4.T[0] - p.f3.T[0])), 0.463055, TOLP(1e-4, 10000));
+    assert_near(fabs((double)(p.f4.T[2] - p.f3.T[2])), 0.560891, TOLP(1e-4, 2000));
     print_message("exp 1 pair (14,17): f4 %.6f T4 (%.6f %.6f %.6f); f3 %.6f; worst |calc - Table 3| "
                   "%.2e px (22 points), |calc - Table 5| %.2e px (%d values)\n",
                   (double)p.f4.f, (double)p.f4.T[0], (double)p.f4.T[1], (double)p.f4.T[2],
@@ -166,17 +167,17 @@ static void test_table9_and_11_exp2_pair_4_14(void **state)
     (void)state;
     setup_exp(&s, &e, 2);
     assert_status(ccal_corner_pair_solve(&p, &s, 3, 13, NULL), CCAL_OK);
-    assert_rel(p.f4.f, 3608.869, TOL(1e-5, 5e-4));
-    assert_rel(p.f4.T[0], -1408.029, TOL(1e-5, 5e-4));
-    assert_rel(p.f4.T[1], 401.650, TOL(1e-5, 5e-4));
-    assert_rel(p.f4.T[2], -1718.802, TOL(1e-5, 5e-4));
-    assert_near(p.f4.Tr[0], -0.580, TOL(2e-3, 0.05));
-    assert_near(p.f4.Tr[1], 0.132, TOL(2e-3, 0.05));
-    assert_near(p.f4.Tr[2], -2257.908, TOL(2e-3, 1.0));
-    assert_rel(p.f3.f, 4264.787, TOL(1e-5, 5e-4));
-    assert_rel(p.f3.T[0], -1408.442, TOL(1e-5, 5e-4));
-    assert_rel(p.f3.T[1], 401.791, TOL(1e-5, 5e-4));
-    assert_rel(p.f3.T[2], -1719.288, TOL(1e-5, 5e-4));
+    assert_rel(p.f4.f, 3608.869, TOLP(1e-5, 1000));
+    assert_rel(p.f4.T[0], -1408.029, TOLP(1e-5, 1000));
+    assert_rel(p.f4.T[1], 401.650, TOLP(1e-5, 1000));
+    assert_rel(p.f4.T[2], -1718.802, TOLP(1e-5, 1000));
+    assert_near(p.f4.Tr[0], -0.580, TOLP(2e-3, 50000));
+    assert_near(p.f4.Tr[1], 0.132, TOLP(2e-3, 20000));
+    assert_near(p.f4.Tr[2], -2257.908, TOLP(2e-3, 5000000));
+    assert_rel(p.f3.f, 4264.787, TOLP(1e-5, 2000));
+    assert_rel(p.f3.T[0], -1408.442, TOLP(1e-5, 1000));
+    assert_rel(p.f3.T[1], 401.791, TOLP(1e-5, 1000));
+    assert_rel(p.f3.T[2], -1719.288, TOLP(1e-5, 1000));
     if (!CCAL_REAL_IS_FLOAT) {
         static const double s_ref[3] = {3.634, 2.966, -417.268}, t3_ref[3] = {9.710, -13.347, -0.337};
         for (k = 0; k < 3; k++) {
@@ -189,19 +190,19 @@ static void test_table9_and_11_exp2_pair_4_14(void **state)
     assert_status(ccal_corner_reproject(calc4, diff4, calc3, diff3, &s, &p), CCAL_OK);
     for (k = 0; k < 22; k++) {
         for (m = 0; m < 2; m++) {
-            assert_near(calc4[2 * k + m], fk_table9_calc[k][m], TOL(2e-3, 3e-2));
+            assert_near(calc4[2 * k + m], fk_table9_calc[k][m], TOLP(2e-3, 50000));
             if (!isnan(fk_table11_calc[k][m])) {
-                assert_near(calc3[2 * k + m], fk_table11_calc[k][m], TOL(2e-3, 3e-2));
+                assert_near(calc3[2 * k + m], fk_table11_calc[k][m], TOLP(2e-3, 50000));
             }
             /* Table 10: all four per-point columns */
-            assert_near(fabs((double)diff4[2 * k + m]), fk_table10_absdiff[k][m], TOL(2e-3, 3e-2));
-            assert_near(fabs((double)diff3[2 * k + m]), fk_table10_absdiff[k][2 + m], TOL(2e-3, 3e-2));
+            assert_near(fabs((double)diff4[2 * k + m]), fk_table10_absdiff[k][m], TOLP(2e-3, 10000));
+            assert_near(fabs((double)diff3[2 * k + m]), fk_table10_absdiff[k][2 + m], TOLP(2e-3, 50000));
         }
     }
-    assert_near(p.mean4[0], 1.275890, TOL(1e-5, 1e-3));
-    assert_near(p.mean4[1], 1.500937, TOL(1e-5, 1e-3));
-    assert_near(p.mean3[0], 1.374981, TOL(1e-5, 1e-3));
-    assert_near(p.mean3[1], 1.583424, TOL(1e-5, 1e-3));
+    assert_near(p.mean4[0], 1.275890, TOLP(1e-5, 200));
+    assert_near(p.mean4[1], 1.500937, TOLP(1e-5, 2000));
+    assert_near(p.mean3[0], 1.374981, TOLP(1e-5, 5000));
+    assert_near(p.mean3[1], 1.583424, TOLP(1e-5, 5000));
 }
 
 static int id_index(int id)
@@ -274,16 +275,16 @@ static void test_table13_14_all_pairs_exp1(void **state)
     /* Table 6: means over the accepted pairs, MOST NEAR, mean |T4 - T3| */
     assert_status(ccal_corner_summarise(&sum, pairs, np), CCAL_OK);
     assert_int_equal(sum.naccepted, 9);
-    assert_near(sum.mean4[0], 3.065040, TOL(1e-5, 2e-3));
-    assert_near(sum.mean4[1], 2.300612, TOL(1e-5, 2e-3));
-    assert_near(sum.mean3[0], 2.297002, TOL(1e-5, 2e-3));
-    assert_near(sum.mean3[1], 2.361375, TOL(1e-5, 2e-3));
+    assert_near(sum.mean4[0], 3.065040, TOLP(1e-5, 500));
+    assert_near(sum.mean4[1], 2.300612, TOLP(1e-5, 100));
+    assert_near(sum.mean3[0], 2.297002, TOLP(1e-5, 1000));
+    assert_near(sum.mean3[1], 2.361375, TOLP(1e-5, 1000));
     assert_int_equal(pairs[sum.most_near].i + 1, 11);
     assert_int_equal(pairs[sum.most_near].j + 1, 17);
-    assert_near(sum.most_near_ratio, 1.059577, TOL(1e-6, 1e-3));
-    assert_near(sum.mean_dT[0], 0.257185, TOL(2e-5, 0.05));
-    assert_near(sum.mean_dT[1], 0.098137, TOL(2e-5, 0.05));
-    assert_near(sum.mean_dT[2], 0.302308, TOL(2e-5, 0.05));
+    assert_near(sum.most_near_ratio, 1.059577, TOLP(1e-6, 5000));
+    assert_near(sum.mean_dT[0], 0.257185, TOLP(2e-5, 1000));
+    assert_near(sum.mean_dT[1], 0.098137, TOLP(2e-5, 500));
+    assert_near(sum.mean_dT[2], 0.302308, TOLP(2e-5, 1000));
     print_message("Table 13: 36 pairs, worst relative deviation %.2e; best-ranked accepted pair "
                   "(%d,%d) score %.3f px\n",
                   worst, pairs[best].i + 1, pairs[best].j + 1, (double)pairs[best].score);
@@ -313,15 +314,15 @@ static void test_exp2_accepted_list_and_table12(void **state)
     }
     assert_int_equal(nacc, 8);
     assert_status(ccal_corner_summarise(&sum, pairs, np), CCAL_OK);
-    assert_near(sum.mean4[0], 1.839996, TOL(1e-5, 2e-3));
-    assert_near(sum.mean4[1], 1.275490, TOL(1e-5, 2e-3));
-    assert_near(sum.mean3[0], 2.006274, TOL(1e-5, 2e-3));
-    assert_near(sum.mean3[1], 1.250850, TOL(1e-5, 2e-3));
+    assert_near(sum.mean4[0], 1.839996, TOLP(1e-5, 500));
+    assert_near(sum.mean4[1], 1.275490, TOLP(1e-5, 500));
+    assert_near(sum.mean3[0], 2.006274, TOLP(1e-5, 50));
+    assert_near(sum.mean3[1], 1.250850, TOLP(1e-5, 1000));
     assert_int_equal(pairs[sum.most_near].i + 1, 4);
     assert_int_equal(pairs[sum.most_near].j + 1, 12);
-    assert_near(sum.most_near_ratio, 1.008963, TOL(1e-6, 1e-3));
-    assert_near(sum.mean_dT[0], 0.266262, TOL(2e-5, 0.05));
-    assert_near(sum.mean_dT[2], 0.355961, TOL(2e-5, 0.05));
+    assert_near(sum.most_near_ratio, 1.008963, TOLP(1e-6, 1000));
+    assert_near(sum.mean_dT[0], 0.266262, TOLP(2e-5, 5000));
+    assert_near(sum.mean_dT[2], 0.355961, TOLP(2e-5, 10000));
 }
 
 /* §7.1 and Table 15: the radial form of eq (24) for pair (2,3). */
@@ -339,39 +340,39 @@ static void test_sec71_and_table15(void **state)
     s.uv3 = NULL;
     assert_status(ccal_corner_pair_solve(&p, &s, 1, 2, NULL), CCAL_OK);
     /* 27052.8481 - 26589.4712 = 463.3769 -> f4x = -6159.0865 */
-    assert_near(p.f4.denom37, 463.3769, TOL(3e-3, 0.5));
-    assert_rel(p.f4.f, -6159.0865, TOL(1e-5, 1e-3));
+    assert_near(p.f4.denom37, 463.3769, TOLP(3e-3, 5000));
+    assert_rel(p.f4.f, -6159.0865, TOLP(1e-5, 5));
     assert_true(fabs((double)p.f4.denom37_rel) < 0.01); /* flagged as weak */
     /* the 4-unknown form coincides for this pair (points on the axis images) */
     s.method = CCAL_TWOPOINT_FULL;
     assert_status(ccal_corner_pair_solve(&pf, &s, 1, 2, NULL), CCAL_OK);
-    assert_rel(pf.f4.f, p.f4.f, TOL(1e-6, 1e-3));
-    assert_rel(pf.f4.f, -6159.086353, TOL(1e-5, 1e-3)); /* Table 13, first row */
+    assert_rel(pf.f4.f, p.f4.f, TOLK(2000));
+    assert_rel(pf.f4.f, -6159.086353, TOLP(1e-5, 500)); /* Table 13, first row */
     /* "debugger": |uv| of point 2 set to 175.0, same direction */
     memcpy(uv4, e.uv4, sizeof uv4);
     du = uv4[2] - uv4[0];
     dv = (ccal_real)FK_RAT * (uv4[3] - uv4[1]);
     r2 = (ccal_real)sqrt((double)(du * du + dv * dv));
-    assert_near(r2, 183.2152, TOL(1e-4, 1e-2));
+    assert_near(r2, 183.2152, TOLP(1e-4, 5000));
     uv4[2] = uv4[0] + du * (ccal_real)175.0 / r2;
     uv4[3] = uv4[1] + dv * (ccal_real)175.0 / r2 / (ccal_real)FK_RAT;
     s.uv4 = uv4;
     s.method = CCAL_TWOPOINT_RADIAL;
     assert_status(ccal_corner_pair_solve(&p, &s, 1, 2, NULL), CCAL_OK);
-    assert_near(p.f4.denom37, -749.6422, TOL(3e-3, 0.5));
-    assert_rel(p.f4.f, 3636.4138, TOL(1e-5, 1e-3));
+    assert_near(p.f4.denom37, -749.6422, TOLP(3e-3, 500000));
+    assert_rel(p.f4.f, 3636.4138, TOLP(1e-5, 500));
     assert_near(p.f4.Tr[0], 0, 0);
-    assert_near(p.f4.Tr[2], -2324.184, TOL(6e-4, 0.5));
-    assert_rel(p.f4.T[0], -1465.888, TOL(1e-5, 1e-3));
-    assert_rel(p.f4.T[1], 409.261, TOL(1e-5, 1e-3));
-    assert_rel(p.f4.T[2], -1756.562, TOL(1e-5, 1e-3));
+    assert_near(p.f4.Tr[2], -2324.184, TOLP(6e-4, 1000000));
+    assert_rel(p.f4.T[0], -1465.888, TOLP(1e-5, 500));
+    assert_rel(p.f4.T[1], 409.261, TOLP(1e-5, 500));
+    assert_rel(p.f4.T[2], -1756.562, TOLP(1e-5, 500));
     /* Table 15's calculated coordinates (against the true measurements) */
     s.uv4 = e.uv4;
     assert_status(ccal_corner_reproject(calc4, NULL, NULL, NULL, &s, &p), CCAL_OK);
     for (k = 0; k < 22; k++) {
         for (m = 0; m < 2; m++) {
             if (!isnan(fk_table15_calc[k][m])) {
-                assert_near(calc4[2 * k + m], fk_table15_calc[k][m], TOL(2e-3, 3e-2));
+                assert_near(calc4[2 * k + m], fk_table15_calc[k][m], TOLP(2e-3, 50000));
             }
         }
     }
@@ -396,14 +397,14 @@ static void test_frame_chain_back(void **state)
                                      (ccal_real)0.1, (ccal_real)-0.05),
                   CCAL_OK);
     for (k = 0; k < 3; k++) {
-        assert_near(b2.T[k], p2.T[k], TOL(1e-9, 1e-2));
-        assert_near(b1.T[k], p1.T[k], TOL(1e-9, 1e-2));
+        assert_near_rel(b2.T[k], p2.T[k], TOLK(5));
+        assert_near_rel(b1.T[k], p1.T[k], TOLK(5));
     }
     for (k = 0; k < 9; k++) {
-        assert_near(b1.R[k], p1.R[k], TOL(1e-14, 1e-6));
+        assert_near_rel(b1.R[k], p1.R[k], TOLK(5));
     }
-    assert_near(f2b, f, TOL(1e-12, 1e-3));
-    assert_near(f1b, f, TOL(1e-12, 1e-3));
+    assert_near_rel(f2b, f, TOLK(5));
+    assert_near_rel(f1b, f, TOLK(5));
     assert_status(ccal_twopoint_back(NULL, NULL, NULL, NULL, NULL, t3, f3, 0, 0, 0), CCAL_E_INVALID);
 }
 
@@ -497,7 +498,7 @@ static void test_corner_refinement_exp1_exp2(void **state)
         assert_true(r4.sigma_f > 0 && r4.covT[0] > 0 && r4.covT[4] > 0 && r4.covT[8] > 0);
         /* the refined camera keeps the fixed centre and aspect */
         assert_near(r4.cam.cu, 0, 0);
-        assert_near(r4.fk.rat, FK_RAT, TOL(1e-12, 1e-6));
+        assert_near_rel(r4.fk.rat, FK_RAT, TOLK(5));
     }
 }
 

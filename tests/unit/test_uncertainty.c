@@ -29,15 +29,15 @@ static void test_twoplane_geometry_eq19(void **state)
     assert_status(ccal_twoplane_camera(&cam, &s), CCAL_OK);
     assert_status(ccal_twoplane_point(X, &s, 0), CCAL_OK); /* near corner */
     assert_status(ccal_camera_project(&cam, X, uv0, NULL, NULL, NULL), CCAL_OK);
-    assert_near(uv0[0], 0, TOL(1e-12, 1e-6));
-    assert_near(uv0[1], 0, TOL(1e-12, 1e-6));
+    assert_near_rel(uv0[0], 0, TOLK(5));
+    assert_near_rel(uv0[1], 0, TOLK(5));
     assert_status(ccal_twoplane_point(X, &s, 121), CCAL_OK); /* far plane, i = j = 0 */
     assert_near(X[2], s.Tc, 0);
     assert_status(ccal_camera_project(&cam, X, uv0, NULL, NULL, NULL), CCAL_OK);
     assert_status(ccal_twoplane_point(X, &s, 122), CCAL_OK); /* its neighbour */
     assert_status(ccal_camera_project(&cam, X, uv1, NULL, NULL, NULL), CCAL_OK);
-    assert_near(uv1[0] - uv0[0], 0.125, TOL(1e-12, 1e-6));
-    assert_near((double)((s.Tz + s.Tc) / s.Tz), 1.6, TOL(1e-12, 1e-6));
+    assert_near_rel(uv1[0] - uv0[0], 0.125, TOLK(5));
+    assert_near_rel((double)((s.Tz + s.Tc) / s.Tz), 1.6, TOLK(5));
     assert_status(ccal_twoplane_make(&s, 1, 1, (ccal_real)0.1, 0), CCAL_E_INVALID);
     assert_status(ccal_twoplane_make(&s, 1, 2, (ccal_real)1e-7, 0), CCAL_E_RANGE);
     assert_status(ccal_twoplane_point(X, &s, -1), CCAL_E_INVALID);
@@ -76,7 +76,11 @@ static void test_characteristics_sec42(void **state)
         f2[k] = (double)cov[22] / (F * F);
         p2[k] = (double)cov[33];
         c2[k] = (double)cov[0] / (F * F * F * F);
-        assert_near_rel(cov[0], cov[11], TOL(1e-9, 1e-3)); /* sigma_Cu = sigma_Cv */
+        /* sigma_Cu = sigma_Cv: the two-plane normal matrix is ill-conditioned
+         * (its inverse loses ~2e6 eps, the double error), so float resolves
+         * the equality to ~1e-3 only; the float bound is twice what float
+         * reaches here, the double one twice the double error */
+        assert_near_rel(cov[0], cov[11], TOL(1e-9, 2e-3));
         ccal_visual_line_G(G, 1, 1, (ccal_real)F, 1, 0, 0, CCAL_VL_CPP);
         ccal_visual_line_cov(S, &tr, G, cov, 10);
         cpp[k] = (double)tr * F * F;
@@ -88,12 +92,12 @@ static void test_characteristics_sec42(void **state)
     }
     for (k = 1; k < NF_; k++) {
         /* characteristics 2 and 4: exactly constant */
-        assert_near_rel(f2[k], f2[0], TOL(1e-6, 2e-3));
-        assert_near_rel(p2[k], p2[0], TOL(1e-6, 2e-3));
+        assert_near_rel(f2[k], f2[0], TOLK(5));
+        assert_near_rel(p2[k], p2[0], TOLK(5));
     }
     /* the values of docs/papers.md §3.3 */
-    assert_near_rel(f2[0], 3.0346e-2, TOL(1e-4, 1e-3));
-    assert_near_rel(p2[0], 4.0222e-3, TOL(1e-4, 1e-3));
+    assert_near_rel(f2[0], 3.0346e-2, TOLP(1e-4, 500));
+    assert_near_rel(p2[0], 4.0222e-3, TOLP(1e-4, 5));
 #if !CCAL_REAL_IS_FLOAT
     /* characteristic 1: sigma_C^2 / F^4 approaches a constant; ~3x at F = 1 */
     assert_true(fabs(c2[4] / c2[3] - 1) < 0.05);
@@ -147,23 +151,23 @@ static void test_depth_ratio_inside_the_image(void **state)
     assert_status(ccal_twoplane_make(&s, (ccal_real)F, (ccal_real)1.6, (ccal_real)Res, 0), CCAL_OK);
     assert_status(ccal_twoplane_near_extent(&ext, &s), CCAL_OK);
     assert_int_equal(s.I, 10);
-    assert_near(ext, 1.0, TOL(1e-12, 1e-5)); /* §5.3: the grid fills the image */
+    assert_near_rel(ext, 1.0, TOLK(10)); /* §5.3: the grid fills the image */
     assert_status(ccal_twoplane_make(&s, (ccal_real)F, (ccal_real)1.69, (ccal_real)Res, 0), CCAL_OK);
     assert_status(ccal_twoplane_near_extent(&ext, &s), CCAL_OK);
-    assert_near(ext, 1.69 * Res * 4.5, TOL(1e-12, 1e-5)); /* I rounds up to 10: outside */
+    assert_near_rel(ext, 1.69 * Res * 4.5, TOLK(10)); /* I rounds up to 10: outside */
     assert_true(ext > 1);
     assert_status(ccal_optimal_depth_ratio_grid(&M, &s2, &ws, (ccal_real)F, 10), CCAL_OK);
     lo = sf2_at(F, (double)M - 0.01, 2.0 / (((double)M - 0.01) * 9), 10);
     hi = sf2_at(F, (double)M + 0.01, 2.0 / (((double)M + 0.01) * 9), 10);
     print_message("10 x 10 target: optimal M %.3f, sigma_F %.4e (neighbours %.4e, %.4e)\n", (double)M,
                   sqrt((double)s2), sqrt(lo), sqrt(hi));
-    assert_near(s2, sf2_at(F, (double)M, 2.0 / ((double)M * 9), 10), TOL(1e-15, 1e-9));
+    assert_near(s2, sf2_at(F, (double)M, 2.0 / ((double)M * 9), 10), TOLK(8) * (double)s2);
     assert_true((double)s2 <= lo && (double)s2 <= hi);
     assert_true(M > (ccal_real)1.6); /* a fixed target wants more depth than eq (27)'s 1.6 */
     assert_status(ccal_optimal_depth_ratio_cov(&mc, NULL, &ws, (ccal_real)F, (ccal_real)Res), CCAL_OK);
     assert_status(ccal_twoplane_make(&s, (ccal_real)F, mc, (ccal_real)Res, 0), CCAL_OK);
     assert_status(ccal_twoplane_near_extent(&ext, &s), CCAL_OK);
-    assert_true((double)ext <= 1 + TOL(1e-12, 1e-5));
+    assert_true((double)ext <= 1 + TOLK(16));
     assert_status(ccal_optimal_depth_ratio_grid(&M, &s2, &ws, (ccal_real)F, 1), CCAL_E_INVALID);
 }
 
@@ -185,7 +189,7 @@ static void test_eq27_against_eq8(void **state)
      * (27) and (28) differ at first order in M Res (measured 2 M Res): 3 M Res */
     assert_near((double)e27 / (double)e28, 1, 3 * 1.6 * 1e-4);
     /* and eq (28) itself: 3/8 (M^4 + 1) M^2 / (M - 1)^2 F^2 Res^2 sigma^2 */
-    assert_near((double)e28 / (3.0 / 8 * (pow(1.6, 4) + 1) * 1.6 * 1.6 / (0.6 * 0.6) * 1e-8), 1, TOL(1e-12, 1e-5));
+    assert_near_rel((double)e28 / (3.0 / 8 * (pow(1.6, 4) + 1) * 1.6 * 1.6 / (0.6 * 0.6) * 1e-8), 1, TOLK(10));
     assert_status(ccal_sigma_f2_eq27(&e27, 1, 1, (ccal_real)0.04, 1), CCAL_E_INVALID);
 }
 
@@ -200,9 +204,9 @@ static void test_sec53_example(void **state)
     assert_status(ccal_sigma_rz2_eq31(&rz2, s2, (ccal_real)4.8), CCAL_OK);
     /* the paper prints 3 digits: 9.58e-3 is [9.575, 9.585], 5.88e-4 is
      * [5.875, 5.885]; the half-widths 0.052 % and 0.085 % are the bands */
-    assert_near(sqrt((double)s2) / 9.58e-3, 1, 0.00053 + TOL(0, 1e-4));
-    assert_near(sqrt((double)rz2) / 5.88e-4, 1, 0.00086 + TOL(0, 1e-4));
-    assert_near((double)rz2 / (2 * (double)s2 / pow(4.8, 4)), 1, TOL(1e-14, 1e-6)); /* eq (31) */
+    assert_near(sqrt((double)s2) / 9.58e-3, 1, TOLP(0.00053, 64));
+    assert_near(sqrt((double)rz2) / 5.88e-4, 1, TOLP(0.00086, 64));
+    assert_near_rel((double)rz2 / (2 * (double)s2 / pow(4.8, 4)), 1, TOLK(10)); /* eq (31) */
     assert_status(ccal_sigma_rz2_eq31(&rz2, s2, 0), CCAL_E_INVALID);
 }
 
@@ -235,13 +239,13 @@ static void test_G_against_exact_equations(void **state)
         assert_status(ccal_visual_line_G(G, (ccal_real)Cu, (ccal_real)Cv, (ccal_real)F, (ccal_real)P,
                                          (ccal_real)U, (ccal_real)V, CCAL_VL_CPP),
                       CCAL_OK);
-        assert_near(G[k], (ecpp[0][0] - ecpp[1][0]) / (2 * h), TOL(1e-8, 1e-5));
-        assert_near(G[4 + k], (ecpp[0][1] - ecpp[1][1]) / (2 * h), TOL(1e-8, 1e-5));
+        assert_near(G[k], (ecpp[0][0] - ecpp[1][0]) / (2 * h), TOLP(1e-8, 5));
+        assert_near(G[4 + k], (ecpp[0][1] - ecpp[1][1]) / (2 * h), TOLP(1e-8, 5));
         assert_status(ccal_visual_line_G(G, (ccal_real)Cu, (ccal_real)Cv, (ccal_real)F, (ccal_real)P,
                                          (ccal_real)U, (ccal_real)V, CCAL_VL_TPP),
                       CCAL_OK);
-        assert_near(G[k], (etpp[0][0] - etpp[1][0]) / (2 * h), TOL(1e-8, 1e-5));
-        assert_near(G[4 + k], (etpp[0][1] - etpp[1][1]) / (2 * h), TOL(1e-8, 1e-5));
+        assert_near(G[k], (etpp[0][0] - etpp[1][0]) / (2 * h), TOLP(1e-8, 5));
+        assert_near(G[4 + k], (etpp[0][1] - etpp[1][1]) / (2 * h), TOLP(1e-8, 5));
     }
     assert_status(ccal_visual_line_G(G, 1, 1, 0, 1, 0, 0, CCAL_VL_CPP), CCAL_E_INVALID);
     assert_status(ccal_visual_line_G(G, 1, 1, 1, 1, 0, 0, (ccal_vl_ref)5), CCAL_E_INVALID);
@@ -254,21 +258,21 @@ static void test_noncalib_and_stereo(void **state)
     double dz1, dz2, dx1, dx2;
     (void)state;
     assert_status(ccal_visual_line_noncalib(S, 2, (ccal_real)0.5, SU), CCAL_OK);
-    assert_near(S[0], 1, TOL(1e-15, 1e-6));       /* 4 / 2^2 */
-    assert_near(S[1], 0.5, TOL(1e-15, 1e-6));     /* 1 / (2 * 1) */
-    assert_near(S[3], 9, TOL(1e-15, 1e-6));       /* 9 / 1^2 */
+    assert_near_rel(S[0], 1, TOLK(5));       /* 4 / 2^2 */
+    assert_near_rel(S[1], 0.5, TOLK(5));     /* 1 / (2 * 1) */
+    assert_near_rel(S[3], 9, TOLK(5));       /* 9 / 1^2 */
     assert_status(ccal_stereo_depth(&Z, &X1, &vz, &vx, &vxf, (ccal_real)b, (ccal_real)t1,
                                     (ccal_real)t2, (ccal_real)v1, (ccal_real)v2),
                   CCAL_OK);
-    assert_near(Z, b / (t1 - t2), TOL(1e-12, 1e-5));
+    assert_near_rel(Z, b / (t1 - t2), TOLK(10));
     /* first-order propagation by central differences of (A2) */
     dz1 = (b / (t1 + 1e-7 - t2) - b / (t1 - 1e-7 - t2)) / 2e-7;
     dz2 = (b / (t1 - t2 - 1e-7) - b / (t1 - t2 + 1e-7)) / 2e-7;
-    assert_near_rel(vz, dz1 * dz1 * v1 + dz2 * dz2 * v2, TOL(1e-6, 1e-3));
+    assert_near_rel(vz, dz1 * dz1 * v1 + dz2 * dz2 * v2, TOLK(8000));
     dx1 = (b * (t1 + 1e-7) / (t1 + 1e-7 - t2) - b * (t1 - 1e-7) / (t1 - 1e-7 - t2)) / 2e-7;
     dx2 = (b * t1 / (t1 - t2 - 1e-7) - b * t1 / (t1 - t2 + 1e-7)) / 2e-7;
-    assert_near_rel(vxf, dx1 * dx1 * v1 + dx2 * dx2 * v2, TOL(1e-6, 1e-3));
-    assert_near_rel(vx, (double)Z * (double)Z * v1, TOL(1e-12, 1e-5));
+    assert_near_rel(vxf, dx1 * dx1 * v1 + dx2 * dx2 * v2, TOLK(200));
+    assert_near_rel(vx, (double)Z * (double)Z * v1, TOLK(5));
     assert_status(ccal_stereo_depth(&Z, NULL, NULL, NULL, NULL, 1, (ccal_real)0.1, (ccal_real)0.1, 0, 0),
                   CCAL_E_DEGENERATE);
     SU[0] = (ccal_real)NAN;
@@ -305,7 +309,7 @@ static void test_eq27_optimum_against_a_grid(void **state)
         print_message("eq (27) optimum at Res %.2f: %.7f (grid %.7f)\n", Res[r], (double)M, Mv);
         /* golden section to 1e-6; in float eq (27) is flat to its rounding
          * over sqrt(2 EPS |f / f2|) ~ 1e-3 around the minimum */
-        assert_near(M, Mv, TOL(3e-6, 3e-3));
+        assert_near(M, Mv, TOLP(3e-6, 20000));
     }
 }
 

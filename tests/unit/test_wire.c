@@ -319,7 +319,7 @@ static void test_from_px_rounds_to_nearest(void **state)
     /* q = round(px * 1024), halves away from zero: fractions of a unit just
      * below and above one half, on both sides of zero (in float only below
      * 4096 units, where the spacing of px * 1024 is 2^-11, finer than 0.003) */
-    static const int32_t ks[4] = {0, 7, TOL(123456, 1234), TOL(2000000, 4000)};
+    static const int32_t ks[4] = {0, 7, TOL(123456, 1234), TOL(2000000, 4000)}; /* float: below 4096 units, as said */
     int i, sgn;
     (void)state;
     for (i = 0; i < 4; i++) {
