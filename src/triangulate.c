@@ -408,7 +408,7 @@ ccal_status ccal_triangulate_compensated(ccal_real X[3], ccal_real corr[4], int 
 ccal_status ccal_line_fit3(ccal_real point[3], ccal_real dir[3], ccal_real *theta, ccal_real *phi,
                            ccal_real *rms, const ccal_real *X, int n)
 {
-    ccal_real c[3] = {CCAL_R(0), CCAL_R(0), CCAL_R(0)}, C[9], w[3], V[9], d[3];
+    ccal_real c[3] = {CCAL_R(0), CCAL_R(0), CCAL_R(0)}, C[9], w[3], V[9], d[3], lev = CCAL_R(0);
     int i, a, b;
     CCAL_CHECK_(point != NULL && dir != NULL && X != NULL && n >= 2 &&
                 ccal_finite_n_(X, (size_t)n * 3u));
@@ -436,8 +436,15 @@ ccal_status ccal_line_fit3(ccal_real point[3], ccal_real dir[3], ccal_real *thet
     d[0] = V[2];
     d[1] = V[5];
     d[2] = V[8];
-    if ((X[3 * (n - 1)] - X[0]) * d[0] + (X[3 * (n - 1) + 1] - X[1]) * d[1] +
-            (X[3 * (n - 1) + 2] - X[2]) * d[2] < CCAL_R(0)) {
+    /* oriented from the first point towards the last that is not level
+     * with it along d (a closed track ends where it began) */
+    for (i = n - 1; i > 0; i--) {
+        lev = (X[3 * i] - X[0]) * d[0] + (X[3 * i + 1] - X[1]) * d[1] + (X[3 * i + 2] - X[2]) * d[2];
+        if (lev != CCAL_R(0)) {
+            break;
+        }
+    }
+    if (lev < CCAL_R(0)) {
         d[0] = -d[0];
         d[1] = -d[1];
         d[2] = -d[2];

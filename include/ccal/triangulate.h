@@ -66,7 +66,8 @@ ccal_status ccal_triangulate_compensated(ccal_real X[3], ccal_real corr[4], int 
 
 /* Eq (13): the line through n >= 2 points X (n,3) minimising the sum of
  * squared distances (total least squares): point = the centroid, dir = the
- * principal axis (oriented from the first point towards the last), theta and
+ * principal axis (oriented from the first point towards the last; towards
+ * the last one not level with the first along it when the track closes), theta and
  * phi the paper's angles (may be NULL: the line's azimuth about z, atan2(dy,
  * dx), and elevation, atan2(dz, |(dx, dy)|)), rms (may be NULL) the RMS
  * distance. CCAL_E_DEGENERATE when the points coincide or the direction is

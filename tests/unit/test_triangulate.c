@@ -438,6 +438,19 @@ static void test_line_fit3(void **state)
     }
     assert_status(ccal_line_fit3(point, dir, NULL, NULL, NULL, X, 30), CCAL_E_DEGENERATE);
     assert_status(ccal_line_fit3(point, dir, NULL, NULL, NULL, X, 1), CCAL_E_INVALID);
+    /* a closed track (out along x and back): the last point is level with
+     * the first, so the direction points towards the last one that is not;
+     * the mirrored track has the same scatter and the opposite direction */
+    for (k = -1; k <= 1; k += 2) {
+        static const double out_back[5] = {0, 1, 2, 1, 0};
+        for (i = 0; i < 5; i++) {
+            X[3 * i] = (ccal_real)(k * out_back[i]);
+            X[3 * i + 1] = (ccal_real)(0.01 * (i % 2));
+            X[3 * i + 2] = 0;
+        }
+        assert_status(ccal_line_fit3(point, dir, NULL, NULL, NULL, X, 5), CCAL_OK);
+        assert_true(k * (double)dir[0] > 0.999);
+    }
 }
 
 static void test_linear_with_aspect(void **state)
