@@ -21,4 +21,9 @@ for c in pose calib project; do
   b=$(count "$c" 11)
   echo "$c: $(( (b - a) / 10 )) instructions per call"
 done
+if /usr/bin/python3 -c "import cv2" 2> /dev/null; then
+  /usr/bin/python3 bench/peer-projectpoints.py
+else
+  echo "peer: python3-opencv is not installed; the projection case's peer is not measured"
+fi
 "$build/bench/ccal-bench" --data bench/data --time

@@ -116,13 +116,141 @@ ccal_status ccal_camera_project_prepared(const ccal_camera_prep *prep, const cca
     return ccal_camera_project_full(prep, X, uv, J_intr, J_pose, J_point, NULL);
 }
 
+/* 1 when the n values are all finite, by one sum: an infinity or NaN
+ * makes the sum non-finite; so does a sum of finite values that overflows,
+ * which only values near the top of the range can do (those are a range
+ * failure anyway) */
+static CCAL_INLINE_ALWAYS_ int all_finite_(const ccal_real *x, int n)
+{
+    ccal_real z = CCAL_R(0);
+    int i;
+    for (i = 0; i < n; i++) {
+        z += x[i];
+    }
+    return isfinite(z);
+}
+
+/* ccal_camera_project_full for the radtan lens, every output at once: the
+ * same formulas as the general path (ccal_camera_jac_lens_ with
+ * ccal_lens_distort_ and ccal_camera_pose_rows_), without its intermediate
+ * copies and per-value checks */
+static ccal_status project_radtan_(const ccal_camera_prep *prep, const ccal_real X[3], ccal_real uv[2],
+                                   ccal_real J_intr[8], ccal_real J_pose[12], ccal_real J_point[6],
+                                   ccal_real J_dist[2 * CCAL_LENS_NK])
+{
+    const ccal_camera *c = &prep->cam;
+    const ccal_real *R = prep->R, *k = c->lens.k, *D = prep->dR_dr;
+    const ccal_real X0 = X[0], X1 = X[1], X2 = X[2];
+    const ccal_real x = R[0] * X0 + R[1] * X1 + R[2] * X2 + c->t[0];
+    const ccal_real y = R[3] * X0 + R[4] * X1 + R[5] * X2 + c->t[1];
+    const ccal_real z = R[6] * X0 + R[7] * X1 + R[8] * X2 + c->t[2];
+    const ccal_real fp = c->f * c->p, p1 = k[2], p2 = k[3];
+    ccal_real iz, xn, yn, r2, xy, q, dq, xd, yd, Jx0, Jx1, Jx3, A0[6], A1[6], o[36];
+    int j;
+    /* as ccal_camera_jack_: z above its own rounding */
+    if (!(z > CCAL_R(8) * CCAL_EPS_ *
+                  (ccal_fabs_(R[6] * X0) + ccal_fabs_(R[7] * X1) + ccal_fabs_(R[8] * X2) +
+                   ccal_fabs_(c->t[2])))) {
+        return CCAL_E_BEHIND;
+    }
+    iz = CCAL_R(1) / z;
+    xn = x * iz;
+    yn = y * iz;
+    r2 = xn * xn + yn * yn;
+    if (!(r2 <= prep->r_valid2)) {
+        return CCAL_E_RANGE; /* beyond the valid radius */
+    }
+    /* the radtan map and its Jacobians (ccal_lens_distort_ with D = 1) */
+    xy = xn * yn;
+    q = CCAL_R(1) + r2 * (k[0] + r2 * (k[1] + r2 * k[4]));
+    dq = k[0] + r2 * (CCAL_R(2) * k[1] + CCAL_R(3) * r2 * k[4]);
+    xd = xn * q + CCAL_R(2) * p1 * xy + p2 * (r2 + CCAL_R(2) * xn * xn);
+    yd = yn * q + p1 * (r2 + CCAL_R(2) * yn * yn) + CCAL_R(2) * p2 * xy;
+    Jx0 = q + CCAL_R(2) * xn * xn * dq + CCAL_R(2) * p1 * yn + CCAL_R(6) * p2 * xn;
+    Jx1 = CCAL_R(2) * xy * dq + CCAL_R(2) * p1 * xn + CCAL_R(2) * p2 * yn;
+    Jx3 = q + CCAL_R(2) * yn * yn * dq + CCAL_R(6) * p1 * yn + CCAL_R(2) * p2 * xn;
+    uv[0] = c->cu + c->f * xd;
+    uv[1] = c->cv + fp * yd;
+    o[0] = xd;
+    o[1] = yd;
+    o[2] = Jx0;
+    o[3] = Jx1;
+    o[4] = Jx3;
+    if (!all_finite_(o, 5)) {
+        return CCAL_E_RANGE;
+    }
+    if (!(ccal_fabs_(uv[0]) <= CCAL_REAL_MAX_ && ccal_fabs_(uv[1]) <= CCAL_REAL_MAX_)) {
+        return CCAL_E_BEHIND;
+    }
+    if (J_intr == NULL && J_pose == NULL && J_point == NULL && J_dist == NULL) {
+        return CCAL_OK;
+    }
+    /* the normalised point's pose rows (ccal_camera_pose_rows_, a = b = 1/z) */
+    for (j = 0; j < 3; j++) {
+        const ccal_real *Dj = D + 9 * j;
+        const ccal_real dx = Dj[0] * X0 + Dj[1] * X1 + Dj[2] * X2;
+        const ccal_real dy = Dj[3] * X0 + Dj[4] * X1 + Dj[5] * X2;
+        const ccal_real dz = Dj[6] * X0 + Dj[7] * X1 + Dj[8] * X2;
+        A0[j] = iz * (dx - xn * dz);
+        A1[j] = iz * (dy - yn * dz);
+    }
+    A0[3] = iz; A0[4] = CCAL_R(0); A0[5] = -iz * xn;
+    A1[3] = CCAL_R(0); A1[4] = iz; A1[5] = -iz * yn;
+    /* o: the pose rows (12), the point rows (6), the lens rows (10) */
+    for (j = 0; j < 6; j++) {
+        o[j] = c->f * (Jx0 * A0[j] + Jx1 * A1[j]);
+        o[6 + j] = fp * (Jx1 * A0[j] + Jx3 * A1[j]);
+    }
+    for (j = 0; j < 3; j++) {
+        o[12 + j] = o[3] * R[j] + o[4] * R[3 + j] + o[5] * R[6 + j];
+        o[15 + j] = o[9] * R[j] + o[10] * R[3 + j] + o[11] * R[6 + j];
+    }
+    {
+        const ccal_real r4 = r2 * r2, r6 = r4 * r2;
+        o[18] = c->f * (xn * r2);
+        o[19] = c->f * (xn * r4);
+        o[20] = c->f * (CCAL_R(2) * xy);
+        o[21] = c->f * (r2 + CCAL_R(2) * xn * xn);
+        o[22] = c->f * (xn * r6);
+        o[23] = fp * (yn * r2);
+        o[24] = fp * (yn * r4);
+        o[25] = fp * (r2 + CCAL_R(2) * yn * yn);
+        o[26] = fp * (CCAL_R(2) * xy);
+        o[27] = fp * (yn * r6);
+    }
+    if (!all_finite_(o, 28)) {
+        return CCAL_E_RANGE; /* the Jacobian overflows (a point of enormous coordinates) */
+    }
+    if (J_intr != NULL) {
+        J_intr[0] = CCAL_R(1); J_intr[1] = CCAL_R(0); J_intr[2] = xd; J_intr[3] = CCAL_R(0);
+        J_intr[4] = CCAL_R(0); J_intr[5] = CCAL_R(1); J_intr[6] = c->p * yd; J_intr[7] = c->f * yd;
+    }
+    if (J_pose != NULL) {
+        memcpy(J_pose, o, 12 * sizeof(ccal_real));
+    }
+    if (J_point != NULL) {
+        memcpy(J_point, o + 12, 6 * sizeof(ccal_real));
+    }
+    if (J_dist != NULL) {
+        for (j = 0; j < CCAL_LENS_NK; j++) {
+            J_dist[j] = j < 5 ? o[18 + j] : CCAL_R(0);
+            J_dist[CCAL_LENS_NK + j] = j < 5 ? o[23 + j] : CCAL_R(0);
+        }
+    }
+    return CCAL_OK;
+}
+
 ccal_status ccal_camera_project_full(const ccal_camera_prep *prep, const ccal_real X[3],
                                      ccal_real uv[2], ccal_real J_intr[8], ccal_real J_pose[12],
                                      ccal_real J_point[6], ccal_real J_dist[2 * CCAL_LENS_NK])
 {
     ccal_real J0[10], J1[10], K[2 * CCAL_LENS_NK];
     int k;
-    CCAL_CHECK_(prep != NULL && X != NULL && uv != NULL && ccal_finite_n_(X, 3));
+    CCAL_CHECK_(prep != NULL && X != NULL && uv != NULL && isfinite(X[0]) && isfinite(X[1]) &&
+                isfinite(X[2]));
+    if (prep->cam.lens.model == CCAL_LENS_RADTAN) {
+        return project_radtan_(prep, X, uv, J_intr, J_pose, J_point, J_dist);
+    }
     if (J_dist != NULL) {
         memset(K, 0, sizeof K);
         if (prep->cam.lens.model != CCAL_LENS_NONE) {

@@ -522,10 +522,85 @@ static void test_prepare_reuses_the_valid_radius_only_for_the_same_lens(void **s
     assert_near(prep.r_valid2, 1, 16 * EPS);
 }
 
+/* The radtan model has a path of its own in ccal_camera_project_full (every
+ * output at once); the rational model with k4 = k5 = k6 = 0 is the same map
+ * through the general path. Both must give the same pixel and Jacobians
+ * over random cameras and points, and the same statuses at the edges. */
+static void test_radtan_path_equals_the_general_one(void **state)
+{
+    test_rng rng = {99};
+    ccal_camera a, b;
+    ccal_camera_prep pa, pb;
+    int trial, i, nbehind = 0, nrange = 0;
+    (void)state;
+    for (trial = 0; trial < 2000; trial++) {
+        ccal_real X[3], uva[2], uvb[2], Ia[8], Ib[8], Pa[12], Pb[12], Xa[6], Xb[6];
+        ccal_real Da[2 * CCAL_LENS_NK], Db[2 * CCAL_LENS_NK];
+        ccal_status sa, sb;
+        memset(&a, 0, sizeof a);
+        a.cu = (ccal_real)test_range(&rng, 200, 400);
+        a.cv = (ccal_real)test_range(&rng, 150, 300);
+        a.f = (ccal_real)test_range(&rng, 300, 1500);
+        a.p = (ccal_real)test_range(&rng, 0.9, 1.1);
+        for (i = 0; i < 3; i++) {
+            a.r[i] = (ccal_real)test_range(&rng, -0.5, 0.5);
+            a.t[i] = (ccal_real)test_range(&rng, -0.2, 0.2);
+        }
+        a.t[2] = (ccal_real)test_range(&rng, 1, 3);
+        a.lens.model = CCAL_LENS_RADTAN;
+        a.lens.k[0] = (ccal_real)test_range(&rng, -0.4, 0.2);
+        a.lens.k[1] = (ccal_real)test_range(&rng, -0.1, 0.2);
+        a.lens.k[2] = (ccal_real)test_range(&rng, -2e-3, 2e-3);
+        a.lens.k[3] = (ccal_real)test_range(&rng, -2e-3, 2e-3);
+        a.lens.k[4] = (ccal_real)test_range(&rng, -0.05, 0.05);
+        b = a;
+        b.lens.model = CCAL_LENS_RATIONAL;
+        assert_status(ccal_camera_prepare(&pa, &a), CCAL_OK);
+        assert_status(ccal_camera_prepare(&pb, &b), CCAL_OK);
+        for (i = 0; i < 3; i++) {
+            X[i] = (ccal_real)test_range(&rng, -1.5, 1.5); /* some beyond the valid radius or behind */
+        }
+        sa = ccal_camera_project_full(&pa, X, uva, Ia, Pa, Xa, Da);
+        sb = ccal_camera_project_full(&pb, X, uvb, Ib, Pb, Xb, Db);
+        assert_status(sa, sb);
+        nbehind += sa == CCAL_E_BEHIND;
+        nrange += sa == CCAL_E_RANGE;
+        if (sa != CCAL_OK) {
+            continue;
+        }
+        for (i = 0; i < 2; i++) {
+            assert_near_rel(uva[i], uvb[i], TOLK(8));
+        }
+        for (i = 0; i < 8; i++) {
+            assert_near_rel(Ia[i], Ib[i], TOLK(8));
+        }
+        for (i = 0; i < 12; i++) {
+            assert_near_rel(Pa[i], Pb[i], TOLK(64) * (1 + fabs((double)uvb[0]) + fabs((double)uvb[1])));
+        }
+        for (i = 0; i < 6; i++) {
+            assert_near_rel(Xa[i], Xb[i], TOLK(64) * (1 + fabs((double)uvb[0]) + fabs((double)uvb[1])));
+        }
+        for (i = 0; i < 2 * CCAL_LENS_NK; i++) {
+            /* k4..k6 are the rational model's own columns: radtan has none */
+            if (i % CCAL_LENS_NK < 5) {
+                assert_near_rel(Da[i], Db[i], TOLK(16));
+            } else {
+                assert_true(Da[i] == 0);
+            }
+        }
+        /* and without the Jacobians */
+        assert_status(ccal_camera_project_full(&pa, X, uvb, NULL, NULL, NULL, NULL), CCAL_OK);
+        assert_true(uvb[0] == uva[0] && uvb[1] == uva[1]);
+    }
+    print_message("2000 random radtan cameras: %d points behind, %d beyond the valid radius\n", nbehind, nrange);
+    assert_true(nbehind > 0 && nrange > 0 && nbehind + nrange < 1000);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_prepare_reuses_the_valid_radius_only_for_the_same_lens),
+        cmocka_unit_test(test_radtan_path_equals_the_general_one),
         cmocka_unit_test(test_adapters_refuse_a_lens),
         cmocka_unit_test(test_lens_camera_range_and_normalise),
         cmocka_unit_test(test_lens_camera_against_double_differences),
