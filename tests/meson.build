@@ -121,6 +121,11 @@ if is_variable('ccal_project') and is_variable('ccal_corner') and yaml_dep.found
        env: {'CCAL_TOOL_WRAPPER': meson.get_external_property('tool_wrapper', ''),
              'CCAL_REAL': get_option('real')},
        depends: [ccal_project, ccal_corner], suite: 'tools', timeout: 300)
+  test('ccal-corner-lens', find_program('tools/test-ccal-corner-lens.py'),
+       args: [ccal_corner.full_path()],
+       env: {'CCAL_TOOL_WRAPPER': meson.get_external_property('tool_wrapper', ''),
+             'CCAL_REAL': get_option('real')},
+       depends: [ccal_corner], suite: 'tools', timeout: 300)
 endif
 
 # hostile input to every host tool that is built (regressions of the hardening work)

@@ -25,7 +25,8 @@
 static void usage(FILE *f)
 {
     (void)fprintf(f,
-        "usage: ccal-corner [--json] [--svg FILE] [--out CAMERA.yaml [--ros]] OBSERVATIONS\n"
+        "usage: ccal-corner [--json] [--svg FILE] [--camera CAM.yaml] [--out CAMERA.yaml [--ros]]\n"
+        "                   OBSERVATIONS\n"
         "\n"
         "Calibrates a camera from a room or building corner (Fukada 1991): the\n"
         "rotation from the images of the corner's three edges (8 candidates, one\n"
@@ -41,9 +42,17 @@ static void usage(FILE *f)
         "  --json        print one JSON object (keys in docs/corner-file.md)\n"
         "  --svg FILE    draw measured (o) and calculated (+) points and their\n"
         "                differences (x10) for the reported pair, as Figs. 11-14\n"
+        "  --camera CAM.yaml\n"
+        "                a calibrated camera (camera file: intrinsics and lens; its\n"
+        "                pose is not used) whose image pixels the file's points are:\n"
+        "                each point is undistorted and centred on the principal point\n"
+        "                before the closed forms (rat becomes fx / fy); then f and the\n"
+        "                pose are refined once more on the raw pixels through the\n"
+        "                camera's lens ('with lens' in the report, 'lens' in --json)\n"
         "  --out CAMERA.yaml\n"
         "                write the image-4 camera refined over every point (f, pose;\n"
-        "                no lens; pixel coordinates as in the file) as an OpenCV\n"
+        "                no lens, pixel coordinates as in the file; with --camera: its\n"
+        "                lens and pixels) as an OpenCV\n"
         "                FileStorage YAML camera file with rvec/tvec (world units mm),\n"
         "                for ccal-project --camera; with --ros, ROS camera_info YAML\n"
         "  --help        this text\n"
@@ -73,6 +82,14 @@ typedef struct run {
     ccal_status ref4_status, ref3_status;
     double consistency; /* mean |residual| / expected mean |noise| */
     int consistent;
+    /* --camera: the file's raw pixels, the camera, and f and the pose refined
+     * through its lens on those pixels */
+    int has_cal;
+    camfile cal;
+    ccal_real raw4[CF_MAX_POINTS * 2];
+    ccal_camera lens_cam;
+    ccal_refine_result lens_res;
+    ccal_status lens_status;
 } run;
 
 static run R; /* large: static storage */
@@ -80,6 +97,71 @@ static run R; /* large: static storage */
 static const char *status_name(ccal_status s)
 {
     return ccal_status_str(s);
+}
+
+/* --camera: every pixel of the file (both images, and an origin given as
+ * pixels) becomes the ideal pinhole's, centred on the principal point:
+ * (fx xn, fy yn) with xn the undistorted ray; the working v scale rat is
+ * then fx / fy = 1 / p. Returns 0, or 2 with a message. */
+static int undistort_points(run *r, const char *campath, const char *path)
+{
+    corner_file *cf = &r->cf;
+    const ccal_camera *c = &r->cal.cam;
+    ccal_camera_prep prep;
+    int k, im;
+    if (ccal_camera_prepare(&prep, c) != CCAL_OK) {
+        (void)fprintf(stderr, "ccal-corner: %s: the camera is not usable\n", campath);
+        return 2;
+    }
+    for (k = 0; k < cf->npts; k++) {
+        r->raw4[2 * k] = (ccal_real)cf->uv4[k][0];
+        r->raw4[2 * k + 1] = (ccal_real)cf->uv4[k][1];
+    }
+    for (im = 0; im < 3; im++) {
+        int n = im == 2 ? (cf->has_origin && !cf->origin_is_point) : (im == 1 && !cf->has_image3 ? 0 : cf->npts);
+        for (k = 0; k < n; k++) {
+            double *q = im == 0 ? cf->uv4[k] : im == 1 ? cf->uv3[k] : cf->origin_uv;
+            ccal_real uv[2], xn[2];
+            ccal_status st;
+            uv[0] = (ccal_real)q[0];
+            uv[1] = (ccal_real)q[1];
+            st = ccal_camera_normalise(&prep, uv, xn, 50, NULL);
+            if (st != CCAL_OK) {
+                if (im == 2) {
+                    (void)fprintf(stderr, "%s: the origin's pixel (%g, %g) cannot be undistorted through %s: %s\n",
+                                  path, q[0], q[1], campath, ccal_status_str(st));
+                } else {
+                    (void)fprintf(stderr, "%s: point %d, image %d: (%g, %g) cannot be undistorted through %s: %s\n",
+                                  path, cf->id[k], im == 0 ? 4 : 3, q[0], q[1], campath, ccal_status_str(st));
+                }
+                return 2;
+            }
+            q[0] = (double)c->f * (double)xn[0];
+            q[1] = (double)c->f * (double)c->p * (double)xn[1];
+        }
+    }
+    if (cf->has_rat && fabs(cf->rat * (double)c->p - 1) > 1e-6) {
+        (void)fprintf(stderr, "%s: rat %.9g replaced by the camera's fx / fy = %.9g (%s)\n", path, cf->rat,
+                      1 / (double)c->p, campath);
+    }
+    cf->rat = 1 / (double)c->p;
+    return 0;
+}
+
+/* --camera: the image-4 camera refined (f and the pose) in the camera's own
+ * pixels, projecting through its lens; the start is the refinement on the
+ * undistorted points, moved to the principal point */
+static void refine_through_lens(run *r)
+{
+    ccal_camera c = r->ref4.cam;
+    c.cu = r->cal.cam.cu;
+    c.cv = r->cal.cam.cv;
+    c.lens = r->cal.cam.lens;
+    c.width = r->cal.cam.width;
+    c.height = r->cal.cam.height;
+    r->lens_status = ccal_refine(&c, &r->lens_res, &r->ws, r->X, r->raw4, NULL, r->cf.npts, CCAL_MASK_FUKADA7,
+                                 NULL, NULL);
+    r->lens_cam = c;
 }
 
 static int solve(run *r, const char *path)
@@ -418,6 +500,23 @@ static void print_json(const run *r)
         printf("null");
     }
     printf("}");
+    printf(", \"lens\": ");
+    if (r->has_cal && r->ref4_status == CCAL_OK) {
+        const ccal_camera *c = &r->lens_cam;
+        printf("{\"status\": \"%s\", \"parameters\": \"f, pose (principal point, fy / fx and the lens "
+               "from the camera file)\", \"iterations\": %d, \"f\": ",
+               status_name(r->lens_status), r->lens_res.iterations);
+        jnum((double)c->f);
+        printf(", \"rvec\": ");
+        jvec(c->r, 3);
+        printf(", \"tvec\": ");
+        jvec(c->t, 3);
+        printf(", \"rms_px\": ");
+        jnum((double)r->lens_res.rms_px);
+        printf("}");
+    } else {
+        printf("null");
+    }
     printf(", \"accepted_summary\": ");
     if (r->have_summary) {
         printf("{\"naccepted\": %d, \"mean_abs_px\": {\"image4\": ", r->summary.naccepted);
@@ -595,6 +694,15 @@ static void print_text(const run *r, const char *path)
     if (cf->has_image3) {
         print_refined("image 3", r->ref3_status, &r->ref3);
     }
+    if (r->has_cal && r->ref4_status == CCAL_OK) {
+        const ccal_camera *c = &r->lens_cam;
+        printf("\nWith lens (image 4 on the file's raw pixels through the camera's lens; principal point,\n"
+               "  fy / fx and the lens fixed): %s after %d iterations, RMS %.4f px\n",
+               status_name(r->lens_status), r->lens_res.iterations, (double)r->lens_res.rms_px);
+        printf("  f %.6f px; rvec (%.9f, %.9f, %.9f); tvec (%.6f, %.6f, %.6f) mm\n", (double)c->f,
+               (double)c->r[0], (double)c->r[1], (double)c->r[2], (double)c->t[0], (double)c->t[1],
+               (double)c->t[2]);
+    }
 }
 
 /* ---- SVG ---- */
@@ -660,7 +768,7 @@ static int write_svg(const run *r, const char *file)
 
 int main(int argc, char **argv)
 {
-    const char *path = NULL, *svg = NULL, *out = NULL;
+    const char *path = NULL, *svg = NULL, *out = NULL, *campath = NULL;
     int json = 0, ros = 0, i, rc;
     for (i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
@@ -672,6 +780,8 @@ int main(int argc, char **argv)
             svg = argv[++i];
         } else if (strcmp(argv[i], "--out") == 0 && i + 1 < argc) {
             out = argv[++i];
+        } else if (strcmp(argv[i], "--camera") == 0 && i + 1 < argc) {
+            campath = argv[++i];
         } else if (strcmp(argv[i], "--ros") == 0) {
             ros = 1;
         } else if (argv[i][0] == '-' || path != NULL) {
@@ -689,7 +799,20 @@ int main(int argc, char **argv)
     if (corner_file_read(&R.cf, path) != 0) {
         return 2;
     }
+    if (campath != NULL) {
+        if (camfile_read(&R.cal, "ccal-corner", campath) != 0) {
+            return 2;
+        }
+        R.has_cal = 1;
+        rc = undistort_points(&R, campath, path);
+        if (rc != 0) {
+            return rc;
+        }
+    }
     rc = solve(&R, path);
+    if (rc == 0 && R.has_cal && R.ref4_status == CCAL_OK) {
+        refine_through_lens(&R);
+    }
     if (rc == NO_PAIR) {
         (void)fprintf(stderr, "%s: no pair of candidate points passed the screening\n", path);
         return 1;
@@ -714,6 +837,14 @@ int main(int argc, char **argv)
         }
         memset(&cam, 0, sizeof cam);
         cam.cam = R.ref4.cam;
+        if (R.has_cal) {
+            if (R.lens_status != CCAL_OK) {
+                (void)fprintf(stderr, "ccal-corner: %s: the refinement through the lens gave %s; no camera written\n",
+                              out, ccal_status_str(R.lens_status));
+                return 1;
+            }
+            cam.cam = R.lens_cam;
+        }
         cam.has_pose = 1;
         if (camfile_write(&cam, ros ? CAMFILE_ROS : CAMFILE_OPENCV, "ccal-corner", out) != 0) {
             return 2;
