@@ -115,12 +115,17 @@ if hosted and not meson.is_cross_build() or meson.get_external_property('tool_wr
 endif
 
 # camera files against OpenCV and a YAML parser (needs the tools' libyaml)
-if is_variable('ccal_project') and is_variable('ccal_corner') and yaml_dep.found()
+if is_variable('ccal_project') and is_variable('ccal_corner') and is_variable('ccal_triangulate') and yaml_dep.found()
   test('camera-files', find_program('tools/test-camera-files.py'),
        args: [ccal_project.full_path(), ccal_corner.full_path(), meson.project_source_root() / 'data'],
        env: {'CCAL_TOOL_WRAPPER': meson.get_external_property('tool_wrapper', ''),
              'CCAL_REAL': get_option('real')},
        depends: [ccal_project, ccal_corner], suite: 'tools', timeout: 300)
+  test('triangulate-camera-files', find_program('tools/test-triangulate-camera-files.py'),
+       args: [ccal_triangulate.full_path(), meson.project_source_root() / 'data'],
+       env: {'CCAL_TOOL_WRAPPER': meson.get_external_property('tool_wrapper', ''),
+             'CCAL_REAL': get_option('real')},
+       depends: [ccal_triangulate], suite: 'tools', timeout: 300)
   test('ccal-corner-lens', find_program('tools/test-ccal-corner-lens.py'),
        args: [ccal_corner.full_path()],
        env: {'CCAL_TOOL_WRAPPER': meson.get_external_property('tool_wrapper', ''),

@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "ccal/ccal.h"
+#include "camera_file.h"
 #include "out.h"
 #include "tri_file.h"
 
@@ -28,7 +29,8 @@ static int NREC;
 static void usage(FILE *f)
 {
     (void)fprintf(f,
-        "usage: ccal-triangulate [--json] [--csv FILE] [--svg FILE] INPUT\n"
+        "usage: ccal-triangulate [--json] [--csv FILE] [--svg FILE] [--camera NAME=CAM.yaml]...\n"
+        "                        [--out PREFIX [--ros]] INPUT\n"
         "\n"
         "Estimates several 7-parameter cameras (lens centre, three angles, magnification B;\n"
         "Kaneko & Ikemoto 2002) jointly from image observations of points of known and of\n"
@@ -44,6 +46,14 @@ static void usage(FILE *f)
         "               standard deviations: kind,name,id,x,y,z,sx,sy,sz\n"
         "  --svg FILE   draw the three orthogonal projections (plan x-y, front x-z, side\n"
         "               y-z) with cameras, known, unknown and track points, as Figs. 3-4\n"
+        "  --camera NAME=CAM.yaml\n"
+        "               camera NAME is that camera file's camera (intrinsics, lens and\n"
+        "               pose; docs/camera.md) instead of the file's 7 parameters; its\n"
+        "               observations are its pixels, triangulated through its lens. Needs\n"
+        "               'calibrate no' (the joint estimate is the paper's lens-free model)\n"
+        "  --out PREFIX write every camera as a camera file PREFIX-NAME.yaml (OpenCV YAML\n"
+        "               with rvec/tvec; with --ros, ROS camera_info), for --camera,\n"
+        "               ccal-project or OpenCV\n"
         "  --help       this text\n"
         "\n"
         "Exit status: 0 ok; 1 the estimation failed (the reason on stderr, nothing on\n"
@@ -160,9 +170,47 @@ static void jnum(double v)
     tool_jnum(stdout, v);
 }
 
+/* --camera NAME=FILE: camera NAME of the input from FILE; 0, or 2 with a message */
+static int file_camera(camfile *files, int *from_file, const input *in, const char *arg)
+{
+    const char *eq = strchr(arg, '=');
+    int j;
+    if (eq == NULL || eq == arg || eq[1] == '\0') {
+        (void)fprintf(stderr, "ccal-triangulate: --camera %s: expected NAME=CAM.yaml\n", arg);
+        return 2;
+    }
+    for (j = 0; j < in->ncam; j++) {
+        if (strlen(in->cam_name[j]) == (size_t)(eq - arg) && strncmp(in->cam_name[j], arg, (size_t)(eq - arg)) == 0) {
+            break;
+        }
+    }
+    if (j == in->ncam) {
+        (void)fprintf(stderr, "ccal-triangulate: --camera %s: the input has no camera '%.*s'\n", arg,
+                      (int)(eq - arg), arg);
+        return 2;
+    }
+    if (from_file[j]) {
+        (void)fprintf(stderr, "ccal-triangulate: --camera %s: camera %s given twice\n", arg, in->cam_name[j]);
+        return 2;
+    }
+    if (camfile_read(&files[j], "ccal-triangulate", eq + 1) != 0) {
+        return 2;
+    }
+    if (!files[j].has_pose) {
+        (void)fprintf(stderr, "ccal-triangulate: %s: no pose (rvec, tvec): a camera that triangulates needs one\n",
+                      eq + 1);
+        return 2;
+    }
+    from_file[j] = 1;
+    return 0;
+}
+
 static int run(int argc, char **argv)
 {
-    const char *path = NULL, *csv = NULL, *svg = NULL;
+    const char *path = NULL, *csv = NULL, *svg = NULL, *outp = NULL;
+    const char *camarg[MAXCAM + 1];
+    static camfile files[MAXCAM];
+    int from_file[MAXCAM] = {0}, ncamarg = 0, ros = 0, nfile = 0;
     int json = 0, i, j, k, t;
     input *in = &IN;
     ccal_kaneko_problem pb;
@@ -192,6 +240,16 @@ static int run(int argc, char **argv)
             csv = argv[++i];
         } else if (strcmp(argv[i], "--svg") == 0 && i + 1 < argc) {
             svg = argv[++i];
+        } else if (strcmp(argv[i], "--camera") == 0 && i + 1 < argc) {
+            if (ncamarg == MAXCAM) {
+                (void)fprintf(stderr, "ccal-triangulate: more than %d --camera options\n", MAXCAM);
+                return 2;
+            }
+            camarg[ncamarg++] = argv[++i];
+        } else if (strcmp(argv[i], "--out") == 0 && i + 1 < argc) {
+            outp = argv[++i];
+        } else if (strcmp(argv[i], "--ros") == 0) {
+            ros = 1;
         } else if (argv[i][0] == '-' || path != NULL) {
             (void)fprintf(stderr, "ccal-triangulate: unexpected argument '%s'\n\n", argv[i]);
             usage(stderr);
@@ -200,11 +258,22 @@ static int run(int argc, char **argv)
             path = argv[i];
         }
     }
-    if (path == NULL) {
+    if (path == NULL || (ros && outp == NULL)) {
         usage(stderr);
         return 2;
     }
     if (read_input(in, path) != 0 || dlt_starts(in, path) != 0) {
+        return 2;
+    }
+    for (i = 0; i < ncamarg; i++) {
+        if (file_camera(files, from_file, in, camarg[i]) != 0) {
+            return 2;
+        }
+        nfile++;
+    }
+    if (nfile > 0 && in->calibrate) {
+        (void)fprintf(stderr, "%s: cameras from camera files need 'calibrate no' (the joint estimate is the "
+                              "paper's 7-parameter model, without a lens)\n", path);
         return 2;
     }
     pb.ncam = in->ncam;
@@ -237,6 +306,20 @@ static int run(int argc, char **argv)
         have_cov = ccal_kaneko_covariance(covc, covp, &s2, &pb, &KWS, (ccal_real)in->sigma_px) == CCAL_OK;
     }
     for (j = 0; j < in->ncam; j++) {
+        if (from_file[j]) {
+            /* its 7 parameters when it is a lens-free, square-pixel camera
+             * centred on the board centre; else only its lens centre */
+            cams[j] = files[j].cam;
+            if (ccal_camera_to_kaneko(&in->cam[j], &cams[j], (ccal_real)in->board_centre) != CCAL_OK) {
+                ccal_real R[9];
+                (void)ccal_rodrigues(R, NULL, cams[j].r);
+                for (k = 0; k < 3; k++) {
+                    in->cam[j].O[k] = -(R[k] * cams[j].t[0] + R[3 + k] * cams[j].t[1] + R[6 + k] * cams[j].t[2]);
+                }
+                in->cam[j].theta = in->cam[j].phi = in->cam[j].alpha = in->cam[j].B = (ccal_real)NAN;
+            }
+            continue;
+        }
         if (ccal_camera_from_kaneko(&cams[j], &in->cam[j], (ccal_real)in->board_centre) != CCAL_OK) {
             (void)fprintf(stderr, "%s: camera %s is not valid\n", path, in->cam_name[j]);
             return 1;
@@ -580,6 +663,23 @@ static int run(int argc, char **argv)
             return 2;
         }
 #undef GROW
+    }
+    if (outp != NULL) {
+        for (j = 0; j < in->ncam; j++) {
+            camfile cf;
+            char name[512];
+            if (snprintf(name, sizeof name, "%s-%s.yaml", outp, in->cam_name[j]) >= (int)sizeof name) {
+                (void)fprintf(stderr, "ccal-triangulate: --out %s: the file name is too long\n", outp);
+                return 2;
+            }
+            memset(&cf, 0, sizeof cf);
+            cf.cam = cams[j];
+            cf.has_pose = 1;
+            (void)snprintf(cf.name, sizeof cf.name, "%s", in->cam_name[j]);
+            if (camfile_write(&cf, ros ? CAMFILE_ROS : CAMFILE_OPENCV, "ccal-triangulate", name) != 0) {
+                return 2;
+            }
+        }
     }
     return 0;
 }

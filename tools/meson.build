@@ -25,9 +25,9 @@ ccal_plan = executable('ccal-plan', 'ccal-plan.c',
   dependencies: libm,
   install: true)
 ccal_triangulate = executable('ccal-triangulate', 'ccal-triangulate.c', 'tri_file.c',
-  link_with: [libccal_static, tool_common],
+  link_with: [libccal_static, tool_common, tool_camfile],
   include_directories: ccal_inc,
-  dependencies: libm,
+  dependencies: [libm, yaml_dep],
   install: true)
 if is_variable('ccal_serial_dep') and is_variable('ccal_v4l2_dep')
   ccal_capture = executable('ccal-capture', 'ccal-capture.c', 'pgm.c',
