@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* ccal-bench: instructions and time per call of pose refinement and of the
  * 10-parameter two-plane calibration on the benchmark data (bench/data).
  * Host program (stdio, heap via the CSV reader). Run it under

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Benchmark program (host): not a test; CI only builds it and runs it once.
 ccal_bench = executable('ccal-bench', 'ccal-bench.c', '../tools/csv.c',
   link_with: [libccal_static],

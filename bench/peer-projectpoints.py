@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
 """The peer's side of the projection benchmark: instructions per call of
 OpenCV's cv::projectPoints (with its Jacobian, which cv2.projectPoints always
 returns) on ccal-bench's projection case (100 points of a 10 x 10 grid, the

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Instructions per call of ccal-bench's two cases under valgrind's callgrind:
 # the program is run with 1 and with 11 calls, and the difference / 10 is
 # reported, so start-up and file reading cancel. Usage (after a build):

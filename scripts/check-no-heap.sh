@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Fails when a library archive references a heap or stack-allocation symbol.
 # Usage: check-no-heap.sh NM ARCHIVE
 set -euo pipefail

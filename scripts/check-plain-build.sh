@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # The README's build without Meson, run exactly as written: the lines of its
 # <!-- plain-build --> block, in a scratch copy of include/, src/ and
 # tests/plain/ (host cc and arm-none-eabi-gcc; the Cortex-M lines are

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
 """Counts test cases in a Meson build's meson-logs/testlog.json.
 
 A CMocka executable counts its own cases ("[  PASSED  ] N test(s)." and

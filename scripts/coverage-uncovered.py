@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
 """Lists every branch outcome of src/ that the suites do not take, each with
 the reason it is left (a rule on the line's source text), from gcovr's JSON.
 

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Line and branch coverage of src/ by the host-double unit and tool suites
 # (gcc --coverage, gcovr). Prints the per-file table (uncovered lines listed)
 # and the totals; fails when line coverage drops below CCAL_MIN_LINES

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # The demo command: installs what is missing, builds the tools and runs the
 # demo on bundled data. Usage: bash scripts/demo.sh
 set -euo pipefail

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Installs the Debian packages that are missing (apt-get; root or sudo).
 # Usage: scripts/deps.sh demo|test
 set -euo pipefail

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Fetches CMocka's source from Debian's source archive for the cross builds,
 # which compile its one C file themselves. It goes outside the source tree
 # (Meson refuses include paths into it), is never committed, and is cached.

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Builds the libFuzzer targets with clang (library, tool parsers and target
 # instrumented; address and undefined sanitizers, no recovery) and runs each
 # named one for CCAL_FUZZ_SECONDS (default 30) from its seed corpus in

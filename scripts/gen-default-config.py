@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
 """Writes include/ccal/config.h, the configuration header of builds without
 Meson: include/ccal/config.h.in with the defaults of meson_options.txt and
 the version of meson.build, and the first comment replaced. With --check,
@@ -39,7 +40,11 @@ head = """/* cornercal build configuration for builds without Meson: the default
  * include path and is the one installed. Firmware sets other values with a
  * header of its own (CCAL_USER_CONFIG_FILE) or -D flags: README, "Building
  * without Meson". */"""
-out = re.sub(r"\A/\*.*?\*/", lambda m: head, tmpl, count=1, flags=re.S)
+spdx = ""
+if tmpl.startswith("/* SPDX-"):
+    spdx, _, tmpl = tmpl.partition("\n")
+    spdx += "\n"
+out = spdx + re.sub(r"\A/\*.*?\*/", lambda m: head, tmpl, count=1, flags=re.S)
 for k, v in values.items():
     out = out.replace("@%s@" % k, v)
 if "@" in out:

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
 """Writes the operator sweep of the mutation catalogue,
 tests/mutation/operators.jsonl, from the sources in src/.
 

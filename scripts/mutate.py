@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
 """Mutation testing of src/ against the host-double test suite.
 
 Two catalogues: tests/mutation/mutants.jsonl, written by hand (a term
@@ -38,6 +39,16 @@ for cat in (["mutants", "operators"] if args.catalogue == "all" else
             ["mutants" if args.catalogue == "hand" else "operators"]):
     path = os.path.join(top, "tests", "mutation", cat + ".jsonl")
     mutants += [json.loads(l) for l in open(path) if l.strip()]
+# every entry of the catalogues must still apply, sampled or not (a stale
+# entry would otherwise fail only on the day it is drawn)
+stale = []
+for m in mutants:
+    text = open(os.path.join(top, m["file"])).read()
+    if ("line" in m and m["find"] not in text.split("\n")) or ("line" not in m and text.count(m["find"]) != 1):
+        stale.append(m["id"])
+if stale:
+    sys.exit("mutate: %d catalogue entries no longer apply (%s): update them (scripts/gen-mutants.py for the "
+             "operator sweep)" % (len(stale), ", ".join(stale)))
 if args.ids:
     want = set(args.ids.split(","))
     mutants = [m for m in mutants if m["id"] in want]

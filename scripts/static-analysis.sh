@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Static analysis of src/, ports/ and tools/: cppcheck, gcc -fanalyzer and
 # clang-tidy (checks in .clang-tidy: bugprone-*, clang-analyzer-*,
 # cert-err33-c). A finding is suppressed only inline, with its reason on the

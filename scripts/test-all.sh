@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # The test command: installs what is missing, builds every configuration and
 # runs every test in each; prints "N passed, N failed" over all of them last.
 # Exit status non-zero if anything failed. Usage: bash scripts/test-all.sh
@@ -73,6 +74,14 @@ if bash scripts/coverage.sh; then
   total_p=$((total_p + 1)); report+=("coverage: 1 passed, 0 failed")
 else
   total_f=$((total_f + 1)); report+=("coverage: 0 passed, 1 failed")
+fi
+
+echo
+echo "=== licence lines (SPDX) in every source, header, script and build file ==="
+if python3 scripts/check-spdx.py; then
+  total_p=$((total_p + 1)); report+=("spdx: 1 passed, 0 failed")
+else
+  total_f=$((total_f + 1)); report+=("spdx: 0 passed, 1 failed")
 fi
 
 echo

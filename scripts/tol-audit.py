@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
 """How much of each closeness check's tolerance the numbers use, per
 precision: runs the unit suites of build/host-double and build/host-float
 with CCAL_TOL_LOG set (tests/unit/test_util.h logs every assert_near) and

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Canonical pinhole camera with Jacobians, and the papers' adapters
  * (see ccal/camera.h). */
 #include <string.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Internal fast path of the camera model (not installed). */
 #ifndef CCAL_CAMERA_INTERNAL_H
 #define CCAL_CAMERA_INTERNAL_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Internal helpers shared by the library's modules (not installed). */
 #ifndef CCAL_INTERNAL_H
 #define CCAL_INTERNAL_H

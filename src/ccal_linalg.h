@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Small dense linear algebra for the solvers (internal, not installed).
  * Matrices are row-major with leading dimension n (A[n*i + j]); nothing
  * allocates, the caller owns every buffer. Failures: CCAL_E_INVALID for NULL,

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Shared by refine.c and uncertainty.c (not installed). */
 #ifndef CCAL_REFINE_INTERNAL_H
 #define CCAL_REFINE_INTERNAL_H

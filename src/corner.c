@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Camera rotation from a corner's three edges, and psi / phi (Fukada 1991
  * §4, App. B-D); see ccal/corner.h. */
 #include <string.h>

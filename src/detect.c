@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Marker detection on grey frames and correspondence to predictions; see
  * ccal/detect.h. */
 #include <string.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Direct linear transformation (Kaneko & Ikemoto 2002 §4); see ccal/dlt.h. */
 #include <string.h>
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Rotations, Euler compositions, rotation vectors, rigid transforms and
  * Fukada's frame chain (see ccal/geom.h). */
 #include <string.h>

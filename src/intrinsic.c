@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Image centre and aspect ratio (Fukada 1991 §3); see ccal/intrinsic.h. */
 #include "ccal/intrinsic.h"
 #include "ccal_internal.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Several 7-parameter cameras from known and unknown points (Kaneko &
  * Ikemoto 2002): counts, projection, joint damped Gauss-Newton with a Schur
  * complement, covariance, coarse angle search; see ccal/kaneko.h. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Lens distortion models of OpenCV on normalised coordinates (see
  * ccal/lens.h for the formulas and the coefficient order). */
 #include <string.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Small dense linear algebra (see ccal_linalg.h). */
 #include "ccal_linalg.h"
 

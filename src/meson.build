@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 ccal_inc = include_directories('../include')
 src_inc = include_directories('.')
 

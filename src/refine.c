@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Levenberg-Marquardt refinement of one camera and its covariance
  * (Nomura 2005 eq 7, 8); see ccal/refine.h. */
 #include <string.h>

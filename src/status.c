@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #include "ccal/status.h"
 
 const char *ccal_status_str(ccal_status s)

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Triangulation from calibrated cameras, the paper's quantisation
  * compensation, 3-D line fit (Kaneko & Ikemoto 2002 eq 6, 10-13); see
  * ccal/triangulate.h. */

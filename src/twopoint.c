@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Two-point translation and focal length, frame chain, pair screening
  * (Fukada 1991 §5, §7); see ccal/twopoint.h. */
 #include <string.h>

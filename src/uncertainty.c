@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Visual-line error, closed forms, two-plane set-up (Nomura 2005); see
  * ccal/uncertainty.h. */
 #include <string.h>

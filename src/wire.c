@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Framed observation protocol: COBS framing, CRC-16/CCITT-FALSE, byte-wise
  * decoder and encoder (see ccal/wire.h and docs/wire.md). */
 #include <string.h>

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Unit tests (CMocka). On the host the system's libcmocka is used; cross
 # builds compile CMocka's single source file from -Dcmocka_src (fetched by
 # scripts/fetch-cmocka.sh, never committed) with a config header of ours.

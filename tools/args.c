@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Command-line helpers shared by the host tools (see args.h). */
 #include "args.h"
 

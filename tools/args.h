@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Command-line helpers shared by the host tools. */
 #ifndef CCAL_TOOLS_ARGS_H
 #define CCAL_TOOLS_ARGS_H

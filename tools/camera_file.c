@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Camera files in OpenCV's FileStorage YAML and ROS's camera_info YAML
  * (see camera_file.h). Host code: libyaml's document API and the heap. */
 #include <errno.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Camera files shared by the host tools: one camera (intrinsics, lens,
  * image size, optionally a pose) in OpenCV's FileStorage YAML or in ROS's
  * camera_info YAML. Read with libyaml (host code: the heap). */

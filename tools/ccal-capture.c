@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* ccal-capture: grey frames (PGM or raw 8-bit files) -> marker detection ->
  * wire frames (docs/wire.md) on stdout, a file or a serial port. Host tool
  * (stdio, the heap for the frame buffer; POSIX host assumed). */

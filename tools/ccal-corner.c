@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* ccal-corner: camera calibration from a room corner (Fukada 1991) on an
  * observation file: rotation from the corner's edges, translation and focal
  * length from every pair of reference points, screening, ranking, residuals.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* ccal-plan: error budget of a two-plane calibration (Nomura 2005) before it
  * is made: sigma of F, C, P and of the visual-line direction, from the
  * paper's closed forms and from the full covariance of the simulated set-up,

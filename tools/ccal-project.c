@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* ccal-project: projects world points through a camera file's camera (with
  * its lens and pose), or through cameras in Kaneko & Ikemoto 2002's
  * parameterisation compared with reference image coordinates (the README

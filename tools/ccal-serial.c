@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* ccal-serial: wire frames from a tty or a file -> match to the marks
  * predicted by the current camera -> pose refinement; one line per frame.
  * Host tool (stdio; POSIX host assumed). */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* ccal-triangulate: several cameras from known and unknown points (Kaneko &
  * Ikemoto 2002), then 3-D point tracks with error bars and line fits.
  * Host tool (stdio). The file format is docs/triangulate-file.md. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Reader of the ccal-corner observation file (see docs/corner-file.md). */
 #include "corner_file.h"
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Reader of the ccal-corner observation file (docs/corner-file.md).
  * Host tool code: stdio, fixed tables. */
 #ifndef CCAL_TOOLS_CORNER_FILE_H

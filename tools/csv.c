@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Minimal CSV reader for the host tools (see csv.h). Host only: uses malloc. */
 #define _POSIX_C_SOURCE 200809L
 #include "csv.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Minimal CSV reader for the host tools (Linux host: uses the heap).
  * Lines starting with '#' and blank lines are skipped; the first remaining
  * line is the header; fields are comma-separated, no quoting. */

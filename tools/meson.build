@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Host tools (Linux/POSIX host assumed: they use stdio and the heap).
 tool_csv = static_library('ccal_tool_csv', 'csv.c', include_directories: ccal_inc)
 # what every tool needs: option parsing, JSON numbers, checked output

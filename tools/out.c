@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Output helpers shared by the host tools (see out.h). */
 #define _POSIX_C_SOURCE 200809L /* stat */
 #include "out.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Output helpers shared by the host tools: JSON numbers at round-trip
  * precision, checked closing of standard output, device paths. */
 #ifndef CCAL_TOOLS_OUT_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Grey frames from files (see pgm.h). */
 #define _POSIX_C_SOURCE 200809L
 #include "pgm.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Grey frames from files for the host tools: binary PGM (P5, maxval <= 255,
  * comments anywhere in the header) or headerless 8-bit raw. Linux host:
  * uses the heap. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Reader of ccal-serial's scene file (see scene_file.h). */
 #define _POSIX_C_SOURCE 200809L
 #include "scene_file.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Reader of ccal-serial's scene file: the marks' 3-D positions and the
  * starting camera. Host tool code (stdio, getline). */
 #ifndef CCAL_TOOLS_SCENE_FILE_H

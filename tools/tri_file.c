@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Reader of the ccal-triangulate input file (see tri_file.h). */
 #include "tri_file.h"
 

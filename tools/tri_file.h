@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Reader of the ccal-triangulate input file (docs/triangulate-file.md).
  * Host tool code: stdio, fixed tables. */
 #ifndef CCAL_TOOLS_TRI_FILE_H

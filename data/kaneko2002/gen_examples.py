@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
 """Writes the ccal-triangulate example files of this folder from the
 tables of Kaneko & Ikemoto 2002 (Table 1's cameras, §2.4's points, Table 2's
 observations, the values of cameras.csv, points.csv and observations.csv

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* cornercal camera: one canonical camera model (pinhole and an OpenCV lens)
  * with analytic Jacobians, and adapters to each paper's parameterisation.
  *

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* cornercal: everything public in one include. */
 #ifndef CCAL_CCAL_H
 #define CCAL_CCAL_H

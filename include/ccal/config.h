@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* cornercal build configuration for builds without Meson: the defaults
  * (double precision, the limits of meson_options.txt), written from
  * config.h.in by scripts/gen-default-config.py (the test command checks it).

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* cornercal corner: camera rotation from the three edges of a room or
  * building corner seen in one image, and the pan angles psi, phi that bring
  * the corner onto the optical axis (Fukada 1991 §4, App. B, C, D).

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* cornercal detect: marker centroids in an 8-bit grey frame (no heap), and
  * the correspondence of detections to predicted projections.
  *

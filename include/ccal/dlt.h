@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* cornercal dlt: the classic 11-parameter direct linear transformation
  * (Kaneko & Ikemoto 2002 §4, eq 14-15) and its decomposition into a camera,
  * to start the refinement.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* cornercal geom: rotations, the three papers' Euler compositions,
  * rotation vectors, rigid transforms and Fukada's pan/tilt/zoom frame chain.
  *

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* cornercal intrinsic: image centre and aspect ratio from simple
  * observations (Fukada 1991 §3, §6.1, §6.2).
  *

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* cornercal kaneko: several 7-parameter cameras estimated jointly from points
  * of known and of unknown position (Kaneko & Ikemoto 2002).
  *

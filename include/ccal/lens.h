@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* cornercal lens: the distortion models of OpenCV, on normalised image
  * coordinates, with analytic Jacobians and a bounded undistortion.
  *

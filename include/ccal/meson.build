@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 ver = meson.project_version().split('.')
 conf = configuration_data()
 conf.set10('CCAL_REAL_IS_FLOAT', get_option('real') == 'float')

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* cornercal refine: damped Gauss-Newton (Levenberg-Marquardt) refinement of
  * one canonical camera (ccal/camera.h) from points of known position, with
  * any subset of its parameters held fixed, optional per-observation

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* cornercal status codes: every public function returns one. */
 #ifndef CCAL_STATUS_H
 #define CCAL_STATUS_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* cornercal triangulate: 3-D points from k >= 2 calibrated cameras with
  * their covariance, the paper's quantisation compensation (Kaneko & Ikemoto
  * 2002 eq 10-12), and the 3-D line fit of a trajectory (eq 13). */

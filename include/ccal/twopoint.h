@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* cornercal twopoint: translation and focal length from two reference
  * points, back through Fukada's frame chain, pair screening and ranking
  * (Fukada 1991 §5, §7).

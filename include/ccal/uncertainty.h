@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* cornercal uncertainty: how calibration error propagates into the
  * direction of a visual line (Nomura, Fujimoto & Zhang 2005): the CPP and
  * TPP error matrices, the paper's closed forms, the two-plane set-up and its

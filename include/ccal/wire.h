@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* cornercal wire: a framed binary protocol for observation batches sent by a
  * camera co-processor over a UART (format: docs/wire.md).
  *

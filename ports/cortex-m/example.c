@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Bare-metal Cortex-M4F example: a camera co-processor sends marker
  * centroids over a UART (docs/wire.md); the controller decodes them in the
  * receive interrupt, matches them to the marks predicted by its current

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Bare-metal example (Cortex-M4F, picolibc): wire -> match -> refine.
 # The linker map lands next to the ELF; scripts/test-all.sh prints its size.
 ccal_m4f_example = executable('ccal-m4f-example', 'example.c',

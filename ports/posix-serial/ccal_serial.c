@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* POSIX serial port for the wire decoder (see ccal_serial.h). */
 #define _POSIX_C_SOURCE 200809L
 

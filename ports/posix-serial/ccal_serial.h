@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* cornercal posix-serial port: a tty (or pseudo-terminal, pipe, file) as the
  * byte source of the wire decoder. POSIX hosts only (Linux SBCs, the test
  * host); it depends on the core, never the reverse. No heap: the read buffer

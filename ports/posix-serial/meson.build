@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 ccal_serial_inc = include_directories('.')
 threads_dep = dependency('threads') # pthread_sigmask (SIGPIPE blocked around writes)
 ccal_serial_lib = static_library('ccal_serial', 'ccal_serial.c',

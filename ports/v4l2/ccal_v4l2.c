@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* V4L2 mmap streaming capture to grey frames (see ccal_v4l2.h). */
 #define _POSIX_C_SOURCE 200809L
 #define _DEFAULT_SOURCE

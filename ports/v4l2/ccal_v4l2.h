@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* cornercal v4l2 port: grey frames from a Video4Linux2 capture device by
  * mmap streaming (Linux only). Every system call goes through an ops table
  * so that tests can substitute a device that serves recorded frames and

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Shared by the Python tests and seed writers that handle ccal-corner
 observation files (docs/corner-file.md)."""
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Renders 8-bit grey frames of bright discs with known sub-pixel centres:
 a soft edge 1.5 px wide, 4 x 4 supersampling, optional Gaussian noise.
 Shared by the Python tests of the tools and ports (the C detection test has

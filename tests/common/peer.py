@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The peer for the host tests: OpenCV and numpy from Debian's python3-opencv
 (and python3-yaml), which live in the system's /usr/bin/python3. A test
 imports require() first: with another python3 first on PATH it re-runs the

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Kaneko & Ikemoto 2002 (seed 001), Table 1 "original values" and Table 2.
  * Transcribed from Kaneko & Ikemoto 2002, Tables 1 and 2 (see README.md here); point 4's
  * y is 5.75781 as in the paper's text (Table 1's 5.75751 is a slip). */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* libFuzzer target: the tools' camera files (tools/camera_file.c, OpenCV
  * and ROS YAML through libyaml). Properties of an accepted file: a camera
  * that ccal_camera_prepare accepts, a known lens model, an image size in

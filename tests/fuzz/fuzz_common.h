@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Shared by the libFuzzer targets of the host-tool parsers: the input as a
  * stream, and a property check that aborts (libFuzzer then saves the input). */
 #ifndef CCAL_FUZZ_COMMON_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* libFuzzer target: the ccal-corner observation file (tools/corner_file.c),
  * then the library on what it accepted. Properties:
  *  - an accepted file has 2..256 points, finite numbers, unique ids, and

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* libFuzzer target: the host tools' CSV reader (tools/csv.c). Properties of
  * an accepted table: a header of 1..64 named columns; every cell present,
  * without commas or surrounding blanks; source lines strictly increasing;

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* libFuzzer target: grey frames (tools/pgm.c), then marker detection on
  * what was accepted. Properties: an accepted frame is 1..65535 pixels on a
  * side and its pixels were in the input (w h <= input size: nothing is

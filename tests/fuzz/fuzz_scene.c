@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* libFuzzer target: ccal-serial's scene file (tools/scene_file.c).
  * Properties of an accepted scene: a camera that ccal_camera_prepare
  * accepts; 3..MAX_MARKS marks with unique ids in 0..65534 and finite

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* libFuzzer target: the ccal-triangulate input file (tools/tri_file.c).
  * Properties of an accepted file: counts within the tables; every number
  * finite; camera, point and track references resolved; no two observations

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* libFuzzer target for the wire decoder. Properties checked on every input:
  *  - every accepted frame re-encodes to exactly the bytes it came from;
  *  - the counters add up: bytes = input length; frames = frames handed

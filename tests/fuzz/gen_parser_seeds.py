@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
 """Writes the seed corpora of the parser fuzz targets (tests/fuzz/corpus/
 corner, tri, csv, pgm, scene, camfile) from the bundled data and a few hand-made
 edge cases. Run from the repository root: python3 tests/fuzz/gen_parser_seeds.py"""

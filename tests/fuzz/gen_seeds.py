@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
 """Writes the seed corpus for fuzz_wire (tests/fuzz/corpus/wire/) with an
 encoder of its own (COBS, CRC-16/CCITT-FALSE), independent of src/wire.c."""
 import os, random, struct, sys

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The README's first example, built by the plain (no Meson) recipe of the
  * README: Table 2, point 2 seen by camera A of Kaneko & Ikemoto 2002. */
 #include <math.h>

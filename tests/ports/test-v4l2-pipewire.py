@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
 """The unmodified v4l2 port against an independent V4L2 implementation:
 PipeWire's V4L2 emulation (pw-v4l2, an LD_PRELOAD library) serving frames
 that GStreamer plays from a file rendered here (12 discs of known sub-pixel

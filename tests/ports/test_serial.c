@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The posix-serial port through a real pseudo-terminal pair: the corrupted
  * wire stream of the wire test goes master -> slave and slave -> master, the
  * slave set up by the port's own termios code; plus timeout, end of input,

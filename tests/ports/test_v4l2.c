@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The v4l2 port through its ops table: a fake device serves recorded
  * frames (GREY and YUYV, padded rows) and injects each failure; after every
  * failure nothing is left open, mapped or allocated in the "driver". */

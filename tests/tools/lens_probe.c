@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Host test helper for tests/tools/test-lens-opencv.py. Per input line:
  *   "model k1 .. k8 x y": ccal_lens_distort of (x, y), then
  *     ccal_lens_undistort of the result; prints

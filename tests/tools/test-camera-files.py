@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
 """Camera files against OpenCV (python3-opencv) and a YAML parser (python3-yaml).
 
   1. 200 random cameras (none, radtan 5, rational 8, fisheye 4), each with a

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
 """End to end: frames of a known scene rendered here (discs at the projected
 marks, soft edges, noise sigma 2 grey levels, fixed seed) -> ccal-capture
 (file input) -> wire bytes -> a pseudo-terminal -> ccal-serial (opening the

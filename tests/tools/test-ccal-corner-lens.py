@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
 """ccal-corner --camera: a room corner seen through a distorting lens.
 
 Random corner scenes (the world frame at the vertex, reference points on the

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
 """ccal-corner on files without image 3 and on random exact scenes (regression
 tests for a crash, rounding-noise pairs, undetected axis mix-ups and file-check
 messages). Usage: test-ccal-corner-scenes.py TOOL DATA_DIR; CCAL_TOOL_WRAPPER

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # ccal-corner on the bundled experiments: the JSON report carries the
 # paper's numbers (Tables 2-4, 8-10, 14), --svg writes a drawing, and
 # malformed files exit 2 naming file:line with nothing on stdout.

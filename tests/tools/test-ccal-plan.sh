@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # ccal-plan on Nomura 2005's §5.3 example: eq (27) sigma_F and eq (31)
 # sigma_RZ within 1 % of 9.58e-3 / 5.88e-4, the full covariance of the
 # 10 x 10 set-up (docs/papers.md §3.3: 9.68e-3, 6.25e-4), an optimum near 1.6,

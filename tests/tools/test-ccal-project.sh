@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # ccal-project on the bundled Kaneko data: the JSON report reproduces Table 2
 # to within 1e-3 px, and malformed input exits 2 with a file:line message and
 # nothing on stdout.

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # ccal-triangulate on the bundled Kaneko example and the synthetic scene:
 # both cameras and the two unknown points with error bars, the exact root of
 # the 6-digit data, tracks and lines, --csv/--svg, and malformed input.

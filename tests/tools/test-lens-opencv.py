@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
 """The lens models against OpenCV itself (Debian's python3-opencv).
 
 For 1000 random lenses of each model (radtan, rational, fisheye) and one

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
 """Hostile input to the host tools (regression tests of the hardening work):
 every case once crashed, overflowed, hung or exited 0 with a wrong answer.
 Usage: test-tool-inputs.py DATA_DIR NAME=PATH... (tools: ccal-project,

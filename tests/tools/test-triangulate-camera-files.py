@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
 """ccal-triangulate and camera files (OpenCV as the peer and the imager).
 
   1. --out writes the jointly estimated cameras of data/kaneko2002/synthetic.tri

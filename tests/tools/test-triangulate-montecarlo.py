@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
 """ccal-triangulate's track error bars against a Monte Carlo of the whole
 pipeline: three cameras estimated jointly (DLT starts, then the Kaneko
 estimate) from noisy observations (0.3 px) of ten known and six unknown

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* tools/csv.c under allocation failure: every allocation it makes (malloc,
  * calloc, realloc, strdup, getline) is failed in turn, k = 1, 2, ... until a
  * read succeeds. Each failing read must return -1 and leave nothing

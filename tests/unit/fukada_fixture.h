@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Shared set-up of Fukada 1991's two experiments for the corner tests. */
 #ifndef CCAL_TEST_FUKADA_FIXTURE_H
 #define CCAL_TEST_FUKADA_FIXTURE_H

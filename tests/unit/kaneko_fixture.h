@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Kaneko & Ikemoto 2002's worked example set up for the tests. */
 #ifndef CCAL_TEST_KANEKO_FIXTURE_H
 #define CCAL_TEST_KANEKO_FIXTURE_H

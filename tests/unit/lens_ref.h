@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The lens formulas of ccal/lens.h and the camera model of ccal/camera.h
  * evaluated in double by the tests themselves (independent of src/). */
 #ifndef CCAL_TEST_LENS_REF_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Argument validation, function by function: from a call that succeeds,
  * one argument at a time is made invalid (a required pointer NULL, a count
  * or index out of its documented range, an unknown enumerator, a structure

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Canonical camera: Jacobians against finite differences, the papers'
  * adapters, Kaneko Table 2 from Table 1's cameras. */
 #include <string.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The rule "finite inputs whose result would be non-finite give a status,
  * never CCAL_OK", checked function by function: each public function with
  * real-valued inputs gets a nominal call (which must succeed) and then, one

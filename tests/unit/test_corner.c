@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Corner rotation (Fukada 1991 §4, App. B-D) against Tables 2 and 8,
  * independent constructions and synthetic pan/tilt scenes. */
 #include <string.h>

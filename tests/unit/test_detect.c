@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Marker detection on frames rendered here (discs of known sub-pixel
  * centres, soft edges, Gaussian noise, fixed seed) and correspondence. */
 #include <string.h>

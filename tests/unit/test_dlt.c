@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* DLT (Kaneko & Ikemoto 2002 §4, eq 14-15): recovery on a synthetic scene,
  * decomposition, coplanar and short input. */
 #include <string.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Finite but extreme inputs: the largest and smallest magnitudes of the
  * real type, subnormals, zero baselines, identical observations, values at
  * the edge of a fixed-point range. The rule under test: a finite input that

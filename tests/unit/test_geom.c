@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Rotations, Euler compositions, Rodrigues, rigid transforms, frame chain. */
 #include <string.h>
 

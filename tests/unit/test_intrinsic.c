@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Image centre and aspect ratio (Fukada 1991 §3, §6.2) on synthetic data
  * with known truth, and §6.2.3's sensor numbers. */
 #include "test_util.h"

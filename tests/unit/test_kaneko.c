@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Several cameras from known and unknown points (Kaneko & Ikemoto 2002):
  * the worked example of Tables 1-2, a well-conditioned variant, counts,
  * Jacobians, status paths. */

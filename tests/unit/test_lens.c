@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Lens distortion (ccal/lens.h): the models against the test's own
  * evaluation of the formulas, Jacobians against central differences, the
  * valid radius against its closed form, undistortion round trips, statuses.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Small dense linear algebra against independently constructed cases. */
 #include <string.h>
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Levenberg-Marquardt refinement and covariance (Nomura 2005 eq 7, 8):
  * recovery from noise-free scenes, Monte Carlo against eq (8), status paths. */
 #include <string.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Triangulation, its covariance against Monte Carlo, the paper's
  * quantisation compensation against reprojection refinement (Kaneko &
  * Ikemoto 2002 eq 6, 10-12), and the 3-D line fit (eq 13). */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Two-point translation and focal length, frame chain and pair screening
  * (Fukada 1991 §5, §7) against Tables 3-6, 9-15. */
 #include <string.h>

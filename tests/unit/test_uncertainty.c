@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Visual-line error, closed forms and the two-plane set-up against
  * Nomura 2005's stated characteristics (§4.2, §5) and independent checks. */
 #include <string.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Helpers shared by the unit tests: tolerances per precision, a seeded
  * generator, and closeness assertions that report the numbers. */
 #ifndef CCAL_TEST_UTIL_H

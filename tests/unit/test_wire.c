@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The wire codec: CRC and COBS against published vectors, round trips, a
  * corrupted stream with garbage, oversize and truncated frames. */
 #include <string.h>

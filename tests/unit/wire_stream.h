@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Shared by the wire and serial tests: random observation frames and a
  * byte stream of them with garbage in between and corrupted bytes, plus the
  * bookkeeping that checks what a receiver delivers from it. */

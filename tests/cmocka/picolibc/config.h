@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* CMocka build configuration for picolibc on bare-metal Cortex-M (semihosting).
  * Our own file. No sigsetjmp, no clock_gettime, no thread-local storage:
  * plain setjmp/longjmp and no test timing. */

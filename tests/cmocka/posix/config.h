@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* CMocka build configuration for a glibc Linux target (armhf under qemu-user).
  * Our own file: CMocka's CMake step would generate the equivalent. */
 #define HAVE_ASSERT_H 1
