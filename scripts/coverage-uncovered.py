@@ -19,7 +19,9 @@ The reasons are classes of defensive code, each argued once here:
   singular    a zero / non-positive pivot, norm or determinant guard behind an
               earlier rank or conditioning test that already returns.
   cap         an iteration cap or sweep limit that no test problem reaches
-              (the iterations converge first); the cap itself is tested where
+              (the iterations converge first; a search that finds its item
+              before the bound, as the closed-track orientation does once the
+              degenerate case has returned); the cap itself is tested where
               the routine reports its iterations.
   arm         one arm of a conditional expression or of a specialisation
               switch (a fast path chosen by the parameter set) that the
@@ -38,7 +40,7 @@ RULES = [
     ("overflow", re.compile(r"isfinite|finite_n_|REAL_MAX_|cam_ok_|2147483648|!d->in_frame|p == NULL")),
     ("cap", re.compile(r"max_iter|sweep|it < 100|dof <= 0|2 \* n <= nf|nout >= max_blobs|CCAL_DETECT_MAX_BLOBS|"
                        r"dcount\[j\] < 255|I > 4096|I < 2|used == 0|!found|n_tilt|lambda > CCAL_R\(1e12\)|"
-                       r"CCAL_LENS_R_MAX")),
+                       r"CCAL_LENS_R_MAX|i > 0; i--")),
     ("singular", re.compile(r"== CCAL_R\(0\)|> CCAL_R\(0\)\)|>= CCAL_R\(0\)\)|chol|inv3_|reduce_|factor_|"
                             r"PARALLEL_TOL_|sym2_principal_|!= CCAL_R\(0\)|lo == hi|rcond|rank_tol_|^if \(ok\)")),
     ("arm", re.compile(r"\?|^\} else if|^if \(nf == |accum_|method == |with_lens|J0 == NULL|solved|step_\(|"

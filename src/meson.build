@@ -19,9 +19,13 @@ libccal_static = static_library('cornercal', ccal_sources,
 libccal = libccal_static
 
 if hosted and host_machine.system() == 'linux' and not is_cross
+  # export the public API only (cornercal.map: scripts/check-exports.py)
+  ccal_map = meson.current_source_dir() / 'cornercal.map'
   libccal_shared = shared_library('cornercal', ccal_sources,
     include_directories: [ccal_inc, src_inc],
     dependencies: libm,
+    link_args: ['-Wl,--version-script=' + ccal_map],
+    link_depends: 'cornercal.map',
     version: meson.project_version(),
     install: true)
 endif

@@ -161,3 +161,12 @@ if is_variable('ccal_capture') and not is_cross and get_option('b_sanitize') == 
        args: ['--', find_program('ports/test-v4l2-pipewire.py').full_path(), ccal_capture.full_path()],
        depends: ccal_capture, suite: 'ports', timeout: 120, is_parallel: false)
 endif
+
+# the shared library exports exactly the public API (and the version script is current)
+if is_variable('libccal_shared')
+  test('exports', find_program('python3'),
+       args: [meson.project_source_root() / 'scripts' / 'check-exports.py', libccal_shared.full_path()],
+       depends: libccal_shared, suite: 'unit')
+  test('exports-map', find_program('python3'),
+       args: [meson.project_source_root() / 'scripts' / 'check-exports.py', '--check'], suite: 'unit')
+endif
