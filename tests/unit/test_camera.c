@@ -589,9 +589,15 @@ static void test_radtan_path_equals_the_general_one(void **state)
                 assert_true(Da[i] == 0);
             }
         }
-        /* and without the Jacobians */
+        /* and without the Jacobians, or with one of them only: the same values */
         assert_status(ccal_camera_project_full(&pa, X, uvb, NULL, NULL, NULL, NULL), CCAL_OK);
         assert_true(uvb[0] == uva[0] && uvb[1] == uva[1]);
+        assert_status(ccal_camera_project_full(&pa, X, uvb, NULL, Pb, NULL, NULL), CCAL_OK);
+        assert_memory_equal(Pb, Pa, sizeof Pa);
+        assert_status(ccal_camera_project_full(&pa, X, uvb, NULL, NULL, Xb, NULL), CCAL_OK);
+        assert_memory_equal(Xb, Xa, sizeof Xa);
+        assert_status(ccal_camera_project_full(&pa, X, uvb, NULL, NULL, NULL, Db), CCAL_OK);
+        assert_memory_equal(Db, Da, sizeof Da);
     }
     print_message("2000 random radtan cameras: %d points behind, %d beyond the valid radius\n", nbehind, nrange);
     assert_true(nbehind > 0 && nrange > 0 && nbehind + nrange < 1000);
