@@ -9,6 +9,12 @@ project('cornercal', 'c',
 cc = meson.get_compiler('c')
 is_cross = meson.is_cross_build()
 hosted = host_machine.system() != 'none'
+# As a subproject (dependency('cornercal') with a wrap, or subproject()):
+# only the library and the ports the parent asks for are built; tests, tools
+# and bench need their option set to 'enabled'; warnings are not errors in
+# the parent's build (another compiler may warn where ours does not).
+is_sub = meson.is_subproject()
+lib_overrides = is_sub ? ['werror=false'] : []
 
 strict = ['-Wpedantic', '-Wvla', '-Wshadow', '-Wstrict-prototypes',
           '-Wmissing-prototypes', '-Wcast-qual', '-Wundef']
@@ -34,12 +40,12 @@ elif hosted
 elif host_machine.cpu_family() == 'arm'
   subdir('ports/cortex-m')
 endif
-if hosted and not get_option('tools').disabled()
+if hosted and (get_option('tools').enabled() or (get_option('tools').auto() and not is_sub))
   subdir('tools')
-  if not is_cross
+  if not is_cross and not is_sub
     subdir('bench')
   endif
 endif
-if not get_option('tests').disabled()
+if get_option('tests').enabled() or (get_option('tests').auto() and not is_sub)
   subdir('tests')
 endif

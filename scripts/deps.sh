@@ -8,7 +8,7 @@ case "${1:-}" in
   test) pkgs=(meson ninja-build gcc pkg-config libc6-dev python3 libcmocka-dev xz-utils dpkg-dev
               gcc-arm-none-eabi binutils-arm-none-eabi picolibc-arm-none-eabi qemu-system-arm
               qemu-user gcc-arm-linux-gnueabihf libc6-dev-armhf-cross binutils-arm-linux-gnueabihf
-              clang libclang-rt-14-dev clang-tidy cppcheck gcovr
+              clang libclang-rt-14-dev clang-tidy cppcheck gcovr cmake
               pipewire pipewire-bin pipewire-v4l2 wireplumber gstreamer1.0-pipewire gstreamer1.0-tools
               gstreamer1.0-plugins-base dbus-daemon python3-opencv python3-numpy python3-yaml libyaml-dev) ;;
   *) echo "usage: $0 demo|test" >&2; exit 2 ;;

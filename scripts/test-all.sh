@@ -93,6 +93,14 @@ else
 fi
 
 echo
+echo "=== consumers: cornercal as a Meson subproject, and installed for CMake (pkg-config) ==="
+if bash scripts/check-consumers.sh; then
+  total_p=$((total_p + 1)); report+=("consumers: 1 passed, 0 failed")
+else
+  total_f=$((total_f + 1)); report+=("consumers: 0 passed, 1 failed")
+fi
+
+echo
 echo "=== mutation: a sample of tests/mutation/{mutants,operators}.jsonl against host-double with ASan (full run: scripts/mutate.py) ==="
 if python3 scripts/mutate.py --sample "${CCAL_MUTANTS:-6}" --seed "$(date +%j)" --strict; then
   total_p=$((total_p + 1)); report+=("mutation-sample: 1 passed, 0 failed")

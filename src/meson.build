@@ -13,6 +13,7 @@ ccal_sources = files('status.c', 'linalg.c', 'geom.c', 'camera.c', 'intrinsic.c'
 
 libccal_static = static_library('cornercal', ccal_sources,
   include_directories: [ccal_inc, src_inc],
+  override_options: lib_overrides,
   c_args: lib_args,
   dependencies: libm,
   install: true)
@@ -23,11 +24,13 @@ if hosted and host_machine.system() == 'linux' and not is_cross
   ccal_map = meson.current_source_dir() / 'cornercal.map'
   libccal_shared = shared_library('cornercal', ccal_sources,
     include_directories: [ccal_inc, src_inc],
+    override_options: lib_overrides,
     dependencies: libm,
     link_args: ['-Wl,--version-script=' + ccal_map],
     link_depends: 'cornercal.map',
     version: meson.project_version(),
-    install: true)
+    build_by_default: not meson.is_subproject(),
+    install: not meson.is_subproject())
 endif
 
 pkg = import('pkgconfig')
