@@ -695,6 +695,18 @@ static void print_text(const run *r, const char *path)
     if (cf->has_image3) {
         print_refined("image 3", r->ref3_status, &r->ref3);
     }
+    if (r->ref4_status == CCAL_OK) {
+        /* which answer to use */
+        const double f = (double)r->ref4.fk.fx, sf = (double)r->ref4.sigma_f, f4 = (double)r->chosen.f4.f;
+        printf("\nUse the refined image-4 camera (what --out writes): it fits all %d points, the pair's\n"
+               "  closed form only two of them exactly. Its f is %.0f +- %.0f px (%.0f %%); the closed-form\n"
+               "  f4 = %.0f px of pair (%d,%d) lies %.1f sigma from it.\n",
+               cf->npts, f, sf, 100 * sf / f, f4, pid(r, r->chosen.i), pid(r, r->chosen.j), fabs(f4 - f) / sf);
+        if (sf > 0.1 * f) {
+            printf("  f is poorly determined by these points: f and the distance trade off when the points\n"
+                   "  span a small angle; points farther apart (or a known f) would fix it.\n");
+        }
+    }
     if (r->has_cal && r->ref4_status == CCAL_OK) {
         const ccal_camera *c = &r->lens_cam;
         printf("\nWith lens (image 4 on the file's raw pixels through the camera's lens; principal point,\n"
