@@ -104,6 +104,11 @@ if is_variable('ccal_capture') and is_variable('ccal_serial_tool')
        args: [ccal_capture.full_path(), ccal_serial_tool.full_path()],
        env: {'CCAL_TOOL_WRAPPER': meson.get_external_property('tool_wrapper', '')},
        depends: [ccal_capture, ccal_serial_tool], suite: 'tools', timeout: 300)
+  test('serial-demo', find_program('tools/test-serial-demo.sh'),
+       args: [ccal_capture.full_path(), ccal_serial_tool.full_path(), meson.project_source_root() / 'data'],
+       env: {'CCAL_TOOL_WRAPPER': meson.get_external_property('tool_wrapper', ''),
+             'CCAL_HAVE_YAML': yaml_dep.found() ? '1' : '0'},
+       depends: [ccal_capture, ccal_serial_tool], suite: 'tools', timeout: 120)
 endif
 
 # the lens models against OpenCV (python3-opencv) on the host
