@@ -142,7 +142,7 @@ endif
 # hostile input to every host tool that is built (regressions of the hardening work)
 tool_input_args = [meson.project_source_root() / 'data']
 tool_input_deps = []
-foreach t : [['ccal-project', 'ccal_project'], ['ccal-triangulate', 'ccal_triangulate'],
+foreach t : [['ccal-corner', 'ccal_corner'], ['ccal-project', 'ccal_project'], ['ccal-triangulate', 'ccal_triangulate'],
              ['ccal-plan', 'ccal_plan'], ['ccal-capture', 'ccal_capture'],
              ['ccal-serial', 'ccal_serial_tool']]
   if is_variable(t[1])

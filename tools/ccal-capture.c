@@ -327,8 +327,16 @@ done:
     return failed;
 }
 
+static const tool_opt OPTS_[] = {{"--dark", 0}, {"--yuyv", 0}, {"--device", 1}, {"--count", 1}, {"--size", 1}, {"--keep-border", 0}, {"-o", 1}, {"--output", 1}, {"--svg", 1}, {"--raw", 1}, {"--baud", 1}, {"--period-us", 1}, {"--threshold", 1}, {"--min-area", 1}, {"--max-area", 1}, {"--min-roundness", 1}};
+
 int main(int argc, char **argv)
 {
+    {
+        int rc_ = tool_args("ccal-capture", &argc, &argv, OPTS_, (int)(sizeof OPTS_ / sizeof OPTS_[0]));
+        if (rc_ != 0) {
+            return rc_;
+        }
+    }
     int rc = run(argc, argv);
     /* a report that could not be written is a failure (disk full, closed pipe) */
     if (tool_close_stdout("ccal-capture") != 0 && rc == 0) {

@@ -11,6 +11,7 @@
 #include "ccal/ccal.h"
 #include "camera_file.h"
 #include "corner_file.h"
+#include "args.h"
 #include "out.h"
 
 #define MAXPAIRS (CF_MAX_POINTS * (CF_MAX_POINTS - 1) / 2)
@@ -779,8 +780,16 @@ static int write_svg(const run *r, const char *file)
     return 0;
 }
 
+static const tool_opt OPTS_[] = {{"--json", 0}, {"--svg", 1}, {"--camera", 1}, {"--out", 1}, {"--ros", 0}};
+
 int main(int argc, char **argv)
 {
+    {
+        int rc_ = tool_args("ccal-corner", &argc, &argv, OPTS_, (int)(sizeof OPTS_ / sizeof OPTS_[0]));
+        if (rc_ != 0) {
+            return rc_;
+        }
+    }
     const char *path = NULL, *svg = NULL, *out = NULL, *campath = NULL;
     int json = 0, ros = 0, i, rc;
     for (i = 1; i < argc; i++) {

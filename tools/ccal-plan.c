@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "ccal/ccal.h"
+#include "args.h"
 #include "out.h"
 
 static void usage(FILE *f)
@@ -350,8 +351,16 @@ static int run(int argc, char **argv)
     return 0;
 }
 
+static const tool_opt OPTS_[] = {{"--json", 0}, {"--svg", 1}, {"--depth-ratio", 1}, {"--focal-mm", 1}, {"--pixel-mm", 1}, {"--width-px", 1}, {"--grid", 1}, {"--sigma-px", 1}, {"--res", 1}};
+
 int main(int argc, char **argv)
 {
+    {
+        int rc_ = tool_args("ccal-plan", &argc, &argv, OPTS_, (int)(sizeof OPTS_ / sizeof OPTS_[0]));
+        if (rc_ != 0) {
+            return rc_;
+        }
+    }
     int rc = run(argc, argv);
     /* a report that could not be written is a failure (disk full, closed pipe) */
     if (tool_close_stdout("ccal-plan") != 0 && rc == 0) {

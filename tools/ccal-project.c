@@ -11,6 +11,7 @@
 #include "ccal/ccal.h"
 #include "camera_file.h"
 #include "csv.h"
+#include "args.h"
 #include "out.h"
 
 #define MAXCAM 16
@@ -155,8 +156,16 @@ static int camera_mode(const char *cam_file, const char *pt_path, int json, cons
     return rc;
 }
 
+static const tool_opt OPTS_[] = {{"--json", 0}, {"--compare", 1}, {"--camera", 1}, {"--out", 1}, {"--ros", 0}, {"--kaneko", 2}};
+
 int main(int argc, char **argv)
 {
+    {
+        int rc_ = tool_args("ccal-project", &argc, &argv, OPTS_, (int)(sizeof OPTS_ / sizeof OPTS_[0]));
+        if (rc_ != 0) {
+            return rc_;
+        }
+    }
     const char *cam_path = NULL, *pt_path = NULL, *obs_path = NULL, *cam_file = NULL, *out_path = NULL;
     int json = 0, ros = 0, i, rc = 0;
     csv_table ct, pt, ot;

@@ -276,8 +276,16 @@ static int run(int argc, char **argv)
     return rc != 0 ? rc : (poses > 0 ? 0 : 1);
 }
 
+static const tool_opt OPTS_[] = {{"--json", 0}, {"--scene", 1}, {"--camera", 1}, {"--baud", 1}, {"--gate", 1}, {"--min-marks", 1}, {"--max-iter", 1}, {"--timeout-ms", 1}, {"--frames", 1}};
+
 int main(int argc, char **argv)
 {
+    {
+        int rc_ = tool_args("ccal-serial", &argc, &argv, OPTS_, (int)(sizeof OPTS_ / sizeof OPTS_[0]));
+        if (rc_ != 0) {
+            return rc_;
+        }
+    }
     int rc = run(argc, argv);
     /* a report that could not be written is a failure (disk full, closed pipe) */
     if (tool_close_stdout("ccal-serial") != 0 && rc == 0) {

@@ -10,6 +10,7 @@
 
 #include "ccal/ccal.h"
 #include "camera_file.h"
+#include "args.h"
 #include "out.h"
 #include "tri_file.h"
 
@@ -685,8 +686,16 @@ static int run(int argc, char **argv)
     return 0;
 }
 
+static const tool_opt OPTS_[] = {{"--json", 0}, {"--csv", 1}, {"--svg", 1}, {"--camera", 1}, {"--out", 1}, {"--ros", 0}};
+
 int main(int argc, char **argv)
 {
+    {
+        int rc_ = tool_args("ccal-triangulate", &argc, &argv, OPTS_, (int)(sizeof OPTS_ / sizeof OPTS_[0]));
+        if (rc_ != 0) {
+            return rc_;
+        }
+    }
     int rc = run(argc, argv);
     /* a report that could not be written is a failure (disk full, closed pipe) */
     if (tool_close_stdout("ccal-triangulate") != 0 && rc == 0) {

@@ -2,7 +2,7 @@
 # Host tools (Linux/POSIX host assumed: they use stdio and the heap).
 tool_csv = static_library('ccal_tool_csv', 'csv.c', include_directories: ccal_inc)
 # what every tool needs: option parsing, JSON numbers, checked output
-tool_common = static_library('ccal_tool_common', 'args.c', 'out.c')
+tool_common = static_library('ccal_tool_common', 'args.c', 'out.c', include_directories: ccal_inc)
 # camera files (OpenCV and ROS YAML) through Debian's libyaml: required on
 # the host; a cross build without the target's libyaml builds the tools
 # with camera files refused at run time (and registers no camera-file test)

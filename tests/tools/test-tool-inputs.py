@@ -141,5 +141,38 @@ if "ccal-serial" in tools:
         check(r.returncode == 2 and (path + ":").encode() in r.stderr and what.encode() in r.stderr,
               "ccal-serial refuses a scene with a bad %s at FILE:LINE (rc %d: %s)" % (name, r.returncode, r.stderr[:100]))
 
+# -- the option conventions every tool shares (tools/args.c)
+misspelt = {"ccal-corner": ("--jsn", "--json"), "ccal-project": ("--camrea", "--camera"),
+            "ccal-triangulate": ("--cvs", "--csv"), "ccal-plan": ("--focal", "--focal-mm"),
+            "ccal-capture": ("--threshhold", "--threshold"), "ccal-serial": ("--baud-rate", "--baud")}
+for name in sorted(tools):
+    r = run(name, "--version")
+    check(r.returncode == 0 and r.stdout.decode().strip() == "%s (cornercal) 0.1.0" % name,
+          "%s --version (rc %d: %r)" % (name, r.returncode, r.stdout[:60]))
+    bad, good = misspelt[name]
+    r = run(name, bad, "x")
+    err = r.stderr.decode()
+    check(r.returncode == 2 and err.count("\n") == 1 and ("did you mean %s?" % good) in err and r.stdout == b"",
+          "%s %s: one line with the hint %s, exit 2 (rc %d: %r)" % (name, bad, good, r.returncode, err[:120]))
+if "ccal-corner" in tools:
+    exp1 = os.path.join(data, "fukada1991", "exp1.corner")
+    ref = run("ccal-corner", "--json", exp1).stdout
+    check(ref.startswith(b"{"), "ccal-corner --json on exp1")
+    with open(exp1, "rb") as f:
+        r = run("ccal-corner", "--json", "-", inp=f.read())
+    check(r.returncode == 0 and r.stdout == ref, "ccal-corner reads '-' as standard input (rc %d)" % r.returncode)
+    svg = os.path.join(tmp, "eq.svg")
+    r = run("ccal-corner", "--svg=" + svg, "--json", exp1)
+    check(r.returncode == 0 and os.path.getsize(svg) > 1000, "--svg=FILE is --svg FILE (rc %d)" % r.returncode)
+    dash = os.path.join(tmp, "-exp1.corner")
+    shutil.copy(exp1, dash)
+    r = subprocess.run(wrapper + [os.path.abspath(tools["ccal-corner"]), "--json", "--", "-exp1.corner"], cwd=tmp,
+                       capture_output=True, timeout=120)
+    check(r.returncode == 0 and r.stdout == ref, "after --, '-exp1.corner' is a file (rc %d %r)" % (r.returncode, r.stderr[:80]))
+    r = run("ccal-corner", "--json=yes", exp1)
+    check(r.returncode == 2 and b"takes no value" in r.stderr, "a value to a flag is refused (rc %d)" % r.returncode)
+    r = run("ccal-corner", "--svg")
+    check(r.returncode == 2 and b"needs a value" in r.stderr, "an option without its value is refused (rc %d)" % r.returncode)
+
 print("%d failure(s)" % len(failures))
 sys.exit(1 if failures else 0)
