@@ -63,7 +63,7 @@ int tool_args(const char *prog, int *argc, char ***argv, const tool_opt *opts, i
 {
     char **in = *argv, **out;
     int n = *argc, i, m = 0, ended = 0;
-    out = calloc((size_t)(2 * n + 1), sizeof *out);
+    out = calloc(2u * (size_t)n + 1u, sizeof *out);
     if (out == NULL) {
         (void)fprintf(stderr, "%s: out of memory\n", prog);
         return 2;
