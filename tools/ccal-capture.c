@@ -165,6 +165,11 @@ static int run(int argc, char **argv)
             }
             i++;
         } else if (n != NULL && strcmp(a, "--baud") == 0 && tool_parse_long(n, 1, 4000000, &baud)) {
+            if (!ccal_serial_baud_ok(baud)) {
+                (void)fprintf(stderr, "ccal-capture: --baud %ld: not a rate the serial driver supports (e.g. 9600, "
+                                      "115200, 921600)\n", baud);
+                return 2;
+            }
             i++;
         } else if (n != NULL && strcmp(a, "--period-us") == 0 && tool_parse_long(n, 0, 100000000, &period)) {
             i++;

@@ -166,6 +166,11 @@ static int run(int argc, char **argv)
             cam_path = argv[++i];
             /* NOLINTNEXTLINE(bugprone-branch-clone): one branch per option, each only consumes its value */
         } else if (n != NULL && strcmp(a, "--baud") == 0 && tool_parse_long(n, 1, 4000000, &baud)) {
+            if (!ccal_serial_baud_ok(baud)) {
+                (void)fprintf(stderr, "ccal-serial: --baud %ld: not a rate the serial driver supports (e.g. 9600, "
+                                      "115200, 921600)\n", baud);
+                return 2;
+            }
             i++;
         } else if (n != NULL && strcmp(a, "--gate") == 0 && tool_parse_long(n, 1, 10000, &gate)) {
             i++;

@@ -101,6 +101,12 @@ static void reset(ccal_serial *s)
     s->rx_pos = 0;
 }
 
+int ccal_serial_baud_ok(long baud)
+{
+    speed_t code;
+    return baud_code(baud, &code);
+}
+
 ccal_status ccal_serial_setup(ccal_serial *s, long baud)
 {
     struct termios t;

@@ -35,6 +35,10 @@ typedef struct ccal_serial {
  * baud rate (50 ... 4000000 where the system defines it). */
 ccal_status ccal_serial_open(ccal_serial *s, const char *path, long baud);
 
+/* 1 when baud is a rate this system's serial driver can be set to (the
+ * ones ccal_serial_open and ccal_serial_setup accept), else 0. */
+int ccal_serial_baud_ok(long baud);
+
 /* Wraps an already open fd (not closed by ccal_serial_close) and makes it
  * non-blocking; with baud > 0 also ccal_serial_setup. */
 ccal_status ccal_serial_attach(ccal_serial *s, int fd, long baud);

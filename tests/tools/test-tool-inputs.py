@@ -141,6 +141,21 @@ if "ccal-serial" in tools:
         check(r.returncode == 2 and (path + ":").encode() in r.stderr and what.encode() in r.stderr,
               "ccal-serial refuses a scene with a bad %s at FILE:LINE (rc %d: %s)" % (name, r.returncode, r.stderr[:100]))
 
+# -- an unsupported baud rate is refused up front (it printed "invalid argument (Success)")
+demo = os.path.join(data, "serial-demo")
+for name, args in (("ccal-serial", ["--scene", os.path.join(demo, "scene.txt"), "--baud", "12", os.devnull]),
+                   ("ccal-capture", ["--baud", "12", os.path.join(demo, "frame00.pgm")])):
+    if name in tools:
+        r = run(name, *args)
+        check(r.returncode == 2 and b"--baud 12: not a rate" in r.stderr and b"Success" not in r.stderr,
+              "%s --baud 12 refused (rc %d: %r)" % (name, r.returncode, r.stderr[:100]))
+# -- a scene whose camera has f < 0 is refused at its line, before any frame
+if "ccal-serial" in tools:
+    neg = write("negf.txt", open(os.path.join(demo, "scene.txt")).read().replace("camera 120 90 300", "camera 120 90 -600"))
+    r = run("ccal-serial", "--scene", neg, os.devnull)
+    check(r.returncode == 2 and (neg + ":3:").encode() in r.stderr, "a scene with f = -600: exit 2 at FILE:LINE (rc %d: %r)"
+          % (r.returncode, r.stderr[:100]))
+
 # -- the option conventions every tool shares (tools/args.c)
 misspelt = {"ccal-corner": ("--jsn", "--json"), "ccal-project": ("--camrea", "--camera"),
             "ccal-triangulate": ("--cvs", "--csv"), "ccal-plan": ("--focal", "--focal-mm"),
