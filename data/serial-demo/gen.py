@@ -7,22 +7,15 @@ starting camera 0.6 degrees and 2 cm off the first pose), camera.yaml (the
 same camera as a camera file) and truth.csv (the poses the frames were
 rendered with). Deterministic (fixed seed).
 Usage: python3 data/serial-demo/gen.py"""
-import math, os, random, sys
+import os, random, sys
 
 here = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(here, "..", "..", "tests", "common"))
 import discs
+import pinhole
 
 W, H, F, CU, CV = 240, 180, 300.0, 120.0, 90.0
 marks = [(-0.3 + 0.2 * (k % 4), -0.2 + 0.2 * ((k // 4) % 3), 0.25 if k % 2 else 0.0) for k in range(12)]
-
-
-def rodrigues(r):
-    th = math.sqrt(sum(x * x for x in r))
-    k = [x / th for x in r]
-    c, s = math.cos(th), math.sin(th)
-    K = [[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]]
-    return [[c * (i == j) + s * K[i][j] + (1 - c) * k[i] * k[j] for j in range(3)] for i in range(3)]
 
 
 def truth(i):
@@ -30,9 +23,7 @@ def truth(i):
 
 
 def project(r, t, X):
-    R = rodrigues(r)
-    x = [sum(R[i][j] * X[j] for j in range(3)) + t[i] for i in range(3)]
-    return CU + F * x[0] / x[2], CV + F * x[1] / x[2]
+    return pinhole.project(CU, CV, F, r, t, X)
 
 
 rng = random.Random(11)

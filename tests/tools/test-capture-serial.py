@@ -12,20 +12,12 @@ may name an emulator, e.g. qemu-arm)."""
 import json, math, os, random, shlex, subprocess, sys, tempfile, termios, time
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
 import discs
+from pinhole import rodrigues
 
 capture, serial = sys.argv[1], sys.argv[2]
 wrap = shlex.split(os.environ.get("CCAL_TOOL_WRAPPER", ""))
 W, H, F, CU, CV = 480, 360, 600.0, 240.0, 180.0
 NF = 10
-
-def rodrigues(r):
-    th = math.sqrt(sum(x * x for x in r))
-    if th < 1e-15:
-        return [[1, 0, 0], [0, 1, 0], [0, 0, 1]]
-    k = [x / th for x in r]
-    c, s = math.cos(th), math.sin(th)
-    K = [[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]]
-    return [[c * (i == j) + s * K[i][j] + (1 - c) * k[i] * k[j] for j in range(3)] for i in range(3)]
 
 def truth(i):
     return [0.05 + 0.002 * i, -0.10 + 0.003 * i, 0.02], [0.05 + 0.004 * i, -0.03, 1.5 - 0.005 * i]

@@ -18,28 +18,15 @@ camera file (intrinsics and lens). Then:
   4. a point that cannot be undistorted (far outside the valid radius) is
      refused with exit 2 naming the point.
 Usage: test-ccal-corner-lens.py CCAL_CORNER"""
-import atexit, json, math, os, random, shlex, shutil, subprocess, sys, tempfile
+import json, math, os, random, sys
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
 import peer
+from tooltest import ToolTest
 cv2, np = peer.require("cv2", "numpy")
 
-tool = sys.argv[1]
-wrapper = shlex.split(os.environ.get("CCAL_TOOL_WRAPPER", ""))
-flt = os.environ.get("CCAL_REAL", "double") == "float"
-tmp = tempfile.mkdtemp(prefix="ccal-cornerlens-")
-atexit.register(shutil.rmtree, tmp, True)
-failures = []
-
-
-def check(cond, what):
-    if not cond:
-        failures.append(what)
-        print("FAIL:", what)
-
-
-def run(*args):
-    return subprocess.run(wrapper + [tool] + list(args), capture_output=True, text=True, timeout=120)
+T = ToolTest(sys.argv[1], "ccal-cornerlens-", timeout=120)
+tmp, flt, check, run = T.tmp, T.flt, T.check, T.run
 
 
 def write_camera(path, K, dist, w=640, h=480):
@@ -160,5 +147,4 @@ check(r.returncode == 2 and "point 5" in r.stderr and "undistorted" in r.stderr,
 r = run("--camera", os.path.join(tmp, "missing.yaml"), path)
 check(r.returncode == 2 and "missing.yaml" in r.stderr, "a missing camera file: rc %d %r" % (r.returncode, r.stderr))
 
-print("%d failure(s)" % len(failures))
-sys.exit(1 if failures else 0)
+T.finish()

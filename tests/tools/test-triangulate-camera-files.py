@@ -14,28 +14,16 @@
   3. Input errors: --camera with an unknown name, a file without a pose,
      --camera together with the joint estimate: exit 2 with a message.
 Usage: test-triangulate-camera-files.py CCAL_TRIANGULATE DATA_DIR"""
-import atexit, json, os, shlex, shutil, subprocess, sys, tempfile
+import json, math, os, random, sys
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
 import peer
+from tooltest import ToolTest
 cv2, np = peer.require("cv2", "numpy")
 
-tool, data = sys.argv[1], sys.argv[2]
-wrapper = shlex.split(os.environ.get("CCAL_TOOL_WRAPPER", ""))
-flt = os.environ.get("CCAL_REAL", "double") == "float"
-tmp = tempfile.mkdtemp(prefix="ccal-tricam-")
-atexit.register(shutil.rmtree, tmp, True)
-failures = []
-
-
-def check(cond, what):
-    if not cond:
-        failures.append(what)
-        print("FAIL:", what)
-
-
-def run(*args):
-    return subprocess.run(wrapper + [tool] + list(args), capture_output=True, text=True, timeout=300)
+data = sys.argv[2]
+T = ToolTest(sys.argv[1], "ccal-tricam-", timeout=300)
+tmp, flt, check, run = T.tmp, T.flt, T.check, T.run
 
 
 def track_points(j):
@@ -122,5 +110,4 @@ check(r.returncode == 2 and "no pose" in r.stderr, "a file without a pose: rc %d
 r = run("--camera", "A", given)
 check(r.returncode == 2 and "NAME=CAM.yaml" in r.stderr, "no '=': rc %d %r" % (r.returncode, r.stderr))
 
-print("%d failure(s)" % len(failures))
-sys.exit(1 if failures else 0)
+T.finish()
