@@ -68,45 +68,27 @@ MIN_TESTS=18 run_config cortex-m4f -Dtests=enabled --cross-file ports/cross/cort
 MIN_TESTS=25 run_config armhf -Dtests=enabled --cross-file ports/cross/armhf-linux.ini -Dreal=double \
   -Dbuildtype=debugoptimized -Dcmocka_src="$cmocka_src" -Dcmocka_config=posix
 
-echo
-echo "=== coverage of src/ by the host-double unit and tool suites (gcovr) ==="
-if bash scripts/coverage.sh; then
-  total_p=$((total_p + 1)); report+=("coverage: 1 passed, 0 failed")
-else
-  total_f=$((total_f + 1)); report+=("coverage: 0 passed, 1 failed")
-fi
-
-echo
-echo "=== licence lines (SPDX) in every source, header, script and build file ==="
-if python3 scripts/check-spdx.py; then
-  total_p=$((total_p + 1)); report+=("spdx: 1 passed, 0 failed")
-else
-  total_f=$((total_f + 1)); report+=("spdx: 0 passed, 1 failed")
-fi
-
-echo
-echo "=== the README's build without Meson, as written (host cc, arm-none-eabi-gcc) ==="
-if bash scripts/check-plain-build.sh; then
-  total_p=$((total_p + 1)); report+=("plain-build: 1 passed, 0 failed")
-else
-  total_f=$((total_f + 1)); report+=("plain-build: 0 passed, 1 failed")
-fi
-
-echo
-echo "=== consumers: cornercal as a Meson subproject, and installed for CMake (pkg-config) ==="
-if bash scripts/check-consumers.sh; then
-  total_p=$((total_p + 1)); report+=("consumers: 1 passed, 0 failed")
-else
-  total_f=$((total_f + 1)); report+=("consumers: 0 passed, 1 failed")
-fi
-
-echo
-echo "=== mutation: a sample of tests/mutation/{mutants,operators}.jsonl against host-double with ASan (full run: scripts/mutate.py) ==="
-if python3 scripts/mutate.py --sample "${CCAL_MUTANTS:-6}" --seed "$(date +%j)" --strict; then
-  total_p=$((total_p + 1)); report+=("mutation-sample: 1 passed, 0 failed")
-else
-  total_f=$((total_f + 1)); report+=("mutation-sample: 0 passed, 1 failed")
-fi
+# lane NAME TITLE COMMAND...: one check of the whole tree, one line of the summary
+lane() {
+  local name=$1 title=$2
+  shift 2
+  echo
+  echo "=== $title ==="
+  if "$@"; then
+    total_p=$((total_p + 1)); report+=("$name: 1 passed, 0 failed")
+  else
+    total_f=$((total_f + 1)); report+=("$name: 0 passed, 1 failed")
+  fi
+}
+lane coverage "coverage of src/ by the host-double unit and tool suites (gcovr)" bash scripts/coverage.sh
+lane spdx "licence lines (SPDX) in every source, header, script and build file" python3 scripts/check-spdx.py
+lane plain-build "the README's build without Meson, as written (host cc, arm-none-eabi-gcc)" \
+  bash scripts/check-plain-build.sh
+lane consumers "consumers: cornercal as a Meson subproject, and installed for CMake (pkg-config)" \
+  bash scripts/check-consumers.sh
+lane mutation-sample \
+  "mutation: a sample of tests/mutation/{mutants,operators}.jsonl against host-double with ASan (full run: scripts/mutate.py)" \
+  python3 scripts/mutate.py --sample "${CCAL_MUTANTS:-6}" --seed "$(date +%j)" --strict
 
 echo
 echo "=== fuzz: libFuzzer on the wire decoder and every tool parser, ${CCAL_FUZZ_SECONDS:-30} s each ==="
