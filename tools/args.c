@@ -57,14 +57,38 @@ static const tool_opt *find_(const char *name, size_t len, const tool_opt *opts,
     return NULL;
 }
 
-static char **kept_argv_;
+/* the rewritten argv and the strings made for it, freed at exit */
+static char **kept_argv_, **owned_;
+static int nowned_;
+
+static void release_(void)
+{
+    int k;
+    for (k = 0; owned_ != NULL && k < nowned_; k++) {
+        free(owned_[k]);
+    }
+    free(owned_);
+    free(kept_argv_);
+}
+
+/* an error: what was made so far goes */
+static void drop_(char **out)
+{
+    kept_argv_ = out;
+    release_();
+    kept_argv_ = NULL;
+    owned_ = NULL;
+    nowned_ = 0;
+}
 
 int tool_args(const char *prog, int *argc, char ***argv, const tool_opt *opts, int nopts)
 {
     char **in = *argv, **out;
     int n = *argc, i, m = 0, ended = 0;
     out = calloc(2u * (size_t)n + 1u, sizeof *out);
-    if (out == NULL) {
+    owned_ = calloc((size_t)n + 1u, sizeof *owned_);
+    if (out == NULL || owned_ == NULL) {
+        drop_(out);
         (void)fprintf(stderr, "%s: out of memory\n", prog);
         return 2;
     }
@@ -81,11 +105,12 @@ int tool_args(const char *prog, int *argc, char ***argv, const tool_opt *opts, i
                 char *p = malloc(len);
                 if (p == NULL) {
                     (void)fprintf(stderr, "%s: out of memory\n", prog);
-                    free(out);
+                    drop_(out);
                     return 2;
                 }
                 (void)snprintf(p, len, "./%s", a);
-                out[m++] = p; /* kept until exit */
+                owned_[nowned_++] = p;
+                out[m++] = p;
             } else {
                 out[m++] = in[i];
             }
@@ -138,25 +163,26 @@ int tool_args(const char *prog, int *argc, char ***argv, const tool_opt *opts, i
                     (void)fprintf(stderr, "%s: unknown option '%.*s'; %s --help lists the options\n", prog,
                                   (int)len, a, prog);
                 }
-                free(out);
+                drop_(out);
                 return 2;
             }
             if (eq != NULL && o->nvalues != 1) {
                 (void)fprintf(stderr, "%s: option %s takes %s\n", prog, o->name,
                               o->nvalues == 0 ? "no value" : "two values, not '=value'");
-                free(out);
+                drop_(out);
                 return 2;
             }
             if (eq != NULL) {
                 char *name = malloc(len + 1);
                 if (name == NULL) {
                     (void)fprintf(stderr, "%s: out of memory\n", prog);
-                    free(out);
+                    drop_(out);
                     return 2;
                 }
                 memcpy(name, a, len);
                 name[len] = '\0';
-                out[m++] = name;                 /* kept until exit */
+                owned_[nowned_++] = name;
+                out[m++] = name;
                 out[m++] = in[i] + len + 1; /* the value after '=' */
                 continue;
             }
@@ -165,7 +191,7 @@ int tool_args(const char *prog, int *argc, char ***argv, const tool_opt *opts, i
                 if (i + 1 >= n) {
                     (void)fprintf(stderr, "%s: option %s needs %s\n", prog, o->name,
                                   o->nvalues == 1 ? "a value" : "two values");
-                    free(out);
+                    drop_(out);
                     return 2;
                 }
                 out[m++] = in[++i]; /* a value, even when it starts with '-' */
@@ -175,6 +201,11 @@ int tool_args(const char *prog, int *argc, char ***argv, const tool_opt *opts, i
     out[m] = NULL;
     *argc = m;
     *argv = out;
-    kept_argv_ = out; /* lives as long as the program, reachable (not a leak) */
+    kept_argv_ = out;
+    if (atexit(release_) != 0) {
+        release_();
+        (void)fprintf(stderr, "%s: atexit failed\n", prog);
+        return 2;
+    }
     return 0;
 }

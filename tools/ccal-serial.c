@@ -164,7 +164,6 @@ static int run(int argc, char **argv)
             scene_path = argv[++i];
         } else if (n != NULL && strcmp(a, "--camera") == 0) {
             cam_path = argv[++i];
-            /* NOLINTNEXTLINE(bugprone-branch-clone): one branch per option, each only consumes its value */
         } else if (n != NULL && strcmp(a, "--baud") == 0 && tool_parse_long(n, 1, 4000000, &baud)) {
             if (!ccal_serial_baud_ok(baud)) {
                 (void)fprintf(stderr, "ccal-serial: --baud %ld: not a rate the serial driver supports (e.g. 9600, "
@@ -172,6 +171,7 @@ static int run(int argc, char **argv)
                 return 2;
             }
             i++;
+            /* NOLINTNEXTLINE(bugprone-branch-clone): one branch per option, each only consumes its value */
         } else if (n != NULL && strcmp(a, "--gate") == 0 && tool_parse_long(n, 1, 10000, &gate)) {
             i++;
         } else if (n != NULL && strcmp(a, "--min-marks") == 0 && tool_parse_long(n, 3, MAX_MARKS, &min_marks)) {
