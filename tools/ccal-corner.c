@@ -105,11 +105,28 @@ static const char *status_name(ccal_status s)
  * pixels) becomes the ideal pinhole's, centred on the principal point:
  * (fx xn, fy yn) with xn the undistorted ray; the working v scale rat is
  * then fx / fy = 1 / p. Returns 0, or 2 with a message. */
+/* one pixel q of the file made the ideal pinhole's, centred: (fx xn, fy yn) */
+static ccal_status undistort_one(double q[2], const ccal_camera_prep *prep)
+{
+    const ccal_camera *c = &prep->cam;
+    ccal_real uv[2], xn[2];
+    ccal_status st;
+    uv[0] = (ccal_real)q[0];
+    uv[1] = (ccal_real)q[1];
+    st = ccal_camera_normalise(prep, uv, xn, 50, NULL);
+    if (st == CCAL_OK) {
+        q[0] = (double)c->f * (double)xn[0];
+        q[1] = (double)c->f * (double)c->p * (double)xn[1];
+    }
+    return st;
+}
+
 static int undistort_points(run *r, const char *campath, const char *path)
 {
     corner_file *cf = &r->cf;
     const ccal_camera *c = &r->cal.cam;
     ccal_camera_prep prep;
+    ccal_status st;
     int k, im;
     if (ccal_camera_prepare(&prep, c) != CCAL_OK) {
         (void)fprintf(stderr, "ccal-corner: %s: the camera is not usable\n", campath);
@@ -119,27 +136,25 @@ static int undistort_points(run *r, const char *campath, const char *path)
         r->raw4[2 * k] = (ccal_real)cf->uv4[k][0];
         r->raw4[2 * k + 1] = (ccal_real)cf->uv4[k][1];
     }
-    for (im = 0; im < 3; im++) {
-        int n = im == 2 ? (cf->has_origin && !cf->origin_is_point) : (im == 1 && !cf->has_image3 ? 0 : cf->npts);
-        for (k = 0; k < n; k++) {
-            double *q = im == 0 ? cf->uv4[k] : im == 1 ? cf->uv3[k] : cf->origin_uv;
-            ccal_real uv[2], xn[2];
-            ccal_status st;
-            uv[0] = (ccal_real)q[0];
-            uv[1] = (ccal_real)q[1];
-            st = ccal_camera_normalise(&prep, uv, xn, 50, NULL);
+    for (im = 4; im >= 3; im--) {
+        for (k = 0; k < cf->npts && (im == 4 || cf->has_image3); k++) {
+            double *q = im == 4 ? cf->uv4[k] : cf->uv3[k];
+            const double q0 = q[0], q1 = q[1];
+            st = undistort_one(q, &prep);
             if (st != CCAL_OK) {
-                if (im == 2) {
-                    (void)fprintf(stderr, "%s: the origin's pixel (%g, %g) cannot be undistorted through %s: %s\n",
-                                  path, q[0], q[1], campath, ccal_status_str(st));
-                } else {
-                    (void)fprintf(stderr, "%s: point %d, image %d: (%g, %g) cannot be undistorted through %s: %s\n",
-                                  path, cf->id[k], im == 0 ? 4 : 3, q[0], q[1], campath, ccal_status_str(st));
-                }
+                (void)fprintf(stderr, "%s: point %d, image %d: (%g, %g) cannot be undistorted through %s: %s\n",
+                              path, cf->id[k], im, q0, q1, campath, ccal_status_str(st));
                 return 2;
             }
-            q[0] = (double)c->f * (double)xn[0];
-            q[1] = (double)c->f * (double)c->p * (double)xn[1];
+        }
+    }
+    if (cf->has_origin && !cf->origin_is_point) {
+        const double q0 = cf->origin_uv[0], q1 = cf->origin_uv[1];
+        st = undistort_one(cf->origin_uv, &prep);
+        if (st != CCAL_OK) {
+            (void)fprintf(stderr, "%s: the origin's pixel (%g, %g) cannot be undistorted through %s: %s\n", path,
+                          q0, q1, campath, ccal_status_str(st));
+            return 2;
         }
     }
     if (cf->has_rat && fabs(cf->rat * (double)c->p - 1) > 1e-6) {
