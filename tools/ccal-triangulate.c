@@ -313,11 +313,13 @@ static int run(int argc, char **argv)
              * centred on the board centre; else only its lens centre */
             cams[j] = files[j].cam;
             if (ccal_camera_to_kaneko(&in->cam[j], &cams[j], (ccal_real)in->board_centre) != CCAL_OK) {
-                ccal_real R[9];
-                (void)ccal_rodrigues(R, NULL, cams[j].r);
-                for (k = 0; k < 3; k++) {
-                    in->cam[j].O[k] = -(R[k] * cams[j].t[0] + R[3 + k] * cams[j].t[1] + R[6 + k] * cams[j].t[2]);
+                ccal_rigid cw, wc; /* camera <- world, and its inverse: wc.t is the lens centre */
+                memcpy(cw.t, cams[j].t, sizeof cw.t);
+                if (ccal_rodrigues(cw.R, NULL, cams[j].r) != CCAL_OK || ccal_rigid_invert(&wc, &cw) != CCAL_OK) {
+                    (void)fprintf(stderr, "%s: camera %s from its file is not valid\n", path, in->cam_name[j]);
+                    return 1;
                 }
+                memcpy(in->cam[j].O, wc.t, sizeof wc.t);
                 in->cam[j].theta = in->cam[j].phi = in->cam[j].alpha = in->cam[j].B = (ccal_real)NAN;
             }
             continue;

@@ -88,6 +88,18 @@ for kind in ("lens", "nolens"):
         got = track_points(json.loads(r.stdout))
         check(len(got) == 40, "%s: %d of 40 points" % (kind, len(got)))
         errs[kind] = max(max(abs(a - b) for a, b in zip(got[("T", i)], pts[i])) for i in range(40) if ("T", i) in got)
+        # a camera with a lens has no 7 parameters: its lens centre -R^T t, the angles and B null;
+        # without the lens the file's camera is the paper's, whose 7 parameters come back
+        for c in json.loads(r.stdout)["cameras"]:
+            fs = cv2.FileStorage(os.path.join(tmp, "%s-%s.yaml" % (kind, c["name"])), cv2.FILE_STORAGE_READ)
+            Rm = cv2.Rodrigues(fs.getNode("rvec").mat())[0]
+            centre = -Rm.T @ fs.getNode("tvec").mat().ravel()
+            fs.release()
+            e = max(abs(a - b) for a, b in zip(c["O"], centre))
+            check(e <= (1e-12 if not flt else 1e-4) * (1 + np.linalg.norm(centre)),
+                  "%s camera %s: O is the lens centre (off by %.3g)" % (kind, c["name"], e))
+            check((c["theta"] is None and c["B"] is None) if kind == "lens" else c["B"] > 0,
+                  "%s camera %s: angles and B %r %r" % (kind, c["name"], c["theta"], c["B"]))
 print("40 points through lensed cameras: worst error %.3g m with the lens, %.3g m without"
       % (errs.get("lens", -1), errs.get("nolens", -1)))
 check(errs.get("lens", 1) <= (1e-9 if not flt else 1e-4), "with the lens: %.3g" % errs.get("lens", 1))
