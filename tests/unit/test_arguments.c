@@ -338,7 +338,7 @@ static void test_corner_arguments(void **state)
     OK(ccal_corner_r1w(R1w, ROT, R_(0.1), R_(0.05), R_(0.02), R_(0.01)));
     BAD(ccal_corner_r1w(NULL, ROT, 0, 0, 0, 0));
     BAD(ccal_corner_r1w(R1w, NULL, 0, 0, 0, 0));
-    OK(ccal_corner_psi_from_trials(&ps, R_(-81.430625686024101), R_(109.17793343464449), tpsi + 2 - 2 + 0));
+    OK(ccal_corner_psi_from_trials(&ps, R_(-81.430625686024101), R_(109.17793343464449), tpsi));
     BAD(ccal_corner_psi_from_trials(NULL, R_(-81.43), R_(109.18), tpsi));
     BAD(ccal_corner_psi_from_trials(&ps, R_(-81.43), R_(109.18), NULL));
     OK(ccal_corner_phi_from_trials(&ph, R_(109.13504866183997), R_(3441.0000000003197), tphi));
