@@ -49,10 +49,13 @@ ccal_status ccal_camera_prepare(ccal_camera_prep *prep, const ccal_camera *cam)
     return ccal_camera_prepare_(prep, cam, 1);
 }
 
-ccal_status ccal_camera_prepare_(ccal_camera_prep *prep, const ccal_camera *cam, int with_dR)
+ccal_status ccal_camera_prepare_(ccal_camera_prep *prep, const ccal_camera *cam, int with_jl)
 {
     CCAL_CHECK_(prep != NULL && cam_ok_(cam));
-    CCAL_TRY_(ccal_rodrigues(prep->R, with_dR ? prep->dR_dr : NULL, cam->r));
+    CCAL_TRY_(ccal_rodrigues(prep->R, NULL, cam->r));
+    if (with_jl) {
+        ccal_rotvec_left_jac_(prep->Jl, cam->r);
+    }
     if (cam->lens.model == CCAL_LENS_NONE) {
         prep->r_valid2 = CCAL_REAL_MAX_;
     } else if (!(prep->lens_magic == CCAL_PREP_LENS_MAGIC_ && same_lens_(&prep->cam.lens, &cam->lens))) {
@@ -68,8 +71,8 @@ ccal_status ccal_camera_prepare_(ccal_camera_prep *prep, const ccal_camera *cam,
     return CCAL_OK;
 }
 
-ccal_status ccal_camera_jac_lens_(const ccal_camera_prep *prep, const ccal_real X[3],
-                                  const ccal_real xc[3], ccal_real uv[2], ccal_real J0[10],
+ccal_status ccal_camera_jac_lens_(const ccal_camera_prep *prep, const ccal_real xc[3],
+                                  ccal_real uv[2], ccal_real J0[10],
                                   ccal_real J1[10], ccal_real K0[CCAL_LENS_NK],
                                   ccal_real K1[CCAL_LENS_NK], int local_rot)
 {
@@ -100,7 +103,7 @@ ccal_status ccal_camera_jac_lens_(const ccal_camera_prep *prep, const ccal_real 
     }
     /* the normalised point's rows (the pinhole ones with f = p = 1), then
      * through the lens: d[u v] = diag(f, f p) J_x d[x y] */
-    ccal_camera_pose_rows_(prep, X, xc[0], xc[1], xc[2], xn[0], xn[1], iz, iz, A0, A1, local_rot);
+    ccal_camera_pose_rows_(prep, xc[0], xc[1], xc[2], xn[0], xn[1], iz, iz, A0, A1, local_rot);
     J0[0] = CCAL_R(1); J0[1] = CCAL_R(0); J0[2] = xd[0]; J0[3] = CCAL_R(0);
     J1[0] = CCAL_R(0); J1[1] = CCAL_R(1); J1[2] = c->p * xd[1]; J1[3] = c->f * xd[1];
     for (k = 4; k < 10; k++) {
@@ -133,20 +136,23 @@ static CCAL_INLINE_ALWAYS_ int all_finite_(const ccal_real *x, int n)
 
 /* ccal_camera_project_full for the radtan lens, every output at once: the
  * same formulas as the general path (ccal_camera_jac_lens_ with
- * ccal_lens_distort_ and ccal_camera_pose_rows_), without its intermediate
- * copies and per-value checks */
+ * ccal_lens_distort_), without its intermediate copies and per-value
+ * checks, and with the pose and point columns through the 2 x 3 derivative
+ * G = d[u v]/d x_cam: G R for the point, (w x g_i)^T Jl for the rotation
+ * (d x_cam/dr = -[w]x Jl, w = R X) */
 static ccal_status project_radtan_(const ccal_camera_prep *prep, const ccal_real X[3], ccal_real uv[2],
                                    ccal_real J_intr[8], ccal_real J_pose[12], ccal_real J_point[6],
                                    ccal_real J_dist[2 * CCAL_LENS_NK])
 {
     const ccal_camera *c = &prep->cam;
-    const ccal_real *R = prep->R, *k = c->lens.k, *D = prep->dR_dr;
+    const ccal_real *R = prep->R, *k = c->lens.k, *L = prep->Jl;
     const ccal_real X0 = X[0], X1 = X[1], X2 = X[2];
-    const ccal_real x = R[0] * X0 + R[1] * X1 + R[2] * X2 + c->t[0];
-    const ccal_real y = R[3] * X0 + R[4] * X1 + R[5] * X2 + c->t[1];
-    const ccal_real z = R[6] * X0 + R[7] * X1 + R[8] * X2 + c->t[2];
+    const ccal_real w0 = R[0] * X0 + R[1] * X1 + R[2] * X2;
+    const ccal_real w1 = R[3] * X0 + R[4] * X1 + R[5] * X2;
+    const ccal_real w2 = R[6] * X0 + R[7] * X1 + R[8] * X2;
+    const ccal_real x = w0 + c->t[0], y = w1 + c->t[1], z = w2 + c->t[2];
     const ccal_real fp = c->f * c->p, p1 = k[2], p2 = k[3];
-    ccal_real iz, xn, yn, r2, xy, q, dq, xd, yd, Jx0, Jx1, Jx3, A0[6], A1[6], o[36];
+    ccal_real iz, xn, yn, r2, xy, q, dq, xd, yd, Jx0, Jx1, Jx3, g[3], h[3], o[18 + 2 * CCAL_LENS_NK], *P, *Q, *D;
     int j;
     /* as ccal_camera_jack_: z above its own rounding */
     if (!(z > CCAL_R(8) * CCAL_EPS_ *
@@ -186,57 +192,55 @@ static ccal_status project_radtan_(const ccal_camera_prep *prep, const ccal_real
     if (J_intr == NULL && J_pose == NULL && J_point == NULL && J_dist == NULL) {
         return CCAL_OK;
     }
-    /* the normalised point's pose rows (ccal_camera_pose_rows_, a = b = 1/z) */
-    for (j = 0; j < 3; j++) {
-        const ccal_real *Dj = D + 9 * j;
-        const ccal_real dx = Dj[0] * X0 + Dj[1] * X1 + Dj[2] * X2;
-        const ccal_real dy = Dj[3] * X0 + Dj[4] * X1 + Dj[5] * X2;
-        const ccal_real dz = Dj[6] * X0 + Dj[7] * X1 + Dj[8] * X2;
-        A0[j] = iz * (dx - xn * dz);
-        A1[j] = iz * (dy - yn * dz);
+    /* G = diag(f, f p) J_x [1 0 -xn; 0 1 -yn] / z, rows g and h */
+    {
+        const ccal_real fz = c->f * iz, pz = fp * iz;
+        g[0] = fz * Jx0;
+        g[1] = fz * Jx1;
+        g[2] = -(g[0] * xn + g[1] * yn);
+        h[0] = pz * Jx1;
+        h[1] = pz * Jx3;
+        h[2] = -(h[0] * xn + h[1] * yn);
     }
-    A0[3] = iz; A0[4] = CCAL_R(0); A0[5] = -iz * xn;
-    A1[3] = CCAL_R(0); A1[4] = iz; A1[5] = -iz * yn;
-    /* o: the pose rows (12), the point rows (6), the lens rows (10) */
-    for (j = 0; j < 6; j++) {
-        o[j] = c->f * (Jx0 * A0[j] + Jx1 * A1[j]);
-        o[6 + j] = fp * (Jx1 * A0[j] + Jx3 * A1[j]);
-    }
-    for (j = 0; j < 3; j++) {
-        o[12 + j] = o[3] * R[j] + o[4] * R[3 + j] + o[5] * R[6 + j];
-        o[15 + j] = o[9] * R[j] + o[10] * R[3 + j] + o[11] * R[6 + j];
+    /* the outputs asked for, or scratch rows for those that are not */
+    P = J_pose != NULL ? J_pose : o;
+    Q = J_point != NULL ? J_point : o + 12;
+    D = J_dist != NULL ? J_dist : o + 18;
+    {
+        const ccal_real a0 = w1 * g[2] - w2 * g[1], a1 = w2 * g[0] - w0 * g[2], a2 = w0 * g[1] - w1 * g[0];
+        const ccal_real b0 = w1 * h[2] - w2 * h[1], b1 = w2 * h[0] - w0 * h[2], b2 = w0 * h[1] - w1 * h[0];
+        for (j = 0; j < 3; j++) {
+            P[j] = a0 * L[j] + a1 * L[3 + j] + a2 * L[6 + j];
+            P[3 + j] = g[j];
+            P[6 + j] = b0 * L[j] + b1 * L[3 + j] + b2 * L[6 + j];
+            P[9 + j] = h[j];
+            Q[j] = g[0] * R[j] + g[1] * R[3 + j] + g[2] * R[6 + j];
+            Q[3 + j] = h[0] * R[j] + h[1] * R[3 + j] + h[2] * R[6 + j];
+        }
     }
     {
-        const ccal_real r4 = r2 * r2, r6 = r4 * r2;
-        o[18] = c->f * (xn * r2);
-        o[19] = c->f * (xn * r4);
-        o[20] = c->f * (CCAL_R(2) * xy);
-        o[21] = c->f * (r2 + CCAL_R(2) * xn * xn);
-        o[22] = c->f * (xn * r6);
-        o[23] = fp * (yn * r2);
-        o[24] = fp * (yn * r4);
-        o[25] = fp * (r2 + CCAL_R(2) * yn * yn);
-        o[26] = fp * (CCAL_R(2) * xy);
-        o[27] = fp * (yn * r6);
+        const ccal_real r4 = r2 * r2, r6 = r4 * r2, f = c->f;
+        D[0] = f * (xn * r2);
+        D[1] = f * (xn * r4);
+        D[2] = f * (CCAL_R(2) * xy);
+        D[3] = f * (r2 + CCAL_R(2) * xn * xn);
+        D[4] = f * (xn * r6);
+        D[8] = fp * (yn * r2);
+        D[9] = fp * (yn * r4);
+        D[10] = fp * (r2 + CCAL_R(2) * yn * yn);
+        D[11] = fp * (CCAL_R(2) * xy);
+        D[12] = fp * (yn * r6);
+        for (j = 5; j < CCAL_LENS_NK; j++) {
+            D[j] = CCAL_R(0);
+            D[CCAL_LENS_NK + j] = CCAL_R(0);
+        }
     }
-    if (!all_finite_(o, 28)) {
+    if (!(all_finite_(P, 12) && all_finite_(Q, 6) && all_finite_(D, 2 * CCAL_LENS_NK))) {
         return CCAL_E_RANGE; /* the Jacobian overflows (a point of enormous coordinates) */
     }
     if (J_intr != NULL) {
         J_intr[0] = CCAL_R(1); J_intr[1] = CCAL_R(0); J_intr[2] = xd; J_intr[3] = CCAL_R(0);
         J_intr[4] = CCAL_R(0); J_intr[5] = CCAL_R(1); J_intr[6] = c->p * yd; J_intr[7] = c->f * yd;
-    }
-    if (J_pose != NULL) {
-        memcpy(J_pose, o, 12 * sizeof(ccal_real));
-    }
-    if (J_point != NULL) {
-        memcpy(J_point, o + 12, 6 * sizeof(ccal_real));
-    }
-    if (J_dist != NULL) {
-        for (j = 0; j < CCAL_LENS_NK; j++) {
-            J_dist[j] = j < 5 ? o[18 + j] : CCAL_R(0);
-            J_dist[CCAL_LENS_NK + j] = j < 5 ? o[23 + j] : CCAL_R(0);
-        }
     }
     return CCAL_OK;
 }
@@ -247,8 +251,10 @@ ccal_status ccal_camera_project_full(const ccal_camera_prep *prep, const ccal_re
 {
     ccal_real J0[10], J1[10], K[2 * CCAL_LENS_NK];
     int k;
-    CCAL_CHECK_(prep != NULL && X != NULL && uv != NULL && isfinite(X[0]) && isfinite(X[1]) &&
-                isfinite(X[2]));
+    /* X finite: x * 0 is 0 for finite x and NaN for an infinity or NaN (a
+     * quarter of isfinite's instructions on this hot path) */
+    CCAL_CHECK_(prep != NULL && X != NULL && uv != NULL &&
+                X[0] * CCAL_R(0) + X[1] * CCAL_R(0) + X[2] * CCAL_R(0) == CCAL_R(0));
     if (prep->cam.lens.model == CCAL_LENS_RADTAN) {
         return project_radtan_(prep, X, uv, J_intr, J_pose, J_point, J_dist);
     }

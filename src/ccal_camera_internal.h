@@ -11,19 +11,19 @@
  * (both NULL for the value only) and, with a lens, K0, K1 over its
  * coefficients (may be NULL; untouched without a lens). local_rot: the
  * rotation columns are with respect to a left perturbation
- * R <- exp([d]x) R instead of r (no dR_dr needed). with_lens: 0 when the
+ * R <- exp([d]x) R instead of r (no Jl needed). with_lens: 0 when the
  * caller knows the camera is a pinhole (the hot loops decide once, so the
  * pinhole code stays as lean as it was), else 1. CCAL_E_BEHIND when
  * z <= 0, CCAL_E_RANGE beyond the lens's valid radius. Defined below.
  * ccal_camera_jac_: the same without lens columns. */
 
-/* ccal_camera_prepare, with_dR = 0 skipping the rotation derivatives. */
-ccal_status ccal_camera_prepare_(ccal_camera_prep *prep, const ccal_camera *cam, int with_dR);
+/* ccal_camera_prepare, with_jl = 0 skipping the rotation Jacobian Jl. */
+ccal_status ccal_camera_prepare_(ccal_camera_prep *prep, const ccal_camera *cam, int with_jl);
 
 /* The lens path of ccal_camera_jack_ (src/camera.c), from the camera-frame
  * point xc (z already checked). */
-ccal_status ccal_camera_jac_lens_(const ccal_camera_prep *prep, const ccal_real X[3],
-                                  const ccal_real xc[3], ccal_real uv[2], ccal_real J0[10],
+ccal_status ccal_camera_jac_lens_(const ccal_camera_prep *prep, const ccal_real xc[3],
+                                  ccal_real uv[2], ccal_real J0[10],
                                   ccal_real J1[10], ccal_real K0[CCAL_LENS_NK],
                                   ccal_real K1[CCAL_LENS_NK], int local_rot);
 
@@ -31,7 +31,7 @@ ccal_status ccal_camera_jac_lens_(const ccal_camera_prep *prep, const ccal_real 
  * camera-frame point (x, y, z), xn = x/z, yn = y/z, a = f_u / z,
  * b = f_v / z: the pinhole's with (f, f p), the normalised point's with
  * f_u = f_v = 1. */
-static inline void ccal_camera_pose_rows_(const ccal_camera_prep *prep, const ccal_real X[3],
+static inline void ccal_camera_pose_rows_(const ccal_camera_prep *prep,
                                           ccal_real x, ccal_real y, ccal_real z, ccal_real xn,
                                           ccal_real yn, ccal_real a, ccal_real b, ccal_real J0[10],
                                           ccal_real J1[10], int local_rot)
@@ -48,14 +48,14 @@ static inline void ccal_camera_pose_rows_(const ccal_camera_prep *prep, const cc
         J0[6] = -a * y1;
         J1[6] = b * y0;
     } else {
+        /* d x_cam / d r = -[y]x Jl: the local rows times Jl */
+        const ccal_real *t = prep->cam.t, *L = prep->Jl;
+        const ccal_real y0 = x - t[0], y1 = y - t[1], y2 = z - t[2];
+        const ccal_real l0 = -a * xn * y1, l1 = a * (y2 + xn * y0), l2 = -a * y1;
+        const ccal_real m0 = -b * (y2 + yn * y1), m1 = b * yn * y0, m2 = b * y0;
         for (k = 0; k < 3; k++) {
-            /* d x_cam / d r_k = (dR/dr_k) X */
-            const ccal_real *D = prep->dR_dr + 9 * k;
-            ccal_real dx = D[0] * X[0] + D[1] * X[1] + D[2] * X[2];
-            ccal_real dy = D[3] * X[0] + D[4] * X[1] + D[5] * X[2];
-            ccal_real dz = D[6] * X[0] + D[7] * X[1] + D[8] * X[2];
-            J0[4 + k] = a * (dx - xn * dz);
-            J1[4 + k] = b * (dy - yn * dz);
+            J0[4 + k] = l0 * L[k] + l1 * L[3 + k] + l2 * L[6 + k];
+            J1[4 + k] = m0 * L[k] + m1 * L[3 + k] + m2 * L[6 + k];
         }
     }
     /* d x_cam / d t = I */
@@ -86,7 +86,7 @@ static CCAL_INLINE_ALWAYS_ ccal_status ccal_camera_jack_(const ccal_camera_prep 
     }
     if (with_lens && c->lens.model != CCAL_LENS_NONE) {
         const ccal_real xc[3] = {x, y, z};
-        return ccal_camera_jac_lens_(prep, X, xc, uv, J0, J1, K0, K1, local_rot);
+        return ccal_camera_jac_lens_(prep, xc, uv, J0, J1, K0, K1, local_rot);
     }
     iz = CCAL_R(1) / z;
     xn = x * iz;
@@ -104,7 +104,7 @@ static CCAL_INLINE_ALWAYS_ ccal_status ccal_camera_jack_(const ccal_camera_prep 
     /* d[u v]/d x_cam = [f/z, 0, -f x/z^2; 0, f p/z, -f p y/z^2] */
     J0[0] = CCAL_R(1); J0[1] = CCAL_R(0); J0[2] = xn; J0[3] = CCAL_R(0);
     J1[0] = CCAL_R(0); J1[1] = CCAL_R(1); J1[2] = c->p * yn; J1[3] = c->f * yn;
-    ccal_camera_pose_rows_(prep, X, x, y, z, xn, yn, fz, fz * c->p, J0, J1, local_rot);
+    ccal_camera_pose_rows_(prep, x, y, z, xn, yn, fz, fz * c->p, J0, J1, local_rot);
     return CCAL_OK;
 }
 

@@ -106,6 +106,8 @@ ccal_real ccal_v3_norm_(const ccal_real a[3]);
  * when the matrix is zero. */
 int ccal_sym2_principal_(ccal_real *du, ccal_real *dv, ccal_real *l1, ccal_real suu, ccal_real suv,
                          ccal_real svv);
+/* Left Jacobian of a rotation vector (src/geom.c): d(R X)/dr = -[R X]x Jl. */
+void ccal_rotvec_left_jac_(ccal_real Jl[9], const ccal_real r[3]);
 /* 1 when R is finite, orthonormal to CCAL_ORTHO_TOL_ and det(R) > 0. */
 int ccal_is_rotation_(const ccal_real R[9]);
 

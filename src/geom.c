@@ -254,7 +254,8 @@ ccal_status ccal_rodrigues(ccal_real R[9], ccal_real dR_dr[27], const ccal_real 
     /* R = I + a [r]x + b [r]x^2, a = sin t / t, b = (1 - cos t) / t^2.
      * d/dr_k: c r_k [r]x + a [e_k]x + d r_k [r]x^2 + b ([e_k]x [r]x + [r]x [e_k]x)
      * with c = a'(t)/t = (t cos t - sin t)/t^3, d = b'(t)/t =
-     * (t sin t - 2(1 - cos t))/t^4; series below t = 0.1 (terms to t^6). */
+     * (t sin t - 2(1 - cos t))/t^4; series below t = 0.1 (terms to t^8:
+     * the first one left out is below 3e-18 there). */
     ccal_real t2, t, a, b, c, d, K[9], K2[9];
     int i, k;
     CCAL_CHECK_(R != NULL && r != NULL && ccal_finite_n_(r, 3));
@@ -264,12 +265,15 @@ ccal_status ccal_rodrigues(ccal_real R[9], ccal_real dR_dr[27], const ccal_real 
      * overflows */
     CCAL_CHECK_(t2 <= CCAL_R(CCAL_ROTVEC_MAX) * CCAL_R(CCAL_ROTVEC_MAX));
     if (t < CCAL_R(0.1)) {
-        ccal_real t4 = t2 * t2, t6 = t4 * t2;
-        a = CCAL_R(1) - t2 / CCAL_R(6) + t4 / CCAL_R(120) - t6 / CCAL_R(5040);
-        b = CCAL_R(0.5) - t2 / CCAL_R(24) + t4 / CCAL_R(720) - t6 / CCAL_R(40320);
-        c = -CCAL_R(1) / CCAL_R(3) + t2 / CCAL_R(30) - t4 / CCAL_R(840) + t6 / CCAL_R(45360);
+        ccal_real t4 = t2 * t2, t6 = t4 * t2, t8 = t4 * t4;
+        a = CCAL_R(1) - t2 / CCAL_R(6) + t4 / CCAL_R(120) - t6 / CCAL_R(5040) +
+            t8 / CCAL_R(362880);
+        b = CCAL_R(0.5) - t2 / CCAL_R(24) + t4 / CCAL_R(720) - t6 / CCAL_R(40320) +
+            t8 / CCAL_R(3628800);
+        c = -CCAL_R(1) / CCAL_R(3) + t2 / CCAL_R(30) - t4 / CCAL_R(840) + t6 / CCAL_R(45360) -
+            t8 / CCAL_R(3991680);
         d = -CCAL_R(1) / CCAL_R(12) + t2 / CCAL_R(180) - t4 / CCAL_R(6720) +
-            t6 / CCAL_R(453600);
+            t6 / CCAL_R(453600) - t8 / CCAL_R(47900160);
     } else {
         ccal_real s = ccal_sin_(t), co = ccal_cos_(t);
         a = s / t;
@@ -314,6 +318,36 @@ ccal_status ccal_rodrigues(ccal_real R[9], ccal_real dR_dr[27], const ccal_real 
         }
     }
     return CCAL_OK;
+}
+
+/* Left Jacobian of the rotation vector, Jl = I + b [r]x + e [r]x^2 with
+ * b = (1 - cos t)/t^2, e = (t - sin t)/t^3 (series below t = 0.1, terms to
+ * t^8, as ccal_rodrigues): exp([r + dr]x) = exp([Jl dr]x) exp([r]x) to first order, so
+ * d(R X)/dr = -[R X]x Jl. r is finite and within CCAL_ROTVEC_MAX (the
+ * caller ran ccal_rodrigues on it). */
+void ccal_rotvec_left_jac_(ccal_real Jl[9], const ccal_real r[3])
+{
+    const ccal_real t2 = ccal_v3_dot_(r, r), t = ccal_sqrt_(t2);
+    ccal_real b, e, K[9];
+    int i, k;
+    if (t < CCAL_R(0.1)) {
+        ccal_real t4 = t2 * t2, t6 = t4 * t2, t8 = t4 * t4;
+        b = CCAL_R(0.5) - t2 / CCAL_R(24) + t4 / CCAL_R(720) - t6 / CCAL_R(40320) +
+            t8 / CCAL_R(3628800);
+        e = CCAL_R(1) / CCAL_R(6) - t2 / CCAL_R(120) + t4 / CCAL_R(5040) - t6 / CCAL_R(362880) +
+            t8 / CCAL_R(39916800);
+    } else {
+        b = (CCAL_R(1) - ccal_cos_(t)) / t2;
+        e = (t - ccal_sin_(t)) / (t2 * t);
+    }
+    skew_(K, r);
+    for (i = 0; i < 3; i++) {
+        for (k = 0; k < 3; k++) {
+            /* [r]x^2 = r r^T - |r|^2 I */
+            const ccal_real K2 = r[i] * r[k] - ((i == k) ? t2 : CCAL_R(0));
+            Jl[3 * i + k] = b * K[3 * i + k] + e * K2 + ((i == k) ? CCAL_R(1) : CCAL_R(0));
+        }
+    }
 }
 
 ccal_status ccal_rodrigues_inv(ccal_real r[3], const ccal_real R[9])

@@ -46,7 +46,7 @@ typedef struct ccal_camera {
 typedef struct ccal_camera_prep {
     ccal_camera cam;
     ccal_real R[9];      /* (3,3) */
-    ccal_real dR_dr[27]; /* (3,3,3), as from ccal_rodrigues */
+    ccal_real Jl[9];     /* (3,3) left Jacobian of r: d(R X)/dr = -[R X]x Jl */
     ccal_real r_valid2;  /* squared valid radius of the lens (ccal_lens_check) */
     unsigned lens_magic; /* r_valid2 is cam.lens's: preparing the same lens again
                             skips the search (a refinement re-prepares at every step) */
@@ -64,8 +64,8 @@ ccal_status ccal_camera_prepare(ccal_camera_prep *prep, const ccal_camera *cam);
  * Row-major: J[ncols*row + col]. Returns CCAL_E_BEHIND when z_c <= 0
  * (nothing written), CCAL_E_RANGE when the point lies beyond the lens's
  * valid radius (x^2 + y^2 > r_valid^2: the distortion folds back there) or
- * a Jacobian asked for overflows, CCAL_E_INVALID for NULL/non-finite
- * input. */
+ * a Jacobian asked for overflows (the outputs are then unspecified),
+ * CCAL_E_INVALID for NULL/non-finite input. */
 ccal_status ccal_camera_project_prepared(const ccal_camera_prep *prep,
                                          const ccal_real X[3], ccal_real uv[2],
                                          ccal_real J_intr[8], ccal_real J_pose[12],

@@ -4,6 +4,7 @@
 
 #include "test_util.h"
 #include "ccal/geom.h"
+#include "ccal_internal.h"
 
 #define TOL_R TOLK(32) /* entries of products of a few rotations: 12 eps seen in double, 2.3 in float */
 
@@ -325,6 +326,45 @@ static void test_rodrigues_derivative_matches_finite_differences(void **state)
     }
 }
 
+/* The left Jacobian against ccal_rodrigues's derivative (checked above by
+ * central differences): dR/dr_k = [Jl e_k]x R, so dR/dr_k R^T is the cross
+ * matrix of column k of Jl; either side of the series switch at t = 0.1. */
+static void test_left_jacobian_matches_rodrigues_derivative(void **state)
+{
+    static const double rs[][3] = {{0, 0, 0},          {1e-5, -2e-5, 3e-5}, {0.05, 0.03, -0.07},
+                                   {0.0577, -0.0577, 0.0577}, {0.0578, -0.0578, 0.0578},
+                                   {0.3, -0.2, 0.9},   {1.5, 1.0, -2.0},   {0, 3.1, 0.1}};
+    size_t i;
+    (void)state;
+    for (i = 0; i < sizeof rs / sizeof rs[0]; i++) {
+        ccal_real r[3], R[9], dR[27], Jl[9];
+        int k, a, b;
+        for (k = 0; k < 3; k++) {
+            r[k] = (ccal_real)rs[i][k];
+        }
+        assert_status(ccal_rodrigues(R, dR, r), CCAL_OK);
+        ccal_rotvec_left_jac_(Jl, r);
+        for (k = 0; k < 3; k++) {
+            double S[9];
+            for (a = 0; a < 3; a++) {
+                for (b = 0; b < 3; b++) {
+                    int m;
+                    S[3 * a + b] = 0;
+                    for (m = 0; m < 3; m++) {
+                        S[3 * a + b] += (double)dR[9 * k + 3 * a + m] * (double)R[3 * b + m];
+                    }
+                }
+            }
+            /* 3-term sums of O(1) products, |Jl| <= 1 + t: a few eps */
+            assert_near(S[7], Jl[k], TOLK(16));
+            assert_near(S[2], Jl[3 + k], TOLK(16));
+            assert_near(S[3], Jl[6 + k], TOLK(16));
+            assert_near(S[0], 0, TOLK(16));
+            assert_near(S[5], -S[7], TOLK(16));
+        }
+    }
+}
+
 static void make_rigid(ccal_rigid *T, double a, double b, double c, double x, double y, double z)
 {
     ccal_nomura_rot(T->R, (ccal_real)a, (ccal_real)b, (ccal_real)c);
@@ -471,6 +511,7 @@ int main(void)
         cmocka_unit_test(test_angles_reject_non_rotations),
         cmocka_unit_test(test_rodrigues_against_independent_and_round_trip),
         cmocka_unit_test(test_rodrigues_derivative_matches_finite_differences),
+        cmocka_unit_test(test_left_jacobian_matches_rodrigues_derivative),
         cmocka_unit_test(test_rigid_compose_invert_apply),
         cmocka_unit_test(test_fukada_frame_chain_pointwise),
     };
