@@ -13,6 +13,10 @@ case "${1:-}" in
               gstreamer1.0-plugins-base dbus-daemon python3-opencv python3-numpy python3-yaml libyaml-dev) ;;
   *) echo "usage: $0 demo|test" >&2; exit 2 ;;
 esac
+# the armhf build's own libyaml comes from Debian's armhf architecture
+if [ "$1" = test ]; then
+  pkgs+=(libyaml-dev:armhf)
+fi
 missing=()
 for p in "${pkgs[@]}"; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed'; then
@@ -26,5 +30,11 @@ if [ "$(id -u)" -ne 0 ]; then
   SUDO=sudo
 fi
 export DEBIAN_FRONTEND=noninteractive
+case " ${missing[*]} " in
+  *:armhf\ *)
+    if ! dpkg --print-foreign-architectures | grep -qx armhf; then
+      $SUDO dpkg --add-architecture armhf
+    fi ;;
+esac
 $SUDO apt-get update -qq || echo "deps: apt-get update reported errors; trying the install anyway" >&2
 $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

@@ -65,8 +65,9 @@ MIN_TESTS=28 CC=clang run_config host-clang-asan -Dreal=double -Dbuildtype=debug
 MIN_TESTS=18 run_config cortex-m4f -Dtests=enabled --cross-file ports/cross/cortex-m4f.ini -Dreal=float \
   -Dbuildtype=release -Dstack_usage=$STACK_BOUND \
   -Dcmocka_src="$cmocka_src" -Dcmocka_config=picolibc
-MIN_TESTS=25 run_config armhf -Dtests=enabled --cross-file ports/cross/armhf-linux.ini -Dreal=double \
-  -Dbuildtype=debugoptimized -Dcmocka_src="$cmocka_src" -Dcmocka_config=posix
+# camera files on the SBC as well (Debian's libyaml-dev:armhf, scripts/deps.sh)
+MIN_TESTS=35 run_config armhf -Dtests=enabled --cross-file ports/cross/armhf-linux.ini -Dreal=double \
+  -Dbuildtype=debugoptimized -Dcmocka_src="$cmocka_src" -Dcmocka_config=posix -Dcamera_files=enabled
 
 # lane NAME TITLE COMMAND...: one check of the whole tree, one line of the summary
 lane() {

@@ -4,9 +4,15 @@ tool_csv = static_library('ccal_tool_csv', 'csv.c', include_directories: ccal_in
 # what every tool needs: option parsing, JSON numbers, checked output
 tool_common = static_library('ccal_tool_common', 'args.c', 'out.c', include_directories: ccal_inc)
 # camera files (OpenCV and ROS YAML) through Debian's libyaml: required on
-# the host; a cross build without the target's libyaml builds the tools
-# with camera files refused at run time (and registers no camera-file test)
-yaml_dep = dependency('yaml-0.1', required: not meson.is_cross_build())
+# the host and with -Dcamera_files=enabled; a cross build without the
+# target's libyaml (auto) builds the tools with camera files refused at run
+# time (and registers no camera-file test); disabled leaves them out
+camera_files = get_option('camera_files')
+if camera_files.disabled()
+  yaml_dep = dependency('', required: false)
+else
+  yaml_dep = dependency('yaml-0.1', required: camera_files.enabled() or not meson.is_cross_build())
+endif
 tool_camfile = static_library('ccal_tool_camfile', 'camera_file.c', include_directories: ccal_inc,
   c_args: ['-DCCAL_HAVE_YAML=@0@'.format(yaml_dep.found() ? 1 : 0)],
   link_with: libccal_static, dependencies: [yaml_dep, libm])
