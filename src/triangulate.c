@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "ccal/geom.h"
+#include "ccal/refine.h"
 #include "ccal/triangulate.h"
 #include "ccal_internal.h"
 
@@ -132,32 +133,77 @@ ccal_status ccal_triangulate_linear(ccal_real X[3], const ccal_camera *cams, con
     return CCAL_OK;
 }
 
-/* M = J_x^T J_c (3,10) of camera cam at x: how its ten parameters move the
+/* One block of M = J_x^T J_c at x: how camera cam's parameters move the
  * point's normal-equation right-hand side (J_x (2,3) of the pixel w.r.t.
- * the point, J_c (2,10) w.r.t. [intrinsics | pose]). */
-static CCAL_NOINLINE_ ccal_status cam_m_(ccal_real M[30], const ccal_camera *cam, const ccal_real x[3])
+ * the point, J_c w.r.t. the parameters). lens = 0: the ten [intrinsics |
+ * pose] columns, M (3,10); lens = 1: the CCAL_LENS_NK lens columns,
+ * M (3, CCAL_LENS_NK). One block at a time keeps the stack small. */
+static CCAL_NOINLINE_ ccal_status cam_m_(ccal_real M[30], const ccal_camera *cam, const ccal_real x[3],
+                                         int lens)
 {
-    ccal_real p[2], Ji[8], Jp[12], Jx[6];
+    ccal_camera_prep prep;
+    ccal_real p[2], Ji[8], Jp[12], Jx[6], Jd[2 * CCAL_LENS_NK];
+    const int nc = lens ? CCAL_LENS_NK : 10;
     int a, d;
-    CCAL_TRY_(ccal_camera_project(cam, x, p, Ji, Jp, Jx));
+    CCAL_TRY_(ccal_camera_prepare(&prep, cam));
+    CCAL_TRY_(ccal_camera_project_full(&prep, x, p, Ji, Jp, Jx, Jd));
     for (a = 0; a < 3; a++) {
-        for (d = 0; d < 10; d++) {
-            ccal_real j0 = d < 4 ? Ji[d] : Jp[d - 4], j1 = d < 4 ? Ji[4 + d] : Jp[6 + d - 4];
-            M[10 * a + d] = Jx[a] * j0 + Jx[3 + a] * j1;
+        for (d = 0; d < nc; d++) {
+            ccal_real j0, j1;
+            if (lens) {
+                j0 = Jd[d];
+                j1 = Jd[CCAL_LENS_NK + d];
+            } else {
+                j0 = d < 4 ? Ji[d] : Jp[d - 4];
+                j1 = d < 4 ? Ji[4 + d] : Jp[6 + d - 4];
+            }
+            M[nc * a + d] = Jx[a] * j0 + Jx[3 + a] * j1;
+        }
+    }
+    return CCAL_OK;
+}
+
+/* A += M_i S M_j^T for one block pair: M_i (3,ni) given, M_j (3,nj) the
+ * block bj of camera cj at x, S the (ni,nj) block at S with row stride ld.
+ * A function of its own so that M_j's storage is not in tri_cov_'s frame. */
+static CCAL_NOINLINE_ ccal_status add_block_(ccal_real A[9], const ccal_real *Mi, int ni,
+                                             const ccal_camera *cj, const ccal_real x[3], int bj,
+                                             const ccal_real *S, size_t ld)
+{
+    const int nj = bj ? CCAL_LENS_NK : 10;
+    ccal_real Mj[30];
+    int a, b, e, f;
+    CCAL_TRY_(cam_m_(Mj, cj, x, bj));
+    for (a = 0; a < 3; a++) {
+        for (b = 0; b < 3; b++) {
+            ccal_real sum = CCAL_R(0);
+            for (e = 0; e < ni; e++) {
+                ccal_real t = CCAL_R(0);
+                for (f = 0; f < nj; f++) {
+                    t += S[ld * (size_t)e + (size_t)f] * Mj[nj * b + f];
+                }
+                sum += Mi[ni * a + e] * t;
+            }
+            A[3 * a + b] += sum;
         }
     }
     return CCAL_OK;
 }
 
 /* cov = N^-1 (sigma^2 N + sum_i sum_j M_i S_ij M_j^T) N^-1 at x, with S the
- * cameras' joint covariance (10k,10k) and M_i = J_xi^T J_ci. The M are
- * recomputed per pair (k^2 projections) to keep the stack small. */
+ * cameras' joint covariance (np k, np k) and M_i = J_xi^T J_ci, block by
+ * block (the ten camera columns, then the lens's when np includes them and
+ * the camera has a lens; a pinhole's lens columns are zero). The M are
+ * recomputed per pair of blocks (projections, not storage: the stack stays
+ * small). */
 static CCAL_NOINLINE_ ccal_status tri_cov_(ccal_real cov[9], const ccal_real N[9],
                                            const ccal_camera *cams, int k, const ccal_real x[3],
-                                           ccal_real sigma_px, const ccal_real *cam_cov)
+                                           ccal_real sigma_px, const ccal_real *cam_cov, int np)
 {
-    int i, j, a, b;
-    ccal_real L[9], Ni[9], A[9], Mi[30], Mj[30];
+    const int nblk = np == CCAL_REFINE_NPARAM ? 2 : 1;
+    const size_t ld = (size_t)(np * k);
+    int i, j, a, b, bi, bj;
+    ccal_real L[9], Ni[9], A[9], Mi[30];
     memcpy(L, N, sizeof L);
     if (ccal_chol_(L, 3, NULL) != CCAL_OK || ccal_chol_inverse_(Ni, L, 3) != CCAL_OK) {
         return CCAL_E_DEGENERATE;
@@ -166,22 +212,20 @@ static CCAL_NOINLINE_ ccal_status tri_cov_(ccal_real cov[9], const ccal_real N[9
         A[a] = sigma_px * sigma_px * N[a];
     }
     for (i = 0; cam_cov != NULL && i < k; i++) {
-        CCAL_TRY_(cam_m_(Mi, &cams[i], x));
-        for (j = 0; j < k; j++) {
-            const ccal_real *S = cam_cov + (size_t)(10 * k) * (size_t)(10 * i) + (size_t)(10 * j);
-            int e, f;
-            CCAL_TRY_(cam_m_(Mj, &cams[j], x));
-            for (a = 0; a < 3; a++) {
-                for (b = 0; b < 3; b++) {
-                    ccal_real sum = CCAL_R(0);
-                    for (e = 0; e < 10; e++) {
-                        ccal_real t = CCAL_R(0);
-                        for (f = 0; f < 10; f++) {
-                            t += S[10 * k * e + f] * Mj[10 * b + f];
-                        }
-                        sum += Mi[10 * a + e] * t;
+        for (bi = 0; bi < nblk; bi++) {
+            if (bi == 1 && cams[i].lens.model == CCAL_LENS_NONE) {
+                continue;
+            }
+            CCAL_TRY_(cam_m_(Mi, &cams[i], x, bi));
+            for (j = 0; j < k; j++) {
+                for (bj = 0; bj < nblk; bj++) {
+                    if (bj == 1 && cams[j].lens.model == CCAL_LENS_NONE) {
+                        continue;
                     }
-                    A[3 * a + b] += sum;
+                    CCAL_TRY_(add_block_(A, Mi, bi ? CCAL_LENS_NK : 10, &cams[j], x, bj,
+                                         cam_cov + ld * (size_t)(np * i + 10 * bi) +
+                                             (size_t)(np * j + 10 * bj),
+                                         ld));
                 }
             }
         }
@@ -206,7 +250,7 @@ static CCAL_NOINLINE_ ccal_status tri_cov_(ccal_real cov[9], const ccal_real N[9
 
 ccal_status ccal_triangulate(ccal_real X[3], ccal_real cov[9], ccal_tri_result *res,
                              const ccal_camera *cams, const ccal_real *uv, int k,
-                             ccal_real sigma_px, const ccal_real *cam_cov, int max_iter)
+                             ccal_real sigma_px, const ccal_real *cam_cov, int cam_np, int max_iter)
 {
     ccal_real x[3], N[9], g[3], ss = CCAL_R(0);
     ccal_tri_result r;
@@ -214,7 +258,9 @@ ccal_status ccal_triangulate(ccal_real X[3], ccal_real cov[9], ccal_tri_result *
     ccal_status s = CCAL_E_NOT_CONVERGED;
     CCAL_CHECK_(X != NULL && res != NULL && views_ok_(cams, uv, k));
     CCAL_CHECK_(isfinite(sigma_px) && sigma_px >= CCAL_R(0) && max_iter >= 0);
-    CCAL_CHECK_(cam_cov == NULL || ccal_cov_ok_(cam_cov, 10 * k, 10 * k));
+    CCAL_CHECK_(cam_cov == NULL ||
+                ((cam_np == CCAL_CAM_NPARAM || cam_np == CCAL_REFINE_NPARAM) &&
+                 ccal_cov_ok_(cam_cov, cam_np * k, cam_np * k)));
     memset(&r, 0, sizeof r);
     CCAL_TRY_(ccal_triangulate_linear(x, cams, uv, k));
     if (max_iter == 0) {
@@ -263,7 +309,7 @@ ccal_status ccal_triangulate(ccal_real X[3], ccal_real cov[9], ccal_tri_result *
     r.rms_px = ccal_sqrt_(ss / (ccal_real)(2 * k));
     r.angle_rad = ray_angle_(cams, k, x);
     if (cov != NULL) {
-        CCAL_TRY_(tri_cov_(cov, N, cams, k, x, sigma_px, cam_cov));
+        CCAL_TRY_(tri_cov_(cov, N, cams, k, x, sigma_px, cam_cov, cam_np));
     }
     memcpy(X, x, sizeof x);
     *res = r;

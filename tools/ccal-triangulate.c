@@ -384,7 +384,7 @@ static int run(int argc, char **argv)
             }
             REC[NREC].status = ccal_triangulate(REC[NREC].X, REC[NREC].cov, &tr, vc, uv, nv,
                                                 (ccal_real)(in->sigma_px > 0 ? in->sigma_px : sqrt((double)s2)),
-                                                have_cov ? vcov : NULL, 0);
+                                                have_cov ? vcov : NULL, CCAL_CAM_NPARAM, 0);
         }
         NREC++;
     }

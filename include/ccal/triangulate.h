@@ -38,19 +38,26 @@ typedef struct ccal_tri_result {
  * most max_iter iterations, 0: 20), the point's covariance cov (3,3) (may be
  * NULL) from isotropic pixel noise sigma_px and, when cam_cov is not NULL,
  * from the cameras' covariances too: cam_cov is their joint covariance
- * (10k,10k), row-major, camera i's ten parameters (ccal_refine order) at
- * rows and columns 10i .. 10i+9. Cameras estimated together (ccal_kaneko,
- * a multi-camera calibration) are correlated through the points they share:
- * pass the off-diagonal blocks, or zeros for independent cameras. First
- * order, the calibration independent of the pixel noise:
+ * (np k, np k), row-major, np = cam_np parameters per camera, camera i's at
+ * rows and columns np i .. np i + np - 1, in ccal_refine's order:
+ *   cam_np = CCAL_REFINE_NPARAM (18): [cu cv f p r t] and the lens's
+ *     CCAL_LENS_NK coefficients (a camera's ccal_refine_covariance is its
+ *     diagonal block as it stands);
+ *   cam_np = CCAL_CAM_NPARAM (10): [cu cv f p r t] only, the lens
+ *     coefficients taken as exact.
+ * Cameras estimated together (ccal_kaneko, a multi-camera calibration) are
+ * correlated through the points they share: pass the off-diagonal blocks,
+ * or zeros for independent cameras. First order, the calibration
+ * independent of the pixel noise:
  *   (J^T J)^-1 J^T (sigma^2 I + J_c S J_c^T) J (J^T J)^-1.
- * Statuses of ccal_triangulate_linear, plus CCAL_E_NOT_CONVERGED;
- * CCAL_E_INVALID when cam_cov cannot be a covariance (negative variance,
- * |correlation| > 1); CCAL_E_RANGE when
- * the result overflows. */
+ * cam_np is ignored when cam_cov is NULL. Statuses of
+ * ccal_triangulate_linear, plus CCAL_E_NOT_CONVERGED; CCAL_E_INVALID when
+ * cam_np is neither 10 nor 18 or cam_cov cannot be a covariance (negative
+ * variance, |correlation| > 1); CCAL_E_RANGE when the result overflows. */
 ccal_status ccal_triangulate(ccal_real X[3], ccal_real cov[9], ccal_tri_result *res,
                              const ccal_camera *cams, const ccal_real *uv, int k,
-                             ccal_real sigma_px, const ccal_real *cam_cov, int max_iter);
+                             ccal_real sigma_px, const ccal_real *cam_cov, int cam_np,
+                             int max_iter);
 
 /* The paper's quantisation compensation for two Kaneko cameras A and B
  * (eq 10-12), taken literally: the image coordinates (X_A, Z_A, X_B, Z_B) and

@@ -818,15 +818,15 @@ static void test_dlt_triangulate_arguments(void **state)
     BAD(ccal_triangulate_linear(Xt, cams, NULL, 2));
     BAD(ccal_triangulate_linear(Xt, cams, uv, 1));
     BAD(ccal_triangulate_linear(Xt, cams, uv, CCAL_MAX_CAMERAS + 1));
-    OK(ccal_triangulate(Xt, cov, &tr, cams, uv, 2, R_(0.5), NULL, 0));
-    OK(ccal_triangulate(Xt, NULL, &tr, cams, uv, 2, R_(0.5), NULL, 0));
-    BAD(ccal_triangulate(Xt, cov, NULL, cams, uv, 2, R_(0.5), NULL, 0));
-    BAD(ccal_triangulate(NULL, cov, &tr, cams, uv, 2, R_(0.5), NULL, 0));
-    BAD(ccal_triangulate(Xt, cov, &tr, NULL, uv, 2, R_(0.5), NULL, 0));
-    BAD(ccal_triangulate(Xt, cov, &tr, cams, NULL, 2, R_(0.5), NULL, 0));
-    BAD(ccal_triangulate(Xt, cov, &tr, cams, uv, 1, R_(0.5), NULL, 0));
-    BAD(ccal_triangulate(Xt, cov, &tr, cams, uv, 2, R_(-0.5), NULL, 0));
-    BAD(ccal_triangulate(Xt, cov, &tr, cams, uv, 2, R_(0.5), NULL, -1));
+    OK(ccal_triangulate(Xt, cov, &tr, cams, uv, 2, R_(0.5), NULL, 0, 0));
+    OK(ccal_triangulate(Xt, NULL, &tr, cams, uv, 2, R_(0.5), NULL, 0, 0));
+    BAD(ccal_triangulate(Xt, cov, NULL, cams, uv, 2, R_(0.5), NULL, 0, 0));
+    BAD(ccal_triangulate(NULL, cov, &tr, cams, uv, 2, R_(0.5), NULL, 0, 0));
+    BAD(ccal_triangulate(Xt, cov, &tr, NULL, uv, 2, R_(0.5), NULL, 0, 0));
+    BAD(ccal_triangulate(Xt, cov, &tr, cams, NULL, 2, R_(0.5), NULL, 0, 0));
+    BAD(ccal_triangulate(Xt, cov, &tr, cams, uv, 1, R_(0.5), NULL, 0, 0));
+    BAD(ccal_triangulate(Xt, cov, &tr, cams, uv, 2, R_(-0.5), NULL, 0, 0));
+    BAD(ccal_triangulate(Xt, cov, &tr, cams, uv, 2, R_(0.5), NULL, 0, -1));
 
     kx_truth_camera(&A, 0);
     kx_truth_camera(&B, 1);

@@ -452,7 +452,7 @@ static ccal_status a_triangulate(const ccal_real *in, ccal_real *out, int *n)
     *n = 0;
     STEP_(ccal_triangulate_linear(X, c, in + 11, 2), n, 0);
     put(out, n, X, 3);
-    STEP_(ccal_triangulate(X, cov, &r, c, in + 11, 2, in[15], NULL, 0), n, *n);
+    STEP_(ccal_triangulate(X, cov, &r, c, in + 11, 2, in[15], NULL, 0, 0), n, *n);
     put(out, n, X, 3);
     put(out, n, cov, 9);
     out[(*n)++] = r.rms_px;

@@ -175,10 +175,10 @@ static void test_triangulate_camera_covariance(void **state)
     for (i = 0; i < 20; i++) {
         cc[21 * i] = R_(1e-6);
     }
-    assert_status(ccal_triangulate(Xe, cov, &res, cams, uv, 2, R_(0.5), cc, 0), CCAL_OK);
+    assert_status(ccal_triangulate(Xe, cov, &res, cams, uv, 2, R_(0.5), cc, CCAL_CAM_NPARAM, 0), CCAL_OK);
     assert_true(cov[0] > 0 && cov[4] > 0 && cov[8] > 0);
     cc[21 * 13] = R_(-1e-6); /* camera 2's variance of p negative */
-    assert_status(ccal_triangulate(Xe, cov, &res, cams, uv, 2, R_(0.5), cc, 0), CCAL_E_INVALID);
+    assert_status(ccal_triangulate(Xe, cov, &res, cams, uv, 2, R_(0.5), cc, CCAL_CAM_NPARAM, 0), CCAL_E_INVALID);
 }
 
 static void test_kaneko_identical_observations(void **state)

@@ -65,7 +65,7 @@ static void exact_through(const ccal_camera *c, int k, int nref, const ccal_real
     for (q = 0; q < 3; q++) {
         assert_near_rel(Y[q], X[q], TOLK(200));
     }
-    assert_status(ccal_triangulate(Y, cov, r, c, uv, nref, (ccal_real)0.5, NULL, 0), CCAL_OK);
+    assert_status(ccal_triangulate(Y, cov, r, c, uv, nref, (ccal_real)0.5, NULL, 0, 0), CCAL_OK);
     for (q = 0; q < 3; q++) {
         assert_near_rel(Y[q], X[q], TOLK(50));
     }
@@ -116,8 +116,8 @@ static void test_joint_camera_covariance(void **state)
             }
         }
     }
-    assert_status(ccal_triangulate(Y, cov, &r, c, uv, 3, 0, S, 0), CCAL_OK);
-    assert_status(ccal_triangulate(Y, cov_bd, &r, c, uv, 3, 0, Sbd, 0), CCAL_OK);
+    assert_status(ccal_triangulate(Y, cov, &r, c, uv, 3, 0, S, CCAL_CAM_NPARAM, 0), CCAL_OK);
+    assert_status(ccal_triangulate(Y, cov_bd, &r, c, uv, 3, 0, Sbd, CCAL_CAM_NPARAM, 0), CCAL_OK);
     for (t = 0; t < trials; t++) {
         ccal_camera cp[3];
         ccal_real Z[3], d[3];
@@ -130,7 +130,7 @@ static void test_joint_camera_covariance(void **state)
                 cp[j].t[q] += d[q];
             }
         }
-        assert_status(ccal_triangulate(Z, NULL, &r, cp, uv, 3, 0, NULL, 0), CCAL_OK);
+        assert_status(ccal_triangulate(Z, NULL, &r, cp, uv, 3, 0, NULL, 0, 0), CCAL_OK);
         mc_add(s, s2, Z);
     }
     for (q = 0; q < 3; q++) {
@@ -143,6 +143,102 @@ static void test_joint_camera_covariance(void **state)
         worst_bd = fabs(sd / pbd - 1) > worst_bd ? fabs(sd / pbd - 1) : worst_bd;
     }
     assert_true(worst_bd > 10 * se); /* the test can tell the two apart */
+}
+
+/* Cameras with a radtan lens whose calibration errors include the lens:
+ * every camera moves by delta = a g1 + b g2 (g1, g2 standard normal, the
+ * same for all cameras), a and b over [cu cv f p r t | k1 k2 p1 p2 k3 ...]
+ * mixing camera and lens parameters, so the joint (54,54) covariance has
+ * lens-lens, camera-lens and cross-camera blocks (S_ij = a a^T + b b^T).
+ * Its prediction with cam_np = 18 matches 2000 Monte Carlo trials within
+ * 3.5 standard errors of a sample sd; the same matrix cut to the camera
+ * parameters (cam_np = 10, the lens taken as exact) misses by far more; and
+ * with the lens blocks zero the two layouts give the same covariance. */
+static void test_lens_camera_covariance(void **state)
+{
+    const int trials = 2000, np = CCAL_REFINE_NPARAM;
+    const double se = 1.0 / sqrt(2.0 * (trials - 1));
+    static const double a[CCAL_REFINE_NPARAM] = {0, 0, 0, 0, 0, 0, 0, 0.003, 0, 0, 0.02, 0, 0.001, 0, 0, 0, 0, 0};
+    static const double b[CCAL_REFINE_NPARAM] = {0, 1.0, 2.0, 0, 0, 0, 0, 0, 0, 0, 0, 0.05, 0, 0, 0, 0, 0, 0};
+    ccal_camera c[3];
+    ccal_real X[3] = {(ccal_real)1.0, (ccal_real)-0.7, (ccal_real)3.2}, uv[6], Y[3], cov[9], cov10[9];
+    static ccal_real S[54 * 54], S10[30 * 30];
+    ccal_tri_result r;
+    test_rng rng = {2718};
+    double s[3] = {0, 0, 0}, s2[3] = {0, 0, 0}, worst10 = 0;
+    int t, i, j, e, f, q;
+    (void)state;
+    three_cameras(c);
+    for (j = 0; j < 3; j++) {
+        c[j].lens.model = CCAL_LENS_RADTAN;
+        c[j].lens.k[0] = (ccal_real)-0.22;
+        c[j].lens.k[1] = (ccal_real)0.06;
+        c[j].lens.k[2] = (ccal_real)0.0008;
+        c[j].lens.k[3] = (ccal_real)-0.0004;
+    }
+    project_all(uv, c, 3, X);
+    for (i = 0; i < 3; i++) {
+        for (j = 0; j < 3; j++) {
+            for (e = 0; e < np; e++) {
+                for (f = 0; f < np; f++) {
+                    const double v = a[e] * a[f] + b[e] * b[f];
+                    S[3 * np * (np * i + e) + np * j + f] = (ccal_real)v;
+                    if (e < 10 && f < 10) {
+                        S10[30 * (10 * i + e) + 10 * j + f] = (ccal_real)v;
+                    }
+                }
+            }
+        }
+    }
+    assert_status(ccal_triangulate(Y, cov, &r, c, uv, 3, 0, S, np, 0), CCAL_OK);
+    assert_status(ccal_triangulate(Y, cov10, &r, c, uv, 3, 0, S10, CCAL_CAM_NPARAM, 0), CCAL_OK);
+    for (t = 0; t < trials; t++) {
+        ccal_camera cp[3];
+        ccal_real Z[3];
+        const double g1 = test_gauss(&rng), g2 = test_gauss(&rng);
+        memcpy(cp, c, sizeof cp);
+        for (j = 0; j < 3; j++) {
+            cp[j].cv += (ccal_real)(b[1] * g2);
+            cp[j].f += (ccal_real)(b[2] * g2);
+            cp[j].t[0] += (ccal_real)(a[7] * g1);
+            cp[j].lens.k[0] += (ccal_real)(a[10] * g1);
+            cp[j].lens.k[1] += (ccal_real)(b[11] * g2);
+            cp[j].lens.k[2] += (ccal_real)(a[12] * g1);
+        }
+        assert_status(ccal_triangulate(Z, NULL, &r, cp, uv, 3, 0, NULL, 0, 0), CCAL_OK);
+        mc_add(s, s2, Z);
+    }
+    for (q = 0; q < 3; q++) {
+        double sd = mc_sd(s[q], s2[q], trials);
+        double pred = sqrt((double)cov[4 * q]), p10 = sqrt((double)cov10[4 * q]);
+        print_message("lens errors: axis %d sample sd %.3e m, with the lens %.3e (ratio %.3f), "
+                      "lens exact %.3e (ratio %.3f)\n",
+                      q, sd, pred, sd / pred, p10, sd / p10);
+        assert_true(fabs(sd / pred - 1) < 3.5 * se);
+        worst10 = fabs(sd / p10 - 1) > worst10 ? fabs(sd / p10 - 1) : worst10;
+    }
+    assert_true(worst10 > 10 * se); /* the lens's share is visible */
+    /* the lens blocks zero: the two layouts agree (the same sums, in another
+     * order: rounding of the largest term) */
+    for (i = 0; i < 3; i++) {
+        for (j = 0; j < 3; j++) {
+            for (e = 0; e < np; e++) {
+                for (f = 0; f < np; f++) {
+                    if (e >= 10 || f >= 10) {
+                        S[3 * np * (np * i + e) + np * j + f] = 0;
+                    }
+                }
+            }
+        }
+    }
+    assert_status(ccal_triangulate(Y, cov, &r, c, uv, 3, 0, S, np, 0), CCAL_OK);
+    for (q = 0; q < 9; q++) {
+        assert_near(cov[q], cov10[q], TOLK(64) * (double)cov10[0]);
+    }
+    /* the layout must be one of the two */
+    assert_status(ccal_triangulate(Y, cov, &r, c, uv, 3, 0, S, 11, 0), CCAL_E_INVALID);
+    assert_status(ccal_triangulate(Y, cov, &r, c, uv, 3, 0, S, 0, 0), CCAL_E_INVALID);
+    assert_status(ccal_triangulate(Y, cov, &r, c, uv, 3, 0, NULL, 11, 0), CCAL_OK);
 }
 
 static void test_covariance_predicts_scatter(void **state)
@@ -170,7 +266,7 @@ static void test_covariance_predicts_scatter(void **state)
     for (mode = 0; mode < 2; mode++) {
         double s[3] = {0, 0, 0}, s2[3] = {0, 0, 0};
         const double sig = mode ? 0 : 0.5;
-        assert_status(ccal_triangulate(Y, cov, &r, c, uv, 3, (ccal_real)sig, mode ? ccov : NULL, 0), CCAL_OK);
+        assert_status(ccal_triangulate(Y, cov, &r, c, uv, 3, (ccal_real)sig, mode ? ccov : NULL, CCAL_CAM_NPARAM, 0), CCAL_OK);
         for (t = 0; t < trials; t++) {
             ccal_camera cp[3];
             ccal_real Z[3];
@@ -186,7 +282,7 @@ static void test_covariance_predicts_scatter(void **state)
                     }
                 }
             }
-            assert_status(ccal_triangulate(Z, NULL, &r, cp, obs, 3, 0, NULL, 0), CCAL_OK);
+            assert_status(ccal_triangulate(Z, NULL, &r, cp, obs, 3, 0, NULL, 0, 0), CCAL_OK);
             mc_add(s, s2, Z);
         }
         for (k = 0; k < 3; k++) {
@@ -232,7 +328,7 @@ static void test_compensation_against_reprojection(void **state)
                 uv[k] = (ccal_real)floor((double)uv[k] + 0.5);
             }
             assert_status(ccal_triangulate_linear(Y, c, uv, 2), CCAL_OK);
-            assert_status(ccal_triangulate(Z, NULL, &r, c, uv, 2, 0, NULL, 0), CCAL_OK);
+            assert_status(ccal_triangulate(Z, NULL, &r, c, uv, 2, 0, NULL, 0, 0), CCAL_OK);
             assert_status(ccal_triangulate_compensated(W, corr, &it, &kc[0], &kc[1], uv, uv + 2,
                                                        (ccal_real)255.5, 0),
                           CCAL_OK);
@@ -278,7 +374,7 @@ static void test_reported_numbers_independently(void **state)
     uv[0] += (ccal_real)0.7; /* residuals to measure */
     uv[3] -= (ccal_real)0.4;
     uv[4] += (ccal_real)0.3;
-    assert_status(ccal_triangulate(Y, NULL, &r, c, uv, 3, (ccal_real)0.5, NULL, 0), CCAL_OK);
+    assert_status(ccal_triangulate(Y, NULL, &r, c, uv, 3, (ccal_real)0.5, NULL, 0, 0), CCAL_OK);
     for (j = 0; j < 3; j++) {
         /* lens centre -R^T t by ccal_rodrigues */
         ccal_real R[9];
@@ -394,7 +490,7 @@ static void test_degenerate_views(void **state)
     assert_status(ccal_triangulate_linear(Y, c, uv, 1), CCAL_E_INVALID);
     uv[0] = (ccal_real)NAN;
     assert_status(ccal_triangulate_linear(Y, c, uv, 2), CCAL_E_INVALID);
-    assert_status(ccal_triangulate(Y, NULL, &r, c, uv, 2, -1, NULL, 0), CCAL_E_INVALID);
+    assert_status(ccal_triangulate(Y, NULL, &r, c, uv, 2, -1, NULL, 0, 0), CCAL_E_INVALID);
 }
 
 static void test_line_fit3(void **state)
@@ -501,6 +597,7 @@ int main(void)
         cmocka_unit_test(test_exact_recovery),
         cmocka_unit_test(test_covariance_predicts_scatter),
         cmocka_unit_test(test_joint_camera_covariance),
+        cmocka_unit_test(test_lens_camera_covariance),
         cmocka_unit_test(test_compensation_against_reprojection),
         cmocka_unit_test(test_reported_numbers_independently),
         cmocka_unit_test(test_degenerate_views),
