@@ -75,8 +75,23 @@
         }                                                                      \
     } while (0)
 
-/* 1 when all n values are finite. */
-int ccal_finite_n_(const ccal_real *x, size_t n);
+/* 1 when all n values are finite: x * 0 is (+-)0 for finite x and NaN for
+ * an infinity or NaN, and a sum of zeros cannot overflow (one multiply-add
+ * per value, no branch; inline, so the short checks of every call cost a
+ * few instructions). */
+static inline int ccal_finite_n_(const ccal_real *x, size_t n)
+{
+    ccal_real z0 = CCAL_R(0), z1 = CCAL_R(0);
+    size_t i;
+    for (i = 0; i + 1 < n; i += 2) {
+        z0 += x[i] * CCAL_R(0);
+        z1 += x[i + 1] * CCAL_R(0);
+    }
+    if (i < n) {
+        z0 += x[i] * CCAL_R(0);
+    }
+    return z0 + z1 == CCAL_R(0);
+}
 
 /* A lens of a known model with finite coefficients, the unused ones 0
  * (cheap: no valid-radius search; src/lens.c). */

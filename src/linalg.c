@@ -2,17 +2,6 @@
 /* Small dense linear algebra (see ccal_linalg.h). */
 #include "ccal_linalg.h"
 
-int ccal_finite_n_(const ccal_real *x, size_t n)
-{
-    size_t i;
-    for (i = 0; i < n; i++) {
-        if (!isfinite(x[i])) {
-            return 0;
-        }
-    }
-    return 1;
-}
-
 int ccal_cov_ok_(const ccal_real *C, int n, int ld)
 {
     int i, j;
