@@ -274,6 +274,42 @@ static ccal_status undistort_fisheye_(const ccal_lens *lens, ccal_real r_valid, 
     return CCAL_E_NOT_CONVERGED;
 }
 
+/* radtan / rational: the radial part's inverse, r in [0, r_valid] with
+ * r q(r^2) = rd (r q rises on [0, r_valid], ccal_lens_check), by Newton
+ * steps kept inside a shrinking bracket (bisection when one leaves it), at
+ * most 60; r_valid when rd lies beyond the valid radius's image. The start
+ * of the 2-D iteration: without the tangential terms it is the answer. */
+static ccal_real radial_inverse_(const ccal_real *k, ccal_real r_valid, ccal_real rd)
+{
+    ccal_real lo = CCAL_R(0), hi = r_valid, r, q, dq, D;
+    int i;
+    radial_(k, hi * hi, &q, &dq, &D);
+    if (!(D > CCAL_R(0) && hi * q > rd)) {
+        return hi;
+    }
+    r = rd < hi ? rd : CCAL_R(0.5) * hi;
+    for (i = 0; i < 60; i++) {
+        ccal_real g, sl, rn;
+        radial_(k, r * r, &q, &dq, &D);
+        g = r * q - rd;
+        if (g > CCAL_R(0)) {
+            hi = r;
+        } else {
+            lo = r;
+        }
+        sl = q + CCAL_R(2) * r * r * dq; /* d(r q)/dr */
+        rn = sl > CCAL_R(0) ? r - g / sl : lo;
+        if (!(rn > lo && rn < hi)) {
+            rn = CCAL_R(0.5) * (lo + hi);
+        }
+        if (ccal_fabs_(rn - r) <= CCAL_R(4) * CCAL_EPS_ * r) {
+            return rn;
+        }
+        r = rn;
+    }
+    return r;
+}
+
 ccal_status ccal_lens_undistort(const ccal_lens *lens, ccal_real r_valid, const ccal_real xd[2],
                                 ccal_real xn[2], int max_iter, int *iterations)
 {
@@ -297,11 +333,22 @@ ccal_status ccal_lens_undistort(const ccal_lens *lens, ccal_real r_valid, const 
         }
         return st;
     }
-    /* start at xd, inside the disc */
+    /* start at the radial part's inverse (xd when that has no solution
+     * inside), inside the disc: a strong lens can leave Newton from xd
+     * itself stuck where the residual has no descent */
     x[0] = xd[0];
     x[1] = xd[1];
     {
-        const ccal_real r0 = ccal_sqrt_(x[0] * x[0] + x[1] * x[1]);
+        const ccal_real rd = ccal_sqrt_(xd[0] * xd[0] + xd[1] * xd[1]);
+        ccal_real r0 = rd;
+        if (rd > CCAL_R(0)) {
+            const ccal_real ri = radial_inverse_(lens->k, r_valid, rd);
+            if (ri < r_valid) {
+                x[0] = xd[0] * (ri / rd);
+                x[1] = xd[1] * (ri / rd);
+                r0 = ri;
+            }
+        }
         if (r0 > CCAL_R(0.99) * r_valid) {
             x[0] *= CCAL_R(0.99) * r_valid / r0;
             x[1] *= CCAL_R(0.99) * r_valid / r0;
@@ -351,9 +398,14 @@ ccal_status ccal_lens_undistort(const ccal_lens *lens, ccal_real r_valid, const 
         }
         if (ls == 40) {
             /* no step inside the disc helps: the solution lies outside it
-             * when the iterate is at the boundary */
+             * when the iterate is at the boundary; x is the root to
+             * rounding when the Newton step itself is (a strong lens's
+             * distort(x) has rounding errors above the residual test's) */
             if (ccal_sqrt_(x[0] * x[0] + x[1] * x[1]) > CCAL_R(0.999) * r_valid) {
                 st = CCAL_E_RANGE;
+            } else if (ccal_fabs_(dx) <= CCAL_R(16) * CCAL_EPS_ * (CCAL_R(1) + ccal_fabs_(x[0])) &&
+                       ccal_fabs_(dy) <= CCAL_R(16) * CCAL_EPS_ * (CCAL_R(1) + ccal_fabs_(x[1]))) {
+                st = CCAL_OK;
             }
             break;
         }

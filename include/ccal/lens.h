@@ -75,17 +75,24 @@ ccal_status ccal_lens_distort(const ccal_lens *lens, const ccal_real xn[2], ccal
 
 /* Inverts ccal_lens_distort: the normalised point xn whose distortion is
  * xd, inside the valid radius r_valid (from ccal_lens_check).
- * Radtan/rational: Newton's method on the 2x2 system from xn = xd, each
- * step shortened to stay inside r_valid; fisheye: a safeguarded Newton
- * (bisection fallback) on theta in [0, theta_valid]. At most max_iter
- * steps (max_iter >= 1); converged when |distort(xn) - xd| <= 8 eps
- * (1 + |xd|) in each coordinate. *iterations (may be NULL) receives the
- * steps used.
+ * Radtan/rational: Newton's method on the 2x2 system, started at the
+ * inverse of the radial part alone (a bracketed 1-D solve of at most 60
+ * steps, not counted), each step halved until it stays inside r_valid and
+ * lowers the residual; fisheye: a safeguarded Newton (bisection fallback)
+ * on theta in [0, theta_valid]. At most max_iter steps (max_iter >= 1);
+ * converged when |distort(xn) - xd| <= 8 eps (1 + |xd|) in each
+ * coordinate, or when no step lowers the residual and the Newton step is
+ * within 16 eps (1 + |xn|) in each coordinate (the rounding floor of a
+ * strong lens, whose distort has larger rounding errors than the first
+ * test allows). *iterations (may be NULL) receives the steps used.
  *   CCAL_OK               xn written
  *   CCAL_E_RANGE          no point inside the valid radius distorts to xd:
- *                         fisheye, theta_d beyond theta_valid's; radtan, the
- *                         iteration held at the boundary twice running
- *   CCAL_E_NOT_CONVERGED  the cap was reached; xn holds the last iterate
+ *                         fisheye, theta_d beyond theta_valid's; radtan, no
+ *                         step helps with the iterate at the boundary
+ *   CCAL_E_NOT_CONVERGED  the cap was reached, or no step lowers a residual
+ *                         above rounding level (the map is not one-to-one
+ *                         there: tangential terms as large as the radial
+ *                         ones); xn holds the last iterate
  *   CCAL_E_INVALID        NULL, non-finite input, r_valid <= 0, max_iter < 1,
  *                         an unknown model or non-finite coefficients */
 ccal_status ccal_lens_undistort(const ccal_lens *lens, ccal_real r_valid, const ccal_real xd[2],

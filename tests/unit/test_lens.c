@@ -235,6 +235,99 @@ static void test_undistort_round_trip(void **state)
     assert_true(most <= 20);
 }
 
+/* Strong lenses (coefficients up to several times a real lens's): a
+ * random sweep inside the valid radius, and four cases a search over 2
+ * million such lenses found where Newton from xd itself, or a Newton
+ * iteration that insists on the residual test, got stuck: there distort's
+ * own rounding errors are above the residual test's 8 eps (1 + |xd|) (|xd|
+ * up to 300 next to the rational model's pole), and the iteration ends when
+ * the Newton step is at rounding level instead. Every answer is checked by
+ * distorting it again. The few failures of the sweep are lenses whose
+ * tangential terms rival the radial ones, where the map is not one-to-one
+ * although its radial part is (the valid radius looks at that only). */
+static void test_undistort_strong_lenses(void **state)
+{
+    static const double cases[4][10] = {
+        {0.68521471586321225, 0.83018822028776085, 0.024349061422678203, 0.016576565658476466,
+         0.075551192893437646, -0.42102642307105775, -0.41586318049387222, 0.18162610879243635,
+         127.49819069729804, -269.62749479787186},
+        {0.11476609907800617, -0.06758149483594178, 0.02033776896788635, -0.01527261118882923,
+         0.066716060422694345, 0.018198936021979417, 0.035398398775327244, -0.15056396352619117,
+         5.4020886937908266, 77.413208329497579},
+        {-0.10961239836626335, -0.29013243843341829, 0.0056649012168240257, 0.015483092232832264,
+         0.11599744407739371, -0.40018665879042198, -0.20097448849164623, 0.012212237116048241,
+         12.942102279783121, 25.782465989265177},
+        {-0.34985762524877562, 0.90873182188194801, 0.019345714964133554, 0.021909475883892495,
+         -0.085377546183475095, 0.13611998019559313, 0.27615500370792812, -0.42484915904926562,
+         11.80786003938001, -58.452299348704209}};
+    test_rng g = {14};
+    int c, i, m, fails = 0, tried = 0;
+    double worst = 0;
+    (void)state;
+    for (c = 0; c < 4; c++) {
+        ccal_lens L;
+        ccal_real rv, xd[2], xn[2], back[2];
+        double e;
+        int it, j;
+        memset(&L, 0, sizeof L);
+        L.model = CCAL_LENS_RATIONAL;
+        for (j = 0; j < 8; j++) {
+            L.k[j] = (ccal_real)cases[c][j];
+        }
+        xd[0] = (ccal_real)cases[c][8];
+        xd[1] = (ccal_real)cases[c][9];
+        assert_status(ccal_lens_check(&L, &rv), CCAL_OK);
+        assert_status(ccal_lens_undistort(&L, rv, xd, xn, 50, &it), CCAL_OK);
+        assert_true(it < 50);
+        assert_status(ccal_lens_distort(&L, xn, back, NULL, NULL), CCAL_OK);
+        e = fmax(fabs((double)(back[0] - xd[0])), fabs((double)(back[1] - xd[1]))) /
+            (EPS * (1 + hypot((double)xd[0], (double)xd[1])));
+        print_message("strong lens %d: |xd| %.1f, %d iterations, residual %.1f eps (1 + |xd|)\n", c,
+                      hypot((double)xd[0], (double)xd[1]), it, e);
+        assert_true(e < 256); /* above the 8 of the residual test, at distort's rounding */
+    }
+    for (m = 1; m <= 2; m++) {
+        for (i = 0; i < 20000; i++) {
+            ccal_lens L;
+            ccal_real rv, xs[2], xd[2], xn[2], back[2];
+            double r, a, e;
+            int it, j;
+            memset(&L, 0, sizeof L);
+            L.model = m == 1 ? CCAL_LENS_RADTAN : CCAL_LENS_RATIONAL;
+            for (j = 0; j < 5; j++) {
+                L.k[j] = (ccal_real)test_range(&g, -1, 1) * (ccal_real)(j < 2 ? 1.0 : (j < 4 ? 0.025 : 0.25));
+            }
+            for (j = 5; m == 2 && j < 8; j++) {
+                L.k[j] = (ccal_real)test_range(&g, -0.5, 0.5);
+            }
+            if (ccal_lens_check(&L, &rv) != CCAL_OK) {
+                continue;
+            }
+            r = 0.98 * (double)rv * sqrt(test_uniform(&g));
+            a = 6.283185307179586 * test_uniform(&g);
+            xs[0] = (ccal_real)(r * cos(a));
+            xs[1] = (ccal_real)(r * sin(a));
+            if (ccal_lens_distort(&L, xs, xd, NULL, NULL) != CCAL_OK) {
+                continue;
+            }
+            tried++;
+            if (ccal_lens_undistort(&L, rv, xd, xn, 50, &it) != CCAL_OK) {
+                fails++;
+                continue;
+            }
+            assert_status(ccal_lens_distort(&L, xn, back, NULL, NULL), CCAL_OK);
+            e = fmax(fabs((double)(back[0] - xd[0])), fabs((double)(back[1] - xd[1])));
+            worst = fmax(worst, e / (1 + hypot((double)xd[0], (double)xd[1])));
+        }
+    }
+    print_message("strong lenses: %d of %d not undistorted; worst residual of the rest %.1f eps (1 + |xd|)\n",
+                  fails, tried, worst / EPS);
+    assert_true(tried > 30000);
+    assert_true(fails <= tried / 2000); /* 0.05 % */
+    /* as the four cases */
+    assert_true(worst < 256 * EPS);
+}
+
 static void test_undistort_statuses(void **state)
 {
     ccal_lens L;
@@ -252,8 +345,17 @@ static void test_undistort_statuses(void **state)
     xd[0] = (ccal_real)0.54;
     assert_status(ccal_lens_undistort(&L, rv, xd, xn, 50, &it), CCAL_OK);
     assert_near(xn[0] * (1 - xn[0] * xn[0] / 2), 0.54, 16 * EPS);
+    /* the radial part's inverse is the answer without tangential terms
+     * (no step needed); with them, one Newton step from it is not enough */
+    assert_status(ccal_lens_undistort(&L, rv, xd, xn, 1, &it), CCAL_OK);
+    assert_int_equal(it, 0);
+    L.k[2] = (ccal_real)0.01;
+    xd[0] = (ccal_real)0.4;
+    xd[1] = (ccal_real)0.1;
     assert_status(ccal_lens_undistort(&L, rv, xd, xn, 1, &it), CCAL_E_NOT_CONVERGED);
     assert_int_equal(it, 1);
+    assert_status(ccal_lens_undistort(&L, rv, xd, xn, 50, &it), CCAL_OK);
+    assert_true(it >= 2 && it <= 5);
     /* fisheye: theta_d beyond theta_valid's */
     memset(&L, 0, sizeof L);
     L.model = CCAL_LENS_FISHEYE;
@@ -317,6 +419,7 @@ int main(void)
         cmocka_unit_test(test_fisheye_near_the_axis),
         cmocka_unit_test(test_valid_radius_closed_forms),
         cmocka_unit_test(test_undistort_round_trip),
+        cmocka_unit_test(test_undistort_strong_lenses),
         cmocka_unit_test(test_undistort_statuses),
         cmocka_unit_test(test_bad_lenses),
     };
