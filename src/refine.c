@@ -631,6 +631,26 @@ static int solve_damped_(ccal_refine_ws *ws, int nf, ccal_real lambda)
 /* Largest gradient component scaled by its curvature and the cost,
  * |g_k| / sqrt(N_kk cost): near 0 at a stationary point, whatever the
  * parameters' units. */
+/* 1 when the undamped Gauss-Newton decrease g^T N^-1 g is no more than
+ * residuals of rounding size produce: nf ulp^2, ulp^2 = floor_cost / 2n
+ * (the step N^-1 g then lies within the rounding noise's own covariance
+ * ulp^2 N^-1). Near such a point no step's decrease can be told from the
+ * cost's rounding, whatever the residual, so the iteration stops there
+ * (data a little inconsistent, e.g. pixels undistorted in float, leave the
+ * cost above floor_cost and the gradient test blind). Overwrites ws->dx. */
+static int gn_at_rounding_(ccal_refine_ws *ws, int nf, int n, ccal_real floor_cost)
+{
+    ccal_real dec = CCAL_R(0);
+    int k;
+    if (!solve_damped_(ws, nf, CCAL_R(0))) {
+        return 0;
+    }
+    for (k = 0; k < nf; k++) {
+        dec -= ws->dx[k] * ws->g[k];
+    }
+    return dec <= (ccal_real)nf * floor_cost / (ccal_real)(2 * n);
+}
+
 static ccal_real grad_scaled_(const ccal_real *g, const ccal_real *N, int nf, ccal_real cost)
 {
     ccal_real gmax = CCAL_R(0);
@@ -757,6 +777,10 @@ ccal_status ccal_refine(ccal_camera *cam, ccal_refine_result *res, ccal_refine_w
                 break;
             }
         } else {
+            if (gn_at_rounding_(ws, nf, n, floor_cost)) {
+                s = CCAL_OK; /* the step failed at the rounding floor */
+                break;
+            }
             lambda *= CCAL_R(10);
             if (lambda > CCAL_R(1e12)) {
                 /* no step lowers the cost: stationary, or stuck */

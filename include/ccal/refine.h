@@ -100,8 +100,14 @@ typedef struct ccal_refine_ws {
  * rejected step multiplies the damping by 10 (accepted: / 10); if the
  * damping exceeds 1e12 without a lower cost, converged when the scaled
  * gradient is below that bound or the cost is at the rounding level, else
- * diverged. So CCAL_OK always means a small gradient or a small undamped
- * step. The damped
+ * diverged. A rejected step also ends the iteration, converged, when the
+ * undamped Gauss-Newton decrease g^T N^-1 g is at most nfree times the
+ * squared rounding of one observation (8 eps (max|uv| + 1))^2: the
+ * estimate is then within the rounding noise's own covariance of the
+ * minimum, where no decrease can be told from the cost's rounding (data a
+ * little inconsistent, e.g. undistorted pixels, leave the cost above the
+ * exact-fit level and the gradient test blind). So CCAL_OK always means a
+ * small gradient or a small undamped step. The damped
  * system is solved with Jacobi scaling, so mixed units are fine.
  * Returns (and stores in res->status):
  *   CCAL_OK               converged; *cam is the estimate

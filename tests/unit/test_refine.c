@@ -538,6 +538,61 @@ static void test_ok_means_stationary(void **state)
     assert_true(nok >= 30);
 }
 
+/* Data a little inconsistent: a 7-parameter fit (f and pose) of 14 points
+ * on three walls, as ccal-corner refines a room corner, the pixels moved by
+ * up to 0.4 of their rounding (8 eps (|uv| + 1)) and one of them by 1 to 29
+ * roundings. Near the minimum no step lowers the cost by more than the
+ * cost's own rounding, and the gradient relative to the cost stays above
+ * its bound; the undamped Gauss-Newton decrease is at the level rounding
+ * noise of the pixels produces, and that ends the iteration: 400 of 400 OK,
+ * each at the truth to the data's inconsistency (without that rule some
+ * ended CCAL_E_NOT_CONVERGED at the cap, in both precisions, and in float a
+ * corner fit on undistorted points CCAL_E_DIVERGED). */
+static void test_stationary_at_rounding(void **state)
+{
+    ccal_camera t;
+    ccal_real uv[28];
+    test_rng g = {99};
+    double uvmax = 0, ulp;
+    int i, a, trial, most = 0;
+    (void)state;
+    memset(&t, 0, sizeof t);
+    t.f = (ccal_real)646.3;
+    t.p = (ccal_real)1.046;
+    t.r[0] = (ccal_real)0.5338;
+    t.r[1] = (ccal_real)2.4586;
+    t.r[2] = (ccal_real)-0.871;
+    t.t[2] = (ccal_real)2303.8;
+    for (i = 0; i < 14; i++) {
+        /* the vertex, one point on each edge, then points on the walls */
+        for (a = 0; a < 3; a++) {
+            X[3 * i + a] = i < 4 ? (ccal_real)(i == a + 1 ? 300 : 0) : (ccal_real)test_range(&g, 50, 600);
+        }
+        if (i >= 4) {
+            X[3 * i + i % 3] = 0;
+        }
+        assert_status(ccal_camera_project(&t, X + 3 * i, UV + 2 * i, NULL, NULL, NULL), CCAL_OK);
+    }
+    for (i = 0; i < 28; i++) {
+        uvmax = fmax(uvmax, fabs((double)UV[i]));
+    }
+    ulp = 8 * EPS * (uvmax + 1);
+    for (trial = 0; trial < 400; trial++) {
+        ccal_camera e = t;
+        ccal_refine_result r;
+        const double amp = ulp * (1 + 2 * (trial / 28));
+        for (i = 0; i < 28; i++) {
+            uv[i] = UV[i] + (ccal_real)(0.4 * ulp * test_range(&g, -1, 1));
+        }
+        uv[trial % 28] += (ccal_real)amp;
+        assert_status(ccal_refine(&e, &r, &ws, X, uv, NULL, 14, CCAL_MASK_FUKADA7, NULL, NULL), CCAL_OK);
+        most = r.iterations > most ? r.iterations : most;
+        /* one pixel off by amp moves f by about amp / (pixel spread) */
+        assert_near_rel(e.f, t.f, 100 * amp / uvmax);
+    }
+    print_message("a pixel off by 1-29 roundings: 400 of 400 OK, at most %d iterations\n", most);
+}
+
 /* CCAL_COV_ESTIMATED scales by s^2 = cost / (2n - nfree), the residual
  * variance with the free parameters' degrees of freedom taken out; the
  * returned scale is checked against the residuals of the estimate. */
@@ -739,6 +794,7 @@ int main(void)
         cmocka_unit_test(test_unrolled_paths_against_the_general_one),
         cmocka_unit_test(test_lens_centre_covariance_against_differences),
         cmocka_unit_test(test_ok_means_stationary),
+        cmocka_unit_test(test_stationary_at_rounding),
         cmocka_unit_test(test_estimated_scale_degrees_of_freedom),
         cmocka_unit_test(test_status_paths),
     };
