@@ -196,11 +196,12 @@ static int report(const char *name, const problem *p, int calls, int timing)
 }
 
 /* projection of 100 points (a 10 x 10 grid) through a radtan camera with
- * every Jacobian (intrinsics, pose, point, lens), K times; prints a checksum
- * so the work cannot be optimised away */
-static int project100(int calls)
+ * every Jacobian (intrinsics, pose, point, lens), K times, in one batch call
+ * (batch = 1, ccal_camera_project_n, as cv::projectPoints) or one call per
+ * point; prints a checksum so the work cannot be optimised away */
+static int project100(int calls, int batch)
 {
-    static ccal_real X[300], out[100 * 46];
+    static ccal_real X[300], out[100 * 46], uv[200], Ji[800], Jp[1200], Jx[600], Jd[100 * 2 * CCAL_LENS_NK];
     ccal_camera c;
     ccal_camera_prep prep;
     double sum = 0;
@@ -228,6 +229,12 @@ static int project100(int calls)
         if (ccal_camera_prepare(&prep, &c) != CCAL_OK) {
             return 1;
         }
+        if (batch) {
+            if (ccal_camera_project_n(&prep, X, 100, uv, Ji, Jp, Jx, Jd, NULL) != CCAL_OK) {
+                return 1;
+            }
+            continue;
+        }
         for (k = 0; k < 100; k++) {
             ccal_real *o = out + 46 * k;
             if (ccal_camera_project_full(&prep, X + 3 * k, o, o + 2, o + 10, o + 22, o + 28) != CCAL_OK) {
@@ -235,10 +242,21 @@ static int project100(int calls)
             }
         }
     }
+    if (batch) {
+        /* the same layout as the per-point case's, for the same checksum */
+        for (k = 0; k < 100; k++) {
+            memcpy(out + 46 * k, uv + 2 * k, 2 * sizeof(ccal_real));
+            memcpy(out + 46 * k + 2, Ji + 8 * k, 8 * sizeof(ccal_real));
+            memcpy(out + 46 * k + 10, Jp + 12 * k, 12 * sizeof(ccal_real));
+            memcpy(out + 46 * k + 22, Jx + 6 * k, 6 * sizeof(ccal_real));
+            memcpy(out + 46 * k + 28, Jd + 2 * CCAL_LENS_NK * k, 2 * CCAL_LENS_NK * sizeof(ccal_real));
+        }
+    }
     for (k = 0; k < 100 * 46; k++) {
         sum += (double)out[k];
     }
-    printf("projection, 100 points, radtan, every Jacobian: checksum %.6f\n", sum);
+    printf("projection, 100 points, radtan, every Jacobian, %s: checksum %.6f\n",
+           batch ? "one batch call" : "one call per point", sum);
     return 0;
 }
 
@@ -257,10 +275,11 @@ int main(int argc, char **argv)
         } else if (strcmp(argv[i], "--time") == 0) {
             timing = 1;
         } else if (strcmp(argv[i], "--help") == 0) {
-            printf("usage: ccal-bench [--data DIR] [--case pose|calib|project|all] [--calls K] [--time]\n"
+            printf("usage: ccal-bench [--data DIR] [--case pose|calib|project|project-1|all] [--calls K] [--time]\n"
                    "Runs pose refinement (pnp_22.csv) and the 10-parameter two-plane calibration\n"
                    "(calib_twoplane_1view.csv) K times each and prints the estimate; project:\n"
-                   "100 points through a radtan camera with every Jacobian; --time also\n"
+                   "100 points through a radtan camera with every Jacobian in one batch call\n"
+                   "(ccal_camera_project_n), project-1: the same one call per point; --time also\n"
                    "measures the time per call. Instruction counts: bench/run-callgrind.sh.\n");
             return 0;
         } else {
@@ -284,7 +303,10 @@ int main(int argc, char **argv)
         bad |= report("two-plane calibration, 10 parameters", &calib, calls, timing);
     }
     if (strcmp(which, "all") == 0 || strcmp(which, "project") == 0) {
-        bad |= project100(calls);
+        bad |= project100(calls, 1);
+    }
+    if (strcmp(which, "all") == 0 || strcmp(which, "project-1") == 0) {
+        bad |= project100(calls, 0);
     }
     return bad;
 }

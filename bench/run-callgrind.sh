@@ -17,7 +17,7 @@ count() {
   valgrind --tool=callgrind --callgrind-out-file=/dev/null "$build/bench/ccal-bench" \
     --data bench/data --case "$1" --calls "$2" 2>&1 >/dev/null | awk '/Collected :/ {print $NF}'
 }
-for c in pose calib project; do
+for c in pose calib project project-1; do
   a=$(count "$c" 1)
   b=$(count "$c" 11)
   echo "$c: $(( (b - a) / 10 )) instructions per call"

@@ -120,129 +120,231 @@ ccal_status ccal_camera_project_prepared(const ccal_camera_prep *prep, const cca
     return ccal_camera_project_full(prep, X, uv, J_intr, J_pose, J_point, NULL);
 }
 
-/* 1 when the n values are all finite, by one sum: an infinity or NaN
- * makes the sum non-finite; so does a sum of finite values that overflows,
- * which only values near the top of the range can do (those are a range
- * failure anyway) */
-static CCAL_INLINE_ALWAYS_ int all_finite_(const ccal_real *x, int n)
-{
-    ccal_real z = CCAL_R(0);
-    int i;
-    for (i = 0; i < n; i++) {
-        z += x[i];
-    }
-    return isfinite(z);
-}
+/* ---- the radtan lens's own path: points side by side ----
+ *
+ * The same formulas as the general path (ccal_camera_jac_lens_ with
+ * ccal_lens_distort_), every output at once, for nl = 1 or 2 points in
+ * lanes: each statement is written for every lane alike and without
+ * branches, so an optimising compiler can pack a pair into vector
+ * registers (gcc -O3 does, with SSE2's two doubles). The pose and point
+ * columns go through the 2 x 3 derivative G = d[u v]/d x_cam: G R for the
+ * point, (w x g_i)^T Jl for the rotation (d x_cam/dr = -[w]x Jl, w = R X).
+ * The checks become per-lane values, turned into statuses afterwards in
+ * the general path's order; o receives every lane's outputs, whatever
+ * its status (radtan_store_ copies one lane out). */
+/* two lanes where the target has vector registers for ccal_real (x86-64's
+ * SSE2, AArch64's NEON; ARMv7's NEON for float only), else one (the
+ * Cortex-M4F: lanes would only cost stack) */
+#if defined(__SSE2__) || defined(__aarch64__) || (defined(__ARM_NEON) && CCAL_REAL_IS_FLOAT)
+#define NL_ 2
+#else
+#define NL_ 1
+#endif
+/* the outputs of one lane: uv (0, 1), pose rows (2..13), point rows
+ * (14..19), lens columns for u (20..24) and v (25..29), and J_intr's
+ * xd, p yd, f yd (30..32) */
+#define RT_NOUT_ 33
+enum { RT_UV_ = 0, RT_POSE_ = 2, RT_POINT_ = 14, RT_DU_ = 20, RT_DV_ = 25, RT_INTR_ = 30 };
 
-/* ccal_camera_project_full for the radtan lens, every output at once: the
- * same formulas as the general path (ccal_camera_jac_lens_ with
- * ccal_lens_distort_), without its intermediate copies and per-value
- * checks, and with the pose and point columns through the 2 x 3 derivative
- * G = d[u v]/d x_cam: G R for the point, (w x g_i)^T Jl for the rotation
- * (d x_cam/dr = -[w]x Jl, w = R X) */
-static ccal_status project_radtan_(const ccal_camera_prep *prep, const ccal_real X[3], ccal_real uv[2],
-                                   ccal_real J_intr[8], ccal_real J_pose[12], ccal_real J_point[6],
-                                   ccal_real J_dist[2 * CCAL_LENS_NK])
+static CCAL_INLINE_ALWAYS_ void radtan_lanes_(const ccal_camera_prep *prep, int nl,
+                                              const ccal_real *const Xl[NL_], ccal_real o[RT_NOUT_][NL_],
+                                              ccal_status st[NL_], int jac)
 {
     const ccal_camera *c = &prep->cam;
-    const ccal_real *R = prep->R, *k = c->lens.k, *L = prep->Jl;
-    const ccal_real X0 = X[0], X1 = X[1], X2 = X[2];
-    const ccal_real w0 = R[0] * X0 + R[1] * X1 + R[2] * X2;
-    const ccal_real w1 = R[3] * X0 + R[4] * X1 + R[5] * X2;
-    const ccal_real w2 = R[6] * X0 + R[7] * X1 + R[8] * X2;
-    const ccal_real x = w0 + c->t[0], y = w1 + c->t[1], z = w2 + c->t[2];
-    const ccal_real fp = c->f * c->p, p1 = k[2], p2 = k[3];
-    ccal_real iz, xn, yn, r2, xy, q, dq, xd, yd, Jx0, Jx1, Jx3, g[3], h[3], o[18 + 2 * CCAL_LENS_NK], *P, *Q, *D;
-    int j;
-    /* as ccal_camera_jack_: z above its own rounding */
-    if (!(z > CCAL_R(8) * CCAL_EPS_ *
-                  (ccal_fabs_(R[6] * X0) + ccal_fabs_(R[7] * X1) + ccal_fabs_(R[8] * X2) +
-                   ccal_fabs_(c->t[2])))) {
-        return CCAL_E_BEHIND;
+    const ccal_real *R = prep->R, *k = c->lens.k, *L = prep->Jl, *t = c->t;
+    const ccal_real f = c->f, fp = c->f * c->p, p1 = k[2], p2 = k[3];
+    ccal_real w0[NL_], w1[NL_], w2[NL_], iz[NL_], zr[NL_], xin[NL_], xn[NL_], yn[NL_], r2[NL_], xy[NL_];
+    ccal_real xd[NL_], yd[NL_], J0[NL_], J1[NL_], J3[NL_], e1[NL_], ej[NL_];
+    int q, j;
+    /* the value */
+    for (q = 0; q < nl; q++) {
+        const ccal_real *X = Xl[q];
+        const ccal_real z = R[6] * X[0] + R[7] * X[1] + R[8] * X[2] + t[2];
+        ccal_real qq, dq;
+        iz[q] = CCAL_R(1) / z;
+        w0[q] = R[0] * X[0] + R[1] * X[1] + R[2] * X[2];
+        w1[q] = R[3] * X[0] + R[4] * X[1] + R[5] * X[2];
+        w2[q] = z - t[2];
+        /* z above its own rounding (as ccal_camera_jack_): z - that bound */
+        zr[q] = z - CCAL_R(8) * CCAL_EPS_ *
+                        (ccal_fabs_(R[6] * X[0]) + ccal_fabs_(R[7] * X[1]) + ccal_fabs_(R[8] * X[2]) +
+                         ccal_fabs_(t[2]));
+        xin[q] = X[0] * CCAL_R(0) + X[1] * CCAL_R(0) + X[2] * CCAL_R(0); /* 0 when X is finite */
+        xn[q] = (w0[q] + t[0]) * iz[q];
+        yn[q] = (w1[q] + t[1]) * iz[q];
+        r2[q] = xn[q] * xn[q] + yn[q] * yn[q];
+        xy[q] = xn[q] * yn[q];
+        qq = CCAL_R(1) + r2[q] * (k[0] + r2[q] * (k[1] + r2[q] * k[4]));
+        dq = k[0] + r2[q] * (CCAL_R(2) * k[1] + CCAL_R(3) * r2[q] * k[4]);
+        xd[q] = xn[q] * qq + CCAL_R(2) * p1 * xy[q] + p2 * (r2[q] + CCAL_R(2) * xn[q] * xn[q]);
+        yd[q] = yn[q] * qq + p1 * (r2[q] + CCAL_R(2) * yn[q] * yn[q]) + CCAL_R(2) * p2 * xy[q];
+        J0[q] = qq + CCAL_R(2) * xn[q] * xn[q] * dq + CCAL_R(2) * p1 * yn[q] + CCAL_R(6) * p2 * xn[q];
+        J1[q] = CCAL_R(2) * xy[q] * dq + CCAL_R(2) * p1 * xn[q] + CCAL_R(2) * p2 * yn[q];
+        J3[q] = qq + CCAL_R(2) * yn[q] * yn[q] * dq + CCAL_R(6) * p1 * yn[q] + CCAL_R(2) * p2 * xn[q];
+        o[RT_UV_][q] = c->cu + f * xd[q];
+        o[RT_UV_ + 1][q] = c->cv + fp * yd[q];
+        /* 0 when the lens map and its Jacobian are finite */
+        e1[q] = xd[q] * CCAL_R(0) + yd[q] * CCAL_R(0) + J0[q] * CCAL_R(0) + J1[q] * CCAL_R(0) +
+                J3[q] * CCAL_R(0);
+        ej[q] = CCAL_R(0);
     }
-    iz = CCAL_R(1) / z;
-    xn = x * iz;
-    yn = y * iz;
-    r2 = xn * xn + yn * yn;
-    if (!(r2 <= prep->r_valid2)) {
-        return CCAL_E_RANGE; /* beyond the valid radius */
-    }
-    /* the radtan map and its Jacobians (ccal_lens_distort_ with D = 1) */
-    xy = xn * yn;
-    q = CCAL_R(1) + r2 * (k[0] + r2 * (k[1] + r2 * k[4]));
-    dq = k[0] + r2 * (CCAL_R(2) * k[1] + CCAL_R(3) * r2 * k[4]);
-    xd = xn * q + CCAL_R(2) * p1 * xy + p2 * (r2 + CCAL_R(2) * xn * xn);
-    yd = yn * q + p1 * (r2 + CCAL_R(2) * yn * yn) + CCAL_R(2) * p2 * xy;
-    Jx0 = q + CCAL_R(2) * xn * xn * dq + CCAL_R(2) * p1 * yn + CCAL_R(6) * p2 * xn;
-    Jx1 = CCAL_R(2) * xy * dq + CCAL_R(2) * p1 * xn + CCAL_R(2) * p2 * yn;
-    Jx3 = q + CCAL_R(2) * yn * yn * dq + CCAL_R(6) * p1 * yn + CCAL_R(2) * p2 * xn;
-    uv[0] = c->cu + c->f * xd;
-    uv[1] = c->cv + fp * yd;
-    o[0] = xd;
-    o[1] = yd;
-    o[2] = Jx0;
-    o[3] = Jx1;
-    o[4] = Jx3;
-    if (!all_finite_(o, 5)) {
-        return CCAL_E_RANGE;
-    }
-    if (!(ccal_fabs_(uv[0]) <= CCAL_REAL_MAX_ && ccal_fabs_(uv[1]) <= CCAL_REAL_MAX_)) {
-        return CCAL_E_BEHIND;
-    }
-    if (J_intr == NULL && J_pose == NULL && J_point == NULL && J_dist == NULL) {
-        return CCAL_OK;
-    }
-    /* G = diag(f, f p) J_x [1 0 -xn; 0 1 -yn] / z, rows g and h */
-    {
-        const ccal_real fz = c->f * iz, pz = fp * iz;
-        g[0] = fz * Jx0;
-        g[1] = fz * Jx1;
-        g[2] = -(g[0] * xn + g[1] * yn);
-        h[0] = pz * Jx1;
-        h[1] = pz * Jx3;
-        h[2] = -(h[0] * xn + h[1] * yn);
-    }
-    /* the outputs asked for, or scratch rows for those that are not */
-    P = J_pose != NULL ? J_pose : o;
-    Q = J_point != NULL ? J_point : o + 12;
-    D = J_dist != NULL ? J_dist : o + 18;
-    {
-        const ccal_real a0 = w1 * g[2] - w2 * g[1], a1 = w2 * g[0] - w0 * g[2], a2 = w0 * g[1] - w1 * g[0];
-        const ccal_real b0 = w1 * h[2] - w2 * h[1], b1 = w2 * h[0] - w0 * h[2], b2 = w0 * h[1] - w1 * h[0];
+    /* the Jacobians */
+    for (q = 0; jac && q < nl; q++) {
+        const ccal_real fz = f * iz[q], pz = fp * iz[q];
+        const ccal_real g0 = fz * J0[q], g1 = fz * J1[q], g2 = -(g0 * xn[q] + g1 * yn[q]);
+        const ccal_real h0 = pz * J1[q], h1 = pz * J3[q], h2 = -(h0 * xn[q] + h1 * yn[q]);
+        const ccal_real a0 = w1[q] * g2 - w2[q] * g1, a1 = w2[q] * g0 - w0[q] * g2, a2 = w0[q] * g1 - w1[q] * g0;
+        const ccal_real b0 = w1[q] * h2 - w2[q] * h1, b1 = w2[q] * h0 - w0[q] * h2, b2 = w0[q] * h1 - w1[q] * h0;
+        const ccal_real r4 = r2[q] * r2[q], r6 = r4 * r2[q];
+        ccal_real sum = g0 + g1 + g2 + h0 + h1 + h2;
         for (j = 0; j < 3; j++) {
-            P[j] = a0 * L[j] + a1 * L[3 + j] + a2 * L[6 + j];
-            P[3 + j] = g[j];
-            P[6 + j] = b0 * L[j] + b1 * L[3 + j] + b2 * L[6 + j];
-            P[9 + j] = h[j];
-            Q[j] = g[0] * R[j] + g[1] * R[3 + j] + g[2] * R[6 + j];
-            Q[3 + j] = h[0] * R[j] + h[1] * R[3 + j] + h[2] * R[6 + j];
+            o[RT_POSE_ + j][q] = a0 * L[j] + a1 * L[3 + j] + a2 * L[6 + j];
+            o[RT_POSE_ + 6 + j][q] = b0 * L[j] + b1 * L[3 + j] + b2 * L[6 + j];
+            o[RT_POINT_ + j][q] = g0 * R[j] + g1 * R[3 + j] + g2 * R[6 + j];
+            o[RT_POINT_ + 3 + j][q] = h0 * R[j] + h1 * R[3 + j] + h2 * R[6 + j];
+            sum += o[RT_POSE_ + j][q] + o[RT_POSE_ + 6 + j][q] + o[RT_POINT_ + j][q] + o[RT_POINT_ + 3 + j][q];
         }
+        o[RT_POSE_ + 3][q] = g0;
+        o[RT_POSE_ + 4][q] = g1;
+        o[RT_POSE_ + 5][q] = g2;
+        o[RT_POSE_ + 9][q] = h0;
+        o[RT_POSE_ + 10][q] = h1;
+        o[RT_POSE_ + 11][q] = h2;
+        o[RT_DU_][q] = f * (xn[q] * r2[q]);
+        o[RT_DU_ + 1][q] = f * (xn[q] * r4);
+        o[RT_DU_ + 2][q] = f * (CCAL_R(2) * xy[q]);
+        o[RT_DU_ + 3][q] = f * (r2[q] + CCAL_R(2) * xn[q] * xn[q]);
+        o[RT_DU_ + 4][q] = f * (xn[q] * r6);
+        o[RT_DV_][q] = fp * (yn[q] * r2[q]);
+        o[RT_DV_ + 1][q] = fp * (yn[q] * r4);
+        o[RT_DV_ + 2][q] = fp * (r2[q] + CCAL_R(2) * yn[q] * yn[q]);
+        o[RT_DV_ + 3][q] = fp * (CCAL_R(2) * xy[q]);
+        o[RT_DV_ + 4][q] = fp * (yn[q] * r6);
+        o[RT_INTR_][q] = xd[q];
+        o[RT_INTR_ + 1][q] = c->p * yd[q];
+        o[RT_INTR_ + 2][q] = f * yd[q];
+        /* finite when the Jacobian is (a sum: finite values whose sum
+         * overflows lie at the top of the range, a range failure anyway) */
+        ej[q] = sum + o[RT_DU_][q] + o[RT_DU_ + 1][q] + o[RT_DU_ + 2][q] + o[RT_DU_ + 3][q] + o[RT_DU_ + 4][q] +
+                o[RT_DV_][q] + o[RT_DV_ + 1][q] + o[RT_DV_ + 2][q] + o[RT_DV_ + 3][q] + o[RT_DV_ + 4][q] +
+                o[RT_INTR_ + 1][q] + o[RT_INTR_ + 2][q];
     }
-    {
-        const ccal_real r4 = r2 * r2, r6 = r4 * r2, f = c->f;
-        D[0] = f * (xn * r2);
-        D[1] = f * (xn * r4);
-        D[2] = f * (CCAL_R(2) * xy);
-        D[3] = f * (r2 + CCAL_R(2) * xn * xn);
-        D[4] = f * (xn * r6);
-        D[8] = fp * (yn * r2);
-        D[9] = fp * (yn * r4);
-        D[10] = fp * (r2 + CCAL_R(2) * yn * yn);
-        D[11] = fp * (CCAL_R(2) * xy);
-        D[12] = fp * (yn * r6);
-        for (j = 5; j < CCAL_LENS_NK; j++) {
-            D[j] = CCAL_R(0);
-            D[CCAL_LENS_NK + j] = CCAL_R(0);
-        }
+    /* statuses, in the order of the general path */
+    for (q = 0; q < nl; q++) {
+        st[q] = !(xin[q] == CCAL_R(0))       ? CCAL_E_INVALID
+                : !(zr[q] > CCAL_R(0))       ? CCAL_E_BEHIND
+                : !(r2[q] <= prep->r_valid2) ? CCAL_E_RANGE /* beyond the valid radius */
+                : !(e1[q] == CCAL_R(0))      ? CCAL_E_RANGE
+                : !(o[RT_UV_][q] * CCAL_R(0) + o[RT_UV_ + 1][q] * CCAL_R(0) == CCAL_R(0)) ? CCAL_E_BEHIND
+                : !(ej[q] * CCAL_R(0) == CCAL_R(0)) ? CCAL_E_RANGE /* the Jacobian overflows */
+                                             : CCAL_OK;
     }
-    if (!(all_finite_(P, 12) && all_finite_(Q, 6) && all_finite_(D, 2 * CCAL_LENS_NK))) {
-        return CCAL_E_RANGE; /* the Jacobian overflows (a point of enormous coordinates) */
-    }
+}
+
+/* lane q of o into the outputs asked for */
+static CCAL_INLINE_ALWAYS_ void radtan_store_(ccal_real o[RT_NOUT_][NL_], int q, ccal_real uv[2],
+                                              ccal_real J_intr[8], ccal_real J_pose[12], ccal_real J_point[6],
+                                              ccal_real J_dist[2 * CCAL_LENS_NK])
+{
+    int j;
+    uv[0] = o[RT_UV_][q];
+    uv[1] = o[RT_UV_ + 1][q];
     if (J_intr != NULL) {
-        J_intr[0] = CCAL_R(1); J_intr[1] = CCAL_R(0); J_intr[2] = xd; J_intr[3] = CCAL_R(0);
-        J_intr[4] = CCAL_R(0); J_intr[5] = CCAL_R(1); J_intr[6] = c->p * yd; J_intr[7] = c->f * yd;
+        J_intr[0] = CCAL_R(1); J_intr[1] = CCAL_R(0); J_intr[2] = o[RT_INTR_][q]; J_intr[3] = CCAL_R(0);
+        J_intr[4] = CCAL_R(0); J_intr[5] = CCAL_R(1); J_intr[6] = o[RT_INTR_ + 1][q];
+        J_intr[7] = o[RT_INTR_ + 2][q];
     }
-    return CCAL_OK;
+    if (J_pose != NULL) {
+        for (j = 0; j < 12; j++) {
+            J_pose[j] = o[RT_POSE_ + j][q];
+        }
+    }
+    if (J_point != NULL) {
+        for (j = 0; j < 6; j++) {
+            J_point[j] = o[RT_POINT_ + j][q];
+        }
+    }
+    if (J_dist != NULL) {
+        for (j = 0; j < 5; j++) {
+            J_dist[j] = o[RT_DU_ + j][q];
+            J_dist[CCAL_LENS_NK + j] = o[RT_DV_ + j][q];
+        }
+        for (j = 5; j < CCAL_LENS_NK; j++) {
+            J_dist[j] = CCAL_R(0);
+            J_dist[CCAL_LENS_NK + j] = CCAL_R(0);
+        }
+    }
+}
+
+/* ccal_camera_project_full for the radtan lens: one lane; nothing is
+ * written unless the point projects (a function of its own: its lane
+ * arrays stay out of the caller's frame) */
+static CCAL_NOINLINE_ ccal_status radtan_one_(const ccal_camera_prep *prep, const ccal_real X[3],
+                                              ccal_real uv[2], ccal_real J_intr[8], ccal_real J_pose[12],
+                                              ccal_real J_point[6], ccal_real J_dist[2 * CCAL_LENS_NK])
+{
+    const ccal_real *Xl[NL_];
+    ccal_real o[RT_NOUT_][NL_];
+    ccal_status st[NL_];
+    int q;
+    for (q = 0; q < NL_; q++) {
+        Xl[q] = X;
+    }
+    if (J_intr != NULL || J_pose != NULL || J_point != NULL || J_dist != NULL) {
+        radtan_lanes_(prep, 1, Xl, o, st, 1);
+        if (st[0] == CCAL_OK) {
+            radtan_store_(o, 0, uv, J_intr, J_pose, J_point, J_dist);
+        }
+    } else {
+        radtan_lanes_(prep, 1, Xl, o, st, 0);
+        if (st[0] == CCAL_OK) {
+            uv[0] = o[RT_UV_][0];
+            uv[1] = o[RT_UV_ + 1][0];
+        }
+    }
+    return st[0];
+}
+
+/* ccal_camera_project_n for the radtan lens: NL_ points at a time (a lone
+ * last point twice); statuses into st (n), the first failure returned */
+static CCAL_NOINLINE_ ccal_status radtan_batch_(const ccal_camera_prep *prep, const ccal_real *X, int n,
+                                                ccal_real *uv, ccal_real *J_intr, ccal_real *J_pose,
+                                                ccal_real *J_point, ccal_real *J_dist, ccal_status *status)
+{
+    const int jac = J_intr != NULL || J_pose != NULL || J_point != NULL || J_dist != NULL;
+    ccal_status first = CCAL_OK;
+    int i, q;
+    for (i = 0; i < n; i += NL_) {
+        const int m = n - i < NL_ ? n - i : NL_;
+        const ccal_real *Xl[NL_];
+        ccal_real o[RT_NOUT_][NL_];
+        ccal_status st[NL_];
+        for (q = 0; q < NL_; q++) {
+            Xl[q] = X + 3 * (i + (q < m ? q : m - 1));
+        }
+        if (jac) {
+            radtan_lanes_(prep, NL_, Xl, o, st, 1);
+        } else {
+            radtan_lanes_(prep, NL_, Xl, o, st, 0);
+        }
+        for (q = 0; q < m; q++) {
+            const size_t a = (size_t)(i + q);
+            if (st[q] == CCAL_OK && jac) {
+                radtan_store_(o, q, uv + 2 * a, J_intr ? J_intr + 8 * a : NULL, J_pose ? J_pose + 12 * a : NULL,
+                              J_point ? J_point + 6 * a : NULL, J_dist ? J_dist + 2 * CCAL_LENS_NK * a : NULL);
+            } else if (st[q] == CCAL_OK) {
+                uv[2 * a] = o[RT_UV_][q];
+                uv[2 * a + 1] = o[RT_UV_ + 1][q];
+            }
+            if (status != NULL) {
+                status[a] = st[q];
+            }
+            if (first == CCAL_OK) {
+                first = st[q];
+            }
+        }
+    }
+    return first;
 }
 
 ccal_status ccal_camera_project_full(const ccal_camera_prep *prep, const ccal_real X[3],
@@ -251,12 +353,9 @@ ccal_status ccal_camera_project_full(const ccal_camera_prep *prep, const ccal_re
 {
     ccal_real J0[10], J1[10], K[2 * CCAL_LENS_NK];
     int k;
-    /* X finite: x * 0 is 0 for finite x and NaN for an infinity or NaN (a
-     * quarter of isfinite's instructions on this hot path) */
-    CCAL_CHECK_(prep != NULL && X != NULL && uv != NULL &&
-                X[0] * CCAL_R(0) + X[1] * CCAL_R(0) + X[2] * CCAL_R(0) == CCAL_R(0));
+    CCAL_CHECK_(prep != NULL && X != NULL && uv != NULL && ccal_finite_n_(X, 3));
     if (prep->cam.lens.model == CCAL_LENS_RADTAN) {
-        return project_radtan_(prep, X, uv, J_intr, J_pose, J_point, J_dist);
+        return radtan_one_(prep, X, uv, J_intr, J_pose, J_point, J_dist);
     }
     if (J_dist != NULL) {
         memset(K, 0, sizeof K);
@@ -296,6 +395,32 @@ ccal_status ccal_camera_project_full(const ccal_camera_prep *prep, const ccal_re
         }
     }
     return CCAL_OK;
+}
+
+ccal_status ccal_camera_project_n(const ccal_camera_prep *prep, const ccal_real *X, int n, ccal_real *uv,
+                                  ccal_real *J_intr, ccal_real *J_pose, ccal_real *J_point,
+                                  ccal_real *J_dist, ccal_status *status)
+{
+    ccal_status first = CCAL_OK;
+    int i;
+    CCAL_CHECK_(prep != NULL && X != NULL && uv != NULL && n >= 0);
+    if (prep->cam.lens.model == CCAL_LENS_RADTAN) {
+        return radtan_batch_(prep, X, n, uv, J_intr, J_pose, J_point, J_dist, status);
+    }
+    for (i = 0; i < n; i++) {
+        const size_t a = (size_t)i;
+        const ccal_status s = ccal_camera_project_full(prep, X + 3 * a, uv + 2 * a, J_intr ? J_intr + 8 * a : NULL,
+                                                       J_pose ? J_pose + 12 * a : NULL,
+                                                       J_point ? J_point + 6 * a : NULL,
+                                                       J_dist ? J_dist + 2 * CCAL_LENS_NK * a : NULL);
+        if (status != NULL) {
+            status[i] = s;
+        }
+        if (first == CCAL_OK) {
+            first = s;
+        }
+    }
+    return first;
 }
 
 ccal_status ccal_camera_normalise(const ccal_camera_prep *prep, const ccal_real uv[2],

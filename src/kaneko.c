@@ -84,6 +84,33 @@ static int kcam_ok_(const ccal_kaneko_camera *c)
            isfinite(c->alpha) && isfinite(c->B) && c->B > CCAL_R(0);
 }
 
+/* ccal_kaneko_project's J_cam from the elementary rotations and their
+ * derivatives R3 = {Mx, Dx, My, Dy, Mz, Dz} (a function of its own: dM
+ * stays out of the caller's frame) */
+static CCAL_NOINLINE_ void jcam_(ccal_real J_cam[14], const ccal_real *const R3[6], const ccal_real M[9],
+                                 const ccal_real d[3], const ccal_real q[3], ccal_real iy,
+                                 const ccal_real du_dq[3], const ccal_real dv_dq[3])
+{
+    ccal_real T[9], dM[3][9], dq[3];
+    int k;
+    ccal_m3_mul_(T, R3[0], R3[5]);
+    ccal_m3_mul_(dM[0], R3[2], T); /* d/d theta */
+    ccal_m3_mul_(T, R3[1], R3[4]);
+    ccal_m3_mul_(dM[1], R3[2], T); /* d/d phi */
+    ccal_m3_mul_(T, R3[0], R3[4]);
+    ccal_m3_mul_(dM[2], R3[3], T); /* d/d alpha */
+    for (k = 0; k < 3; k++) {
+        /* d q / d O_k = -M e_k */
+        J_cam[k] = -(du_dq[0] * M[k] + du_dq[1] * M[3 + k]);
+        J_cam[7 + k] = -(dv_dq[1] * M[3 + k] + dv_dq[2] * M[6 + k]);
+        ccal_m3_apply_(dq, dM[k], d);
+        J_cam[3 + k] = du_dq[0] * dq[0] + du_dq[1] * dq[1];
+        J_cam[10 + k] = dv_dq[1] * dq[1] + dv_dq[2] * dq[2];
+    }
+    J_cam[6] = q[0] * iy;
+    J_cam[13] = -q[2] * iy;
+}
+
 ccal_status ccal_kaneko_project(const ccal_kaneko_camera *cam, ccal_real board_centre,
                                 const ccal_real p[3], ccal_real uv[2], ccal_real J_cam[14],
                                 ccal_real J_point[6])
@@ -116,23 +143,8 @@ ccal_status ccal_kaneko_project(const ccal_kaneko_camera *cam, ccal_real board_c
     dv_dq[1] = cam->B * q[2] * iy * iy;
     dv_dq[2] = -cam->B * iy;
     if (J_cam != NULL) {
-        ccal_real dM[3][9], dq[3];
-        ccal_m3_mul_(T, Mx, Dz);
-        ccal_m3_mul_(dM[0], My, T); /* d/d theta */
-        ccal_m3_mul_(T, Dx, Mz);
-        ccal_m3_mul_(dM[1], My, T); /* d/d phi */
-        ccal_m3_mul_(T, Mx, Mz);
-        ccal_m3_mul_(dM[2], Dy, T); /* d/d alpha */
-        for (k = 0; k < 3; k++) {
-            /* d q / d O_k = -M e_k */
-            J_cam[k] = -(du_dq[0] * M[k] + du_dq[1] * M[3 + k]);
-            J_cam[7 + k] = -(dv_dq[1] * M[3 + k] + dv_dq[2] * M[6 + k]);
-            ccal_m3_apply_(dq, dM[k], d);
-            J_cam[3 + k] = du_dq[0] * dq[0] + du_dq[1] * dq[1];
-            J_cam[10 + k] = dv_dq[1] * dq[1] + dv_dq[2] * dq[2];
-        }
-        J_cam[6] = q[0] * iy;
-        J_cam[13] = -q[2] * iy;
+        const ccal_real *R3[6] = {Mx, Dx, My, Dy, Mz, Dz};
+        jcam_(J_cam, R3, M, d, q, iy, du_dq, dv_dq);
     }
     if (J_point != NULL) {
         for (i = 0; i < 3; i++) {

@@ -78,6 +78,20 @@ ccal_status ccal_camera_project_full(const ccal_camera_prep *prep, const ccal_re
                                      ccal_real uv[2], ccal_real J_intr[8], ccal_real J_pose[12],
                                      ccal_real J_point[6], ccal_real J_dist[2 * CCAL_LENS_NK]);
 
+/* ccal_camera_project_full for n >= 0 points X (n,3) at once: point i's
+ * outputs at uv + 2i, J_intr + 8i, J_pose + 12i, J_point + 6i and
+ * J_dist + 2 CCAL_LENS_NK i (each Jacobian array may be NULL), its status
+ * at status[i] (status may be NULL). Returns CCAL_OK when every point
+ * projected, else the status of the first one that did not (whose outputs
+ * are unspecified; the others are written); CCAL_E_INVALID for a NULL
+ * prep, X or uv or n < 0. The radtan lens takes two points at a time
+ * through the same arithmetic, which an optimising compiler vectorises
+ * (cv::projectPoints is a batch call too); other models call
+ * ccal_camera_project_full per point. */
+ccal_status ccal_camera_project_n(const ccal_camera_prep *prep, const ccal_real *X, int n, ccal_real *uv,
+                                  ccal_real *J_intr, ccal_real *J_pose, ccal_real *J_point,
+                                  ccal_real *J_dist, ccal_status *status);
+
 /* The normalised undistorted coordinates xn = (x, y) of the ray that a pixel
  * (u, v) sees: the inverse of the intrinsics and of the lens
  * (ccal_lens_undistort with max_iter steps; *iterations may be NULL). The

@@ -177,6 +177,17 @@ static void test_camera_arguments(void **state)
     BAD(ccal_camera_project_full(NULL, X, uv, NULL, NULL, NULL, NULL));
     BAD(ccal_camera_project_full(&prep, NULL, uv, NULL, NULL, NULL, NULL));
     BAD(ccal_camera_project_full(&prep, X, NULL, NULL, NULL, NULL, NULL));
+    {
+        ccal_status st1;
+        OK(ccal_camera_project_n(&prep, X, 1, uv2, Ji, Jp, Jx, Jd, &st1));
+        assert_true(uv2[0] == uv[0] && uv2[1] == uv[1] && st1 == CCAL_OK);
+        OK(ccal_camera_project_n(&prep, X, 1, uv2, NULL, NULL, NULL, NULL, NULL));
+        OK(ccal_camera_project_n(&prep, X, 0, uv2, NULL, NULL, NULL, NULL, NULL));
+        BAD(ccal_camera_project_n(NULL, X, 1, uv2, NULL, NULL, NULL, NULL, NULL));
+        BAD(ccal_camera_project_n(&prep, NULL, 1, uv2, NULL, NULL, NULL, NULL, NULL));
+        BAD(ccal_camera_project_n(&prep, X, 1, NULL, NULL, NULL, NULL, NULL, NULL));
+        BAD(ccal_camera_project_n(&prep, X, -1, uv2, NULL, NULL, NULL, NULL, NULL));
+    }
     OK(ccal_camera_project(&c, X, uv2, NULL, NULL, NULL));
     BAD(ccal_camera_project(NULL, X, uv, NULL, NULL, NULL));
     BAD(ccal_camera_project(&c, NULL, uv, NULL, NULL, NULL));

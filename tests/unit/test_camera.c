@@ -527,6 +527,108 @@ static void test_prepare_reuses_the_valid_radius_only_for_the_same_lens(void **s
  * output at once); the rational model with k4 = k5 = k6 = 0 is the same map
  * through the general path. Both must give the same pixel and Jacobians
  * over random cameras and points, and the same statuses at the edges. */
+/* ccal_camera_project_n against ccal_camera_project_full point by point:
+ * 300 random cameras of every model, 1 to 9 points each (odd counts leave a
+ * lone last point), some behind, some beyond the valid radius, one
+ * non-finite; every Jacobian, or some, or none. The same values bit for
+ * bit (the lanes compute in the same order), the same statuses, the first
+ * failure returned, and a failing point's neighbours written. */
+static void test_project_n_matches_per_point(void **state)
+{
+    static const ccal_lens_model models[4] = {CCAL_LENS_RADTAN, CCAL_LENS_NONE, CCAL_LENS_RATIONAL,
+                                              CCAL_LENS_FISHEYE};
+    test_rng rng = {1234};
+    int trial, nfail = 0;
+    (void)state;
+    for (trial = 0; trial < 300; trial++) {
+        enum { NMAX = 9 };
+        ccal_camera a;
+        ccal_camera_prep pa;
+        ccal_real X[3 * NMAX], uv[2 * NMAX], Ji[8 * NMAX], Jp[12 * NMAX], Jx[6 * NMAX];
+        ccal_real Jd[2 * CCAL_LENS_NK * NMAX];
+        ccal_status st[NMAX], ret, first = CCAL_OK;
+        const int n = 1 + trial % NMAX, which = trial % 5;
+        int i, q;
+        memset(&a, 0, sizeof a);
+        a.cu = (ccal_real)test_range(&rng, 200, 400);
+        a.cv = (ccal_real)test_range(&rng, 150, 300);
+        a.f = (ccal_real)test_range(&rng, 300, 1500);
+        a.p = (ccal_real)test_range(&rng, 0.9, 1.1);
+        for (i = 0; i < 3; i++) {
+            a.r[i] = (ccal_real)test_range(&rng, -0.5, 0.5);
+            a.t[i] = (ccal_real)test_range(&rng, -0.2, 0.2);
+        }
+        a.t[2] = (ccal_real)test_range(&rng, 1, 3);
+        a.lens.model = models[(trial / NMAX) % 4];
+        if (a.lens.model == CCAL_LENS_FISHEYE) {
+            a.lens.k[0] = (ccal_real)test_range(&rng, -0.1, 0.1);
+        } else if (a.lens.model != CCAL_LENS_NONE) {
+            a.lens.k[0] = (ccal_real)test_range(&rng, -0.4, 0.2);
+            a.lens.k[1] = (ccal_real)test_range(&rng, -0.1, 0.2);
+            a.lens.k[2] = (ccal_real)test_range(&rng, -2e-3, 2e-3);
+            a.lens.k[3] = (ccal_real)test_range(&rng, -2e-3, 2e-3);
+        }
+        assert_status(ccal_camera_prepare(&pa, &a), CCAL_OK);
+        for (i = 0; i < 3 * n; i++) {
+            X[i] = (ccal_real)test_range(&rng, -1.5, 1.5);
+        }
+        if (trial % 7 == 3) {
+            X[3 * (n - 1) + 1] = (ccal_real)INFINITY;
+        }
+        memset(uv, 0, sizeof uv);
+        ret = ccal_camera_project_n(&pa, X, n, uv, which == 1 ? NULL : Ji, which == 2 ? NULL : Jp,
+                                    which == 3 ? NULL : Jx, which == 4 ? NULL : Jd, st);
+        for (i = 0; i < n; i++) {
+            ccal_real uv1[2], Ji1[8], Jp1[12], Jx1[6], Jd1[2 * CCAL_LENS_NK];
+            const ccal_status s1 = ccal_camera_project_full(&pa, X + 3 * i, uv1, which == 1 ? NULL : Ji1,
+                                                           which == 2 ? NULL : Jp1, which == 3 ? NULL : Jx1,
+                                                           which == 4 ? NULL : Jd1);
+            assert_status(st[i], s1);
+            if (first == CCAL_OK) {
+                first = s1;
+            }
+            if (s1 != CCAL_OK) {
+                nfail++;
+                continue;
+            }
+            assert_memory_equal(uv + 2 * i, uv1, sizeof uv1);
+            if (which != 1) {
+                assert_memory_equal(Ji + 8 * i, Ji1, sizeof Ji1);
+            }
+            if (which != 2) {
+                assert_memory_equal(Jp + 12 * i, Jp1, sizeof Jp1);
+            }
+            if (which != 3) {
+                assert_memory_equal(Jx + 6 * i, Jx1, sizeof Jx1);
+            }
+            if (which != 4) {
+                for (q = 0; q < 2 * CCAL_LENS_NK; q++) {
+                    assert_true(Jd[2 * CCAL_LENS_NK * i + q] == Jd1[q]);
+                }
+            }
+        }
+        assert_status(ret, first);
+        /* the value alone */
+        assert_status(ccal_camera_project_n(&pa, X, n, uv, NULL, NULL, NULL, NULL, NULL), first);
+    }
+    print_message("project_n: 300 batches, %d failing points\n", nfail);
+    assert_true(nfail > 30);
+    {
+        ccal_camera_prep p0;
+        ccal_camera c0;
+        ccal_real X0[3] = {0, 0, 1}, uv0[2];
+        memset(&c0, 0, sizeof c0);
+        c0.f = 500;
+        c0.p = 1;
+        assert_status(ccal_camera_prepare(&p0, &c0), CCAL_OK);
+        assert_status(ccal_camera_project_n(&p0, X0, 0, uv0, NULL, NULL, NULL, NULL, NULL), CCAL_OK);
+        assert_status(ccal_camera_project_n(&p0, X0, -1, uv0, NULL, NULL, NULL, NULL, NULL), CCAL_E_INVALID);
+        assert_status(ccal_camera_project_n(NULL, X0, 1, uv0, NULL, NULL, NULL, NULL, NULL), CCAL_E_INVALID);
+        assert_status(ccal_camera_project_n(&p0, NULL, 1, uv0, NULL, NULL, NULL, NULL, NULL), CCAL_E_INVALID);
+        assert_status(ccal_camera_project_n(&p0, X0, 1, NULL, NULL, NULL, NULL, NULL, NULL), CCAL_E_INVALID);
+    }
+}
+
 static void test_radtan_path_equals_the_general_one(void **state)
 {
     test_rng rng = {99};
@@ -608,6 +710,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_prepare_reuses_the_valid_radius_only_for_the_same_lens),
         cmocka_unit_test(test_radtan_path_equals_the_general_one),
+        cmocka_unit_test(test_project_n_matches_per_point),
         cmocka_unit_test(test_adapters_refuse_a_lens),
         cmocka_unit_test(test_lens_camera_range_and_normalise),
         cmocka_unit_test(test_lens_camera_against_double_differences),

@@ -184,6 +184,16 @@ static ccal_status a_project_lens(const ccal_real *in, ccal_real *out, int *n)
     memcpy(c.lens.k, in + 10, 5 * sizeof(ccal_real));
     *n = 0;
     STEP_(ccal_camera_prepare(&prep, &c), n, 0);
+    {
+        /* the batch call agrees, status and bits */
+        ccal_real b[44];
+        ccal_status sb, s1 = ccal_camera_project_n(&prep, in + 15, 1, b, b + 2, b + 10, b + 22, b + 28, &sb);
+        assert_status(s1, ccal_camera_project_full(&prep, in + 15, out, out + 2, out + 10, out + 22, out + 28));
+        assert_status(sb, s1);
+        if (s1 == CCAL_OK) {
+            assert_memory_equal(b, out, sizeof b);
+        }
+    }
     STEP_(ccal_camera_project_full(&prep, in + 15, out, out + 2, out + 10, out + 22, out + 28), n, 0);
     *n = 44;
     STEP_(ccal_camera_normalise(&prep, out, out + 44, 50, NULL), n, *n);
