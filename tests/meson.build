@@ -157,6 +157,23 @@ if tool_input_deps.length() > 0
        depends: tool_input_deps, suite: 'tools', timeout: 300)
 endif
 
+# every tool's --svg picture: inside its canvas, marks inside panels, axes
+# with units, legend, scale bar, rendered by librsvg (rsvg-convert)
+pic_args = [meson.project_source_root() / 'data']
+pic_deps = []
+foreach t : [['ccal-corner', 'ccal_corner'], ['ccal-triangulate', 'ccal_triangulate'], ['ccal-plan', 'ccal_plan'],
+             ['ccal-capture', 'ccal_capture']]
+  if is_variable(t[1])
+    pic_args += t[0] + '=' + get_variable(t[1]).full_path()
+    pic_deps += get_variable(t[1])
+  endif
+endforeach
+if pic_deps.length() > 0
+  test('pictures', find_program('tools/test-pictures.py'), args: pic_args,
+       env: {'CCAL_TOOL_WRAPPER': meson.get_external_property('tool_wrapper', '')},
+       depends: pic_deps, suite: 'tools', timeout: 300)
+endif
+
 # The v4l2 port against PipeWire's V4L2 emulation (host builds without
 # sanitizers: pw-v4l2 is an LD_PRELOAD library).
 dbus_run = find_program('dbus-run-session', required: false)

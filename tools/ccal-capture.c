@@ -15,6 +15,10 @@
 #include "ccal_serial.h"
 #include "ccal_v4l2.h"
 #include "out.h"
+#include "plot.h"
+#if CCAL_HAVE_PNG
+#include "png_embed.h"
+#endif
 #include "pgm.h"
 #include <linux/videodev2.h>
 
@@ -68,42 +72,58 @@ static int read_frame(image *im, const char *path, int raw_w, int raw_h)
     return ok;
 }
 
+/* The last frame (an embedded PNG, or a note when libpng is not built in)
+ * with pixel axes (u right, v down, the top-left pixel's centre at 0),
+ * each detection's box, centroid and index, a scale bar and a legend. */
 static int write_svg(const char *path, const image *im, const ccal_blob *b, int nb)
 {
+    const double s = im->w > 640 ? 640.0 / im->w : 1.0, bx = 75, by = 40;
+    plot_panel p;
+    char buf[64];
     FILE *f = fopen(path, "w");
     int k;
     if (f == NULL) {
         (void)fprintf(stderr, "ccal-capture: %s: %s\n", path, strerror(errno));
         return -1;
     }
-    /* the frame as a grid of 4x4 block means (keeps the SVG small) */
-    (void)fprintf(f, "<svg xmlns='http://www.w3.org/2000/svg' viewBox='0 0 %d %d' width='%d' height='%d'>\n",
-            im->w, im->h, im->w, im->h);
-    {
-        int x, y, dx, dy;
-        for (y = 0; y < im->h; y += 4) {
-            for (x = 0; x < im->w; x += 4) {
-                unsigned s = 0, n = 0;
-                for (dy = 0; dy < 4 && y + dy < im->h; dy++) {
-                    for (dx = 0; dx < 4 && x + dx < im->w; dx++) {
-                        s += im->px[(size_t)(y + dy) * (size_t)im->w + (size_t)(x + dx)];
-                        n++;
-                    }
-                }
-                s /= n;
-                (void)fprintf(f, "<rect x='%d' y='%d' width='4' height='4' fill='rgb(%u,%u,%u)'/>\n", x, y, s, s, s);
-            }
-        }
+    p.bx = bx;
+    p.by = by;
+    p.bw = s * im->w;
+    p.bh = s * im->h;
+    p.x0 = -0.5;
+    p.x1 = im->w - 0.5;
+    p.y0 = -0.5;
+    p.y1 = im->h - 0.5;
+    p.y_down = 1;
+    plot_begin(f, bx + p.bw + 30 > 420 ? bx + p.bw + 30 : 420, by + p.bh + 110);
+    (void)snprintf(buf, sizeof buf, "last frame, %d x %d px: %d detection%s", im->w, im->h, nb, nb == 1 ? "" : "s");
+    plot_text(f, bx, by - 12, 13, "start", "title", buf);
+    plot_axes(f, &p, "u (px)", "v (px)");
+#if CCAL_HAVE_PNG
+    if (png_embed_grey(f, im->px, im->w, im->h, p.bx, p.by, p.bw, p.bh) != 0) {
+        (void)fclose(f);
+        return -1;
     }
+#else
+    plot_text(f, bx + p.bw / 2, by + p.bh / 2, 12, "middle", "note", "(frame not drawn: built without libpng)");
+#endif
     for (k = 0; k < nb; k++) {
-        (void)fprintf(f,
-                "<rect x='%d' y='%d' width='%d' height='%d' fill='none' stroke='#0a0' stroke-width='0.7'/>\n"
-                "<circle cx='%.3f' cy='%.3f' r='1.5' fill='#e00'/>\n"
-                "<text x='%d' y='%d' font-size='8' fill='#fd0'>%d</text>\n",
-                b[k].x0, b[k].y0, b[k].x1 - b[k].x0 + 1, b[k].y1 - b[k].y0 + 1, (double)b[k].cx,
-                (double)b[k].cy, b[k].x1 + 2, b[k].y0, k);
+        const double x0 = plot_px(&p, b[k].x0 - 0.5), y0 = plot_py(&p, b[k].y0 - 0.5);
+        (void)fprintf(f, "<rect class='mark' x='%.1f' y='%.1f' width='%.1f' height='%.1f' fill='none' "
+                         "stroke='#0c0' stroke-width='1'/>\n",
+                      x0, y0, plot_px(&p, b[k].x1 + 0.5) - x0, plot_py(&p, b[k].y1 + 0.5) - y0);
+        (void)fprintf(f, "<circle class='mark' cx='%.2f' cy='%.2f' r='2' fill='#e00'/>\n",
+                      plot_px(&p, (double)b[k].cx), plot_py(&p, (double)b[k].cy));
+        (void)snprintf(buf, sizeof buf, "%d", k);
+        plot_text(f, plot_px(&p, b[k].x1 + 0.5) + 2, y0 + 8, 9, "start", "label light", buf);
     }
-    (void)fprintf(f, "</svg>\n");
+    plot_scale_bar(f, &p, "px");
+    {
+        const plot_key keys[2] = {{"square", "#0c0", "detection's bounding box (index)"},
+                                  {"circle", "#e00", "centroid (sub-pixel)"}};
+        plot_legend(f, bx, by + p.bh + 55, keys, 2);
+    }
+    plot_end(f);
     return tool_close_written(f, "ccal-capture", path);
 }
 

@@ -13,6 +13,7 @@
 #include "corner_file.h"
 #include "args.h"
 #include "out.h"
+#include "plot.h"
 
 #define MAXPAIRS (CF_MAX_POINTS * (CF_MAX_POINTS - 1) / 2)
 /* residuals above this many times the expected noise: the data do not fit
@@ -736,59 +737,75 @@ static void print_text(const run *r, const char *path)
 
 /* ---- SVG ---- */
 
-static void svg_panel(FILE *f, const run *r, int image3, double x0)
+/* One image: measured (ring) and calculated (cross) points and the
+ * difference magnified by a stated round factor, in a panel at one scale
+ * fitted to the points, pixel axes (u right, v down, from the image
+ * centre), a scale bar and point ids. */
+static void svg_panel(FILE *f, const run *r, int image3, double bx, double by, double side)
 {
     const corner_file *cf = &r->cf;
     const ccal_real *meas = image3 ? r->uv3 : r->uv4;
     const ccal_real *calc = image3 ? r->calc3 : r->calc4;
-    const double w = 512, h = 480, cx = x0 + 20 + w / 2, cy = 40 + h / 2;
-    int i;
-    (void)fprintf(f, "<clipPath id='c%d'><rect x='%.0f' y='40' width='%.0f' height='%.0f'/></clipPath>\n",
-            image3, x0 + 20, w, h);
-    (void)fprintf(f, "<rect x='%.0f' y='40' width='%.0f' height='%.0f' fill='#fafafa' stroke='#888'/>\n",
-            x0 + 20, w, h);
-    (void)fprintf(f, "<line x1='%.1f' y1='%.1f' x2='%.1f' y2='%.1f' stroke='#ccc'/>\n", cx - w / 2, cy,
-            cx + w / 2, cy);
-    (void)fprintf(f, "<line x1='%.1f' y1='%.1f' x2='%.1f' y2='%.1f' stroke='#ccc'/>\n", cx, cy - h / 2, cx,
-            cy + h / 2);
-    (void)fprintf(f, "<text x='%.0f' y='28' font-family='sans-serif' font-size='14'>image %d: measured (o), "
-               "calculated (+), difference x10 (red)</text>\n",
-            x0 + 20, image3 ? 3 : 4);
-    (void)fprintf(f, "<g clip-path='url(#c%d)'>\n", image3);
+    double lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300}, dmax = 0, mag = 1;
+    char buf[96];
+    plot_panel p;
+    int i, k;
     for (i = 0; i < cf->npts; i++) {
-        double mu = cx + (double)meas[2 * i], mv = cy + (double)meas[2 * i + 1];
-        double cu = cx + (double)calc[2 * i], cvv = cy + (double)calc[2 * i + 1];
-        (void)fprintf(f, "<circle cx='%.2f' cy='%.2f' r='3' fill='none' stroke='#1f5fbf'/>\n", mu, mv);
-        (void)fprintf(f, "<path d='M%.2f %.2fh8M%.2f %.2fv8' stroke='#000' transform='translate(-4 -4)'/>\n",
-                cu, cvv + 4, cu + 4, cvv);
-        (void)fprintf(f, "<line x1='%.2f' y1='%.2f' x2='%.2f' y2='%.2f' stroke='#d22' stroke-width='1.5'/>\n",
-                mu, mv, mu + 10 * (cu - mu), mv + 10 * (cvv - mv));
-        (void)fprintf(f, "<text x='%.1f' y='%.1f' font-family='sans-serif' font-size='9' fill='#555'>%d</text>\n",
-                mu + 5, mv - 5, cf->id[i]);
+        for (k = 0; k < 2; k++) {
+            lo[k] = fmin(lo[k], fmin((double)meas[2 * i + k], (double)calc[2 * i + k]));
+            hi[k] = fmax(hi[k], fmax((double)meas[2 * i + k], (double)calc[2 * i + k]));
+        }
+        dmax = fmax(dmax, hypot((double)(calc[2 * i] - meas[2 * i]), (double)(calc[2 * i + 1] - meas[2 * i + 1])));
     }
-    (void)fprintf(f, "</g>\n");
+    plot_fit(&p, bx, by, side, side, lo, hi, 1, 1);
+    /* the largest difference drawn at about 4 % of the panel, if smaller */
+    if (dmax > 0 && dmax < 0.04 * (p.x1 - p.x0)) {
+        mag = plot_round(0.04 * (p.x1 - p.x0) / dmax);
+    }
+    (void)snprintf(buf, sizeof buf, "image %d", image3 ? 3 : 4);
+    plot_text(f, bx, by - 12, 14, "start", "title", buf);
+    plot_axes(f, &p, "u (px, right of the image centre)", "v (px, below the image centre)");
+    plot_scale_bar(f, &p, "px");
+    for (i = 0; i < cf->npts; i++) {
+        const double mu = plot_px(&p, (double)meas[2 * i]), mv = plot_py(&p, (double)meas[2 * i + 1]);
+        const double cu = plot_px(&p, (double)calc[2 * i]), cv = plot_py(&p, (double)calc[2 * i + 1]);
+        (void)fprintf(f, "<circle class='mark' cx='%.2f' cy='%.2f' r='3.5' fill='none' stroke='#1f5fbf'/>\n", mu, mv);
+        (void)fprintf(f, "<path class='mark' d='M%.2f %.2fh8M%.2f %.2fv8' stroke='#000'/>\n", cu - 4, cv, cu,
+                      cv - 4);
+        (void)fprintf(f, "<line class='mark' x1='%.2f' y1='%.2f' x2='%.2f' y2='%.2f' stroke='#d22' "
+                         "stroke-width='1.5'/>\n",
+                      mu, mv, mu + mag * (cu - mu), mv + mag * (cv - mv));
+        (void)snprintf(buf, sizeof buf, "%d", cf->id[i]);
+        plot_text(f, mu + 5, mv - 5, 9, "start", "label", buf);
+    }
+    {
+        plot_key keys[3] = {{"ring", "#1f5fbf", "measured (id)"}, {"cross", "#000", "calculated"}, {"line", "#d22", ""}};
+        (void)snprintf(buf, sizeof buf, "calculated - measured, %g x", mag);
+        keys[2].label = buf;
+        plot_legend(f, bx, by + side + 55, keys, 3);
+    }
 }
 
 static int write_svg(const run *r, const char *file)
 {
+    const double side = 420, gap = 90, top = 40;
     FILE *f = fopen(file, "w");
     int panels = r->cf.has_image3 ? 2 : 1;
+    char buf[160];
     if (f == NULL) {
         perror(file);
         return -1;
     }
-    (void)fprintf(f, "<svg xmlns='http://www.w3.org/2000/svg' width='%d' height='560' viewBox='0 0 %d 560'>\n",
-            40 + 532 * panels, 40 + 532 * panels);
-    (void)fprintf(f, "<rect width='100%%' height='100%%' fill='white'/>\n");
-    svg_panel(f, r, 0, 0);
+    plot_begin(f, 70 + (side + gap) * panels, top + side + 125);
+    svg_panel(f, r, 0, 70, top, side);
     if (panels == 2) {
-        svg_panel(f, r, 1, 532);
+        svg_panel(f, r, 1, 70 + side + gap, top, side);
     }
-    (void)fprintf(f, "<text x='20' y='545' font-family='sans-serif' font-size='12'>pair (%d,%d): f4 %.3f px,"
-               " T4 (%.1f, %.1f, %.1f) mm; u right, v down, origin at the image centre</text>\n",
-            pid(r, r->chosen.i), pid(r, r->chosen.j), (double)r->chosen.f4.f,
-            (double)r->chosen.f4.T[0], (double)r->chosen.f4.T[1], (double)r->chosen.f4.T[2]);
-    (void)fprintf(f, "</svg>\n");
+    (void)snprintf(buf, sizeof buf, "pair (%d,%d): f4 %.3f px, T4 (%.1f, %.1f, %.1f) mm", pid(r, r->chosen.i),
+                   pid(r, r->chosen.j), (double)r->chosen.f4.f, (double)r->chosen.f4.T[0],
+                   (double)r->chosen.f4.T[1], (double)r->chosen.f4.T[2]);
+    plot_text(f, 70, top + side + 112, 12, "start", "caption", buf);
+    plot_end(f);
     if (tool_close_written(f, "ccal-corner", file) != 0) {
         return -1;
     }

@@ -12,6 +12,7 @@
 #include "ccal/ccal.h"
 #include "args.h"
 #include "out.h"
+#include "plot.h"
 
 static void usage(FILE *f)
 {
@@ -104,48 +105,39 @@ static int evaluate(eval *e, double F, double M, double Res, int grid, double s2
     return 0;
 }
 
-static void svg_plot(FILE *f, double x0, const char *title, const double *M, const double *a,
-                     const double *b, int n, const char *la, const char *lb)
+/* One figure: a (and b, may be NULL) against M, axes with their units, a
+ * legend. */
+static void svg_plot(FILE *f, double x0, const char *title, const char *ylabel, const double *M,
+                     const double *a, const double *b, int n, const char *la, const char *lb)
 {
-    const double w = 420, h = 300, left = x0 + 60, top = 40;
-    double ymax = 0;
-    int k;
+    double lo[2] = {M[0], 0}, hi[2] = {M[n - 1], 0};
+    plot_panel p;
+    int k, c;
     for (k = 0; k < n; k++) {
-        if (isfinite(a[k]) && a[k] > ymax) {
-            ymax = a[k];
+        if (isfinite(a[k])) {
+            hi[1] = fmax(hi[1], a[k]);
         }
-        if (b != NULL && isfinite(b[k]) && b[k] > ymax) {
-            ymax = b[k];
+        if (b != NULL && isfinite(b[k])) {
+            hi[1] = fmax(hi[1], b[k]);
         }
     }
-    ymax *= 1.05;
-    (void)fprintf(f, "<rect x='%.0f' y='%.0f' width='%.0f' height='%.0f' fill='#fafafa' stroke='#888'/>\n",
-            left, top, w, h);
-    (void)fprintf(f, "<text x='%.0f' y='28' font-family='sans-serif' font-size='14'>%s</text>\n", left, title);
-    for (k = 0; k <= 4; k++) {
-        double y = top + h - h * k / 4.0;
-        (void)fprintf(f, "<text x='%.0f' y='%.1f' font-family='sans-serif' font-size='10' text-anchor='end'>%.2e</text>\n",
-                left - 4, y + 3, ymax * k / 4.0);
-    }
-    for (k = 0; k <= 4; k++) {
-        double m = M[0] + (M[n - 1] - M[0]) * k / 4.0, x = left + w * k / 4.0;
-        (void)fprintf(f, "<text x='%.1f' y='%.0f' font-family='sans-serif' font-size='10' text-anchor='middle'>%.2f</text>\n",
-                x, top + h + 14, m);
-    }
-    (void)fprintf(f, "<text x='%.0f' y='%.0f' font-family='sans-serif' font-size='11'>depth ratio M</text>\n",
-            left + w / 2 - 30, top + h + 30);
-    for (int c = 0; c < (b ? 2 : 1); c++) {
+    plot_fit(&p, x0 + 80, 40, 400, 300, lo, hi, 0, 0);
+    plot_text(f, p.bx, 28, 14, "start", "title", title);
+    plot_axes(f, &p, "depth ratio M (far / near distance)", ylabel);
+    for (c = 0; c < (b ? 2 : 1); c++) {
         const double *v = c ? b : a;
-        (void)fprintf(f, "<polyline fill='none' stroke='%s' stroke-width='1.5' points='", c ? "#d22" : "#1f5fbf");
+        (void)fprintf(f, "<polyline class='mark' fill='none' stroke='%s' stroke-width='1.5' points='",
+                      c ? "#d22" : "#1f5fbf");
         for (k = 0; k < n; k++) {
             if (isfinite(v[k])) {
-                (void)fprintf(f, "%.1f,%.1f ", left + w * (M[k] - M[0]) / (M[n - 1] - M[0]),
-                        top + h - h * v[k] / ymax);
+                (void)fprintf(f, "%.1f,%.1f ", plot_px(&p, M[k]), plot_py(&p, v[k]));
             }
         }
         (void)fprintf(f, "'/>\n");
-        (void)fprintf(f, "<text x='%.0f' y='%.0f' font-family='sans-serif' font-size='11' fill='%s'>%s</text>\n",
-                left + w - 150, top + 16 + 14 * c, c ? "#d22" : "#1f5fbf", c ? lb : la);
+    }
+    {
+        const plot_key keys[2] = {{"line", "#1f5fbf", la}, {"line", "#d22", lb}};
+        plot_legend(f, p.bx + p.bw - 150, p.by + 16, keys, b ? 2 : 1);
     }
 }
 
@@ -337,13 +329,19 @@ static int run(int argc, char **argv)
                 c[k] = NAN;
             }
         }
-        (void)fprintf(f, "<svg xmlns='http://www.w3.org/2000/svg' width='1040' height='400' viewBox='0 0 1040 400'>\n");
-        (void)fprintf(f, "<rect width='100%%' height='100%%' fill='white'/>\n");
-        svg_plot(f, 0, "sigma_F against depth ratio (Fig. 6)", Ms, a, b, NM, "eq (27)", "eq (8), covariance");
-        svg_plot(f, 520, "sigma_RZ (CPP) against depth ratio (Fig. 7)", Ms, d, c, NM, "eq (31)", "eq (8), covariance");
-        (void)fprintf(f, "<text x='60' y='390' font-family='sans-serif' font-size='12'>F = %.3f, Res = %.4f, sigma_U = %.3e "
-                   "(normalised); the grid size follows eq (19) for each M (the steps: whole marks)</text>\n", F, Res, sqrt(s2u));
-        (void)fprintf(f, "</svg>\n");
+        plot_begin(f, 1080, 420);
+        svg_plot(f, 0, "sigma_F against depth ratio (Fig. 6)", "sigma_F (normalised: f px / (N / 2))", Ms, a, b, NM,
+                 "eq (27)", "eq (8), covariance");
+        svg_plot(f, 540, "sigma_RZ (CPP) against depth ratio (Fig. 7)", "sigma_RZ (gradient R/Z, normalised)", Ms, d, c, NM, "eq (31)",
+                 "eq (8), covariance");
+        {
+            char buf[200];
+            (void)snprintf(buf, sizeof buf, "F = %.3f, Res = %.4f, sigma_U = %.3e (normalised); the grid size follows "
+                                            "eq (19) for each M (the steps: whole marks)",
+                           F, Res, sqrt(s2u));
+            plot_text(f, 80, 410, 12, "start", "caption", buf);
+        }
+        plot_end(f);
         if (tool_close_written(f, "ccal-plan", svg) != 0) {
             return 2;
         }

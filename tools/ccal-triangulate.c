@@ -12,6 +12,7 @@
 #include "camera_file.h"
 #include "args.h"
 #include "out.h"
+#include "plot.h"
 #include "tri_file.h"
 
 typedef tri_input input;
@@ -27,6 +28,8 @@ static input IN;
 static ccal_kaneko_ws KWS;
 static rec REC[MAXTOBS];
 static int NREC;
+
+static int write_svg_(const char *path, const tri_input *in, const ccal_real *covp);
 
 static void usage(FILE *f)
 {
@@ -601,72 +604,8 @@ static int run(int argc, char **argv)
             return 2;
         }
     }
-    if (svg != NULL) {
-        /* three orthogonal projections: plan (x, y), front (x, z), side (y, z) */
-        static const int ax[3][2] = {{0, 1}, {0, 2}, {1, 2}};
-        static const char *names[3] = {"plan x-y", "front x-z", "side y-z"};
-        double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300}, span = 0;
-        FILE *f = fopen(svg, "w");
-        int pnl;
-#define GROW(v, a) do { lo[a] = (v) < lo[a] ? (v) : lo[a]; hi[a] = (v) > hi[a] ? (v) : hi[a]; } while (0)
-        if (f == NULL) {
-            perror(svg);
-            return 2;
-        }
-        for (k = 0; k < 3; k++) {
-            for (j = 0; j < in->ncam; j++) GROW((double)in->cam[j].O[k], k);
-            for (i = 0; i < in->nknown; i++) GROW((double)in->Xk[3 * i + k], k);
-            for (i = 0; i < in->nunk; i++) GROW((double)in->Xu[3 * i + k], k);
-            for (i = 0; i < NREC; i++) {
-                if (REC[i].status == CCAL_OK) GROW((double)REC[i].X[k], k);
-            }
-            span = hi[k] - lo[k] > span ? hi[k] - lo[k] : span;
-        }
-        span = span > 0 ? span * 1.1 : 1;
-        (void)fprintf(f, "<svg xmlns='http://www.w3.org/2000/svg' width='1020' height='380' viewBox='0 0 1020 380'>\n"
-                   "<rect width='100%%' height='100%%' fill='white'/>\n");
-        for (pnl = 0; pnl < 3; pnl++) {
-            const double x0 = 20 + 335 * pnl, y0 = 40, w = 315;
-            int a = ax[pnl][0], b = ax[pnl][1];
-            double ca = 0.5 * (lo[a] + hi[a]), cb = 0.5 * (lo[b] + hi[b]);
-#define PX(v) (x0 + w / 2 + ((v) - ca) / span * w)
-#define PY(v) (y0 + w / 2 - ((v) - cb) / span * w)
-            (void)fprintf(f, "<rect x='%.0f' y='%.0f' width='%.0f' height='%.0f' fill='#fafafa' stroke='#888'/>\n", x0, y0, w, w);
-            (void)fprintf(f, "<text x='%.0f' y='28' font-family='sans-serif' font-size='13'>%s (scale: %.3g per panel)</text>\n",
-                    x0, names[pnl], span);
-            for (j = 0; j < in->ncam; j++) {
-                (void)fprintf(f, "<rect x='%.1f' y='%.1f' width='8' height='8' fill='#333'/><text x='%.1f' y='%.1f' "
-                           "font-family='sans-serif' font-size='10'>%s</text>\n",
-                        PX((double)in->cam[j].O[a]) - 4, PY((double)in->cam[j].O[b]) - 4, PX((double)in->cam[j].O[a]) + 6,
-                        PY((double)in->cam[j].O[b]) - 6, in->cam_name[j]);
-            }
-            for (i = 0; i < in->nknown; i++) {
-                (void)fprintf(f, "<circle cx='%.1f' cy='%.1f' r='3' fill='#1f5fbf'/>\n", PX((double)in->Xk[3 * i + a]),
-                        PY((double)in->Xk[3 * i + b]));
-            }
-            for (i = 0; i < in->nunk; i++) {
-                double sa = have_cov ? 3 * sqrt((double)covp[9 * i + 4 * a]) / span * w : 0;
-                double sb = have_cov ? 3 * sqrt((double)covp[9 * i + 4 * b]) / span * w : 0;
-                (void)fprintf(f, "<ellipse cx='%.1f' cy='%.1f' rx='%.2f' ry='%.2f' fill='none' stroke='#d22'/>"
-                           "<circle cx='%.1f' cy='%.1f' r='2.5' fill='#d22'/>\n",
-                        PX((double)in->Xu[3 * i + a]), PY((double)in->Xu[3 * i + b]), sa, sb, PX((double)in->Xu[3 * i + a]),
-                        PY((double)in->Xu[3 * i + b]));
-            }
-            for (i = 0; i < NREC; i++) {
-                if (REC[i].status == CCAL_OK) {
-                    (void)fprintf(f, "<circle cx='%.1f' cy='%.1f' r='1.5' fill='#2a2'/>\n", PX((double)REC[i].X[a]),
-                            PY((double)REC[i].X[b]));
-                }
-            }
-#undef PX
-#undef PY
-        }
-        (void)fprintf(f, "<text x='20' y='372' font-family='sans-serif' font-size='12'>cameras (squares), known points "
-                   "(blue), unknown points with 3-sigma ellipses (red), track points (green)</text>\n</svg>\n");
-        if (tool_close_written(f, "ccal-triangulate", svg) != 0) {
-            return 2;
-        }
-#undef GROW
+    if (svg != NULL && write_svg_(svg, in, have_cov ? covp : NULL) != 0) {
+        return 2;
     }
     if (outp != NULL) {
         for (j = 0; j < in->ncam; j++) {
@@ -686,6 +625,112 @@ static int run(int argc, char **argv)
         }
     }
     return 0;
+}
+
+/* The three orthogonal projections, plan (x, y), front (x, z) and side
+ * (y, z), each panel at one scale fitted to its data, with axes in the
+ * file's unit, a scale bar, point ids, the unknown points' 3-sigma ellipses
+ * (the projected covariance, magnified by a stated round factor when they
+ * would be too small to see) and a legend. */
+static int write_svg_(const char *path, const tri_input *in, const ccal_real *covp)
+{
+    static const int ax[3][2] = {{0, 1}, {0, 2}, {1, 2}};
+    static const char *names[3] = {"plan (x, y)", "front (x, z)", "side (y, z)"};
+    static const char *axn = "xyz";
+    const char *unit = in->unit[0] != '\0' ? in->unit : "file unit";
+    const double PW = 300, GAP = 75, TOP = 40;
+    double smax = 0, span = 0, mag = 1;
+    char buf[96];
+    plot_panel P[3];
+    FILE *f = fopen(path, "w");
+    int pnl, i, j;
+    if (f == NULL) {
+        perror(path);
+        return 2;
+    }
+    for (pnl = 0; pnl < 3; pnl++) {
+        const int a = ax[pnl][0], b = ax[pnl][1];
+        double lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300};
+#define GROW_(u, v) do { lo[0] = fmin(lo[0], (u)); hi[0] = fmax(hi[0], (u)); \
+                          lo[1] = fmin(lo[1], (v)); hi[1] = fmax(hi[1], (v)); } while (0)
+        for (j = 0; j < in->ncam; j++) GROW_((double)in->cam[j].O[a], (double)in->cam[j].O[b]);
+        for (i = 0; i < in->nknown; i++) GROW_((double)in->Xk[3 * i + a], (double)in->Xk[3 * i + b]);
+        for (i = 0; i < in->nunk; i++) GROW_((double)in->Xu[3 * i + a], (double)in->Xu[3 * i + b]);
+        for (i = 0; i < NREC; i++) {
+            if (REC[i].status == CCAL_OK) GROW_((double)REC[i].X[a], (double)REC[i].X[b]);
+        }
+#undef GROW_
+        plot_fit(&P[pnl], 75 + (PW + GAP) * pnl, TOP, PW, PW, lo, hi, 1, 0);
+        span = fmax(span, P[pnl].x1 - P[pnl].x0);
+    }
+    /* 3 sigma semi-axes: visible at 2 % of a panel, else magnified */
+    for (i = 0; covp != NULL && i < in->nunk; i++) {
+        smax = fmax(smax, 3 * sqrt(fmax((double)covp[9 * i], fmax((double)covp[9 * i + 4], (double)covp[9 * i + 8]))));
+    }
+    while (smax > 0 && smax * mag < 0.02 * span && mag < 1e12) {
+        mag *= 10;
+    }
+    plot_begin(f, 75 + (PW + GAP) * 3, TOP + PW + 125);
+    for (pnl = 0; pnl < 3; pnl++) {
+        const plot_panel *p = &P[pnl];
+        const int a = ax[pnl][0], b = ax[pnl][1];
+        char xl[48], yl[48];
+        (void)snprintf(xl, sizeof xl, "%c (%s)", axn[a], unit);
+        (void)snprintf(yl, sizeof yl, "%c (%s)", axn[b], unit);
+        plot_text(f, p->bx, TOP - 12, 13, "start", "title", names[pnl]);
+        plot_axes(f, p, xl, yl);
+        plot_scale_bar(f, p, unit);
+        for (j = 0; j < in->ncam; j++) {
+            const double x = plot_px(p, (double)in->cam[j].O[a]), y = plot_py(p, (double)in->cam[j].O[b]);
+            (void)fprintf(f, "<rect class='mark' x='%.1f' y='%.1f' width='8' height='8' fill='#333'/>\n", x - 4, y - 4);
+            plot_text(f, x + 6, y - 6, 10, "start", "label", in->cam_name[j]);
+        }
+        for (i = 0; i < in->nknown; i++) {
+            const double x = plot_px(p, (double)in->Xk[3 * i + a]), y = plot_py(p, (double)in->Xk[3 * i + b]);
+            (void)fprintf(f, "<circle class='mark' cx='%.1f' cy='%.1f' r='3' fill='#1f5fbf'/>\n", x, y);
+            (void)snprintf(buf, sizeof buf, "%d", in->known_id[i]);
+            plot_text(f, x + 4, y + 11, 8, "start", "label", buf);
+        }
+        for (i = 0; i < in->nunk; i++) {
+            const double x = plot_px(p, (double)in->Xu[3 * i + a]), y = plot_py(p, (double)in->Xu[3 * i + b]);
+            if (covp != NULL) {
+                /* the 2 x 2 block's principal axes (the canvas y is flipped) */
+                const double caa = (double)covp[9 * i + 4 * a], cbb = (double)covp[9 * i + 4 * b];
+                const double cab = (double)covp[9 * i + 3 * a + b];
+                const double m = 0.5 * (caa + cbb), d = sqrt(0.25 * (caa - cbb) * (caa - cbb) + cab * cab);
+                const double ang = 0.5 * atan2(2 * cab, caa - cbb) * 57.29577951308232;
+                (void)fprintf(f, "<ellipse class='mark' cx='%.1f' cy='%.1f' rx='%.2f' ry='%.2f' "
+                                 "transform='rotate(%.2f %.1f %.1f)' fill='none' stroke='#d22'/>\n",
+                              x, y, plot_len(p, 3 * mag * sqrt(fmax(m + d, 0))),
+                              plot_len(p, 3 * mag * sqrt(fmax(m - d, 0))), -ang, x, y);
+            }
+            (void)fprintf(f, "<circle class='mark' cx='%.1f' cy='%.1f' r='2.5' fill='#d22'/>\n", x, y);
+            (void)snprintf(buf, sizeof buf, "%d", in->unk_id[i]);
+            plot_text(f, x + 4, y - 5, 8, "start", "label", buf);
+        }
+        for (i = 0; i < NREC; i++) {
+            if (REC[i].status == CCAL_OK) {
+                (void)fprintf(f, "<circle class='mark' cx='%.1f' cy='%.1f' r='1.5' fill='#2a2'/>\n",
+                              plot_px(p, (double)REC[i].X[a]), plot_py(p, (double)REC[i].X[b]));
+            }
+        }
+    }
+    {
+        plot_key keys[4] = {{"square", "#333", "camera lens centre (name)"},
+                            {"circle", "#1f5fbf", "known point (id)"},
+                            {"ellipse", "#d22", ""},
+                            {"circle", "#2a2", "triangulated track point"}};
+        if (mag > 1) {
+            (void)snprintf(buf, sizeof buf, "unknown point (id), 3-sigma ellipse magnified %g x", mag);
+        } else {
+            (void)snprintf(buf, sizeof buf, "unknown point (id), 3-sigma ellipse%s",
+                           covp != NULL ? "" : " (no covariance)");
+        }
+        keys[2].label = buf;
+        plot_legend(f, 75, TOP + PW + 60, keys, 4);
+    }
+    plot_end(f);
+    return tool_close_written(f, "ccal-triangulate", path) != 0 ? 2 : 0;
 }
 
 static const tool_opt OPTS_[] = {{"--json", 0}, {"--csv", 1}, {"--svg", 1}, {"--camera", 1}, {"--out", 1}, {"--ros", 0}};

@@ -2,7 +2,7 @@
 # Host tools (Linux/POSIX host assumed: they use stdio and the heap).
 tool_csv = static_library('ccal_tool_csv', 'csv.c', include_directories: ccal_inc)
 # what every tool needs: option parsing, JSON numbers, checked output
-tool_common = static_library('ccal_tool_common', 'args.c', 'out.c', include_directories: ccal_inc)
+tool_common = static_library('ccal_tool_common', 'args.c', 'out.c', 'plot.c', include_directories: ccal_inc)
 # camera files (OpenCV and ROS YAML) through Debian's libyaml: required on
 # the host and with -Dcamera_files=enabled; a cross build without the
 # target's libyaml (auto) builds the tools with camera files refused at run
@@ -37,9 +37,14 @@ ccal_triangulate = executable('ccal-triangulate', 'ccal-triangulate.c', 'tri_fil
   dependencies: [libm, yaml_dep],
   install: true)
 if is_variable('ccal_serial_dep') and is_variable('ccal_v4l2_dep')
+  # the SVG's frame as a PNG through Debian's libpng: required on the host;
+  # a cross build without the target's libpng draws the detections only
+  png_dep = dependency('libpng', required: not meson.is_cross_build())
   ccal_capture = executable('ccal-capture', 'ccal-capture.c', 'pgm.c',
+    png_dep.found() ? files('png_embed.c') : [],
+    c_args: ['-DCCAL_HAVE_PNG=@0@'.format(png_dep.found() ? 1 : 0)],
     link_with: tool_common,
-    dependencies: [ccal_serial_dep, ccal_v4l2_dep],
+    dependencies: [ccal_serial_dep, ccal_v4l2_dep, png_dep],
     install: true)
 endif
 if is_variable('ccal_serial_dep')

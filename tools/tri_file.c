@@ -155,6 +155,16 @@ int tri_file_read(tri_input *in, FILE *f, const char *path)
                 perr(path, line, "coords is 'board' or 'camera'", tok[1]);
                 goto bad;
             }
+        } else if (strcmp(tok[0], "unit") == 0) {
+            /* the length unit of every position (for the reports and pictures) */
+            if (want(path, line, n, 2, tok[0])) {
+                goto bad;
+            }
+            if (strlen(tok[1]) >= NAMELEN) {
+                perr(path, line, "unit name too long", tok[1]);
+                goto bad;
+            }
+            strcpy(in->unit, tok[1]);
         } else if (strcmp(tok[0], "calibrate") == 0) {
             if (want(path, line, n, 2, tok[0])) {
                 goto bad;

@@ -25,6 +25,7 @@ typedef struct tobs {
 typedef struct tri_input {
     double board_centre, sigma_px;
     int has_board, calibrate, camera_coords;
+    char unit[NAMELEN]; /* the length unit of the positions ("" when not given) */
     int ncam;
     char cam_name[MAXCAM][NAMELEN];
     int cam_dlt[MAXCAM];

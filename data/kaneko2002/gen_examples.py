@@ -37,6 +37,7 @@ table2 = {(1, "A"): (395.631, 200.165), (1, "B"): (148.830, 211.275), (2, "A"): 
           (5, "B"): (271.207, 326.446)}
 out = head("Kaneko & Ikemoto 2002, the worked example: Table 2's 6-digit data, two cameras, 3 known and 2 unknown points")
 out += "# image noise: the rounding of the 6 printed digits (0.001 / sqrt 12 px)\nsigma_px 0.000288675\n"
+out += "# positions in metres (the paper's room)\nunit m\n"
 out += "# start values: Table 1's cameras moved by (+5, -5, +3) cm, +0.01 / -0.01 / +0.01 rad, +1 % in B\n"
 for n, c in cams.items():
     s = (c[0] + 0.05, c[1] - 0.05, c[2] + 0.03, c[3] + 0.01, c[4] - 0.01, c[5] + 0.01, c[6] * 1.01)
@@ -61,6 +62,7 @@ tracks = {"L1": ((0.5, 1.0, 1.0), (2.5, 5.0, 1.2)), "L2": ((1.0, 4.5, 0.6), (2.8
 r = lambda v: float(math.floor(v + 0.5))
 out = head("A well-conditioned synthetic scene seen by Table 1's two cameras, whole-pixel data")
 out += "# image noise: whole-pixel rounding (1 / sqrt 12 px)\nsigma_px 0.288675\n"
+out += "# positions in metres\nunit m\n"
 out += "camera A dlt\ncamera B dlt\n"
 for i, p in enumerate(known, 1):
     out += "known %d %g %g %g\n" % ((i,) + p)

@@ -61,7 +61,7 @@ close(e2["best"]["f4"], 3608.869, 1e-5)
 acc2 = sorted((p["i"], p["j"]) for p in e2["pairs"] if p["accepted"])
 assert acc2 == [(2, 4), (3, 4), (3, 8), (3, 12), (4, 8), (4, 11), (4, 12), (4, 14)], acc2
 svg = ET.parse(t + "/exp1.svg").getroot()
-circles = [e for e in svg.iter() if e.tag.endswith("circle")]
+circles = [e for e in svg.iter() if e.tag.endswith("circle") and e.get("class") == "mark"]
 assert len(circles) == 44, len(circles)
 print("ccal-corner json/svg ok")
 PY

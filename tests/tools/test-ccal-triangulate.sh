@@ -44,7 +44,8 @@ assert abs(d[0] * 2 / n + d[1] * 4 / n + d[2] * 0.2 / n) > 0.9999
 rows = list(csv.DictReader(open(t + "/syn.csv")))
 assert len(rows) == 6 + 60 and rows[0]["kind"] == "unknown"
 svg = ET.parse(t + "/syn.svg").getroot()
-assert sum(1 for x in svg.iter() if x.tag.endswith("ellipse")) == 18
+# the 6 unknown points' ellipses in 3 panels (the legend's sample is not a mark)
+assert sum(1 for x in svg.iter() if x.tag.endswith("ellipse") and x.get("class") == "mark") == 18
 print("ccal-triangulate json/csv/svg ok")
 PY
 tool "$data/example.tri" | grep -q "ILL-CONDITIONED"

@@ -637,6 +637,19 @@ static void test_status_paths(void **state)
     assert_true(res.rank < 10);
     assert_int_equal(res.status, CCAL_E_DEGENERATE);
     {
+        /* the start's cost and RMS are reported even so: sum of squares
+         * over the 2n coordinates, from an independent projection */
+        double ss = 0;
+        int i;
+        for (i = 0; i < n; i++) {
+            ccal_real p[2];
+            assert_status(ccal_camera_project(&e, X + 3 * i, p, NULL, NULL, NULL), CCAL_OK);
+            ss += pow((double)(p[0] - UV[2 * i]), 2) + pow((double)(p[1] - UV[2 * i + 1]), 2);
+        }
+        assert_near_rel(res.cost0, ss, TOLK(64));
+        assert_near_rel(res.rms_px, sqrt(ss / (2 * n)), TOLK(64));
+    }
+    {
         ccal_real cov[NC2];
         assert_status(ccal_refine_covariance(cov, NULL, &ws, &t, X, UV, NULL, n, CCAL_MASK_NOMURA10,
                                              CCAL_COV_GIVEN), CCAL_E_DEGENERATE);
