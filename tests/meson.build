@@ -140,14 +140,19 @@ if is_variable('ccal_project') and is_variable('ccal_corner') and is_variable('c
 endif
 
 # hostile input to every host tool that is built (regressions of the hardening work)
+# the host tools that are built, as NAME=PATH arguments (and their targets)
+built_tool_args = {}
+built_tool_deps = {}
 tool_input_args = [meson.project_source_root() / 'data']
 tool_input_deps = []
 foreach t : [['ccal-corner', 'ccal_corner'], ['ccal-project', 'ccal_project'], ['ccal-triangulate', 'ccal_triangulate'],
              ['ccal-plan', 'ccal_plan'], ['ccal-capture', 'ccal_capture'],
              ['ccal-serial', 'ccal_serial_tool']]
   if is_variable(t[1])
-    tool_input_args += t[0] + '=' + get_variable(t[1]).full_path()
-    tool_input_deps += get_variable(t[1])
+    built_tool_args += {t[0]: t[0] + '=' + get_variable(t[1]).full_path()}
+    built_tool_deps += {t[0]: get_variable(t[1])}
+    tool_input_args += built_tool_args[t[0]]
+    tool_input_deps += built_tool_deps[t[0]]
   endif
 endforeach
 if tool_input_deps.length() > 0
@@ -161,11 +166,10 @@ endif
 # with units, legend, scale bar, rendered by librsvg (rsvg-convert)
 pic_args = [meson.project_source_root() / 'data']
 pic_deps = []
-foreach t : [['ccal-corner', 'ccal_corner'], ['ccal-triangulate', 'ccal_triangulate'], ['ccal-plan', 'ccal_plan'],
-             ['ccal-capture', 'ccal_capture']]
-  if is_variable(t[1])
-    pic_args += t[0] + '=' + get_variable(t[1]).full_path()
-    pic_deps += get_variable(t[1])
+foreach name : ['ccal-corner', 'ccal-triangulate', 'ccal-plan', 'ccal-capture']
+  if name in built_tool_args
+    pic_args += built_tool_args[name]
+    pic_deps += built_tool_deps[name]
   endif
 endforeach
 if pic_deps.length() > 0

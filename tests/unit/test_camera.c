@@ -527,6 +527,22 @@ static void test_prepare_reuses_the_valid_radius_only_for_the_same_lens(void **s
  * output at once); the rational model with k4 = k5 = k6 = 0 is the same map
  * through the general path. Both must give the same pixel and Jacobians
  * over random cameras and points, and the same statuses at the edges. */
+/* a random pinhole camera looking along +z at points about 2 units away */
+static void random_pinhole(ccal_camera *a, test_rng *rng)
+{
+    int i;
+    memset(a, 0, sizeof *a);
+    a->cu = (ccal_real)test_range(rng, 200, 400);
+    a->cv = (ccal_real)test_range(rng, 150, 300);
+    a->f = (ccal_real)test_range(rng, 300, 1500);
+    a->p = (ccal_real)test_range(rng, 0.9, 1.1);
+    for (i = 0; i < 3; i++) {
+        a->r[i] = (ccal_real)test_range(rng, -0.5, 0.5);
+        a->t[i] = (ccal_real)test_range(rng, -0.2, 0.2);
+    }
+    a->t[2] = (ccal_real)test_range(rng, 1, 3);
+}
+
 /* ccal_camera_project_n against ccal_camera_project_full point by point:
  * 300 random cameras of every model, 1 to 9 points each (odd counts leave a
  * lone last point), some behind, some beyond the valid radius, one
@@ -549,16 +565,7 @@ static void test_project_n_matches_per_point(void **state)
         ccal_status st[NMAX], ret, first = CCAL_OK;
         const int n = 1 + trial % NMAX, which = trial % 5;
         int i, q;
-        memset(&a, 0, sizeof a);
-        a.cu = (ccal_real)test_range(&rng, 200, 400);
-        a.cv = (ccal_real)test_range(&rng, 150, 300);
-        a.f = (ccal_real)test_range(&rng, 300, 1500);
-        a.p = (ccal_real)test_range(&rng, 0.9, 1.1);
-        for (i = 0; i < 3; i++) {
-            a.r[i] = (ccal_real)test_range(&rng, -0.5, 0.5);
-            a.t[i] = (ccal_real)test_range(&rng, -0.2, 0.2);
-        }
-        a.t[2] = (ccal_real)test_range(&rng, 1, 3);
+        random_pinhole(&a, &rng);
         a.lens.model = models[(trial / NMAX) % 4];
         if (a.lens.model == CCAL_LENS_FISHEYE) {
             a.lens.k[0] = (ccal_real)test_range(&rng, -0.1, 0.1);
@@ -640,16 +647,7 @@ static void test_radtan_path_equals_the_general_one(void **state)
         ccal_real X[3], uva[2], uvb[2], Ia[8], Ib[8], Pa[12], Pb[12], Xa[6], Xb[6];
         ccal_real Da[2 * CCAL_LENS_NK], Db[2 * CCAL_LENS_NK];
         ccal_status sa, sb;
-        memset(&a, 0, sizeof a);
-        a.cu = (ccal_real)test_range(&rng, 200, 400);
-        a.cv = (ccal_real)test_range(&rng, 150, 300);
-        a.f = (ccal_real)test_range(&rng, 300, 1500);
-        a.p = (ccal_real)test_range(&rng, 0.9, 1.1);
-        for (i = 0; i < 3; i++) {
-            a.r[i] = (ccal_real)test_range(&rng, -0.5, 0.5);
-            a.t[i] = (ccal_real)test_range(&rng, -0.2, 0.2);
-        }
-        a.t[2] = (ccal_real)test_range(&rng, 1, 3);
+        random_pinhole(&a, &rng);
         a.lens.model = CCAL_LENS_RADTAN;
         a.lens.k[0] = (ccal_real)test_range(&rng, -0.4, 0.2);
         a.lens.k[1] = (ccal_real)test_range(&rng, -0.1, 0.2);

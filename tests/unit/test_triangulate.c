@@ -45,6 +45,26 @@ static double mc_sd(double s, double s2, int n)
     return sqrt((s2 - n * m * m) / (n - 1));
 }
 
+/* A Monte Carlo's sample sd per axis against the predicted covariance cov
+ * (within 3.5 standard errors se of a sample sd) and against an
+ * alternative prediction alt; returns the alternative's worst relative
+ * miss (so a test can show the two predictions apart). */
+static double mc_against(const char *what, const char *name, const char *alt_name, const double s[3],
+                         const double s2[3], int trials, const ccal_real cov[9], const ccal_real alt[9], double se)
+{
+    double worst = 0;
+    int q;
+    for (q = 0; q < 3; q++) {
+        const double sd = mc_sd(s[q], s2[q], trials);
+        const double pred = sqrt((double)cov[4 * q]), pa = sqrt((double)alt[4 * q]);
+        print_message("%s: axis %d sample sd %.3e m, %s %.3e (ratio %.3f), %s %.3e (ratio %.3f)\n", what, q, sd,
+                      name, pred, sd / pred, alt_name, pa, sd / pa);
+        assert_true(fabs(sd / pred - 1) < 3.5 * se);
+        worst = fabs(sd / pa - 1) > worst ? fabs(sd / pa - 1) : worst;
+    }
+    return worst;
+}
+
 static void project_all(ccal_real *uv, const ccal_camera *c, int k, const ccal_real X[3])
 {
     int j;
@@ -133,15 +153,7 @@ static void test_joint_camera_covariance(void **state)
         assert_status(ccal_triangulate(Z, NULL, &r, cp, uv, 3, 0, NULL, 0, 0), CCAL_OK);
         mc_add(s, s2, Z);
     }
-    for (q = 0; q < 3; q++) {
-        double sd = mc_sd(s[q], s2[q], trials);
-        double pred = sqrt((double)cov[4 * q]), pbd = sqrt((double)cov_bd[4 * q]);
-        print_message("correlated cameras: axis %d sample sd %.3e m, joint %.3e (ratio %.3f), "
-                      "block-diagonal %.3e (ratio %.3f)\n",
-                      q, sd, pred, sd / pred, pbd, sd / pbd);
-        assert_true(fabs(sd / pred - 1) < 3.5 * se);
-        worst_bd = fabs(sd / pbd - 1) > worst_bd ? fabs(sd / pbd - 1) : worst_bd;
-    }
+    worst_bd = mc_against("correlated cameras", "joint", "block-diagonal", s, s2, trials, cov, cov_bd, se);
     assert_true(worst_bd > 10 * se); /* the test can tell the two apart */
 }
 
@@ -208,15 +220,7 @@ static void test_lens_camera_covariance(void **state)
         assert_status(ccal_triangulate(Z, NULL, &r, cp, uv, 3, 0, NULL, 0, 0), CCAL_OK);
         mc_add(s, s2, Z);
     }
-    for (q = 0; q < 3; q++) {
-        double sd = mc_sd(s[q], s2[q], trials);
-        double pred = sqrt((double)cov[4 * q]), p10 = sqrt((double)cov10[4 * q]);
-        print_message("lens errors: axis %d sample sd %.3e m, with the lens %.3e (ratio %.3f), "
-                      "lens exact %.3e (ratio %.3f)\n",
-                      q, sd, pred, sd / pred, p10, sd / p10);
-        assert_true(fabs(sd / pred - 1) < 3.5 * se);
-        worst10 = fabs(sd / p10 - 1) > worst10 ? fabs(sd / p10 - 1) : worst10;
-    }
+    worst10 = mc_against("lens errors", "with the lens", "lens exact", s, s2, trials, cov, cov10, se);
     assert_true(worst10 > 10 * se); /* the lens's share is visible */
     /* the lens blocks zero: the two layouts agree (the same sums, in another
      * order: rounding of the largest term) */
