@@ -328,7 +328,7 @@ static CCAL_NOINLINE_ ccal_status radtan_batch_(const ccal_camera_prep *prep, co
             radtan_lanes_(prep, NL_, Xl, o, st, 0);
         }
         for (q = 0; q < m; q++) {
-            const size_t a = (size_t)(i + q);
+            const size_t a = (size_t)i + (size_t)q;
             if (st[q] == CCAL_OK && jac) {
                 radtan_store_(o, q, uv + 2 * a, J_intr ? J_intr + 8 * a : NULL, J_pose ? J_pose + 12 * a : NULL,
                               J_point ? J_point + 6 * a : NULL, J_dist ? J_dist + 2 * CCAL_LENS_NK * a : NULL);

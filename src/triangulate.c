@@ -201,7 +201,7 @@ static CCAL_NOINLINE_ ccal_status tri_cov_(ccal_real cov[9], const ccal_real N[9
                                            ccal_real sigma_px, const ccal_real *cam_cov, int np)
 {
     const int nblk = np == CCAL_REFINE_NPARAM ? 2 : 1;
-    const size_t ld = (size_t)(np * k);
+    const size_t ld = (size_t)np * (size_t)k;
     int i, j, a, b, bi, bj;
     ccal_real L[9], Ni[9], A[9], Mi[30];
     memcpy(L, N, sizeof L);
@@ -223,8 +223,8 @@ static CCAL_NOINLINE_ ccal_status tri_cov_(ccal_real cov[9], const ccal_real N[9
                         continue;
                     }
                     CCAL_TRY_(add_block_(A, Mi, bi ? CCAL_LENS_NK : 10, &cams[j], x, bj,
-                                         cam_cov + ld * (size_t)(np * i + 10 * bi) +
-                                             (size_t)(np * j + 10 * bj),
+                                         cam_cov + ld * ((size_t)np * (size_t)i + (size_t)(10 * bi)) +
+                                             (size_t)np * (size_t)j + (size_t)(10 * bj),
                                          ld));
                 }
             }

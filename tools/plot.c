@@ -100,23 +100,25 @@ static double tick_step_(double a, double b)
 void plot_axes(FILE *f, const plot_panel *p, const char *xlabel, const char *ylabel)
 {
     char buf[64];
-    double st, v;
+    double st;
+    long k, k1;
     (void)fprintf(f, "<rect class='panel' x='%.1f' y='%.1f' width='%.1f' height='%.1f' fill='#fafafa' stroke='#888'/>\n",
                   p->bx, p->by, p->bw, p->bh);
+    /* ticks at whole multiples k st of the step inside the range */
     st = tick_step_(p->x0, p->x1);
-    for (v = ceil(p->x0 / st) * st; v <= p->x1; v += st) {
-        const double x = plot_px(p, v);
+    for (k = (long)ceil(p->x0 / st), k1 = (long)floor(p->x1 / st); k <= k1; k++) {
+        const double v = (double)k * st, x = plot_px(p, v);
         (void)fprintf(f, "<line class='tick' x1='%.1f' y1='%.1f' x2='%.1f' y2='%.1f' stroke='#888'/>\n", x,
                       p->by + p->bh, x, p->by + p->bh + 4);
-        (void)snprintf(buf, sizeof buf, "%g", fabs(v) < 1e-9 * st ? 0.0 : v);
+        (void)snprintf(buf, sizeof buf, "%g", v);
         plot_text(f, x, p->by + p->bh + 15, 9, "middle", "tick", buf);
     }
     st = tick_step_(p->y0, p->y1);
-    for (v = ceil(p->y0 / st) * st; v <= p->y1; v += st) {
-        const double y = plot_py(p, v);
+    for (k = (long)ceil(p->y0 / st), k1 = (long)floor(p->y1 / st); k <= k1; k++) {
+        const double v = (double)k * st, y = plot_py(p, v);
         (void)fprintf(f, "<line class='tick' x1='%.1f' y1='%.1f' x2='%.1f' y2='%.1f' stroke='#888'/>\n", p->bx - 4,
                       y, p->bx, y);
-        (void)snprintf(buf, sizeof buf, "%g", fabs(v) < 1e-9 * st ? 0.0 : v);
+        (void)snprintf(buf, sizeof buf, "%g", v);
         plot_text(f, p->bx - 6, y + 3, 9, "end", "tick", buf);
     }
     plot_text(f, p->bx + p->bw / 2, p->by + p->bh + 30, 11, "middle", "axis-label", xlabel);

@@ -164,7 +164,7 @@ int tri_file_read(tri_input *in, FILE *f, const char *path)
                 perr(path, line, "unit name too long", tok[1]);
                 goto bad;
             }
-            strcpy(in->unit, tok[1]);
+            memcpy(in->unit, tok[1], strlen(tok[1]) + 1);
         } else if (strcmp(tok[0], "calibrate") == 0) {
             if (want(path, line, n, 2, tok[0])) {
                 goto bad;
