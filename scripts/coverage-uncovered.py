@@ -42,7 +42,8 @@ RULES = [
                        r"dcount\[j\] < 255|I > 4096|I < 2|used == 0|!found|n_tilt|lambda > CCAL_R\(1e12\)|"
                        r"CCAL_LENS_R_MAX|i > 0; i--")),
     ("singular", re.compile(r"== CCAL_R\(0\)|> CCAL_R\(0\)\)|>= CCAL_R\(0\)\)|chol|inv3_|reduce_|factor_|"
-                            r"PARALLEL_TOL_|sym2_principal_|!= CCAL_R\(0\)|lo == hi|rcond|rank_tol_|^if \(ok\)")),
+                            r"PARALLEL_TOL_|sym2_principal_|!= CCAL_R\(0\)|lo == hi|rcond|rank_tol_|^if \(ok\)|"
+                            r"solve_damped_\(ws, nf, CCAL_R\(0\)\)")),
     ("arm", re.compile(r"\?|^\} else if|^if \(nf == |accum_|method == |with_lens|J0 == NULL|solved|step_\(|"
                        r"grad_scaled_|floor_cost|differs|accepted|nmatch|naccepted|\bst\b|best|lhs|"
                        r"c > CCAL_R\(1\)|g0 <=|p > q|ccal_lens_distort\(|r_valid|e0 \|\||min_area|b\[0\]|"

@@ -146,56 +146,70 @@ ccal_status ccal_camera_project_prepared(const ccal_camera_prep *prep, const cca
 #define RT_NOUT_ 33
 enum { RT_UV_ = 0, RT_POSE_ = 2, RT_POINT_ = 14, RT_DU_ = 20, RT_DV_ = 25, RT_INTR_ = 30 };
 
-static CCAL_INLINE_ALWAYS_ void radtan_lanes_(const ccal_camera_prep *prep, int nl,
-                                              const ccal_real *const Xl[NL_], ccal_real o[RT_NOUT_][NL_],
-                                              ccal_status st[NL_], int jac)
-{
-    const ccal_camera *c = &prep->cam;
-    const ccal_real *R = prep->R, *k = c->lens.k, *L = prep->Jl, *t = c->t;
-    const ccal_real f = c->f, fp = c->f * c->p, p1 = k[2], p2 = k[3];
+/* one to NL_ points' intermediate values, lane by lane */
+typedef struct rt_lanes_ {
     ccal_real w0[NL_], w1[NL_], w2[NL_], iz[NL_], zr[NL_], xin[NL_], xn[NL_], yn[NL_], r2[NL_], xy[NL_];
     ccal_real xd[NL_], yd[NL_], J0[NL_], J1[NL_], J3[NL_], e1[NL_], ej[NL_];
-    int q, j;
+} rt_lanes_;
+
+/* the lanes' values (o's uv) and what the Jacobians and checks need */
+static CCAL_INLINE_ALWAYS_ void rt_value_(const ccal_camera_prep *prep, int nl, const ccal_real *const Xl[NL_],
+                                          rt_lanes_ *v, ccal_real o[RT_NOUT_][NL_])
+{
+    const ccal_camera *c = &prep->cam;
+    const ccal_real *R = prep->R, *k = c->lens.k, *t = c->t;
+    const ccal_real f = c->f, fp = c->f * c->p, p1 = k[2], p2 = k[3];
+    int q;
     /* the value */
     for (q = 0; q < nl; q++) {
         const ccal_real *X = Xl[q];
         const ccal_real z = R[6] * X[0] + R[7] * X[1] + R[8] * X[2] + t[2];
         ccal_real qq, dq;
-        iz[q] = CCAL_R(1) / z;
-        w0[q] = R[0] * X[0] + R[1] * X[1] + R[2] * X[2];
-        w1[q] = R[3] * X[0] + R[4] * X[1] + R[5] * X[2];
-        w2[q] = z - t[2];
+        v->iz[q] = CCAL_R(1) / z;
+        v->w0[q] = R[0] * X[0] + R[1] * X[1] + R[2] * X[2];
+        v->w1[q] = R[3] * X[0] + R[4] * X[1] + R[5] * X[2];
+        v->w2[q] = z - t[2];
         /* z above its own rounding (as ccal_camera_jack_): z - that bound */
-        zr[q] = z - CCAL_R(8) * CCAL_EPS_ *
+        v->zr[q] = z - CCAL_R(8) * CCAL_EPS_ *
                         (ccal_fabs_(R[6] * X[0]) + ccal_fabs_(R[7] * X[1]) + ccal_fabs_(R[8] * X[2]) +
                          ccal_fabs_(t[2]));
-        xin[q] = X[0] * CCAL_R(0) + X[1] * CCAL_R(0) + X[2] * CCAL_R(0); /* 0 when X is finite */
-        xn[q] = (w0[q] + t[0]) * iz[q];
-        yn[q] = (w1[q] + t[1]) * iz[q];
-        r2[q] = xn[q] * xn[q] + yn[q] * yn[q];
-        xy[q] = xn[q] * yn[q];
-        qq = CCAL_R(1) + r2[q] * (k[0] + r2[q] * (k[1] + r2[q] * k[4]));
-        dq = k[0] + r2[q] * (CCAL_R(2) * k[1] + CCAL_R(3) * r2[q] * k[4]);
-        xd[q] = xn[q] * qq + CCAL_R(2) * p1 * xy[q] + p2 * (r2[q] + CCAL_R(2) * xn[q] * xn[q]);
-        yd[q] = yn[q] * qq + p1 * (r2[q] + CCAL_R(2) * yn[q] * yn[q]) + CCAL_R(2) * p2 * xy[q];
-        J0[q] = qq + CCAL_R(2) * xn[q] * xn[q] * dq + CCAL_R(2) * p1 * yn[q] + CCAL_R(6) * p2 * xn[q];
-        J1[q] = CCAL_R(2) * xy[q] * dq + CCAL_R(2) * p1 * xn[q] + CCAL_R(2) * p2 * yn[q];
-        J3[q] = qq + CCAL_R(2) * yn[q] * yn[q] * dq + CCAL_R(6) * p1 * yn[q] + CCAL_R(2) * p2 * xn[q];
-        o[RT_UV_][q] = c->cu + f * xd[q];
-        o[RT_UV_ + 1][q] = c->cv + fp * yd[q];
+        v->xin[q] = X[0] * CCAL_R(0) + X[1] * CCAL_R(0) + X[2] * CCAL_R(0); /* 0 when X is finite */
+        v->xn[q] = (v->w0[q] + t[0]) * v->iz[q];
+        v->yn[q] = (v->w1[q] + t[1]) * v->iz[q];
+        v->r2[q] = v->xn[q] * v->xn[q] + v->yn[q] * v->yn[q];
+        v->xy[q] = v->xn[q] * v->yn[q];
+        qq = CCAL_R(1) + v->r2[q] * (k[0] + v->r2[q] * (k[1] + v->r2[q] * k[4]));
+        dq = k[0] + v->r2[q] * (CCAL_R(2) * k[1] + CCAL_R(3) * v->r2[q] * k[4]);
+        v->xd[q] = v->xn[q] * qq + CCAL_R(2) * p1 * v->xy[q] + p2 * (v->r2[q] + CCAL_R(2) * v->xn[q] * v->xn[q]);
+        v->yd[q] = v->yn[q] * qq + p1 * (v->r2[q] + CCAL_R(2) * v->yn[q] * v->yn[q]) + CCAL_R(2) * p2 * v->xy[q];
+        v->J0[q] = qq + CCAL_R(2) * v->xn[q] * v->xn[q] * dq + CCAL_R(2) * p1 * v->yn[q] + CCAL_R(6) * p2 * v->xn[q];
+        v->J1[q] = CCAL_R(2) * v->xy[q] * dq + CCAL_R(2) * p1 * v->xn[q] + CCAL_R(2) * p2 * v->yn[q];
+        v->J3[q] = qq + CCAL_R(2) * v->yn[q] * v->yn[q] * dq + CCAL_R(6) * p1 * v->yn[q] + CCAL_R(2) * p2 * v->xn[q];
+        o[RT_UV_][q] = c->cu + f * v->xd[q];
+        o[RT_UV_ + 1][q] = c->cv + fp * v->yd[q];
         /* 0 when the lens map and its Jacobian are finite */
-        e1[q] = xd[q] * CCAL_R(0) + yd[q] * CCAL_R(0) + J0[q] * CCAL_R(0) + J1[q] * CCAL_R(0) +
-                J3[q] * CCAL_R(0);
-        ej[q] = CCAL_R(0);
+        v->e1[q] = v->xd[q] * CCAL_R(0) + v->yd[q] * CCAL_R(0) + v->J0[q] * CCAL_R(0) + v->J1[q] * CCAL_R(0) +
+                v->J3[q] * CCAL_R(0);
+        v->ej[q] = CCAL_R(0);
     }
+}
+
+/* the lanes' Jacobians into o, and their finiteness sums */
+static CCAL_INLINE_ALWAYS_ void rt_jac_(const ccal_camera_prep *prep, int nl, rt_lanes_ *v,
+                                        ccal_real o[RT_NOUT_][NL_])
+{
+    const ccal_camera *c = &prep->cam;
+    const ccal_real *R = prep->R, *L = prep->Jl;
+    const ccal_real f = c->f, fp = c->f * c->p;
+    int q, j;
     /* the Jacobians */
-    for (q = 0; jac && q < nl; q++) {
-        const ccal_real fz = f * iz[q], pz = fp * iz[q];
-        const ccal_real g0 = fz * J0[q], g1 = fz * J1[q], g2 = -(g0 * xn[q] + g1 * yn[q]);
-        const ccal_real h0 = pz * J1[q], h1 = pz * J3[q], h2 = -(h0 * xn[q] + h1 * yn[q]);
-        const ccal_real a0 = w1[q] * g2 - w2[q] * g1, a1 = w2[q] * g0 - w0[q] * g2, a2 = w0[q] * g1 - w1[q] * g0;
-        const ccal_real b0 = w1[q] * h2 - w2[q] * h1, b1 = w2[q] * h0 - w0[q] * h2, b2 = w0[q] * h1 - w1[q] * h0;
-        const ccal_real r4 = r2[q] * r2[q], r6 = r4 * r2[q];
+    for (q = 0; q < nl; q++) {
+        const ccal_real fz = f * v->iz[q], pz = fp * v->iz[q];
+        const ccal_real g0 = fz * v->J0[q], g1 = fz * v->J1[q], g2 = -(g0 * v->xn[q] + g1 * v->yn[q]);
+        const ccal_real h0 = pz * v->J1[q], h1 = pz * v->J3[q], h2 = -(h0 * v->xn[q] + h1 * v->yn[q]);
+        const ccal_real a0 = v->w1[q] * g2 - v->w2[q] * g1, a1 = v->w2[q] * g0 - v->w0[q] * g2, a2 = v->w0[q] * g1 - v->w1[q] * g0;
+        const ccal_real b0 = v->w1[q] * h2 - v->w2[q] * h1, b1 = v->w2[q] * h0 - v->w0[q] * h2, b2 = v->w0[q] * h1 - v->w1[q] * h0;
+        const ccal_real r4 = v->r2[q] * v->r2[q], r6 = r4 * v->r2[q];
         ccal_real sum = g0 + g1 + g2 + h0 + h1 + h2;
         for (j = 0; j < 3; j++) {
             o[RT_POSE_ + j][q] = a0 * L[j] + a1 * L[3 + j] + a2 * L[6 + j];
@@ -210,33 +224,39 @@ static CCAL_INLINE_ALWAYS_ void radtan_lanes_(const ccal_camera_prep *prep, int 
         o[RT_POSE_ + 9][q] = h0;
         o[RT_POSE_ + 10][q] = h1;
         o[RT_POSE_ + 11][q] = h2;
-        o[RT_DU_][q] = f * (xn[q] * r2[q]);
-        o[RT_DU_ + 1][q] = f * (xn[q] * r4);
-        o[RT_DU_ + 2][q] = f * (CCAL_R(2) * xy[q]);
-        o[RT_DU_ + 3][q] = f * (r2[q] + CCAL_R(2) * xn[q] * xn[q]);
-        o[RT_DU_ + 4][q] = f * (xn[q] * r6);
-        o[RT_DV_][q] = fp * (yn[q] * r2[q]);
-        o[RT_DV_ + 1][q] = fp * (yn[q] * r4);
-        o[RT_DV_ + 2][q] = fp * (r2[q] + CCAL_R(2) * yn[q] * yn[q]);
-        o[RT_DV_ + 3][q] = fp * (CCAL_R(2) * xy[q]);
-        o[RT_DV_ + 4][q] = fp * (yn[q] * r6);
-        o[RT_INTR_][q] = xd[q];
-        o[RT_INTR_ + 1][q] = c->p * yd[q];
-        o[RT_INTR_ + 2][q] = f * yd[q];
+        o[RT_DU_][q] = f * (v->xn[q] * v->r2[q]);
+        o[RT_DU_ + 1][q] = f * (v->xn[q] * r4);
+        o[RT_DU_ + 2][q] = f * (CCAL_R(2) * v->xy[q]);
+        o[RT_DU_ + 3][q] = f * (v->r2[q] + CCAL_R(2) * v->xn[q] * v->xn[q]);
+        o[RT_DU_ + 4][q] = f * (v->xn[q] * r6);
+        o[RT_DV_][q] = fp * (v->yn[q] * v->r2[q]);
+        o[RT_DV_ + 1][q] = fp * (v->yn[q] * r4);
+        o[RT_DV_ + 2][q] = fp * (v->r2[q] + CCAL_R(2) * v->yn[q] * v->yn[q]);
+        o[RT_DV_ + 3][q] = fp * (CCAL_R(2) * v->xy[q]);
+        o[RT_DV_ + 4][q] = fp * (v->yn[q] * r6);
+        o[RT_INTR_][q] = v->xd[q];
+        o[RT_INTR_ + 1][q] = c->p * v->yd[q];
+        o[RT_INTR_ + 2][q] = f * v->yd[q];
         /* finite when the Jacobian is (a sum: finite values whose sum
          * overflows lie at the top of the range, a range failure anyway) */
-        ej[q] = sum + o[RT_DU_][q] + o[RT_DU_ + 1][q] + o[RT_DU_ + 2][q] + o[RT_DU_ + 3][q] + o[RT_DU_ + 4][q] +
+        v->ej[q] = sum + o[RT_DU_][q] + o[RT_DU_ + 1][q] + o[RT_DU_ + 2][q] + o[RT_DU_ + 3][q] + o[RT_DU_ + 4][q] +
                 o[RT_DV_][q] + o[RT_DV_ + 1][q] + o[RT_DV_ + 2][q] + o[RT_DV_ + 3][q] + o[RT_DV_ + 4][q] +
                 o[RT_INTR_ + 1][q] + o[RT_INTR_ + 2][q];
     }
+}
+
+static CCAL_INLINE_ALWAYS_ void rt_status_(const ccal_camera_prep *prep, int nl, const rt_lanes_ *v,
+                                           ccal_real o[RT_NOUT_][NL_], ccal_status st[NL_])
+{
+    int q;
     /* statuses, in the order of the general path */
     for (q = 0; q < nl; q++) {
-        st[q] = !(xin[q] == CCAL_R(0))       ? CCAL_E_INVALID
-                : !(zr[q] > CCAL_R(0))       ? CCAL_E_BEHIND
-                : !(r2[q] <= prep->r_valid2) ? CCAL_E_RANGE /* beyond the valid radius */
-                : !(e1[q] == CCAL_R(0))      ? CCAL_E_RANGE
+        st[q] = !(v->xin[q] == CCAL_R(0))       ? CCAL_E_INVALID
+                : !(v->zr[q] > CCAL_R(0))       ? CCAL_E_BEHIND
+                : !(v->r2[q] <= prep->r_valid2) ? CCAL_E_RANGE /* beyond the valid radius */
+                : !(v->e1[q] == CCAL_R(0))      ? CCAL_E_RANGE
                 : !(o[RT_UV_][q] * CCAL_R(0) + o[RT_UV_ + 1][q] * CCAL_R(0) == CCAL_R(0)) ? CCAL_E_BEHIND
-                : !(ej[q] * CCAL_R(0) == CCAL_R(0)) ? CCAL_E_RANGE /* the Jacobian overflows */
+                : !(v->ej[q] * CCAL_R(0) == CCAL_R(0)) ? CCAL_E_RANGE /* the Jacobian overflows */
                                              : CCAL_OK;
     }
 }
@@ -286,17 +306,22 @@ static CCAL_NOINLINE_ ccal_status radtan_one_(const ccal_camera_prep *prep, cons
     const ccal_real *Xl[NL_];
     ccal_real o[RT_NOUT_][NL_];
     ccal_status st[NL_];
+    rt_lanes_ v;
     int q;
     for (q = 0; q < NL_; q++) {
         Xl[q] = X;
     }
+    /* each variant its own copy of the arithmetic (no dead one) */
     if (J_intr != NULL || J_pose != NULL || J_point != NULL || J_dist != NULL) {
-        radtan_lanes_(prep, 1, Xl, o, st, 1);
+        rt_value_(prep, 1, Xl, &v, o);
+        rt_jac_(prep, 1, &v, o);
+        rt_status_(prep, 1, &v, o, st);
         if (st[0] == CCAL_OK) {
             radtan_store_(o, 0, uv, J_intr, J_pose, J_point, J_dist);
         }
     } else {
-        radtan_lanes_(prep, 1, Xl, o, st, 0);
+        rt_value_(prep, 1, Xl, &v, o);
+        rt_status_(prep, 1, &v, o, st);
         if (st[0] == CCAL_OK) {
             uv[0] = o[RT_UV_][0];
             uv[1] = o[RT_UV_ + 1][0];
@@ -305,8 +330,18 @@ static CCAL_NOINLINE_ ccal_status radtan_one_(const ccal_camera_prep *prep, cons
     return st[0];
 }
 
-/* ccal_camera_project_n for the radtan lens: NL_ points at a time (a lone
- * last point twice); statuses into st (n), the first failure returned */
+/* the NL_ points from i of ccal_camera_project_n, m <= NL_ of them real
+ * (a lone last point twice) */
+static CCAL_INLINE_ALWAYS_ void rt_points_(const ccal_real *Xl[NL_], const ccal_real *X, int i, int m)
+{
+    int q;
+    for (q = 0; q < NL_; q++) {
+        Xl[q] = X + 3 * (i + (q < m ? q : m - 1));
+    }
+}
+
+/* ccal_camera_project_n for the radtan lens: NL_ points at a time;
+ * statuses into status (may be NULL), the first failure returned */
 static CCAL_NOINLINE_ ccal_status radtan_batch_(const ccal_camera_prep *prep, const ccal_real *X, int n,
                                                 ccal_real *uv, ccal_real *J_intr, ccal_real *J_pose,
                                                 ccal_real *J_point, ccal_real *J_dist, ccal_status *status)
@@ -319,13 +354,16 @@ static CCAL_NOINLINE_ ccal_status radtan_batch_(const ccal_camera_prep *prep, co
         const ccal_real *Xl[NL_];
         ccal_real o[RT_NOUT_][NL_];
         ccal_status st[NL_];
-        for (q = 0; q < NL_; q++) {
-            Xl[q] = X + 3 * (i + (q < m ? q : m - 1));
-        }
+        rt_lanes_ v;
+        rt_points_(Xl, X, i, m);
+        /* each variant its own copy of the arithmetic (no dead one) */
         if (jac) {
-            radtan_lanes_(prep, NL_, Xl, o, st, 1);
+            rt_value_(prep, NL_, Xl, &v, o);
+            rt_jac_(prep, NL_, &v, o);
+            rt_status_(prep, NL_, &v, o, st);
         } else {
-            radtan_lanes_(prep, NL_, Xl, o, st, 0);
+            rt_value_(prep, NL_, Xl, &v, o);
+            rt_status_(prep, NL_, &v, o, st);
         }
         for (q = 0; q < m; q++) {
             const size_t a = (size_t)i + (size_t)q;

@@ -283,8 +283,10 @@ static ccal_real radial_inverse_(const ccal_real *k, ccal_real r_valid, ccal_rea
 {
     ccal_real lo = CCAL_R(0), hi = r_valid, r, q, dq, D;
     int i;
+    /* (r q rises on [0, r_valid] and r_valid lies below a rational
+     * model's pole: D > 0 there) */
     radial_(k, hi * hi, &q, &dq, &D);
-    if (!(D > CCAL_R(0) && hi * q > rd)) {
+    if (!(hi * q > rd)) {
         return hi;
     }
     r = rd < hi ? rd : CCAL_R(0.5) * hi;
@@ -403,8 +405,8 @@ ccal_status ccal_lens_undistort(const ccal_lens *lens, ccal_real r_valid, const 
              * distort(x) has rounding errors above the residual test's) */
             if (ccal_sqrt_(x[0] * x[0] + x[1] * x[1]) > CCAL_R(0.999) * r_valid) {
                 st = CCAL_E_RANGE;
-            } else if (ccal_fabs_(dx) <= CCAL_R(16) * CCAL_EPS_ * (CCAL_R(1) + ccal_fabs_(x[0])) &&
-                       ccal_fabs_(dy) <= CCAL_R(16) * CCAL_EPS_ * (CCAL_R(1) + ccal_fabs_(x[1]))) {
+            } else if (ccal_fabs_(dx) + ccal_fabs_(dy) <=
+                       CCAL_R(16) * CCAL_EPS_ * (CCAL_R(1) + ccal_fabs_(x[0]) + ccal_fabs_(x[1]))) {
                 st = CCAL_OK;
             }
             break;

@@ -81,8 +81,8 @@ ccal_status ccal_lens_distort(const ccal_lens *lens, const ccal_real xn[2], ccal
  * lowers the residual; fisheye: a safeguarded Newton (bisection fallback)
  * on theta in [0, theta_valid]. At most max_iter steps (max_iter >= 1);
  * converged when |distort(xn) - xd| <= 8 eps (1 + |xd|) in each
- * coordinate, or when no step lowers the residual and the Newton step is
- * within 16 eps (1 + |xn|) in each coordinate (the rounding floor of a
+ * coordinate, or when no step lowers the residual and the Newton step's
+ * |dx| + |dy| is within 16 eps (1 + |x| + |y|) (the rounding floor of a
  * strong lens, whose distort has larger rounding errors than the first
  * test allows). *iterations (may be NULL) receives the steps used.
  *   CCAL_OK               xn written

@@ -563,7 +563,7 @@ static void test_project_n_matches_per_point(void **state)
         ccal_real X[3 * NMAX], uv[2 * NMAX], Ji[8 * NMAX], Jp[12 * NMAX], Jx[6 * NMAX];
         ccal_real Jd[2 * CCAL_LENS_NK * NMAX];
         ccal_status st[NMAX], ret, first = CCAL_OK;
-        const int n = 1 + trial % NMAX, which = trial % 5;
+        const int n = 1 + trial % NMAX, nul = trial % 16; /* bit j: Jacobian j NULL */
         int i, q;
         random_pinhole(&a, &rng);
         a.lens.model = models[(trial / NMAX) % 4];
@@ -583,13 +583,13 @@ static void test_project_n_matches_per_point(void **state)
             X[3 * (n - 1) + 1] = (ccal_real)INFINITY;
         }
         memset(uv, 0, sizeof uv);
-        ret = ccal_camera_project_n(&pa, X, n, uv, which == 1 ? NULL : Ji, which == 2 ? NULL : Jp,
-                                    which == 3 ? NULL : Jx, which == 4 ? NULL : Jd, st);
+        ret = ccal_camera_project_n(&pa, X, n, uv, (nul & 1) ? NULL : Ji, (nul & 2) ? NULL : Jp,
+                                    (nul & 4) ? NULL : Jx, (nul & 8) ? NULL : Jd, st);
         for (i = 0; i < n; i++) {
             ccal_real uv1[2], Ji1[8], Jp1[12], Jx1[6], Jd1[2 * CCAL_LENS_NK];
-            const ccal_status s1 = ccal_camera_project_full(&pa, X + 3 * i, uv1, which == 1 ? NULL : Ji1,
-                                                           which == 2 ? NULL : Jp1, which == 3 ? NULL : Jx1,
-                                                           which == 4 ? NULL : Jd1);
+            const ccal_status s1 = ccal_camera_project_full(&pa, X + 3 * i, uv1, (nul & 1) ? NULL : Ji1,
+                                                           (nul & 2) ? NULL : Jp1, (nul & 4) ? NULL : Jx1,
+                                                           (nul & 8) ? NULL : Jd1);
             assert_status(st[i], s1);
             if (first == CCAL_OK) {
                 first = s1;
@@ -599,16 +599,16 @@ static void test_project_n_matches_per_point(void **state)
                 continue;
             }
             assert_memory_equal(uv + 2 * i, uv1, sizeof uv1);
-            if (which != 1) {
+            if (!(nul & 1)) {
                 assert_memory_equal(Ji + 8 * i, Ji1, sizeof Ji1);
             }
-            if (which != 2) {
+            if (!(nul & 2)) {
                 assert_memory_equal(Jp + 12 * i, Jp1, sizeof Jp1);
             }
-            if (which != 3) {
+            if (!(nul & 4)) {
                 assert_memory_equal(Jx + 6 * i, Jx1, sizeof Jx1);
             }
-            if (which != 4) {
+            if (!(nul & 8)) {
                 for (q = 0; q < 2 * CCAL_LENS_NK; q++) {
                     assert_true(Jd[2 * CCAL_LENS_NK * i + q] == Jd1[q]);
                 }

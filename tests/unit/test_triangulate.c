@@ -239,6 +239,17 @@ static void test_lens_camera_covariance(void **state)
     for (q = 0; q < 9; q++) {
         assert_near(cov[q], cov10[q], TOLK(64) * (double)cov10[0]);
     }
+    /* pinhole cameras in the 18 layout: their (zero) lens columns are
+     * skipped, the result is the 10 layout's */
+    for (j = 0; j < 3; j++) {
+        memset(&c[j].lens, 0, sizeof c[j].lens);
+    }
+    project_all(uv, c, 3, X);
+    assert_status(ccal_triangulate(Y, cov, &r, c, uv, 3, 0, S, np, 0), CCAL_OK);
+    assert_status(ccal_triangulate(Y, cov10, &r, c, uv, 3, 0, S10, CCAL_CAM_NPARAM, 0), CCAL_OK);
+    for (q = 0; q < 9; q++) {
+        assert_near(cov[q], cov10[q], TOLK(64) * (double)cov10[0]);
+    }
     /* the layout must be one of the two */
     assert_status(ccal_triangulate(Y, cov, &r, c, uv, 3, 0, S, 11, 0), CCAL_E_INVALID);
     assert_status(ccal_triangulate(Y, cov, &r, c, uv, 3, 0, S, 0, 0), CCAL_E_INVALID);
