@@ -628,9 +628,6 @@ static int solve_damped_(ccal_refine_ws *ws, int nf, ccal_real lambda)
     return 1;
 }
 
-/* Largest gradient component scaled by its curvature and the cost,
- * |g_k| / sqrt(N_kk cost): near 0 at a stationary point, whatever the
- * parameters' units. */
 /* 1 when the undamped Gauss-Newton decrease g^T N^-1 g is no more than
  * residuals of rounding size produce: nf ulp^2, ulp^2 = floor_cost / 2n
  * (the step N^-1 g then lies within the rounding noise's own covariance
@@ -651,6 +648,9 @@ static int gn_at_rounding_(ccal_refine_ws *ws, int nf, int n, ccal_real floor_co
     return dec <= (ccal_real)nf * floor_cost / (ccal_real)(2 * n);
 }
 
+/* Largest gradient component scaled by its curvature and the cost,
+ * |g_k| / sqrt(N_kk cost): near 0 at a stationary point, whatever the
+ * parameters' units. */
 static ccal_real grad_scaled_(const ccal_real *g, const ccal_real *N, int nf, ccal_real cost)
 {
     ccal_real gmax = CCAL_R(0);
