@@ -29,6 +29,20 @@ static void three_cameras(ccal_camera c[3])
     c[2].t[1] = (ccal_real)-0.2;
 }
 
+/* the same radtan lens (k1 k2 p1 p2) on all three cameras */
+static void radtan_lenses(ccal_camera c[3], double k1, double k2, double p1, double p2)
+{
+    int j;
+    for (j = 0; j < 3; j++) {
+        memset(&c[j].lens, 0, sizeof c[j].lens);
+        c[j].lens.model = CCAL_LENS_RADTAN;
+        c[j].lens.k[0] = (ccal_real)k1;
+        c[j].lens.k[1] = (ccal_real)k2;
+        c[j].lens.k[2] = (ccal_real)p1;
+        c[j].lens.k[3] = (ccal_real)p2;
+    }
+}
+
 /* Running sums of a Monte Carlo's 3-D points, and the sample sd of one axis. */
 static void mc_add(double s[3], double s2[3], const ccal_real Z[3])
 {
@@ -181,13 +195,7 @@ static void test_lens_camera_covariance(void **state)
     int t, i, j, e, f, q;
     (void)state;
     three_cameras(c);
-    for (j = 0; j < 3; j++) {
-        c[j].lens.model = CCAL_LENS_RADTAN;
-        c[j].lens.k[0] = (ccal_real)-0.22;
-        c[j].lens.k[1] = (ccal_real)0.06;
-        c[j].lens.k[2] = (ccal_real)0.0008;
-        c[j].lens.k[3] = (ccal_real)-0.0004;
-    }
+    radtan_lenses(c, -0.22, 0.06, 0.0008, -0.0004);
     project_all(uv, c, 3, X);
     for (i = 0; i < 3; i++) {
         for (j = 0; j < 3; j++) {
@@ -592,14 +600,9 @@ static void test_lens_cameras(void **state)
     ccal_camera c[3];
     ccal_real X[3] = {(ccal_real)0.9, (ccal_real)-0.6, (ccal_real)4.0}, cov[9];
     ccal_tri_result r;
-    int j;
     (void)state;
     three_cameras(c);
-    for (j = 0; j < 3; j++) {
-        c[j].lens.model = CCAL_LENS_RADTAN;
-        c[j].lens.k[0] = (ccal_real)-0.3;
-        c[j].lens.k[1] = (ccal_real)0.1;
-    }
+    radtan_lenses(c, -0.3, 0.1, 0, 0);
     exact_through(c, 3, 3, X, &r, cov);
     assert_near_rel(r.rms_px, 0, TOLK(2000));
 }
