@@ -22,6 +22,10 @@
 #define ccal_tan_ tanf
 #define ccal_asin_ asinf
 #define ccal_fabs_ fabsf
+#define ccal_log_ logf
+#define ccal_exp_ expf
+#define ccal_lgamma_ lgammaf
+#define CCAL_REAL_MIN_ FLT_MIN
 #define CCAL_EPS_ FLT_EPSILON
 #define CCAL_REAL_MAX_ FLT_MAX
 #define CCAL_ORTHO_TOL_ CCAL_R(1e-4)
@@ -34,6 +38,10 @@
 #define ccal_tan_ tan
 #define ccal_asin_ asin
 #define ccal_fabs_ fabs
+#define ccal_log_ log
+#define ccal_exp_ exp
+#define ccal_lgamma_ lgamma
+#define CCAL_REAL_MIN_ DBL_MIN
 #define CCAL_EPS_ DBL_EPSILON
 #define CCAL_REAL_MAX_ DBL_MAX
 #define CCAL_ORTHO_TOL_ CCAL_R(1e-9)

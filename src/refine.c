@@ -631,11 +631,13 @@ static int solve_damped_(ccal_refine_ws *ws, int nf, ccal_real lambda)
 /* 1 when the undamped Gauss-Newton decrease g^T N^-1 g is no more than
  * residuals of rounding size produce: nf ulp^2, ulp^2 = floor_cost / 2n
  * (the step N^-1 g then lies within the rounding noise's own covariance
- * ulp^2 N^-1). Near such a point no step's decrease can be told from the
- * cost's rounding, whatever the residual, so the iteration stops there
+ * ulp^2 N^-1), or than the cost's own rounding, 2 ulp sum |e_k| <=
+ * 2 sqrt(floor_cost cost). Near such a point no step's decrease can be
+ * told from the cost's rounding, whatever the residual, so the iteration
+ * stops there
  * (data a little inconsistent, e.g. pixels undistorted in float, leave the
  * cost above floor_cost and the gradient test blind). Overwrites ws->dx. */
-static int gn_at_rounding_(ccal_refine_ws *ws, int nf, int n, ccal_real floor_cost)
+static int gn_at_rounding_(ccal_refine_ws *ws, int nf, int n, ccal_real floor_cost, ccal_real cost)
 {
     ccal_real dec = CCAL_R(0);
     int k;
@@ -645,7 +647,9 @@ static int gn_at_rounding_(ccal_refine_ws *ws, int nf, int n, ccal_real floor_co
     for (k = 0; k < nf; k++) {
         dec -= ws->dx[k] * ws->g[k];
     }
-    return dec <= (ccal_real)nf * floor_cost / (ccal_real)(2 * n);
+    /* plus the cost's own rounding, sum 2 |e_k| ulp <= 2 sqrt(floor_cost cost) */
+    return dec <= (ccal_real)nf * floor_cost / (ccal_real)(2 * n) +
+                      CCAL_R(2) * ccal_sqrt_(floor_cost * cost);
 }
 
 /* Largest gradient component scaled by its curvature and the cost,
@@ -777,7 +781,7 @@ ccal_status ccal_refine(ccal_camera *cam, ccal_refine_result *res, ccal_refine_w
                 break;
             }
         } else {
-            if (gn_at_rounding_(ws, nf, n, floor_cost)) {
+            if (gn_at_rounding_(ws, nf, n, floor_cost, cost)) {
                 s = CCAL_OK; /* the step failed at the rounding floor */
                 break;
             }

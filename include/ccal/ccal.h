@@ -18,5 +18,7 @@
 #include "ccal/triangulate.h"
 #include "ccal/wire.h"
 #include "ccal/detect.h"
+#include "ccal/stats.h"
+#include "ccal/pnp.h"
 
 #endif /* CCAL_CCAL_H */

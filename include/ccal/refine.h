@@ -101,10 +101,11 @@ typedef struct ccal_refine_ws {
  * damping exceeds 1e12 without a lower cost, converged when the scaled
  * gradient is below that bound or the cost is at the rounding level, else
  * diverged. A rejected step also ends the iteration, converged, when the
- * undamped Gauss-Newton decrease g^T N^-1 g is at most nfree times the
- * squared rounding of one observation (8 eps (max|uv| + 1))^2: the
- * estimate is then within the rounding noise's own covariance of the
- * minimum, where no decrease can be told from the cost's rounding (data a
+ * undamped Gauss-Newton decrease g^T N^-1 g is at most nfree ulp^2 plus
+ * the cost's own rounding 2 ulp sqrt(2n cost), ulp = 8 eps (max|uv| + 1)
+ * the rounding of one observation: the estimate is then within the
+ * rounding noise's own covariance of the minimum, or closer to it than
+ * the cost can resolve, and no decrease can be told from rounding (data a
  * little inconsistent, e.g. undistorted pixels, leave the cost above the
  * exact-fit level and the gradient test blind). So CCAL_OK always means a
  * small gradient or a small undamped step. The damped

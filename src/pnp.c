@@ -1,0 +1,662 @@
+/* SPDX-License-Identifier: MIT */
+/* Pose from three points (Grunert's quartic) and RANSAC over it; see
+ * ccal/pnp.h. */
+#include <string.h>
+
+#include "ccal/pnp.h"
+#include "ccal/geom.h"
+#include "ccal/stats.h"
+#include "ccal_camera_internal.h"
+#include "ccal_internal.h"
+
+/* c[0] + c[1] x + ... + c[d] x^d by Horner, *err a bound on its rounding */
+static ccal_real horner_(const ccal_real *c, int d, ccal_real x, ccal_real *err)
+{
+    ccal_real p = c[d], a = ccal_fabs_(c[d]), ax = ccal_fabs_(x);
+    int i;
+    for (i = d - 1; i >= 0; i--) {
+        p = p * x + c[i];
+        a = a * ax + ccal_fabs_(c[i]);
+    }
+    if (err != NULL) {
+        *err = CCAL_R(4) * (ccal_real)(2 * d + 1) * CCAL_EPS_ * a;
+    }
+    return p;
+}
+
+/* The root of the polynomial c (degree d) in [lo, hi], where it is
+ * monotone and changes sign: Newton steps kept inside the bracket, else
+ * bisection; at most 200 steps (bisection alone halves a bracket of
+ * 2^200 times the root to rounding). dc: its derivative. */
+static ccal_real bracketed_root_(const ccal_real *c, const ccal_real *dc, int d, ccal_real lo,
+                                 ccal_real hi, ccal_real flo)
+{
+    ccal_real x = CCAL_R(0.5) * (lo + hi);
+    int it;
+    for (it = 0; it < 200; it++) {
+        const ccal_real f = horner_(c, d, x, NULL), df = horner_(dc, d - 1, x, NULL);
+        ccal_real xn;
+        if (f == CCAL_R(0)) {
+            break;
+        }
+        if ((f < CCAL_R(0)) == (flo < CCAL_R(0))) {
+            lo = x;
+        } else {
+            hi = x;
+        }
+        xn = df != CCAL_R(0) ? x - f / df : lo;
+        if (!(xn > lo && xn < hi)) {
+            xn = CCAL_R(0.5) * (lo + hi);
+        }
+        if (ccal_fabs_(xn - x) <= CCAL_R(2) * CCAL_EPS_ * ccal_fabs_(x) || xn == lo || xn == hi) {
+            x = xn;
+            break;
+        }
+        x = xn;
+    }
+    return x;
+}
+
+/* Candidates for the real roots of c (degree d, 1 <= d <= 4, c[d] != 0):
+ * the roots of each derivative bracket those of the one below (no
+ * recursion), a root is taken where the sign changes, and at the last
+ * level a critical point where the polynomial is zero to rounding is
+ * added too (a double root, or two roots too close to tell apart; the
+ * caller's test decides). Up to 2 d - 1 values, ascending within each kind. */
+static int real_roots_(ccal_real roots[7], const ccal_real *c, int d)
+{
+    ccal_real D[5][5], crit[4], bound = CCAL_R(0);
+    int j, i, k, nc, nr = 0;
+    for (i = 0; i < d; i++) {
+        const ccal_real q = ccal_fabs_(c[i] / c[d]);
+        bound = q > bound ? q : bound;
+    }
+    bound += CCAL_R(1); /* Cauchy: every root, and by Gauss-Lucas every
+                           derivative's, lies within it */
+    for (i = 0; i <= d; i++) {
+        D[0][i] = c[i];
+    }
+    for (j = 1; j < d; j++) {
+        for (i = 0; i <= d - j; i++) {
+            D[j][i] = D[j - 1][i + 1] * (ccal_real)(i + 1);
+        }
+    }
+    crit[0] = -D[d - 1][0] / D[d - 1][1]; /* the linear one */
+    nc = 1;
+    if (d == 1) {
+        roots[0] = crit[0];
+        return 1;
+    }
+    for (j = d - 2; j >= 0; j--) {
+        const int dj = d - j;
+        ccal_real lo = -bound, flo = horner_(D[j], dj, lo, NULL), r[4];
+        nr = 0;
+        /* monotone on each interval between critical points */
+        for (k = 0; k <= nc; k++) {
+            const ccal_real hi = k < nc ? crit[k] : bound;
+            const ccal_real fhi = horner_(D[j], dj, hi, NULL);
+            if (fhi == CCAL_R(0) && k < nc) {
+                r[nr++] = hi;
+            } else if (flo != CCAL_R(0) && fhi != CCAL_R(0) && (flo < CCAL_R(0)) != (fhi < CCAL_R(0))) {
+                r[nr++] = bracketed_root_(D[j], D[j + 1], dj, lo, hi, flo);
+            }
+            lo = hi;
+            flo = fhi;
+        }
+        if (j == 0) {
+            for (k = 0; k < nr; k++) {
+                roots[k] = r[k];
+            }
+            for (k = 0; k < nc; k++) { /* critical points at zero to rounding */
+                ccal_real err, f = horner_(D[0], d, crit[k], &err);
+                if (f != CCAL_R(0) && ccal_fabs_(f) <= err) {
+                    roots[nr++] = crit[k];
+                }
+            }
+            return nr;
+        }
+        for (k = 0; k < nr; k++) {
+            crit[k] = r[k];
+        }
+        nc = nr; /* none: the next polynomial is monotone on [-bound, bound] */
+    }
+    return nr;
+}
+
+/* |F(s)|^2 of the three distance equations (law of cosines) */
+static ccal_real dist_resid_(ccal_real F[3], const ccal_real s[3], const ccal_real cs[3],
+                             const ccal_real d2[3])
+{
+    F[0] = s[1] * s[1] + s[2] * s[2] - CCAL_R(2) * s[1] * s[2] * cs[0] - d2[0];
+    F[1] = s[0] * s[0] + s[2] * s[2] - CCAL_R(2) * s[0] * s[2] * cs[1] - d2[1];
+    F[2] = s[0] * s[0] + s[1] * s[1] - CCAL_R(2) * s[0] * s[1] * cs[2] - d2[2];
+    return F[0] * F[0] + F[1] * F[1] + F[2] * F[2];
+}
+
+/* Newton on the depths s (at most 8 steps, each halved at most 11 times
+ * and kept only if it lowers |F|); returns |F| at the end */
+static ccal_real polish_(ccal_real s[3], const ccal_real cs[3], const ccal_real d2[3])
+{
+    ccal_real F[3], Fn[3], sn[3], e = dist_resid_(F, s, cs, d2);
+    int it, k, h;
+    for (it = 0; it < 8 && e > CCAL_R(0); it++) {
+        /* J rows: dF_k / ds */
+        const ccal_real J[9] = {
+            CCAL_R(0), CCAL_R(2) * (s[1] - s[2] * cs[0]), CCAL_R(2) * (s[2] - s[1] * cs[0]),
+            CCAL_R(2) * (s[0] - s[2] * cs[1]), CCAL_R(0), CCAL_R(2) * (s[2] - s[0] * cs[1]),
+            CCAL_R(2) * (s[0] - s[1] * cs[2]), CCAL_R(2) * (s[1] - s[0] * cs[2]), CCAL_R(0)};
+        ccal_real adj[9], det, en;
+        adj[0] = J[4] * J[8] - J[5] * J[7];
+        adj[1] = J[2] * J[7] - J[1] * J[8];
+        adj[2] = J[1] * J[5] - J[2] * J[4];
+        adj[3] = J[5] * J[6] - J[3] * J[8];
+        adj[4] = J[0] * J[8] - J[2] * J[6];
+        adj[5] = J[2] * J[3] - J[0] * J[5];
+        adj[6] = J[3] * J[7] - J[4] * J[6];
+        adj[7] = J[1] * J[6] - J[0] * J[7];
+        adj[8] = J[0] * J[4] - J[1] * J[3];
+        det = J[0] * adj[0] + J[1] * adj[3] + J[2] * adj[6];
+        if (!(ccal_fabs_(det) > CCAL_R(0))) {
+            break;
+        }
+        /* the Newton step, halved up to 11 times until |F| decreases (near a
+         * double root J is nearly singular and the full step overshoots) */
+        for (h = 0, en = e; h < 12; h++) {
+            const ccal_real scale = CCAL_R(1) / (ccal_real)(1 << h);
+            for (k = 0; k < 3; k++) {
+                sn[k] = s[k] - scale * (adj[3 * k] * F[0] + adj[3 * k + 1] * F[1] + adj[3 * k + 2] * F[2]) / det;
+            }
+            en = dist_resid_(Fn, sn, cs, d2);
+            if (en < e) {
+                break;
+            }
+        }
+        if (!(en < e)) {
+            break;
+        }
+        memcpy(s, sn, sizeof sn);
+        memcpy(F, Fn, sizeof Fn);
+        e = en;
+    }
+    return ccal_sqrt_(e);
+}
+
+/* Orthonormal frame (columns) of a triangle: e1 along p1 - p0, e3 normal. */
+static int frame_(ccal_real F[9], const ccal_real p0[3], const ccal_real p1[3],
+                  const ccal_real p2[3])
+{
+    ccal_real a[3], b[3], e3[3], e2[3], na, n3;
+    int k;
+    for (k = 0; k < 3; k++) {
+        a[k] = p1[k] - p0[k];
+        b[k] = p2[k] - p0[k];
+    }
+    ccal_v3_cross_(e3, a, b);
+    na = ccal_v3_norm_(a);
+    n3 = ccal_v3_norm_(e3);
+    if (!(na > CCAL_R(0) && n3 > CCAL_R(0))) {
+        return 0;
+    }
+    for (k = 0; k < 3; k++) {
+        a[k] /= na;
+        e3[k] /= n3;
+    }
+    ccal_v3_cross_(e2, e3, a);
+    for (k = 0; k < 3; k++) {
+        F[3 * k] = a[k];
+        F[3 * k + 1] = e2[k];
+        F[3 * k + 2] = e3[k];
+    }
+    return 1;
+}
+
+ccal_status ccal_p3p(ccal_real rvec[3 * CCAL_P3P_MAX], ccal_real tvec[3 * CCAL_P3P_MAX], int *nsol,
+                     const ccal_real X[9], const ccal_real xn[6])
+{
+    ccal_real j[9], cs[3], d2[3], A[5], v[7], Fw[9], cr[3], amax = CCAL_R(0);
+    const ccal_real *P1 = X, *P2 = X + 3, *P3 = X + 6;
+    ccal_real d12[3], d13[3], K1, K2, ca, cb, cg, a2, b2, c2;
+    int i, k, nv, deg, count = 0;
+    CCAL_CHECK_(rvec != NULL && tvec != NULL && nsol != NULL && X != NULL && xn != NULL);
+    CCAL_CHECK_(ccal_finite_n_(X, 9) && ccal_finite_n_(xn, 6));
+    *nsol = 0;
+    for (i = 0; i < 3; i++) { /* unit rays */
+        const ccal_real nn = ccal_sqrt_(xn[2 * i] * xn[2 * i] + xn[2 * i + 1] * xn[2 * i + 1] + CCAL_R(1));
+        if (!isfinite(nn)) {
+            return CCAL_E_RANGE;
+        }
+        j[3 * i] = xn[2 * i] / nn;
+        j[3 * i + 1] = xn[2 * i + 1] / nn;
+        j[3 * i + 2] = CCAL_R(1) / nn;
+    }
+    ca = ccal_v3_dot_(j + 3, j + 6); /* the angles between the rays */
+    cb = ccal_v3_dot_(j, j + 6);
+    cg = ccal_v3_dot_(j, j + 3);
+    for (k = 0; k < 3; k++) {
+        d12[k] = P2[k] - P1[k];
+        d13[k] = P3[k] - P1[k];
+        d2[k] = P3[k] - P2[k]; /* d23 for now */
+    }
+    a2 = ccal_v3_dot_(d2, d2);
+    b2 = ccal_v3_dot_(d13, d13);
+    c2 = ccal_v3_dot_(d12, d12);
+    ccal_v3_cross_(cr, d12, d13);
+    /* collinear or coincident points: sin^2 of the angle at P1 below eps;
+     * then it is the smallest-angle vertex or P1 lies between the others,
+     * and either way some angle is below sqrt(eps) */
+    if (!(ccal_v3_dot_(cr, cr) > CCAL_EPS_ * b2 * c2) || !(a2 > CCAL_R(0))) {
+        return CCAL_E_DEGENERATE;
+    }
+    if (ca > CCAL_R(1) - CCAL_R(16) * CCAL_EPS_ || cb > CCAL_R(1) - CCAL_R(16) * CCAL_EPS_ ||
+        cg > CCAL_R(1) - CCAL_R(16) * CCAL_EPS_) {
+        return CCAL_E_DEGENERATE; /* two rays coincide */
+    }
+    cs[0] = ca;
+    cs[1] = cb;
+    cs[2] = cg;
+    d2[0] = a2;
+    d2[1] = b2;
+    d2[2] = c2;
+    /* Grunert: s2 = u s1, s3 = v s1 and the quartic in v */
+    K1 = (a2 - c2) / b2;
+    K2 = (a2 + c2) / b2;
+    A[4] = (K1 - CCAL_R(1)) * (K1 - CCAL_R(1)) - CCAL_R(4) * c2 / b2 * ca * ca;
+    A[3] = CCAL_R(4) * (K1 * (CCAL_R(1) - K1) * cb - (CCAL_R(1) - K2) * ca * cg +
+                        CCAL_R(2) * c2 / b2 * ca * ca * cb);
+    A[2] = CCAL_R(2) * (K1 * K1 - CCAL_R(1) + CCAL_R(2) * K1 * K1 * cb * cb +
+                        CCAL_R(2) * (b2 - c2) / b2 * ca * ca - CCAL_R(4) * K2 * ca * cb * cg +
+                        CCAL_R(2) * (b2 - a2) / b2 * cg * cg);
+    A[1] = CCAL_R(4) * (-K1 * (CCAL_R(1) + K1) * cb + CCAL_R(2) * a2 / b2 * cg * cg * cb -
+                        (CCAL_R(1) - K2) * ca * cg);
+    A[0] = (CCAL_R(1) + K1) * (CCAL_R(1) + K1) - CCAL_R(4) * a2 / b2 * cg * cg;
+    for (k = 0; k < 5; k++) {
+        amax = ccal_fabs_(A[k]) > amax ? ccal_fabs_(A[k]) : amax;
+    }
+    if (!isfinite(amax) || !(amax > CCAL_R(0))) {
+        return CCAL_E_DEGENERATE;
+    }
+    deg = 4;
+    while (deg > 0 && !(ccal_fabs_(A[deg]) > CCAL_R(16) * CCAL_EPS_ * amax)) {
+        deg--; /* a vanishing leading coefficient: the lost root is at infinity */
+    }
+    nv = deg > 0 ? real_roots_(v, A, deg) : 0;
+    if (!frame_(Fw, P1, P2, P3)) {
+        return CCAL_E_DEGENERATE;
+    }
+    for (i = 0; i < nv; i++) {
+        ccal_real s[3], q1 = CCAL_R(1) + v[i] * v[i] - CCAL_R(2) * v[i] * cb, disc, best = -CCAL_R(1);
+        ccal_real Q[9], Fc[9], R[9], cq[3], cp[3], t[3], rv[3];
+        int sgn, dup = 0;
+        if (!(v[i] > CCAL_R(0)) || !(q1 > CCAL_R(0))) {
+            continue;
+        }
+        /* s1^2 (1 + u^2 - 2 u cg) = c^2 and s1^2 q1 = b^2: u from a quadratic;
+         * of its two roots, the one meeting the a^2 equation */
+        disc = cg * cg - CCAL_R(1) + c2 / b2 * q1;
+        disc = disc > CCAL_R(0) ? ccal_sqrt_(disc) : CCAL_R(0);
+        s[0] = ccal_sqrt_(b2 / q1);
+        s[1] = -CCAL_R(1);
+        for (sgn = -1; sgn <= 1; sgn += 2) {
+            const ccal_real u = cg + (ccal_real)sgn * disc;
+            const ccal_real r = ccal_fabs_(a2 * q1 - b2 * (u * u + v[i] * v[i] - CCAL_R(2) * u * v[i] * ca));
+            if (u > CCAL_R(0) && (best < CCAL_R(0) || r < best)) {
+                best = r;
+                s[1] = u * s[0];
+            }
+        }
+        s[2] = v[i] * s[0];
+        if (!(s[1] > CCAL_R(0))) {
+            continue;
+        }
+        /* a root whose u meets the a^2 equation only roughly is spurious:
+         * kept when the distances hold to sqrt(eps) after polishing */
+        if (!(polish_(s, cs, d2) <= ccal_sqrt_(CCAL_EPS_) * (a2 + b2 + c2)) ||
+            !(s[0] > CCAL_R(0) && s[1] > CCAL_R(0) && s[2] > CCAL_R(0))) {
+            continue;
+        }
+        for (k = 0; k < 9; k++) {
+            Q[k] = s[k / 3] * j[k];
+        }
+        if (!frame_(Fc, Q, Q + 3, Q + 6)) {
+            continue;
+        }
+        /* R Fw = Fc, t = mean(Q) - R mean(P) */
+        for (k = 0; k < 9; k++) {
+            const int r0 = k / 3, c0 = k % 3;
+            R[k] = Fc[3 * r0] * Fw[3 * c0] + Fc[3 * r0 + 1] * Fw[3 * c0 + 1] +
+                   Fc[3 * r0 + 2] * Fw[3 * c0 + 2];
+        }
+        for (k = 0; k < 3; k++) {
+            cq[k] = (Q[k] + Q[3 + k] + Q[6 + k]) / CCAL_R(3);
+            cp[k] = (P1[k] + P2[k] + P3[k]) / CCAL_R(3);
+        }
+        ccal_m3_apply_(t, R, cp);
+        for (k = 0; k < 3; k++) {
+            t[k] = cq[k] - t[k];
+        }
+        if (ccal_rodrigues_inv(rv, R) != CCAL_OK || !ccal_finite_n_(t, 3)) {
+            continue;
+        }
+        for (k = 0; k < count && !dup; k++) { /* a double root found twice */
+            ccal_real dd = CCAL_R(0), tt = CCAL_R(0);
+            int l;
+            for (l = 0; l < 3; l++) {
+                dd += ccal_fabs_(rvec[3 * k + l] - rv[l]) + ccal_fabs_(tvec[3 * k + l] - t[l]);
+                tt += ccal_fabs_(t[l]);
+            }
+            dup = dd <= CCAL_R(64) * CCAL_EPS_ * (CCAL_R(1) + tt);
+        }
+        if (!dup && count < CCAL_P3P_MAX) {
+            memcpy(rvec + 3 * count, rv, sizeof rv);
+            memcpy(tvec + 3 * count, t, sizeof t);
+            count++;
+        }
+    }
+    *nsol = count;
+    return count > 0 ? CCAL_OK : CCAL_E_NO_SOLUTION;
+}
+
+ccal_status ccal_pose_p3p(ccal_camera sol[CCAL_P3P_MAX], int *nsol, const ccal_camera *cam,
+                          const ccal_real X[9], const ccal_real uv[6])
+{
+    ccal_camera_prep prep;
+    ccal_real xn[6], rv[3 * CCAL_P3P_MAX], tv[3 * CCAL_P3P_MAX];
+    int i, m;
+    CCAL_CHECK_(sol != NULL && nsol != NULL && cam != NULL && X != NULL && uv != NULL);
+    *nsol = 0;
+    CCAL_TRY_(ccal_camera_prepare(&prep, cam));
+    for (i = 0; i < 3; i++) {
+        CCAL_TRY_(ccal_camera_normalise(&prep, uv + 2 * i, xn + 2 * i, 20, NULL));
+    }
+    CCAL_TRY_(ccal_p3p(rv, tv, &m, X, xn));
+    for (i = 0; i < m; i++) {
+        sol[i] = *cam;
+        memcpy(sol[i].r, rv + 3 * i, sizeof sol[i].r);
+        memcpy(sol[i].t, tv + 3 * i, sizeof sol[i].t);
+    }
+    *nsol = m;
+    return CCAL_OK;
+}
+
+/* PCG32 (O'Neill's XSH RR output on a 64-bit LCG) */
+static uint32_t pcg_next_(uint64_t *st)
+{
+    const uint64_t old = *st;
+    uint32_t xs, rot;
+    *st = old * 6364136223846793005u + 1442695040888963407u;
+    xs = (uint32_t)(((old >> 18u) ^ old) >> 27u);
+    rot = (uint32_t)(old >> 59u);
+    return (xs >> rot) | (xs << ((32u - rot) & 31u));
+}
+
+/* uniform in [0, m), 1 <= m, by rejection (at most 16 draws: each is
+ * rejected with probability below m / 2^32) */
+static int pcg_below_(uint64_t *st, int m)
+{
+    const uint32_t um = (uint32_t)m, lim = (uint32_t)(0u - um) % um;
+    uint32_t r = pcg_next_(st);
+    int k;
+    for (k = 0; k < 16 && r < lim; k++) {
+        r = pcg_next_(st);
+    }
+    return (int)(r % um);
+}
+
+/* MSAC cost of the prepared camera over all points, squared normalised
+ * residuals truncated at b; *m inliers (s <= b); with flag, flags the
+ * inliers. */
+static ccal_real msac_(const ccal_camera_prep *prep, const ccal_real *X, const ccal_real *uv, int n,
+                       ccal_real inv_s2, ccal_real b, int *m, unsigned char *flag)
+{
+    ccal_real cost = CCAL_R(0);
+    int i, in = 0;
+    for (i = 0; i < n; i++) {
+        ccal_real p[2], s = b;
+        int ok;
+        if (ccal_camera_project_prepared(prep, X + 3 * i, p, NULL, NULL, NULL) == CCAL_OK) {
+            const ccal_real e0 = p[0] - uv[2 * i], e1 = p[1] - uv[2 * i + 1];
+            s = (e0 * e0 + e1 * e1) * inv_s2;
+        }
+        ok = s <= b; /* NaN: not an inlier */
+        if (ok) {
+            in++;
+            cost += s;
+        } else {
+            cost += b;
+        }
+        if (flag != NULL) {
+            flag[i] = (unsigned char)ok;
+        }
+    }
+    *m = in;
+    return cost;
+}
+
+/* Re-classifies every point at the prepared estimate, fitted on the
+ * points flagged in flag: a point of the fit is an inlier when
+ * |e|^2 / sigma^2 <= b; a point left out is tested by its predictive
+ * residual, e^T (sigma^2 I + J C J^T)^-1 e <= b with C the pose's
+ * covariance (cov, unit pixel variance), which is chi-square (2 dof) for a
+ * good point, where |e|^2 / sigma^2 is not (the fit did not see it, so it
+ * misses it by more). Counts the flags changed and sums the inliers'
+ * |e|^2 / sigma^2. */
+static int classify_(const ccal_camera_prep *prep, const ccal_real *cov, const ccal_real *X,
+                     const ccal_real *uv, int n, ccal_real inv_s2, ccal_real b,
+                     unsigned char *flag, int *changed, ccal_real *chi2)
+{
+    ccal_real c2 = CCAL_R(0);
+    int i, in = 0, ch = 0;
+    for (i = 0; i < n; i++) {
+        ccal_real p[2], J[12], s = b + CCAL_R(1);
+        int ok;
+        if (ccal_camera_project_prepared(prep, X + 3 * i, p, NULL, J, NULL) == CCAL_OK) {
+            const ccal_real e0 = p[0] - uv[2 * i], e1 = p[1] - uv[2 * i + 1];
+            s = (e0 * e0 + e1 * e1) * inv_s2;
+            if (!flag[i]) {
+                /* M = I + J C J^T (in sigma^2 units), s = e^T M^-1 e / sigma^2 */
+                ccal_real JC[12], m00, m01, m11, det;
+                int r, k, l;
+                for (r = 0; r < 2; r++) {
+                    for (k = 0; k < 6; k++) {
+                        ccal_real a = CCAL_R(0);
+                        for (l = 0; l < 6; l++) {
+                            a += J[6 * r + l] * cov[CCAL_REFINE_NPARAM * (4 + l) + 4 + k];
+                        }
+                        JC[6 * r + k] = a;
+                    }
+                }
+                m00 = CCAL_R(1) / inv_s2;
+                m01 = CCAL_R(0);
+                m11 = m00;
+                for (k = 0; k < 6; k++) {
+                    m00 += JC[k] * J[k];
+                    m01 += JC[k] * J[6 + k];
+                    m11 += JC[6 + k] * J[6 + k];
+                }
+                det = m00 * m11 - m01 * m01;
+                s = (m11 * e0 * e0 - CCAL_R(2) * m01 * e0 * e1 + m00 * e1 * e1) / det;
+            }
+        }
+        ok = s <= b; /* NaN: not an inlier */
+        if (ok) {
+            in++;
+            c2 += (p[0] - uv[2 * i]) * (p[0] - uv[2 * i]) * inv_s2 +
+                  (p[1] - uv[2 * i + 1]) * (p[1] - uv[2 * i + 1]) * inv_s2;
+        }
+        ch += flag[i] != (unsigned char)ok;
+        flag[i] = (unsigned char)ok;
+    }
+    *changed = ch;
+    *chi2 = c2;
+    return in;
+}
+
+/* samples the adaptive rule asks for with m of n inliers */
+static int needed_(int m, int n, ccal_real conf, int cap)
+{
+    const ccal_real w = (ccal_real)m / (ccal_real)n, w3 = w * w * w;
+    ccal_real k;
+    if (w3 >= CCAL_R(1)) {
+        return 1;
+    }
+    k = ccal_log_(CCAL_R(1) - conf) / ccal_log_(CCAL_R(1) - w3);
+    if (!(k < (ccal_real)cap)) { /* also a w3 too small for log(1 - w3) */
+        return cap;
+    }
+    return (int)k + 1;
+}
+
+/* the flagged points, in order, to Xs (3 per point) and uvs (2) */
+static void compact_(ccal_real *Xs, ccal_real *uvs, const ccal_real *X, const ccal_real *uv, int n,
+                     const unsigned char *flag)
+{
+    int i, k;
+    for (i = 0, k = 0; i < n; i++) {
+        if (flag[i]) {
+            memcpy(Xs + 3 * k, X + 3 * i, 3 * sizeof(ccal_real));
+            memcpy(uvs + 2 * k, uv + 2 * i, 2 * sizeof(ccal_real));
+            k++;
+        }
+    }
+}
+
+static ccal_status ransac_finish_(ccal_ransac_result *res, ccal_status s)
+{
+    res->status = s;
+    return s;
+}
+
+ccal_status ccal_pose_ransac(ccal_camera *cam, ccal_ransac_result *res, ccal_pnp_ws *ws,
+                             const ccal_real *X, const ccal_real *uv, int n,
+                             const ccal_ransac_cfg *cfg, unsigned char *inlier,
+                             ccal_real *scratch)
+{
+    ccal_real sigma = CCAL_R(1), alpha = CCAL_R(1e-3), conf = CCAL_R(0.999), b, inv_s2;
+    ccal_real best = CCAL_REAL_MAX_, *xn, *Xs, *uvs;
+    ccal_camera cur;
+    ccal_refine_cfg rcfg;
+    uint64_t st;
+    int max_trials = 1000, i, k, m, best_m = 0, needed, round;
+    ccal_status s;
+    CCAL_CHECK_(cam != NULL && res != NULL && ws != NULL && X != NULL && uv != NULL &&
+                inlier != NULL && scratch != NULL && n >= 4);
+    CCAL_CHECK_(ccal_finite_n_(X, (size_t)n * 3u) && ccal_finite_n_(uv, (size_t)n * 2u));
+    memset(&rcfg, 0, sizeof rcfg);
+    st = 0x853c49e6748fea9bu;
+    if (cfg != NULL) {
+        CCAL_CHECK_(isfinite(cfg->sigma_px) && cfg->sigma_px >= CCAL_R(0));
+        CCAL_CHECK_(cfg->alpha >= CCAL_R(0) && cfg->alpha < CCAL_R(1));
+        CCAL_CHECK_(cfg->confidence >= CCAL_R(0) && cfg->confidence < CCAL_R(1));
+        CCAL_CHECK_(cfg->max_trials >= 0 && cfg->refine_iter >= 0);
+        sigma = cfg->sigma_px > CCAL_R(0) ? cfg->sigma_px : sigma;
+        alpha = cfg->alpha > CCAL_R(0) ? cfg->alpha : alpha;
+        conf = cfg->confidence > CCAL_R(0) ? cfg->confidence : conf;
+        max_trials = cfg->max_trials > 0 ? cfg->max_trials : max_trials;
+        rcfg.max_iter = cfg->refine_iter;
+        st += (uint64_t)cfg->seed;
+    }
+    (void)pcg_next_(&st);
+    memset(res, 0, sizeof *res);
+    cur = *cam;
+    memset(cur.r, 0, sizeof cur.r);
+    memset(cur.t, 0, sizeof cur.t);
+    cur.t[2] = CCAL_R(1);
+    s = ccal_camera_prepare(&ws->prep, &cur);
+    if (s != CCAL_OK) {
+        return ransac_finish_(res, CCAL_E_INVALID);
+    }
+    inv_s2 = CCAL_R(1) / (sigma * sigma);
+    b = -CCAL_R(2) * ccal_log_(alpha); /* chi-square (2 dof) quantile at 1 - alpha */
+    if (!isfinite(inv_s2)) {
+        return ransac_finish_(res, CCAL_E_INVALID);
+    }
+    /* the normalised rays once (NaN where undistortion fails) */
+    xn = scratch + 3 * n;
+    for (i = 0; i < n; i++) {
+        if (ccal_camera_normalise(&ws->prep, uv + 2 * i, xn + 2 * i, 20, NULL) != CCAL_OK) {
+            xn[2 * i] = (ccal_real)NAN;
+            xn[2 * i + 1] = xn[2 * i];
+        }
+    }
+    needed = max_trials;
+    for (res->trials = 0; res->trials < needed;) {
+        ccal_real Xt[9], xt[6], rv[3 * CCAL_P3P_MAX], tv[3 * CCAL_P3P_MAX];
+        int id[3], ns;
+        res->trials++;
+        /* three distinct indices */
+        id[0] = pcg_below_(&st, n);
+        id[1] = pcg_below_(&st, n - 1);
+        id[1] += id[1] >= id[0];
+        id[2] = pcg_below_(&st, n - 2);
+        /* skip the two taken, the lower first */
+        id[2] += id[2] >= (id[0] < id[1] ? id[0] : id[1]);
+        id[2] += id[2] >= (id[0] < id[1] ? id[1] : id[0]);
+        for (k = 0; k < 3; k++) {
+            memcpy(Xt + 3 * k, X + 3 * id[k], 3 * sizeof(ccal_real));
+            memcpy(xt + 2 * k, xn + 2 * id[k], 2 * sizeof(ccal_real));
+        }
+        if (!ccal_finite_n_(xt, 6) || ccal_p3p(rv, tv, &ns, Xt, xt) != CCAL_OK) {
+            continue;
+        }
+        for (k = 0; k < ns; k++) {
+            ccal_real cost;
+            memcpy(cur.r, rv + 3 * k, sizeof cur.r);
+            memcpy(cur.t, tv + 3 * k, sizeof cur.t);
+            if (ccal_camera_prepare(&ws->prep, &cur) != CCAL_OK) {
+                continue;
+            }
+            cost = msac_(&ws->prep, X, uv, n, inv_s2, b, &m, NULL);
+            if (cost < best) {
+                best = cost;
+                best_m = m;
+                ws->sol[0] = cur;
+                needed = needed_(m, n, conf, max_trials);
+            }
+        }
+    }
+    res->needed = needed;
+    if (best_m < 4) {
+        return ransac_finish_(res, CCAL_E_NO_SOLUTION);
+    }
+    /* refine on the consensus, re-classify, until the set is stable */
+    cur = ws->sol[0];
+    CCAL_TRY_(ccal_camera_prepare(&ws->prep, &cur));
+    (void)msac_(&ws->prep, X, uv, n, inv_s2, b, &m, inlier);
+    Xs = scratch;
+    uvs = scratch + 3 * n;
+    s = CCAL_E_NO_SOLUTION;
+    for (round = 0; round < 3 && m >= 4; round++) { /* m >= 4 on entry: best_m */
+        ccal_camera trial = cur;
+        int changed;
+        compact_(Xs, uvs, X, uv, n, inlier);
+        res->rounds = round + 1;
+        s = ccal_refine(&trial, &res->refine, &ws->refine, Xs, uvs, NULL, m, CCAL_MASK_POSE,
+                        &rcfg, NULL);
+        if (s != CCAL_OK && s != CCAL_E_NOT_CONVERGED && s != CCAL_E_DIVERGED) {
+            return ransac_finish_(res, s); /* no estimate (e.g. degenerate inliers) */
+        }
+        cur = trial;
+        if (ccal_refine_covariance(ws->cov, NULL, &ws->refine, &cur, Xs, uvs, NULL, m,
+                                   CCAL_MASK_POSE, CCAL_COV_GIVEN) != CCAL_OK ||
+            ccal_camera_prepare(&ws->prep, &cur) != CCAL_OK) {
+            return ransac_finish_(res, CCAL_E_DEGENERATE);
+        }
+        m = classify_(&ws->prep, ws->cov, X, uv, n, inv_s2, b, inlier, &changed, &res->chi2);
+        if (changed == 0) {
+            break;
+        }
+    }
+    res->n_inliers = m;
+    if (m < 4) {
+        return ransac_finish_(res, CCAL_E_NO_SOLUTION);
+    }
+    /* the final set compacted for the caller */
+    compact_(Xs, uvs, X, uv, n, inlier);
+    res->dof = 2 * m - 6;
+    res->rms_px = sigma * ccal_sqrt_(res->chi2 / (ccal_real)(2 * m));
+    if (ccal_chi2_sf(&res->chi2_p, res->chi2, res->dof < CCAL_CHI2_MAX_DOF ? res->dof : CCAL_CHI2_MAX_DOF) != CCAL_OK) {
+        res->chi2_p = CCAL_R(0); /* beyond the cap's dof: the tail is 0 to rounding */
+    }
+    *cam = cur;
+    return ransac_finish_(res, s);
+}

@@ -1,0 +1,91 @@
+/* SPDX-License-Identifier: MIT */
+/* Chi-square tail and outlier flags; see ccal/stats.h. */
+#include "ccal/stats.h"
+#include "ccal_internal.h"
+
+#define GAMMA_CAP_ 4000
+
+/* Q(a, x), the regularised upper incomplete gamma function, x > 0. */
+static ccal_status gamma_q_(ccal_real *q, ccal_real a, ccal_real x)
+{
+    /* the common factor x^a e^-x / Gamma(a), in logs so large a cannot overflow */
+    const ccal_real lead = ccal_exp_(a * ccal_log_(x) - x - ccal_lgamma_(a));
+    int i;
+    if (x < a + CCAL_R(1)) {
+        /* P(a, x) = lead sum_k x^k / (a (a+1) ... (a+k)) */
+        ccal_real term = CCAL_R(1) / a, sum = term, ap = a;
+        for (i = 0; i < GAMMA_CAP_; i++) {
+            ap += CCAL_R(1);
+            term *= x / ap;
+            sum += term;
+            if (term <= sum * CCAL_EPS_) {
+                ccal_real p = sum * lead;
+                *q = p < CCAL_R(1) ? CCAL_R(1) - p : CCAL_R(0);
+                return CCAL_OK;
+            }
+        }
+    } else {
+        /* Q(a, x) = lead / (x + 1 - a - 1 (1 - a) / (x + 3 - a - ...)),
+         * evaluated by the modified Lentz method */
+        const ccal_real tiny = CCAL_REAL_MIN_ / CCAL_EPS_;
+        ccal_real b = x + CCAL_R(1) - a, c = CCAL_R(1) / tiny, d = CCAL_R(1) / b, h = d;
+        for (i = 1; i <= GAMMA_CAP_; i++) {
+            const ccal_real an = -(ccal_real)i * ((ccal_real)i - a);
+            ccal_real del;
+            b += CCAL_R(2);
+            d = an * d + b;
+            d = ccal_fabs_(d) < tiny ? tiny : d;
+            c = b + an / c;
+            c = ccal_fabs_(c) < tiny ? tiny : c;
+            d = CCAL_R(1) / d;
+            del = d * c;
+            h *= del;
+            if (ccal_fabs_(del - CCAL_R(1)) <= CCAL_EPS_) {
+                *q = lead * h;
+                return CCAL_OK;
+            }
+        }
+    }
+    return CCAL_E_NOT_CONVERGED;
+}
+
+ccal_status ccal_chi2_sf(ccal_real *p, ccal_real x, int dof)
+{
+    CCAL_CHECK_(p != NULL && isfinite(x) && dof >= 1 && dof <= CCAL_CHI2_MAX_DOF);
+    if (x <= CCAL_R(0)) {
+        *p = CCAL_R(1);
+        return CCAL_OK;
+    }
+    return gamma_q_(p, CCAL_R(0.5) * (ccal_real)dof, CCAL_R(0.5) * x);
+}
+
+ccal_status ccal_outlier_flags(unsigned char *flag, int *count, const ccal_real *resid,
+                               const ccal_real *w, int n, ccal_real sigma_px, ccal_real alpha)
+{
+    ccal_real bound;
+    int i, m = 0;
+    CCAL_CHECK_(flag != NULL && resid != NULL && n >= 0 && isfinite(sigma_px) &&
+                sigma_px > CCAL_R(0) && alpha > CCAL_R(0) && alpha < CCAL_R(1));
+    CCAL_CHECK_(ccal_finite_n_(resid, (size_t)n * 2u));
+    if (w != NULL) {
+        CCAL_CHECK_(ccal_finite_n_(w, (size_t)n * 3u));
+        for (i = 0; i < n; i++) {
+            const ccal_real *q = w + 3 * i;
+            CCAL_CHECK_(q[0] > CCAL_R(0) && q[0] * q[2] - q[1] * q[1] > CCAL_R(0));
+        }
+    }
+    /* chi-square with 2 dof: P(s > b) = exp(-b / 2) */
+    bound = -CCAL_R(2) * ccal_log_(alpha) * sigma_px * sigma_px;
+    for (i = 0; i < n; i++) {
+        const ccal_real e0 = resid[2 * i], e1 = resid[2 * i + 1];
+        const ccal_real s = w == NULL ? e0 * e0 + e1 * e1
+                                      : w[3 * i] * e0 * e0 + CCAL_R(2) * w[3 * i + 1] * e0 * e1 +
+                                            w[3 * i + 2] * e1 * e1;
+        flag[i] = (unsigned char)(s > bound);
+        m += flag[i];
+    }
+    if (count != NULL) {
+        *count = m;
+    }
+    return CCAL_OK;
+}

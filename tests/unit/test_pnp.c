@@ -1,0 +1,480 @@
+/* SPDX-License-Identifier: MIT */
+/* P3P on random configurations (the truth among the solutions, every
+ * solution exact on its three points), its degenerate inputs, and RANSAC
+ * by Monte Carlo: gross outliers all flagged, the pose within its
+ * covariance, false flags and the chi-square test at their stated rates. */
+#include <string.h>
+
+#include "test_util.h"
+#include "ccal/pnp.h"
+#include "ccal/geom.h"
+
+static ccal_pnp_ws ws;
+static ccal_refine_ws rws;
+
+/* a random pose looking at the origin from 4-8 units away */
+static void random_pose(test_rng *rng, ccal_camera *c)
+{
+    int k;
+    for (k = 0; k < 3; k++) {
+        c->r[k] = (ccal_real)test_range(rng, -1.2, 1.2);
+    }
+    c->t[0] = (ccal_real)test_range(rng, -0.5, 0.5);
+    c->t[1] = (ccal_real)test_range(rng, -0.5, 0.5);
+    c->t[2] = (ccal_real)test_range(rng, 4.0, 8.0);
+}
+
+static ccal_camera base_camera(void)
+{
+    ccal_camera c;
+    memset(&c, 0, sizeof c);
+    c.cu = (ccal_real)319.5;
+    c.cv = (ccal_real)239.5;
+    c.f = (ccal_real)600.0;
+    c.p = (ccal_real)1.0;
+    c.width = 640;
+    c.height = 480;
+    return c;
+}
+
+/* normalised image point of X (double arithmetic from the stored pose) */
+static void project_n(double xn[2], const ccal_camera *c, const double X[3])
+{
+    ccal_real R[9];
+    double y[3];
+    int k;
+    assert_status(ccal_rodrigues(R, NULL, c->r), CCAL_OK);
+    for (k = 0; k < 3; k++) {
+        y[k] = (double)R[3 * k] * X[0] + (double)R[3 * k + 1] * X[1] + (double)R[3 * k + 2] * X[2] +
+               (double)c->t[k];
+    }
+    assert_true(y[2] > 0);
+    xn[0] = y[0] / y[2];
+    xn[1] = y[1] / y[2];
+}
+
+static void test_p3p_random(void **state)
+{
+    test_rng rng = {0xa11ceULL};
+    int trial, found = 0, total = 0, sols = 0;
+    double worst_self = 0;
+    (void)state;
+    for (trial = 0; trial < 2000; trial++) {
+        ccal_camera c = base_camera();
+        ccal_real X[9], xn[6], rv[12], tv[12];
+        double Xd[9], xd[2];
+        int i, k, ns = 0, hit = 0;
+        ccal_status st;
+        random_pose(&rng, &c);
+        for (i = 0; i < 9; i++) {
+            Xd[i] = test_range(&rng, -1.5, 1.5);
+            X[i] = (ccal_real)Xd[i];
+            Xd[i] = (double)X[i];
+        }
+        for (i = 0; i < 3; i++) {
+            project_n(xd, &c, Xd + 3 * i);
+            xn[2 * i] = (ccal_real)xd[0];
+            xn[2 * i + 1] = (ccal_real)xd[1];
+        }
+        total++;
+        st = ccal_p3p(rv, tv, &ns, X, xn);
+        if (st != CCAL_OK) {
+            /* in float a root near a double one can miss the sqrt(eps) test */
+            assert_status(st, CCAL_E_NO_SOLUTION);
+            continue;
+        }
+        assert_in_range(ns, 1, 4);
+        sols += ns;
+        for (k = 0; k < ns; k++) {
+            ccal_camera e = c;
+            double err = 0, d = 0;
+            memcpy(e.r, rv + 3 * k, sizeof e.r);
+            memcpy(e.t, tv + 3 * k, sizeof e.t);
+            /* every solution maps its three points onto their rays */
+            for (i = 0; i < 3; i++) {
+                double q[2];
+                project_n(q, &e, Xd + 3 * i);
+                err = fmax(err, fabs(q[0] - (double)xn[2 * i]) + fabs(q[1] - (double)xn[2 * i + 1]));
+            }
+            worst_self = fmax(worst_self, err);
+            for (i = 0; i < 3; i++) {
+                d = fmax(d, fabs((double)(e.r[i] - c.r[i])) + fabs((double)(e.t[i] - c.t[i])) / 8.0);
+            }
+            hit |= d < TOL(1e-7, 2e-2);
+        }
+        found += hit;
+    }
+    print_message("p3p: truth found in %d of %d, %.2f solutions each, worst self error %.3g\n",
+                  found, total, (double)sols / total, worst_self);
+    /* double: every draw. Float: where the three depths are nearly equal
+     * (points far away for their spread) Grunert's quartic is close to
+     * (v - 1)^4, its coefficients carry eps and the clustered roots only
+     * eps^(1/4) ~ 2e-2, so about 1 % of draws lose the true solution
+     * (RANSAC then draws another sample) */
+    assert_true(total - found <= TOL(0, total / 40));
+    assert_true(worst_self < TOL(1e-6, 5e-2));
+}
+
+/* a symmetric configuration (the centre on the axis of an equilateral
+ * triangle, where solutions coincide in pairs): the truth is among the
+ * solutions and each one is exact on its points */
+static void test_p3p_symmetric(void **state)
+{
+    const double s3 = sqrt(3.0);
+    ccal_real X[9] = {1, 0, 0, (ccal_real)-0.5, (ccal_real)(s3 / 2), 0, (ccal_real)-0.5,
+                      (ccal_real)(-s3 / 2), 0};
+    ccal_real xn[6], rv[12], tv[12];
+    int i, ns;
+    (void)state;
+    for (i = 0; i < 6; i++) {
+        const double h = 0.2 + 0.6 * i;
+        int k, hit = 0;
+        for (k = 0; k < 3; k++) {
+            /* camera at (0, 0, -h) looking along +Z: x = X / h */
+            xn[2 * k] = (ccal_real)((double)X[3 * k] / h);
+            xn[2 * k + 1] = (ccal_real)((double)X[3 * k + 1] / h);
+        }
+        assert_status(ccal_p3p(rv, tv, &ns, X, xn), CCAL_OK);
+        for (k = 0; k < ns; k++) {
+            ccal_camera e;
+            double err = 0;
+            int m;
+            memset(&e, 0, sizeof e);
+            memcpy(e.r, rv + 3 * k, sizeof e.r);
+            memcpy(e.t, tv + 3 * k, sizeof e.t);
+            for (m = 0; m < 3; m++) {
+                double q[2], Xd[3] = {(double)X[3 * m], (double)X[3 * m + 1], 0};
+                project_n(q, &e, Xd);
+                err = fmax(err, fabs(q[0] - (double)xn[2 * m]) + fabs(q[1] - (double)xn[2 * m + 1]));
+            }
+            assert_true(err < TOL(1e-9, 1e-3));
+            hit |= fabs((double)tv[3 * k + 2] - h) + fabs((double)tv[3 * k]) + fabs((double)tv[3 * k + 1]) +
+                       fabs((double)rv[3 * k]) + fabs((double)rv[3 * k + 1]) + fabs((double)rv[3 * k + 2]) <
+                   TOL(1e-9, 1e-3);
+        }
+        assert_true(hit);
+    }
+}
+
+static void test_p3p_degenerate(void **state)
+{
+    ccal_real X[9] = {0, 0, 0, 1, 0, 0, 2, 0, 0};
+    ccal_real xn[6] = {0, 0, (ccal_real)0.1, 0, 0, (ccal_real)0.1};
+    ccal_real rv[12], tv[12];
+    int ns = -1;
+    (void)state;
+    assert_status(ccal_p3p(rv, tv, &ns, X, xn), CCAL_E_DEGENERATE); /* collinear */
+    X[7] = (ccal_real)1;
+    memcpy(X + 3, X, 3 * sizeof X[0]);
+    assert_status(ccal_p3p(rv, tv, &ns, X, xn), CCAL_E_DEGENERATE); /* coincident */
+    X[3] = 1;
+    xn[2] = 0;
+    assert_status(ccal_p3p(rv, tv, &ns, X, xn), CCAL_E_DEGENERATE); /* one ray twice */
+    xn[2] = (ccal_real)0.1;
+    xn[5] = (ccal_real)NAN;
+    assert_status(ccal_p3p(rv, tv, &ns, X, xn), CCAL_E_INVALID);
+    xn[5] = (ccal_real)0.1;
+    assert_status(ccal_p3p(NULL, tv, &ns, X, xn), CCAL_E_INVALID);
+    assert_status(ccal_p3p(rv, tv, NULL, X, xn), CCAL_E_INVALID);
+    assert_status(ccal_p3p(rv, tv, &ns, X, xn), CCAL_OK);
+}
+
+/* ccal_pose_p3p through a lens: the pixels undistorted first */
+static void test_pose_p3p_lens(void **state)
+{
+    ccal_camera c = base_camera(), sol[4];
+    ccal_real X[9] = {-1, -0.5, 0.3, 1.2, -0.2, -0.4, 0.1, 1.1, 0.2}, uv[6];
+    test_rng rng = {77};
+    int i, k, ns, hit = 0;
+    (void)state;
+    c.lens.model = CCAL_LENS_RADTAN;
+    c.lens.k[0] = (ccal_real)-0.25;
+    c.lens.k[1] = (ccal_real)0.08;
+    c.lens.k[2] = (ccal_real)0.001;
+    c.lens.k[3] = (ccal_real)-0.0005;
+    random_pose(&rng, &c);
+    for (i = 0; i < 3; i++) {
+        assert_status(ccal_camera_project(&c, X + 3 * i, uv + 2 * i, NULL, NULL, NULL), CCAL_OK);
+    }
+    assert_status(ccal_pose_p3p(sol, &ns, &c, X, uv), CCAL_OK);
+    for (k = 0; k < ns; k++) {
+        double d = 0;
+        assert_true(sol[k].lens.model == CCAL_LENS_RADTAN && sol[k].f == c.f);
+        for (i = 0; i < 3; i++) {
+            d = fmax(d, fabs((double)(sol[k].r[i] - c.r[i])) + fabs((double)(sol[k].t[i] - c.t[i])));
+        }
+        hit |= d < TOL(1e-8, 1e-2);
+    }
+    assert_true(hit);
+    c.f = -1;
+    assert_status(ccal_pose_p3p(sol, &ns, &c, X, uv), CCAL_E_INVALID);
+}
+
+/* n points in front of camera c, pixels with Gaussian noise sigma; the
+ * first n_out moved by 20-100 px in a random direction */
+static void make_scene(test_rng *rng, const ccal_camera *c, ccal_real *X, ccal_real *uv, int n,
+                       int n_out, double sigma, double out_min)
+{
+    int i, k;
+    for (i = 0; i < n; i++) {
+        ccal_real p[2];
+        do {
+            for (k = 0; k < 3; k++) {
+                X[3 * i + k] = (ccal_real)test_range(rng, -1.5, 1.5);
+            }
+        } while (ccal_camera_project(c, X + 3 * i, p, NULL, NULL, NULL) != CCAL_OK || p[0] < 0 ||
+                 p[0] > 639 || p[1] < 0 || p[1] > 479);
+        uv[2 * i] = (ccal_real)((double)p[0] + sigma * test_gauss(rng));
+        uv[2 * i + 1] = (ccal_real)((double)p[1] + sigma * test_gauss(rng));
+        if (i < n_out) {
+            const double a = test_range(rng, 0, 2 * PI_D), m = test_range(rng, out_min, 100);
+            uv[2 * i] += (ccal_real)(m * cos(a));
+            uv[2 * i + 1] += (ccal_real)(m * sin(a));
+        }
+    }
+}
+
+/* 30 % gross outliers among 40 points, 500 trials */
+static void test_ransac_outliers_montecarlo(void **state)
+{
+    enum { N = 40, NOUT = 12, TRIALS = 500 };
+    ccal_real X[3 * N], uv[2 * N], scratch[5 * N], cov[18 * 18];
+    unsigned char in[N];
+    const double sigma = 0.5;
+    test_rng rng = {0xfeedULL};
+    int trial, missed = 0, false_flags = 0, within = 0, k;
+    double d2sum = 0, trials_sum = 0;
+    (void)state;
+    for (trial = 0; trial < TRIALS; trial++) {
+        ccal_camera c = base_camera(), e = base_camera();
+        ccal_ransac_cfg cfg;
+        ccal_ransac_result res;
+        ccal_real dx[6];
+        double d2 = 0;
+        int i, ok3 = 1;
+        memset(&cfg, 0, sizeof cfg);
+        cfg.sigma_px = (ccal_real)sigma;
+        cfg.seed = (uint32_t)trial;
+        random_pose(&rng, &c);
+        make_scene(&rng, &c, X, uv, N, NOUT, sigma, 20);
+        assert_status(ccal_pose_ransac(&e, &res, &ws, X, uv, N, &cfg, in, scratch), CCAL_OK);
+        for (i = 0; i < NOUT; i++) {
+            missed += in[i];
+        }
+        for (i = NOUT; i < N; i++) {
+            false_flags += !in[i];
+        }
+        trials_sum += res.trials;
+        assert_int_equal(res.dof, 2 * res.n_inliers - 6);
+        /* the pose error against the covariance of the inliers' fit */
+        assert_status(ccal_refine_covariance(cov, NULL, &rws, &e, scratch, scratch + 3 * N, NULL,
+                                             res.n_inliers, CCAL_MASK_POSE, CCAL_COV_GIVEN),
+                      CCAL_OK);
+        {
+            /* the rotation error as a left perturbation, exp(d) R_true = R_est */
+            ccal_real Re[9], Rt[9], D[9];
+            assert_status(ccal_rodrigues(Re, NULL, e.r), CCAL_OK);
+            assert_status(ccal_rodrigues(Rt, NULL, c.r), CCAL_OK);
+            for (k = 0; k < 9; k++) {
+                int a = k / 3, b = k % 3, m;
+                D[k] = 0;
+                for (m = 0; m < 3; m++) {
+                    D[k] += Re[3 * a + m] * Rt[3 * b + m];
+                }
+            }
+            assert_status(ccal_rodrigues_inv(dx, D), CCAL_OK);
+        }
+        for (k = 0; k < 3; k++) {
+            dx[3 + k] = e.t[k] - c.t[k];
+        }
+        /* the covariance is in the global r parameters; ccal_refine's left
+         * perturbation and r agree to first order at small rotations only,
+         * so compare each t component and the rotation angle's size */
+        for (k = 0; k < 3; k++) {
+            const double s = sigma * sqrt((double)cov[18 * (7 + k) + 7 + k]);
+            const double z = (double)dx[3 + k] / s;
+            d2 += z * z;
+            ok3 &= fabs(z) <= 3;
+        }
+        d2sum += d2;
+        within += ok3;
+    }
+    print_message("ransac: %d outliers missed, %d false flags, mean t chi2 %.3f, %d/%d within 3 sigma, "
+                  "%.1f samples each\n",
+                  missed, false_flags, d2sum / TRIALS, within, TRIALS, trials_sum / TRIALS);
+    assert_int_equal(missed, 0);
+    /* 28 x 500 good points at alpha = 1e-3: 14 expected (fewer: the fit
+     * shrinks residuals); Poisson 4 sd above */
+    assert_true(false_flags <= 14 + 15);
+    /* the translation error is chi2(3) in the covariance: mean 3, sd of the
+     * mean sqrt(6 / 500) = 0.11 */
+    assert_true(fabs(d2sum / TRIALS - 3.0) < 4 * 0.11 + TOL(0, 0.3));
+    /* all three within 3 sigma: 0.9973^3 = 0.992 */
+    assert_true(within >= (int)(0.992 * TRIALS) - 16);
+}
+
+/* one 20 px mismatch among 20 points is always flagged; with none, the
+ * false flags stay at the stated rate, and the chi-square test is
+ * uniform (5 % below p = 0.05) with the right sigma and fails with a
+ * wrong one */
+static void test_ransac_single_outlier(void **state)
+{
+    enum { N = 20, TRIALS = 1000 };
+    ccal_real X[3 * N], uv[2 * N], scratch[5 * N];
+    unsigned char in[N];
+    test_rng rng = {0xb0bULL};
+    int trial, missed = 0, false_flags = 0, low_p = 0, wrong_sigma_low = 0;
+    (void)state;
+    for (trial = 0; trial < TRIALS; trial++) {
+        ccal_camera c = base_camera(), e = base_camera();
+        ccal_ransac_cfg cfg;
+        ccal_ransac_result res;
+        int i;
+        memset(&cfg, 0, sizeof cfg);
+        cfg.sigma_px = 1;
+        cfg.seed = (uint32_t)(trial * 7 + 1);
+        random_pose(&rng, &c);
+        make_scene(&rng, &c, X, uv, N, 1, 1.0, 20);
+        /* exactly 20 px */
+        {
+            ccal_real p[2];
+            double a = test_range(&rng, 0, 2 * PI_D);
+            assert_status(ccal_camera_project(&c, X, p, NULL, NULL, NULL), CCAL_OK);
+            uv[0] = (ccal_real)((double)p[0] + 20 * cos(a));
+            uv[1] = (ccal_real)((double)p[1] + 20 * sin(a));
+        }
+        assert_status(ccal_pose_ransac(&e, &res, &ws, X, uv, N, &cfg, in, scratch), CCAL_OK);
+        missed += in[0];
+        /* the same scene with the mismatch corrected */
+        assert_status(ccal_camera_project(&c, X, uv, NULL, NULL, NULL), CCAL_OK);
+        uv[0] += (ccal_real)test_gauss(&rng);
+        uv[1] += (ccal_real)test_gauss(&rng);
+        assert_status(ccal_pose_ransac(&e, &res, &ws, X, uv, N, &cfg, in, scratch), CCAL_OK);
+        for (i = 0; i < N; i++) {
+            false_flags += !in[i];
+        }
+        low_p += (double)res.chi2_p < 0.05;
+        /* the observations are twice as noisy as stated */
+        for (i = 0; i < 2 * N; i++) {
+            uv[i] += (ccal_real)(sqrt(3.0) * test_gauss(&rng));
+        }
+        cfg.alpha = (ccal_real)1e-9; /* keep the points, test the fit */
+        assert_status(ccal_pose_ransac(&e, &res, &ws, X, uv, N, &cfg, in, scratch), CCAL_OK);
+        wrong_sigma_low += (double)res.chi2_p < 0.01;
+    }
+    print_message("single outlier: missed %d, false flags %d of %d, p < 0.05 in %d, "
+                  "wrong sigma p < 0.01 in %d\n", missed, false_flags, N * TRIALS, low_p,
+                  wrong_sigma_low);
+    assert_int_equal(missed, 0);
+    assert_true(false_flags <= 20 + 18); /* rate 1e-3 of 20000: 20, Poisson 4 sd */
+    /* binomial(1000, 0.05): 50, sd 6.9 */
+    assert_in_range(low_p, 50 - 28, 50 + 28);
+    assert_true(wrong_sigma_low >= 950);
+}
+
+static void test_ransac_repeatable_and_bad_input(void **state)
+{
+    enum { N = 12 };
+    ccal_real X[3 * N], uv[2 * N], scratch[5 * N];
+    unsigned char in[N], in2[N];
+    ccal_camera c = base_camera(), e1 = base_camera(), e2 = base_camera();
+    ccal_ransac_cfg cfg;
+    ccal_ransac_result r1, r2;
+    test_rng rng = {5};
+    (void)state;
+    memset(&cfg, 0, sizeof cfg);
+    cfg.seed = 42;
+    random_pose(&rng, &c);
+    make_scene(&rng, &c, X, uv, N, 3, 0.3, 20);
+    assert_status(ccal_pose_ransac(&e1, &r1, &ws, X, uv, N, &cfg, in, scratch), CCAL_OK);
+    assert_status(ccal_pose_ransac(&e2, &r2, &ws, X, uv, N, &cfg, in2, scratch), CCAL_OK);
+    assert_memory_equal(&e1, &e2, sizeof e1);
+    assert_memory_equal(in, in2, sizeof in);
+    assert_int_equal(r1.trials, r2.trials);
+    assert_true(r1.trials <= r1.needed && r1.trials <= 1000);
+    /* the cap holds */
+    cfg.max_trials = 2;
+    cfg.confidence = (ccal_real)0.999999;
+    (void)ccal_pose_ransac(&e1, &r1, &ws, X, uv, N, &cfg, in, scratch);
+    assert_true(r1.trials <= 2);
+    memset(&cfg, 0, sizeof cfg);
+    /* all points mismatched: no consensus */
+    {
+        int i;
+        for (i = 0; i < N; i++) {
+            uv[2 * i] = (ccal_real)test_range(&rng, 0, 640);
+            uv[2 * i + 1] = (ccal_real)test_range(&rng, 0, 480);
+        }
+        cfg.sigma_px = (ccal_real)0.01;
+        cfg.alpha = (ccal_real)0.5;
+        assert_status(ccal_pose_ransac(&e1, &r1, &ws, X, uv, N, &cfg, in, scratch), CCAL_E_NO_SOLUTION);
+        assert_int_equal(r1.status, CCAL_E_NO_SOLUTION);
+    }
+    memset(&cfg, 0, sizeof cfg);
+    assert_status(ccal_pose_ransac(&e1, &r1, &ws, X, uv, 3, &cfg, in, scratch), CCAL_E_INVALID);
+    assert_status(ccal_pose_ransac(&e1, &r1, &ws, X, uv, N, &cfg, NULL, scratch), CCAL_E_INVALID);
+    assert_status(ccal_pose_ransac(&e1, &r1, &ws, X, uv, N, &cfg, in, NULL), CCAL_E_INVALID);
+    cfg.sigma_px = -1;
+    assert_status(ccal_pose_ransac(&e1, &r1, &ws, X, uv, N, &cfg, in, scratch), CCAL_E_INVALID);
+    cfg.sigma_px = 0;
+    cfg.alpha = 1;
+    assert_status(ccal_pose_ransac(&e1, &r1, &ws, X, uv, N, &cfg, in, scratch), CCAL_E_INVALID);
+    cfg.alpha = 0;
+    cfg.confidence = -0.5;
+    assert_status(ccal_pose_ransac(&e1, &r1, &ws, X, uv, N, &cfg, in, scratch), CCAL_E_INVALID);
+    cfg.confidence = 0;
+    cfg.max_trials = -1;
+    assert_status(ccal_pose_ransac(&e1, &r1, &ws, X, uv, N, &cfg, in, scratch), CCAL_E_INVALID);
+    cfg.max_trials = 0;
+    e1.f = 0;
+    assert_status(ccal_pose_ransac(&e1, &r1, &ws, X, uv, N, &cfg, in, scratch), CCAL_E_INVALID);
+    e1.f = 600;
+    uv[3] = (ccal_real)INFINITY;
+    assert_status(ccal_pose_ransac(&e1, &r1, &ws, X, uv, N, &cfg, in, scratch), CCAL_E_INVALID);
+}
+
+/* a radtan lens: RANSAC scores with the distorted projection */
+static void test_ransac_lens(void **state)
+{
+    enum { N = 30 };
+    ccal_real X[3 * N], uv[2 * N], scratch[5 * N];
+    unsigned char in[N];
+    ccal_camera c = base_camera(), e;
+    ccal_ransac_result res;
+    test_rng rng = {99};
+    int i, k;
+    (void)state;
+    c.lens.model = CCAL_LENS_RADTAN;
+    c.lens.k[0] = (ccal_real)-0.25;
+    c.lens.k[1] = (ccal_real)0.08;
+    c.lens.k[2] = (ccal_real)0.001;
+    c.lens.k[3] = (ccal_real)-0.0005;
+    random_pose(&rng, &c);
+    make_scene(&rng, &c, X, uv, N, 6, 0.0, 20);
+    e = c;
+    memset(e.r, 0, sizeof e.r);
+    assert_status(ccal_pose_ransac(&e, &res, &ws, X, uv, N, NULL, in, scratch), CCAL_OK);
+    for (i = 0; i < N; i++) {
+        assert_int_equal(in[i], i >= 6);
+    }
+    for (k = 0; k < 3; k++) {
+        assert_near((double)e.r[k], (double)c.r[k], TOL(1e-9, 2e-3));
+        assert_near((double)e.t[k], (double)c.t[k], TOL(1e-8, 2e-2));
+    }
+    assert_true((double)res.rms_px < TOL(1e-6, 1e-2));
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_p3p_random),
+        cmocka_unit_test(test_p3p_symmetric),
+        cmocka_unit_test(test_p3p_degenerate),
+        cmocka_unit_test(test_pose_p3p_lens),
+        cmocka_unit_test(test_ransac_outliers_montecarlo),
+        cmocka_unit_test(test_ransac_single_outlier),
+        cmocka_unit_test(test_ransac_repeatable_and_bad_input),
+        cmocka_unit_test(test_ransac_lens),
+    };
+    return cmocka_run_group_tests_name("pnp", tests, NULL, NULL);
+}
