@@ -427,7 +427,7 @@ ccal_status ccal_kaneko_estimate(ccal_kaneko_problem *pb, ccal_kaneko_result *re
     int max_iter, it, i, j, n, ok;
     ccal_status s;
     CCAL_CHECK_(res != NULL && ws != NULL && problem_ok_(pb));
-    CCAL_CHECK_(ccal_lm_cfg_ok_(cfg));
+    CCAL_CHECK_(ccal_lm_cfg_ok_(cfg) && (cfg == NULL || cfg->loss == CCAL_LOSS_L2));
     memset(res, 0, sizeof *res);
     n = NC_ * pb->ncam;
     /* equations against unknowns (§2.2), and every unknown point in two views */

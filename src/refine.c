@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "ccal/refine.h"
+#include "ccal/stats.h"
 #include "ccal_internal.h"
 #include "ccal_linalg.h"
 #include "ccal_refine_internal.h"
@@ -15,7 +16,10 @@ int ccal_lm_cfg_ok_(const ccal_refine_cfg *cfg)
 {
     return cfg == NULL || (cfg->max_iter >= 0 && isfinite(cfg->ftol) && cfg->ftol >= CCAL_R(0) &&
                            isfinite(cfg->xtol) && cfg->xtol >= CCAL_R(0) && isfinite(cfg->lambda0) &&
-                           cfg->lambda0 >= CCAL_R(0));
+                           cfg->lambda0 >= CCAL_R(0) && isfinite(cfg->sigma_px) &&
+                           cfg->sigma_px >= CCAL_R(0) && cfg->loss >= CCAL_LOSS_L2 &&
+                           cfg->loss <= CCAL_LOSS_CAUCHY && isfinite(cfg->loss_scale) &&
+                           cfg->loss_scale >= CCAL_R(0));
 }
 
 void ccal_lm_settings_(const ccal_refine_cfg *cfg, int def_iter, ccal_real def_ftol,
@@ -415,27 +419,78 @@ static ccal_status accum_pose_(ccal_real *N, ccal_real *g, ccal_real *cost,
     return CCAL_OK;
 }
 
+/* The robust loss of an evaluation: rho and rho' of s = q / sigma^2 */
+typedef struct loss_ {
+    int kind;     /* ccal_loss */
+    ccal_real c2; /* c^2 */
+    ccal_real s2; /* sigma^2 */
+} loss_;
+
+/* sigma^2 rho(q / sigma^2) into *rho, rho' into *drho */
+static void rho_(const loss_ *L, ccal_real q, ccal_real *rho, ccal_real *drho)
+{
+    const ccal_real t = q / L->s2;
+    if (L->kind == CCAL_LOSS_HUBER) {
+        if (t <= L->c2) {
+            *rho = q;
+            *drho = CCAL_R(1);
+        } else {
+            const ccal_real c = ccal_sqrt_(L->c2), rt = ccal_sqrt_(t);
+            *rho = L->s2 * (CCAL_R(2) * c * rt - L->c2);
+            *drho = c / rt;
+        }
+    } else { /* Cauchy */
+        const ccal_real a = CCAL_R(1) + t / L->c2;
+        *rho = L->s2 * L->c2 * ccal_log_(a);
+        *drho = CCAL_R(1) / a;
+    }
+}
+
 /* Cost (and, with N, normal equations) of the camera over all points;
- * local_rot: rotation columns for a left perturbation (see ccal_camera_jac_). */
+ * local_rot: rotation columns for a left perturbation (see ccal_camera_jac_).
+ * *qsum: the plain sum of e^T W e (the cost itself without a robust loss). */
 static ccal_status eval_(ccal_real *N, ccal_real *g, ccal_real *cost, ccal_real *ssq,
-                         ccal_camera_prep *prep, const ccal_camera *cam, const ccal_real *X,
-                         const ccal_real *uv, const ccal_real *w, int n, const int *idx, int nf,
-                         int local_rot)
+                         ccal_real *qsum, ccal_camera_prep *prep, const ccal_camera *cam,
+                         const ccal_real *X, const ccal_real *uv, const ccal_real *w, int n,
+                         const int *idx, int nf, int local_rot, const loss_ *L)
 {
     int i;
     CCAL_TRY_(ccal_camera_prepare_(prep, cam, N != NULL && !local_rot));
     *cost = CCAL_R(0);
     *ssq = CCAL_R(0);
+    *qsum = CCAL_R(0);
     if (N != NULL) {
         memset(N, 0, sizeof(ccal_real) * (size_t)(nf * nf));
         memset(g, 0, sizeof(ccal_real) * (size_t)nf);
     }
-    if (N != NULL && local_rot && w == NULL && nf == 6 && idx[0] == 4 &&
-        cam->lens.model == CCAL_LENS_NONE) { /* the fused path is the pinhole's */
+    if (L->kind != CCAL_LOSS_L2) {
+        /* IRLS: each point's q first, then its normal equations with W
+         * scaled by rho'(q / sigma^2) */
+        for (i = 0; i < n; i++) {
+            const ccal_real *wi = w ? w + 3 * i : NULL;
+            ccal_real q = CCAL_R(0), sq = CCAL_R(0), rho, drho, wr[3], dummy = CCAL_R(0);
+            CCAL_TRY_(ccal_refine_accum_(NULL, NULL, &q, &sq, prep, X + 3 * i, uv + 2 * i, wi, idx,
+                                         nf, local_rot));
+            rho_(L, q, &rho, &drho);
+            *cost += rho;
+            *ssq += sq;
+            *qsum += q;
+            if (N != NULL) {
+                wr[0] = drho * (wi ? wi[0] : CCAL_R(1));
+                wr[1] = drho * (wi ? wi[1] : CCAL_R(0));
+                wr[2] = drho * (wi ? wi[2] : CCAL_R(1));
+                sq = CCAL_R(0);
+                CCAL_TRY_(ccal_refine_accum_(N, g, &dummy, &sq, prep, X + 3 * i, uv + 2 * i, wr, idx,
+                                             nf, local_rot));
+            }
+        }
+    } else if (N != NULL && local_rot && w == NULL && nf == 6 && idx[0] == 4 &&
+               cam->lens.model == CCAL_LENS_NONE) { /* the fused path is the pinhole's */
         for (i = 0; i < n; i++) {
             CCAL_TRY_(accum_pose_(N, g, cost, prep, X + 3 * i, uv + 2 * i));
         }
         *ssq = *cost; /* unweighted */
+        *qsum = *cost;
     } else {
         /* the pinhole's loop without any lens code in its way */
         const int with_lens = cam->lens.model != CCAL_LENS_NONE;
@@ -445,6 +500,7 @@ static ccal_status eval_(ccal_real *N, ccal_real *g, ccal_real *cost, ccal_real 
                                 : accum_pin_(N, g, cost, ssq, prep, X + 3 * i, uv + 2 * i,
                                              w ? w + 3 * i : NULL, idx, nf, local_rot));
         }
+        *qsum = *cost;
     }
     if (!isfinite(*cost)) {
         return CCAL_E_DIVERGED;
@@ -679,7 +735,8 @@ ccal_status ccal_refine(ccal_camera *cam, ccal_refine_result *res, ccal_refine_w
                         unsigned free_mask, const ccal_refine_cfg *cfg, ccal_real *resid)
 {
     int idx[NP_], nf, k, it, max_iter, rank, local_rot;
-    ccal_real cost, ssq, ct, st, lambda, ftol, xtol, floor_cost;
+    ccal_real cost, ssq, qsum, ct, st, qt, lambda, ftol, xtol, floor_cost;
+    loss_ L;
     ccal_status s;
     CCAL_CHECK_(cam != NULL && res != NULL && ws != NULL && X != NULL && uv != NULL && n >= 1);
     CCAL_CHECK_(ccal_finite_n_(X, (size_t)n * 3u) && ccal_finite_n_(uv, (size_t)n * 2u));
@@ -689,6 +746,16 @@ ccal_status ccal_refine(ccal_camera *cam, ccal_refine_result *res, ccal_refine_w
     CCAL_CHECK_(ccal_lm_cfg_ok_(cfg));
     memset(res, 0, sizeof *res);
     res->nfree = nf;
+    res->dof = 2 * n - nf;
+    L.kind = cfg != NULL ? cfg->loss : CCAL_LOSS_L2;
+    L.s2 = (cfg != NULL && cfg->sigma_px > CCAL_R(0)) ? cfg->sigma_px * cfg->sigma_px : CCAL_R(1);
+    L.c2 = (cfg != NULL && cfg->loss_scale > CCAL_R(0))
+               ? cfg->loss_scale
+               : (L.kind == CCAL_LOSS_HUBER ? CCAL_R(1.345) : CCAL_R(2.3849));
+    L.c2 *= L.c2;
+    if (!isfinite(L.s2) || !(L.s2 > CCAL_R(0)) || !isfinite(L.c2)) {
+        return finish_(res, CCAL_E_INVALID);
+    }
     /* with the whole rotation free, iterate on a left perturbation of R:
      * the same minimum, a cheaper Jacobian */
     local_rot = (free_mask & CCAL_P_R) == CCAL_P_R;
@@ -697,7 +764,7 @@ ccal_status ccal_refine(ccal_camera *cam, ccal_refine_result *res, ccal_refine_w
 #else
     ccal_lm_settings_(cfg, 50, CCAL_R(1e-12), CCAL_R(1e-12), &max_iter, &ftol, &xtol, &lambda);
 #endif
-    s = eval_(ws->N, ws->g, &cost, &ssq, &ws->prep, cam, X, uv, w, n, idx, nf, local_rot);
+    s = eval_(ws->N, ws->g, &cost, &ssq, &qsum, &ws->prep, cam, X, uv, w, n, idx, nf, local_rot, &L);
     if (s != CCAL_OK) {
         return finish_(res, s == CCAL_E_DIVERGED ? CCAL_E_INVALID : s);
     }
@@ -759,8 +826,8 @@ ccal_status ccal_refine(ccal_camera *cam, ccal_refine_result *res, ccal_refine_w
                 break;
             }
             if (step_(ws, cam, nf, idx, local_rot) == CCAL_OK) {
-                ccal_status se = eval_(ws->N2, ws->g2, &ct, &st, &ws->prep, &ws->trial, X, uv, w, n,
-                                       idx, nf, local_rot);
+                ccal_status se = eval_(ws->N2, ws->g2, &ct, &st, &qt, &ws->prep, &ws->trial, X, uv,
+                                       w, n, idx, nf, local_rot, &L);
                 accepted = (se == CCAL_OK && ct < cost);
             }
         }
@@ -773,6 +840,7 @@ ccal_status ccal_refine(ccal_camera *cam, ccal_refine_result *res, ccal_refine_w
             symmetrise_(ws->N, nf);
             cost = ct;
             ssq = st;
+            qsum = qt;
             lambda = (lambda > CCAL_R(1e-12)) ? lambda / CCAL_R(10) : lambda;
             if (cost <= floor_cost ||
                 (decrease <= ftol * (cost + decrease) &&
@@ -797,6 +865,12 @@ ccal_status ccal_refine(ccal_camera *cam, ccal_refine_result *res, ccal_refine_w
     }
     res->cost = cost;
     res->rms_px = ccal_sqrt_(ssq / (ccal_real)(2 * n));
+    res->chi2 = qsum / L.s2;
+    res->chi2_p = CCAL_R(1);
+    if (res->dof >= 1 && ccal_chi2_sf(&res->chi2_p, res->chi2,
+                                      res->dof < CCAL_CHI2_MAX_DOF ? res->dof : CCAL_CHI2_MAX_DOF) != CCAL_OK) {
+        res->chi2_p = CCAL_R(0); /* a non-finite chi2 */
+    }
     if (resid != NULL) {
         int i;
         if (ccal_camera_prepare_(&ws->prep, cam, 0) == CCAL_OK) {
@@ -817,8 +891,9 @@ ccal_status ccal_refine_covariance(ccal_real cov[CCAL_REFINE_NPARAM * CCAL_REFIN
                                    const ccal_real *X, const ccal_real *uv, const ccal_real *w,
                                    int n, unsigned free_mask, ccal_cov_mode mode)
 {
+    static const loss_ l2 = {CCAL_LOSS_L2, CCAL_R(1), CCAL_R(1)};
     int idx[NP_], nf, k, l;
-    ccal_real cost, ssq, s2 = CCAL_R(1);
+    ccal_real cost, ssq, qsum, s2 = CCAL_R(1);
     ccal_real *inv;
     CCAL_CHECK_(cov != NULL && ws != NULL && cam != NULL && X != NULL && uv != NULL && n >= 1);
     inv = ws->C;
@@ -826,7 +901,7 @@ ccal_status ccal_refine_covariance(ccal_real cov[CCAL_REFINE_NPARAM * CCAL_REFIN
     CCAL_CHECK_(weights_ok_(w, n) && (mode == CCAL_COV_GIVEN || mode == CCAL_COV_ESTIMATED));
     nf = ccal_mask_indices_(idx, free_mask);
     CCAL_CHECK_(nf > 0 && lens_bits_ok_(free_mask, cam));
-    CCAL_TRY_(eval_(ws->N, ws->g, &cost, &ssq, &ws->prep, cam, X, uv, w, n, idx, nf, 0));
+    CCAL_TRY_(eval_(ws->N, ws->g, &cost, &ssq, &qsum, &ws->prep, cam, X, uv, w, n, idx, nf, 0, &l2));
     if (mode == CCAL_COV_ESTIMATED) {
         if (2 * n <= nf) {
             return CCAL_E_DEGENERATE;

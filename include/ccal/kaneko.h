@@ -103,7 +103,9 @@ typedef struct ccal_kaneko_result {
  * the unknown points eliminated through the Schur complement (one 3x3 block
  * per point), Nielsen's damping update. Stopping rule and statuses as
  * ccal_refine (a zeroed cfg means its defaults, here with at most 200
- * iterations, ftol 1e-15 and xtol 1e-14 in double); CCAL_E_DEGENERATE when the problem is infeasible by count,
+ * iterations, ftol 1e-15 and xtol 1e-14 in double; its sigma_px and
+ * loss_scale are not used and its loss must be CCAL_LOSS_L2, else
+ * CCAL_E_INVALID); CCAL_E_DEGENERATE when the problem is infeasible by count,
  * an unknown point is seen by fewer than two cameras, all of a camera's
  * observations are the same pixel (only a camera at infinity fits them), or
  * the reduced system is singular at the start. On CCAL_OK /

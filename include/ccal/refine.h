@@ -54,7 +54,23 @@ typedef struct ccal_refine_cfg {
     ccal_real xtol;    /* ... or moves every free parameter by at most
                           xtol (|x_k| + xtol) (0: 1e-12 double, 1e-6 float) */
     ccal_real lambda0; /* initial damping, relative to diag(J^T W J) (0: 1e-3) */
+    ccal_real sigma_px; /* the observations' noise in units of the weights: the
+                           chi-square test uses e^T W e / sigma^2 (0: 1, i.e. the
+                           weights are the inverse covariance, or 1 px without) */
+    int loss;           /* ccal_loss: CCAL_LOSS_L2 (0), _HUBER or _CAUCHY */
+    ccal_real loss_scale; /* c of the robust loss in sigma units (0: 1.345 Huber,
+                             2.3849 Cauchy: 95 % efficiency on Gaussian noise) */
 } ccal_refine_cfg;
+
+/* Robust losses rho(s) of the squared normalised residual s = e^T W e /
+ * sigma^2 (ccal_refine minimises sigma^2 sum rho(s_k), by iteratively
+ * reweighted least squares inside the same damped iteration: W_k scaled
+ * by rho'(s_k) at each evaluation). The same as Ceres' losses. */
+typedef enum ccal_loss {
+    CCAL_LOSS_L2 = 0,     /* rho(s) = s */
+    CCAL_LOSS_HUBER = 1,  /* s for s <= c^2, else 2 c sqrt(s) - c^2 */
+    CCAL_LOSS_CAUCHY = 2  /* c^2 ln(1 + s / c^2) */
+} ccal_loss;
 
 /* What happened. */
 typedef struct ccal_refine_result {
@@ -65,6 +81,12 @@ typedef struct ccal_refine_result {
     ccal_real cost0;     /* sum of weighted squared residuals at the start */
     ccal_real cost;      /* ... at the estimate */
     ccal_real rms_px;    /* sqrt(unweighted sum of squared residuals / (2 n)) at the estimate */
+    ccal_real chi2;      /* sum_k e_k^T W_k e_k / sigma^2 at the estimate (whatever the loss) */
+    int dof;             /* 2 n - nfree */
+    ccal_real chi2_p;    /* P(chi2_dof >= chi2) (1 when dof < 1): below e.g. 0.01 the
+                            residuals do not fit the stated noise -- an outlier, a wrong
+                            sigma or a wrong model (ccal_outlier_flags says which
+                            observations); the status does not say it */
 } ccal_refine_result;
 
 /* Caller-owned workspace (about 4.5 KB in double, 2.3 KB in float). */
@@ -110,8 +132,12 @@ typedef struct ccal_refine_ws {
  * exact-fit level and the gradient test blind). So CCAL_OK always means a
  * small gradient or a small undamped step. The damped
  * system is solved with Jacobi scaling, so mixed units are fine.
+ * With a robust loss (cfg->loss) the cost is sigma^2 sum rho(s_k) and each
+ * evaluation reweights W_k by rho'(s_k); cost0 and cost are then robust
+ * costs, chi2 stays the plain sum of squares.
  * Returns (and stores in res->status):
- *   CCAL_OK               converged; *cam is the estimate
+ *   CCAL_OK               converged; *cam is the estimate. OK is about the
+ *                         iteration, not the fit: read res->chi2_p
  *   CCAL_E_NOT_CONVERGED  the cap was reached; *cam is the best estimate so far
  *   CCAL_E_DEGENERATE     rank-deficient: fewer observations than free
  *                         parameters, or J^T W J singular over the free
@@ -123,7 +149,8 @@ typedef struct ccal_refine_ws {
  *   CCAL_E_BEHIND         a point is behind the starting camera; *cam unchanged
  *   CCAL_E_INVALID        NULL, n < 1, NaN/Inf input, a weight matrix that is
  *                         not positive definite, free_mask 0, beyond bit 17,
- *                         or a lens bit the lens model does not have. */
+ *                         a lens bit the lens model does not have, or a cfg
+ *                         value out of range (negative, non-finite, unknown loss). */
 ccal_status ccal_refine(ccal_camera *cam, ccal_refine_result *res, ccal_refine_ws *ws,
                         const ccal_real *X, const ccal_real *uv, const ccal_real *w, int n,
                         unsigned free_mask, const ccal_refine_cfg *cfg, ccal_real *resid);

@@ -794,6 +794,205 @@ static void test_distortion_free(void **state)
     assert_status(ccal_refine(&e, &res, &ws, X, UV, NULL, n, 1u << 18, NULL, NULL), CCAL_E_INVALID);
 }
 
+/* A 640x480 pixel camera and n random points in front of it, pixels with
+ * Gaussian noise sigma; the first n_out moved by 30-80 px. */
+static ccal_camera pixel_scene(test_rng *rng, int n, int n_out, double sigma)
+{
+    ccal_camera c;
+    int i, k;
+    memset(&c, 0, sizeof c);
+    c.cu = (ccal_real)319.5;
+    c.cv = (ccal_real)239.5;
+    c.f = (ccal_real)600;
+    c.p = (ccal_real)1;
+    c.r[0] = (ccal_real)0.3;
+    c.r[1] = (ccal_real)-0.2;
+    c.r[2] = (ccal_real)0.1;
+    c.t[2] = (ccal_real)5;
+    for (i = 0; i < n; i++) {
+        ccal_real p[2];
+        do {
+            for (k = 0; k < 3; k++) {
+                X[3 * i + k] = (ccal_real)test_range(rng, -1.5, 1.5);
+            }
+        } while (ccal_camera_project(&c, X + 3 * i, p, NULL, NULL, NULL) != CCAL_OK || p[0] < 0 ||
+                 p[0] > 639 || p[1] < 0 || p[1] > 479);
+        UV[2 * i] = (ccal_real)((double)p[0] + sigma * test_gauss(rng));
+        UV[2 * i + 1] = (ccal_real)((double)p[1] + sigma * test_gauss(rng));
+        if (i < n_out) {
+            const double a = test_range(rng, 0, 2 * PI_D), m = test_range(rng, 30, 80);
+            UV[2 * i] += (ccal_real)(m * cos(a));
+            UV[2 * i + 1] += (ccal_real)(m * sin(a));
+        }
+    }
+    return c;
+}
+
+/* The chi-square test of the residuals: uniform p with the right sigma
+ * (mean chi2 = dof), given as sigma_px or as weights 1/sigma^2 alike;
+ * small p with the wrong sigma. */
+static void test_chi2_of_the_fit(void **state)
+{
+    enum { N = 20, TRIALS = 1000 };
+    const double sigma = 0.7;
+    test_rng rng = {0xc41ULL};
+    double sum = 0;
+    int trial, low = 0, low_wrong = 0, i;
+    (void)state;
+    for (trial = 0; trial < TRIALS; trial++) {
+        ccal_camera t = pixel_scene(&rng, N, 0, sigma), e = t, e2;
+        ccal_refine_cfg cfg;
+        ccal_refine_result res, res2;
+        memset(&cfg, 0, sizeof cfg);
+        cfg.sigma_px = (ccal_real)sigma;
+        e.t[0] += (ccal_real)0.05;
+        e.r[1] += (ccal_real)0.01;
+        e2 = e;
+        assert_status(ccal_refine(&e, &res, &ws, X, UV, NULL, N, CCAL_MASK_POSE, &cfg, NULL), CCAL_OK);
+        assert_int_equal(res.dof, 2 * N - 6);
+        sum += (double)res.chi2;
+        low += (double)res.chi2_p < 0.05;
+        /* the same noise as weights: W = I / sigma^2 */
+        for (i = 0; i < N; i++) {
+            W[3 * i] = (ccal_real)(1 / (sigma * sigma));
+            W[3 * i + 1] = 0;
+            W[3 * i + 2] = W[3 * i];
+        }
+        assert_status(ccal_refine(&e2, &res2, &ws, X, UV, W, N, CCAL_MASK_POSE, NULL, NULL), CCAL_OK);
+        assert_near_rel(res2.chi2, res.chi2, TOL(1e-9, 1e-3));
+        assert_near_rel(res2.chi2_p, res.chi2_p, TOL(1e-8, 1e-2));
+        /* claimed half the noise it has */
+        cfg.sigma_px = (ccal_real)(sigma / 2);
+        e = t;
+        assert_status(ccal_refine(&e, &res, &ws, X, UV, NULL, N, CCAL_MASK_POSE, &cfg, NULL), CCAL_OK);
+        low_wrong += (double)res.chi2_p < 0.01;
+    }
+    print_message("chi2: mean %.3f (dof %d), p < 0.05 in %d of %d, wrong sigma p < 0.01 in %d\n",
+                  sum / TRIALS, 2 * N - 6, low, TRIALS, low_wrong);
+    /* mean of chi2(34) over 1000: sd sqrt(68 / 1000) = 0.26 */
+    assert_true(fabs(sum / TRIALS - (2 * N - 6)) < 4 * 0.26);
+    assert_in_range(low, 50 - 28, 50 + 28); /* binomial(1000, 0.05): sd 6.9 */
+    assert_true(low_wrong >= 990);
+}
+
+/* sigma^2 rho(s), s = |e|^2 / sigma^2, written here from the definitions */
+static double rho_ref(int loss, double q, double c, double s2)
+{
+    const double t = q / s2;
+    if (loss == CCAL_LOSS_HUBER) {
+        return s2 * (t <= c * c ? t : 2 * c * sqrt(t) - c * c);
+    }
+    return s2 * c * c * log1p(t / (c * c));
+}
+
+static double robust_cost_ref(const ccal_camera *c, int n, int loss, double cc, double s2)
+{
+    double sum = 0;
+    int k;
+    for (k = 0; k < n; k++) {
+        ccal_real p[2];
+        double e0, e1;
+        assert_status(ccal_camera_project(c, X + 3 * k, p, NULL, NULL, NULL), CCAL_OK);
+        e0 = (double)p[0] - (double)UV[2 * k];
+        e1 = (double)p[1] - (double)UV[2 * k + 1];
+        sum += rho_ref(loss, e0 * e0 + e1 * e1, cc, s2);
+    }
+    return sum;
+}
+
+/* Huber and Cauchy with 20 % gross outliers: each estimate is a
+ * stationary point of the robust cost written independently here
+ * (central differences), its reported cost that cost, and it lies near the
+ * least-squares fit of the good points alone where plain least squares
+ * does not. */
+static void test_robust_losses(void **state)
+{
+    enum { N = 60, NOUT = 12 };
+    const double sigma = 0.5;
+    static ccal_real cov[NC2];
+    test_rng rng = {0x20b5ULL};
+    ccal_camera t = pixel_scene(&rng, N, NOUT, sigma), oracle = t, e;
+    ccal_refine_cfg cfg;
+    ccal_refine_result res;
+    double sd[6], worst[3] = {0, 0, 0};
+    int loss, k;
+    (void)state;
+    memset(&cfg, 0, sizeof cfg);
+    cfg.sigma_px = (ccal_real)sigma;
+    /* the reference: least squares on the good points only */
+    assert_status(ccal_refine(&oracle, &res, &ws, X + 3 * NOUT, UV + 2 * NOUT, NULL, N - NOUT,
+                              CCAL_MASK_POSE, &cfg, NULL), CCAL_OK);
+    assert_status(ccal_refine_covariance(cov, NULL, &ws, &oracle, X + 3 * NOUT, UV + 2 * NOUT, NULL,
+                                         N - NOUT, CCAL_MASK_POSE, CCAL_COV_GIVEN), CCAL_OK);
+    for (k = 0; k < 6; k++) {
+        sd[k] = sigma * sqrt((double)cov[NPC * (4 + k) + 4 + k]);
+    }
+    for (loss = CCAL_LOSS_L2; loss <= CCAL_LOSS_CAUCHY; loss++) {
+        const double cc = loss == CCAL_LOSS_HUBER ? 1.345 : 2.3849;
+        double x0[6], h[6];
+        e = t;
+        e.r[0] += (ccal_real)0.01;
+        e.t[1] += (ccal_real)0.03;
+        cfg.loss = loss;
+        assert_status(ccal_refine(&e, &res, &ws, X, UV, NULL, N, CCAL_MASK_POSE, &cfg, NULL), CCAL_OK);
+        for (k = 0; k < 6; k++) {
+            const double d = fabs((double)(k < 3 ? e.r[k] - oracle.r[k] : e.t[k - 3] - oracle.t[k - 3])) / sd[k];
+            worst[loss] = fmax(worst[loss], d);
+        }
+        if (loss == CCAL_LOSS_L2) {
+            continue;
+        }
+        assert_near_rel(res.cost, robust_cost_ref(&e, N, loss, cc, sigma * sigma), TOL(1e-10, 1e-4));
+        /* stationary: d cost / d x_k ~ 0 against the cost's curvature */
+        for (k = 0; k < 6; k++) {
+            x0[k] = k < 3 ? (double)e.r[k] : (double)e.t[k - 3];
+            h[k] = TOL(1e-5, 1) * sd[k]; /* float: the cost's rounding needs a long step */
+        }
+        for (k = 0; k < 6; k++) {
+            ccal_camera a = e, b = e;
+            double fa, fb, f0 = (double)res.cost, g, curv;
+            if (k < 3) {
+                a.r[k] = (ccal_real)(x0[k] + h[k]);
+                b.r[k] = (ccal_real)(x0[k] - h[k]);
+            } else {
+                a.t[k - 3] = (ccal_real)(x0[k] + h[k]);
+                b.t[k - 3] = (ccal_real)(x0[k] - h[k]);
+            }
+            fa = robust_cost_ref(&a, N, loss, cc, sigma * sigma);
+            fb = robust_cost_ref(&b, N, loss, cc, sigma * sigma);
+            g = (fa - fb) / (2 * h[k]);
+            curv = (fa + fb - 2 * f0) / (h[k] * h[k]);
+            /* the step to the minimum along k, -g / curv, is a small part of sd */
+            assert_true(curv > 0);
+            assert_true(fabs(g / curv) < TOL(1e-3, 0.3) * sd[k]);
+        }
+    }
+    print_message("robust: worst |estimate - good-points fit| / sd: L2 %.2f, Huber %.2f, Cauchy %.2f\n",
+                  worst[0], worst[1], worst[2]);
+    /* 12 outliers of 30-80 px pull least squares by many sd */
+    assert_true(worst[CCAL_LOSS_L2] > 10);
+    /* Huber's influence is bounded (c sigma per outlier), Cauchy's
+     * redescends: then only its 95 % efficiency separates it from the
+     * good points' fit, sqrt(1 / 0.95 - 1) = 0.23 sd per parameter */
+    assert_true(worst[CCAL_LOSS_HUBER] < 3);
+    assert_true(worst[CCAL_LOSS_CAUCHY] < 1);
+    /* settings out of range */
+    cfg.loss = 3;
+    assert_status(ccal_refine(&e, &res, &ws, X, UV, NULL, N, CCAL_MASK_POSE, &cfg, NULL), CCAL_E_INVALID);
+    cfg.loss = -1;
+    assert_status(ccal_refine(&e, &res, &ws, X, UV, NULL, N, CCAL_MASK_POSE, &cfg, NULL), CCAL_E_INVALID);
+    cfg.loss = CCAL_LOSS_HUBER;
+    cfg.loss_scale = -1;
+    assert_status(ccal_refine(&e, &res, &ws, X, UV, NULL, N, CCAL_MASK_POSE, &cfg, NULL), CCAL_E_INVALID);
+    cfg.loss_scale = (ccal_real)INFINITY;
+    assert_status(ccal_refine(&e, &res, &ws, X, UV, NULL, N, CCAL_MASK_POSE, &cfg, NULL), CCAL_E_INVALID);
+    cfg.loss_scale = 0;
+    cfg.sigma_px = (ccal_real)NAN;
+    assert_status(ccal_refine(&e, &res, &ws, X, UV, NULL, N, CCAL_MASK_POSE, &cfg, NULL), CCAL_E_INVALID);
+    cfg.sigma_px = -1;
+    assert_status(ccal_refine(&e, &res, &ws, X, UV, NULL, N, CCAL_MASK_POSE, &cfg, NULL), CCAL_E_INVALID);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -810,6 +1009,8 @@ int main(void)
         cmocka_unit_test(test_stationary_at_rounding),
         cmocka_unit_test(test_estimated_scale_degrees_of_freedom),
         cmocka_unit_test(test_status_paths),
+        cmocka_unit_test(test_chi2_of_the_fit),
+        cmocka_unit_test(test_robust_losses),
     };
     return cmocka_run_group_tests_name("refine", tests, NULL, NULL);
 }
