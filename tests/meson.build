@@ -120,6 +120,17 @@ if hosted and not meson.is_cross_build() or meson.get_external_property('tool_wr
        depends: lens_probe, suite: 'tools', timeout: 300)
 endif
 
+# ccal-pose and ccal_p3p against OpenCV (camera files: the tools' libyaml)
+if is_variable('ccal_pose') and yaml_dep.found()
+  p3p_probe = executable('p3p_probe', 'tools' / 'p3p_probe.c',
+    include_directories: ccal_inc, link_with: libccal_static, dependencies: libm)
+  test('ccal-pose', find_program('tools/test-ccal-pose.py'),
+       args: [ccal_pose.full_path(), p3p_probe.full_path(), meson.project_source_root() / 'data'],
+       env: {'CCAL_TOOL_WRAPPER': meson.get_external_property('tool_wrapper', ''),
+             'CCAL_REAL': get_option('real')},
+       depends: [ccal_pose, p3p_probe], suite: 'tools', timeout: 300)
+endif
+
 # camera files against OpenCV and a YAML parser (needs the tools' libyaml)
 if is_variable('ccal_project') and is_variable('ccal_corner') and is_variable('ccal_triangulate') and yaml_dep.found()
   test('camera-files', find_program('tools/test-camera-files.py'),
