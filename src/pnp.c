@@ -63,7 +63,7 @@ static ccal_real bracketed_root_(const ccal_real *c, const ccal_real *dc, int d,
  * level a critical point where the polynomial is zero to rounding is
  * added too (a double root, or two roots too close to tell apart; the
  * caller's test decides). Up to 2 d - 1 values, ascending within each kind. */
-static int real_roots_(ccal_real roots[7], const ccal_real *c, int d)
+static CCAL_NOINLINE_ int real_roots_(ccal_real roots[7], const ccal_real *c, int d)
 {
     ccal_real D[5][5], crit[4], bound = CCAL_R(0);
     int j, i, k, nc, nr = 0;
@@ -135,7 +135,7 @@ static ccal_real dist_resid_(ccal_real F[3], const ccal_real s[3], const ccal_re
 
 /* Newton on the depths s (at most 8 steps, each halved at most 11 times
  * and kept only if it lowers |F|); returns |F| at the end */
-static ccal_real polish_(ccal_real s[3], const ccal_real cs[3], const ccal_real d2[3])
+static CCAL_NOINLINE_ ccal_real polish_(ccal_real s[3], const ccal_real cs[3], const ccal_real d2[3])
 {
     ccal_real F[3], Fn[3], sn[3], e = dist_resid_(F, s, cs, d2);
     int it, k, h;
@@ -182,7 +182,7 @@ static ccal_real polish_(ccal_real s[3], const ccal_real cs[3], const ccal_real 
 }
 
 /* Orthonormal frame (columns) of a triangle: e1 along p1 - p0, e3 normal. */
-static int frame_(ccal_real F[9], const ccal_real p0[3], const ccal_real p1[3],
+static CCAL_NOINLINE_ int frame_(ccal_real F[9], const ccal_real p0[3], const ccal_real p1[3],
                   const ccal_real p2[3])
 {
     ccal_real a[3], b[3], e3[3], e2[3], na, n3;
@@ -208,6 +208,35 @@ static int frame_(ccal_real F[9], const ccal_real p0[3], const ccal_real p1[3],
         F[3 * k + 2] = e3[k];
     }
     return 1;
+}
+
+/* The pose taking the world points X (3,3) to depths s along the unit
+ * rays j (3,3): R Fw = Fc for the triangles' frames, t = mean(Q) - R mean(X). */
+static CCAL_NOINLINE_ int pose_of_depths_(ccal_real rv[3], ccal_real t[3], const ccal_real s[3],
+                                          const ccal_real j[9], const ccal_real Fw[9],
+                                          const ccal_real X[9])
+{
+    ccal_real Q[9], Fc[9], R[9], cq[3], cp[3];
+    int k;
+    for (k = 0; k < 9; k++) {
+        Q[k] = s[k / 3] * j[k];
+    }
+    if (!frame_(Fc, Q, Q + 3, Q + 6)) {
+        return 0;
+    }
+    for (k = 0; k < 9; k++) {
+        const int r0 = k / 3, c0 = k % 3;
+        R[k] = Fc[3 * r0] * Fw[3 * c0] + Fc[3 * r0 + 1] * Fw[3 * c0 + 1] + Fc[3 * r0 + 2] * Fw[3 * c0 + 2];
+    }
+    for (k = 0; k < 3; k++) {
+        cq[k] = (Q[k] + Q[3 + k] + Q[6 + k]) / CCAL_R(3);
+        cp[k] = (X[k] + X[3 + k] + X[6 + k]) / CCAL_R(3);
+    }
+    ccal_m3_apply_(t, R, cp);
+    for (k = 0; k < 3; k++) {
+        t[k] = cq[k] - t[k];
+    }
+    return ccal_rodrigues_inv(rv, R) == CCAL_OK && ccal_finite_n_(t, 3);
 }
 
 ccal_status ccal_p3p(ccal_real rvec[3 * CCAL_P3P_MAX], ccal_real tvec[3 * CCAL_P3P_MAX], int *nsol,
@@ -285,7 +314,7 @@ ccal_status ccal_p3p(ccal_real rvec[3 * CCAL_P3P_MAX], ccal_real tvec[3 * CCAL_P
     }
     for (i = 0; i < nv; i++) {
         ccal_real s[3], q1 = CCAL_R(1) + v[i] * v[i] - CCAL_R(2) * v[i] * cb, disc, best = -CCAL_R(1);
-        ccal_real Q[9], Fc[9], R[9], cq[3], cp[3], t[3], rv[3];
+        ccal_real t[3], rv[3];
         int sgn, dup = 0;
         if (!(v[i] > CCAL_R(0)) || !(q1 > CCAL_R(0))) {
             continue;
@@ -314,37 +343,17 @@ ccal_status ccal_p3p(ccal_real rvec[3 * CCAL_P3P_MAX], ccal_real tvec[3 * CCAL_P
             !(s[0] > CCAL_R(0) && s[1] > CCAL_R(0) && s[2] > CCAL_R(0))) {
             continue;
         }
-        for (k = 0; k < 9; k++) {
-            Q[k] = s[k / 3] * j[k];
-        }
-        if (!frame_(Fc, Q, Q + 3, Q + 6)) {
+        if (!pose_of_depths_(rv, t, s, j, Fw, X)) {
             continue;
         }
-        /* R Fw = Fc, t = mean(Q) - R mean(P) */
-        for (k = 0; k < 9; k++) {
-            const int r0 = k / 3, c0 = k % 3;
-            R[k] = Fc[3 * r0] * Fw[3 * c0] + Fc[3 * r0 + 1] * Fw[3 * c0 + 1] +
-                   Fc[3 * r0 + 2] * Fw[3 * c0 + 2];
-        }
-        for (k = 0; k < 3; k++) {
-            cq[k] = (Q[k] + Q[3 + k] + Q[6 + k]) / CCAL_R(3);
-            cp[k] = (P1[k] + P2[k] + P3[k]) / CCAL_R(3);
-        }
-        ccal_m3_apply_(t, R, cp);
-        for (k = 0; k < 3; k++) {
-            t[k] = cq[k] - t[k];
-        }
-        if (ccal_rodrigues_inv(rv, R) != CCAL_OK || !ccal_finite_n_(t, 3)) {
-            continue;
-        }
-        for (k = 0; k < count && !dup; k++) { /* a double root found twice */
+        for (k = 0; k < count && !dup; k++) { /* one solution reached from two roots */
             ccal_real dd = CCAL_R(0), tt = CCAL_R(0);
             int l;
             for (l = 0; l < 3; l++) {
                 dd += ccal_fabs_(rvec[3 * k + l] - rv[l]) + ccal_fabs_(tvec[3 * k + l] - t[l]);
                 tt += ccal_fabs_(t[l]);
             }
-            dup = dd <= CCAL_R(64) * CCAL_EPS_ * (CCAL_R(1) + tt);
+            dup = dd <= ccal_sqrt_(CCAL_EPS_) * (CCAL_R(1) + tt);
         }
         if (!dup && count < CCAL_P3P_MAX) {
             memcpy(rvec + 3 * count, rv, sizeof rv);
@@ -520,6 +529,40 @@ static void compact_(ccal_real *Xs, ccal_real *uvs, const ccal_real *X, const cc
     }
 }
 
+/* The P3P solutions of the sample id, each scored by MSAC over all
+ * points; a better one than *best goes to ws->sol[0] (ws->sol[1] is the
+ * trial). Returns its inliers, or -1 when none was better. */
+static CCAL_NOINLINE_ int hypotheses_(ccal_pnp_ws *ws, const ccal_real *X, const ccal_real *uv,
+                                      const ccal_real *xn, int n, const int id[3], ccal_real inv_s2,
+                                      ccal_real b, ccal_real *best)
+{
+    ccal_real Xt[9], xt[6], rv[3 * CCAL_P3P_MAX], tv[3 * CCAL_P3P_MAX];
+    ccal_camera *cur = &ws->sol[1];
+    int k, ns, m, found = -1;
+    for (k = 0; k < 3; k++) {
+        memcpy(Xt + 3 * k, X + 3 * id[k], 3 * sizeof(ccal_real));
+        memcpy(xt + 2 * k, xn + 2 * id[k], 2 * sizeof(ccal_real));
+    }
+    if (!ccal_finite_n_(xt, 6) || ccal_p3p(rv, tv, &ns, Xt, xt) != CCAL_OK) {
+        return -1;
+    }
+    for (k = 0; k < ns; k++) {
+        ccal_real cost;
+        memcpy(cur->r, rv + 3 * k, sizeof cur->r);
+        memcpy(cur->t, tv + 3 * k, sizeof cur->t);
+        if (ccal_camera_prepare(&ws->prep, cur) != CCAL_OK) {
+            continue;
+        }
+        cost = msac_(&ws->prep, X, uv, n, inv_s2, b, &m, NULL);
+        if (cost < *best) {
+            *best = cost;
+            ws->sol[0] = *cur;
+            found = m;
+        }
+    }
+    return found;
+}
+
 static ccal_status ransac_finish_(ccal_ransac_result *res, ccal_status s)
 {
     res->status = s;
@@ -533,10 +576,10 @@ ccal_status ccal_pose_ransac(ccal_camera *cam, ccal_ransac_result *res, ccal_pnp
 {
     ccal_real sigma = CCAL_R(1), alpha = CCAL_R(1e-3), conf = CCAL_R(0.999), b, inv_s2;
     ccal_real best = CCAL_REAL_MAX_, *xn, *Xs, *uvs;
-    ccal_camera cur;
+    ccal_camera *cur, *trial;
     ccal_refine_cfg rcfg;
     uint64_t st;
-    int max_trials = 1000, i, k, m, best_m = 0, needed, round;
+    int max_trials = 1000, i, m, best_m = 0, needed, round;
     ccal_status s;
     CCAL_CHECK_(cam != NULL && res != NULL && ws != NULL && X != NULL && uv != NULL &&
                 inlier != NULL && scratch != NULL && n >= 4);
@@ -557,11 +600,12 @@ ccal_status ccal_pose_ransac(ccal_camera *cam, ccal_ransac_result *res, ccal_pnp
     }
     (void)pcg_next_(&st);
     memset(res, 0, sizeof *res);
-    cur = *cam;
-    memset(cur.r, 0, sizeof cur.r);
-    memset(cur.t, 0, sizeof cur.t);
-    cur.t[2] = CCAL_R(1);
-    s = ccal_camera_prepare(&ws->prep, &cur);
+    cur = &ws->sol[1];
+    *cur = *cam;
+    memset(cur->r, 0, sizeof cur->r);
+    memset(cur->t, 0, sizeof cur->t);
+    cur->t[2] = CCAL_R(1);
+    s = ccal_camera_prepare(&ws->prep, cur);
     if (s != CCAL_OK) {
         return ransac_finish_(res, CCAL_E_INVALID);
     }
@@ -580,8 +624,7 @@ ccal_status ccal_pose_ransac(ccal_camera *cam, ccal_ransac_result *res, ccal_pnp
     }
     needed = max_trials;
     for (res->trials = 0; res->trials < needed;) {
-        ccal_real Xt[9], xt[6], rv[3 * CCAL_P3P_MAX], tv[3 * CCAL_P3P_MAX];
-        int id[3], ns;
+        int id[3];
         res->trials++;
         /* three distinct indices */
         id[0] = pcg_below_(&st, n);
@@ -591,27 +634,10 @@ ccal_status ccal_pose_ransac(ccal_camera *cam, ccal_ransac_result *res, ccal_pnp
         /* skip the two taken, the lower first */
         id[2] += id[2] >= (id[0] < id[1] ? id[0] : id[1]);
         id[2] += id[2] >= (id[0] < id[1] ? id[1] : id[0]);
-        for (k = 0; k < 3; k++) {
-            memcpy(Xt + 3 * k, X + 3 * id[k], 3 * sizeof(ccal_real));
-            memcpy(xt + 2 * k, xn + 2 * id[k], 2 * sizeof(ccal_real));
-        }
-        if (!ccal_finite_n_(xt, 6) || ccal_p3p(rv, tv, &ns, Xt, xt) != CCAL_OK) {
-            continue;
-        }
-        for (k = 0; k < ns; k++) {
-            ccal_real cost;
-            memcpy(cur.r, rv + 3 * k, sizeof cur.r);
-            memcpy(cur.t, tv + 3 * k, sizeof cur.t);
-            if (ccal_camera_prepare(&ws->prep, &cur) != CCAL_OK) {
-                continue;
-            }
-            cost = msac_(&ws->prep, X, uv, n, inv_s2, b, &m, NULL);
-            if (cost < best) {
-                best = cost;
-                best_m = m;
-                ws->sol[0] = cur;
-                needed = needed_(m, n, conf, max_trials);
-            }
+        m = hypotheses_(ws, X, uv, xn, n, id, inv_s2, b, &best);
+        if (m >= 0) {
+            best_m = m;
+            needed = needed_(m, n, conf, max_trials);
         }
     }
     res->needed = needed;
@@ -619,26 +645,27 @@ ccal_status ccal_pose_ransac(ccal_camera *cam, ccal_ransac_result *res, ccal_pnp
         return ransac_finish_(res, CCAL_E_NO_SOLUTION);
     }
     /* refine on the consensus, re-classify, until the set is stable */
-    cur = ws->sol[0];
-    CCAL_TRY_(ccal_camera_prepare(&ws->prep, &cur));
+    cur = &ws->sol[0];
+    trial = &ws->sol[2];
+    CCAL_TRY_(ccal_camera_prepare(&ws->prep, cur));
     (void)msac_(&ws->prep, X, uv, n, inv_s2, b, &m, inlier);
     Xs = scratch;
     uvs = scratch + 3 * n;
     s = CCAL_E_NO_SOLUTION;
     for (round = 0; round < 3 && m >= 4; round++) { /* m >= 4 on entry: best_m */
-        ccal_camera trial = cur;
         int changed;
+        *trial = *cur;
         compact_(Xs, uvs, X, uv, n, inlier);
         res->rounds = round + 1;
-        s = ccal_refine(&trial, &res->refine, &ws->refine, Xs, uvs, NULL, m, CCAL_MASK_POSE,
+        s = ccal_refine(trial, &res->refine, &ws->refine, Xs, uvs, NULL, m, CCAL_MASK_POSE,
                         &rcfg, NULL);
         if (s != CCAL_OK && s != CCAL_E_NOT_CONVERGED && s != CCAL_E_DIVERGED) {
             return ransac_finish_(res, s); /* no estimate (e.g. degenerate inliers) */
         }
-        cur = trial;
-        if (ccal_refine_covariance(ws->cov, NULL, &ws->refine, &cur, Xs, uvs, NULL, m,
+        *cur = *trial;
+        if (ccal_refine_covariance(ws->cov, NULL, &ws->refine, cur, Xs, uvs, NULL, m,
                                    CCAL_MASK_POSE, CCAL_COV_GIVEN) != CCAL_OK ||
-            ccal_camera_prepare(&ws->prep, &cur) != CCAL_OK) {
+            ccal_camera_prepare(&ws->prep, cur) != CCAL_OK) {
             return ransac_finish_(res, CCAL_E_DEGENERATE);
         }
         m = classify_(&ws->prep, ws->cov, X, uv, n, inv_s2, b, inlier, &changed, &res->chi2);
@@ -657,6 +684,6 @@ ccal_status ccal_pose_ransac(ccal_camera *cam, ccal_ransac_result *res, ccal_pnp
     if (ccal_chi2_sf(&res->chi2_p, res->chi2, res->dof < CCAL_CHI2_MAX_DOF ? res->dof : CCAL_CHI2_MAX_DOF) != CCAL_OK) {
         res->chi2_p = CCAL_R(0); /* beyond the cap's dof: the tail is 0 to rounding */
     }
-    *cam = cur;
+    *cam = *cur;
     return ransac_finish_(res, s);
 }

@@ -81,7 +81,7 @@ typedef struct ccal_ransac_result {
 typedef struct ccal_pnp_ws {
     ccal_refine_ws refine;
     ccal_camera_prep prep;
-    ccal_camera sol[CCAL_P3P_MAX];
+    ccal_camera sol[3]; /* best model, trial, refined */
     ccal_real cov[CCAL_REFINE_NPARAM * CCAL_REFINE_NPARAM]; /* pose covariance */
 } ccal_pnp_ws;
 

@@ -117,7 +117,9 @@ static ccal_status on_frame(ccal_refine_result *res, int *nmatched)
         return CCAL_E_DEGENERATE;
     }
     {
-        ccal_refine_cfg cfg = {20, 0, 0, 0};
+        ccal_refine_cfg cfg;
+        memset(&cfg, 0, sizeof cfg);
+        cfg.max_iter = 20;
         return ccal_refine(&st.cam, res, &st.ws, st.X, st.uv, NULL, n, CCAL_MASK_POSE, &cfg, NULL);
     }
 }

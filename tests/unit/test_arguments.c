@@ -727,6 +727,12 @@ static void test_kaneko_arguments(void **state)
     BAD(ccal_kaneko_estimate(NULL, &res, &kws, NULL));
     BAD(ccal_kaneko_estimate(&e.pb, NULL, &kws, NULL));
     BAD(ccal_kaneko_estimate(&e.pb, &res, NULL, NULL));
+    {
+        ccal_refine_cfg rc;
+        memset(&rc, 0, sizeof rc);
+        rc.loss = CCAL_LOSS_HUBER; /* robust losses are ccal_refine's only */
+        BAD(ccal_kaneko_estimate(&e.pb, &res, &kws, &rc));
+    }
     /* each field of the problem out of its domain */
     pb = e.pb;
     pb.ncam = 0;
@@ -919,6 +925,72 @@ static void test_detect_wire_arguments(void **state)
     BAD(ccal_wire_from_px(NULL, R_(1.5)));
 }
 
+static ccal_pnp_ws pws;
+
+static void test_pnp_stats_arguments(void **state)
+{
+    const ccal_real X3[9] = {0, 0, 0, 1, 0, 0, 0, 1, R_(0.5)};
+    const ccal_real xn3[6] = {0, 0, R_(0.2), 0, 0, R_(0.18181818181818182)};
+    ccal_real rv[12], tv[12], uv3[6], p = 0, e[2] = {R_(0.1), R_(0.2)};
+    ccal_real X[3 * 8], uv[2 * 8], scratch[5 * 8];
+    unsigned char in[8], flag[1];
+    ccal_camera cam, sol[CCAL_P3P_MAX], c;
+    ccal_ransac_result res;
+    ccal_ransac_cfg cfg;
+    int ns, i, count;
+    (void)state;
+    memset(&cam, 0, sizeof cam);
+    cam.cu = 320;
+    cam.cv = 240;
+    cam.f = 500;
+    cam.p = 1;
+    cam.t[2] = 5;
+    for (i = 0; i < 3; i++) {
+        uv3[2 * i] = 320 + 500 * xn3[2 * i];
+        uv3[2 * i + 1] = 240 + 500 * xn3[2 * i + 1];
+    }
+    OK(ccal_p3p(rv, tv, &ns, X3, xn3));
+    BAD(ccal_p3p(NULL, tv, &ns, X3, xn3));
+    BAD(ccal_p3p(rv, NULL, &ns, X3, xn3));
+    BAD(ccal_p3p(rv, tv, NULL, X3, xn3));
+    BAD(ccal_p3p(rv, tv, &ns, NULL, xn3));
+    BAD(ccal_p3p(rv, tv, &ns, X3, NULL));
+    OK(ccal_pose_p3p(sol, &ns, &cam, X3, uv3));
+    BAD(ccal_pose_p3p(NULL, &ns, &cam, X3, uv3));
+    BAD(ccal_pose_p3p(sol, NULL, &cam, X3, uv3));
+    BAD(ccal_pose_p3p(sol, &ns, NULL, X3, uv3));
+    BAD(ccal_pose_p3p(sol, &ns, &cam, NULL, uv3));
+    BAD(ccal_pose_p3p(sol, &ns, &cam, X3, NULL));
+    for (i = 0; i < 8; i++) {
+        X[3 * i] = R_(0.3 * (i % 3));
+        X[3 * i + 1] = R_(0.25 * (i / 3));
+        X[3 * i + 2] = R_(0.1 * (i % 2));
+        assert_status(ccal_camera_project(&cam, X + 3 * i, uv + 2 * i, NULL, NULL, NULL), CCAL_OK);
+    }
+    memset(&cfg, 0, sizeof cfg);
+    c = cam;
+    OK(ccal_pose_ransac(&c, &res, &pws, X, uv, 8, NULL, in, scratch));
+    OK(ccal_pose_ransac(&c, &res, &pws, X, uv, 8, &cfg, in, scratch));
+    BAD(ccal_pose_ransac(NULL, &res, &pws, X, uv, 8, &cfg, in, scratch));
+    BAD(ccal_pose_ransac(&c, NULL, &pws, X, uv, 8, &cfg, in, scratch));
+    BAD(ccal_pose_ransac(&c, &res, NULL, X, uv, 8, &cfg, in, scratch));
+    BAD(ccal_pose_ransac(&c, &res, &pws, NULL, uv, 8, &cfg, in, scratch));
+    BAD(ccal_pose_ransac(&c, &res, &pws, X, NULL, 8, &cfg, in, scratch));
+    BAD(ccal_pose_ransac(&c, &res, &pws, X, uv, 8, &cfg, NULL, scratch));
+    BAD(ccal_pose_ransac(&c, &res, &pws, X, uv, 8, &cfg, in, NULL));
+    BAD(ccal_pose_ransac(&c, &res, &pws, X, uv, 3, &cfg, in, scratch));
+    cfg.refine_iter = -1;
+    BAD(ccal_pose_ransac(&c, &res, &pws, X, uv, 8, &cfg, in, scratch));
+    cfg.refine_iter = 0;
+    cfg.sigma_px = (ccal_real)INFINITY;
+    BAD(ccal_pose_ransac(&c, &res, &pws, X, uv, 8, &cfg, in, scratch));
+    OK(ccal_chi2_sf(&p, 3, 2));
+    BAD(ccal_chi2_sf(NULL, 3, 2));
+    OK(ccal_outlier_flags(flag, &count, e, NULL, 1, 1, R_(0.01)));
+    BAD(ccal_outlier_flags(NULL, &count, e, NULL, 1, 1, R_(0.01)));
+    BAD(ccal_outlier_flags(flag, &count, NULL, NULL, 1, 1, R_(0.01)));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -928,6 +1000,7 @@ int main(void)
         cmocka_unit_test(test_refine_arguments),    cmocka_unit_test(test_uncertainty_arguments),
         cmocka_unit_test(test_kaneko_arguments),    cmocka_unit_test(test_dlt_triangulate_arguments),
         cmocka_unit_test(test_detect_wire_arguments),
+        cmocka_unit_test(test_pnp_stats_arguments),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

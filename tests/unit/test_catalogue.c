@@ -474,6 +474,27 @@ static ccal_status a_line_fit3(const ccal_real *in, ccal_real *out, int *n)
     *n = 9;
     return ccal_line_fit3(out, out + 3, out + 6, out + 7, out + 8, in, 4);
 }
+static ccal_status a_stats(const ccal_real *in, ccal_real *out, int *n)
+{
+    unsigned char flag[1];
+    int count = 0;
+    *n = 0;
+    STEP_(ccal_chi2_sf(out, in[0], 5), n, 1);
+    *n = 1;
+    return ccal_outlier_flags(flag, &count, in + 1, NULL, 1, in[3], (ccal_real)0.01);
+}
+static ccal_status a_p3p(const ccal_real *in, ccal_real *out, int *n)
+{
+    ccal_real rv[3 * CCAL_P3P_MAX], tv[3 * CCAL_P3P_MAX];
+    int ns = 0;
+    ccal_status s = ccal_p3p(rv, tv, &ns, in, in + 9);
+    *n = 0;
+    if (s == CCAL_OK) {
+        put(out, n, rv, 3 * ns);
+        put(out, n, tv, 3 * ns);
+    }
+    return s;
+}
 static ccal_status a_dlt(const ccal_real *in, ccal_real *out, int *n)
 {
     ccal_dlt_ws dws;
@@ -598,6 +619,8 @@ static const entry table[] = {
     {"ccal_kaneko_project", a_kaneko_project, 11, {1.46, 9.72, 1.84, -3.11, -0.133, 0.08, 790, 255.5, 0.75, 0, 1.09}, 0},
     {"ccal_triangulate_compensated", a_compensated, 12, {1.46, 9.72, 1.84, -3.11, -0.133, 0.08, 790, 1.9, 334.4557, 204.9195, 370.3090, 202.1329}, 0},
     {"ccal_wire_from_px/to_px", a_wire_px, 1, {123.456}, 0},
+    {"ccal_chi2_sf, ccal_outlier_flags", a_stats, 4, {7.5, 0.3, -0.2, 0.5}, 0},
+    {"ccal_p3p", a_p3p, 15, {0, 0, 0, 1, 0, 0, 0, 1, 0.5, 0, 0, 0.2, 0, 0, 0.18181818181818182}, 0},
     {"ccal_match", a_match, 13, {10, 10, 50, 50, 90, 90, 11, 10, 50, 51, 89, 90, 5}, 0},
 };
 
