@@ -17,15 +17,23 @@ The reasons are classes of defensive code, each argued once here:
               inputs already checked finite: reached only by magnitudes the
               catalogue of extremes does not produce at this point.
   singular    a zero / non-positive pivot, norm or determinant guard behind an
-              earlier rank or conditioning test that already returns.
+              earlier rank or conditioning test that already returns (P3P's
+              triangle frames and poses behind its collinearity test, a
+              vanishing leading coefficient of its quartic, the pose
+              covariance after a refinement that passed its rank test).
   cap         an iteration cap or sweep limit that no test problem reaches
               (the iterations converge first; a search that finds its item
               before the bound, as the closed-track orientation does once the
               degenerate case has returned); the cap itself is tested where
-              the routine reports its iterations.
+              the routine reports its iterations. Also the rounding-limit
+              exit of a bracketed root, the generator's rejection loop
+              (a draw is rejected with probability n / 2^32) and the fifth
+              P3P candidate when four solutions are already kept.
   arm         one arm of a conditional expression or of a specialisation
               switch (a fast path chosen by the parameter set) that the
-              suites reach through the other arm only.
+              suites reach through the other arm only; RANSAC's re-check
+              that a re-classification left 4 inliers (the rounds' own
+              m >= 4 test stops first in every test scene).
 A line no rule explains is listed as UNEXPLAINED and the script exits 1.
 """
 import json
@@ -37,19 +45,22 @@ RULES = [
     ("validate", re.compile(r"CCAL_CHECK_\(|_ok_\(|^return .*(!= NULL|== NULL).*&&|^\(?[a-z_>.\-]+ == NULL \|\||"
                             r"^[a-z_>.\-]+ (<|>=) .*\|\||isfinite\(pb->")),
     ("optional", re.compile(r"^if \(\w+ (!=|==) NULL\)|\? *\w+ *: *NULL|N \? ")),
-    ("overflow", re.compile(r"isfinite|finite_n_|REAL_MAX_|cam_ok_|2147483648|!d->in_frame|p == NULL")),
+    ("overflow", re.compile(r"isfinite|finite_n_|REAL_MAX_|cam_ok_|2147483648|!d->in_frame|p == NULL|"
+                            r"ccal_chi2_sf\(|ccal_camera_prepare\(&ws->prep, cur\)")),
     ("cap", re.compile(r"max_iter|sweep|it < 100|dof <= 0|2 \* n <= nf|nout >= max_blobs|CCAL_DETECT_MAX_BLOBS|"
                        r"dcount\[j\] < 255|I > 4096|I < 2|used == 0|!found|n_tilt|lambda > CCAL_R\(1e12\)|"
-                       r"CCAL_LENS_R_MAX|i > 0; i--")),
+                       r"CCAL_LENS_R_MAX|i > 0; i--|it < 200|GAMMA_CAP_|r < lim|xn == lo|count < CCAL_P3P_MAX")),
     ("singular", re.compile(r"== CCAL_R\(0\)|> CCAL_R\(0\)\)|>= CCAL_R\(0\)\)|chol|inv3_|reduce_|factor_|"
                             r"PARALLEL_TOL_|sym2_principal_|!= CCAL_R\(0\)|lo == hi|rcond|rank_tol_|^if \(ok\)|"
-                            r"solve_damped_\(ws, nf, CCAL_R\(0\)\)")),
+                            r"solve_damped_\(ws, nf, CCAL_R\(0\)\)|frame_\(|pose_of_depths_\(|A\[deg\]|"
+                            r"ccal_refine_covariance\(ws->cov|CCAL_MASK_POSE, CCAL_COV_GIVEN\) != CCAL_OK")),
     ("arm", re.compile(r"\?|^\} else if|^if \(nf == |accum_|method == |with_lens|J0 == NULL|solved|step_\(|"
                        r"grad_scaled_|floor_cost|differs|accepted|nmatch|naccepted|\bst\b|best|lhs|"
                        r"c > CCAL_R\(1\)|g0 <=|p > q|ccal_lens_distort\(|r_valid|e0 \|\||min_area|b\[0\]|"
                        r"!cnt.feasible|behind|bestc|ok = ok|p->status == CCAL_OK|-C / R|rv >|s != CCAL_OK|"
                        r"k != 0|x3\[2\]|fx > CCAL_R|ccal_camera_prepare_|ccal_camera_jac_|off <=|L\[n|U\[n|LD\[n|"
-                       r"mask >>|sy / sx|dY == |if \(n > |lim\)\)|nt > lo|local_rot|CCAL_E_DIVERGED;")),
+                       r"mask >>|sy / sx|dY == |if \(n > |lim\)\)|nt > lo|local_rot|CCAL_E_DIVERGED;|"
+                       r"^if \(m < 4\) \{")),
 ]
 
 

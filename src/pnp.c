@@ -57,16 +57,39 @@ static ccal_real bracketed_root_(const ccal_real *c, const ccal_real *dc, int d,
     return x;
 }
 
+/* The roots of the polynomial c (degree d) where it changes sign, one per
+ * interval of [-bound, bound] between its ascending critical points crit
+ * (nc of them), on each of which it is monotone; a critical point where it
+ * is exactly zero counts once. dc: its derivative. */
+static CCAL_NOINLINE_ int level_roots_(ccal_real r[4], const ccal_real *c, const ccal_real *dc, int d,
+                                       const ccal_real *crit, int nc, ccal_real bound)
+{
+    ccal_real lo = -bound, flo = horner_(c, d, lo, NULL);
+    int k, nr = 0;
+    for (k = 0; k <= nc; k++) {
+        const ccal_real hi = k < nc ? crit[k] : bound;
+        const ccal_real fhi = horner_(c, d, hi, NULL);
+        if (fhi == CCAL_R(0) && k < nc) {
+            r[nr++] = hi;
+        } else if (flo != CCAL_R(0) && fhi != CCAL_R(0) && (flo < CCAL_R(0)) != (fhi < CCAL_R(0))) {
+            r[nr++] = bracketed_root_(c, dc, d, lo, hi, flo);
+        }
+        lo = hi;
+        flo = fhi;
+    }
+    return nr;
+}
+
 /* Candidates for the real roots of c (degree d, 1 <= d <= 4, c[d] != 0):
- * the roots of each derivative bracket those of the one below (no
- * recursion), a root is taken where the sign changes, and at the last
- * level a critical point where the polynomial is zero to rounding is
- * added too (a double root, or two roots too close to tell apart; the
- * caller's test decides). Up to 2 d - 1 values, ascending within each kind. */
+ * the roots of each derivative bracket those of the one below, from the
+ * linear (d-1)-th down (no recursion); at the last level a critical point
+ * where the polynomial is zero to rounding is added too (a double root, or
+ * two roots too close to tell apart; the caller's test decides). Up to
+ * 2 d - 1 values, ascending within each kind. */
 static CCAL_NOINLINE_ int real_roots_(ccal_real roots[7], const ccal_real *c, int d)
 {
-    ccal_real D[5][5], crit[4], bound = CCAL_R(0);
-    int j, i, k, nc, nr = 0;
+    ccal_real D[5][5] = {{0}}, crit[4], r[4], bound = CCAL_R(0); /* zeroed for clang's analyser */
+    int j, i, k, nc = 0, nr;
     for (i = 0; i < d; i++) {
         const ccal_real q = ccal_fabs_(c[i] / c[d]);
         bound = q > bound ? q : bound;
@@ -76,49 +99,24 @@ static CCAL_NOINLINE_ int real_roots_(ccal_real roots[7], const ccal_real *c, in
     for (i = 0; i <= d; i++) {
         D[0][i] = c[i];
     }
-    for (j = 1; j < d; j++) {
+    for (j = 1; j <= d; j++) {
         for (i = 0; i <= d - j; i++) {
             D[j][i] = D[j - 1][i + 1] * (ccal_real)(i + 1);
         }
     }
-    crit[0] = -D[d - 1][0] / D[d - 1][1]; /* the linear one */
-    nc = 1;
-    if (d == 1) {
-        roots[0] = crit[0];
-        return 1;
-    }
-    for (j = d - 2; j >= 0; j--) {
-        const int dj = d - j;
-        ccal_real lo = -bound, flo = horner_(D[j], dj, lo, NULL), r[4];
-        nr = 0;
-        /* monotone on each interval between critical points */
-        for (k = 0; k <= nc; k++) {
-            const ccal_real hi = k < nc ? crit[k] : bound;
-            const ccal_real fhi = horner_(D[j], dj, hi, NULL);
-            if (fhi == CCAL_R(0) && k < nc) {
-                r[nr++] = hi;
-            } else if (flo != CCAL_R(0) && fhi != CCAL_R(0) && (flo < CCAL_R(0)) != (fhi < CCAL_R(0))) {
-                r[nr++] = bracketed_root_(D[j], D[j + 1], dj, lo, hi, flo);
-            }
-            lo = hi;
-            flo = fhi;
-        }
-        if (j == 0) {
-            for (k = 0; k < nr; k++) {
-                roots[k] = r[k];
-            }
-            for (k = 0; k < nc; k++) { /* critical points at zero to rounding */
-                ccal_real err, f = horner_(D[0], d, crit[k], &err);
-                if (f != CCAL_R(0) && ccal_fabs_(f) <= err) {
-                    roots[nr++] = crit[k];
-                }
-            }
-            return nr;
-        }
+    for (j = d - 1; j > 0; j--) { /* none: the next one is monotone on [-bound, bound] */
+        nr = level_roots_(r, D[j], D[j + 1], d - j, crit, nc, bound);
         for (k = 0; k < nr; k++) {
             crit[k] = r[k];
         }
-        nc = nr; /* none: the next polynomial is monotone on [-bound, bound] */
+        nc = nr;
+    }
+    nr = level_roots_(roots, D[0], D[1], d, crit, nc, bound);
+    for (k = 0; k < nc; k++) { /* critical points at zero to rounding */
+        ccal_real err, f = horner_(D[0], d, crit[k], &err);
+        if (f != CCAL_R(0) && ccal_fabs_(f) <= err) {
+            roots[nr++] = crit[k];
+        }
     }
     return nr;
 }
@@ -421,12 +419,13 @@ static ccal_real msac_(const ccal_camera_prep *prep, const ccal_real *X, const c
     int i, in = 0;
     for (i = 0; i < n; i++) {
         ccal_real p[2], s = b;
-        int ok;
+        int ok = 0;
         if (ccal_camera_project_prepared(prep, X + 3 * i, p, NULL, NULL, NULL) == CCAL_OK) {
             const ccal_real e0 = p[0] - uv[2 * i], e1 = p[1] - uv[2 * i + 1];
             s = (e0 * e0 + e1 * e1) * inv_s2;
+            ok = s <= b; /* NaN: not an inlier */
         }
-        ok = s <= b; /* NaN: not an inlier */
+        /* behind the camera or beyond the lens: an outlier, scored b */
         if (ok) {
             in++;
             cost += s;
@@ -536,7 +535,8 @@ static CCAL_NOINLINE_ int hypotheses_(ccal_pnp_ws *ws, const ccal_real *X, const
                                       const ccal_real *xn, int n, const int id[3], ccal_real inv_s2,
                                       ccal_real b, ccal_real *best)
 {
-    ccal_real Xt[9], xt[6], rv[3 * CCAL_P3P_MAX], tv[3 * CCAL_P3P_MAX];
+    /* zeroed: gcc's -fanalyzer does not follow the copy loop below */
+    ccal_real Xt[9] = {0}, xt[6] = {0}, rv[3 * CCAL_P3P_MAX], tv[3 * CCAL_P3P_MAX];
     ccal_camera *cur = &ws->sol[1];
     int k, ns, m, found = -1;
     for (k = 0; k < 3; k++) {

@@ -468,8 +468,9 @@ static ccal_status eval_(ccal_real *N, ccal_real *g, ccal_real *cost, ccal_real 
          * scaled by rho'(q / sigma^2) */
         for (i = 0; i < n; i++) {
             const ccal_real *wi = w ? w + 3 * i : NULL;
-            ccal_real q = CCAL_R(0), sq = CCAL_R(0), rho, drho, wr[3], dummy = CCAL_R(0);
-            CCAL_TRY_(ccal_refine_accum_(NULL, NULL, &q, &sq, prep, X + 3 * i, uv + 2 * i, wi, idx,
+            ccal_real q = CCAL_R(0), sq = CCAL_R(0), rho, drho, wr[3], dummy = CCAL_R(0), gd[NP_];
+            /* the cost only (N NULL; gd is not written) */
+            CCAL_TRY_(ccal_refine_accum_(NULL, gd, &q, &sq, prep, X + 3 * i, uv + 2 * i, wi, idx,
                                          nf, local_rot));
             rho_(L, q, &rho, &drho);
             *cost += rho;
@@ -867,9 +868,11 @@ ccal_status ccal_refine(ccal_camera *cam, ccal_refine_result *res, ccal_refine_w
     res->rms_px = ccal_sqrt_(ssq / (ccal_real)(2 * n));
     res->chi2 = qsum / L.s2;
     res->chi2_p = CCAL_R(1);
-    if (res->dof >= 1 && ccal_chi2_sf(&res->chi2_p, res->chi2,
-                                      res->dof < CCAL_CHI2_MAX_DOF ? res->dof : CCAL_CHI2_MAX_DOF) != CCAL_OK) {
-        res->chi2_p = CCAL_R(0); /* a non-finite chi2 */
+    if (res->dof >= 1) {
+        const int dof = res->dof < CCAL_CHI2_MAX_DOF ? res->dof : CCAL_CHI2_MAX_DOF;
+        if (ccal_chi2_sf(&res->chi2_p, res->chi2, dof) != CCAL_OK) {
+            res->chi2_p = CCAL_R(0); /* a non-finite chi2 */
+        }
     }
     if (resid != NULL) {
         int i;

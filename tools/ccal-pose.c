@@ -254,7 +254,8 @@ int main(int argc, char **argv)
     scratch = malloc((size_t)p.n * 5 * sizeof *scratch);
     if (in == NULL || scratch == NULL) {
         (void)fprintf(stderr, "ccal-pose: out of memory\n");
-        return 2;
+        rc = 2;
+        goto done;
     }
     memset(&cfg, 0, sizeof cfg);
     cfg.sigma_px = (ccal_real)sigma;
@@ -264,7 +265,8 @@ int main(int argc, char **argv)
     s = ccal_pose_ransac(&cf.cam, &res, &ws, p.X, p.uv, p.n, &cfg, in, scratch);
     if (s == CCAL_E_INVALID) {
         (void)fprintf(stderr, "ccal-pose: %s: the input was refused (%s)\n", pt_path, ccal_status_str(s));
-        return 2;
+        rc = 2;
+        goto done;
     }
     if (s == CCAL_OK || s == CCAL_E_NOT_CONVERGED || s == CCAL_E_DIVERGED) {
         cf.has_pose = 1;
@@ -282,7 +284,8 @@ int main(int argc, char **argv)
     }
     if (rc != 1 && out_path != NULL &&
         camfile_write(&cf, ros ? CAMFILE_ROS : CAMFILE_OPENCV, "ccal-pose", out_path) != 0) {
-        return 2;
+        rc = 2;
+        goto done;
     }
     if (json) {
         (void)printf("{\"status\": ");
@@ -326,11 +329,12 @@ int main(int argc, char **argv)
                       "p %.3g < %.2g)\n",
                       sigma, (double)res.chi2, res.dof, (double)res.chi2_p, FIT_LEVEL);
     }
+    if (tool_close_stdout("ccal-pose") != 0) {
+        rc = 2;
+    }
+done:
     free(in);
     free(scratch);
     pts_free(&p);
-    if (tool_close_stdout("ccal-pose") != 0) {
-        return 2;
-    }
     return rc;
 }

@@ -169,8 +169,14 @@ static void test_p3p_degenerate(void **state)
     assert_status(ccal_p3p(rv, tv, &ns, X, xn), CCAL_E_DEGENERATE); /* coincident */
     X[3] = 1;
     xn[2] = 0;
-    assert_status(ccal_p3p(rv, tv, &ns, X, xn), CCAL_E_DEGENERATE); /* one ray twice */
+    assert_status(ccal_p3p(rv, tv, &ns, X, xn), CCAL_E_DEGENERATE); /* rays 1 and 2 coincide */
     xn[2] = (ccal_real)0.1;
+    xn[4] = (ccal_real)0.1;
+    xn[5] = 0;
+    assert_status(ccal_p3p(rv, tv, &ns, X, xn), CCAL_E_DEGENERATE); /* rays 2 and 3 */
+    xn[4] = 0;
+    assert_status(ccal_p3p(rv, tv, &ns, X, xn), CCAL_E_DEGENERATE); /* rays 1 and 3 */
+    xn[5] = (ccal_real)0.1;
     xn[5] = (ccal_real)NAN;
     assert_status(ccal_p3p(rv, tv, &ns, X, xn), CCAL_E_INVALID);
     xn[5] = (ccal_real)0.1;
@@ -445,12 +451,25 @@ static void test_ransac_lens(void **state)
     int i, k;
     (void)state;
     c.lens.model = CCAL_LENS_RADTAN;
-    c.lens.k[0] = (ccal_real)-0.25;
-    c.lens.k[1] = (ccal_real)0.08;
+    c.lens.k[0] = (ccal_real)-0.25; /* with k2 = 0 it folds at r = 1.15 (distorted 0.77) */
     c.lens.k[2] = (ccal_real)0.001;
     c.lens.k[3] = (ccal_real)-0.0005;
     random_pose(&rng, &c);
     make_scene(&rng, &c, X, uv, N, 6, 0.0, 20);
+    /* point 0 behind the camera at every pose near the truth, point 1's
+     * pixel beyond the lens's valid radius (cannot be undistorted) */
+    {
+        ccal_real R[9], y[3];
+        assert_status(ccal_rodrigues(R, NULL, c.r), CCAL_OK);
+        for (k = 0; k < 3; k++) { /* X0 = R^T ((0, 0, -3) - t) */
+            y[k] = (k == 2 ? (ccal_real)-3 : 0) - c.t[k];
+        }
+        for (k = 0; k < 3; k++) {
+            X[k] = R[k] * y[0] + R[3 + k] * y[1] + R[6 + k] * y[2];
+        }
+        uv[2] = (ccal_real)-20000;
+        uv[3] = (ccal_real)-20000;
+    }
     e = c;
     memset(e.r, 0, sizeof e.r);
     assert_status(ccal_pose_ransac(&e, &res, &ws, X, uv, N, NULL, in, scratch), CCAL_OK);

@@ -873,6 +873,15 @@ static void test_chi2_of_the_fit(void **state)
     assert_true(fabs(sum / TRIALS - (2 * N - 6)) < 4 * 0.26);
     assert_in_range(low, 50 - 28, 50 + 28); /* binomial(1000, 0.05): sd 6.9 */
     assert_true(low_wrong >= 990);
+    /* three points for six parameters: no degrees of freedom, no test (p = 1) */
+    {
+        ccal_camera t = pixel_scene(&rng, 3, 0, 0.0), e = t;
+        ccal_refine_result res;
+        e.t[0] += (ccal_real)0.01;
+        assert_status(ccal_refine(&e, &res, &ws, X, UV, NULL, 3, CCAL_MASK_POSE, NULL, NULL), CCAL_OK);
+        assert_int_equal(res.dof, 0);
+        assert_true(res.chi2_p == 1);
+    }
 }
 
 /* sigma^2 rho(s), s = |e|^2 / sigma^2, written here from the definitions */
@@ -936,7 +945,8 @@ static void test_robust_losses(void **state)
         cfg.loss = loss;
         assert_status(ccal_refine(&e, &res, &ws, X, UV, NULL, N, CCAL_MASK_POSE, &cfg, NULL), CCAL_OK);
         for (k = 0; k < 6; k++) {
-            const double d = fabs((double)(k < 3 ? e.r[k] - oracle.r[k] : e.t[k - 3] - oracle.t[k - 3])) / sd[k];
+            const double d = fabs(k < 3 ? (double)e.r[k % 3] - (double)oracle.r[k % 3]
+                                        : (double)e.t[k % 3] - (double)oracle.t[k % 3]) / sd[k];
             worst[loss] = fmax(worst[loss], d);
         }
         if (loss == CCAL_LOSS_L2) {
@@ -944,19 +954,22 @@ static void test_robust_losses(void **state)
         }
         assert_near_rel(res.cost, robust_cost_ref(&e, N, loss, cc, sigma * sigma), TOL(1e-10, 1e-4));
         /* stationary: d cost / d x_k ~ 0 against the cost's curvature */
+        for (k = 0; k < 3; k++) {
+            x0[k] = (double)e.r[k];
+            x0[3 + k] = (double)e.t[k];
+        }
         for (k = 0; k < 6; k++) {
-            x0[k] = k < 3 ? (double)e.r[k] : (double)e.t[k - 3];
             h[k] = TOL(1e-5, 1) * sd[k]; /* float: the cost's rounding needs a long step */
         }
         for (k = 0; k < 6; k++) {
             ccal_camera a = e, b = e;
             double fa, fb, f0 = (double)res.cost, g, curv;
             if (k < 3) {
-                a.r[k] = (ccal_real)(x0[k] + h[k]);
-                b.r[k] = (ccal_real)(x0[k] - h[k]);
+                a.r[k % 3] = (ccal_real)(x0[k] + h[k]);
+                b.r[k % 3] = (ccal_real)(x0[k] - h[k]);
             } else {
-                a.t[k - 3] = (ccal_real)(x0[k] + h[k]);
-                b.t[k - 3] = (ccal_real)(x0[k] - h[k]);
+                a.t[k % 3] = (ccal_real)(x0[k] + h[k]);
+                b.t[k % 3] = (ccal_real)(x0[k] - h[k]);
             }
             fa = robust_cost_ref(&a, N, loss, cc, sigma * sigma);
             fb = robust_cost_ref(&b, N, loss, cc, sigma * sigma);
