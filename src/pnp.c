@@ -88,7 +88,8 @@ static CCAL_NOINLINE_ int level_roots_(ccal_real r[4], const ccal_real *c, const
  * 2 d - 1 values, ascending within each kind. */
 static CCAL_NOINLINE_ int real_roots_(ccal_real roots[7], const ccal_real *c, int d)
 {
-    ccal_real D[5][5] = {{0}}, crit[4], r[4], bound = CCAL_R(0); /* zeroed for clang's analyser */
+    /* zeroed for the analysers (crit is read only below nc) */
+    ccal_real D[5][5] = {{0}}, crit[4] = {0}, r[4], bound = CCAL_R(0);
     int j, i, k, nc = 0, nr;
     for (i = 0; i < d; i++) {
         const ccal_real q = ccal_fabs_(c[i] / c[d]);
