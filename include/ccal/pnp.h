@@ -88,7 +88,13 @@ typedef struct ccal_pnp_ws {
 /* The pose of cam (its intrinsics and lens known and kept) from n >= 4
  * world points X (n,3) and their pixels uv (n,2), some of which may be
  * mismatched:
- *  1. samples of 3 distinct points drawn by PCG32 from cfg->seed; each
+ *  1. samples of 3 distinct points drawn by PCG32 from cfg->seed (state
+ *     0x853c49e6748fea9b + seed, increment 1442695040888963407, XSH-RR
+ *     output, the first output discarded; an index below m by rejecting
+ *     draws under 2^32 mod m (at most 16 times) and taking the draw mod m;
+ *     a sample is i0 below n, i1 below n - 1 then past i0, i2 below n - 2
+ *     then past the lower and the higher of i0, i1), so a seed gives the
+ *     same samples on every target and in every version; each
  *     P3P solution scored by MSAC, sum min(|e|^2/sigma^2, b) with b the
  *     outlier bound (cfg->alpha), over all points (a point behind the
  *     camera scores b); stops after max_trials or once trials >=

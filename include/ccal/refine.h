@@ -65,7 +65,7 @@ typedef struct ccal_refine_cfg {
 /* Robust losses rho(s) of the squared normalised residual s = e^T W e /
  * sigma^2 (ccal_refine minimises sigma^2 sum rho(s_k), by iteratively
  * reweighted least squares inside the same damped iteration: W_k scaled
- * by rho'(s_k) at each evaluation). The same as Ceres' losses. */
+ * by rho'(s_k) at each evaluation). */
 typedef enum ccal_loss {
     CCAL_LOSS_L2 = 0,     /* rho(s) = s */
     CCAL_LOSS_HUBER = 1,  /* s for s <= c^2, else 2 c sqrt(s) - c^2 */

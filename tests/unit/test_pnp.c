@@ -53,12 +53,11 @@ static void project_n(double xn[2], const ccal_camera *c, const double X[3])
     xn[1] = y[1] / y[2];
 }
 
-static void test_p3p_random(void **state)
+static void p3p_random_run(double half, double worst_bound, int miss_bound, double found_tol)
 {
     test_rng rng = {0xa11ceULL};
     int trial, found = 0, total = 0, sols = 0;
     double worst_self = 0;
-    (void)state;
     for (trial = 0; trial < 2000; trial++) {
         ccal_camera c = base_camera();
         ccal_real X[9], xn[6], rv[12], tv[12];
@@ -67,7 +66,7 @@ static void test_p3p_random(void **state)
         ccal_status st;
         random_pose(&rng, &c);
         for (i = 0; i < 9; i++) {
-            Xd[i] = test_range(&rng, -1.5, 1.5);
+            Xd[i] = test_range(&rng, -half, half);
             X[i] = (ccal_real)Xd[i];
             Xd[i] = (double)X[i];
         }
@@ -100,19 +99,43 @@ static void test_p3p_random(void **state)
             for (i = 0; i < 3; i++) {
                 d = fmax(d, fabs((double)(e.r[i] - c.r[i])) + fabs((double)(e.t[i] - c.t[i])) / 8.0);
             }
-            hit |= d < TOL(1e-7, 2e-2);
+            hit |= d < found_tol;
         }
         found += hit;
     }
-    print_message("p3p: truth found in %d of %d, %.2f solutions each, worst self error %.3g\n",
-                  found, total, (double)sols / total, worst_self);
+    print_message("p3p (points within %.2f): truth found in %d of %d, %.2f solutions each, worst self error %.3g\n",
+                  half, found, total, (double)sols / total, worst_self);
     /* double: every draw. Float: where the three depths are nearly equal
      * (points far away for their spread) Grunert's quartic is close to
      * (v - 1)^4, its coefficients carry eps and the clustered roots only
      * eps^(1/4) ~ 2e-2, so about 1 % of draws lose the true solution
      * (RANSAC then draws another sample) */
-    assert_true(total - found <= TOL(0, total / 40));
-    assert_true(worst_self < TOL(1e-6, 5e-2));
+    assert_true(total - found <= miss_bound);
+    assert_true(worst_self < worst_bound);
+}
+
+static void test_p3p_random(void **state)
+{
+    (void)state;
+    /* self error: worst seen 9.1e-12 (double), 4.6e-4 (float), bound 4 times */
+    p3p_random_run(1.5, TOL(4e-11, 2e-3), TOL(0, 50), TOL(1e-7, 2e-2));
+}
+
+/* a small target far away (0.1 across at 4-8): the quartic's roots cluster
+ * near v = 1 and are good to only eps^(1/4) ~ 1e-4; the Newton polish of
+ * the depths brings every solution to rounding (worst seen 8.8e-13, bound
+ * 8 times that; a wrong Newton step leaves 3e-9 and loses 16 truths). Double only: in float the clustered roots (eps^(1/4) ~
+ * 2e-2) are beyond the polish's reach and the quartic often degenerates. */
+static void test_p3p_small_far(void **state)
+{
+    (void)state;
+#if CCAL_REAL_IS_FLOAT
+    skip();
+#else
+    /* one draw in 2000 loses the truth here too (two roots too close for
+     * double's quartic): at most 2 */
+    p3p_random_run(0.05, 7e-12, 2, 1e-5);
+#endif
 }
 
 /* a symmetric configuration (the centre on the axis of an equilateral
@@ -272,6 +295,23 @@ static void test_ransac_outliers_montecarlo(void **state)
         }
         trials_sum += res.trials;
         assert_int_equal(res.dof, 2 * res.n_inliers - 6);
+        {
+            /* chi2 and rms: the inliers' residuals at the estimate, summed here */
+            double c2 = 0;
+            int m = 0;
+            for (i = 0; i < N; i++) {
+                ccal_real p[2];
+                if (in[i]) {
+                    assert_status(ccal_camera_project(&e, X + 3 * i, p, NULL, NULL, NULL), CCAL_OK);
+                    c2 += (pow((double)p[0] - (double)uv[2 * i], 2) + pow((double)p[1] - (double)uv[2 * i + 1], 2)) /
+                          (sigma * sigma);
+                    m++;
+                }
+            }
+            assert_int_equal(m, res.n_inliers);
+            assert_near_rel(res.chi2, c2, TOL(1e-9, 1e-3));
+            assert_near_rel(res.rms_px, sigma * sqrt(c2 / (2 * m)), TOL(1e-9, 1e-3));
+        }
         /* the pose error against the covariance of the inliers' fit */
         assert_status(ccal_refine_covariance(cov, NULL, &rws, &e, scratch, scratch + 3 * N, NULL,
                                              res.n_inliers, CCAL_MASK_POSE, CCAL_COV_GIVEN),
@@ -439,6 +479,82 @@ static void test_ransac_repeatable_and_bad_input(void **state)
     assert_status(ccal_pose_ransac(&e1, &r1, &ws, X, uv, N, &cfg, in, scratch), CCAL_E_INVALID);
 }
 
+/* PCG32 as ccal/pnp.h states it, written here: the first sample of a seed */
+static uint32_t ref_pcg(uint64_t *st)
+{
+    uint64_t old = *st;
+    uint32_t xs, rot;
+    *st = old * 6364136223846793005ULL + 1442695040888963407ULL;
+    xs = (uint32_t)(((old >> 18) ^ old) >> 27);
+    rot = (uint32_t)(old >> 59);
+    return (xs >> rot) | (xs << ((32u - rot) & 31u));
+}
+
+static int ref_below(uint64_t *st, int m)
+{
+    uint32_t r = ref_pcg(st), lim = (uint32_t)(0u - (uint32_t)m) % (uint32_t)m;
+    int k;
+    for (k = 0; k < 16 && r < lim; k++) {
+        r = ref_pcg(st);
+    }
+    return (int)(r % (uint32_t)m);
+}
+
+/* Five points, one of them 60 px off, one trial: RANSAC succeeds exactly
+ * for the seeds whose first sample (drawn by the stated generator, three
+ * distinct points) leaves the bad point out. */
+static void test_ransac_sampling(void **state)
+{
+    enum { N = 5 };
+    ccal_real X[3 * N], uv[2 * N], scratch[5 * N];
+    unsigned char in[N];
+    ccal_camera c = base_camera();
+    test_rng rng = {31};
+    int seed, ok_count = 0, i;
+    (void)state;
+    random_pose(&rng, &c);
+    make_scene(&rng, &c, X, uv, N, 0, 0.0, 20);
+    uv[2 * 3] += 60; /* point 3 */
+    for (seed = 0; seed < 60; seed++) {
+        ccal_camera e = c;
+        ccal_ransac_cfg cfg;
+        ccal_ransac_result res;
+        uint64_t st = 0x853c49e6748fea9bULL + (uint64_t)seed;
+        int id[3], lo, hi, expect;
+        ccal_status s;
+        (void)ref_pcg(&st);
+        id[0] = ref_below(&st, N);
+        id[1] = ref_below(&st, N - 1);
+        id[1] += id[1] >= id[0];
+        id[2] = ref_below(&st, N - 2);
+        lo = id[0] < id[1] ? id[0] : id[1];
+        hi = id[0] < id[1] ? id[1] : id[0];
+        id[2] += id[2] >= lo;
+        id[2] += id[2] >= hi;
+        assert_true(id[0] != id[1] && id[0] != id[2] && id[1] != id[2]);
+        for (i = 0; i < 3; i++) {
+            assert_in_range(id[i], 0, N - 1);
+        }
+        expect = id[0] != 3 && id[1] != 3 && id[2] != 3;
+        memset(&cfg, 0, sizeof cfg);
+        cfg.seed = (uint32_t)seed;
+        cfg.max_trials = 1;
+        cfg.sigma_px = (ccal_real)0.5;
+        s = ccal_pose_ransac(&e, &res, &ws, X, uv, N, &cfg, in, scratch);
+        assert_int_equal(res.trials, 1);
+        assert_status(s, expect ? CCAL_OK : CCAL_E_NO_SOLUTION);
+        if (expect) {
+            for (i = 0; i < N; i++) {
+                assert_int_equal(in[i], i != 3);
+            }
+        }
+        ok_count += expect;
+    }
+    /* 4 of 10 samples leave point 3 out: 24 of 60 expected */
+    print_message("sampling: %d of 60 seeds drew the good three\n", ok_count);
+    assert_in_range(ok_count, 10, 40);
+}
+
 /* a radtan lens: RANSAC scores with the distorted projection */
 static void test_ransac_lens(void **state)
 {
@@ -487,12 +603,14 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_p3p_random),
+        cmocka_unit_test(test_p3p_small_far),
         cmocka_unit_test(test_p3p_symmetric),
         cmocka_unit_test(test_p3p_degenerate),
         cmocka_unit_test(test_pose_p3p_lens),
         cmocka_unit_test(test_ransac_outliers_montecarlo),
         cmocka_unit_test(test_ransac_single_outlier),
         cmocka_unit_test(test_ransac_repeatable_and_bad_input),
+        cmocka_unit_test(test_ransac_sampling),
         cmocka_unit_test(test_ransac_lens),
     };
     return cmocka_run_group_tests_name("pnp", tests, NULL, NULL);
