@@ -8,6 +8,7 @@
 #include "ccal/stats.h"
 #include "ccal_camera_internal.h"
 #include "ccal_internal.h"
+#include "ccal_linalg.h"
 
 /* c[0] + c[1] x + ... + c[d] x^d by Horner, *err a bound on its rounding */
 static ccal_real horner_(const ccal_real *c, int d, ccal_real x, ccal_real *err)
@@ -687,4 +688,247 @@ ccal_status ccal_pose_ransac(ccal_camera *cam, ccal_ransac_result *res, ccal_pnp
     }
     *cam = *cur;
     return ransac_finish_(res, s);
+}
+
+/* The plane points' centroid and the scale taking their mean distance from
+ * it to sqrt(2); 0 when they coincide. */
+static int plane_norm_(ccal_real c[2], ccal_real *sp, const ccal_real *X, int n)
+{
+    ccal_real m = CCAL_R(0);
+    int i;
+    c[0] = c[1] = CCAL_R(0);
+    for (i = 0; i < n; i++) {
+        c[0] += X[3 * i];
+        c[1] += X[3 * i + 1];
+    }
+    c[0] /= (ccal_real)n;
+    c[1] /= (ccal_real)n;
+    for (i = 0; i < n; i++) {
+        const ccal_real a = X[3 * i] - c[0], b = X[3 * i + 1] - c[1];
+        m += ccal_sqrt_(a * a + b * b);
+    }
+    m /= (ccal_real)n;
+    if (!(m > CCAL_R(0)) || !isfinite(m)) {
+        return 0;
+    }
+    *sp = ccal_sqrt_(CCAL_R(2)) / m;
+    return 1;
+}
+
+/* The homography h (8, h33 = 1) from the normalised plane p = sp (X - c)
+ * to the undistorted normalised image, by least squares on the DLT rows
+ * (normal equations in N (8, 8)). */
+static CCAL_NOINLINE_ ccal_status planar_h_(ccal_real h[8], ccal_real *N, const ccal_camera_prep *prep,
+                                            const ccal_real *X, const ccal_real *uv, int n,
+                                            const ccal_real c[2], ccal_real sp)
+{
+    int i, k, l, rank;
+    memset(N, 0, 64 * sizeof(ccal_real));
+    memset(h, 0, 8 * sizeof(ccal_real));
+    for (i = 0; i < n; i++) {
+        ccal_real q[2], r0[8], r1[8];
+        const ccal_real px = sp * (X[3 * i] - c[0]), py = sp * (X[3 * i + 1] - c[1]);
+        CCAL_TRY_(ccal_camera_normalise(prep, uv + 2 * i, q, 20, NULL));
+        /* [p 1 0 0 0 -p qx] h = qx, [0 0 0 p 1 -p qy] h = qy */
+        r0[0] = px; r0[1] = py; r0[2] = CCAL_R(1); r0[3] = r0[4] = r0[5] = CCAL_R(0);
+        r0[6] = -px * q[0]; r0[7] = -py * q[0];
+        r1[0] = r1[1] = r1[2] = CCAL_R(0); r1[3] = px; r1[4] = py; r1[5] = CCAL_R(1);
+        r1[6] = -px * q[1]; r1[7] = -py * q[1];
+        for (k = 0; k < 8; k++) {
+            for (l = 0; l <= k; l++) {
+                N[8 * k + l] += r0[k] * r0[l] + r1[k] * r1[l];
+            }
+            h[k] += r0[k] * q[0] + r1[k] * q[1];
+        }
+    }
+    if (ccal_chol_(N, 8, &rank) != CCAL_OK) {
+        return CCAL_E_DEGENERATE; /* collinear points: the plane's map is not fixed */
+    }
+    return ccal_chol_solve_(N, 8, h);
+}
+
+/* The two rotations of IPPE from the homography h of the normalised plane
+ * (origin at the centroid): v = the centroid's image, J the map's Jacobian
+ * there; with R = R_v Q (R_v taking the optical axis to v's ray),
+ * [I | -v] R_v Q_(:,1:2) = t_z J, so Q's top-left block is A / sigma_max(A),
+ * A = B^-1 J, B = [I | -v] R_v(:, 1:2); its third row is +-b with
+ * b b^T = I - Q22^T Q22. Returns 0 when J is singular. */
+static CCAL_NOINLINE_ int ippe_rotations_(ccal_real R[2][9], const ccal_real h[8])
+{
+    const ccal_real v0 = h[2], v1 = h[5];
+    const ccal_real J00 = h[0] - v0 * h[6], J01 = h[1] - v0 * h[7];
+    const ccal_real J10 = h[3] - v1 * h[6], J11 = h[4] - v1 * h[7];
+    ccal_real Rv[9], nv, B00, B01, B10, B11, detB, A00, A01, A10, A11, fro, dA, smax, M00, M01, M11;
+    ccal_real b0, b1, Q[9];
+    int s, k;
+    /* R_v: rotation about (-n_y, n_x, 0) by the angle between e_z and n */
+    {
+        const ccal_real nn = ccal_sqrt_(v0 * v0 + v1 * v1 + CCAL_R(1));
+        const ccal_real nx = v0 / nn, ny = v1 / nn, nz = CCAL_R(1) / nn, sxy = ccal_sqrt_(nx * nx + ny * ny);
+        ccal_real r[3] = {CCAL_R(0), CCAL_R(0), CCAL_R(0)};
+        if (sxy > CCAL_R(0)) {
+            const ccal_real ang = ccal_atan2_(sxy, nz);
+            r[0] = -ny / sxy * ang;
+            r[1] = nx / sxy * ang;
+        }
+        if (ccal_rodrigues(Rv, NULL, r) != CCAL_OK) {
+            return 0;
+        }
+        nv = nn;
+    }
+    (void)nv;
+    B00 = Rv[0] - v0 * Rv[6];
+    B01 = Rv[1] - v0 * Rv[7];
+    B10 = Rv[3] - v1 * Rv[6];
+    B11 = Rv[4] - v1 * Rv[7];
+    detB = B00 * B11 - B01 * B10;
+    if (!(ccal_fabs_(detB) > CCAL_R(0))) {
+        return 0;
+    }
+    A00 = (B11 * J00 - B01 * J10) / detB;
+    A01 = (B11 * J01 - B01 * J11) / detB;
+    A10 = (B00 * J10 - B10 * J00) / detB;
+    A11 = (B00 * J11 - B10 * J01) / detB;
+    fro = A00 * A00 + A01 * A01 + A10 * A10 + A11 * A11;
+    dA = A00 * A11 - A01 * A10;
+    smax = ccal_sqrt_(CCAL_R(0.5) * (fro + ccal_sqrt_(ccal_fabs_(fro * fro - CCAL_R(4) * dA * dA))));
+    if (!(smax > CCAL_R(0)) || !isfinite(smax)) {
+        return 0;
+    }
+    A00 /= smax;
+    A01 /= smax;
+    A10 /= smax;
+    A11 /= smax;
+    M00 = CCAL_R(1) - A00 * A00 - A10 * A10;
+    M01 = -A00 * A01 - A10 * A11;
+    M11 = CCAL_R(1) - A01 * A01 - A11 * A11;
+    /* M = b b^T: b from the larger diagonal and the off-diagonal */
+    if (M00 >= M11) {
+        b0 = ccal_sqrt_(M00 > CCAL_R(0) ? M00 : CCAL_R(0));
+        b1 = b0 > CCAL_R(0) ? M01 / b0 : CCAL_R(0);
+    } else {
+        b1 = ccal_sqrt_(M11);
+        b0 = M01 / b1;
+    }
+    for (s = 0; s < 2; s++) {
+        const ccal_real sg = s == 0 ? CCAL_R(1) : -CCAL_R(1);
+        ccal_real c1[3] = {A00, A10, sg * b0}, c2[3] = {A01, A11, sg * b1};
+        ccal_real c3[3], n1, d12, n2;
+        /* orthonormal to rounding (Gram-Schmidt; exact arithmetic needs none) */
+        n1 = ccal_v3_norm_(c1);
+        for (k = 0; k < 3; k++) {
+            c1[k] /= n1;
+        }
+        d12 = ccal_v3_dot_(c1, c2);
+        for (k = 0; k < 3; k++) {
+            c2[k] -= d12 * c1[k];
+        }
+        n2 = ccal_v3_norm_(c2);
+        if (!(n1 > CCAL_R(0)) || !(n2 > CCAL_R(0))) {
+            return 0;
+        }
+        for (k = 0; k < 3; k++) {
+            c2[k] /= n2;
+        }
+        ccal_v3_cross_(c3, c1, c2);
+        for (k = 0; k < 3; k++) { /* Q = [c1 c2 c3] */
+            Q[3 * k] = c1[k];
+            Q[3 * k + 1] = c2[k];
+            Q[3 * k + 2] = c3[k];
+        }
+        ccal_m3_mul_(R[s], Rv, Q);
+    }
+    return 1;
+}
+
+ccal_status ccal_pose_planar(ccal_camera sol[2], ccal_real rms_px[2], int *nsol, ccal_pnp_ws *ws,
+                             const ccal_camera *cam, const ccal_real *X, const ccal_real *uv, int n)
+{
+    ccal_real c[2], sp, h[8], R[2][9], M[2][12];
+    int i, k, s, m = 0;
+    CCAL_CHECK_(sol != NULL && rms_px != NULL && nsol != NULL && ws != NULL && cam != NULL &&
+                X != NULL && uv != NULL && n >= 4);
+    CCAL_CHECK_(ccal_finite_n_(X, (size_t)n * 3u) && ccal_finite_n_(uv, (size_t)n * 2u));
+    *nsol = 0;
+    for (i = 0; i < n; i++) {
+        CCAL_CHECK_(X[3 * i + 2] == CCAL_R(0));
+    }
+    CCAL_TRY_(ccal_camera_prepare(&ws->prep, cam));
+    if (!plane_norm_(c, &sp, X, n)) {
+        return CCAL_E_DEGENERATE;
+    }
+    CCAL_TRY_(planar_h_(h, ws->refine.A, &ws->prep, X, uv, n, c, sp));
+    if (!ccal_finite_n_(h, 8) || !ippe_rotations_(R, h)) {
+        return CCAL_E_DEGENERATE;
+    }
+    /* t of each rotation by least squares: q x (R X + t) = 0, two rows per
+     * point, [-1 0 qx] t = (RX)_x - qx (RX)_z and likewise for y */
+    memset(M, 0, sizeof M);
+    for (i = 0; i < n; i++) {
+        ccal_real q[2];
+        CCAL_TRY_(ccal_camera_normalise(&ws->prep, uv + 2 * i, q, 20, NULL));
+        for (s = 0; s < 2; s++) {
+            ccal_real y[3], *A = M[s];
+            const ccal_real a0[3] = {-CCAL_R(1), CCAL_R(0), q[0]}, a1[3] = {CCAL_R(0), -CCAL_R(1), q[1]};
+            ccal_m3_apply_(y, R[s], X + 3 * i);
+            for (k = 0; k < 3; k++) {
+                int l;
+                for (l = 0; l < 3; l++) {
+                    A[3 * k + l] += a0[k] * a0[l] + a1[k] * a1[l];
+                }
+                A[9 + k] += a0[k] * (y[0] - q[0] * y[2]) + a1[k] * (y[1] - q[1] * y[2]);
+            }
+        }
+    }
+    for (s = 0; s < 2; s++) {
+        ccal_camera *e = &sol[m];
+        ccal_real t[3], ssq = CCAL_R(0);
+        int rank, bad = 0;
+        if (ccal_chol_(M[s], 3, &rank) != CCAL_OK) {
+            continue;
+        }
+        memcpy(t, M[s] + 9, sizeof t);
+        if (ccal_chol_solve_(M[s], 3, t) != CCAL_OK || !(t[2] > CCAL_R(0)) ||
+            ccal_rodrigues_inv(e->r, R[s]) != CCAL_OK) {
+            continue;
+        }
+        *e = *cam;
+        (void)ccal_rodrigues_inv(e->r, R[s]);
+        memcpy(e->t, t, sizeof t);
+        if (ccal_camera_prepare(&ws->prep, e) != CCAL_OK) {
+            continue;
+        }
+        for (i = 0; i < n && !bad; i++) {
+            ccal_real p[2];
+            if (ccal_camera_project_prepared(&ws->prep, X + 3 * i, p, NULL, NULL, NULL) != CCAL_OK) {
+                bad = 1; /* a point behind this pose */
+            } else {
+                ssq += (p[0] - uv[2 * i]) * (p[0] - uv[2 * i]) + (p[1] - uv[2 * i + 1]) * (p[1] - uv[2 * i + 1]);
+            }
+        }
+        if (bad) {
+            continue;
+        }
+        rms_px[m] = ccal_sqrt_(ssq / (ccal_real)(2 * n));
+        m++;
+    }
+    /* the better first; a fronto-parallel view gives one pose twice */
+    if (m == 2) {
+        ccal_real d = CCAL_R(0);
+        for (k = 0; k < 3; k++) {
+            d += ccal_fabs_(sol[0].r[k] - sol[1].r[k]);
+        }
+        if (d <= ccal_sqrt_(CCAL_EPS_)) {
+            m = rms_px[1] < rms_px[0] ? (sol[0] = sol[1], rms_px[0] = rms_px[1], 1) : 1;
+        } else if (rms_px[1] < rms_px[0]) {
+            ccal_camera tmp = sol[0];
+            ccal_real tr = rms_px[0];
+            sol[0] = sol[1];
+            sol[1] = tmp;
+            rms_px[0] = rms_px[1];
+            rms_px[1] = tr;
+        }
+    }
+    *nsol = m;
+    return m > 0 ? CCAL_OK : CCAL_E_NO_SOLUTION;
 }

@@ -85,6 +85,27 @@ typedef struct ccal_pnp_ws {
     ccal_real cov[CCAL_REFINE_NPARAM * CCAL_REFINE_NPARAM]; /* pose covariance */
 } ccal_pnp_ws;
 
+/* The two poses of a planar target (IPPE, infinitesimal plane-based pose):
+ * n >= 4 points X (n,3) with Z = 0 in the target's frame (a chessboard's
+ * corners) and their pixels uv (n,2) through cam's intrinsics and lens
+ * (undistorted, at most 20 steps each). The homography of the plane by
+ * least squares (the plane normalised at its centroid), then at the
+ * centroid the two rotations that fit the homography's value and Jacobian
+ * there (a plane seen at a slant has two such poses, mirror images about
+ * the line of sight, hard to tell apart when the target is small or far),
+ * each with its translation by least squares over all points. sol[k] are
+ * copies of *cam with the poses, rms_px[k] their reprojection RMS (px,
+ * through the lens), the better first; *nsol is 1 when the two coincide
+ * (a fronto-parallel view) or one puts a point behind the camera, else 2.
+ * Not refined: ccal_refine from each, or RANSAC, does that. Returns CCAL_OK;
+ * CCAL_E_DEGENERATE when the points are collinear or coincide (the plane's
+ * map is not fixed); CCAL_E_NO_SOLUTION when no pose has every point in
+ * front; CCAL_E_RANGE for a pixel that cannot be undistorted; CCAL_E_INVALID
+ * for NULL, n < 4, non-finite input, a point with Z != 0 or a camera
+ * ccal_camera_prepare refuses. Uses ws->prep and ws->refine.A. */
+ccal_status ccal_pose_planar(ccal_camera sol[2], ccal_real rms_px[2], int *nsol, ccal_pnp_ws *ws,
+                             const ccal_camera *cam, const ccal_real *X, const ccal_real *uv, int n);
+
 /* The pose of cam (its intrinsics and lens known and kept) from n >= 4
  * world points X (n,3) and their pixels uv (n,2), some of which may be
  * mismatched:

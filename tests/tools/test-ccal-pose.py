@@ -6,6 +6,12 @@
     cv2.solveP3P (SOLVEPNP_P3P and SOLVEPNP_AP3P) with K = I: every OpenCV
     solution that is a solution (its three points back on their rays to
     1e-9, in front) is among ours, and every one of ours is a solution.
+  - The planar start: for 100 views of a 7 x 5 grid through radtan lenses,
+    p3p_probe (ccal_pose_planar) against cv2.solvePnPGeneric with
+    SOLVEPNP_IPPE: noise-free, the truth is our first pose (1e-9) and both
+    of OpenCV's poses are ours (1e-6: OpenCV's second pose carries its own
+    rounding, 1e-7); with 0.5 px noise our better pose's
+    residual is within 1 % of OpenCV's (the homographies differ).
   - The bundled demo (data/pose-demo): the five mismatches flagged and no
     other point, the pose within 3 sigma of the truth it was made with, and
     the same minimum as cv2.solvePnP (SOLVEPNP_ITERATIVE, started from the
@@ -96,6 +102,52 @@ T.check(bad_ours == 0, "every ccal_p3p solution maps its points onto their rays"
 # float: about 1 % of draws lose a clustered root (ccal/pnp.h)
 T.check(missing <= (opencv_valid // 40 if flt else 0), "OpenCV's solutions are among ours")
 
+
+# --- the planar start against cv2.solvePnPGeneric(SOLVEPNP_IPPE) ---------
+lines, cases = [], []
+for i in range(100):
+    fx = rng.uniform(500, 900)
+    K = np.array([[fx, 0, rng.uniform(300, 340)], [0, fx * rng.uniform(0.98, 1.02), rng.uniform(220, 260)], [0, 0, 1]])
+    d = np.array([rng.uniform(-0.3, 0), rng.uniform(0, 0.1), rng.uniform(-1e-3, 1e-3), rng.uniform(-1e-3, 1e-3), 0])
+    r = [rng.uniform(-0.7, 0.7), rng.uniform(-0.7, 0.7), rng.uniform(-3, 3)]
+    t = [rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1), rng.uniform(1.0, 2.5)]
+    X = np.array([[0.1 * a - 0.3, 0.1 * b - 0.2, 0.0] for b in range(5) for a in range(7)])
+    uv, _ = cv2.projectPoints(X, np.array(r), np.array(t), K, d)
+    uv = uv.reshape(-1, 2) + (np.array([[rng.gauss(0, 0.5), rng.gauss(0, 0.5)] for _ in X]) if i >= 50 else 0)
+    cases.append((K, d, X, uv, r, t))
+    lines.append("P %d %s %s" % (len(X), " ".join("%.17g" % v for v in [K[0, 0], K[1, 1], K[0, 2], K[1, 2]] + list(d)),
+                                 " ".join("%.17g %.17g %.17g %.17g %.17g" % (P[0], P[1], P[2], q[0], q[1]) for P, q in zip(X, uv))))
+out = subprocess.run(T.wrapper + [probe], input="\n".join(lines) + "\n", capture_output=True, text=True, timeout=300)
+T.check(out.returncode == 0, "p3p_probe planar ran (%s)" % out.stderr.strip())
+rows = out.stdout.split("\n")[1:]
+pos, worst_exact, worst_rot, worst_t, worst_rms_rel, both = 0, 0.0, 0.0, 0.0, 0.0, 0
+for i, (K, d, X, uv, r, t) in enumerate(cases):
+    st, n = map(int, rows[pos].split())
+    ours = [list(map(float, rows[pos + 1 + k].split())) for k in range(n)]
+    pos += 1 + n
+    T.check(st == 0 and n >= 1, "planar %d: a pose (%d, %d)" % (i, st, n))
+    if st != 0 or n == 0:
+        continue
+    _, rv, tv, err = cv2.solvePnPGeneric(X, uv, K, d, flags=cv2.SOLVEPNP_IPPE)
+    theirs = [(a.ravel().tolist() + b.ravel().tolist(), float(e)) for a, b, e in zip(rv, tv, np.array(err).ravel())]
+    if i < 50:
+        # noise-free: the truth first, OpenCV's two poses ours
+        worst_exact = max(worst_exact, max(abs(ours[0][k] - (r + t)[k]) for k in range(6)))
+        for sol, e in theirs:
+            worst_rot = max(worst_rot, min(max(abs(o[k] - sol[k]) for k in range(3)) for o in ours))
+            worst_t = max(worst_t, min(max(abs(o[k] - sol[k]) for k in range(3, 6)) for o in ours))
+        both += n == 2 and len(theirs) == 2
+    else:
+        # noisy: the better pose's residual as small as OpenCV's (its homography differs)
+        worst_rms_rel = max(worst_rms_rel, ours[0][6] / theirs[0][1] - 1)
+print("planar: noise-free, the first pose within %.2e of the truth; OpenCV's IPPE poses: rotations within %.2e, "
+      "translations %.2e (%d of 50 with two each); noisy: our best residual at most %.2f %% above OpenCV's"
+      % (worst_exact, worst_rot, worst_t, both, 100 * worst_rms_rel))
+T.check(worst_exact < (2e-3 if flt else 1e-9), "planar: the truth is the first pose")
+# OpenCV's second pose agrees to 1e-7 only (its own rounding: the truth, its first, agrees to 1e-12)
+T.check(max(worst_rot, worst_t) < (2e-3 if flt else 1e-6), "planar: OpenCV's IPPE poses are ours")
+T.check(both >= 45, "planar: two poses of slant views")
+T.check(worst_rms_rel < (0.05 if flt else 0.01), "planar: the residual of OpenCV's IPPE")
 
 # --- the bundled demo -----------------------------------------------------
 def read_points(path):

@@ -495,6 +495,27 @@ static ccal_status a_p3p(const ccal_real *in, ccal_real *out, int *n)
     }
     return s;
 }
+static ccal_status a_planar(const ccal_real *in, ccal_real *out, int *n)
+{
+    static ccal_pnp_ws pws;
+    ccal_camera cam, sol[2];
+    ccal_real rms[2];
+    int ns = 0, k;
+    ccal_status s;
+    memset(&cam, 0, sizeof cam);
+    cam.cu = 320;
+    cam.cv = 240;
+    cam.f = 500;
+    cam.p = 1;
+    s = ccal_pose_planar(sol, rms, &ns, &pws, &cam, in, in + 12, 4);
+    *n = 0;
+    for (k = 0; s == CCAL_OK && k < ns; k++) {
+        put(out, n, sol[k].r, 3);
+        put(out, n, sol[k].t, 3);
+        out[(*n)++] = rms[k];
+    }
+    return s;
+}
 static ccal_status a_dlt(const ccal_real *in, ccal_real *out, int *n)
 {
     ccal_dlt_ws dws;
@@ -620,6 +641,8 @@ static const entry table[] = {
     {"ccal_triangulate_compensated", a_compensated, 12, {1.46, 9.72, 1.84, -3.11, -0.133, 0.08, 790, 1.9, 334.4557, 204.9195, 370.3090, 202.1329}, 0},
     {"ccal_wire_from_px/to_px", a_wire_px, 1, {123.456}, 0},
     {"ccal_chi2_sf, ccal_outlier_flags", a_stats, 4, {7.5, 0.3, -0.2, 0.5}, 0},
+    {"ccal_pose_planar", a_planar, 20, {0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 0, 257.5, 177.5, 382.5, 177.5, 257.5, 302.5,
+                                        382.5, 302.5}, 0},
     {"ccal_p3p", a_p3p, 15, {0, 0, 0, 1, 0, 0, 0, 1, 0.5, 0, 0, 0.2, 0, 0, 0.18181818181818182}, 0},
     {"ccal_match", a_match, 13, {10, 10, 50, 50, 90, 90, 11, 10, 50, 51, 89, 90, 5}, 0},
 };

@@ -479,6 +479,109 @@ static void test_ransac_repeatable_and_bad_input(void **state)
     assert_status(ccal_pose_ransac(&e1, &r1, &ws, X, uv, N, &cfg, in, scratch), CCAL_E_INVALID);
 }
 
+/* a planar target (Z = 0) of n points, a 7 x 5 grid of 0.1 squares */
+static int planar_scene(ccal_real *X, ccal_real *uv, const ccal_camera *c, double sigma, test_rng *rng)
+{
+    int i, j, n = 0;
+    for (j = 0; j < 5; j++) {
+        for (i = 0; i < 7; i++) {
+            X[3 * n] = (ccal_real)(0.1 * i - 0.3);
+            X[3 * n + 1] = (ccal_real)(0.1 * j - 0.2);
+            X[3 * n + 2] = 0;
+            assert_status(ccal_camera_project(c, X + 3 * n, uv + 2 * n, NULL, NULL, NULL), CCAL_OK);
+            uv[2 * n] += (ccal_real)(sigma * test_gauss(rng));
+            uv[2 * n + 1] += (ccal_real)(sigma * test_gauss(rng));
+            n++;
+        }
+    }
+    return n;
+}
+
+/* IPPE on noise-free views through a lens: the truth is the first pose,
+ * to rounding; the second is the mirror pose (a slant view: a clearly
+ * larger residual, yet a pose with the target in front); with noise both
+ * are starts ccal_refine takes to the minimum. */
+static void test_pose_planar(void **state)
+{
+    ccal_real X[3 * 35], uv[2 * 35], rms[2];
+    double worst_rms = 0;
+    ccal_camera sol[2];
+    test_rng rng = {0x1bbeULL};
+    int trial, ns, k, two = 0;
+    (void)state;
+    for (trial = 0; trial < 200; trial++) {
+        ccal_camera c = base_camera();
+        int n;
+        c.lens.model = CCAL_LENS_RADTAN;
+        c.lens.k[0] = (ccal_real)-0.2;
+        c.lens.k[1] = (ccal_real)0.05;
+        c.r[0] = (ccal_real)test_range(&rng, -0.7, 0.7);
+        c.r[1] = (ccal_real)test_range(&rng, -0.7, 0.7);
+        c.r[2] = (ccal_real)test_range(&rng, -3, 3);
+        c.t[0] = (ccal_real)test_range(&rng, -0.1, 0.1);
+        c.t[1] = (ccal_real)test_range(&rng, -0.1, 0.1);
+        c.t[2] = (ccal_real)test_range(&rng, 1.0, 2.5);
+        n = planar_scene(X, uv, &c, 0, &rng);
+        assert_status(ccal_pose_planar(sol, rms, &ns, &ws, &c, X, uv, n), CCAL_OK);
+        assert_in_range(ns, 1, 2);
+        for (k = 0; k < 3; k++) {
+            assert_near((double)sol[0].r[k], (double)c.r[k], TOL(1e-9, 1e-3));
+            assert_near((double)sol[0].t[k], (double)c.t[k], TOL(1e-9, 1e-3));
+        }
+        worst_rms = fmax(worst_rms, (double)rms[0]);
+        if (ns == 2) {
+            two++;
+            assert_true(rms[1] > rms[0]);
+            assert_true(sol[1].t[2] > 0);
+        }
+    }
+    print_message("planar: %d of 200 slant views with two poses, worst rms of the first %.3g px\n", two, worst_rms);
+    /* worst seen 6.2e-11 px (double), 0.010 px (float: the homography's normal
+     * equations square its conditioning); bound 8 times */
+    assert_true(worst_rms < TOL(5e-10, 0.1));
+    assert_true(two > 150);
+    /* with 0.5 px noise: ccal_refine from the first pose reaches the
+     * minimum it reaches from the truth (to its stopping tolerance, well
+     * below the pose's sd of about 1e-3) */
+    {
+        ccal_camera c = base_camera(), e;
+        ccal_refine_result res;
+        int n;
+        c.r[0] = (ccal_real)0.5;
+        c.r[1] = (ccal_real)-0.3;
+        c.t[2] = (ccal_real)1.5;
+        n = planar_scene(X, uv, &c, 0.5, &rng);
+        assert_status(ccal_pose_planar(sol, rms, &ns, &ws, &c, X, uv, n), CCAL_OK);
+        assert_status(ccal_refine(&sol[0], &res, &rws, X, uv, NULL, n, CCAL_MASK_POSE, NULL, NULL), CCAL_OK);
+        e = c;
+        assert_status(ccal_refine(&e, &res, &rws, X, uv, NULL, n, CCAL_MASK_POSE, NULL, NULL), CCAL_OK);
+        for (k = 0; k < 3; k++) {
+            assert_near((double)sol[0].r[k], (double)e.r[k], TOL(1e-7, 1e-4));
+            assert_near((double)sol[0].t[k], (double)e.t[k], TOL(1e-7, 1e-4));
+        }
+    }
+    /* bad input */
+    {
+        ccal_camera c = base_camera();
+        int n;
+        c.t[2] = 2;
+        n = planar_scene(X, uv, &c, 0, &rng);
+        assert_status(ccal_pose_planar(sol, rms, &ns, &ws, &c, X, uv, 3), CCAL_E_INVALID);
+        assert_status(ccal_pose_planar(NULL, rms, &ns, &ws, &c, X, uv, n), CCAL_E_INVALID);
+        assert_status(ccal_pose_planar(sol, NULL, &ns, &ws, &c, X, uv, n), CCAL_E_INVALID);
+        assert_status(ccal_pose_planar(sol, rms, NULL, &ws, &c, X, uv, n), CCAL_E_INVALID);
+        assert_status(ccal_pose_planar(sol, rms, &ns, NULL, &c, X, uv, n), CCAL_E_INVALID);
+        assert_status(ccal_pose_planar(sol, rms, &ns, &ws, NULL, X, uv, n), CCAL_E_INVALID);
+        X[5] = (ccal_real)0.01; /* one point off the plane */
+        assert_status(ccal_pose_planar(sol, rms, &ns, &ws, &c, X, uv, n), CCAL_E_INVALID);
+        X[5] = 0;
+        /* one row of the grid: collinear */
+        assert_status(ccal_pose_planar(sol, rms, &ns, &ws, &c, X, uv, 7), CCAL_E_DEGENERATE);
+        uv[3] = (ccal_real)NAN;
+        assert_status(ccal_pose_planar(sol, rms, &ns, &ws, &c, X, uv, n), CCAL_E_INVALID);
+    }
+}
+
 /* PCG32 as ccal/pnp.h states it, written here: the first sample of a seed */
 static uint32_t ref_pcg(uint64_t *st)
 {
@@ -610,6 +713,7 @@ int main(void)
         cmocka_unit_test(test_ransac_outliers_montecarlo),
         cmocka_unit_test(test_ransac_single_outlier),
         cmocka_unit_test(test_ransac_repeatable_and_bad_input),
+        cmocka_unit_test(test_pose_planar),
         cmocka_unit_test(test_ransac_sampling),
         cmocka_unit_test(test_ransac_lens),
     };

@@ -888,6 +888,9 @@ static void test_chi2_of_the_fit(void **state)
 static double rho_ref(int loss, double q, double c, double s2)
 {
     const double t = q / s2;
+    if (loss == CCAL_LOSS_L2) {
+        return q;
+    }
     if (loss == CCAL_LOSS_HUBER) {
         return s2 * (t <= c * c ? t : 2 * c * sqrt(t) - c * c);
     }
@@ -953,6 +956,9 @@ static void test_robust_losses(void **state)
             continue;
         }
         assert_near_rel(res.cost, robust_cost_ref(&e, N, loss, cc, sigma * sigma), TOL(1e-10, 1e-4));
+        /* chi2 is the plain sum of squares over sigma^2 whatever the loss */
+        assert_near_rel(res.chi2, robust_cost_ref(&e, N, CCAL_LOSS_L2, 0, sigma * sigma) / (sigma * sigma),
+                        TOL(1e-10, 1e-4));
         /* stationary: d cost / d x_k ~ 0 against the cost's curvature */
         for (k = 0; k < 3; k++) {
             x0[k] = (double)e.r[k];

@@ -122,6 +122,26 @@ static void test_outlier_flags_rate(void **state)
     assert_int_equal(flag[0], 0);
     assert_int_equal(flag[1], 1);
     assert_int_equal(count, 1);
+    /* s exactly the bound (W = diag(b, 1), e = (1, 0)): not flagged */
+    {
+        const ccal_real a = (ccal_real)0.01;
+#if CCAL_REAL_IS_FLOAT
+        const ccal_real b = -(ccal_real)2 * logf(a);
+#else
+        const ccal_real b = -(ccal_real)2 * log(a);
+#endif
+        ccal_real wq[3];
+        wq[0] = b;
+        wq[1] = 0;
+        wq[2] = 1;
+        e[0] = 1;
+        e[1] = 0;
+        assert_status(ccal_outlier_flags(flag, &count, e, wq, 1, 1, a), CCAL_OK);
+        assert_int_equal(flag[0], 0);
+        e[0] = (ccal_real)1.0001;
+        assert_status(ccal_outlier_flags(flag, &count, e, wq, 1, 1, a), CCAL_OK);
+        assert_int_equal(flag[0], 1);
+    }
     assert_status(ccal_outlier_flags(flag, NULL, e, NULL, 0, 1, (ccal_real)0.5), CCAL_OK);
     assert_status(ccal_outlier_flags(NULL, NULL, e, NULL, 2, 1, (ccal_real)0.5), CCAL_E_INVALID);
     assert_status(ccal_outlier_flags(flag, NULL, e, NULL, -1, 1, (ccal_real)0.5), CCAL_E_INVALID);
