@@ -110,6 +110,13 @@ if is_variable('ccal_capture') and is_variable('ccal_serial_tool')
              'CCAL_HAVE_YAML': yaml_dep.found() ? '1' : '0'},
        depends: [ccal_capture, ccal_serial_tool], suite: 'tools', timeout: 120)
 endif
+if is_variable('ccal_serial_tool')
+  test('serial-restart', find_program('tools/test-serial-restart.py'),
+       args: [ccal_serial_tool.full_path(), meson.project_source_root() / 'data'],
+       env: {'CCAL_TOOL_WRAPPER': meson.get_external_property('tool_wrapper', ''),
+             'CCAL_REAL': get_option('real')},
+       depends: ccal_serial_tool, suite: 'tools', timeout: 120)
+endif
 
 # the lens models against OpenCV (python3-opencv) on the host
 if hosted and not meson.is_cross_build() or meson.get_external_property('tool_wrapper', '') != ''

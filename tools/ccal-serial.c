@@ -1,6 +1,7 @@
 /* SPDX-License-Identifier: MIT */
 /* ccal-serial: wire frames from a tty or a file -> match to the marks
- * predicted by the current camera -> pose refinement; one line per frame.
+ * predicted by the current camera -> pose refinement, with a RANSAC restart
+ * from the marks when the prediction is doubtful; one line per frame.
  * Host tool (stdio; POSIX host assumed). */
 #define _POSIX_C_SOURCE 200809L
 
@@ -42,13 +43,23 @@ static void usage(FILE *f)
         "  --gate PX        match gate in pixels (default 10)\n"
         "  --min-marks N    fewest matched marks to refine (default 6, at least 3)\n"
         "  --max-iter N     refinement iteration cap per frame (default 30)\n"
+        "  --sigma-px S     noise of each pixel coordinate (default 0.5): the fit test\n"
+        "                   and the outlier bound (3.72 sigma) use it\n"
         "  --timeout-ms T   stop when nothing arrives for T ms (default 2000)\n"
         "  --frames N       stop after N good frames\n"
         "  --json           one JSON object per frame instead of text\n"
         "  --help           this text\n"
         "\n"
         "Per frame: seq, time, status, marks matched and ambiguous, iterations,\n"
-        "RMS residual (px), rotation vector r and translation t of the estimate.\n"
+        "RMS residual (px), rotation vector r and translation t of the estimate,\n"
+        "their 1-sigma, the fit's chi2, dof and p, the marks flagged as outliers,\n"
+        "and whether the pose was restarted from the marks alone. When the\n"
+        "refinement from the prediction fails, or its residuals fail the chi-square\n"
+        "test (p < 0.01: a mismatch, or the camera moved further than the gate), the\n"
+        "frame's marks (labelled and matched, 4 or more) go through RANSAC\n"
+        "(three-point solutions, docs/pose.md), which needs no prediction and flags\n"
+        "the wrong ones; a converged refinement that fails the test and cannot be\n"
+        "restarted is reported as 'not converged' and not carried over.\n"
         "At the end the decoder's counters go to stderr.\n"
         "Exit status: 0 at least one pose and input ended or timed out, 1 no pose or\n"
         "a read error, 2 bad usage or scene.\n",
@@ -71,23 +82,40 @@ static int read_scene(scene *sc, const char *path)
 typedef struct frame_out {
     ccal_status status;
     int matched, ambiguous, iterations;
-    ccal_real rms;
+    int restart;   /* the pose came from RANSAC over the marks, not the prediction */
+    int outliers;  /* marks flagged (normalised residual beyond the bound) */
+    int dof;
+    ccal_real rms, chi2, chi2_p;
+    ccal_real sigma[6]; /* 1-sigma of r and t */
 } frame_out;
 
-/* Labelled records by id, the rest matched to predictions; then refine. */
-static frame_out process(scene *sc, const ccal_wire_frame *fr, ccal_real gate, int min_marks, int max_iter)
+/* the fit test's level: below it the prediction is doubtful */
+#define FIT_LEVEL 0.01
+
+/* Labelled records by id, the rest matched to predictions; then refine. A
+ * refinement that fails, or whose residuals fail the chi-square test at
+ * sigma, or too few matches with 4 or more marks: the correspondences go
+ * through RANSAC (ccal_pose_ransac), which starts from nothing and flags the
+ * wrong ones. The pose carries its covariance and chi-square. */
+static frame_out process(scene *sc, const ccal_wire_frame *fr, ccal_real gate, int min_marks, int max_iter,
+                         ccal_real sigma)
 {
     static ccal_refine_ws ws;
+    static ccal_pnp_ws pws;
     static ccal_real pred[MAX_MARKS * 2], det[CCAL_WIRE_MAX_OBS * 2], X[MAX_MARKS * 3], uv[MAX_MARKS * 2];
+    static ccal_real resid[MAX_MARKS * 2], scratch[MAX_MARKS * 5], cov[CCAL_REFINE_NPARAM * CCAL_REFINE_NPARAM];
     static int assign[MAX_MARKS], det_of[CCAL_WIRE_MAX_OBS], labelled[MAX_MARKS];
+    static unsigned char flag[MAX_MARKS];
     frame_out o;
-    int k, j, nd = 0, n = 0;
+    ccal_camera c = sc->cam;
+    const ccal_real *Xf = X, *uvf = uv;
+    int k, j, nd = 0, n = 0, nfit, ok = 0;
     memset(&o, 0, sizeof o);
     for (k = 0; k < sc->n; k++) {
         labelled[k] = -1;
         o.status = ccal_camera_project(&sc->cam, sc->X + 3 * k, pred + 2 * k, NULL, NULL, NULL);
         if (o.status != CCAL_OK) {
-            return o;
+            pred[2 * k] = pred[2 * k + 1] = (ccal_real)1e30; /* behind the prediction: matches nothing */
         }
     }
     for (j = 0; j < fr->n; j++) {
@@ -121,23 +149,62 @@ static frame_out process(scene *sc, const ccal_wire_frame *fr, ccal_real gate, i
         uv[2 * n + 1] = ccal_wire_to_px(fr->obs[j2].v);
         n++;
     }
-    if (n < min_marks) {
-        o.status = CCAL_E_DEGENERATE;
-        return o;
-    }
-    {
+    nfit = n;
+    if (n >= min_marks) {
         ccal_refine_cfg cfg;
         ccal_refine_result res;
-        ccal_camera c = sc->cam;
         memset(&cfg, 0, sizeof cfg);
         cfg.max_iter = max_iter;
-        o.status = ccal_refine(&c, &res, &ws, X, uv, NULL, n, CCAL_MASK_POSE, &cfg, NULL);
+        cfg.sigma_px = sigma;
+        o.status = ccal_refine(&c, &res, &ws, X, uv, NULL, n, CCAL_MASK_POSE, &cfg, resid);
         o.iterations = res.iterations;
         o.rms = res.rms_px;
-        if (o.status == CCAL_OK) {
-            sc->cam = c; /* carried over only when converged */
+        o.chi2 = res.chi2;
+        o.chi2_p = res.chi2_p;
+        o.dof = res.dof;
+        ok = o.status == CCAL_OK && (double)res.chi2_p >= FIT_LEVEL &&
+             ccal_outlier_flags(flag, &o.outliers, resid, NULL, n, sigma, (ccal_real)1e-3) == CCAL_OK;
+    } else {
+        o.status = CCAL_E_DEGENERATE;
+    }
+    if (!ok && n >= 4) {
+        /* the prediction is doubtful: start from the marks alone */
+        ccal_ransac_cfg rc;
+        ccal_ransac_result rr;
+        ccal_camera e = sc->cam;
+        memset(&rc, 0, sizeof rc);
+        rc.sigma_px = sigma;
+        rc.refine_iter = max_iter;
+        rc.seed = fr->seq;
+        if (ccal_pose_ransac(&e, &rr, &pws, X, uv, n, &rc, flag, scratch) == CCAL_OK &&
+            rr.n_inliers >= (min_marks < 4 ? 4 : min_marks)) {
+            c = e;
+            o.status = CCAL_OK;
+            o.restart = 1;
+            o.iterations = rr.refine.iterations;
+            o.rms = rr.rms_px;
+            o.chi2 = rr.chi2;
+            o.chi2_p = rr.chi2_p;
+            o.dof = rr.dof;
+            o.outliers = n - rr.n_inliers;
+            Xf = scratch; /* the inliers, for the covariance */
+            uvf = scratch + 3 * n;
+            nfit = rr.n_inliers;
+            ok = 1;
         }
     }
+    if (!ok) {
+        if (o.status == CCAL_OK) {
+            o.status = CCAL_E_NOT_CONVERGED; /* converged, but the fit failed its test */
+        }
+        return o;
+    }
+    if (ccal_refine_covariance(cov, NULL, &ws, &c, Xf, uvf, NULL, nfit, CCAL_MASK_POSE, CCAL_COV_GIVEN) == CCAL_OK) {
+        for (k = 0; k < 6; k++) {
+            o.sigma[k] = (ccal_real)((double)sigma * sqrt((double)cov[CCAL_REFINE_NPARAM * (4 + k) + 4 + k]));
+        }
+    }
+    sc->cam = c; /* carried over only when accepted */
     return o;
 }
 
@@ -148,6 +215,7 @@ static int run(int argc, char **argv)
     static ccal_wire_decoder dec;
     const char *scene_path = NULL, *input = NULL, *cam_path = NULL;
     long baud = 115200, gate = 10, min_marks = 6, max_iter = 30, timeout = 2000, max_frames = -1;
+    double sigma = 0.5;
     int json = 0, i, poses = 0, frames = 0, rc;
     ccal_status s;
     for (i = 1; i < argc; i++) {
@@ -177,6 +245,14 @@ static int run(int argc, char **argv)
         } else if (n != NULL && strcmp(a, "--min-marks") == 0 && tool_parse_long(n, 3, MAX_MARKS, &min_marks)) {
             i++;
         } else if (n != NULL && strcmp(a, "--max-iter") == 0 && tool_parse_long(n, 1, 10000, &max_iter)) {
+            i++;
+        } else if (n != NULL && strcmp(a, "--sigma-px") == 0) {
+            char *end;
+            sigma = strtod(n, &end);
+            if (end == n || *end != '\0' || !(sigma > 0) || !(sigma < 1e4)) {
+                (void)fprintf(stderr, "ccal-serial: --sigma-px: '%s' is not a number in (0, 10000)\n", n);
+                return 2;
+            }
             i++;
         } else if (n != NULL && strcmp(a, "--timeout-ms") == 0 && tool_parse_long(n, 0, 86400000, &timeout)) {
             i++;
@@ -244,28 +320,35 @@ static int run(int argc, char **argv)
             break;
         }
         frames++;
-        o = process(&sc, &fr, (ccal_real)gate, (int)min_marks, (int)max_iter);
+        o = process(&sc, &fr, (ccal_real)gate, (int)min_marks, (int)max_iter, (ccal_real)sigma);
         poses += o.status == CCAL_OK;
         if (json) {
-            const double v[7] = {(double)o.rms, (double)sc.cam.r[0], (double)sc.cam.r[1], (double)sc.cam.r[2],
-                                 (double)sc.cam.t[0], (double)sc.cam.t[1], (double)sc.cam.t[2]};
-            static const char *key[7] = {",\"rms_px\":", ",\"r\":[", ",", ",", "],\"t\":[", ",", ","};
+            const double v[13] = {(double)o.rms, (double)sc.cam.r[0], (double)sc.cam.r[1], (double)sc.cam.r[2],
+                                  (double)sc.cam.t[0], (double)sc.cam.t[1], (double)sc.cam.t[2],
+                                  (double)o.sigma[0], (double)o.sigma[1], (double)o.sigma[2],
+                                  (double)o.sigma[3], (double)o.sigma[4], (double)o.sigma[5]};
+            static const char *key[13] = {",\"rms_px\":", ",\"r\":[", ",", ",", "],\"t\":[", ",", ",",
+                                          "],\"sigma_r\":[", ",", ",", "],\"sigma_t\":[", ",", ","};
             int q;
             printf("{\"seq\":%u,\"time_us\":%lu,\"status\":\"%s\",\"marks\":%d,\"matched\":%d,\"ambiguous\":%d,"
-                   "\"iterations\":%d",
+                   "\"iterations\":%d,\"restart\":%s,\"outliers\":%d,\"dof\":%d",
                    (unsigned)fr.seq, (unsigned long)fr.time_us, ccal_status_str(o.status), fr.n, o.matched,
-                   o.ambiguous, o.iterations);
-            for (q = 0; q < 7; q++) {
+                   o.ambiguous, o.iterations, o.restart ? "true" : "false", o.outliers, o.dof);
+            tool_jkey(stdout, ",\"chi2\":", (double)o.chi2);
+            tool_jkey(stdout, ",\"chi2_p\":", (double)o.chi2_p);
+            for (q = 0; q < 13; q++) {
                 (void)fputs(key[q], stdout);
                 tool_jnum(stdout, v[q]);
             }
             printf("]}\n");
         } else {
-            printf("seq %u t %lu us: %s, %d/%d matched, %d ambiguous, %d it, rms %.3f px, r %.6f %.6f %.6f, "
-                   "t %.6f %.6f %.6f\n",
-                   (unsigned)fr.seq, (unsigned long)fr.time_us, ccal_status_str(o.status), o.matched, fr.n,
-                   o.ambiguous, o.iterations, (double)o.rms, (double)sc.cam.r[0], (double)sc.cam.r[1],
-                   (double)sc.cam.r[2], (double)sc.cam.t[0], (double)sc.cam.t[1], (double)sc.cam.t[2]);
+            printf("seq %u t %lu us: %s%s, %d/%d matched, %d ambiguous, %d outliers, %d it, rms %.3f px, "
+                   "chi2 %.3g/%d p %.3g, r %.6f %.6f %.6f, t %.6f %.6f %.6f\n",
+                   (unsigned)fr.seq, (unsigned long)fr.time_us, ccal_status_str(o.status),
+                   o.restart ? " (restarted)" : "", o.matched, fr.n, o.ambiguous, o.outliers, o.iterations,
+                   (double)o.rms, (double)o.chi2, o.dof, (double)o.chi2_p, (double)sc.cam.r[0],
+                   (double)sc.cam.r[1], (double)sc.cam.r[2], (double)sc.cam.t[0], (double)sc.cam.t[1],
+                   (double)sc.cam.t[2]);
         }
         if (fflush(stdout) != 0) {
             rc = 2; /* stdout is gone: stop (reported at the close) */
@@ -281,7 +364,7 @@ static int run(int argc, char **argv)
     return rc != 0 ? rc : (poses > 0 ? 0 : 1);
 }
 
-static const tool_opt OPTS_[] = {{"--json", 0}, {"--scene", 1}, {"--camera", 1}, {"--baud", 1}, {"--gate", 1}, {"--min-marks", 1}, {"--max-iter", 1}, {"--timeout-ms", 1}, {"--frames", 1}};
+static const tool_opt OPTS_[] = {{"--json", 0}, {"--scene", 1}, {"--camera", 1}, {"--baud", 1}, {"--gate", 1}, {"--min-marks", 1}, {"--max-iter", 1}, {"--timeout-ms", 1}, {"--frames", 1}, {"--sigma-px", 1}};
 
 int main(int argc, char **argv)
 {

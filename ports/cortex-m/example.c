@@ -16,7 +16,10 @@
  * pose is within tolerance of the truth. The camera has a cheap lens's
  * barrel distortion (radtan, up to several pixels at these marks), known
  * from its calibration: prediction, matching and refinement all project
- * through it. */
+ * through it. At frame BUMP the camera is knocked far past the match gate;
+ * the co-processor labels that frame's marks but swaps two labels, the
+ * refinement through the labels fails its chi-square test, and RANSAC
+ * restarts the pose from the marks, the two flagged (ccal_pose_ransac). */
 #include <string.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -26,6 +29,7 @@
 #define CCAL_EX_UART_BASE 0x40004000u
 #define NMARK 12
 #define NFRAMES 20
+#define BUMP 12 /* the camera is knocked at this frame, and the co-processor labels it */
 
 /* --- the receive side: what goes into the firmware --- */
 
@@ -74,53 +78,99 @@ static void make_marks(void)
 typedef struct ex_state {
     ccal_camera cam;        /* current estimate */
     ccal_refine_ws ws;
+    ccal_pnp_ws pws;        /* RANSAC's, for a restart */
     ccal_wire_frame frame;
     ccal_real pred[NMARK * 2], det[CCAL_WIRE_MAX_OBS * 2];
-    ccal_real X[NMARK * 3], uv[NMARK * 2];
-    int assign[NMARK];
+    ccal_real X[NMARK * 3], uv[NMARK * 2], scratch[NMARK * 5];
+    unsigned char inlier[NMARK];
+    int assign[NMARK], labelled[NMARK];
 } ex_state;
 
 static ex_state st;
 
-/* One received frame: predict, match, refine. Returns the refine status, or
- * CCAL_E_DEGENERATE when fewer than 6 marks could be matched. */
-static ccal_status on_frame(ccal_refine_result *res, int *nmatched)
+/* the marker centroids' noise: uniform +-0.25 px, sigma 0.5 / sqrt(12) */
+#define SIGMA_PX 0.144
+
+/* One received frame: labelled records by id, the rest matched to the
+ * prediction, then the pose refined. When that fails or its residuals fail
+ * the chi-square test (p < 0.01: the camera was bumped past the gate, or a
+ * mismatch), the same marks go through RANSAC, which needs no prediction
+ * (*restarted = 1). Returns the status, CCAL_E_DEGENERATE when fewer than 6
+ * marks were found. */
+static ccal_status on_frame(ccal_refine_result *res, int *nmatched, int *restarted)
 {
-    int k, n = 0, nd, namb;
+    int k, n = 0, nd = 0, namb;
     ccal_status s;
+    *restarted = 0;
     for (k = 0; k < NMARK; k++) {
-        s = ccal_camera_project(&st.cam, marks + 3 * k, st.pred + 2 * k, NULL, NULL, NULL);
-        if (s != CCAL_OK) {
-            return s;
+        st.labelled[k] = -1;
+        if (ccal_camera_project(&st.cam, marks + 3 * k, st.pred + 2 * k, NULL, NULL, NULL) != CCAL_OK) {
+            st.pred[2 * k] = st.pred[2 * k + 1] = (ccal_real)1e30; /* matches nothing */
         }
     }
-    nd = st.frame.n;
-    for (k = 0; k < nd; k++) {
-        st.det[2 * k] = ccal_wire_to_px(st.frame.obs[k].u);
-        st.det[2 * k + 1] = ccal_wire_to_px(st.frame.obs[k].v);
+    for (k = 0; k < st.frame.n; k++) {
+        const ccal_real u = ccal_wire_to_px(st.frame.obs[k].u), v = ccal_wire_to_px(st.frame.obs[k].v);
+        if (st.frame.obs[k].id < NMARK) {
+            st.labelled[st.frame.obs[k].id] = k;
+            continue;
+        }
+        st.det[2 * nd] = u;
+        st.det[2 * nd + 1] = v;
+        nd++;
     }
     s = ccal_match(st.assign, nmatched, &namb, st.pred, NMARK, st.det, nd, (ccal_real)12);
     if (s != CCAL_OK) {
         return s;
     }
     for (k = 0; k < NMARK; k++) {
-        if (st.assign[k] >= 0) {
-            st.X[3 * n] = marks[3 * k];
-            st.X[3 * n + 1] = marks[3 * k + 1];
-            st.X[3 * n + 2] = marks[3 * k + 2];
-            st.uv[2 * n] = st.det[2 * st.assign[k]];
-            st.uv[2 * n + 1] = st.det[2 * st.assign[k] + 1];
-            n++;
+        const ccal_real *d = st.labelled[k] >= 0 ? NULL : (st.assign[k] >= 0 ? st.det + 2 * st.assign[k] : NULL);
+        if (st.labelled[k] >= 0) {
+            st.uv[2 * n] = ccal_wire_to_px(st.frame.obs[st.labelled[k]].u);
+            st.uv[2 * n + 1] = ccal_wire_to_px(st.frame.obs[st.labelled[k]].v);
+        } else if (d != NULL) {
+            st.uv[2 * n] = d[0];
+            st.uv[2 * n + 1] = d[1];
+        } else {
+            continue;
         }
+        st.X[3 * n] = marks[3 * k];
+        st.X[3 * n + 1] = marks[3 * k + 1];
+        st.X[3 * n + 2] = marks[3 * k + 2];
+        n++;
     }
+    *nmatched = n;
     if (n < 6) {
         return CCAL_E_DEGENERATE;
     }
     {
         ccal_refine_cfg cfg;
+        ccal_camera c = st.cam;
         memset(&cfg, 0, sizeof cfg);
         cfg.max_iter = 20;
-        return ccal_refine(&st.cam, res, &st.ws, st.X, st.uv, NULL, n, CCAL_MASK_POSE, &cfg, NULL);
+        cfg.sigma_px = (ccal_real)SIGMA_PX;
+        s = ccal_refine(&c, res, &st.ws, st.X, st.uv, NULL, n, CCAL_MASK_POSE, &cfg, NULL);
+        if (s == CCAL_OK && res->chi2_p >= (ccal_real)0.01) {
+            st.cam = c;
+            return CCAL_OK;
+        }
+    }
+    {
+        ccal_ransac_cfg rc;
+        ccal_ransac_result rr;
+        ccal_camera c = st.cam;
+        memset(&rc, 0, sizeof rc);
+        rc.sigma_px = (ccal_real)SIGMA_PX;
+        rc.max_trials = 200;
+        rc.seed = st.frame.seq;
+        s = ccal_pose_ransac(&c, &rr, &st.pws, st.X, st.uv, n, &rc, st.inlier, st.scratch);
+        if (s == CCAL_OK && rr.n_inliers >= 6) {
+            st.cam = c;
+            *res = rr.refine;
+            res->rms_px = rr.rms_px;
+            *restarted = 1;
+            return CCAL_OK;
+        }
+        return s == CCAL_OK ? CCAL_E_DEGENERATE : s;
     }
 }
 
@@ -146,6 +196,10 @@ static void truth_at(ccal_camera *c, int i)
     c->t[0] = (ccal_real)(0.05 + 0.004 * i);
     c->t[1] = (ccal_real)-0.03;
     c->t[2] = (ccal_real)(1.5 - 0.005 * i);
+    if (i >= BUMP) { /* knocked: 0.1 rad and 6 cm, far past the match gate */
+        c->r[1] += (ccal_real)0.1;
+        c->t[0] += (ccal_real)0.06;
+    }
     c->lens.model = CCAL_LENS_RADTAN; /* k1 k2 p1 p2 k3 of the calibration */
     c->lens.k[0] = (ccal_real)-0.28;
     c->lens.k[1] = (ccal_real)0.09;
@@ -177,7 +231,8 @@ static void send_frame(int i)
         (void)ccal_camera_project(&truth, marks + 3 * j, uv, NULL, NULL, NULL);
         (void)ccal_wire_from_px(&f.obs[f.n].u, uv[0] + noise_px());
         (void)ccal_wire_from_px(&f.obs[f.n].v, uv[1] + noise_px());
-        f.obs[f.n].id = CCAL_WIRE_UNLABELLED;
+        /* labelled after the bump, two of the labels swapped (a mislabel) */
+        f.obs[f.n].id = i != BUMP ? CCAL_WIRE_UNLABELLED : (uint16_t)(j == 2 ? 5 : j == 5 ? 2 : j);
         f.obs[f.n].quality = 200;
         f.n++;
     }
@@ -222,7 +277,7 @@ int main(void)
         ccal_status s, ts;
         ccal_camera truth;
         double er = 0, et = 0;
-        int k, nm = 0;
+        int k, nm = 0, restarted = 0;
         memset(&truth, 0, sizeof truth);
         send_frame(i);
         irq_off();
@@ -233,7 +288,8 @@ int main(void)
             bad++;
             continue;
         }
-        s = on_frame(&res, &nm);
+        memset(&res, 0, sizeof res);
+        s = on_frame(&res, &nm, &restarted);
         truth_at(&truth, st.frame.seq);
         for (k = 0; k < 3; k++) {
             double dr = absd((double)(st.cam.r[k] - truth.r[k]));
@@ -241,9 +297,11 @@ int main(void)
             er = dr > er ? dr : er;
             et = dt > et ? dt : et;
         }
-        printf("seq %u: %s, %d matched, rms %.3f px, |dr| %.2e rad, |dt| %.2f mm\n",
-               (unsigned)st.frame.seq, ccal_status_str(s), nm, (double)res.rms_px, er, et * 1e3);
-        if (s != CCAL_OK || er > 2e-3 || et > 3e-3) {
+        printf("seq %u: %s%s, %d marks, rms %.3f px, |dr| %.2e rad, |dt| %.2f mm\n",
+               (unsigned)st.frame.seq, ccal_status_str(s), restarted ? " (restarted by RANSAC)" : "", nm,
+               (double)res.rms_px, er, et * 1e3);
+        /* the bumped frame must be the one restart */
+        if (s != CCAL_OK || er > 2e-3 || et > 3e-3 || restarted != (st.frame.seq == BUMP)) {
             bad++;
         }
     }
