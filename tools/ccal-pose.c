@@ -224,8 +224,8 @@ int main(int argc, char **argv)
                 return 2;
             }
         } else if (strcmp(argv[i], "--seed") == 0 && i + 1 < argc) {
-            if (!tool_parse_long(argv[++i], 0, 4294967295L, &seed)) {
-                (void)fprintf(stderr, "ccal-pose: --seed: '%s' is not an integer in 0..4294967295\n", argv[i]);
+            if (!tool_parse_long(argv[++i], 0, 2147483647L, &seed)) {
+                (void)fprintf(stderr, "ccal-pose: --seed: '%s' is not an integer in 0..2147483647\n", argv[i]);
                 return 2;
             }
         } else if (strcmp(argv[i], "--max-trials") == 0 && i + 1 < argc) {
