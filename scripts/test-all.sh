@@ -81,6 +81,22 @@ lane() {
     total_f=$((total_f + 1)); report+=("$name: 0 passed, 1 failed")
   fi
 }
+# the 512-byte frame bound without -fPIC as well (the M4F build above has it),
+# and every public entry point's worst-case stack depth from the call graph
+m4f_stack() {
+  rm -rf build/m4f-nopic
+  meson setup build/m4f-nopic --cross-file ports/cross/cortex-m4f.ini -Dreal=float -Dbuildtype=release \
+    -Dstack_usage=$STACK_BOUND -Db_staticpic=false -Dtests=disabled > build/m4f-nopic.setup.log 2>&1 &&
+  ninja -C build/m4f-nopic src/libcornercal.a > build/m4f-nopic.build.log 2>&1 || {
+    grep -E 'error|warning' build/m4f-nopic.build.log | head -n 20; return 1; }
+  echo "--- without -fPIC (worst-case depth per public entry point; bound 2048 B) ---"
+  python3 scripts/stack-depth.py build/m4f-nopic --bound 2048 --top 12 &&
+  if [ -d build/cortex-m4f/src/libcornercal.a.p ]; then
+    echo "--- with -fPIC (the cortex-m4f configuration) ---"
+    python3 scripts/stack-depth.py build/cortex-m4f --bound 2048 --top 12
+  fi
+}
+lane m4f-stack "Cortex-M4F stack: the $STACK_BOUND-byte frame bound without -fPIC, call-graph depth of each entry point" m4f_stack
 lane coverage "coverage of src/ by the host-double unit and tool suites (gcovr)" bash scripts/coverage.sh
 lane spdx "licence lines (SPDX) in every source, header, script and build file" python3 scripts/check-spdx.py
 lane plain-build "the README's build without Meson, as written (host cc, arm-none-eabi-gcc)" \

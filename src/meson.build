@@ -5,6 +5,9 @@ src_inc = include_directories('.')
 lib_args = []
 if get_option('stack_usage') > 0
   lib_args += ['-Wstack-usage=@0@'.format(get_option('stack_usage')), '-fstack-usage']
+  # the call graph with each function's frame, for the worst-case depth of
+  # every public entry point (scripts/stack-depth.py)
+  lib_args += meson.get_compiler('c').get_supported_arguments('-fcallgraph-info=su')
 endif
 
 ccal_sources = files('status.c', 'linalg.c', 'geom.c', 'camera.c', 'intrinsic.c',
