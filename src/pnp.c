@@ -448,13 +448,11 @@ static ccal_real msac_(const ccal_camera_prep *prep, const ccal_real *X, const c
  * residual, e^T (sigma^2 I + J C J^T)^-1 e <= b with C the pose's
  * covariance (cov, unit pixel variance), which is chi-square (2 dof) for a
  * good point, where |e|^2 / sigma^2 is not (the fit did not see it, so it
- * misses it by more). Counts the flags changed and sums the inliers'
- * |e|^2 / sigma^2. */
+ * misses it by more). Counts the flags changed. */
 static int classify_(const ccal_camera_prep *prep, const ccal_real *cov, const ccal_real *X,
                      const ccal_real *uv, int n, ccal_real inv_s2, ccal_real b,
-                     unsigned char *flag, int *changed, ccal_real *chi2)
+                     unsigned char *flag, int *changed)
 {
-    ccal_real c2 = CCAL_R(0);
     int i, in = 0, ch = 0;
     for (i = 0; i < n; i++) {
         ccal_real p[2], J[12], s = b + CCAL_R(1);
@@ -488,17 +486,29 @@ static int classify_(const ccal_camera_prep *prep, const ccal_real *cov, const c
             }
         }
         ok = s <= b; /* NaN: not an inlier */
-        if (ok) {
-            in++;
-            c2 += (p[0] - uv[2 * i]) * (p[0] - uv[2 * i]) * inv_s2 +
-                  (p[1] - uv[2 * i + 1]) * (p[1] - uv[2 * i + 1]) * inv_s2;
-        }
+        in += ok;
         ch += flag[i] != (unsigned char)ok;
         flag[i] = (unsigned char)ok;
     }
     *changed = ch;
-    *chi2 = c2;
     return in;
+}
+
+/* sum of |e|^2 / sigma^2 over the m points (X, uv) at the prepared
+ * estimate (each projects: they were just fitted) */
+static ccal_real set_chi2_(const ccal_camera_prep *prep, const ccal_real *X, const ccal_real *uv, int m,
+                           ccal_real inv_s2)
+{
+    ccal_real c2 = CCAL_R(0);
+    int i;
+    for (i = 0; i < m; i++) {
+        ccal_real p[2];
+        if (ccal_camera_project_prepared(prep, X + 3 * i, p, NULL, NULL, NULL) == CCAL_OK) {
+            c2 += ((p[0] - uv[2 * i]) * (p[0] - uv[2 * i]) + (p[1] - uv[2 * i + 1]) * (p[1] - uv[2 * i + 1])) *
+                  inv_s2;
+        }
+    }
+    return c2;
 }
 
 /* samples the adaptive rule asks for with m of n inliers */
@@ -654,7 +664,7 @@ ccal_status ccal_pose_ransac(ccal_camera *cam, ccal_ransac_result *res, ccal_pnp
     Xs = scratch;
     uvs = scratch + 3 * n;
     s = CCAL_E_NO_SOLUTION;
-    for (round = 0; round < 3 && m >= 4; round++) { /* m >= 4 on entry: best_m */
+    for (round = 0; m >= 4; round++) { /* m >= 4 on entry: best_m */
         int changed;
         *trial = *cur;
         compact_(Xs, uvs, X, uv, n, inlier);
@@ -665,12 +675,17 @@ ccal_status ccal_pose_ransac(ccal_camera *cam, ccal_ransac_result *res, ccal_pnp
             return ransac_finish_(res, s); /* no estimate (e.g. degenerate inliers) */
         }
         *cur = *trial;
+        if (ccal_camera_prepare(&ws->prep, cur) != CCAL_OK) {
+            return ransac_finish_(res, CCAL_E_RANGE);
+        }
+        if (round == 2) {
+            break; /* the set of the last refinement is the one reported */
+        }
         if (ccal_refine_covariance(ws->cov, NULL, &ws->refine, cur, Xs, uvs, NULL, m,
-                                   CCAL_MASK_POSE, CCAL_COV_GIVEN) != CCAL_OK ||
-            ccal_camera_prepare(&ws->prep, cur) != CCAL_OK) {
+                                   CCAL_MASK_POSE, CCAL_COV_GIVEN) != CCAL_OK) {
             return ransac_finish_(res, CCAL_E_DEGENERATE);
         }
-        m = classify_(&ws->prep, ws->cov, X, uv, n, inv_s2, b, inlier, &changed, &res->chi2);
+        m = classify_(&ws->prep, ws->cov, X, uv, n, inv_s2, b, inlier, &changed);
         if (changed == 0) {
             break;
         }
@@ -679,8 +694,9 @@ ccal_status ccal_pose_ransac(ccal_camera *cam, ccal_ransac_result *res, ccal_pnp
     if (m < 4) {
         return ransac_finish_(res, CCAL_E_NO_SOLUTION);
     }
-    /* the final set compacted for the caller */
+    /* the fitted set compacted for the caller, and its chi-square */
     compact_(Xs, uvs, X, uv, n, inlier);
+    res->chi2 = set_chi2_(&ws->prep, Xs, uvs, m, inv_s2);
     res->dof = 2 * m - 6;
     res->rms_px = sigma * ccal_sqrt_(res->chi2 / (ccal_real)(2 * m));
     if (ccal_chi2_sf(&res->chi2_p, res->chi2, res->dof < CCAL_CHI2_MAX_DOF ? res->dof : CCAL_CHI2_MAX_DOF) != CCAL_OK) {
@@ -931,4 +947,418 @@ ccal_status ccal_pose_planar(ccal_camera sol[2], ccal_real rms_px[2], int *nsol,
     }
     *nsol = m;
     return m > 0 ? CCAL_OK : CCAL_E_NO_SOLUTION;
+}
+
+/* Cyclic Jacobi eigen-decomposition of the symmetric n x n matrix A (full
+ * storage, destroyed: its diagonal ends as the eigenvalues) into V's
+ * columns; at most 50 sweeps. The eigenvalues in w, unsorted. */
+static CCAL_NOINLINE_ void jacobi_(ccal_real *A, ccal_real *V, ccal_real *w, int n)
+{
+    int sweep, p, q, k;
+    for (p = 0; p < n * n; p++) {
+        V[p] = CCAL_R(0);
+    }
+    for (p = 0; p < n; p++) {
+        V[n * p + p] = CCAL_R(1);
+    }
+    for (sweep = 0; sweep < 50; sweep++) {
+        ccal_real off = CCAL_R(0), diag = CCAL_R(0);
+        for (p = 0; p < n; p++) {
+            diag += A[n * p + p] * A[n * p + p];
+            for (q = p + 1; q < n; q++) {
+                off += A[n * p + q] * A[n * p + q];
+            }
+        }
+        if (!(off > CCAL_EPS_ * CCAL_EPS_ * diag)) {
+            break;
+        }
+        for (p = 0; p < n; p++) {
+            for (q = p + 1; q < n; q++) {
+                const ccal_real apq = A[n * p + q];
+                ccal_real th, t, c, s;
+                if (apq == CCAL_R(0)) {
+                    continue;
+                }
+                /* the rotation that zeroes A[p][q] */
+                th = (A[n * q + q] - A[n * p + p]) / (CCAL_R(2) * apq);
+                t = (th >= CCAL_R(0) ? CCAL_R(1) : -CCAL_R(1)) / (ccal_fabs_(th) + ccal_sqrt_(th * th + CCAL_R(1)));
+                c = CCAL_R(1) / ccal_sqrt_(t * t + CCAL_R(1));
+                s = t * c;
+                for (k = 0; k < n; k++) { /* A <- A G (columns p, q) */
+                    const ccal_real akp = A[n * k + p], akq = A[n * k + q];
+                    A[n * k + p] = c * akp - s * akq;
+                    A[n * k + q] = s * akp + c * akq;
+                }
+                for (k = 0; k < n; k++) { /* A <- G^T A (rows p, q) */
+                    const ccal_real apk = A[n * p + k], aqk = A[n * q + k];
+                    A[n * p + k] = c * apk - s * aqk;
+                    A[n * q + k] = s * apk + c * aqk;
+                }
+                for (k = 0; k < n; k++) {
+                    const ccal_real vkp = V[n * k + p], vkq = V[n * k + q];
+                    V[n * k + p] = c * vkp - s * vkq;
+                    V[n * k + q] = s * vkp + c * vkq;
+                }
+            }
+        }
+    }
+    for (p = 0; p < n; p++) {
+        w[p] = A[n * p + p];
+    }
+}
+
+/* EPnP's world control points: the centroid and the principal axes scaled
+ * by the points' spread; alpha = the barycentric map (3 x 3, applied to
+ * X - c0). Returns 0 for points that do not span 3-D. */
+static CCAL_NOINLINE_ int epnp_control_(ccal_real cw[12], ccal_real amap[9], const ccal_real *X, int n)
+{
+    ccal_real S[9] = {0}, w[3], E[9];
+    int i, k, l;
+    for (k = 0; k < 3; k++) {
+        cw[k] = CCAL_R(0);
+        for (i = 0; i < n; i++) {
+            cw[k] += X[3 * i + k];
+        }
+        cw[k] /= (ccal_real)n;
+    }
+    for (i = 0; i < n; i++) {
+        for (k = 0; k < 3; k++) {
+            for (l = 0; l < 3; l++) {
+                S[3 * k + l] += (X[3 * i + k] - cw[k]) * (X[3 * i + l] - cw[l]);
+            }
+        }
+    }
+    for (k = 0; k < 9; k++) {
+        S[k] /= (ccal_real)n;
+    }
+    if (ccal_sym3_eig_(w, E, S) != CCAL_OK || !(w[0] > CCAL_R(1e3) * CCAL_EPS_ * w[2])) {
+        return 0; /* planar or collinear: ccal_pose_planar, or nothing */
+    }
+    for (k = 0; k < 3; k++) {
+        const ccal_real sk = ccal_sqrt_(w[k]);
+        for (l = 0; l < 3; l++) {
+            cw[3 + 3 * k + l] = cw[l] + sk * E[3 * l + k];
+            amap[3 * k + l] = E[3 * l + k] / sk; /* row k: e_k^T / sqrt(w_k) */
+        }
+    }
+    return 1;
+}
+
+/* barycentric coordinates of X: a[0] = 1 - a1 - a2 - a3 */
+static void epnp_alpha_(ccal_real a[4], const ccal_real amap[9], const ccal_real cw[3], const ccal_real X[3])
+{
+    const ccal_real d[3] = {X[0] - cw[0], X[1] - cw[1], X[2] - cw[2]};
+    int k;
+    a[0] = CCAL_R(1);
+    for (k = 0; k < 3; k++) {
+        a[1 + k] = amap[3 * k] * d[0] + amap[3 * k + 1] * d[1] + amap[3 * k + 2] * d[2];
+        a[0] -= a[1 + k];
+    }
+}
+
+/* The betas of the kernel combination, Gauss-Newton on the six distance
+ * equations L b(beta) = rho (at most 5 steps, each kept only if it helps). */
+static CCAL_NOINLINE_ void epnp_gn_(ccal_real beta[4], const ccal_real L[60], const ccal_real rho[6])
+{
+    int it, i, k;
+    for (it = 0; it < 5; it++) {
+        ccal_real A[24], r[6], x[4], work[8], nb[4], e0 = CCAL_R(0), e1 = CCAL_R(0);
+        const ccal_real *b = beta;
+        for (i = 0; i < 6; i++) {
+            const ccal_real *Li = L + 10 * i;
+            const ccal_real v = Li[0] * b[0] * b[0] + Li[1] * b[0] * b[1] + Li[2] * b[1] * b[1] +
+                                Li[3] * b[0] * b[2] + Li[4] * b[1] * b[2] + Li[5] * b[2] * b[2] +
+                                Li[6] * b[0] * b[3] + Li[7] * b[1] * b[3] + Li[8] * b[2] * b[3] +
+                                Li[9] * b[3] * b[3];
+            r[i] = rho[i] - v;
+            e0 += r[i] * r[i];
+            A[4 * i] = CCAL_R(2) * Li[0] * b[0] + Li[1] * b[1] + Li[3] * b[2] + Li[6] * b[3];
+            A[4 * i + 1] = Li[1] * b[0] + CCAL_R(2) * Li[2] * b[1] + Li[4] * b[2] + Li[7] * b[3];
+            A[4 * i + 2] = Li[3] * b[0] + Li[4] * b[1] + CCAL_R(2) * Li[5] * b[2] + Li[8] * b[3];
+            A[4 * i + 3] = Li[6] * b[0] + Li[7] * b[1] + Li[8] * b[2] + CCAL_R(2) * Li[9] * b[3];
+        }
+        if (ccal_lstsq_(A, 6, 4, r, x, work, NULL) != CCAL_OK) {
+            return;
+        }
+        for (k = 0; k < 4; k++) {
+            nb[k] = beta[k] + x[k];
+        }
+        for (i = 0; i < 6; i++) {
+            const ccal_real *Li = L + 10 * i;
+            const ccal_real v = Li[0] * nb[0] * nb[0] + Li[1] * nb[0] * nb[1] + Li[2] * nb[1] * nb[1] +
+                                Li[3] * nb[0] * nb[2] + Li[4] * nb[1] * nb[2] + Li[5] * nb[2] * nb[2] +
+                                Li[6] * nb[0] * nb[3] + Li[7] * nb[1] * nb[3] + Li[8] * nb[2] * nb[3] +
+                                Li[9] * nb[3] * nb[3];
+            e1 += (rho[i] - v) * (rho[i] - v);
+        }
+        if (!(e1 < e0)) {
+            return;
+        }
+        memcpy(beta, nb, sizeof nb);
+    }
+}
+
+/* R, t with R p + t = q in the least-squares sense over the points whose
+ * cross-covariance H = sum (p - pbar)(q - qbar)^T is given (Horn's unit
+ * quaternion: the eigenvector of the largest eigenvalue of his 4 x 4). */
+static CCAL_NOINLINE_ int abs_orient_(ccal_real R[9], ccal_real t[3], const ccal_real H[9], const ccal_real pbar[3],
+                       const ccal_real qbar[3])
+{
+    const ccal_real Sxx = H[0], Sxy = H[1], Sxz = H[2], Syx = H[3], Syy = H[4], Syz = H[5], Szx = H[6],
+                    Szy = H[7], Szz = H[8];
+    ccal_real N[16] = {Sxx + Syy + Szz, Syz - Szy, Szx - Sxz, Sxy - Syx,
+                       Syz - Szy, Sxx - Syy - Szz, Sxy + Syx, Szx + Sxz,
+                       Szx - Sxz, Sxy + Syx, -Sxx + Syy - Szz, Syz + Szy,
+                       Sxy - Syx, Szx + Sxz, Syz + Szy, -Sxx - Syy + Szz};
+    ccal_real V[16], w[4], q[4], nq;
+    int k, best = 0;
+    jacobi_(N, V, w, 4);
+    for (k = 1; k < 4; k++) {
+        best = w[k] > w[best] ? k : best;
+    }
+    for (k = 0; k < 4; k++) {
+        q[k] = V[4 * k + best];
+    }
+    nq = ccal_sqrt_(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+    if (!(nq > CCAL_R(0))) {
+        return 0;
+    }
+    for (k = 0; k < 4; k++) {
+        q[k] /= nq;
+    }
+    R[0] = q[0] * q[0] + q[1] * q[1] - q[2] * q[2] - q[3] * q[3];
+    R[1] = CCAL_R(2) * (q[1] * q[2] - q[0] * q[3]);
+    R[2] = CCAL_R(2) * (q[1] * q[3] + q[0] * q[2]);
+    R[3] = CCAL_R(2) * (q[1] * q[2] + q[0] * q[3]);
+    R[4] = q[0] * q[0] - q[1] * q[1] + q[2] * q[2] - q[3] * q[3];
+    R[5] = CCAL_R(2) * (q[2] * q[3] - q[0] * q[1]);
+    R[6] = CCAL_R(2) * (q[1] * q[3] - q[0] * q[2]);
+    R[7] = CCAL_R(2) * (q[2] * q[3] + q[0] * q[1]);
+    R[8] = q[0] * q[0] - q[1] * q[1] - q[2] * q[2] + q[3] * q[3];
+    ccal_m3_apply_(t, R, pbar);
+    for (k = 0; k < 3; k++) {
+        t[k] = qbar[k] - t[k];
+    }
+    return 1;
+}
+
+/* L (6 x 10) and rho of the six control-point distances for kernel
+ * vectors v (4 of 12, columns of V at the given indices) */
+static CCAL_NOINLINE_ void epnp_l_(ccal_real L[60], ccal_real rho[6], const ccal_real *V, const int col[4], const ccal_real cw[12])
+{
+    static const int pa[6] = {0, 0, 0, 1, 1, 2}, pb[6] = {1, 2, 3, 2, 3, 3};
+    int i, k, m;
+    for (i = 0; i < 6; i++) {
+        ccal_real dv[4][3], d2 = CCAL_R(0);
+        for (k = 0; k < 4; k++) {
+            for (m = 0; m < 3; m++) {
+                dv[k][m] = V[12 * (3 * pa[i] + m) + col[k]] - V[12 * (3 * pb[i] + m) + col[k]];
+            }
+        }
+        for (m = 0; m < 3; m++) {
+            const ccal_real d = cw[3 * pa[i] + m] - cw[3 * pb[i] + m];
+            d2 += d * d;
+        }
+        rho[i] = d2;
+        /* b = [b11 b12 b22 b13 b23 b33 b14 b24 b34 b44] */
+        L[10 * i] = ccal_v3_dot_(dv[0], dv[0]);
+        L[10 * i + 1] = CCAL_R(2) * ccal_v3_dot_(dv[0], dv[1]);
+        L[10 * i + 2] = ccal_v3_dot_(dv[1], dv[1]);
+        L[10 * i + 3] = CCAL_R(2) * ccal_v3_dot_(dv[0], dv[2]);
+        L[10 * i + 4] = CCAL_R(2) * ccal_v3_dot_(dv[1], dv[2]);
+        L[10 * i + 5] = ccal_v3_dot_(dv[2], dv[2]);
+        L[10 * i + 6] = CCAL_R(2) * ccal_v3_dot_(dv[0], dv[3]);
+        L[10 * i + 7] = CCAL_R(2) * ccal_v3_dot_(dv[1], dv[3]);
+        L[10 * i + 8] = CCAL_R(2) * ccal_v3_dot_(dv[2], dv[3]);
+        L[10 * i + 9] = ccal_v3_dot_(dv[3], dv[3]);
+    }
+}
+
+/* the betas' starts from three linearisations (kernel dimension 4, 2, 3),
+ * each then refined by epnp_gn_: beta[3][4] */
+static CCAL_NOINLINE_ void epnp_betas_(ccal_real *beta, const ccal_real L[60], const ccal_real rho[6])
+{
+    static const int c4[4] = {0, 1, 3, 6}, c2[3] = {0, 1, 2}, c3[5] = {0, 1, 2, 3, 4};
+    ccal_real A[30], r[6], x[5], work[10];
+    int i, k, s;
+    for (s = 0; s < 3; s++) {
+        const int nc = s == 0 ? 4 : s == 1 ? 3 : 5;
+        const int *cols = s == 0 ? c4 : s == 1 ? c2 : c3;
+        for (i = 0; i < 6; i++) {
+            for (k = 0; k < nc; k++) {
+                A[nc * i + k] = L[10 * i + cols[k]];
+            }
+            r[i] = rho[i];
+        }
+        memset(beta + 4 * s, 0, 4 * sizeof(ccal_real));
+        if (ccal_lstsq_(A, 6, nc, r, x, work, NULL) != CCAL_OK) {
+            continue;
+        }
+        if (s == 0) { /* [b11 b12 b13 b14] */
+            const ccal_real b0 = ccal_sqrt_(ccal_fabs_(x[0]));
+            if (b0 > CCAL_R(0)) {
+                beta[4 * s + 0] = b0;
+                for (k = 1; k < 4; k++) {
+                    beta[4 * s + k] = (x[0] < CCAL_R(0) ? -x[k] : x[k]) / b0;
+                }
+            }
+        } else { /* [b11 b12 b22 (b13 b23)] */
+            const int neg = x[0] < CCAL_R(0);
+            beta[4 * s + 0] = ccal_sqrt_(ccal_fabs_(x[0]));
+            beta[4 * s + 1] = (neg ? x[2] < CCAL_R(0) : x[2] > CCAL_R(0)) ? ccal_sqrt_(ccal_fabs_(x[2])) : CCAL_R(0);
+            if ((neg ? -x[1] : x[1]) < CCAL_R(0)) {
+                beta[4 * s + 0] = -beta[4 * s + 0];
+            }
+            if (s == 2 && beta[4 * s + 0] != CCAL_R(0)) {
+                beta[4 * s + 2] = (neg ? -x[3] : x[3]) / beta[4 * s + 0];
+            }
+        }
+        epnp_gn_(beta + 4 * s, L, rho);
+    }
+}
+
+ccal_status ccal_pose_epnp(ccal_camera *cam, ccal_real *rms_px, ccal_pnp_ws *ws, const ccal_real *X,
+                           const ccal_real *uv, int n)
+{
+    /* the 12 x 12 system, its vectors and the starts in the workspace (the
+     * Cortex-M4F's 512-byte frame bound) */
+    ccal_real cw[12], amap[9], pbar[3];
+    ccal_real *M = ws->refine.N, *V = ws->refine.C, *A = ws->refine.A, best = CCAL_REAL_MAX_;
+    ccal_real *L = A, *rho = A + 60, *beta = A + 66, *cc = A + 78, *H = A + 114, *qbar = A + 141, *w = A + 150;
+    int col[4], i, j, k, s, l, found = 0;
+    ccal_camera *e = &ws->sol[1];
+    CCAL_CHECK_(cam != NULL && rms_px != NULL && ws != NULL && X != NULL && uv != NULL && n >= 4);
+    CCAL_CHECK_(ccal_finite_n_(X, (size_t)n * 3u) && ccal_finite_n_(uv, (size_t)n * 2u));
+    CCAL_TRY_(ccal_camera_prepare(&ws->prep, cam));
+    if (!epnp_control_(cw, amap, X, n)) {
+        return CCAL_E_DEGENERATE;
+    }
+    /* M^T M of the 2n x 12 system: per point, sum_j a_j (c_j,x - u c_j,z) = 0, likewise v */
+    memset(M, 0, 144 * sizeof(ccal_real));
+    for (i = 0; i < n; i++) {
+        ccal_real a[4], q[2], r0[12], r1[12];
+        CCAL_TRY_(ccal_camera_normalise(&ws->prep, uv + 2 * i, q, 20, NULL));
+        epnp_alpha_(a, amap, cw, X + 3 * i);
+        for (j = 0; j < 4; j++) {
+            r0[3 * j] = a[j];
+            r0[3 * j + 1] = CCAL_R(0);
+            r0[3 * j + 2] = -a[j] * q[0];
+            r1[3 * j] = CCAL_R(0);
+            r1[3 * j + 1] = a[j];
+            r1[3 * j + 2] = -a[j] * q[1];
+        }
+        for (k = 0; k < 12; k++) {
+            for (l = k; l < 12; l++) {
+                M[12 * k + l] += r0[k] * r0[l] + r1[k] * r1[l];
+            }
+        }
+    }
+    for (k = 0; k < 12; k++) {
+        for (l = 0; l < k; l++) {
+            M[12 * k + l] = M[12 * l + k];
+        }
+    }
+    jacobi_(M, V, w, 12);
+    /* the four smallest eigenvalues' vectors, smallest first */
+    for (k = 0; k < 4; k++) {
+        int m = -1;
+        for (l = 0; l < 12; l++) {
+            int used = 0, q2;
+            for (q2 = 0; q2 < k; q2++) {
+                used |= col[q2] == l;
+            }
+            if (!used && (m < 0 || w[l] < w[m])) {
+                m = l;
+            }
+        }
+        col[k] = m;
+    }
+    epnp_l_(L, rho, V, col, cw);
+    epnp_betas_(beta, L, rho);
+    /* camera control points of each start, in front of the camera */
+    for (s = 0; s < 3; s++) {
+        for (j = 0; j < 12; j++) {
+            cc[12 * s + j] = CCAL_R(0);
+            for (k = 0; k < 4; k++) {
+                cc[12 * s + j] += beta[4 * s + k] * V[12 * j + col[k]];
+            }
+        }
+    }
+    /* each start's camera points: the centroid and H against the world's */
+    memset(H, 0, 27 * sizeof(ccal_real));
+    memset(qbar, 0, 9 * sizeof(ccal_real));
+    memset(pbar, 0, sizeof pbar);
+    {
+        ccal_real zsum[3] = {CCAL_R(0), CCAL_R(0), CCAL_R(0)};
+        for (i = 0; i < n; i++) {
+            ccal_real a[4];
+            epnp_alpha_(a, amap, cw, X + 3 * i);
+            for (s = 0; s < 3; s++) {
+                zsum[s] += a[0] * cc[12 * s + 2] + a[1] * cc[12 * s + 5] + a[2] * cc[12 * s + 8] + a[3] * cc[12 * s + 11];
+            }
+        }
+        for (s = 0; s < 3; s++) {
+            if (zsum[s] < CCAL_R(0)) { /* the mirror: every depth negated */
+                for (j = 0; j < 12; j++) {
+                    cc[12 * s + j] = -cc[12 * s + j];
+                }
+            }
+        }
+    }
+    for (i = 0; i < n; i++) {
+        for (k = 0; k < 3; k++) {
+            pbar[k] += X[3 * i + k] / (ccal_real)n;
+        }
+    }
+    for (i = 0; i < n; i++) {
+        ccal_real a[4];
+        epnp_alpha_(a, amap, cw, X + 3 * i);
+        for (s = 0; s < 3; s++) {
+            ccal_real pc[3];
+            for (k = 0; k < 3; k++) {
+                pc[k] = a[0] * cc[12 * s + k] + a[1] * cc[12 * s + 3 + k] + a[2] * cc[12 * s + 6 + k] + a[3] * cc[12 * s + 9 + k];
+                qbar[3 * s + k] += pc[k] / (ccal_real)n;
+            }
+            for (k = 0; k < 3; k++) {
+                for (l = 0; l < 3; l++) {
+                    H[9 * s + 3 * k + l] += (X[3 * i + k] - pbar[k]) * pc[l];
+                }
+            }
+        }
+    }
+    for (s = 0; s < 3; s++) {
+        ccal_real R[9], t[3], ssq = CCAL_R(0);
+        int bad = 0;
+        /* sum (p - pbar) q^T = sum (p - pbar)(q - qbar)^T */
+        if (!abs_orient_(R, t, H + 9 * s, pbar, qbar + 3 * s)) {
+            continue;
+        }
+        *e = *cam;
+        if (ccal_rodrigues_inv(e->r, R) != CCAL_OK || !ccal_finite_n_(t, 3)) {
+            continue;
+        }
+        memcpy(e->t, t, sizeof t);
+        if (ccal_camera_prepare(&ws->prep, e) != CCAL_OK) {
+            continue;
+        }
+        for (i = 0; i < n && !bad; i++) {
+            ccal_real p[2];
+            if (ccal_camera_project_prepared(&ws->prep, X + 3 * i, p, NULL, NULL, NULL) != CCAL_OK) {
+                bad = 1;
+            } else {
+                ssq += (p[0] - uv[2 * i]) * (p[0] - uv[2 * i]) + (p[1] - uv[2 * i + 1]) * (p[1] - uv[2 * i + 1]);
+            }
+        }
+        if (!bad && ssq < best) {
+            best = ssq;
+            ws->sol[0] = *e;
+            found = 1;
+        }
+    }
+    if (!found) {
+        return CCAL_E_NO_SOLUTION;
+    }
+    *cam = ws->sol[0];
+    *rms_px = ccal_sqrt_(best / (ccal_real)(2 * n));
+    return CCAL_OK;
 }

@@ -53,7 +53,9 @@ static void usage(FILE *f)
         "dof = 2 inliers - 6; chi2_p = P(chi2_dof >= chi2). fit_ok is chi2_p >= 0.01;\n"
         "when it is not, the pose is still printed (and written), with a warning: the\n"
         "inliers do not fit the stated sigma (a wrong sigma, intrinsics or lens, or\n"
-        "mismatches too close to tell).\n"
+        "mismatches too close to tell). A second warning says when more than half\n"
+        "the points are outliers (mismatches, or --sigma-px below the pixels' noise:\n"
+        "the few points left then fit it by selection).\n"
         "Exit status: 0 pose found and the fit consistent, 3 pose found but the fit\n"
         "test failed, 1 no pose (no consensus of 4 points, degenerate inliers),\n"
         "2 bad usage or input (message names file:line).\n"
@@ -328,6 +330,12 @@ int main(int argc, char **argv)
                       "ccal-pose: warning: the inliers do not fit sigma %.3g px (chi2 %.4g, dof %d, "
                       "p %.3g < %.2g)\n",
                       sigma, (double)res.chi2, res.dof, (double)res.chi2_p, FIT_LEVEL);
+    }
+    if (rc != 1 && 2 * res.n_inliers < p.n) {
+        (void)fprintf(stderr,
+                      "ccal-pose: warning: %d of %d points are outliers: mismatches, or a sigma of %.3g px "
+                      "smaller than the pixels' noise\n",
+                      p.n - res.n_inliers, p.n, sigma);
     }
     if (tool_close_stdout("ccal-pose") != 0) {
         rc = 2;

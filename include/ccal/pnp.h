@@ -68,7 +68,7 @@ typedef struct ccal_ransac_result {
     int trials;          /* samples drawn (<= max_trials) */
     int needed;          /* samples the adaptive rule asked for when it stopped */
     int n_inliers;       /* observations not flagged */
-    int rounds;          /* refine / re-classify rounds (<= 3) */
+    int rounds;          /* refinements (<= 3) */
     ccal_real rms_px;    /* of the inliers at the estimate */
     ccal_real chi2;      /* sum over the inliers of |e|^2 / sigma^2 */
     int dof;             /* 2 n_inliers - 6 */
@@ -106,6 +106,26 @@ typedef struct ccal_pnp_ws {
 ccal_status ccal_pose_planar(ccal_camera sol[2], ccal_real rms_px[2], int *nsol, ccal_pnp_ws *ws,
                              const ccal_camera *cam, const ccal_real *X, const ccal_real *uv, int n);
 
+/* The pose of cam from n >= 4 points in general position, not coplanar
+ * (EPnP: each point a barycentric combination of four control points --
+ * the centroid and the principal axes scaled by the points' spread --
+ * whose camera coordinates span the 4-dimensional kernel of the 2n x 12
+ * projection system; the kernel's coefficients from the six control-point
+ * distances by three linearisations, each refined by Gauss-Newton (at most
+ * 5 steps), the camera points' pose by Horn's quaternion). The pixels are
+ * undistorted first (at most 20 steps each); of the three starts the one
+ * with the least reprojection error through the lens is kept: *cam's pose
+ * is set, its intrinsics and lens kept, *rms_px its reprojection RMS. Not
+ * refined. Uses ws->prep, ws->refine.N and .C and ws->sol[0]. Returns
+ * CCAL_OK; CCAL_E_DEGENERATE when the points are (nearly) coplanar or
+ * collinear (smallest spread below 1e3 eps of the largest: for a plane use
+ * ccal_pose_planar); CCAL_E_NO_SOLUTION when no start has every point in
+ * front; CCAL_E_RANGE for a pixel that cannot be undistorted;
+ * CCAL_E_INVALID for NULL, n < 4, non-finite input or a camera
+ * ccal_camera_prepare refuses. */
+ccal_status ccal_pose_epnp(ccal_camera *cam, ccal_real *rms_px, ccal_pnp_ws *ws, const ccal_real *X,
+                           const ccal_real *uv, int n);
+
 /* The pose of cam (its intrinsics and lens known and kept) from n >= 4
  * world points X (n,3) and their pixels uv (n,2), some of which may be
  * mismatched:
@@ -122,7 +142,9 @@ ccal_status ccal_pose_planar(ccal_camera sol[2], ccal_real rms_px[2], int *nsol,
  *     log(1 - confidence) / log(1 - (m/n)^3) for the best consensus m;
  *  2. ccal_refine of the pose on the best model's inliers, every point
  *     re-classified at the refined pose, repeated until the set is stable
- *     (at most 3 rounds): a point of the fit stays when |e|^2 / sigma^2 <= b,
+ *     (at most 3 refinements; the set of the last one is reported, so the
+ *     pose is always the least-squares fit of the reported inliers): a
+ *     point of the fit stays when |e|^2 / sigma^2 <= b,
  *     a point left out comes back when its predictive residual
  *     e^T (sigma^2 I + J C J^T)^-1 e <= b (C the pose covariance, J its
  *     pixel Jacobian) -- the left-out point's own chi-square (2 dof) test,

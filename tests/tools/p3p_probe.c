@@ -5,7 +5,8 @@
  *     then n lines "r0 r1 r2 t0 t1 t2";
  *   "P n fx fy cx cy k1 k2 p1 p2 k3" then n points "X Y Z u v" (Z = 0):
  *     ccal_pose_planar through that radtan camera; prints "status n" and
- *     then n lines "r0 r1 r2 t0 t1 t2 rms_px"
+ *     then n lines "r0 r1 r2 t0 t1 t2 rms_px";
+ *   "E ..." the same for ccal_pose_epnp (one pose)
  * (%.17g). The first output line names the precision ("real double"). Host
  * helper: reads with stdio, the planar points on the heap. */
 #include <stdio.h>
@@ -59,7 +60,13 @@ static int planar_line(char *line)
         uv[2 * i] = (ccal_real)q[3];
         uv[2 * i + 1] = (ccal_real)q[4];
     }
-    s = ccal_pose_planar(sol, rms, &ns, &ws, &cam, X, uv, n);
+    if (line[0] == 'E') {
+        sol[0] = cam;
+        s = ccal_pose_epnp(&sol[0], &rms[0], &ws, X, uv, n);
+        ns = 1;
+    } else {
+        s = ccal_pose_planar(sol, rms, &ns, &ws, &cam, X, uv, n);
+    }
     (void)printf("%d %d\n", (int)s, s == CCAL_OK ? ns : 0);
     for (k = 0; s == CCAL_OK && k < ns; k++) {
         (void)printf("%.17g %.17g %.17g %.17g %.17g %.17g %.17g\n", (double)sol[k].r[0], (double)sol[k].r[1],
@@ -80,7 +87,7 @@ int main(void)
         ccal_real X[9], xn[6], rv[3 * CCAL_P3P_MAX], tv[3 * CCAL_P3P_MAX];
         int i, k, n = 0;
         ccal_status s;
-        if (line[0] == 'P') {
+        if (line[0] == 'P' || line[0] == 'E') {
             if (!planar_line(line)) {
                 (void)fprintf(stderr, "p3p_probe: a bad planar line\n");
                 return 2;

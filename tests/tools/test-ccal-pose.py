@@ -12,6 +12,10 @@
     of OpenCV's poses are ours (1e-6: OpenCV's second pose carries its own
     rounding, 1e-7); with 0.5 px noise our better pose's
     residual is within 1 % of OpenCV's (the homographies differ).
+  - The general start: for 100 random non-planar scenes (6 to 35 points)
+    through radtan lenses, ccal_pose_epnp against cv2.solvePnP with
+    SOLVEPNP_EPNP: noise-free both at the truth; with 0.5 px noise our
+    residual no more than 5 % above OpenCV's (at most 2 of 50).
   - The bundled demo (data/pose-demo): the five mismatches flagged and no
     other point, the pose within 3 sigma of the truth it was made with, and
     the same minimum as cv2.solvePnP (SOLVEPNP_ITERATIVE, started from the
@@ -23,7 +27,8 @@
     the other 28 (double: 1e-4 sigma; float: 0.05 sigma, float's rounding
     of pixels near 600 over a 0.5 px sigma).
   - Exit statuses and messages: a fit that does not match the stated sigma
-    (3, with a warning), no consensus (1), bad input (2).
+    (3, with a warning), most points flagged (a warning), no consensus (1),
+    bad input (2).
 Usage: test-ccal-pose.py CCAL_POSE P3P_PROBE DATA_DIR"""
 import json, math, os, random, subprocess, sys
 
@@ -149,6 +154,46 @@ T.check(max(worst_rot, worst_t) < (2e-3 if flt else 1e-6), "planar: OpenCV's IPP
 T.check(both >= 45, "planar: two poses of slant views")
 T.check(worst_rms_rel < (0.05 if flt else 0.01), "planar: the residual of OpenCV's IPPE")
 
+# --- the general start against cv2.solvePnP(SOLVEPNP_EPNP) ---------------
+lines, cases = [], []
+for i in range(100):
+    fx = rng.uniform(500, 900)
+    K = np.array([[fx, 0, rng.uniform(300, 340)], [0, fx * rng.uniform(0.98, 1.02), rng.uniform(220, 260)], [0, 0, 1]])
+    d = np.array([rng.uniform(-0.3, 0), rng.uniform(0, 0.1), rng.uniform(-1e-3, 1e-3), rng.uniform(-1e-3, 1e-3), 0])
+    r = [rng.uniform(-1, 1) for _ in range(3)]
+    t = [rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3), rng.uniform(4, 7)]
+    X = np.array([[rng.uniform(-1.5, 1.5) for _ in range(3)] for _ in range(6 + i % 30)])
+    uv, _ = cv2.projectPoints(X, np.array(r), np.array(t), K, d)
+    uv = uv.reshape(-1, 2) + (np.array([[rng.gauss(0, 0.5), rng.gauss(0, 0.5)] for _ in X]) if i >= 50 else 0)
+    cases.append((K, d, X, uv, r, t))
+    lines.append("E %d %s %s" % (len(X), " ".join("%.17g" % v for v in [K[0, 0], K[1, 1], K[0, 2], K[1, 2]] + list(d)),
+                                 " ".join("%.17g %.17g %.17g %.17g %.17g" % (P[0], P[1], P[2], q[0], q[1]) for P, q in zip(X, uv))))
+out = subprocess.run(T.wrapper + [probe], input="\n".join(lines) + "\n", capture_output=True, text=True, timeout=300)
+T.check(out.returncode == 0, "p3p_probe epnp ran (%s)" % out.stderr.strip())
+rows = out.stdout.split("\n")[1:]
+pos, worst_exact, worst_cv, worse = 0, 0.0, 0.0, 0
+for i, (K, d, X, uv, r, t) in enumerate(cases):
+    st, n = map(int, rows[pos].split())
+    ours = [list(map(float, rows[pos + 1 + k].split())) for k in range(n)]
+    pos += 1 + n
+    T.check(st == 0 and n == 1, "epnp %d: a pose (%d)" % (i, st))
+    if st != 0:
+        continue
+    ok, rv, tv = cv2.solvePnP(X, uv, K, d, flags=cv2.SOLVEPNP_EPNP)
+    proj, _ = cv2.projectPoints(X, rv, tv, K, d)
+    cv_rms = float(np.sqrt(np.mean((proj.reshape(-1, 2) - uv) ** 2)))
+    if i < 50:
+        worst_exact = max(worst_exact, max(abs(ours[0][k] - (r + t)[k]) for k in range(6)))
+        worst_cv = max(worst_cv, max(abs(ours[0][k] - (rv.ravel().tolist() + tv.ravel().tolist())[k]) for k in range(6)))
+    else:
+        worse += ours[0][6] > 1.05 * cv_rms
+print("epnp: noise-free within %.2e of the truth (OpenCV's EPnP %.2e from ours); noisy: %d of 50 with a "
+      "residual over 1.05 x OpenCV's" % (worst_exact, worst_cv, worse))
+T.check(worst_exact < (1e-3 if flt else 1e-10), "epnp: the truth on noise-free pixels")
+# OpenCV undistorts with a fixed few iterations: its EPnP is good to ~1e-5 here
+T.check(worst_cv < (1e-3 if flt else 1e-4), "epnp: OpenCV's EPnP on noise-free pixels")
+T.check(worse <= 2, "epnp: a residual as small as OpenCV's EPnP")
+
 # --- the bundled demo -----------------------------------------------------
 def read_points(path):
     pts = []
@@ -208,7 +253,7 @@ cv_in = sorted(pts[i][0] for i in inl.ravel())
 T.check(cv_in == sorted(j["inliers"]), "demo: cv2.solvePnPRansac keeps the same points (%s)" % cv_in)
 
 # --- random scenes through camera files written by OpenCV -----------------
-worst, flagged_wrong = 0.0, 0
+worst, flagged_wrong, missed_moved = 0.0, 0, 0
 for s in range(40):
     K = np.array([[rng.uniform(500, 900), 0, rng.uniform(300, 340)], [0, 0, rng.uniform(220, 260)], [0, 0, 1]])
     K[1, 1] = K[0, 0] * rng.uniform(0.98, 1.02)
@@ -243,18 +288,25 @@ for s in range(40):
         continue
     j = json.loads(res.stdout)
     flagged_wrong += sorted(j["outliers"]) != list(range(1, 13))
-    rcv, tcv = opencv_pose(pts, set(range(13, 41)), K, d, r, t)
-    worst = max(worst, max(max(abs(rcv[k] - j["rvec"][k]) / j["sigma"]["rvec"][k],
-                               abs(tcv[k] - j["tvec"][k]) / j["sigma"]["tvec"][k]) for k in range(3)))
-print("scenes: %d of 40 with a wrong outlier set, |ccal-pose - cv2.solvePnP| <= %.2e sigma" % (flagged_wrong, worst))
+    missed_moved += not set(range(1, 13)) <= set(j["outliers"])
+    rcv, tcv = opencv_pose(pts, set(j["inliers"]), K, d, r, t)  # the same points
+    wz = max(max(abs(rcv[k] - j["rvec"][k]) / j["sigma"]["rvec"][k],
+                 abs(tcv[k] - j["tvec"][k]) / j["sigma"]["tvec"][k]) for k in range(3))
+    worst = max(worst, wz)
+print("scenes: %d of 40 with a wrong outlier set, |ccal-pose - cv2.solvePnP on its inliers| <= %.2e sigma" %
+      (flagged_wrong, worst))
 # a good point beyond 3.72 sigma is flagged at rate <= 1e-3: 28 x 40 points, ~1 expected
+T.check(missed_moved == 0, "scenes: every moved point flagged")
 T.check(flagged_wrong <= 4, "scenes: the moved points and only they flagged")
 T.check(worst < (0.05 if flt else 1e-4), "scenes: the minimum of cv2.solvePnP on the good points")
 
 # --- exit statuses and messages -------------------------------------------
-res = T.run("--camera", cam, "--points", pfile, "--sigma-px", "0.1")
+res = T.run("--camera", cam, "--points", pfile, "--sigma-px", "0.25", "--alpha", "1e-12")
 T.check(res.returncode == 3 and "do not fit" in res.stderr and "rvec" in res.stdout,
-        "a too small sigma: exit 3, the pose and a warning (%d: %s)" % (res.returncode, res.stderr.strip()))
+        "half the noise, the points kept: exit 3, the pose and a warning (%d: %s)" % (res.returncode, res.stderr.strip()))
+res = T.run("--camera", cam, "--points", pfile, "--sigma-px", "0.1")
+T.check("points are outliers" in res.stderr,
+        "a fifth of the noise: most points flagged, and a warning (%d: %s)" % (res.returncode, res.stderr.strip()))
 rnd = T.path("random.csv")
 with open(rnd, "w") as f:
     f.write("id,X,Y,Z,u,v\n")

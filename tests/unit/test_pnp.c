@@ -582,6 +582,74 @@ static void test_pose_planar(void **state)
     }
 }
 
+/* EPnP on random non-planar scenes through a lens: exact on noise-free
+ * pixels (to a bound from the worst seen), and with 0.5 px noise a start
+ * from which ccal_refine reaches the minimum it reaches from the truth;
+ * coplanar points are refused. */
+static void test_pose_epnp(void **state)
+{
+    enum { N = 30 };
+    ccal_real X[3 * N], uv[2 * N], rms;
+    test_rng rng = {0xe9e9ULL};
+    double worst = 0, worst_rms = 0;
+    int trial, k, far = 0;
+    (void)state;
+    for (trial = 0; trial < 300; trial++) {
+        ccal_camera c = base_camera(), e = base_camera();
+        const int n = 6 + trial % (N - 6);
+        c.lens.model = CCAL_LENS_RADTAN;
+        c.lens.k[0] = (ccal_real)-0.2;
+        c.lens.k[1] = (ccal_real)0.05;
+        e.lens = c.lens;
+        random_pose(&rng, &c);
+        make_scene(&rng, &c, X, uv, n, 0, 0.0, 20);
+        assert_status(ccal_pose_epnp(&e, &rms, &ws, X, uv, n), CCAL_OK);
+        for (k = 0; k < 3; k++) {
+            worst = fmax(worst, fabs((double)(e.r[k] - c.r[k])));
+            worst = fmax(worst, fabs((double)(e.t[k] - c.t[k])) / 8);
+        }
+        worst_rms = fmax(worst_rms, (double)rms);
+        assert_true(e.lens.model == CCAL_LENS_RADTAN && e.f == c.f);
+    }
+    print_message("epnp: noise-free worst |pose - truth| %.3g, rms %.3g px\n", worst, worst_rms);
+    /* worst seen 5.8e-15 / 5.1e-13 px (double), 1.1e-5 / 1.3e-3 px (float):
+     * bounds 8 times, rounded up */
+    assert_true(worst < TOL(5e-14, 1e-4));
+    assert_true(worst_rms < TOL(5e-12, 1e-2));
+    /* with noise: refine from EPnP = refine from the truth */
+    for (trial = 0; trial < 50; trial++) {
+        ccal_camera c = base_camera(), e = base_camera(), t;
+        ccal_refine_result res;
+        random_pose(&rng, &c);
+        make_scene(&rng, &c, X, uv, N, 0, 0.5, 20);
+        assert_status(ccal_pose_epnp(&e, &rms, &ws, X, uv, N), CCAL_OK);
+        t = c;
+        assert_status(ccal_refine(&e, &res, &rws, X, uv, NULL, N, CCAL_MASK_POSE, NULL, NULL), CCAL_OK);
+        assert_status(ccal_refine(&t, &res, &rws, X, uv, NULL, N, CCAL_MASK_POSE, NULL, NULL), CCAL_OK);
+        for (k = 0; k < 3; k++) {
+            far += fabs((double)(e.r[k] - t.r[k])) > TOL(1e-7, 1e-3);
+        }
+    }
+    assert_int_equal(far, 0);
+    /* coplanar and collinear points; bad arguments */
+    {
+        ccal_camera c = base_camera(), e = base_camera();
+        random_pose(&rng, &c);
+        make_scene(&rng, &c, X, uv, N, 0, 0.0, 20);
+        for (k = 0; k < N; k++) {
+            X[3 * k + 2] = 0;
+            assert_status(ccal_camera_project(&c, X + 3 * k, uv + 2 * k, NULL, NULL, NULL), CCAL_OK);
+        }
+        assert_status(ccal_pose_epnp(&e, &rms, &ws, X, uv, N), CCAL_E_DEGENERATE);
+        assert_status(ccal_pose_epnp(&e, &rms, &ws, X, uv, 3), CCAL_E_INVALID);
+        assert_status(ccal_pose_epnp(NULL, &rms, &ws, X, uv, N), CCAL_E_INVALID);
+        assert_status(ccal_pose_epnp(&e, NULL, &ws, X, uv, N), CCAL_E_INVALID);
+        assert_status(ccal_pose_epnp(&e, &rms, NULL, X, uv, N), CCAL_E_INVALID);
+        uv[1] = (ccal_real)NAN;
+        assert_status(ccal_pose_epnp(&e, &rms, &ws, X, uv, N), CCAL_E_INVALID);
+    }
+}
+
 /* PCG32 as ccal/pnp.h states it, written here: the first sample of a seed */
 static uint32_t ref_pcg(uint64_t *st)
 {
@@ -714,6 +782,7 @@ int main(void)
         cmocka_unit_test(test_ransac_single_outlier),
         cmocka_unit_test(test_ransac_repeatable_and_bad_input),
         cmocka_unit_test(test_pose_planar),
+        cmocka_unit_test(test_pose_epnp),
         cmocka_unit_test(test_ransac_sampling),
         cmocka_unit_test(test_ransac_lens),
     };
