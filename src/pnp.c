@@ -1222,12 +1222,22 @@ ccal_status ccal_pose_epnp(ccal_camera *cam, ccal_real *rms_px, ccal_pnp_ws *ws,
 {
     /* the 12 x 12 system, its vectors and the starts in the workspace (the
      * Cortex-M4F's 512-byte frame bound) */
-    ccal_real cw[12], amap[9], pbar[3];
-    ccal_real *M = ws->refine.N, *V = ws->refine.C, *A = ws->refine.A, best = CCAL_REAL_MAX_;
-    ccal_real *L = A, *rho = A + 60, *beta = A + 66, *cc = A + 78, *H = A + 114, *qbar = A + 141, *w = A + 150;
+    ccal_real cw[12], amap[9], pbar[3], best = CCAL_REAL_MAX_;
+    ccal_real *M, *V, *A, *L, *rho, *beta, *cc, *H, *qbar, *w;
     int col[4], i, j, k, s, l, found = 0;
-    ccal_camera *e = &ws->sol[1];
+    ccal_camera *e;
     CCAL_CHECK_(cam != NULL && rms_px != NULL && ws != NULL && X != NULL && uv != NULL && n >= 4);
+    M = ws->refine.N;
+    V = ws->refine.C;
+    A = ws->refine.A;
+    L = A;
+    rho = A + 60;
+    beta = A + 66;
+    cc = A + 78;
+    H = A + 114;
+    qbar = A + 141;
+    w = A + 150;
+    e = &ws->sol[1];
     CCAL_CHECK_(ccal_finite_n_(X, (size_t)n * 3u) && ccal_finite_n_(uv, (size_t)n * 2u));
     CCAL_TRY_(ccal_camera_prepare(&ws->prep, cam));
     if (!epnp_control_(cw, amap, X, n)) {

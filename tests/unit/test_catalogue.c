@@ -516,6 +516,26 @@ static ccal_status a_planar(const ccal_real *in, ccal_real *out, int *n)
     }
     return s;
 }
+static ccal_status a_epnp(const ccal_real *in, ccal_real *out, int *n)
+{
+    static ccal_pnp_ws pws;
+    ccal_camera cam;
+    ccal_real rms = 0;
+    ccal_status s;
+    memset(&cam, 0, sizeof cam);
+    cam.cu = 320;
+    cam.cv = 240;
+    cam.f = 500;
+    cam.p = 1;
+    s = ccal_pose_epnp(&cam, &rms, &pws, in, in + 18, 6);
+    *n = 0;
+    if (s == CCAL_OK) {
+        put(out, n, cam.r, 3);
+        put(out, n, cam.t, 3);
+        out[(*n)++] = rms;
+    }
+    return s;
+}
 static ccal_status a_dlt(const ccal_real *in, ccal_real *out, int *n)
 {
     ccal_dlt_ws dws;
@@ -643,6 +663,7 @@ static const entry table[] = {
     {"ccal_chi2_sf, ccal_outlier_flags", a_stats, 4, {7.5, 0.3, -0.2, 0.5}, 0},
     {"ccal_pose_planar", a_planar, 20, {0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 0, 257.5, 177.5, 382.5, 177.5, 257.5, 302.5,
                                         382.5, 302.5}, 0},
+    {"ccal_pose_epnp", a_epnp, 30, {0.0, 0.0, 0.0, 1.0, 0.0, 0.2, 0.0, 1.0, 0.5, 1.0, 1.0, -0.4, -1.0, 0.5, 0.9, 0.5, -1.0, -0.7, 320.0, 240.0, 416.15384615384613, 240.0, 320.0, 330.9090909090909, 428.69565217391306, 348.69565217391306, 235.25423728813558, 282.3728813559322, 378.13953488372096, 123.72093023255813}, 0},
     {"ccal_p3p", a_p3p, 15, {0, 0, 0, 1, 0, 0, 0, 1, 0.5, 0, 0, 0.2, 0, 0, 0.18181818181818182}, 0},
     {"ccal_match", a_match, 13, {10, 10, 50, 50, 90, 90, 11, 10, 50, 51, 89, 90, 5}, 0},
 };
