@@ -857,6 +857,33 @@ static CCAL_NOINLINE_ int ippe_rotations_(ccal_real R[2][9], const ccal_real h[8
     return 1;
 }
 
+/* *e = *cam with the pose (R, t); *ssq its sum of squared pixel residuals
+ * over the n points through the lens. 0 when the pose is not a rotation,
+ * t is not finite, or a point is behind it or beyond the lens. */
+static CCAL_NOINLINE_ int pose_ssq_(ccal_camera *e, ccal_real *ssq, ccal_pnp_ws *ws, const ccal_camera *cam,
+                                    const ccal_real R[9], const ccal_real t[3], const ccal_real *X,
+                                    const ccal_real *uv, int n)
+{
+    int i;
+    *e = *cam;
+    if (ccal_rodrigues_inv(e->r, R) != CCAL_OK || !ccal_finite_n_(t, 3)) {
+        return 0;
+    }
+    memcpy(e->t, t, 3 * sizeof(ccal_real));
+    if (ccal_camera_prepare(&ws->prep, e) != CCAL_OK) {
+        return 0;
+    }
+    *ssq = CCAL_R(0);
+    for (i = 0; i < n; i++) {
+        ccal_real p[2];
+        if (ccal_camera_project_prepared(&ws->prep, X + 3 * i, p, NULL, NULL, NULL) != CCAL_OK) {
+            return 0;
+        }
+        *ssq += (p[0] - uv[2 * i]) * (p[0] - uv[2 * i]) + (p[1] - uv[2 * i + 1]) * (p[1] - uv[2 * i + 1]);
+    }
+    return 1;
+}
+
 ccal_status ccal_pose_planar(ccal_camera sol[2], ccal_real rms_px[2], int *nsol, ccal_pnp_ws *ws,
                              const ccal_camera *cam, const ccal_real *X, const ccal_real *uv, int n)
 {
@@ -897,33 +924,15 @@ ccal_status ccal_pose_planar(ccal_camera sol[2], ccal_real rms_px[2], int *nsol,
         }
     }
     for (s = 0; s < 2; s++) {
-        ccal_camera *e = &sol[m];
-        ccal_real t[3], ssq = CCAL_R(0);
-        int rank, bad = 0;
+        ccal_real t[3], ssq;
+        int rank;
         if (ccal_chol_(M[s], 3, &rank) != CCAL_OK) {
             continue;
         }
         memcpy(t, M[s] + 9, sizeof t);
         if (ccal_chol_solve_(M[s], 3, t) != CCAL_OK || !(t[2] > CCAL_R(0)) ||
-            ccal_rodrigues_inv(e->r, R[s]) != CCAL_OK) {
-            continue;
-        }
-        *e = *cam;
-        (void)ccal_rodrigues_inv(e->r, R[s]);
-        memcpy(e->t, t, sizeof t);
-        if (ccal_camera_prepare(&ws->prep, e) != CCAL_OK) {
-            continue;
-        }
-        for (i = 0; i < n && !bad; i++) {
-            ccal_real p[2];
-            if (ccal_camera_project_prepared(&ws->prep, X + 3 * i, p, NULL, NULL, NULL) != CCAL_OK) {
-                bad = 1; /* a point behind this pose */
-            } else {
-                ssq += (p[0] - uv[2 * i]) * (p[0] - uv[2 * i]) + (p[1] - uv[2 * i + 1]) * (p[1] - uv[2 * i + 1]);
-            }
-        }
-        if (bad) {
-            continue;
+            !pose_ssq_(&sol[m], &ssq, ws, cam, R[s], t, X, uv, n)) {
+            continue; /* a point behind this pose */
         }
         rms_px[m] = ccal_sqrt_(ssq / (ccal_real)(2 * n));
         m++;
@@ -1337,29 +1346,10 @@ ccal_status ccal_pose_epnp(ccal_camera *cam, ccal_real *rms_px, ccal_pnp_ws *ws,
         }
     }
     for (s = 0; s < 3; s++) {
-        ccal_real R[9], t[3], ssq = CCAL_R(0);
-        int bad = 0;
+        ccal_real R[9], t[3], ssq;
         /* sum (p - pbar) q^T = sum (p - pbar)(q - qbar)^T */
-        if (!abs_orient_(R, t, H + 9 * s, pbar, qbar + 3 * s)) {
-            continue;
-        }
-        *e = *cam;
-        if (ccal_rodrigues_inv(e->r, R) != CCAL_OK || !ccal_finite_n_(t, 3)) {
-            continue;
-        }
-        memcpy(e->t, t, sizeof t);
-        if (ccal_camera_prepare(&ws->prep, e) != CCAL_OK) {
-            continue;
-        }
-        for (i = 0; i < n && !bad; i++) {
-            ccal_real p[2];
-            if (ccal_camera_project_prepared(&ws->prep, X + 3 * i, p, NULL, NULL, NULL) != CCAL_OK) {
-                bad = 1;
-            } else {
-                ssq += (p[0] - uv[2 * i]) * (p[0] - uv[2 * i]) + (p[1] - uv[2 * i + 1]) * (p[1] - uv[2 * i + 1]);
-            }
-        }
-        if (!bad && ssq < best) {
+        if (abs_orient_(R, t, H + 9 * s, pbar, qbar + 3 * s) && pose_ssq_(e, &ssq, ws, cam, R, t, X, uv, n) &&
+            ssq < best) {
             best = ssq;
             ws->sol[0] = *e;
             found = 1;
