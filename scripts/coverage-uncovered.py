@@ -7,7 +7,9 @@ Usage: coverage-uncovered.py COVERAGE.json OUT.txt
 
 The reasons are classes of defensive code, each argued once here:
   propagate   CCAL_TRY_ of a callee whose inputs the caller has already
-              validated; the callee's failure branch cannot be taken.
+              validated; the callee's failure branch cannot be taken (also:
+              a rotation of a finite small vector, a camera already prepared
+              once given a finite pose, the points of a fit projected again).
   validate    one operand of a validation chain (CCAL_CHECK_, *_ok_): the
               chain's failure is tested (test_arguments.c, test_catalogue.c),
               gcov counts each && / || operand's outcome separately.
@@ -41,7 +43,9 @@ import re
 import sys
 
 RULES = [
-    ("propagate", re.compile(r"CCAL_TRY_\(|build_\(ws, &cost, pb\) != CCAL_OK")),
+    ("propagate", re.compile(r"CCAL_TRY_\(|build_\(ws, &cost, pb\) != CCAL_OK|ccal_rodrigues\(Rv, NULL, r\)|"
+                             r"ccal_camera_prepare\(&ws->prep, e\)|"
+                             r"ccal_camera_project_prepared\(prep, X \+ 3 \* i, p, NULL, NULL, NULL\) == CCAL_OK")),
     ("validate", re.compile(r"CCAL_CHECK_\(|_ok_\(|^return .*(!= NULL|== NULL).*&&|^\(?[a-z_>.\-]+ == NULL \|\||"
                             r"^[a-z_>.\-]+ (<|>=) .*\|\||isfinite\(pb->")),
     ("optional", re.compile(r"^if \(\w+ (!=|==) NULL\)|\? *\w+ *: *NULL|N \? ")),
@@ -53,7 +57,8 @@ RULES = [
     ("singular", re.compile(r"== CCAL_R\(0\)|> CCAL_R\(0\)\)|>= CCAL_R\(0\)\)|chol|inv3_|reduce_|factor_|"
                             r"PARALLEL_TOL_|sym2_principal_|!= CCAL_R\(0\)|lo == hi|rcond|rank_tol_|^if \(ok\)|"
                             r"solve_damped_\(ws, nf, CCAL_R\(0\)\)|frame_\(|pose_of_depths_\(|A\[deg\]|"
-                            r"ccal_refine_covariance\(ws->cov|CCAL_MASK_POSE, CCAL_COV_GIVEN\) != CCAL_OK")),
+                            r"ccal_refine_covariance\(ws->cov|CCAL_MASK_POSE, CCAL_COV_GIVEN\) != CCAL_OK|"
+                            r"ccal_lstsq_\(A, 6, 4|abs_orient_\(")),
     ("arm", re.compile(r"\?|^\} else if|^if \(nf == |accum_|method == |with_lens|J0 == NULL|solved|step_\(|"
                        r"grad_scaled_|floor_cost|differs|accepted|nmatch|naccepted|\bst\b|best|lhs|"
                        r"c > CCAL_R\(1\)|g0 <=|p > q|ccal_lens_distort\(|r_valid|e0 \|\||min_area|b\[0\]|"

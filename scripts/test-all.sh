@@ -43,7 +43,7 @@ run_config() {
 }
 
 mkdir -p build
-MIN_TESTS=29 run_config host-double -Dreal=double -Dbuildtype=debugoptimized -Dtests=enabled
+MIN_TESTS=33 run_config host-double -Dreal=double -Dbuildtype=debugoptimized -Dtests=enabled
 # static analysis over src/, ports/, tools/ (clang-tidy reads host-double's compile_commands.json)
 for a in cppcheck analyzer clang-tidy; do
   echo
@@ -54,19 +54,19 @@ for a in cppcheck analyzer clang-tidy; do
     total_f=$((total_f + 1)); report+=("static-$a: 0 passed, 1 failed")
   fi
 done
-MIN_TESTS=29 run_config host-float -Dreal=float -Dbuildtype=debugoptimized -Dtests=enabled
-MIN_TESTS=28 run_config host-asan -Dreal=double -Dbuildtype=debug -Dtests=enabled -Db_sanitize=address,undefined \
+MIN_TESTS=33 run_config host-float -Dreal=float -Dbuildtype=debugoptimized -Dtests=enabled
+MIN_TESTS=32 run_config host-asan -Dreal=double -Dbuildtype=debug -Dtests=enabled -Db_sanitize=address,undefined \
   -Dc_args=-fno-sanitize-recover=all -Dc_link_args=-fno-sanitize-recover=all
 # clang's UBSan as well: float-cast-overflow (a float converted to an integer
 # it does not fit) and pointer arithmetic on NULL, which gcc does not check
-MIN_TESTS=28 CC=clang run_config host-clang-asan -Dreal=double -Dbuildtype=debug -Dtests=enabled -Db_sanitize=address,undefined \
+MIN_TESTS=32 CC=clang run_config host-clang-asan -Dreal=double -Dbuildtype=debug -Dtests=enabled -Db_sanitize=address,undefined \
   -Db_lundef=false "-Dc_args=-fsanitize=float-cast-overflow -fno-sanitize-recover=all" \
   "-Dc_link_args=-fsanitize=float-cast-overflow -fno-sanitize-recover=all"
-MIN_TESTS=18 run_config cortex-m4f -Dtests=enabled --cross-file ports/cross/cortex-m4f.ini -Dreal=float \
+MIN_TESTS=20 run_config cortex-m4f -Dtests=enabled --cross-file ports/cross/cortex-m4f.ini -Dreal=float \
   -Dbuildtype=release -Dstack_usage=$STACK_BOUND \
   -Dcmocka_src="$cmocka_src" -Dcmocka_config=picolibc
 # camera files on the SBC as well (Debian's libyaml-dev:armhf, scripts/deps.sh)
-MIN_TESTS=35 run_config armhf -Dtests=enabled --cross-file ports/cross/armhf-linux.ini -Dreal=double \
+MIN_TESTS=38 run_config armhf -Dtests=enabled --cross-file ports/cross/armhf-linux.ini -Dreal=double \
   -Dbuildtype=debugoptimized -Dcmocka_src="$cmocka_src" -Dcmocka_config=posix -Dcamera_files=enabled
 
 # lane NAME TITLE COMMAND...: one check of the whole tree, one line of the summary

@@ -1303,24 +1303,15 @@ ccal_status ccal_pose_epnp(ccal_camera *cam, ccal_real *rms_px, ccal_pnp_ws *ws,
             }
         }
     }
-    /* each start's camera points: the centroid and H against the world's */
     memset(H, 0, 27 * sizeof(ccal_real));
     memset(qbar, 0, 9 * sizeof(ccal_real));
     memset(pbar, 0, sizeof pbar);
-    {
-        ccal_real zsum[3] = {CCAL_R(0), CCAL_R(0), CCAL_R(0)};
-        for (i = 0; i < n; i++) {
-            ccal_real a[4];
-            epnp_alpha_(a, amap, cw, X + 3 * i);
-            for (s = 0; s < 3; s++) {
-                zsum[s] += a[0] * cc[12 * s + 2] + a[1] * cc[12 * s + 5] + a[2] * cc[12 * s + 8] + a[3] * cc[12 * s + 11];
-            }
-        }
-        for (s = 0; s < 3; s++) {
-            if (zsum[s] < CCAL_R(0)) { /* the mirror: every depth negated */
-                for (j = 0; j < 12; j++) {
-                    cc[12 * s + j] = -cc[12 * s + j];
-                }
+    /* the first control point is the points' centroid: in front unless the
+     * start is the mirror image, every depth negated */
+    for (s = 0; s < 3; s++) {
+        if (cc[12 * s + 2] < CCAL_R(0)) {
+            for (j = 0; j < 12; j++) {
+                cc[12 * s + j] = -cc[12 * s + j];
             }
         }
     }
@@ -1329,6 +1320,7 @@ ccal_status ccal_pose_epnp(ccal_camera *cam, ccal_real *rms_px, ccal_pnp_ws *ws,
             pbar[k] += X[3 * i + k] / (ccal_real)n;
         }
     }
+    /* each start's camera points: their centroid and H against the world's */
     for (i = 0; i < n; i++) {
         ccal_real a[4];
         epnp_alpha_(a, amap, cw, X + 3 * i);

@@ -591,7 +591,7 @@ static void test_pose_epnp(void **state)
     enum { N = 30 };
     ccal_real X[3 * N], uv[2 * N], rms;
     test_rng rng = {0xe9e9ULL};
-    double worst = 0, worst_rms = 0;
+    double worst = 0, worst_rms = 0, rms_start_sum = 0, rms_min_sum = 0;
     int trial, k, far = 0;
     (void)state;
     for (trial = 0; trial < 300; trial++) {
@@ -623,14 +623,19 @@ static void test_pose_epnp(void **state)
         random_pose(&rng, &c);
         make_scene(&rng, &c, X, uv, N, 0, 0.5, 20);
         assert_status(ccal_pose_epnp(&e, &rms, &ws, X, uv, N), CCAL_OK);
+        rms_start_sum += (double)rms;
         t = c;
         assert_status(ccal_refine(&e, &res, &rws, X, uv, NULL, N, CCAL_MASK_POSE, NULL, NULL), CCAL_OK);
         assert_status(ccal_refine(&t, &res, &rws, X, uv, NULL, N, CCAL_MASK_POSE, NULL, NULL), CCAL_OK);
+        rms_min_sum += (double)res.rms_px;
         for (k = 0; k < 3; k++) {
             far += fabs((double)(e.r[k] - t.r[k])) > TOL(1e-7, 1e-3);
         }
     }
     assert_int_equal(far, 0);
+    /* the start's residual near the minimum's (seen 1.5 % above) */
+    print_message("epnp noisy: mean rms %.6f, at the minimum %.6f\n", rms_start_sum / 50, rms_min_sum / 50);
+    assert_true(rms_start_sum < 1.05 * rms_min_sum);
     /* coplanar and collinear points; bad arguments */
     {
         ccal_camera c = base_camera(), e = base_camera();
