@@ -1,11 +1,12 @@
 /* SPDX-License-Identifier: MIT */
 /* cornercal pnp: a camera's pose from points of known position with no
- * prior pose -- the three-point solution (P3P, Grunert's quartic) and
- * RANSAC over it with MSAC scoring, a refinement of the best pose on its
- * inliers (ccal_refine), the chi-square test of the inliers' residuals and
- * the outlier flags (ccal/stats.h). The camera's intrinsics and lens are
- * known; observations with distortion are undistorted for the minimal
- * solver and scored with the distorted projection. */
+ * prior pose -- the three-point solution (P3P, Grunert's quartic), the two
+ * poses of a planar target (IPPE), a general start from n >= 4 points
+ * (EPnP), and RANSAC over P3P with MSAC scoring, a refinement of the best
+ * pose on its inliers (ccal_refine), the chi-square test of the inliers'
+ * residuals and the outlier flags (ccal/stats.h). The camera's intrinsics
+ * and lens are known; observations with distortion are undistorted for the
+ * closed forms and scored with the distorted projection. docs/pose.md. */
 #ifndef CCAL_PNP_H
 #define CCAL_PNP_H
 
@@ -53,8 +54,8 @@ typedef struct ccal_ransac_cfg {
     ccal_real sigma_px;   /* noise of each pixel coordinate (0: 1 px) */
     ccal_real alpha;      /* an observation is an outlier when |e|^2 / sigma^2 exceeds
                              -2 ln(alpha), the chi-square (2 dof) quantile at 1 - alpha;
-                             good observations are flagged at rate alpha (0: 1e-3, i.e.
-                             beyond 3.72 sigma) */
+                             good observations are flagged at rate alpha or less (0:
+                             1e-3, i.e. beyond 3.72 sigma) */
     ccal_real confidence; /* stop when a better consensus is this unlikely to be missed
                              (0: 0.999) */
     int max_trials;       /* hard cap on samples drawn (0: 1000) */
@@ -116,7 +117,7 @@ ccal_status ccal_pose_planar(ccal_camera sol[2], ccal_real rms_px[2], int *nsol,
  * undistorted first (at most 20 steps each); of the three starts the one
  * with the least reprojection error through the lens is kept: *cam's pose
  * is set, its intrinsics and lens kept, *rms_px its reprojection RMS. Not
- * refined. Uses ws->prep, ws->refine.N and .C and ws->sol[0]. Returns
+ * refined. Uses ws->prep, ws->refine.N, .A and .C and ws->sol[0], [1]. Returns
  * CCAL_OK; CCAL_E_DEGENERATE when the points are (nearly) coplanar or
  * collinear (smallest spread below 1e3 eps of the largest: for a plane use
  * ccal_pose_planar); CCAL_E_NO_SOLUTION when no start has every point in
@@ -165,6 +166,7 @@ ccal_status ccal_pose_epnp(ccal_camera *cam, ccal_real *rms_px, ccal_pnp_ws *ws,
  *   CCAL_E_DEGENERATE     the inliers do not fix the pose (ccal_refine's rank
  *                         test, e.g. collinear points); *cam unchanged
  *   CCAL_E_BEHIND         as ccal_refine; *cam unchanged
+ *   CCAL_E_RANGE          the refined pose cannot be prepared (overflow); *cam unchanged
  *   CCAL_E_INVALID        NULL, n < 4, non-finite input, a camera
  *                         ccal_camera_prepare refuses, a setting out of range
  *                         (sigma_px < 0, alpha or confidence outside [0, 1),
