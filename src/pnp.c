@@ -243,11 +243,14 @@ ccal_status ccal_p3p(ccal_real rvec[3 * CCAL_P3P_MAX], ccal_real tvec[3 * CCAL_P
                      const ccal_real X[9], const ccal_real xn[6])
 {
     ccal_real j[9], cs[3], d2[3], A[5], v[7], Fw[9], cr[3], amax = CCAL_R(0);
-    const ccal_real *P1 = X, *P2 = X + 3, *P3 = X + 6;
+    const ccal_real *P1, *P2, *P3;
     ccal_real d12[3], d13[3], K1, K2, ca, cb, cg, a2, b2, c2;
     int i, k, nv, deg, count = 0;
     CCAL_CHECK_(rvec != NULL && tvec != NULL && nsol != NULL && X != NULL && xn != NULL);
     CCAL_CHECK_(ccal_finite_n_(X, 9) && ccal_finite_n_(xn, 6));
+    P1 = X;
+    P2 = X + 3;
+    P3 = X + 6;
     *nsol = 0;
     for (i = 0; i < 3; i++) { /* unit rays */
         const ccal_real nn = ccal_sqrt_(xn[2 * i] * xn[2 * i] + xn[2 * i + 1] * xn[2 * i + 1] + CCAL_R(1));
