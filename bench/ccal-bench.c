@@ -260,11 +260,68 @@ static int project100(int calls, int batch)
     return 0;
 }
 
+/* pose from nothing on pnp_100 (0.5 px noise): EPnP on the clean set
+ * (epnp), and RANSAC with 30 % of the points moved (ransac): point k with
+ * k % 10 < 3 by 40 + k px in the direction 2.4 k rad, sigma 0.5 px, seed 1.
+ * Fails unless RANSAC flags exactly the moved points and EPnP lands within
+ * 1e-2 of the truth. */
+static ccal_pnp_ws PWS;
+static int pose_from_nothing(const problem *p, int calls, int ransac)
+{
+    static ccal_real uv[MAXN * 2], scratch[MAXN * 5];
+    static unsigned char in[MAXN];
+    ccal_camera c = p->truth;
+    ccal_ransac_result rr;
+    ccal_real rms = 0;
+    ccal_status s = CCAL_OK;
+    int k, call, wrong = 0;
+    double d = 0;
+    memcpy(uv, p->uv, sizeof(ccal_real) * (size_t)(2 * p->n));
+    if (ransac) {
+        for (k = 0; k < p->n; k++) {
+            if (k % 10 < 3) {
+                uv[2 * k] += (ccal_real)((40.0 + k) * cos(2.4 * k));
+                uv[2 * k + 1] += (ccal_real)((40.0 + k) * sin(2.4 * k));
+            }
+        }
+    }
+    for (call = 0; call < calls; call++) {
+        ccal_ransac_cfg cfg;
+        c = p->truth;
+        memset(c.r, 0, sizeof c.r);
+        memset(c.t, 0, sizeof c.t);
+        if (ransac) {
+            memset(&cfg, 0, sizeof cfg);
+            cfg.sigma_px = (ccal_real)0.5;
+            cfg.seed = 1;
+            s = ccal_pose_ransac(&c, &rr, &PWS, p->X, uv, p->n, &cfg, in, scratch);
+        } else {
+            s = ccal_pose_epnp(&c, &rms, &PWS, p->X, uv, p->n);
+        }
+    }
+    for (k = 0; k < 3; k++) {
+        d = fmax(d, fabs((double)(c.r[k] - p->truth.r[k])));
+        d = fmax(d, fabs((double)(c.t[k] - p->truth.t[k])) / 5);
+    }
+    if (ransac) {
+        for (k = 0; k < p->n; k++) {
+            wrong += in[k] != (k % 10 >= 3);
+        }
+        printf("pose from nothing, RANSAC, pnp_100 with 30 %% moved: status %s, %d samples, %d inliers, "
+               "%d misclassified, chi2 %.2f / %d, |pose - truth| %.1e\n", ccal_status_str(s), rr.trials,
+               rr.n_inliers, wrong, (double)rr.chi2, rr.dof, d);
+    } else {
+        printf("pose from nothing, EPnP, pnp_100: status %s, rms %.4f px, |pose - truth| %.1e\n",
+               ccal_status_str(s), (double)rms, d);
+    }
+    return s != CCAL_OK || wrong != 0 || d > 1e-2;
+}
+
 int main(int argc, char **argv)
 {
     const char *dir = "bench/data", *which = "all";
     int calls = 1, timing = 0, i, bad = 0;
-    static problem pose22, calib;
+    static problem pose22, calib, pose100;
     for (i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--data") == 0 && i + 1 < argc) {
             dir = argv[++i];
@@ -275,12 +332,14 @@ int main(int argc, char **argv)
         } else if (strcmp(argv[i], "--time") == 0) {
             timing = 1;
         } else if (strcmp(argv[i], "--help") == 0) {
-            printf("usage: ccal-bench [--data DIR] [--case pose|calib|project|project-1|all] [--calls K] [--time]\n"
+            printf("usage: ccal-bench [--data DIR] [--case pose|calib|project|project-1|epnp|ransac|all] [--calls K] [--time]\n"
                    "Runs pose refinement (pnp_22.csv) and the 10-parameter two-plane calibration\n"
                    "(calib_twoplane_1view.csv) K times each and prints the estimate; project:\n"
                    "100 points through a radtan camera with every Jacobian in one batch call\n"
                    "(ccal_camera_project_n), project-1: the same one call per point; --time also\n"
-                   "measures the time per call. Instruction counts: bench/run-callgrind.sh.\n");
+                   "measures the time per call; epnp and ransac: the pose of pnp_100.csv from\n"
+                   "nothing (ccal_pose_epnp; ccal_pose_ransac with 30 %% of the points moved).\n"
+                   "Instruction counts: bench/run-callgrind.sh.\n");
             return 0;
         } else {
             fprintf(stderr, "ccal-bench: unexpected argument '%s'\n", argv[i]);
@@ -307,6 +366,17 @@ int main(int argc, char **argv)
     }
     if (strcmp(which, "all") == 0 || strcmp(which, "project-1") == 0) {
         bad |= project100(calls, 0);
+    }
+    if (strcmp(which, "all") == 0 || strcmp(which, "epnp") == 0 || strcmp(which, "ransac") == 0) {
+        if (load(&pose100, dir, "pnp_100.csv", 0) != 0) {
+            return 2;
+        }
+        if (strcmp(which, "ransac") != 0) {
+            bad |= pose_from_nothing(&pose100, calls, 0);
+        }
+        if (strcmp(which, "epnp") != 0) {
+            bad |= pose_from_nothing(&pose100, calls, 1);
+        }
     }
     return bad;
 }

@@ -17,13 +17,14 @@ count() {
   valgrind --tool=callgrind --callgrind-out-file=/dev/null "$build/bench/ccal-bench" \
     --data bench/data --case "$1" --calls "$2" 2>&1 >/dev/null | awk '/Collected :/ {print $NF}'
 }
-for c in pose calib project project-1; do
+for c in pose calib project project-1 epnp ransac; do
   a=$(count "$c" 1)
   b=$(count "$c" 11)
   echo "$c: $(( (b - a) / 10 )) instructions per call"
 done
 if /usr/bin/python3 -c "import cv2" 2> /dev/null; then
   /usr/bin/python3 bench/peer-projectpoints.py
+  /usr/bin/python3 bench/peer-pnp.py
 else
   echo "peer: python3-opencv is not installed; the projection case's peer is not measured"
 fi
