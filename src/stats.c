@@ -49,14 +49,34 @@ static ccal_status gamma_q_(ccal_real *q, ccal_real a, ccal_real x)
     return CCAL_E_NOT_CONVERGED;
 }
 
+#if CCAL_REAL_IS_FLOAT
+#define EXP_ARG_MAX_ CCAL_R(80) /* e^-80 is still a normal float */
+#else
+#define EXP_ARG_MAX_ CCAL_R(700)
+#endif
+
 ccal_status ccal_chi2_sf(ccal_real *p, ccal_real x, int dof)
 {
+    const ccal_real h = CCAL_R(0.5) * x;
     CCAL_CHECK_(p != NULL && isfinite(x) && dof >= 1 && dof <= CCAL_CHI2_MAX_DOF);
     if (x <= CCAL_R(0)) {
         *p = CCAL_R(1);
         return CCAL_OK;
     }
-    return gamma_q_(p, CCAL_R(0.5) * (ccal_real)dof, CCAL_R(0.5) * x);
+    if ((dof & 1) == 0 && dof <= 200 && h <= EXP_ARG_MAX_) {
+        /* even dof (every pose or camera fit of 2n pixels minus an even
+         * parameter count): the finite sum e^-h sum_{i < dof/2} h^i / i!,
+         * each term from the last, none above 1 */
+        ccal_real term = ccal_exp_(-h), sum = term;
+        int i;
+        for (i = 1; i < dof / 2; i++) {
+            term *= h / (ccal_real)i;
+            sum += term;
+        }
+        *p = sum < CCAL_R(1) ? sum : CCAL_R(1);
+        return CCAL_OK;
+    }
+    return gamma_q_(p, CCAL_R(0.5) * (ccal_real)dof, h);
 }
 
 ccal_status ccal_outlier_flags(unsigned char *flag, int *count, const ccal_real *resid,

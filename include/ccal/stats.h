@@ -19,8 +19,10 @@ extern "C" {
 
 /* *p = P(chi2_dof >= x), the upper tail of the chi-square distribution
  * with dof degrees of freedom (the regularised upper incomplete gamma
- * function Q(dof/2, x/2), by its series below x/2 < dof/2 + 1 and its
- * continued fraction above, each stopped at the precision's epsilon).
+ * function Q(dof/2, x/2): for even dof <= 200 its finite sum
+ * e^(-x/2) sum_(i < dof/2) (x/2)^i / i! while e^(-x/2) is a normal number,
+ * otherwise its series below x/2 < dof/2 + 1 and its continued fraction
+ * above, each stopped at the precision's epsilon).
  * x <= 0 gives 1. CCAL_E_INVALID for NULL, a non-finite x, dof < 1 or
  * dof > CCAL_CHI2_MAX_DOF. */
 ccal_status ccal_chi2_sf(ccal_real *p, ccal_real x, int dof);
