@@ -55,6 +55,14 @@ static void test_chi2_sf_closed_forms(void **state)
             }
         }
     }
+    /* just past the even-dof sum's range (e^(-x/2) near the smallest
+     * normal): the continued fraction instead, against the same closed form */
+    for (k = 2; k <= 8; k += 2) {
+        const double x = 2.0 * (TOL(700.0, 80.0) + 0.5), ref = chi2_sf_ref(x, k);
+        ccal_real p = -1;
+        assert_status(ccal_chi2_sf(&p, (ccal_real)x, k), CCAL_OK);
+        assert_near_rel((double)p / ref, 1.0, TOLK(500));
+    }
     print_message("chi2_sf worst scaled error %.3g (%.1f eps)\n", worst, worst / EPS);
     /* the argument's own rounding dominates in float, where x carries eps x */
 }
