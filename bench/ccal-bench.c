@@ -317,6 +317,102 @@ static int pose_from_nothing(const problem *p, int calls, int ransac)
     return s != CCAL_OK || wrong != 0 || d > 1e-2;
 }
 
+/* triangulate_100.csv: 100 points seen by two cameras (P1 = K [I | 0], the
+ * second from the file's comment), K = [800 0 320; 0 800 240]; the cameras
+ * prepared once per call and every point triangulated, linear or refined
+ * (Gauss-Newton on the reprojection error, no covariance), or the same
+ * through the per-call functions (each camera prepared for every point).
+ * Prints a checksum and the largest distance from the true points. */
+static int triangulate100(const char *dir, int calls, int refined, int prepared)
+{
+    static ccal_real X[300], uv[400], out[300];
+    char path[1024];
+    csv_table t;
+    ccal_camera c[2];
+    ccal_camera_prep p[2];
+    double r2[3], t2[3], sum = 0, worst = 0;
+    int k, call, n, col[7];
+    static const char *names[7] = {"X", "Y", "Z", "u1_noisy", "v1_noisy", "u2_noisy", "v2_noisy"};
+    FILE *f;
+    char line[1024];
+    snprintf(path, sizeof path, "%s/triangulate_100.csv", dir);
+    f = fopen(path, "r");
+    if (f == NULL || fgets(line, sizeof line, f) == NULL ||
+        sscanf(strstr(line, "rvec=") ? strstr(line, "rvec=") : "", "rvec=%lf,%lf,%lf", &r2[0], &r2[1], &r2[2]) != 3 ||
+        sscanf(strstr(line, "tvec=") ? strstr(line, "tvec=") : "", "tvec=%lf,%lf,%lf", &t2[0], &t2[1], &t2[2]) != 3) {
+        if (f != NULL) {
+            fclose(f);
+        }
+        fprintf(stderr, "%s: no camera 2 in the first line\n", path);
+        return 1;
+    }
+    fclose(f);
+    if (csv_read(&t, path) != 0) {
+        return 1;
+    }
+    for (k = 0; k < 7; k++) {
+        col[k] = csv_col(&t, names[k]);
+    }
+    n = (int)t.nrows;
+    for (k = 0; k < n && k < 100; k++) {
+        double v[7];
+        int q;
+        for (q = 0; q < 7; q++) {
+            if (col[q] < 0 || csv_double(&t, (size_t)k, col[q], &v[q]) != 0) {
+                csv_free(&t);
+                return 1;
+            }
+        }
+        for (q = 0; q < 3; q++) {
+            X[3 * k + q] = (ccal_real)v[q];
+        }
+        uv[4 * k] = (ccal_real)v[3];
+        uv[4 * k + 1] = (ccal_real)v[4];
+        uv[4 * k + 2] = (ccal_real)v[5];
+        uv[4 * k + 3] = (ccal_real)v[6];
+    }
+    csv_free(&t);
+    n = n < 100 ? n : 100;
+    memset(c, 0, sizeof c);
+    for (k = 0; k < 2; k++) {
+        c[k].cu = 320;
+        c[k].cv = 240;
+        c[k].f = 800;
+        c[k].p = 1;
+    }
+    for (k = 0; k < 3; k++) {
+        c[1].r[k] = (ccal_real)r2[k];
+        c[1].t[k] = (ccal_real)t2[k];
+    }
+    for (call = 0; call < calls; call++) {
+        if (prepared && (ccal_camera_prepare(&p[0], &c[0]) != CCAL_OK || ccal_camera_prepare(&p[1], &c[1]) != CCAL_OK)) {
+            return 1;
+        }
+        for (k = 0; k < n; k++) {
+            ccal_tri_result r;
+            ccal_status st;
+            if (refined) {
+                st = prepared ? ccal_triangulate_prepared(out + 3 * k, NULL, &r, p, uv + 4 * k, 2, (ccal_real)0.5, NULL, 0, 0)
+                              : ccal_triangulate(out + 3 * k, NULL, &r, c, uv + 4 * k, 2, (ccal_real)0.5, NULL, 0, 0);
+            } else {
+                st = prepared ? ccal_triangulate_linear_prepared(out + 3 * k, p, uv + 4 * k, 2)
+                              : ccal_triangulate_linear(out + 3 * k, c, uv + 4 * k, 2);
+            }
+            if (st != CCAL_OK) {
+                return 1;
+            }
+        }
+    }
+    for (k = 0; k < 3 * n; k++) {
+        double d = fabs((double)out[k] - (double)X[k]);
+        sum += (double)out[k];
+        worst = d > worst ? d : worst;
+    }
+    printf("triangulation, %d points, two cameras, %s, %s: checksum %.9f, largest |X - truth| %.4f\n", n,
+           refined ? "refined" : "linear", prepared ? "cameras prepared once" : "per-call functions", sum, worst);
+    return worst > 0.5;
+}
+
 int main(int argc, char **argv)
 {
     const char *dir = "bench/data", *which = "all";
@@ -332,13 +428,15 @@ int main(int argc, char **argv)
         } else if (strcmp(argv[i], "--time") == 0) {
             timing = 1;
         } else if (strcmp(argv[i], "--help") == 0) {
-            printf("usage: ccal-bench [--data DIR] [--case pose|calib|project|project-1|epnp|ransac|all] [--calls K] [--time]\n"
+            printf("usage: ccal-bench [--data DIR] [--case pose|calib|project|project-1|epnp|ransac|tri-linear|tri-refined|tri-linear-1|tri-refined-1|all] [--calls K] [--time]\n"
                    "Runs pose refinement (pnp_22.csv) and the 10-parameter two-plane calibration\n"
                    "(calib_twoplane_1view.csv) K times each and prints the estimate; project:\n"
                    "100 points through a radtan camera with every Jacobian in one batch call\n"
                    "(ccal_camera_project_n), project-1: the same one call per point; --time also\n"
                    "measures the time per call; epnp and ransac: the pose of pnp_100.csv from\n"
-                   "nothing (ccal_pose_epnp; ccal_pose_ransac with 30 %% of the points moved).\n"
+                   "nothing (ccal_pose_epnp; ccal_pose_ransac with 30 %% of the points moved);\n"
+                   "tri-linear, tri-refined: the 100 points of triangulate_100.csv through two\n"
+                   "cameras prepared once (-1: the per-call functions).\n"
                    "Instruction counts: bench/run-callgrind.sh.\n");
             return 0;
         } else {
@@ -366,6 +464,15 @@ int main(int argc, char **argv)
     }
     if (strcmp(which, "all") == 0 || strcmp(which, "project-1") == 0) {
         bad |= project100(calls, 0);
+    }
+    {
+        static const char *tri[4] = {"tri-linear", "tri-refined", "tri-linear-1", "tri-refined-1"};
+        int q;
+        for (q = 0; q < 4; q++) {
+            if (strcmp(which, "all") == 0 || strcmp(which, tri[q]) == 0) {
+                bad |= triangulate100(dir, calls, q % 2, q < 2);
+            }
+        }
     }
     if (strcmp(which, "all") == 0 || strcmp(which, "epnp") == 0 || strcmp(which, "ransac") == 0) {
         if (load(&pose100, dir, "pnp_100.csv", 0) != 0) {

@@ -19,10 +19,22 @@
 #define BASE_TOL_ CCAL_R(1e-9)
 #endif
 
-static int views_ok_(const ccal_camera *cams, const ccal_real *uv, int k)
+static int views_ok_(const void *cams, const ccal_real *uv, int k)
 {
     return cams != NULL && uv != NULL && k >= 2 && k <= CCAL_TRI_MAX_VIEWS &&
            ccal_finite_n_(uv, (size_t)k * 2u);
+}
+
+/* camera i: the caller's prepared one, or cams[i] prepared into *local */
+static ccal_status prep_of_(const ccal_camera_prep **p, ccal_camera_prep *local, const ccal_camera *cams,
+                            const ccal_camera_prep *preps, int i)
+{
+    if (preps != NULL) {
+        *p = &preps[i];
+        return CCAL_OK;
+    }
+    *p = local;
+    return ccal_camera_prepare(local, &cams[i]);
 }
 
 /* Lens centre of a prepared camera: -R^T t. */
@@ -34,15 +46,22 @@ static void centre_(ccal_real C[3], const ccal_camera_prep *p)
     C[2] = -C[2];
 }
 
-/* Largest angle between the rays from the cameras' centres to X. */
-static CCAL_NOINLINE_ ccal_real ray_angle_(const ccal_camera *cams, int k, const ccal_real X[3])
+/* Largest angle between the rays from the cameras' centres to X (the
+ * centres from preps when given, else from cams). */
+static CCAL_NOINLINE_ ccal_real ray_angle_(const ccal_camera *cams, const ccal_camera_prep *preps, int k,
+                                           const ccal_real X[3])
 {
     ccal_real best = CCAL_R(0), d[CCAL_TRI_MAX_VIEWS][3];
     int i, j;
     for (i = 0; i < k; i++) {
         ccal_real C[3], R[9], n;
-        (void)ccal_rodrigues(R, NULL, cams[i].r);
-        ccal_m3_apply_t_(C, R, cams[i].t); /* centre -R^T t */
+        const ccal_real *Rp = R, *t = preps != NULL ? preps[i].cam.t : cams[i].t;
+        if (preps != NULL) {
+            Rp = preps[i].R;
+        } else {
+            (void)ccal_rodrigues(R, NULL, cams[i].r);
+        }
+        ccal_m3_apply_t_(C, Rp, t); /* centre -R^T t */
         C[0] = -C[0];
         C[1] = -C[1];
         C[2] = -C[2];
@@ -67,22 +86,25 @@ static CCAL_NOINLINE_ ccal_real ray_angle_(const ccal_camera *cams, int k, const
     return best;
 }
 
-ccal_status ccal_triangulate_linear(ccal_real X[3], const ccal_camera *cams, const ccal_real *uv,
-                                    int k)
+/* The linear estimate through cams, or through preps when given. */
+static ccal_status linear_(ccal_real X[3], const ccal_camera *cams, const ccal_camera_prep *preps,
+                           const ccal_real *uv, int k)
 {
     ccal_real N[9], g[3], C0[3] = {CCAL_R(0), CCAL_R(0), CCAL_R(0)}, base = CCAL_R(0);
     ccal_real dist = CCAL_R(0);
     int i, a, b;
-    CCAL_CHECK_(X != NULL && views_ok_(cams, uv, k));
     memset(N, 0, sizeof N);
     memset(g, 0, sizeof g);
     for (i = 0; i < k; i++) {
-        ccal_camera_prep p;
+        ccal_camera_prep local;
+        const ccal_camera_prep *p;
+        const ccal_camera *c;
         const ccal_real *R;
         ccal_real du, dv, r0[3], r1[3], b0, b1, C[3];
-        CCAL_TRY_(ccal_camera_prepare(&p, &cams[i]));
-        R = p.R;
-        centre_(C, &p);
+        CCAL_TRY_(prep_of_(&p, &local, cams, preps, i));
+        c = &p->cam;
+        R = p->R;
+        centre_(C, p);
         if (i == 0) {
             memcpy(C0, C, sizeof C0);
         } else {
@@ -90,24 +112,24 @@ ccal_status ccal_triangulate_linear(ccal_real X[3], const ccal_camera *cams, con
             ccal_real n = ccal_v3_norm_(d);
             base = n > base ? n : base;
         }
-        dist = ccal_v3_norm_(cams[i].t) > dist ? ccal_v3_norm_(cams[i].t) : dist;
+        dist = ccal_v3_norm_(c->t) > dist ? ccal_v3_norm_(c->t) : dist;
         /* (u - cu) (R2.X + t2) = f (R0.X + t0), divided by f; likewise v */
-        if (cams[i].lens.model != CCAL_LENS_NONE) {
+        if (c->lens.model != CCAL_LENS_NONE) {
             /* the ray of the undistorted pixel */
             ccal_real xn[2];
-            CCAL_TRY_(ccal_camera_normalise(&p, uv + 2 * i, xn, CCAL_TRI_UNDISTORT_ITER_, NULL));
+            CCAL_TRY_(ccal_camera_normalise(p, uv + 2 * i, xn, CCAL_TRI_UNDISTORT_ITER_, NULL));
             du = xn[0];
             dv = xn[1];
         } else {
-            du = (uv[2 * i] - cams[i].cu) / cams[i].f;
-            dv = (uv[2 * i + 1] - cams[i].cv) / (cams[i].f * cams[i].p);
+            du = (uv[2 * i] - c->cu) / c->f;
+            dv = (uv[2 * i + 1] - c->cv) / (c->f * c->p);
         }
         for (a = 0; a < 3; a++) {
             r0[a] = du * R[6 + a] - R[a];
             r1[a] = dv * R[6 + a] - R[3 + a];
         }
-        b0 = cams[i].t[0] - du * cams[i].t[2];
-        b1 = cams[i].t[1] - dv * cams[i].t[2];
+        b0 = c->t[0] - du * c->t[2];
+        b1 = c->t[1] - dv * c->t[2];
         for (a = 0; a < 3; a++) {
             for (b = 0; b < 3; b++) {
                 N[3 * a + b] += r0[a] * r0[b] + r1[a] * r1[b];
@@ -124,13 +146,28 @@ ccal_status ccal_triangulate_linear(ccal_real X[3], const ccal_camera *cams, con
     CCAL_TRY_(ccal_chol_solve_(N, 3, g));
     for (i = 0; i < k; i++) {
         ccal_real uvp[2];
-        CCAL_TRY_(ccal_camera_project(&cams[i], g, uvp, NULL, NULL, NULL));
+        CCAL_TRY_(preps != NULL ? ccal_camera_project_prepared(&preps[i], g, uvp, NULL, NULL, NULL)
+                                : ccal_camera_project(&cams[i], g, uvp, NULL, NULL, NULL));
     }
-    if (!(ray_angle_(cams, k, g) > BASE_TOL_)) {
+    if (!(ray_angle_(cams, preps, k, g) > BASE_TOL_)) {
         return CCAL_E_DEGENERATE;
     }
     memcpy(X, g, 3 * sizeof(ccal_real));
     return CCAL_OK;
+}
+
+ccal_status ccal_triangulate_linear(ccal_real X[3], const ccal_camera *cams, const ccal_real *uv,
+                                    int k)
+{
+    CCAL_CHECK_(X != NULL && views_ok_(cams, uv, k));
+    return linear_(X, cams, NULL, uv, k);
+}
+
+ccal_status ccal_triangulate_linear_prepared(ccal_real X[3], const ccal_camera_prep *preps,
+                                             const ccal_real *uv, int k)
+{
+    CCAL_CHECK_(X != NULL && views_ok_(preps, uv, k));
+    return linear_(X, NULL, preps, uv, k);
 }
 
 /* One block of M = J_x^T J_c at x: how camera cam's parameters move the
@@ -138,15 +175,19 @@ ccal_status ccal_triangulate_linear(ccal_real X[3], const ccal_camera *cams, con
  * the point, J_c w.r.t. the parameters). lens = 0: the ten [intrinsics |
  * pose] columns, M (3,10); lens = 1: the CCAL_LENS_NK lens columns,
  * M (3, CCAL_LENS_NK). One block at a time keeps the stack small. */
-static CCAL_NOINLINE_ ccal_status cam_m_(ccal_real M[30], const ccal_camera *cam, const ccal_real x[3],
-                                         int lens)
+static CCAL_NOINLINE_ ccal_status cam_m_(ccal_real M[30], const ccal_camera *cam,
+                                         const ccal_camera_prep *given, const ccal_real x[3], int lens)
 {
     ccal_camera_prep prep;
+    const ccal_camera_prep *pp = given;
     ccal_real p[2], Ji[8], Jp[12], Jx[6], Jd[2 * CCAL_LENS_NK];
     const int nc = lens ? CCAL_LENS_NK : 10;
     int a, d;
-    CCAL_TRY_(ccal_camera_prepare(&prep, cam));
-    CCAL_TRY_(ccal_camera_project_full(&prep, x, p, Ji, Jp, Jx, Jd));
+    if (pp == NULL) {
+        CCAL_TRY_(ccal_camera_prepare(&prep, cam));
+        pp = &prep;
+    }
+    CCAL_TRY_(ccal_camera_project_full(pp, x, p, Ji, Jp, Jx, Jd));
     for (a = 0; a < 3; a++) {
         for (d = 0; d < nc; d++) {
             ccal_real j0, j1;
@@ -167,13 +208,13 @@ static CCAL_NOINLINE_ ccal_status cam_m_(ccal_real M[30], const ccal_camera *cam
  * block bj of camera cj at x, S the (ni,nj) block at S with row stride ld.
  * A function of its own so that M_j's storage is not in tri_cov_'s frame. */
 static CCAL_NOINLINE_ ccal_status add_block_(ccal_real A[9], const ccal_real *Mi, int ni,
-                                             const ccal_camera *cj, const ccal_real x[3], int bj,
-                                             const ccal_real *S, size_t ld)
+                                             const ccal_camera *cj, const ccal_camera_prep *pj,
+                                             const ccal_real x[3], int bj, const ccal_real *S, size_t ld)
 {
     const int nj = bj ? CCAL_LENS_NK : 10;
     ccal_real Mj[30];
     int a, b, e, f;
-    CCAL_TRY_(cam_m_(Mj, cj, x, bj));
+    CCAL_TRY_(cam_m_(Mj, cj, pj, x, bj));
     for (a = 0; a < 3; a++) {
         for (b = 0; b < 3; b++) {
             ccal_real sum = CCAL_R(0);
@@ -197,8 +238,9 @@ static CCAL_NOINLINE_ ccal_status add_block_(ccal_real A[9], const ccal_real *Mi
  * recomputed per pair of blocks (projections, not storage: the stack stays
  * small). */
 static CCAL_NOINLINE_ ccal_status tri_cov_(ccal_real cov[9], const ccal_real N[9],
-                                           const ccal_camera *cams, int k, const ccal_real x[3],
-                                           ccal_real sigma_px, const ccal_real *cam_cov, int np)
+                                           const ccal_camera *cams, const ccal_camera_prep *preps, int k,
+                                           const ccal_real x[3], ccal_real sigma_px,
+                                           const ccal_real *cam_cov, int np)
 {
     const int nblk = np == CCAL_REFINE_NPARAM ? 2 : 1;
     const size_t ld = (size_t)np * (size_t)k;
@@ -212,17 +254,19 @@ static CCAL_NOINLINE_ ccal_status tri_cov_(ccal_real cov[9], const ccal_real N[9
         A[a] = sigma_px * sigma_px * N[a];
     }
     for (i = 0; cam_cov != NULL && i < k; i++) {
+        const ccal_camera *ci = preps != NULL ? &preps[i].cam : &cams[i];
         for (bi = 0; bi < nblk; bi++) {
-            if (bi == 1 && cams[i].lens.model == CCAL_LENS_NONE) {
+            if (bi == 1 && ci->lens.model == CCAL_LENS_NONE) {
                 continue;
             }
-            CCAL_TRY_(cam_m_(Mi, &cams[i], x, bi));
+            CCAL_TRY_(cam_m_(Mi, ci, preps != NULL ? &preps[i] : NULL, x, bi));
             for (j = 0; j < k; j++) {
+                const ccal_camera *cj = preps != NULL ? &preps[j].cam : &cams[j];
                 for (bj = 0; bj < nblk; bj++) {
-                    if (bj == 1 && cams[j].lens.model == CCAL_LENS_NONE) {
+                    if (bj == 1 && cj->lens.model == CCAL_LENS_NONE) {
                         continue;
                     }
-                    CCAL_TRY_(add_block_(A, Mi, bi ? CCAL_LENS_NK : 10, &cams[j], x, bj,
+                    CCAL_TRY_(add_block_(A, Mi, bi ? CCAL_LENS_NK : 10, cj, preps != NULL ? &preps[j] : NULL, x, bj,
                                          cam_cov + ld * ((size_t)np * (size_t)i + (size_t)(10 * bi)) +
                                              (size_t)np * (size_t)j + (size_t)(10 * bj),
                                          ld));
@@ -248,21 +292,21 @@ static CCAL_NOINLINE_ ccal_status tri_cov_(ccal_real cov[9], const ccal_real N[9
     return CCAL_OK;
 }
 
-ccal_status ccal_triangulate(ccal_real X[3], ccal_real cov[9], ccal_tri_result *res,
-                             const ccal_camera *cams, const ccal_real *uv, int k,
-                             ccal_real sigma_px, const ccal_real *cam_cov, int cam_np, int max_iter)
+/* ccal_triangulate through cams, or through preps when given */
+static ccal_status refined_(ccal_real X[3], ccal_real cov[9], ccal_tri_result *res, const ccal_camera *cams,
+                            const ccal_camera_prep *preps, const ccal_real *uv, int k, ccal_real sigma_px,
+                            const ccal_real *cam_cov, int cam_np, int max_iter)
 {
     ccal_real x[3], N[9], g[3], ss = CCAL_R(0);
     ccal_tri_result r;
     int it, i, a, b;
     ccal_status s = CCAL_E_NOT_CONVERGED;
-    CCAL_CHECK_(X != NULL && res != NULL && views_ok_(cams, uv, k));
     CCAL_CHECK_(isfinite(sigma_px) && sigma_px >= CCAL_R(0) && max_iter >= 0);
     CCAL_CHECK_(cam_cov == NULL ||
                 ((cam_np == CCAL_CAM_NPARAM || cam_np == CCAL_REFINE_NPARAM) &&
                  ccal_cov_ok_(cam_cov, cam_np * k, cam_np * k)));
     memset(&r, 0, sizeof r);
-    CCAL_TRY_(ccal_triangulate_linear(x, cams, uv, k));
+    CCAL_TRY_(linear_(x, cams, preps, uv, k));
     if (max_iter == 0) {
         max_iter = 20;
     }
@@ -274,7 +318,8 @@ ccal_status ccal_triangulate(ccal_real X[3], ccal_real cov[9], ccal_tri_result *
         ss = CCAL_R(0);
         for (i = 0; i < k; i++) {
             ccal_real p[2], Jx[6], e0, e1;
-            CCAL_TRY_(ccal_camera_project(&cams[i], x, p, NULL, NULL, Jx));
+            CCAL_TRY_(preps != NULL ? ccal_camera_project_prepared(&preps[i], x, p, NULL, NULL, Jx)
+                                    : ccal_camera_project(&cams[i], x, p, NULL, NULL, Jx));
             e0 = p[0] - uv[2 * i];
             e1 = p[1] - uv[2 * i + 1];
             ss += e0 * e0 + e1 * e1;
@@ -307,13 +352,30 @@ ccal_status ccal_triangulate(ccal_real X[3], ccal_real cov[9], ccal_tri_result *
     }
     r.status = s;
     r.rms_px = ccal_sqrt_(ss / (ccal_real)(2 * k));
-    r.angle_rad = ray_angle_(cams, k, x);
+    r.angle_rad = ray_angle_(cams, preps, k, x);
     if (cov != NULL) {
-        CCAL_TRY_(tri_cov_(cov, N, cams, k, x, sigma_px, cam_cov, cam_np));
+        CCAL_TRY_(tri_cov_(cov, N, cams, preps, k, x, sigma_px, cam_cov, cam_np));
     }
     memcpy(X, x, sizeof x);
     *res = r;
     return s;
+}
+
+ccal_status ccal_triangulate(ccal_real X[3], ccal_real cov[9], ccal_tri_result *res,
+                             const ccal_camera *cams, const ccal_real *uv, int k,
+                             ccal_real sigma_px, const ccal_real *cam_cov, int cam_np, int max_iter)
+{
+    CCAL_CHECK_(X != NULL && res != NULL && views_ok_(cams, uv, k));
+    return refined_(X, cov, res, cams, NULL, uv, k, sigma_px, cam_cov, cam_np, max_iter);
+}
+
+ccal_status ccal_triangulate_prepared(ccal_real X[3], ccal_real cov[9], ccal_tri_result *res,
+                                      const ccal_camera_prep *preps, const ccal_real *uv, int k,
+                                      ccal_real sigma_px, const ccal_real *cam_cov, int cam_np,
+                                      int max_iter)
+{
+    CCAL_CHECK_(X != NULL && res != NULL && views_ok_(preps, uv, k));
+    return refined_(X, cov, res, NULL, preps, uv, k, sigma_px, cam_cov, cam_np, max_iter);
 }
 
 /* eq (6): p = M^T (Y X/B, Y, Y Z/B) + O for image coordinates (X, Z)

@@ -59,6 +59,17 @@ ccal_status ccal_triangulate(ccal_real X[3], ccal_real cov[9], ccal_tri_result *
                              ccal_real sigma_px, const ccal_real *cam_cov, int cam_np,
                              int max_iter);
 
+/* ccal_triangulate_linear and ccal_triangulate through cameras prepared
+ * once by the caller (ccal_camera_prepare, preps (k)): the same results,
+ * without preparing each camera again for every point -- for tracks of many
+ * points through the same cameras. The preps are trusted as prepared. */
+ccal_status ccal_triangulate_linear_prepared(ccal_real X[3], const ccal_camera_prep *preps,
+                                             const ccal_real *uv, int k);
+ccal_status ccal_triangulate_prepared(ccal_real X[3], ccal_real cov[9], ccal_tri_result *res,
+                                      const ccal_camera_prep *preps, const ccal_real *uv, int k,
+                                      ccal_real sigma_px, const ccal_real *cam_cov, int cam_np,
+                                      int max_iter);
+
 /* The paper's quantisation compensation for two Kaneko cameras A and B
  * (eq 10-12), taken literally: the image coordinates (X_A, Z_A, X_B, Z_B) and
  * depths (Y*_A, Y*_B) are the unknowns, f = p_A - p_B of eq (6) must vanish,

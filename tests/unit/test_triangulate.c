@@ -607,6 +607,56 @@ static void test_lens_cameras(void **state)
     assert_near_rel(r.rms_px, 0, TOLK(2000));
 }
 
+/* the prepared path gives bit for bit what the per-call one gives: noisy
+ * pixels through radtan cameras, with the joint camera covariance (18
+ * parameters each) */
+static void test_prepared_same_bits(void **state)
+{
+    ccal_camera c[3];
+    ccal_camera_prep p[3];
+    static ccal_real S[54 * 54];
+    ccal_real uv[6], X1[3], X2[3], c1[9], c2[9], L1[3], L2[3];
+    ccal_tri_result r1, r2;
+    test_rng rng = {0x9e9ULL};
+    int t, i, j;
+    (void)state;
+    three_cameras(c);
+    radtan_lenses(c, -0.22, 0.06, 0.0008, -0.0004);
+    for (i = 0; i < 54; i++) {
+        for (j = 0; j < 54; j++) {
+            S[54 * i + j] = (ccal_real)(i == j ? 1e-6 : 0);
+        }
+    }
+    for (i = 0; i < 3; i++) {
+        assert_status(ccal_camera_prepare(&p[i], &c[i]), CCAL_OK);
+    }
+    for (t = 0; t < 50; t++) {
+        ccal_real X[3];
+        X[0] = (ccal_real)test_range(&rng, -1, 1);
+        X[1] = (ccal_real)test_range(&rng, -1, 1);
+        X[2] = (ccal_real)test_range(&rng, 3, 6);
+        project_all(uv, c, 3, X);
+        for (i = 0; i < 6; i++) {
+            uv[i] += (ccal_real)(0.3 * test_gauss(&rng));
+        }
+        assert_status(ccal_triangulate_linear(L1, c, uv, 3), CCAL_OK);
+        assert_status(ccal_triangulate_linear_prepared(L2, p, uv, 3), CCAL_OK);
+        assert_memory_equal(L1, L2, sizeof L1);
+        assert_status(ccal_triangulate(X1, c1, &r1, c, uv, 3, (ccal_real)0.3, S, 18, 0), CCAL_OK);
+        assert_status(ccal_triangulate_prepared(X2, c2, &r2, p, uv, 3, (ccal_real)0.3, S, 18, 0), CCAL_OK);
+        assert_memory_equal(X1, X2, sizeof X1);
+        assert_memory_equal(c1, c2, sizeof c1);
+        assert_int_equal(r1.iterations, r2.iterations);
+        assert_true(r1.rms_px == r2.rms_px && r1.angle_rad == r2.angle_rad);
+    }
+    assert_status(ccal_triangulate_linear_prepared(NULL, p, uv, 3), CCAL_E_INVALID);
+    assert_status(ccal_triangulate_linear_prepared(L2, NULL, uv, 3), CCAL_E_INVALID);
+    assert_status(ccal_triangulate_linear_prepared(L2, p, uv, 1), CCAL_E_INVALID);
+    assert_status(ccal_triangulate_prepared(X2, c2, NULL, p, uv, 3, 1, NULL, 0, 0), CCAL_E_INVALID);
+    assert_status(ccal_triangulate_prepared(X2, c2, &r2, NULL, uv, 3, 1, NULL, 0, 0), CCAL_E_INVALID);
+    assert_status(ccal_triangulate_prepared(X2, c2, &r2, p, uv, 3, -1, NULL, 0, 0), CCAL_E_INVALID);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -620,6 +670,7 @@ int main(void)
         cmocka_unit_test(test_reported_numbers_independently),
         cmocka_unit_test(test_degenerate_views),
         cmocka_unit_test(test_line_fit3),
+        cmocka_unit_test(test_prepared_same_bits),
     };
     return cmocka_run_group_tests_name("triangulate", tests, NULL, NULL);
 }
