@@ -266,7 +266,8 @@ static CCAL_NOINLINE_ ccal_status tri_cov_(ccal_real cov[9], const ccal_real N[9
                     if (bj == 1 && cj->lens.model == CCAL_LENS_NONE) {
                         continue;
                     }
-                    CCAL_TRY_(add_block_(A, Mi, bi ? CCAL_LENS_NK : 10, cj, preps != NULL ? &preps[j] : NULL, x, bj,
+                    const ccal_camera_prep *pj = preps != NULL ? &preps[j] : NULL;
+                    CCAL_TRY_(add_block_(A, Mi, bi ? CCAL_LENS_NK : 10, cj, pj, x, bj,
                                          cam_cov + ld * ((size_t)np * (size_t)i + (size_t)(10 * bi)) +
                                              (size_t)np * (size_t)j + (size_t)(10 * bj),
                                          ld));
