@@ -1068,6 +1068,15 @@ static void epnp_alpha_(ccal_real a[4], const ccal_real amap[9], const ccal_real
     }
 }
 
+/* L_i b(beta) for one row L_i (10) of the distance equations:
+ * b = [b11 b12 b22 b13 b23 b33 b14 b24 b34 b44], b_jk = beta_j beta_k */
+static ccal_real lb_(const ccal_real *Li, const ccal_real b[4])
+{
+    return Li[0] * b[0] * b[0] + Li[1] * b[0] * b[1] + Li[2] * b[1] * b[1] + Li[3] * b[0] * b[2] +
+           Li[4] * b[1] * b[2] + Li[5] * b[2] * b[2] + Li[6] * b[0] * b[3] + Li[7] * b[1] * b[3] +
+           Li[8] * b[2] * b[3] + Li[9] * b[3] * b[3];
+}
+
 /* The betas of the kernel combination, Gauss-Newton on the six distance
  * equations L b(beta) = rho (at most 5 steps, each kept only if it helps). */
 static CCAL_NOINLINE_ void epnp_gn_(ccal_real beta[4], const ccal_real L[60], const ccal_real rho[6])
@@ -1078,11 +1087,7 @@ static CCAL_NOINLINE_ void epnp_gn_(ccal_real beta[4], const ccal_real L[60], co
         const ccal_real *b = beta;
         for (i = 0; i < 6; i++) {
             const ccal_real *Li = L + 10 * i;
-            const ccal_real v = Li[0] * b[0] * b[0] + Li[1] * b[0] * b[1] + Li[2] * b[1] * b[1] +
-                                Li[3] * b[0] * b[2] + Li[4] * b[1] * b[2] + Li[5] * b[2] * b[2] +
-                                Li[6] * b[0] * b[3] + Li[7] * b[1] * b[3] + Li[8] * b[2] * b[3] +
-                                Li[9] * b[3] * b[3];
-            r[i] = rho[i] - v;
+            r[i] = rho[i] - lb_(Li, b);
             e0 += r[i] * r[i];
             A[4 * i] = CCAL_R(2) * Li[0] * b[0] + Li[1] * b[1] + Li[3] * b[2] + Li[6] * b[3];
             A[4 * i + 1] = Li[1] * b[0] + CCAL_R(2) * Li[2] * b[1] + Li[4] * b[2] + Li[7] * b[3];
@@ -1096,12 +1101,8 @@ static CCAL_NOINLINE_ void epnp_gn_(ccal_real beta[4], const ccal_real L[60], co
             nb[k] = beta[k] + x[k];
         }
         for (i = 0; i < 6; i++) {
-            const ccal_real *Li = L + 10 * i;
-            const ccal_real v = Li[0] * nb[0] * nb[0] + Li[1] * nb[0] * nb[1] + Li[2] * nb[1] * nb[1] +
-                                Li[3] * nb[0] * nb[2] + Li[4] * nb[1] * nb[2] + Li[5] * nb[2] * nb[2] +
-                                Li[6] * nb[0] * nb[3] + Li[7] * nb[1] * nb[3] + Li[8] * nb[2] * nb[3] +
-                                Li[9] * nb[3] * nb[3];
-            e1 += (rho[i] - v) * (rho[i] - v);
+            const ccal_real d = rho[i] - lb_(L + 10 * i, nb);
+            e1 += d * d;
         }
         if (!(e1 < e0)) {
             return;
