@@ -17,6 +17,14 @@ int tool_parse_long(const char *s, long lo, long hi, long *v)
     return errno == 0 && e != s && *e == '\0' && *v >= lo && *v <= hi;
 }
 
+int tool_parse_double(const char *s, double lo, double hi, double *v)
+{
+    char *e;
+    errno = 0;
+    *v = strtod(s, &e);
+    return errno == 0 && e != s && *e == '\0' && *v > lo && *v < hi;
+}
+
 /* edit distance of a and b (both short), for the hint */
 static size_t distance_(const char *a, const char *b)
 {

@@ -6,6 +6,10 @@
 /* Parses all of s as a decimal integer in lo..hi into *v; 1 ok, 0 not. */
 int tool_parse_long(const char *s, long lo, long hi, long *v);
 
+/* Parses all of s as a finite number strictly between lo and hi into *v;
+ * 1 ok, 0 not. */
+int tool_parse_double(const char *s, double lo, double hi, double *v);
+
 /* An option of a tool: its name ("--json", "-o") and how many values follow
  * it (0, 1 or 2). */
 typedef struct tool_opt {

@@ -143,12 +143,10 @@ static int read_points(pts *p, const char *path)
     return 0;
 }
 
-/* a positive real option value */
+/* a real option value in (lo, hi), or a message */
 static int parse_pos(const char *opt, const char *s, double lo, double hi, double *v)
 {
-    char *end;
-    *v = strtod(s, &end);
-    if (end == s || *end != '\0' || !(*v > lo) || !(*v < hi)) {
+    if (!tool_parse_double(s, lo, hi, v)) {
         (void)fprintf(stderr, "ccal-pose: %s: '%s' is not a number in (%g, %g)\n", opt, s, lo, hi);
         return 0;
     }

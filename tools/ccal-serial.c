@@ -247,9 +247,7 @@ static int run(int argc, char **argv)
         } else if (n != NULL && strcmp(a, "--max-iter") == 0 && tool_parse_long(n, 1, 10000, &max_iter)) {
             i++;
         } else if (n != NULL && strcmp(a, "--sigma-px") == 0) {
-            char *end;
-            sigma = strtod(n, &end);
-            if (end == n || *end != '\0' || !(sigma > 0) || !(sigma < 1e4)) {
+            if (!tool_parse_double(n, 0, 1e4, &sigma)) {
                 (void)fprintf(stderr, "ccal-serial: --sigma-px: '%s' is not a number in (0, 10000)\n", n);
                 return 2;
             }
