@@ -114,6 +114,10 @@ ccal_status ccal_lens_distort_(const ccal_lens *lens, const ccal_real xn[2], cca
  * rounding). Not a full positive-semidefiniteness test. */
 int ccal_cov_ok_(const ccal_real *C, int n, int ld);
 
+/* 1 when w (n,3) [w_uu, w_uv, w_vv] are finite positive-definite 2 x 2
+ * weight matrices, or w is NULL (src/refine.c) */
+int ccal_weights_ok_(const ccal_real *w, int n);
+
 /* 3-vector and 3x3 (row-major) kernels; outputs may not alias inputs
  * unless stated. */
 void ccal_m3_mul_(ccal_real C[9], const ccal_real A[9], const ccal_real B[9]);

@@ -497,21 +497,21 @@ static int classify_(const ccal_camera_prep *prep, const ccal_real *cov, const c
     return in;
 }
 
-/* sum of |e|^2 / sigma^2 over the m points (X, uv) at the prepared
- * estimate (each projects: they were just fitted) */
-static ccal_real set_chi2_(const ccal_camera_prep *prep, const ccal_real *X, const ccal_real *uv, int m,
-                           ccal_real inv_s2)
+/* *ssq = the sum of squared pixel residuals of the n points (X, uv) at the
+ * prepared camera, through its lens; 0 when a point is behind it or beyond
+ * the lens */
+static int ssq_(ccal_real *ssq, const ccal_camera_prep *prep, const ccal_real *X, const ccal_real *uv, int n)
 {
-    ccal_real c2 = CCAL_R(0);
     int i;
-    for (i = 0; i < m; i++) {
+    *ssq = CCAL_R(0);
+    for (i = 0; i < n; i++) {
         ccal_real p[2];
-        if (ccal_camera_project_prepared(prep, X + 3 * i, p, NULL, NULL, NULL) == CCAL_OK) {
-            c2 += ((p[0] - uv[2 * i]) * (p[0] - uv[2 * i]) + (p[1] - uv[2 * i + 1]) * (p[1] - uv[2 * i + 1])) *
-                  inv_s2;
+        if (ccal_camera_project_prepared(prep, X + 3 * i, p, NULL, NULL, NULL) != CCAL_OK) {
+            return 0;
         }
+        *ssq += (p[0] - uv[2 * i]) * (p[0] - uv[2 * i]) + (p[1] - uv[2 * i + 1]) * (p[1] - uv[2 * i + 1]);
     }
-    return c2;
+    return 1;
 }
 
 /* samples the adaptive rule asks for with m of n inliers */
@@ -697,9 +697,11 @@ ccal_status ccal_pose_ransac(ccal_camera *cam, ccal_ransac_result *res, ccal_pnp
     if (m < 4) {
         return ransac_finish_(res, CCAL_E_NO_SOLUTION);
     }
-    /* the fitted set compacted for the caller, and its chi-square */
+    /* the fitted set compacted for the caller, and its chi-square (every
+     * point of the fit projects: it was just fitted) */
     compact_(Xs, uvs, X, uv, n, inlier);
-    res->chi2 = set_chi2_(&ws->prep, Xs, uvs, m, inv_s2);
+    (void)ssq_(&res->chi2, &ws->prep, Xs, uvs, m);
+    res->chi2 *= inv_s2;
     res->dof = 2 * m - 6;
     res->rms_px = sigma * ccal_sqrt_(res->chi2 / (ccal_real)(2 * m));
     if (ccal_chi2_sf(&res->chi2_p, res->chi2, res->dof < CCAL_CHI2_MAX_DOF ? res->dof : CCAL_CHI2_MAX_DOF) != CCAL_OK) {
@@ -867,24 +869,12 @@ static CCAL_NOINLINE_ int pose_ssq_(ccal_camera *e, ccal_real *ssq, ccal_pnp_ws 
                                     const ccal_real R[9], const ccal_real t[3], const ccal_real *X,
                                     const ccal_real *uv, int n)
 {
-    int i;
     *e = *cam;
     if (ccal_rodrigues_inv(e->r, R) != CCAL_OK || !ccal_finite_n_(t, 3)) {
         return 0;
     }
     memcpy(e->t, t, 3 * sizeof(ccal_real));
-    if (ccal_camera_prepare(&ws->prep, e) != CCAL_OK) {
-        return 0;
-    }
-    *ssq = CCAL_R(0);
-    for (i = 0; i < n; i++) {
-        ccal_real p[2];
-        if (ccal_camera_project_prepared(&ws->prep, X + 3 * i, p, NULL, NULL, NULL) != CCAL_OK) {
-            return 0;
-        }
-        *ssq += (p[0] - uv[2 * i]) * (p[0] - uv[2 * i]) + (p[1] - uv[2 * i + 1]) * (p[1] - uv[2 * i + 1]);
-    }
-    return 1;
+    return ccal_camera_prepare(&ws->prep, e) == CCAL_OK && ssq_(ssq, &ws->prep, X, uv, n);
 }
 
 ccal_status ccal_pose_planar(ccal_camera sol[2], ccal_real rms_px[2], int *nsol, ccal_pnp_ws *ws,

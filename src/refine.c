@@ -587,7 +587,7 @@ ccal_status ccal_spd_inverse_(ccal_real *inv, ccal_real *A, const ccal_real *N, 
     return CCAL_OK;
 }
 
-static int weights_ok_(const ccal_real *w, int n)
+int ccal_weights_ok_(const ccal_real *w, int n)
 {
     int i;
     if (w == NULL) {
@@ -741,7 +741,7 @@ ccal_status ccal_refine(ccal_camera *cam, ccal_refine_result *res, ccal_refine_w
     ccal_status s;
     CCAL_CHECK_(cam != NULL && res != NULL && ws != NULL && X != NULL && uv != NULL && n >= 1);
     CCAL_CHECK_(ccal_finite_n_(X, (size_t)n * 3u) && ccal_finite_n_(uv, (size_t)n * 2u));
-    CCAL_CHECK_(weights_ok_(w, n));
+    CCAL_CHECK_(ccal_weights_ok_(w, n));
     nf = ccal_mask_indices_(idx, free_mask);
     CCAL_CHECK_(nf > 0 && lens_bits_ok_(free_mask, cam));
     CCAL_CHECK_(ccal_lm_cfg_ok_(cfg));
@@ -901,7 +901,7 @@ ccal_status ccal_refine_covariance(ccal_real cov[CCAL_REFINE_NPARAM * CCAL_REFIN
     CCAL_CHECK_(cov != NULL && ws != NULL && cam != NULL && X != NULL && uv != NULL && n >= 1);
     inv = ws->C;
     CCAL_CHECK_(ccal_finite_n_(X, (size_t)n * 3u) && ccal_finite_n_(uv, (size_t)n * 2u));
-    CCAL_CHECK_(weights_ok_(w, n) && (mode == CCAL_COV_GIVEN || mode == CCAL_COV_ESTIMATED));
+    CCAL_CHECK_(ccal_weights_ok_(w, n) && (mode == CCAL_COV_GIVEN || mode == CCAL_COV_ESTIMATED));
     nf = ccal_mask_indices_(idx, free_mask);
     CCAL_CHECK_(nf > 0 && lens_bits_ok_(free_mask, cam));
     CCAL_TRY_(eval_(ws->N, ws->g, &cost, &ssq, &qsum, &ws->prep, cam, X, uv, w, n, idx, nf, 0, &l2));

@@ -86,14 +86,7 @@ ccal_status ccal_outlier_flags(unsigned char *flag, int *count, const ccal_real 
     int i, m = 0;
     CCAL_CHECK_(flag != NULL && resid != NULL && n >= 0 && isfinite(sigma_px) &&
                 sigma_px > CCAL_R(0) && alpha > CCAL_R(0) && alpha < CCAL_R(1));
-    CCAL_CHECK_(ccal_finite_n_(resid, (size_t)n * 2u));
-    if (w != NULL) {
-        CCAL_CHECK_(ccal_finite_n_(w, (size_t)n * 3u));
-        for (i = 0; i < n; i++) {
-            const ccal_real *q = w + 3 * i;
-            CCAL_CHECK_(q[0] > CCAL_R(0) && q[0] * q[2] - q[1] * q[1] > CCAL_R(0));
-        }
-    }
+    CCAL_CHECK_(ccal_finite_n_(resid, (size_t)n * 2u) && ccal_weights_ok_(w, n));
     /* chi-square with 2 dof: P(s > b) = exp(-b / 2) */
     bound = -CCAL_R(2) * ccal_log_(alpha) * sigma_px * sigma_px;
     for (i = 0; i < n; i++) {

@@ -80,6 +80,18 @@ static void test_chi2_sf_edges(void **state)
     assert_near((double)p, 0.5, TOL(1e-4, 1e-2));
     assert_status(ccal_chi2_sf(&p, (ccal_real)1e6, CCAL_CHI2_MAX_DOF), CCAL_OK);
     assert_true((double)p >= 0 && (double)p < 1e-30);
+    /* a probability: the even-dof sum of terms rounds above 1 for small x
+     * (dof 200, x = 8e-4 gives 1 + 2e-16 unclamped); it must not show */
+    {
+        int dof, e, above = 0;
+        for (dof = 2; dof <= 200; dof += 2) {
+            for (e = 1; e < 400; e++) {
+                assert_status(ccal_chi2_sf(&p, (ccal_real)(2.0 * pow(10.0, -e / 20.0)), dof), CCAL_OK);
+                above += !((double)p <= 1.0 && (double)p > 0.0);
+            }
+        }
+        assert_int_equal(above, 0);
+    }
     assert_status(ccal_chi2_sf(NULL, 1, 3), CCAL_E_INVALID);
     assert_status(ccal_chi2_sf(&p, (ccal_real)NAN, 3), CCAL_E_INVALID);
     assert_status(ccal_chi2_sf(&p, (ccal_real)INFINITY, 3), CCAL_E_INVALID);
