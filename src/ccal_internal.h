@@ -114,6 +114,12 @@ ccal_status ccal_lens_distort_(const ccal_lens *lens, const ccal_real xn[2], cca
  * rounding). Not a full positive-semidefiniteness test. */
 int ccal_cov_ok_(const ccal_real *C, int n, int ld);
 
+/* Centroid c (d) and scale s of n points p (n,d), d <= 3: s takes their
+ * mean distance from c to target (Hartley's normalisation; src/dlt.c).
+ * CCAL_E_DEGENERATE when the points coincide. */
+ccal_status ccal_normaliser_(ccal_real c[3], ccal_real *s, const ccal_real *p, int n, int d,
+                            ccal_real target);
+
 /* 1 when w (n,3) [w_uu, w_uv, w_vv] are finite positive-definite 2 x 2
  * weight matrices, or w is NULL (src/refine.c) */
 int ccal_weights_ok_(const ccal_real *w, int n);

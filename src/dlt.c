@@ -7,9 +7,8 @@
 #include "ccal_internal.h"
 #include "ccal_linalg.h"
 
-/* Centroid and scale of n points of dimension d (mean distance -> target). */
-static ccal_status normaliser_(ccal_real c[3], ccal_real *s, const ccal_real *p, int n, int d,
-                               ccal_real target)
+ccal_status ccal_normaliser_(ccal_real c[3], ccal_real *s, const ccal_real *p, int n, int d,
+                            ccal_real target)
 {
     ccal_real m = CCAL_R(0);
     int i, k;
@@ -48,8 +47,8 @@ ccal_status ccal_dlt_solve(ccal_real L[11], ccal_real *rms_px, ccal_dlt_ws *ws, 
     int i, j, k, rank;
     CCAL_CHECK_(L != NULL && ws != NULL && X != NULL && uv != NULL && n >= 6);
     CCAL_CHECK_(ccal_finite_n_(X, (size_t)n * 3u) && ccal_finite_n_(uv, (size_t)n * 2u));
-    CCAL_TRY_(normaliser_(cw, &sw, X, n, 3, ccal_sqrt_(CCAL_R(3))));
-    CCAL_TRY_(normaliser_(ci, &si, uv, n, 2, ccal_sqrt_(CCAL_R(2))));
+    CCAL_TRY_(ccal_normaliser_(cw, &sw, X, n, 3, ccal_sqrt_(CCAL_R(3))));
+    CCAL_TRY_(ccal_normaliser_(ci, &si, uv, n, 2, ccal_sqrt_(CCAL_R(2))));
     /* coplanar points: the scatter of the normalised points has a null direction */
     memset(C, 0, sizeof C);
     for (i = 0; i < n; i++) {

@@ -711,37 +711,12 @@ ccal_status ccal_pose_ransac(ccal_camera *cam, ccal_ransac_result *res, ccal_pnp
     return ransac_finish_(res, s);
 }
 
-/* The plane points' centroid and the scale taking their mean distance from
- * it to sqrt(2); 0 when they coincide. */
-static int plane_norm_(ccal_real c[2], ccal_real *sp, const ccal_real *X, int n)
-{
-    ccal_real m = CCAL_R(0);
-    int i;
-    c[0] = c[1] = CCAL_R(0);
-    for (i = 0; i < n; i++) {
-        c[0] += X[3 * i];
-        c[1] += X[3 * i + 1];
-    }
-    c[0] /= (ccal_real)n;
-    c[1] /= (ccal_real)n;
-    for (i = 0; i < n; i++) {
-        const ccal_real a = X[3 * i] - c[0], b = X[3 * i + 1] - c[1];
-        m += ccal_sqrt_(a * a + b * b);
-    }
-    m /= (ccal_real)n;
-    if (!(m > CCAL_R(0)) || !isfinite(m)) {
-        return 0;
-    }
-    *sp = ccal_sqrt_(CCAL_R(2)) / m;
-    return 1;
-}
-
 /* The homography h (8, h33 = 1) from the normalised plane p = sp (X - c)
  * to the undistorted normalised image, by least squares on the DLT rows
  * (normal equations in N (8, 8)). */
 static CCAL_NOINLINE_ ccal_status planar_h_(ccal_real h[8], ccal_real *N, const ccal_camera_prep *prep,
                                             const ccal_real *X, const ccal_real *uv, int n,
-                                            const ccal_real c[2], ccal_real sp)
+                                            const ccal_real c[3], ccal_real sp)
 {
     int i, k, l, rank;
     memset(N, 0, 64 * sizeof(ccal_real));
@@ -880,7 +855,7 @@ static CCAL_NOINLINE_ int pose_ssq_(ccal_camera *e, ccal_real *ssq, ccal_pnp_ws 
 ccal_status ccal_pose_planar(ccal_camera sol[2], ccal_real rms_px[2], int *nsol, ccal_pnp_ws *ws,
                              const ccal_camera *cam, const ccal_real *X, const ccal_real *uv, int n)
 {
-    ccal_real c[2], sp, h[8], R[2][9], M[2][12];
+    ccal_real c[3], sp, h[8], R[2][9], M[2][12];
     int i, k, s, m = 0;
     CCAL_CHECK_(sol != NULL && rms_px != NULL && nsol != NULL && ws != NULL && cam != NULL &&
                 X != NULL && uv != NULL && n >= 4);
@@ -890,7 +865,8 @@ ccal_status ccal_pose_planar(ccal_camera sol[2], ccal_real rms_px[2], int *nsol,
         CCAL_CHECK_(X[3 * i + 2] == CCAL_R(0));
     }
     CCAL_TRY_(ccal_camera_prepare(&ws->prep, cam));
-    if (!plane_norm_(c, &sp, X, n)) {
+    /* the plane centred and scaled (Z = 0: the 3-D normalisation is the plane's) */
+    if (ccal_normaliser_(c, &sp, X, n, 3, ccal_sqrt_(CCAL_R(2))) != CCAL_OK || !(sp > CCAL_R(0))) {
         return CCAL_E_DEGENERATE;
     }
     CCAL_TRY_(planar_h_(h, ws->refine.A, &ws->prep, X, uv, n, c, sp));
