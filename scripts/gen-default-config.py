@@ -27,6 +27,7 @@ values = {
     "CCAL_REAL_IS_FLOAT": "1" if default("real") == "float" else "0",
     "CCAL_MAX_POINTS": default("max_points"),
     "CCAL_MAX_CAMERAS": default("max_cameras"),
+    "CCAL_MAX_VIEWS": default("max_views"),
     "CCAL_MAX_UNKNOWN_POINTS": default("max_unknown_points"),
     "CCAL_VERSION_MAJOR_": version[0],
     "CCAL_VERSION_MINOR_": version[1],

@@ -47,6 +47,11 @@ ccal_status ccal_ldlt_solve_(const ccal_real *LD, int n, const int *perm, ccal_r
  * w ascending, V's columns the unit eigenvectors (A = V diag(w) V^T). */
 ccal_status ccal_sym3_eig_(ccal_real w[3], ccal_real V[9], const ccal_real A[9]);
 
+/* Cyclic Jacobi eigen-decomposition of the symmetric n x n matrix A (full
+ * storage, destroyed: its diagonal ends as the eigenvalues) into V's
+ * columns (n x n); at most 50 sweeps. The eigenvalues in w, unsorted. */
+void ccal_sym_eig_(ccal_real *A, ccal_real *V, ccal_real *w, int n);
+
 /* Least squares min |A x - b| for the m x n matrix A (m >= n >= 1) by
  * Householder QR after scaling each column to unit norm. A and b are
  * overwritten; work holds 2n values. Rank-deficient A (a zero column, or an

@@ -927,64 +927,6 @@ ccal_status ccal_pose_planar(ccal_camera sol[2], ccal_real rms_px[2], int *nsol,
     return m > 0 ? CCAL_OK : CCAL_E_NO_SOLUTION;
 }
 
-/* Cyclic Jacobi eigen-decomposition of the symmetric n x n matrix A (full
- * storage, destroyed: its diagonal ends as the eigenvalues) into V's
- * columns; at most 50 sweeps. The eigenvalues in w, unsorted. */
-static CCAL_NOINLINE_ void jacobi_(ccal_real *A, ccal_real *V, ccal_real *w, int n)
-{
-    int sweep, p, q, k;
-    for (p = 0; p < n * n; p++) {
-        V[p] = CCAL_R(0);
-    }
-    for (p = 0; p < n; p++) {
-        V[n * p + p] = CCAL_R(1);
-    }
-    for (sweep = 0; sweep < 50; sweep++) {
-        ccal_real off = CCAL_R(0), diag = CCAL_R(0);
-        for (p = 0; p < n; p++) {
-            diag += A[n * p + p] * A[n * p + p];
-            for (q = p + 1; q < n; q++) {
-                off += A[n * p + q] * A[n * p + q];
-            }
-        }
-        if (!(off > CCAL_EPS_ * CCAL_EPS_ * diag)) {
-            break;
-        }
-        for (p = 0; p < n; p++) {
-            for (q = p + 1; q < n; q++) {
-                const ccal_real apq = A[n * p + q];
-                ccal_real th, t, c, s;
-                if (apq == CCAL_R(0)) {
-                    continue;
-                }
-                /* the rotation that zeroes A[p][q] */
-                th = (A[n * q + q] - A[n * p + p]) / (CCAL_R(2) * apq);
-                t = (th >= CCAL_R(0) ? CCAL_R(1) : -CCAL_R(1)) / (ccal_fabs_(th) + ccal_sqrt_(th * th + CCAL_R(1)));
-                c = CCAL_R(1) / ccal_sqrt_(t * t + CCAL_R(1));
-                s = t * c;
-                for (k = 0; k < n; k++) { /* A <- A G (columns p, q) */
-                    const ccal_real akp = A[n * k + p], akq = A[n * k + q];
-                    A[n * k + p] = c * akp - s * akq;
-                    A[n * k + q] = s * akp + c * akq;
-                }
-                for (k = 0; k < n; k++) { /* A <- G^T A (rows p, q) */
-                    const ccal_real apk = A[n * p + k], aqk = A[n * q + k];
-                    A[n * p + k] = c * apk - s * aqk;
-                    A[n * q + k] = s * apk + c * aqk;
-                }
-                for (k = 0; k < n; k++) {
-                    const ccal_real vkp = V[n * k + p], vkq = V[n * k + q];
-                    V[n * k + p] = c * vkp - s * vkq;
-                    V[n * k + q] = s * vkp + c * vkq;
-                }
-            }
-        }
-    }
-    for (p = 0; p < n; p++) {
-        w[p] = A[n * p + p];
-    }
-}
-
 /* EPnP's world control points: the centroid and the principal axes scaled
  * by the points' spread; alpha = the barycentric map (3 x 3, applied to
  * X - c0). Returns 0 for points that do not span 3-D. */
@@ -1091,7 +1033,7 @@ static CCAL_NOINLINE_ int abs_orient_(ccal_real R[9], ccal_real t[3], const ccal
                        Sxy - Syx, Szx + Sxz, Syz + Szy, -Sxx - Syy + Szz};
     ccal_real V[16], w[4], q[4], nq;
     int k, best = 0;
-    jacobi_(N, V, w, 4);
+    ccal_sym_eig_(N, V, w, 4);
     for (k = 1; k < 4; k++) {
         best = w[k] > w[best] ? k : best;
     }
@@ -1247,7 +1189,7 @@ ccal_status ccal_pose_epnp(ccal_camera *cam, ccal_real *rms_px, ccal_pnp_ws *ws,
             M[12 * k + l] = M[12 * l + k];
         }
     }
-    jacobi_(M, V, w, 12);
+    ccal_sym_eig_(M, V, w, 12);
     /* the four smallest eigenvalues' vectors, smallest first */
     for (k = 0; k < 4; k++) {
         int m = -1;

@@ -79,6 +79,70 @@ ccal_status ccal_chi2_sf(ccal_real *p, ccal_real x, int dof)
     return gamma_q_(p, CCAL_R(0.5) * (ccal_real)dof, h);
 }
 
+/* I_x(a, b), the regularised incomplete beta function, 0 < x < 1, by its
+ * continued fraction (DLMF 8.17.22) where that converges fast,
+ * x < (a + 1) / (a + b + 2), else by 1 - I_(1-x)(b, a) */
+static ccal_status beta_i_(ccal_real *out, ccal_real a, ccal_real b, ccal_real x)
+{
+    const ccal_real tiny = CCAL_REAL_MIN_ / CCAL_EPS_;
+    const int flip = x >= (a + CCAL_R(1)) / (a + b + CCAL_R(2));
+    ccal_real c = CCAL_R(1), d, h, lead;
+    int m;
+    if (flip) {
+        const ccal_real t = a;
+        a = b;
+        b = t;
+        x = CCAL_R(1) - x;
+    }
+    /* x^a (1 - x)^b / (a B(a, b)), in logs */
+    lead = ccal_exp_(a * ccal_log_(x) + b * ccal_log_(CCAL_R(1) - x) + ccal_lgamma_(a + b) - ccal_lgamma_(a) -
+                     ccal_lgamma_(b)) / a;
+    d = CCAL_R(1) - (a + b) * x / (a + CCAL_R(1));
+    d = CCAL_R(1) / (ccal_fabs_(d) < tiny ? tiny : d);
+    h = d;
+    for (m = 1; m <= GAMMA_CAP_; m++) {
+        const ccal_real rm = (ccal_real)m, m2 = CCAL_R(2) * rm;
+        ccal_real an = rm * (b - rm) * x / ((a + m2 - CCAL_R(1)) * (a + m2)), del;
+        d = CCAL_R(1) + an * d;
+        d = CCAL_R(1) / (ccal_fabs_(d) < tiny ? tiny : d);
+        c = CCAL_R(1) + an / c;
+        c = ccal_fabs_(c) < tiny ? tiny : c;
+        h *= d * c;
+        an = -(a + rm) * (a + b + rm) * x / ((a + m2) * (a + m2 + CCAL_R(1)));
+        d = CCAL_R(1) + an * d;
+        d = CCAL_R(1) / (ccal_fabs_(d) < tiny ? tiny : d);
+        c = CCAL_R(1) + an / c;
+        c = ccal_fabs_(c) < tiny ? tiny : c;
+        del = d * c;
+        h *= del;
+        if (ccal_fabs_(del - CCAL_R(1)) <= CCAL_EPS_) {
+            const ccal_real v = lead * h;
+            *out = flip ? (v < CCAL_R(1) ? CCAL_R(1) - v : CCAL_R(0)) : (v < CCAL_R(1) ? v : CCAL_R(1));
+            return CCAL_OK;
+        }
+    }
+    return CCAL_E_NOT_CONVERGED;
+}
+
+ccal_status ccal_f_sf(ccal_real *p, ccal_real x, int d1, int d2)
+{
+    CCAL_CHECK_(p != NULL && isfinite(x) && d1 >= 1 && d2 >= 1 && d1 <= CCAL_CHI2_MAX_DOF &&
+                d2 <= CCAL_CHI2_MAX_DOF);
+    if (x <= CCAL_R(0)) {
+        *p = CCAL_R(1);
+        return CCAL_OK;
+    }
+    {
+        /* P(F >= x) = I_z(d2/2, d1/2), z = d2 / (d2 + d1 x) */
+        const ccal_real r1 = (ccal_real)d1, r2 = (ccal_real)d2, z = r2 / (r2 + r1 * x);
+        if (!(z > CCAL_R(0))) {
+            *p = CCAL_R(0); /* x beyond the range: the tail is 0 to rounding */
+            return CCAL_OK;
+        }
+        return beta_i_(p, CCAL_R(0.5) * r2, CCAL_R(0.5) * r1, z);
+    }
+}
+
 ccal_status ccal_outlier_flags(unsigned char *flag, int *count, const ccal_real *resid,
                                const ccal_real *w, int n, ccal_real sigma_px, ccal_real alpha)
 {

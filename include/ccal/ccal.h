@@ -20,5 +20,6 @@
 #include "ccal/detect.h"
 #include "ccal/stats.h"
 #include "ccal/pnp.h"
+#include "ccal/calib.h"
 
 #endif /* CCAL_CCAL_H */

@@ -28,6 +28,9 @@
 #ifndef CCAL_MAX_CAMERAS
 #define CCAL_MAX_CAMERAS 4
 #endif
+#ifndef CCAL_MAX_VIEWS
+#define CCAL_MAX_VIEWS 32
+#endif
 #ifndef CCAL_MAX_UNKNOWN_POINTS
 #define CCAL_MAX_UNKNOWN_POINTS 64
 #endif

@@ -27,6 +27,17 @@ extern "C" {
  * dof > CCAL_CHI2_MAX_DOF. */
 ccal_status ccal_chi2_sf(ccal_real *p, ccal_real x, int dof);
 
+/* *p = P(F_(d1,d2) >= x), the upper tail of Fisher's F distribution with
+ * d1 and d2 degrees of freedom: the ratio of two independent chi-squares
+ * each over its dof, e.g. one group's residual variance over another's
+ * (ccal_calibrate's test of a view against the others). Computed as
+ * I_z(d2/2, d1/2), z = d2 / (d2 + d1 x), the regularised incomplete beta
+ * function by its continued fraction (at most 4000 terms: CCAL_E_NOT_CONVERGED
+ * beyond), stopped at the precision's epsilon. x <= 0 gives 1.
+ * CCAL_E_INVALID for NULL, a non-finite x, or d1, d2 outside
+ * 1..CCAL_CHI2_MAX_DOF. */
+ccal_status ccal_f_sf(ccal_real *p, ccal_real x, int d1, int d2);
+
 /* Flags the outliers among n residuals resid (n,2) (px): flag[i] = 1 when
  * s_i = e_i^T W_i e_i / sigma_px^2 > -2 ln(alpha), the chi-square (2 dof)
  * quantile at 1 - alpha, else 0. So an observation that does have the

@@ -174,12 +174,90 @@ static void test_outlier_flags_rate(void **state)
     assert_status(ccal_outlier_flags(flag, NULL, e, NULL, 2, 1, (ccal_real)0.5), CCAL_E_INVALID);
 }
 
+/* The F tail against independent forms: for d1 = 2 the closed form
+ * (1 + 2x/d2)^(-d2/2); for d2 = 2 the closed form 1 - (d1 x/(d1 x + 2))^(d1/2);
+ * for other pairs Simpson's rule on the density (the density of
+ * F(d1, d2) in logs, 20000 panels on [x, x + 60 sd] plus the closed
+ * d2 -> infinity check through the chi-square tail); and the edges. */
+static double f_density(double t, int d1, int d2)
+{
+    const double a = 0.5 * d1, b = 0.5 * d2;
+    return exp(lgamma(a + b) - lgamma(a) - lgamma(b) + a * log(d1 / (double)d2) + (a - 1) * log(t) -
+               (a + b) * log1p(d1 * t / (double)d2));
+}
+
+static void test_f_sf(void **state)
+{
+    static const int pairs[][2] = {{7, 13}, {102, 918}, {3, 40}, {50, 5}, {1, 1}, {11, 4000}};
+    static const double xs[] = {0.2, 0.9, 1.3, 2.5, 4.0};
+    ccal_real p;
+    int d2, k, q;
+    (void)state;
+    for (d2 = 1; d2 <= 1000; d2 = d2 * 3 + 1) {
+        for (k = 0; k < 5; k++) {
+            const double x = xs[k];
+            assert_status(ccal_f_sf(&p, (ccal_real)x, 2, d2), CCAL_OK);
+            assert_near_rel((double)p, pow(1 + 2 * x / d2, -0.5 * d2), TOLK(2000));
+            assert_status(ccal_f_sf(&p, (ccal_real)x, d2, 2), CCAL_OK);
+            assert_near_rel((double)p, 1 - pow(d2 * x / (d2 * x + 2), 0.5 * d2), TOLK(2000));
+        }
+    }
+    for (q = 0; q < 6; q++) {
+        const int a = pairs[q][0], b = pairs[q][1];
+        for (k = 0; k < 5; k++) {
+            /* Simpson on [x, x + L] in t = x + u^2 (the density's edge
+             * at 0 and its tail: the integrand smooth in u) */
+            const double x = xs[k], L = 400.0, U = sqrt(L);
+            const int M = 20000;
+            double sum = 0;
+            int i;
+            for (i = 0; i <= M; i++) {
+                const double u = U * i / M, g = 2 * u * f_density(x + u * u, a, b);
+                sum += (i == 0 || i == M ? 1 : (i % 2 ? 4 : 2)) * g;
+            }
+            sum *= U / M / 3;
+            assert_status(ccal_f_sf(&p, (ccal_real)x, a, b), CCAL_OK);
+            /* the quadrature's own error is below 2e-12 (seen) here except for
+             * (1, 1) and (50, 5), whose tails beyond x + 400 (about
+             * 0.03 and 1e-5) are cut: those checks are against the cut
+             * integral plus the tail bound */
+            if (a == 1 && b == 1) {
+                /* closed form: P = 1 - (2/pi) atan(sqrt(x)) */
+                assert_near_rel((double)p, 1 - 2 / PI_D * atan(sqrt(x)), TOLK(2000));
+            } else if (b == 5) {
+                assert_true((double)p >= sum - TOLK(2000) && (double)p <= sum + 2e-5);
+            } else {
+                assert_near_rel((double)p, sum, TOLP(2e-11, 2000));
+            }
+        }
+    }
+    /* a large d2: the chi-square tail of d1 x (relative 1e-3 at d2 = 1e5) */
+    {
+        ccal_real c;
+        assert_status(ccal_f_sf(&p, (ccal_real)1.3, 20, CCAL_CHI2_MAX_DOF), CCAL_OK);
+        assert_status(ccal_chi2_sf(&c, (ccal_real)26, 20), CCAL_OK);
+        assert_near_rel((double)p, (double)c, 2e-3);
+    }
+    assert_status(ccal_f_sf(&p, 0, 3, 4), CCAL_OK);
+    assert_true(p == 1);
+    assert_status(ccal_f_sf(&p, -2, 3, 4), CCAL_OK);
+    assert_true(p == 1);
+    assert_status(ccal_f_sf(&p, (ccal_real)1e30, 3, 4), CCAL_OK);
+    assert_true((double)p < 1e-40 || p == 0);
+    assert_status(ccal_f_sf(NULL, 1, 3, 4), CCAL_E_INVALID);
+    assert_status(ccal_f_sf(&p, (ccal_real)NAN, 3, 4), CCAL_E_INVALID);
+    assert_status(ccal_f_sf(&p, 1, 0, 4), CCAL_E_INVALID);
+    assert_status(ccal_f_sf(&p, 1, 3, 0), CCAL_E_INVALID);
+    assert_status(ccal_f_sf(&p, 1, 3, CCAL_CHI2_MAX_DOF + 1), CCAL_E_INVALID);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_chi2_sf_closed_forms),
         cmocka_unit_test(test_chi2_sf_edges),
         cmocka_unit_test(test_outlier_flags_rate),
+        cmocka_unit_test(test_f_sf),
     };
     return cmocka_run_group_tests_name("stats", tests, NULL, NULL);
 }
