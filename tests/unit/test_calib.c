@@ -133,9 +133,9 @@ static void test_homography_exact(void **state)
         assert_status(ccal_homography(H, Xb, UV[v], NPT), CCAL_OK);
         true_h(Ht, &c, v);
         for (k = 0; k < 9; k++) {
-            /* entries up to 1e3: the pixels' rounding through a
-             * normalised system of condition ~1e3 */
-            assert_near_rel((double)H[k], Ht[k], TOL(1e-10, 2e-3));
+            /* the pixels' rounding through a normalised system (seen 44
+             * EPS relative in both precisions) */
+            assert_near_rel((double)H[k], Ht[k], TOLK(500));
         }
     }
     {
@@ -168,12 +168,12 @@ static void test_zhang_exact(void **state)
     }
     memset(&e, 0, sizeof e);
     assert_status(ccal_calib_zhang(&e, H, 6, 640, 480), CCAL_OK);
-    /* the closed form is exact on exact homographies (conditioning of the
-     * 5 x 5 constraint system about 1e4 on these views) */
-    assert_near_rel((double)e.f, (double)c.f, TOL(1e-8, 2e-2));
-    assert_near_rel((double)e.p, (double)c.p, TOL(1e-9, 2e-3));
-    assert_near_rel((double)e.cu, (double)c.cu, TOL(1e-8, 2e-2));
-    assert_near_rel((double)e.cv, (double)c.cv, TOL(1e-8, 2e-2));
+    /* the closed form is exact on exact homographies (seen 13 EPS
+     * relative in both precisions) */
+    assert_near_rel((double)e.f, (double)c.f, TOLK(200));
+    assert_near_rel((double)e.p, (double)c.p, TOLK(200));
+    assert_near_rel((double)e.cu, (double)c.cu, TOLK(200));
+    assert_near_rel((double)e.cv, (double)c.cv, TOLK(200));
     /* three views of one orientation (parallel planes): B is not fixed */
     {
         ccal_real Hp[27];
@@ -191,19 +191,26 @@ static void test_zhang_exact(void **state)
     assert_status(ccal_calib_zhang(NULL, H, 6, 640, 480), CCAL_E_INVALID);
 }
 
-static void check_truth(const ccal_camera *e, const ccal_camera *c, const ccal_real *poses, int nv, double tol)
+/* the fit of exact pixels against the truth, bounds about 10 times the
+ * worst seen: the intrinsics relative (8.9e-16 double, 6.3e-5 float), the
+ * lens coefficients absolute (1.6e-13 and 7.8e-4: k3 is the worst
+ * conditioned, its column nearly that of k1 and k2 over a board that does
+ * not reach the image corners), the poses (6.7e-16 and 3.2e-5). Float
+ * stops where its cost no longer resolves a step (the minimum's flatness
+ * times eps), hence its share far above its eps */
+static void check_truth(const ccal_camera *e, const ccal_camera *c, const ccal_real *poses, int nv)
 {
     int k, v;
-    assert_near_rel((double)e->f, (double)c->f, tol);
-    assert_near_rel((double)e->p, (double)c->p, tol);
-    assert_near_rel((double)e->cu, (double)c->cu, tol);
-    assert_near_rel((double)e->cv, (double)c->cv, tol);
+    assert_near_rel((double)e->f / (double)c->f, 1.0, TOL(1e-14, 5e-4));
+    assert_near_rel((double)e->p / (double)c->p, 1.0, TOL(1e-14, 5e-4));
+    assert_near_rel((double)e->cu / (double)c->cu, 1.0, TOL(1e-14, 5e-4));
+    assert_near_rel((double)e->cv / (double)c->cv, 1.0, TOL(1e-14, 5e-4));
     for (k = 0; k < CCAL_LENS_NK; k++) {
-        assert_near((double)e->lens.k[k], (double)c->lens.k[k], tol);
+        assert_near((double)e->lens.k[k], (double)c->lens.k[k], TOL(2e-12, 8e-3));
     }
     for (v = 0; v < nv; v++) {
         for (k = 0; k < 6; k++) {
-            assert_near((double)poses[6 * v + k], (double)poses_true[v][k], tol);
+            assert_near((double)poses[6 * v + k], (double)poses_true[v][k], TOL(1e-14, 3e-4));
         }
     }
 }
@@ -226,8 +233,9 @@ static void test_calibrate_exact(void **state)
     assert_int_equal(res.nobs, 8 * NPT);
     assert_int_equal(res.nfree, 9 + 48);
     assert_int_equal(res.dof, 2 * 8 * NPT - 57);
-    assert_true((double)res.rms_px < TOL(1e-9, 2e-3));
-    check_truth(&e, &c, poses, 8, TOL(1e-8, 5e-3));
+    /* seen 4.5e-14 and 1.9e-4 px */
+    assert_true((double)res.rms_px < TOL(5e-13, 2e-3));
+    check_truth(&e, &c, poses, 8);
     assert_status(res.status, CCAL_OK);
     assert_true(res.iterations >= 1 && res.iterations <= 100);
     /* the pose of view 0 is cam's */
@@ -245,7 +253,7 @@ static void test_calibrate_exact(void **state)
         assert_true(e.lens.k[4] == 0);
         assert_int_equal(res.nfree, 8 + 48);
         assert_true(res.sigma[8] == 0 && res.cov[CCAL_CALIB_NINTR * 8 + 8] == 0);
-        check_truth(&e, &c, poses, 8, TOL(1e-8, 5e-3));
+        check_truth(&e, &c, poses, 8);
     }
 }
 
@@ -374,9 +382,9 @@ static void test_ray_sigma(void **state)
                 *par += (ccal_real)(sg ? h : -h);
                 assert_status(ccal_camera_prepare(&prep, &e), CCAL_OK);
                 assert_status(ccal_camera_normalise(&prep, pix[q], xn, 50, NULL), CCAL_OK);
-                n = sqrt((double)xn[0] * xn[0] + (double)xn[1] * xn[1] + 1.0);
-                d[sg][0] = xn[0] / n;
-                d[sg][1] = xn[1] / n;
+                n = sqrt((double)xn[0] * (double)xn[0] + (double)xn[1] * (double)xn[1] + 1.0);
+                d[sg][0] = (double)xn[0] / n;
+                d[sg][1] = (double)xn[1] / n;
                 d[sg][2] = 1.0 / n;
             }
             for (k = 0; k < 3; k++) {
@@ -392,9 +400,10 @@ static void test_ray_sigma(void **state)
         assert_status(ccal_calib_ray_sigma(&s, &c, C, pix[q]), CCAL_OK);
         print_message("pixel (%g, %g): ray sigma %.4g mrad, finite differences %.4g\n", (double)pix[q][0],
                       (double)pix[q][1], 1e3 * (double)s, 1e3 * sqrt(var));
-        /* central differences of steps 1e-4 sigma: truncation ~1e-8
-         * relative; float's undistortion rounding ~1e-6 over h */
-        assert_near_rel((double)s, sqrt(var), TOL(1e-6, 5e-2));
+        /* central differences: double's steps of 1e-4 sigma leave
+         * truncation and rounding of 4.8e-13 (seen), float's 0.3 sigma
+         * 2.2e-7 (its rounding averaged by the large step); 10 times */
+        assert_near_rel((double)s, sqrt(var), TOL(5e-12, 2e-6));
     }
     {
         ccal_real s;

@@ -227,7 +227,10 @@ static void test_f_sf(void **state)
             } else if (b == 5) {
                 assert_true((double)p >= sum - TOLK(2000) && (double)p <= sum + 2e-5);
             } else {
-                assert_near_rel((double)p, sum, TOLP(2e-11, 2000));
+                /* the tail's leading factor carries the rounding of its
+                 * log-gamma terms (about 2700 for (102, 918)): 8 EPS each */
+                const double lg = fabs(lgamma(0.5 * (a + b))) + fabs(lgamma(0.5 * a)) + fabs(lgamma(0.5 * b));
+                assert_near_rel((double)p, sum, TOLP(2e-11, 2000) + 8 * EPS * lg);
             }
         }
     }
