@@ -259,7 +259,9 @@ static ccal_status undistort_fisheye_(const ccal_lens *lens, ccal_real r_valid, 
             lo = th;
         }
         nt = th - (td - rd) / dtd;
-        if (!(nt > lo && nt < hi)) {
+        /* closed bracket: a step landing on the root (where td = rd makes
+         * th the new lo, e.g. every step of a zero lens) must stay there */
+        if (!(nt >= lo && nt <= hi)) {
             nt = CCAL_R(0.5) * (lo + hi); /* Newton left the bracket */
         }
         th = nt;

@@ -161,6 +161,40 @@ static void test_fisheye_near_the_axis(void **state)
     assert_near_rel(xd2[0] / xn[0], xd[0] / ((ccal_real)sqrt(r2s * 0.999)), 8 * EPS + 1e-3 * r2s);
 }
 
+/* A fisheye lens with every coefficient 0 (theta_d = theta, e.g. a camera
+ * file not yet calibrated): the undistortion is xn = tan(rd) / rd xd in
+ * closed form. Newton lands on the root in one step there; the bracket
+ * test once refused that step (the root became the bracket's end) and
+ * bisected away from it, so most points did not converge. */
+static void test_fisheye_zero_lens(void **state)
+{
+    ccal_lens L;
+    ccal_real rv;
+    int i, j;
+    (void)state;
+    memset(&L, 0, sizeof L);
+    L.model = CCAL_LENS_FISHEYE;
+    assert_status(ccal_lens_check(&L, &rv), CCAL_OK);
+    for (i = 0; i <= 40; i++) {
+        for (j = 0; j < 8; j++) {
+            /* radii up to 1.4 rad (80 degrees off the axis), 8 directions */
+            const double rd = 1.4 * i / 40, a = 2 * PI_D * j / 8;
+            ccal_real xd[2], xn[2];
+            int it;
+            double s;
+            xd[0] = (ccal_real)(rd * cos(a));
+            xd[1] = (ccal_real)(rd * sin(a));
+            assert_status(ccal_lens_undistort(&L, rv, xd, xn, 20, &it), CCAL_OK);
+            assert_true(it <= 2);
+            s = rd > 0 ? tan(rd) / rd : 1;
+            /* tan's condition 2 theta / sin(2 theta) (7 at 1.4 rad) on the
+             * radius's rounding */
+            assert_near_rel(xn[0], s * (double)xd[0], TOLK(64));
+            assert_near_rel(xn[1], s * (double)xd[1], TOLK(64));
+        }
+    }
+}
+
 static void test_valid_radius_closed_forms(void **state)
 {
     ccal_lens L;
@@ -417,6 +451,7 @@ int main(void)
         cmocka_unit_test(test_models_against_the_formulas),
         cmocka_unit_test(test_jacobians_against_central_differences),
         cmocka_unit_test(test_fisheye_near_the_axis),
+        cmocka_unit_test(test_fisheye_zero_lens),
         cmocka_unit_test(test_valid_radius_closed_forms),
         cmocka_unit_test(test_undistort_round_trip),
         cmocka_unit_test(test_undistort_strong_lenses),
