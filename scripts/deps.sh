@@ -11,7 +11,7 @@ case "${1:-}" in
               clang libclang-rt-14-dev clang-tidy cppcheck gcovr cmake
               pipewire pipewire-bin pipewire-v4l2 wireplumber gstreamer1.0-pipewire gstreamer1.0-tools
               gstreamer1.0-plugins-base dbus-daemon python3-opencv python3-numpy python3-yaml libyaml-dev
-              libpng-dev librsvg2-bin) ;;
+              libpng-dev librsvg2-bin opencv-doc) ;;
   *) echo "usage: $0 demo|test" >&2; exit 2 ;;
 esac
 # the armhf build's own libyaml comes from Debian's armhf architecture

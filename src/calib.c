@@ -619,15 +619,19 @@ ccal_status ccal_calibrate(ccal_camera *cam, ccal_real *poses, ccal_calib_result
         ccal_camera sol[2];
         ccal_real rms[2];
         int ns;
-        CCAL_TRY_(finish_(res, ccal_pose_planar(sol, rms, &ns, &ws->pnp, &c, views[v].X, views[v].uv, views[v].n)));
+        s = ccal_pose_planar(sol, rms, &ns, &ws->pnp, &c, views[v].X, views[v].uv, views[v].n);
+        if (s != CCAL_OK) {
+            /* a pixel the start's lens cannot undistort is out of its range */
+            return finish_(res, s == CCAL_E_NOT_CONVERGED ? CCAL_E_RANGE : s);
+        }
         memcpy(ws->pose[v], sol[0].r, 3 * sizeof(ccal_real));
         memcpy(ws->pose[v] + 3, sol[0].t, 3 * sizeof(ccal_real));
     }
     intr_get_(x, &c);
+    /* no rank test here: the rational model's k4..k6 columns are those of
+     * k1..k3 negated at a zero lens, singular until the damped steps move
+     * off it; the test is made at the estimate (stats_) */
     CCAL_TRY_(finish_(res, eval_(ws, &cost, &c, ws->pose, views, nviews, pos, nfc, 1)));
-    if (!step_(ws, &pred, nviews, nfc, CCAL_R(0), ccal_rank_tol_(res->nfree))) {
-        return finish_(res, CCAL_E_DEGENERATE); /* J^T J singular at the start */
-    }
     floor_cost = ccal_floor_cost_(uvmax, res->nobs);
     s = CCAL_E_NOT_CONVERGED;
     for (it = 0; it < max_iter; it++) {

@@ -138,6 +138,15 @@ if is_variable('ccal_pose') and yaml_dep.found()
        depends: [ccal_pose, p3p_probe], suite: 'tools', timeout: 300)
 endif
 
+# ccal-calibrate against cv2.calibrateCamera on opencv-doc's photos and rendered corners
+if is_variable('ccal_calibrate') and yaml_dep.found()
+  test('ccal-calibrate', find_program('tools/test-ccal-calibrate.py'),
+       args: [ccal_calibrate.full_path()],
+       env: {'CCAL_TOOL_WRAPPER': meson.get_external_property('tool_wrapper', ''),
+             'CCAL_REAL': get_option('real')},
+       depends: [ccal_calibrate], suite: 'tools', timeout: 600)
+endif
+
 # camera files against OpenCV and a YAML parser (needs the tools' libyaml)
 if is_variable('ccal_project') and is_variable('ccal_corner') and is_variable('ccal_triangulate') and yaml_dep.found()
   test('camera-files', find_program('tools/test-camera-files.py'),

@@ -26,6 +26,11 @@ ccal_pose = executable('ccal-pose', 'ccal-pose.c',
   include_directories: ccal_inc,
   dependencies: [libm, yaml_dep],
   install: true)
+ccal_calibrate = executable('ccal-calibrate', 'ccal-calibrate.c',
+  link_with: [libccal_static, tool_csv, tool_common, tool_camfile],
+  include_directories: ccal_inc,
+  dependencies: [libm, yaml_dep],
+  install: true)
 ccal_corner = executable('ccal-corner', 'ccal-corner.c', 'corner_file.c',
   link_with: [libccal_static, tool_common, tool_camfile],
   include_directories: ccal_inc,
