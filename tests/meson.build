@@ -174,7 +174,7 @@ tool_input_args = [meson.project_source_root() / 'data']
 tool_input_deps = []
 foreach t : [['ccal-corner', 'ccal_corner'], ['ccal-project', 'ccal_project'], ['ccal-triangulate', 'ccal_triangulate'],
              ['ccal-plan', 'ccal_plan'], ['ccal-capture', 'ccal_capture'],
-             ['ccal-serial', 'ccal_serial_tool']]
+             ['ccal-serial', 'ccal_serial_tool'], ['ccal-calibrate', 'ccal_calibrate']]
   if is_variable(t[1])
     built_tool_args += {t[0]: t[0] + '=' + get_variable(t[1]).full_path()}
     built_tool_deps += {t[0]: get_variable(t[1])}
@@ -193,7 +193,7 @@ endif
 # with units, legend, scale bar, rendered by librsvg (rsvg-convert)
 pic_args = [meson.project_source_root() / 'data']
 pic_deps = []
-foreach name : ['ccal-corner', 'ccal-triangulate', 'ccal-plan', 'ccal-capture']
+foreach name : ['ccal-corner', 'ccal-triangulate', 'ccal-plan', 'ccal-capture', 'ccal-calibrate']
   if name in built_tool_args
     pic_args += built_tool_args[name]
     pic_deps += built_tool_deps[name]

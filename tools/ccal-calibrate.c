@@ -20,7 +20,8 @@ static void usage(FILE *f)
     (void)fprintf(f,
         "usage: ccal-calibrate --pattern COLSxROWS --square-mm S --size WxH --corners FILE.csv\n"
         "                      [--dist LIST|none] [--fisheye] [--fix-principal-point]\n"
-        "                      [--fix-aspect] [--json] [-o CAMERA.yaml [--ros]] [--svg OUT.svg]\n"
+        "                      [--fix-aspect] [--drop-flagged] [--json] [-o CAMERA.yaml [--ros]]\n"
+        "                      [--svg OUT.svg]\n"
         "\n"
         "Calibrates a camera (focal lengths, principal point, lens) from views of a\n"
         "flat chessboard: per view the homography, Zhang's closed form, then one least-\n"
@@ -44,10 +45,13 @@ static void usage(FILE *f)
         "                        equidistant); LIST then from k1..k4 (default all four)\n"
         "  --fix-principal-point the principal point stays at the image centre\n"
         "  --fix-aspect          fy = fx\n"
+        "  --drop-flagged        calibrate again without the views the first fit flags\n"
+        "                        (listed as dropped; at least 3 views are kept)\n"
         "  --json                one JSON object: status, image_size, fx, fy, cx, cy, dist\n"
         "                        (OpenCV's order), rms_px, sigma {fx, fy, cx, cy, dist},\n"
         "                        views [{file, found, rms_px, p, flagged, rvec, tvec}],\n"
-        "                        ray_sigma_mrad {centre, max}, start, iterations\n"
+        "                        ray_sigma_mrad {centre, max}, start, iterations,\n"
+        "                        dropped [{file, rms_px, p, why}]\n"
         "  -o CAMERA.yaml        write the camera (OpenCV FileStorage YAML, or ROS\n"
         "                        camera_info with --ros); nothing is written when the\n"
         "                        calibration fails\n"
@@ -63,18 +67,24 @@ static void usage(FILE *f)
         "image), and the ray-direction error (visual-line error) that the intrinsics'\n"
         "uncertainty leaves at the centre and in the worst corner.\n"
         "Exit status: 0 calibrated, 3 calibrated but a view is flagged (the result\n"
-        "includes it: remove the view and run again), 1 no calibration (too few\n"
-        "views, views that do not fix the parameters), 2 bad usage or input.\n"
+        "includes it: --drop-flagged leaves it out), 1 no calibration (too few views,\n"
+        "views that do not fix the parameters), 2 bad usage or input.\n"
         "Images as input need the chessboard detector of a later version; detect the\n"
         "corners elsewhere (e.g. cv::findChessboardCorners) and pass them as --corners.\n"
         "Example: ccal-calibrate --pattern 9x6 --square-mm 25 --size 640x480 \\\n"
         "           --corners data/calib-demo/corners.csv --json\n");
 }
 
+/* a view left out by --drop-flagged */
+typedef struct dropped_view {
+    char *label;
+    double rms, p;
+} dropped_view;
+
 typedef struct views_in {
     int nv;
     char **label;
-    int *n;
+    int *n, *cap;       /* points and room per view */
     int **cid;          /* each point's corner index */
     ccal_real **X, **uv;
 } views_in;
@@ -90,6 +100,7 @@ static void views_free(views_in *v)
     }
     free(v->label);
     free(v->n);
+    free(v->cap);
     free(v->cid);
     free(v->X);
     free(v->uv);
@@ -119,10 +130,11 @@ static int read_corners(views_in *v, const char *path, int cols, int rows, doubl
     /* at most one view per row: the arrays sized by the rows */
     v->label = calloc(t.nrows + 1, sizeof *v->label);
     v->n = calloc(t.nrows + 1, sizeof *v->n);
+    v->cap = calloc(t.nrows + 1, sizeof *v->cap);
     v->cid = calloc(t.nrows + 1, sizeof *v->cid);
     v->X = calloc(t.nrows + 1, sizeof *v->X);
     v->uv = calloc(t.nrows + 1, sizeof *v->uv);
-    if (v->label == NULL || v->n == NULL || v->cid == NULL || v->X == NULL || v->uv == NULL) {
+    if (v->label == NULL || v->n == NULL || v->cap == NULL || v->cid == NULL || v->X == NULL || v->uv == NULL) {
         (void)fprintf(stderr, "ccal-calibrate: out of memory\n");
         csv_free(&t);
         views_free(v);
@@ -137,11 +149,8 @@ static int read_corners(views_in *v, const char *path, int cols, int rows, doubl
         if (q == v->nv) {
             size_t len = strlen(lab) + 1;
             v->label[q] = malloc(len);
-            v->cid[q] = malloc((size_t)cols * (size_t)rows * sizeof(int));
-            v->X[q] = malloc((size_t)cols * (size_t)rows * 3 * sizeof(ccal_real));
-            v->uv[q] = malloc((size_t)cols * (size_t)rows * 2 * sizeof(ccal_real));
             v->nv++;
-            if (v->label[q] == NULL || v->cid[q] == NULL || v->X[q] == NULL || v->uv[q] == NULL) {
+            if (v->label[q] == NULL) {
                 (void)fprintf(stderr, "ccal-calibrate: out of memory\n");
                 bad = 1;
                 break;
@@ -152,6 +161,22 @@ static int read_corners(views_in *v, const char *path, int cols, int rows, doubl
             csv_double(&t, r, ci[3], &w) != 0) {
             bad = 1;
             break;
+        }
+        if (v->n[q] == v->cap[q]) { /* room grows with the view's rows */
+            const int cap = v->cap[q] ? 2 * v->cap[q] : 64;
+            int *ci2 = realloc(v->cid[q], (size_t)cap * sizeof(int));
+            ccal_real *X2, *uv2;
+            v->cid[q] = ci2 != NULL ? ci2 : v->cid[q];
+            X2 = realloc(v->X[q], (size_t)cap * 3 * sizeof(ccal_real));
+            v->X[q] = X2 != NULL ? X2 : v->X[q];
+            uv2 = realloc(v->uv[q], (size_t)cap * 2 * sizeof(ccal_real));
+            v->uv[q] = uv2 != NULL ? uv2 : v->uv[q];
+            if (ci2 == NULL || X2 == NULL || uv2 == NULL) {
+                (void)fprintf(stderr, "ccal-calibrate: out of memory\n");
+                bad = 1;
+                break;
+            }
+            v->cap[q] = cap;
         }
         for (j = 0; j < v->n[q]; j++) {
             if (v->cid[q][j] == c) {
@@ -258,27 +283,34 @@ static void print_arr(FILE *f, const double *v, int n)
     (void)fprintf(f, "]");
 }
 
-/* the SVG: per-view residuals (one panel, every view's vectors scaled),
- * the coverage, and the ray-error map on a grid */
+/* one view's camera (the intrinsics of c, the pose of view v) */
+static ccal_camera view_camera(const ccal_camera *c, const ccal_real *poses, int v)
+{
+    ccal_camera e = *c;
+    memcpy(e.r, poses + 6 * v, 3 * sizeof(ccal_real));
+    memcpy(e.t, poses + 6 * v + 3, 3 * sizeof(ccal_real));
+    return e;
+}
+
+/* the SVG: three panels over the image -- every view's residual vectors
+ * (scaled), the coverage by the board's corners, the ray-error map */
 static int write_svg(const char *path, const views_in *vi, const ccal_camera *c, const ccal_real *poses,
                      const ccal_real *cov)
 {
+    enum { GX = 32, GY = 24 };
     FILE *f = fopen(path, "w");
     plot_panel pr, pc, pm;
-    const double W = (double)c->width, H = (double)c->height, lo[2] = {0, 0}, hi[2] = {W - 1, H - 1};
-    double emax = 0, smax = 0, scale;
+    const double W = (double)c->width, H = (double)c->height;
+    const double lo[2] = {-0.5, -0.5}, hi[2] = {W - 0.5, H - 0.5};
+    double emax = 0, smax = 0, scale, grid[GY][GX];
+    char lab[96];
     int v, i, gx, gy;
-    enum { GX = 32, GY = 24 };
-    double grid[GY][GX];
     if (f == NULL) {
         (void)fprintf(stderr, "ccal-calibrate: %s: cannot write\n", path);
         return 2;
     }
-    /* the largest residual sets the arrows' scale */
-    for (v = 0; v < vi->nv; v++) {
-        ccal_camera e = *c;
-        memcpy(e.r, poses + 6 * v, 3 * sizeof(ccal_real));
-        memcpy(e.t, poses + 6 * v + 3, 3 * sizeof(ccal_real));
+    for (v = 0; v < vi->nv; v++) { /* the largest residual sets the arrows' scale */
+        const ccal_camera e = view_camera(c, poses, v);
         for (i = 0; i < vi->n[v]; i++) {
             ccal_real p[2];
             if (ccal_camera_project(&e, vi->X[v] + 3 * i, p, NULL, NULL, NULL) == CCAL_OK) {
@@ -287,71 +319,76 @@ static int write_svg(const char *path, const views_in *vi, const ccal_camera *c,
         }
     }
     scale = emax > 0 ? 0.05 * W / emax : 1; /* the largest arrow 5 % of the width */
-    plot_begin(f, 1500, 560);
-    plot_fit(&pr, 60, 60, 420, 420, lo, hi, 1, 1);
-    plot_fit(&pc, 560, 60, 420, 420, lo, hi, 1, 1);
-    plot_fit(&pm, 1060, 60, 420, 420, lo, hi, 1, 1);
-    plot_text(f, 270, 30, 14, "middle", "title", "residuals (arrows scaled)");
-    plot_text(f, 770, 30, 14, "middle", "title", "coverage by the board's corners");
-    plot_text(f, 1270, 30, 14, "middle", "title", "ray-direction error (mrad)");
-    /* the error map first (under its axes) */
     for (gy = 0; gy < GY; gy++) {
         for (gx = 0; gx < GX; gx++) {
             grid[gy][gx] = ray_sigma(c, cov, (gx + 0.5) * W / GX - 0.5, (gy + 0.5) * H / GY - 0.5);
             smax = isfinite(grid[gy][gx]) ? fmax(smax, grid[gy][gx]) : smax;
         }
     }
-    for (gy = 0; gy < GY; gy++) {
-        for (gx = 0; gx < GX; gx++) {
-            const double g = isfinite(grid[gy][gx]) && smax > 0 ? grid[gy][gx] / smax : 0;
-            const int shade = (int)lround(255 * (1 - g));
-            (void)fprintf(f, "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.2f\" height=\"%.2f\" fill=\"rgb(255,%d,%d)\"/>\n",
-                          plot_px(&pm, gx * W / GX - 0.5), plot_py(&pm, gy * H / GY - 0.5),
-                          plot_len(&pm, W / GX) + 0.3, plot_len(&pm, H / GY) + 0.3, shade, shade);
-        }
-    }
-    {
-        char lab[96];
-        (void)snprintf(lab, sizeof lab, "white 0, red %.3g mrad (1 sigma, both directions)", 1e3 * smax);
-        plot_text(f, 1270, 520, 12, "middle", "note", lab);
-        (void)snprintf(lab, sizeof lab, "largest residual %.3g px = 5 %% of the width", emax);
-        plot_text(f, 270, 520, 12, "middle", "note", lab);
-    }
-    for (v = 0; v < vi->nv; v++) {
-        ccal_camera e = *c;
-        memcpy(e.r, poses + 6 * v, 3 * sizeof(ccal_real));
-        memcpy(e.t, poses + 6 * v + 3, 3 * sizeof(ccal_real));
-        for (i = 0; i < vi->n[v]; i++) {
-            const double u = (double)vi->uv[v][2 * i], w = (double)vi->uv[v][2 * i + 1];
-            ccal_real p[2];
-            (void)fprintf(f, "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"1.6\" fill=\"#1565c0\"/>\n", plot_px(&pc, u),
-                          plot_py(&pc, w));
-            if (ccal_camera_project(&e, vi->X[v] + 3 * i, p, NULL, NULL, NULL) == CCAL_OK) {
-                const double du = scale * ((double)p[0] - u), dv = scale * ((double)p[1] - w);
-                (void)fprintf(f,
-                              "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"#c62828\" "
-                              "stroke-width=\"1\"/>\n",
-                              plot_px(&pr, u), plot_py(&pr, w), plot_px(&pr, u + du), plot_py(&pr, w + dv));
-            }
-        }
+    { /* panels of the image's aspect (at most 400 x 400) */
+        const double pw = W >= H ? 400 : 400 * W / H, ph = W >= H ? 400 * H / W : 400;
+        plot_begin(f, 1500, ph + 200);
+        plot_fit(&pr, 70, 50, pw, ph, lo, hi, 1, 1);
+        plot_fit(&pc, 570, 50, pw, ph, lo, hi, 1, 1);
+        plot_fit(&pm, 1070, 50, pw, ph, lo, hi, 1, 1);
     }
     plot_axes(f, &pr, "u (px)", "v (px)");
     plot_axes(f, &pc, "u (px)", "v (px)");
     plot_axes(f, &pm, "u (px)", "v (px)");
+    plot_text(f, pr.bx + pr.bw / 2, 30, 13, "middle", "title", "residuals, every view");
+    plot_text(f, pc.bx + pc.bw / 2, 30, 13, "middle", "title", "the image covered by the board");
+    plot_text(f, pm.bx + pm.bw / 2, 30, 13, "middle", "title", "ray-direction error");
+    for (gy = 0; gy < GY; gy++) { /* the map: white 0, red the largest */
+        for (gx = 0; gx < GX; gx++) {
+            const double g = isfinite(grid[gy][gx]) && smax > 0 ? grid[gy][gx] / smax : 0;
+            const int shade = (int)lround(255 * (1 - g));
+            (void)fprintf(f, "<rect class='mark' x='%.1f' y='%.1f' width='%.2f' height='%.2f' fill='rgb(255,%d,%d)'/>\n",
+                          plot_px(&pm, gx * W / GX - 0.5), plot_py(&pm, gy * H / GY - 0.5), plot_len(&pm, W / GX),
+                          plot_len(&pm, H / GY), shade, shade);
+        }
+    }
+    for (v = 0; v < vi->nv; v++) {
+        const ccal_camera e = view_camera(c, poses, v);
+        for (i = 0; i < vi->n[v]; i++) {
+            const double u = (double)vi->uv[v][2 * i], w = (double)vi->uv[v][2 * i + 1];
+            ccal_real p[2];
+            (void)fprintf(f, "<circle class='mark' cx='%.1f' cy='%.1f' r='1.5' fill='#1f5fbf'/>\n", plot_px(&pc, u),
+                          plot_py(&pc, w));
+            if (ccal_camera_project(&e, vi->X[v] + 3 * i, p, NULL, NULL, NULL) == CCAL_OK) {
+                const double du = scale * ((double)p[0] - u), dv = scale * ((double)p[1] - w);
+                (void)fprintf(f,
+                              "<line class='mark' x1='%.1f' y1='%.1f' x2='%.1f' y2='%.1f' stroke='#d22' "
+                              "stroke-width='1'/>\n",
+                              plot_px(&pr, u), plot_py(&pr, w), plot_px(&pr, u + du), plot_py(&pr, w + dv));
+            }
+        }
+    }
+    {
+        const plot_key kr[1] = {{"line", "#d22", "residual (projection - corner)"}};
+        const plot_key kc[1] = {{"circle", "#1f5fbf", "a detected corner"}};
+        const plot_key km[2] = {{"square", "rgb(255,235,235)", "near 0 mrad (white: 0)"}, {"square", "rgb(255,0,0)", lab}};
+        plot_legend(f, pr.bx, pr.by + pr.bh + 55, kr, 1);
+        (void)snprintf(lab, sizeof lab, "largest residual %.3g px drawn as 5 %% of the width", emax);
+        plot_text(f, pr.bx, pr.by + pr.bh + 85, 10, "start", "note", lab);
+        plot_legend(f, pc.bx, pc.by + pc.bh + 55, kc, 1);
+        (void)snprintf(lab, sizeof lab, "%.3g mrad (1 sigma, both directions)", 1e3 * smax);
+        plot_legend(f, pm.bx, pm.by + pm.bh + 55, km, 2);
+    }
     plot_end(f);
     return tool_close_written(f, "ccal-calibrate", path);
 }
 
 static const tool_opt OPTS_[] = {{"--pattern", 1}, {"--square-mm", 1}, {"--size", 1}, {"--corners", 1},
                                  {"--dist", 1}, {"--fisheye", 0}, {"--fix-principal-point", 0},
-                                 {"--fix-aspect", 0}, {"--json", 0}, {"-o", 1}, {"--ros", 0}, {"--svg", 1}};
+                                 {"--fix-aspect", 0}, {"--drop-flagged", 0}, {"--json", 0}, {"-o", 1}, {"--ros", 0}, {"--svg", 1}};
 
 int main(int argc, char **argv)
 {
     const char *corners = NULL, *out_path = NULL, *svg = NULL, *dist = NULL;
     long cols = 0, rows = 0, width = 0, height = 0;
     double sq = 0, rc_centre, rc_max = 0;
-    int json = 0, ros = 0, fisheye = 0, fix_pp = 0, fix_aspect = 0, i, k, rc, nk, flagged = 0;
+    int json = 0, ros = 0, fisheye = 0, fix_pp = 0, fix_aspect = 0, i, k, rc, nk, flagged = 0, drop = 0, ndrop = 0;
+    dropped_view *dropped = NULL;
     unsigned dbits;
     ccal_lens_model model;
     views_in vi;
@@ -380,6 +417,8 @@ int main(int argc, char **argv)
             fix_pp = 1;
         } else if (strcmp(argv[i], "--fix-aspect") == 0) {
             fix_aspect = 1;
+        } else if (strcmp(argv[i], "--drop-flagged") == 0) {
+            drop = 1;
         } else if (strcmp(argv[i], "--pattern") == 0 && i + 1 < argc) {
             if (!parse_pair("--pattern", argv[++i], 2, 1000, &cols, &rows)) {
                 return 2;
@@ -443,7 +482,8 @@ int main(int argc, char **argv)
     }
     views = calloc((size_t)vi.nv, sizeof *views);
     poses = calloc((size_t)vi.nv * 6, sizeof *poses);
-    if (views == NULL || poses == NULL) {
+    dropped = calloc((size_t)vi.nv, sizeof *dropped);
+    if (views == NULL || poses == NULL || dropped == NULL) {
         (void)fprintf(stderr, "ccal-calibrate: out of memory\n");
         rc = 2;
         goto done;
@@ -461,6 +501,33 @@ int main(int argc, char **argv)
     memset(&cfg, 0, sizeof cfg);
     cfg.free_mask = dbits | CCAL_P_F | (fix_aspect ? 0u : CCAL_P_P) | (fix_pp ? 0u : (CCAL_P_CU | CCAL_P_CV));
     s = ccal_calibrate(&cam, poses, &res, &ws, views, vi.nv, &cfg);
+    if ((s == CCAL_OK || s == CCAL_E_NOT_CONVERGED) && drop) {
+        /* once: the flagged views out (kept in dropped[]), the rest again */
+        int m = 0;
+        for (k = 0; k < vi.nv; k++) {
+            if (res.view_flag[k] && vi.nv - ndrop > 3) {
+                dropped[ndrop].label = vi.label[k];
+                dropped[ndrop].rms = (double)res.view_rms[k];
+                dropped[ndrop].p = (double)res.view_p[k];
+                ndrop++;
+                free(vi.cid[k]);
+                free(vi.X[k]);
+                free(vi.uv[k]);
+                continue;
+            }
+            vi.label[m] = vi.label[k];
+            vi.n[m] = vi.n[k];
+            vi.cid[m] = vi.cid[k];
+            vi.X[m] = vi.X[k];
+            vi.uv[m] = vi.uv[k];
+            views[m] = views[k];
+            m++;
+        }
+        vi.nv = m;
+        if (ndrop > 0) {
+            s = ccal_calibrate(&cam, poses, &res, &ws, views, vi.nv, &cfg);
+        }
+    }
     if (s != CCAL_OK && s != CCAL_E_NOT_CONVERGED) {
         (void)fprintf(stderr, "ccal-calibrate: no calibration: %s%s\n", ccal_status_str(s),
                       s == CCAL_E_DEGENERATE ? " (the views do not fix the parameters: turn the board more "
@@ -542,6 +609,14 @@ int main(int argc, char **argv)
             print_arr(stdout, tv, 3);
             (void)printf("}");
         }
+        (void)printf("],\n \"dropped\": [");
+        for (k = 0; k < ndrop; k++) {
+            (void)printf("%s{\"file\": ", k ? ", " : "");
+            tool_jstr(stdout, dropped[k].label);
+            tool_jkey(stdout, ", \"rms_px\": ", dropped[k].rms);
+            tool_jkey(stdout, ", \"p\": ", dropped[k].p);
+            (void)printf(", \"why\": \"flagged\"}");
+        }
         (void)printf("]}\n");
     } else {
         static const char *names[8] = {"k1", "k2", "p1", "p2", "k3", "k4", "k5", "k6"};
@@ -563,6 +638,10 @@ int main(int argc, char **argv)
             (void)printf("view %-3d %-24s %3d points  rms %.4g px  p %.3g%s\n", k, vi.label[k], vi.n[k],
                          (double)res.view_rms[k], (double)res.view_p[k], res.view_flag[k] ? "  FLAGGED" : "");
         }
+        for (k = 0; k < ndrop; k++) {
+            (void)printf("dropped  %-24s rms %.4g px, p %.3g (flagged in the first fit)\n", dropped[k].label,
+                         dropped[k].rms, dropped[k].p);
+        }
     }
     rc = flagged ? 3 : 0;
     if (s == CCAL_E_NOT_CONVERGED) {
@@ -578,6 +657,10 @@ int main(int argc, char **argv)
         rc = 2;
     }
 done:
+    for (k = 0; k < ndrop; k++) {
+        free(dropped[k].label);
+    }
+    free(dropped);
     free(views);
     free(poses);
     views_free(&vi);

@@ -30,7 +30,8 @@ photos and on rendered corners of a known camera.
     (exit 1, degenerate), a view with two rows of corners swapped (exit 3,
     that view flagged and no other), a repeated or out-of-range corner, a
     missing column, an image argument (exit 2, file:line); nothing is
-    written to -o on a failure. --svg writes a picture.
+    written to -o on a failure; --drop-flagged leaves the flagged view out
+    and gives the fit of the others. --svg writes a picture.
 Usage: test-ccal-calibrate.py CCAL_CALIBRATE"""
 import json, math, os, random, subprocess, sys
 
@@ -293,6 +294,14 @@ p, j = calibrate(path)
 check(p.returncode == 3 and j is not None and [v["flagged"] for v in j["views"]] == [k == 3 for k in range(8)]
       and "do not fit" in p.stderr, "swapped rows: exit %d, flags %s" % (
           p.returncode, None if j is None else [v["flagged"] for v in j["views"]]))
+# --drop-flagged: that view out, the result the fit of the other seven
+p, j = calibrate(path, "--drop-flagged")
+path7 = T.path("seven.csv")
+write_corners(path7, [v for k, v in enumerate(bad) if k != 3])
+p7, j7 = calibrate(path7)
+check(p.returncode == 0 and j is not None and [dv["file"] for dv in j["dropped"]] == [bad[3][0]] and
+      len(j["views"]) == 7 and j7 is not None and all(abs(j[k] - j7[k]) <= 1e-9 * abs(j7[k]) for k in ("fx", "fy", "cx", "cy")),
+      "--drop-flagged: exit %d, dropped %s" % (p.returncode, None if j is None else j["dropped"]))
 # malformed files
 for name, text, what in (("rep.csv", "view,corner,u,v\na,0,1,2\na,0,3,4\n", "repeated"),
                          ("range.csv", "view,corner,u,v\na,54,1,2\n", "54"),

@@ -13,7 +13,7 @@ person would look at it:
   5. ccal-capture embeds the frame as a PNG whose pixels are the input
      frame's exactly, and the file stays small.
 Usage: test-pictures.py DATA_DIR NAME=TOOL...   (NAME: ccal-corner, ccal-triangulate,
-       ccal-plan, ccal-capture; the ones not built are left out)"""
+       ccal-plan, ccal-capture, ccal-calibrate; the ones not built are left out)"""
 import base64, os, re, shutil, subprocess, sys
 import xml.etree.ElementTree as ET
 
@@ -169,6 +169,11 @@ if "ccal-triangulate" in tools:
                 units = ["".join(t.itertext()) for t in root.iter(NS + "text")
                          if "axis-label" in t.attrib.get("class", "")]
                 check(all("(m)" in u for u in units), "ccal-triangulate %s: axes in the file's unit (m)" % ex)
+if "ccal-calibrate" in tools:
+    p = svg_of("ccal-calibrate", "--pattern", "9x6", "--square-mm", "25", "--size", "640x480", "--corners",
+               os.path.join(data, "calib-demo", "corners.csv"), "--drop-flagged")
+    if p:
+        picture("ccal-calibrate", p, False)
 if "ccal-plan" in tools:
     p = svg_of("ccal-plan", "--focal-mm", "6", "--pixel-mm", "0.006", "--width-px", "640", "--grid", "10",
                "--depth-ratio", "1.6", "--sigma-px", "0.3")

@@ -3,7 +3,7 @@
 """Hostile input to the host tools (regression tests of the hardening work):
 every case once crashed, overflowed, hung or exited 0 with a wrong answer.
 Usage: test-tool-inputs.py DATA_DIR NAME=PATH... (tools: ccal-project,
-ccal-triangulate, ccal-plan, ccal-capture, ccal-serial; any may be absent).
+ccal-triangulate, ccal-plan, ccal-capture, ccal-serial, ccal-calibrate; any may be absent).
 CCAL_TOOL_WRAPPER names an emulator for cross builds."""
 import atexit, json, os, resource, shlex, shutil, subprocess, sys, tempfile
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
@@ -87,6 +87,20 @@ if "ccal-triangulate" in tools:
     check(r.returncode == 0, "ccal-triangulate synthetic scene still works")
     full("ccal-triangulate", os.path.join(k, "synthetic.tri"))
 
+if "ccal-calibrate" in tools:
+    cal = ("--pattern", "1000x1000", "--square-mm", "1", "--size", "640x480", "--corners")
+    # 5000 views of one point each on a 10^6-corner board: room per view
+    # grows with its rows, so this fits in 1 GiB and is refused by count
+    path = write("many.csv", "view,corner,u,v\n" + "".join("v%d,%d,1,2\n" % (k, k) for k in range(5000)))
+    r = run("ccal-calibrate", *cal, path, limit=True)
+    check(r.returncode == 2 and b"5000 views" in r.stderr, "ccal-calibrate: 5000 views (rc %d %s)" % (r.returncode, r.stderr[:100]))
+    path = write("nan.csv", "view,corner,u,v\na,0,nan,2\n")
+    r = run("ccal-calibrate", *cal, path)
+    check(r.returncode == 2 and b"nan.csv:2" in r.stderr, "ccal-calibrate: a NaN pixel (rc %d %s)" % (r.returncode, r.stderr[:100]))
+    path = write("empty.csv", "")
+    r = run("ccal-calibrate", *cal, path)
+    check(r.returncode == 2, "ccal-calibrate: an empty file (rc %d %s)" % (r.returncode, r.stderr[:100]))
+
 if "ccal-plan" in tools:
     full("ccal-plan", "--focal-mm", "8", "--pixel-mm", "0.01", "--width-px", "640", "--grid", "11",
          "--depth-ratio", "1.5", "--sigma-px", "0.1")
@@ -159,7 +173,8 @@ if "ccal-serial" in tools:
 # -- the option conventions every tool shares (tools/args.c)
 misspelt = {"ccal-corner": ("--jsn", "--json"), "ccal-project": ("--camrea", "--camera"),
             "ccal-triangulate": ("--cvs", "--csv"), "ccal-plan": ("--focal", "--focal-mm"),
-            "ccal-capture": ("--threshhold", "--threshold"), "ccal-serial": ("--baud-rate", "--baud")}
+            "ccal-capture": ("--threshhold", "--threshold"), "ccal-serial": ("--baud-rate", "--baud"),
+            "ccal-calibrate": ("--corner", "--corners")}
 for name in sorted(tools):
     r = run(name, "--version")
     check(r.returncode == 0 and r.stdout.decode().strip() == "%s (cornercal) 0.1.0" % name,
