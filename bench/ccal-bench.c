@@ -323,6 +323,72 @@ static int pose_from_nothing(const problem *p, int calls, int ransac)
  * (Gauss-Newton on the reprojection error, no covariance), or the same
  * through the per-call functions (each camera prepared for every point).
  * Prints a checksum and the largest distance from the true points. */
+/* Multi-view calibration on calib_planar_10views.csv (10 views of a 9 x 6
+ * board, 0.5 px noise, no lens: OpenCV's flags 232 fix k1 k2 k3 and zero
+ * the tangential terms), from the closed-form start, as cv::calibrateCamera
+ * is run on it by bench/peer-calibrate.py */
+static int calib10(const char *dir, int calls)
+{
+    static ccal_real X[10][54 * 3], uv[10][54 * 2], poses[60];
+    static ccal_calib_ws cws;
+    ccal_calib_view views[10];
+    ccal_calib_result res;
+    ccal_calib_cfg cfg;
+    char path[1024];
+    csv_table t;
+    int col[6], n[10] = {0}, k, call;
+    static const char *names[6] = {"view", "X", "Y", "Z", "u_noisy", "v_noisy"};
+    ccal_camera c;
+    snprintf(path, sizeof path, "%s/calib_planar_10views.csv", dir);
+    if (csv_read(&t, path) != 0) {
+        return 1;
+    }
+    for (k = 0; k < 6; k++) {
+        col[k] = csv_col(&t, names[k]);
+    }
+    for (k = 0; k < (int)t.nrows; k++) {
+        double v[6];
+        int j, q;
+        for (j = 0; j < 6; j++) {
+            if (col[j] < 0 || csv_double(&t, (size_t)k, col[j], &v[j]) != 0) {
+                csv_free(&t);
+                return 1;
+            }
+        }
+        q = (int)v[0];
+        if (q < 0 || q > 9 || n[q] >= 54) {
+            csv_free(&t);
+            return 1;
+        }
+        for (j = 0; j < 3; j++) {
+            X[q][3 * n[q] + j] = (ccal_real)v[1 + j];
+        }
+        uv[q][2 * n[q]] = (ccal_real)v[4];
+        uv[q][2 * n[q] + 1] = (ccal_real)v[5];
+        n[q]++;
+    }
+    csv_free(&t);
+    for (k = 0; k < 10; k++) {
+        views[k].X = X[k];
+        views[k].uv = uv[k];
+        views[k].n = n[k];
+    }
+    memset(&cfg, 0, sizeof cfg);
+    cfg.free_mask = CCAL_P_CU | CCAL_P_CV | CCAL_P_F | CCAL_P_P;
+    for (call = 0; call < calls; call++) {
+        memset(&c, 0, sizeof c);
+        c.width = 640;
+        c.height = 480;
+        if (ccal_calibrate(&c, poses, &res, &cws, views, 10, &cfg) != CCAL_OK) {
+            fprintf(stderr, "calib10: %s\n", ccal_status_str(res.status));
+            return 1;
+        }
+    }
+    printf("multi-view calibration, 10 views: fx %.6f fy %.6f cx %.6f cy %.6f rms %.9f px, %d iterations\n",
+           (double)c.f, (double)(c.f * c.p), (double)c.cu, (double)c.cv, (double)res.rms_px, res.iterations);
+    return 0;
+}
+
 static int triangulate100(const char *dir, int calls, int refined, int prepared)
 {
     static ccal_real X[300], uv[400], out[300];
@@ -428,7 +494,7 @@ int main(int argc, char **argv)
         } else if (strcmp(argv[i], "--time") == 0) {
             timing = 1;
         } else if (strcmp(argv[i], "--help") == 0) {
-            printf("usage: ccal-bench [--data DIR] [--case pose|calib|project|project-1|epnp|ransac|tri-linear|tri-refined|tri-linear-1|tri-refined-1|all] [--calls K] [--time]\n"
+            printf("usage: ccal-bench [--data DIR] [--case pose|calib|calib10|project|project-1|epnp|ransac|tri-linear|tri-refined|tri-linear-1|tri-refined-1|all] [--calls K] [--time]\n"
                    "Runs pose refinement (pnp_22.csv) and the 10-parameter two-plane calibration\n"
                    "(calib_twoplane_1view.csv) K times each and prints the estimate; project:\n"
                    "100 points through a radtan camera with every Jacobian in one batch call\n"
@@ -458,6 +524,9 @@ int main(int argc, char **argv)
             return 2;
         }
         bad |= report("two-plane calibration, 10 parameters", &calib, calls, timing);
+    }
+    if (strcmp(which, "all") == 0 || strcmp(which, "calib10") == 0) {
+        bad |= calib10(dir, calls);
     }
     if (strcmp(which, "all") == 0 || strcmp(which, "project") == 0) {
         bad |= project100(calls, 1);

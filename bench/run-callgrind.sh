@@ -17,7 +17,7 @@ count() {
   valgrind --tool=callgrind --callgrind-out-file=/dev/null "$build/bench/ccal-bench" \
     --data bench/data --case "$1" --calls "$2" 2>&1 >/dev/null | awk '/Collected :/ {print $NF}'
 }
-for c in pose calib project project-1 epnp ransac tri-linear tri-refined tri-linear-1 tri-refined-1; do
+for c in pose calib calib10 project project-1 epnp ransac tri-linear tri-refined tri-linear-1 tri-refined-1; do
   a=$(count "$c" 1)
   b=$(count "$c" 11)
   echo "$c: $(( (b - a) / 10 )) instructions per call"
@@ -26,6 +26,7 @@ if /usr/bin/python3 -c "import cv2" 2> /dev/null; then
   /usr/bin/python3 bench/peer-projectpoints.py
   /usr/bin/python3 bench/peer-pnp.py
   /usr/bin/python3 bench/peer-triangulate.py
+  /usr/bin/python3 bench/peer-calibrate.py
 else
   echo "peer: python3-opencv is not installed; the projection case's peer is not measured"
 fi

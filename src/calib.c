@@ -279,8 +279,9 @@ static CCAL_NOINLINE_ ccal_status eval_(ccal_calib_ws *ws, ccal_real *total, con
                                         ccal_real (*P)[6], const ccal_calib_view *views, int nv,
                                         const int *pos, int nfc, int jac)
 {
-    ccal_camera c = *intr;
+    ccal_camera *c = &ws->eval;
     int v, i, a, b, j;
+    *c = *intr;
     *total = CCAL_R(0);
     if (jac) {
         memset(ws->U, 0, sizeof ws->U);
@@ -289,9 +290,9 @@ static CCAL_NOINLINE_ ccal_status eval_(ccal_calib_ws *ws, ccal_real *total, con
     for (v = 0; v < nv; v++) {
         const ccal_calib_view *vw = &views[v];
         ccal_real ssq = CCAL_R(0);
-        memcpy(c.r, P[v], 3 * sizeof(ccal_real));
-        memcpy(c.t, P[v] + 3, 3 * sizeof(ccal_real));
-        if (ccal_camera_prepare(&ws->prep, &c) != CCAL_OK) {
+        memcpy(c->r, P[v], 3 * sizeof(ccal_real));
+        memcpy(c->t, P[v] + 3, 3 * sizeof(ccal_real));
+        if (ccal_camera_prepare(&ws->prep, c) != CCAL_OK) {
             return CCAL_E_RANGE; /* a trial outside the model (f <= 0, a folding lens) */
         }
         if (jac) {
@@ -300,7 +301,8 @@ static CCAL_NOINLINE_ ccal_status eval_(ccal_calib_ws *ws, ccal_real *total, con
             memset(ws->gp[v], 0, sizeof ws->gp[v]);
         }
         for (i = 0; i < vw->n; i++) {
-            ccal_real p[2], e[2], Ji[8], Jp[12], Jd[2 * CCAL_LENS_NK], jc[2][NI_];
+            ccal_real p[2], e[2], Ji[8], Jp[12], Jd[2 * CCAL_LENS_NK];
+            ccal_real(*jc)[NI_] = ws->jc;
             ccal_status s = ccal_camera_project_full(&ws->prep, vw->X + 3 * i, p, jac ? Ji : NULL,
                                                      jac ? Jp : NULL, NULL, jac ? Jd : NULL);
             if (s != CCAL_OK) {
@@ -553,15 +555,59 @@ static CCAL_NOINLINE_ ccal_status stats_(ccal_calib_result *res, ccal_calib_ws *
     return CCAL_OK;
 }
 
+/* each view's pose through the start c (the better IPPE pose) */
+static CCAL_NOINLINE_ ccal_status start_poses_(ccal_calib_ws *ws, const ccal_camera *c, const ccal_calib_view *views,
+                                               int nv)
+{
+    int v;
+    for (v = 0; v < nv; v++) {
+        ccal_real rms[2];
+        int ns;
+        const ccal_status s = ccal_pose_planar(ws->sol, rms, &ns, &ws->pnp, c, views[v].X, views[v].uv, views[v].n);
+        if (s != CCAL_OK) {
+            /* a pixel the start's lens cannot undistort is out of its range */
+            return s == CCAL_E_NOT_CONVERGED ? CCAL_E_RANGE : s;
+        }
+        memcpy(ws->pose[v], ws->sol[0].r, 3 * sizeof(ccal_real));
+        memcpy(ws->pose[v] + 3, ws->sol[0].t, 3 * sizeof(ccal_real));
+    }
+    return CCAL_OK;
+}
+
+/* the scaled gradient max |g_k| / sqrt(N_kk cost) below tol (as
+ * ccal_refine's test: a step is small because the gradient is) */
+static int grad_small_(const ccal_calib_ws *ws, int nv, int nfc, ccal_real cost, ccal_real tol)
+{
+    ccal_real worst = CCAL_R(0);
+    int v, k;
+    for (k = 0; k < nfc; k++) {
+        const ccal_real d = ws->U[nfc * k + k] * cost;
+        const ccal_real g = d > CCAL_R(0) ? ccal_fabs_(ws->gc[k]) / ccal_sqrt_(d) : CCAL_R(0);
+        worst = g > worst ? g : worst;
+    }
+    for (v = 0; v < nv; v++) {
+        for (k = 0; k < 6; k++) {
+            const ccal_real d = ws->V[v][7 * k] * cost;
+            const ccal_real g = d > CCAL_R(0) ? ccal_fabs_(ws->gp[v][k]) / ccal_sqrt_(d) : CCAL_R(0);
+            worst = g > worst ? g : worst;
+        }
+    }
+    return worst <= tol;
+}
+
 ccal_status ccal_calibrate(ccal_camera *cam, ccal_real *poses, ccal_calib_result *res, ccal_calib_ws *ws,
                            const ccal_calib_view *views, int nviews, const ccal_calib_cfg *cfg)
 {
-    ccal_camera c;
-    ccal_real x[NI_], xt[NI_], cost, ct, pred, lambda = CCAL_R(1e-3), ftol, alpha, uvmax = CCAL_R(0), floor_cost;
+    ccal_camera *c, *ctr;
+    ccal_real *x, *xt, cost, ct, pred, lambda = CCAL_R(1e-3), ftol, alpha, uvmax = CCAL_R(0), floor_cost;
     int pos[NI_], nfc = 0, v, i, k, it, max_iter, nk, how = 2;
     unsigned mask;
     ccal_status s;
     CCAL_CHECK_(cam != NULL && poses != NULL && res != NULL && ws != NULL && views != NULL);
+    c = &ws->cam[0];
+    ctr = &ws->cam[1];
+    x = ws->x;
+    xt = ws->xt;
     memset(res, 0, sizeof *res);
     res->status = CCAL_E_INVALID;
     CCAL_CHECK_(nviews >= 3 && nviews <= CCAL_MAX_VIEWS);
@@ -602,40 +648,28 @@ ccal_status ccal_calibrate(ccal_camera *cam, ccal_real *poses, ccal_calib_result
     ftol = (cfg != NULL && cfg->ftol > CCAL_R(0)) ? cfg->ftol : (CCAL_REAL_IS_FLOAT ? CCAL_R(1e-6) : CCAL_R(1e-12));
     alpha = (cfg != NULL && cfg->alpha > CCAL_R(0)) ? cfg->alpha : CCAL_R(1e-3);
     max_iter = (cfg != NULL && cfg->max_iter > 0) ? cfg->max_iter : 100;
-    c = *cam;
-    memset(c.r, 0, sizeof c.r);
-    memset(c.t, 0, sizeof c.t);
+    *c = *cam;
+    memset(c->r, 0, sizeof c->r);
+    memset(c->t, 0, sizeof c->t);
     if (cfg == NULL || !cfg->use_guess) {
-        memset(c.lens.k, 0, sizeof c.lens.k);
-        CCAL_TRY_(finish_(res, start_(&c, &how, ws, views, nviews, mask, cam->p)));
+        memset(c->lens.k, 0, sizeof c->lens.k);
+        CCAL_TRY_(finish_(res, start_(c, &how, ws, views, nviews, mask, cam->p)));
     }
     res->start = how;
-    CCAL_TRY_(finish_(res, ccal_camera_prepare(&ws->prep, &c) == CCAL_OK ? CCAL_OK : CCAL_E_INVALID));
+    CCAL_TRY_(finish_(res, ccal_camera_prepare(&ws->prep, c) == CCAL_OK ? CCAL_OK : CCAL_E_INVALID));
     if (res->dof < 1) {
         return finish_(res, CCAL_E_DEGENERATE);
     }
-    /* each view's pose through the start (the better IPPE pose) */
-    for (v = 0; v < nviews; v++) {
-        ccal_camera sol[2];
-        ccal_real rms[2];
-        int ns;
-        s = ccal_pose_planar(sol, rms, &ns, &ws->pnp, &c, views[v].X, views[v].uv, views[v].n);
-        if (s != CCAL_OK) {
-            /* a pixel the start's lens cannot undistort is out of its range */
-            return finish_(res, s == CCAL_E_NOT_CONVERGED ? CCAL_E_RANGE : s);
-        }
-        memcpy(ws->pose[v], sol[0].r, 3 * sizeof(ccal_real));
-        memcpy(ws->pose[v] + 3, sol[0].t, 3 * sizeof(ccal_real));
-    }
-    intr_get_(x, &c);
+    CCAL_TRY_(finish_(res, start_poses_(ws, c, views, nviews)));
+    intr_get_(x, c);
     /* no rank test here: the rational model's k4..k6 columns are those of
      * k1..k3 negated at a zero lens, singular until the damped steps move
      * off it; the test is made at the estimate (stats_) */
-    CCAL_TRY_(finish_(res, eval_(ws, &cost, &c, ws->pose, views, nviews, pos, nfc, 1)));
+    CCAL_TRY_(finish_(res, eval_(ws, &cost, c, ws->pose, views, nviews, pos, nfc, 1)));
     floor_cost = ccal_floor_cost_(uvmax, res->nobs);
     s = CCAL_E_NOT_CONVERGED;
     for (it = 0; it < max_iter; it++) {
-        ccal_camera ctr = c;
+        *ctr = *c;
         if (cost <= floor_cost) {
             s = CCAL_OK;
             break;
@@ -645,31 +679,34 @@ ccal_status ccal_calibrate(ccal_camera *cam, ccal_real *poses, ccal_calib_result
             lambda *= CCAL_R(10);
             continue;
         }
-        memcpy(xt, x, sizeof xt);
+        memcpy(xt, x, NI_ * sizeof(ccal_real));
         for (k = 0; k < nfc; k++) {
             xt[pos[k]] += ws->dc[k];
         }
-        intr_set_(&ctr, xt);
+        intr_set_(ctr, xt);
         for (v = 0; v < nviews; v++) {
             for (k = 0; k < 6; k++) {
                 ws->trial[v][k] = ws->pose[v][k] + ws->dp[v][k];
             }
         }
-        if (eval_(ws, &ct, &ctr, ws->trial, views, nviews, pos, nfc, 0) == CCAL_OK && ct < cost) {
+        if (eval_(ws, &ct, ctr, ws->trial, views, nviews, pos, nfc, 0) == CCAL_OK && ct < cost) {
             const ccal_real gain = cost - ct;
-            memcpy(x, xt, sizeof x);
+            memcpy(x, xt, NI_ * sizeof(ccal_real));
             memcpy(ws->pose, ws->trial, sizeof ws->pose);
-            c = ctr;
+            *c = *ctr;
             cost = ct;
-            CCAL_TRY_(finish_(res, eval_(ws, &cost, &c, ws->pose, views, nviews, pos, nfc, 1)));
+            CCAL_TRY_(finish_(res, eval_(ws, &cost, c, ws->pose, views, nviews, pos, nfc, 1)));
             lambda = lambda / CCAL_R(10) > CCAL_R(1e-15) ? lambda / CCAL_R(10) : CCAL_R(1e-15);
             if (gain <= ftol * (cost + gain)) {
                 s = CCAL_OK;
                 break;
             }
         } else {
-            if (pred <= ftol * cost) {
-                s = CCAL_OK; /* the model promises no gain the cost could show */
+            if (pred <= ftol * cost &&
+                (lambda <= CCAL_R(1e-3) || grad_small_(ws, nviews, nfc, cost, CCAL_REAL_IS_FLOAT ? CCAL_R(1e-3) : CCAL_R(1e-6)))) {
+                /* the model promises no gain the cost could show, and not
+                 * because the step was damped to nothing */
+                s = CCAL_OK;
                 break;
             }
             lambda *= CCAL_R(10);
@@ -680,30 +717,28 @@ ccal_status ccal_calibrate(ccal_camera *cam, ccal_real *poses, ccal_calib_result
         }
     }
     /* the figures at the estimate (the last evaluation may have been a trial) */
-    CCAL_TRY_(finish_(res, eval_(ws, &cost, &c, ws->pose, views, nviews, pos, nfc, 1)));
-    CCAL_TRY_(finish_(res, stats_(res, ws, &c, views, nviews, pos, nfc, cost, alpha)));
+    CCAL_TRY_(finish_(res, eval_(ws, &cost, c, ws->pose, views, nviews, pos, nfc, 1)));
+    CCAL_TRY_(finish_(res, stats_(res, ws, c, views, nviews, pos, nfc, cost, alpha)));
     for (v = 0; v < nviews; v++) {
         memcpy(poses + 6 * v, ws->pose[v], 6 * sizeof(ccal_real));
     }
-    memcpy(c.r, ws->pose[0], 3 * sizeof(ccal_real));
-    memcpy(c.t, ws->pose[0] + 3, 3 * sizeof(ccal_real));
-    *cam = c;
+    memcpy(c->r, ws->pose[0], 3 * sizeof(ccal_real));
+    memcpy(c->t, ws->pose[0] + 3, 3 * sizeof(ccal_real));
+    *cam = *c;
     return finish_(res, s);
 }
 
-ccal_status ccal_calib_ray_sigma(ccal_real *sigma_rad, const ccal_camera *cam, const ccal_real *C,
-                                 const ccal_real uv[2])
+/* A = -J_x^-1 J_c at pixel uv (2 x CCAL_CALIB_NINTR): how the ray's
+ * normalised point moves with the intrinsics (a function of its own: the
+ * camera and its preparation stay out of the caller's frame); X the
+ * ray's point (x, y, 1) */
+static CCAL_NOINLINE_ ccal_status ray_jac_(ccal_real A[2][NI_], ccal_real X[3], const ccal_camera *cam,
+                                           const ccal_real uv[2])
 {
     ccal_camera_prep prep;
-    ccal_camera c;
-    ccal_real xn[2], X[3], p[2], Ji[8], Jx[6], Jd[2 * CCAL_LENS_NK], A[2][NI_], M[3], det, rho2, tr, dMd;
-    int a, b;
-    CCAL_CHECK_(sigma_rad != NULL && cam != NULL && C != NULL && uv != NULL);
-    CCAL_CHECK_(ccal_finite_n_(C, (size_t)NI_ * NI_) && ccal_finite_n_(uv, 2));
-    for (a = 0; a < NI_; a++) {
-        CCAL_CHECK_(C[NI_ * a + a] >= CCAL_R(0));
-    }
-    c = *cam;
+    ccal_camera c = *cam;
+    ccal_real xn[2], p[2], Ji[8], Jx[6], Jd[2 * CCAL_LENS_NK], det;
+    int a;
     memset(c.r, 0, sizeof c.r);
     memset(c.t, 0, sizeof c.t);
     CCAL_TRY_(ccal_camera_prepare(&prep, &c));
@@ -723,6 +758,20 @@ ccal_status ccal_calib_ray_sigma(ccal_real *sigma_rad, const ccal_camera *cam, c
         A[0][a] = -(Jx[4] * j0 - Jx[1] * j1) / det;
         A[1][a] = -(-Jx[3] * j0 + Jx[0] * j1) / det;
     }
+    return CCAL_OK;
+}
+
+ccal_status ccal_calib_ray_sigma(ccal_real *sigma_rad, const ccal_camera *cam, const ccal_real *C,
+                                 const ccal_real uv[2])
+{
+    ccal_real A[2][NI_], X[3], M[3], rho2, tr, dMd;
+    int a, b;
+    CCAL_CHECK_(sigma_rad != NULL && cam != NULL && C != NULL && uv != NULL);
+    CCAL_CHECK_(ccal_finite_n_(C, (size_t)NI_ * NI_) && ccal_finite_n_(uv, 2));
+    for (a = 0; a < NI_; a++) {
+        CCAL_CHECK_(C[NI_ * a + a] >= CCAL_R(0));
+    }
+    CCAL_TRY_(ray_jac_(A, X, cam, uv));
     /* M = A C A^T (2 x 2: M[0], M[1] off-diagonal, M[2]) */
     M[0] = M[1] = M[2] = CCAL_R(0);
     for (a = 0; a < NI_; a++) {

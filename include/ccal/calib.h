@@ -101,6 +101,11 @@ typedef struct ccal_calib_ws {
     ccal_real ssq[CCAL_MAX_VIEWS];
     ccal_real Y[CCAL_CALIB_NINTR * 6];                 /* W V^-1 of one view */
     ccal_real H[9 * CCAL_MAX_VIEWS];                   /* the views' homographies */
+    ccal_real x[CCAL_CALIB_NINTR], xt[CCAL_CALIB_NINTR]; /* the intrinsics, a trial's */
+    ccal_real jc[2][CCAL_CALIB_NINTR];                 /* one point's intrinsic Jacobian */
+    ccal_camera cam[2];                                /* the estimate, a trial */
+    ccal_camera eval;                                  /* the camera being evaluated */
+    ccal_camera sol[2];                                /* a view's IPPE poses */
     ccal_camera_prep prep;
     ccal_pnp_ws pnp;
 } ccal_calib_ws;
