@@ -296,8 +296,8 @@ static CCAL_NOINLINE_ ccal_status eval_(ccal_calib_ws *ws, ccal_real *total, con
             return CCAL_E_RANGE; /* a trial outside the model (f <= 0, a folding lens) */
         }
         if (jac) {
-            memset(ws->V[v], 0, sizeof ws->V[v]);
-            memset(ws->W[v], 0, sizeof ws->W[v]);
+            memset(ws->u.lm.V[v], 0, sizeof ws->u.lm.V[v]);
+            memset(ws->u.lm.W[v], 0, sizeof ws->u.lm.W[v]);
             memset(ws->gp[v], 0, sizeof ws->gp[v]);
         }
         for (i = 0; i < vw->n; i++) {
@@ -324,13 +324,13 @@ static CCAL_NOINLINE_ ccal_status eval_(ccal_calib_ws *ws, ccal_real *total, con
                     ws->U[nfc * a + b] += jc[0][a] * jc[0][b] + jc[1][a] * jc[1][b];
                 }
                 for (j = 0; j < 6; j++) {
-                    ws->W[v][6 * a + j] += jc[0][a] * Jp[j] + jc[1][a] * Jp[6 + j];
+                    ws->u.lm.W[v][6 * a + j] += jc[0][a] * Jp[j] + jc[1][a] * Jp[6 + j];
                 }
                 ws->gc[a] += jc[0][a] * e[0] + jc[1][a] * e[1];
             }
             for (j = 0; j < 6; j++) {
                 for (b = 0; b <= j; b++) {
-                    ws->V[v][6 * j + b] += Jp[j] * Jp[b] + Jp[6 + j] * Jp[6 + b];
+                    ws->u.lm.V[v][6 * j + b] += Jp[j] * Jp[b] + Jp[6 + j] * Jp[6 + b];
                 }
                 ws->gp[v][j] += Jp[j] * e[0] + Jp[6 + j] * e[1];
             }
@@ -350,7 +350,7 @@ static CCAL_NOINLINE_ ccal_status eval_(ccal_calib_ws *ws, ccal_real *total, con
         for (v = 0; v < nv; v++) {
             for (j = 0; j < 6; j++) {
                 for (b = j + 1; b < 6; b++) {
-                    ws->V[v][6 * j + b] = ws->V[v][6 * b + j];
+                    ws->u.lm.V[v][6 * j + b] = ws->u.lm.V[v][6 * b + j];
                 }
             }
         }
@@ -415,23 +415,23 @@ static CCAL_NOINLINE_ int step_(ccal_calib_ws *ws, ccal_real *pred, int nv, int 
         ws->dc[a] = -ws->gc[a];
     }
     for (v = 0; v < nv; v++) {
-        memcpy(A, ws->V[v], sizeof A);
+        memcpy(A, ws->u.lm.V[v], sizeof A);
         for (j = 0; j < 6; j++) {
-            A[7 * j] += lambda * ws->V[v][7 * j];
+            A[7 * j] += lambda * ws->u.lm.V[v][7 * j];
         }
-        if (!scaled_chol_(ws->Vf[v], sv, A, 6, tol)) {
+        if (!scaled_chol_(ws->u.lm.Vf[v], sv, A, 6, tol)) {
             return 0;
         }
-        memcpy(ws->Vs[v], sv, sizeof sv); /* the block's scaling, for the back-substitution */
+        memcpy(ws->u.lm.Vs[v], sv, sizeof sv); /* the block's scaling, for the back-substitution */
         for (a = 0; a < nfc; a++) { /* Y = W V^-1, row by row */
-            memcpy(ws->Y + 6 * a, ws->W[v] + 6 * a, 6 * sizeof(ccal_real));
-            scaled_solve_(ws->Vf[v], sv, 6, ws->Y + 6 * a);
+            memcpy(ws->Y + 6 * a, ws->u.lm.W[v] + 6 * a, 6 * sizeof(ccal_real));
+            scaled_solve_(ws->u.lm.Vf[v], sv, 6, ws->Y + 6 * a);
         }
         for (a = 0; a < nfc; a++) {
             for (b = 0; b < nfc; b++) {
                 ccal_real d = CCAL_R(0);
                 for (j = 0; j < 6; j++) {
-                    d += ws->Y[6 * a + j] * ws->W[v][6 * b + j];
+                    d += ws->Y[6 * a + j] * ws->u.lm.W[v][6 * b + j];
                 }
                 ws->S[nfc * a + b] -= d;
             }
@@ -460,13 +460,13 @@ static CCAL_NOINLINE_ int step_(ccal_calib_ws *ws, ccal_real *pred, int nv, int 
         for (j = 0; j < 6; j++) {
             r[j] = -ws->gp[v][j];
             for (a = 0; a < nfc; a++) {
-                r[j] -= ws->W[v][6 * a + j] * ws->dc[a];
+                r[j] -= ws->u.lm.W[v][6 * a + j] * ws->dc[a];
             }
         }
-        scaled_solve_(ws->Vf[v], ws->Vs[v], 6, r);
+        scaled_solve_(ws->u.lm.Vf[v], ws->u.lm.Vs[v], 6, r);
         for (k = 0; k < 6; k++) {
             ws->dp[v][k] = r[k];
-            *pred += lambda * ws->V[v][7 * k] * r[k] * r[k] - ws->gp[v][k] * r[k];
+            *pred += lambda * ws->u.lm.V[v][7 * k] * r[k] * r[k] - ws->gp[v][k] * r[k];
         }
     }
     return isfinite(*pred);
@@ -489,19 +489,19 @@ static CCAL_NOINLINE_ ccal_status start_(ccal_camera *c, int *how, ccal_calib_ws
     ccal_status s = CCAL_E_DEGENERATE;
     int v;
     for (v = 0; v < nv; v++) {
-        CCAL_TRY_(ccal_homography(ws->H + 9 * v, views[v].X, views[v].uv, views[v].n));
+        CCAL_TRY_(ccal_homography(ws->u.st.H + 9 * v, views[v].X, views[v].uv, views[v].n));
     }
     *how = 0;
     if ((mask & pp) == pp) {
         ccal_real spread;
-        s = zhang_(c, &spread, ws->H, nv, c->width, c->height);
+        s = zhang_(c, &spread, ws->u.st.H, nv, c->width, c->height);
         if (!(spread >= SPREAD_MIN_)) {
             return CCAL_E_DEGENERATE; /* one orientation: the principal point is not fixed */
         }
     }
     if (s != CCAL_OK || !(c->cu >= CCAL_R(0) && c->cu <= w && c->cv >= CCAL_R(0) && c->cv <= h)) {
         *how = 1;
-        CCAL_TRY_(centre_start_(c, ws->H, nv, c->width, c->height));
+        CCAL_TRY_(centre_start_(c, ws->u.st.H, nv, c->width, c->height));
     }
     if (!(mask & CCAL_P_P)) {
         c->p = p_in > CCAL_R(0) ? p_in : CCAL_R(1);
@@ -563,7 +563,7 @@ static CCAL_NOINLINE_ ccal_status start_poses_(ccal_calib_ws *ws, const ccal_cam
     for (v = 0; v < nv; v++) {
         ccal_real rms[2];
         int ns;
-        const ccal_status s = ccal_pose_planar(ws->sol, rms, &ns, &ws->pnp, c, views[v].X, views[v].uv, views[v].n);
+        const ccal_status s = ccal_pose_planar(ws->sol, rms, &ns, &ws->u.st.pnp, c, views[v].X, views[v].uv, views[v].n);
         if (s != CCAL_OK) {
             /* a pixel the start's lens cannot undistort is out of its range */
             return s == CCAL_E_NOT_CONVERGED ? CCAL_E_RANGE : s;
@@ -587,7 +587,7 @@ static int grad_small_(const ccal_calib_ws *ws, int nv, int nfc, ccal_real cost,
     }
     for (v = 0; v < nv; v++) {
         for (k = 0; k < 6; k++) {
-            const ccal_real d = ws->V[v][7 * k] * cost;
+            const ccal_real d = ws->u.lm.V[v][7 * k] * cost;
             const ccal_real g = d > CCAL_R(0) ? ccal_fabs_(ws->gp[v][k]) / ccal_sqrt_(d) : CCAL_R(0);
             worst = g > worst ? g : worst;
         }

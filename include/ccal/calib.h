@@ -86,28 +86,36 @@ typedef struct ccal_calib_result {
     unsigned char view_flag[CCAL_MAX_VIEWS]; /* 1 when view_p < alpha */
 } ccal_calib_result;
 
-/* Caller-owned workspace: linear in CCAL_MAX_VIEWS (about 35 KB in double
- * for 32 views, half in float). */
+/* Caller-owned workspace, linear in CCAL_MAX_VIEWS: 49 KB in double and
+ * 25 KB in float for the default 32 views (175 reals per view, the start's
+ * storage overlaid on the iteration's); a firmware calibrating from 8 views
+ * builds with -Dmax_views=8: 11 KB in float. */
 typedef struct ccal_calib_ws {
     ccal_real U[CCAL_CALIB_NINTR * CCAL_CALIB_NINTR]; /* J_c^T J_c */
     ccal_real S[CCAL_CALIB_NINTR * CCAL_CALIB_NINTR]; /* the reduced system, its factor */
     ccal_real gc[CCAL_CALIB_NINTR], dc[CCAL_CALIB_NINTR], sc[CCAL_CALIB_NINTR];
-    ccal_real V[CCAL_MAX_VIEWS][36];                   /* J_v^T J_v per view */
-    ccal_real Vf[CCAL_MAX_VIEWS][36];                  /* its damped factor */
-    ccal_real Vs[CCAL_MAX_VIEWS][6];                   /* ... and its scaling */
-    ccal_real W[CCAL_MAX_VIEWS][CCAL_CALIB_NINTR * 6]; /* J_c^T J_v */
     ccal_real gp[CCAL_MAX_VIEWS][6], dp[CCAL_MAX_VIEWS][6];
     ccal_real pose[CCAL_MAX_VIEWS][6], trial[CCAL_MAX_VIEWS][6];
     ccal_real ssq[CCAL_MAX_VIEWS];
     ccal_real Y[CCAL_CALIB_NINTR * 6];                 /* W V^-1 of one view */
-    ccal_real H[9 * CCAL_MAX_VIEWS];                   /* the views' homographies */
     ccal_real x[CCAL_CALIB_NINTR], xt[CCAL_CALIB_NINTR]; /* the intrinsics, a trial's */
     ccal_real jc[2][CCAL_CALIB_NINTR];                 /* one point's intrinsic Jacobian */
     ccal_camera cam[2];                                /* the estimate, a trial */
     ccal_camera eval;                                  /* the camera being evaluated */
     ccal_camera sol[2];                                /* a view's IPPE poses */
     ccal_camera_prep prep;
-    ccal_pnp_ws pnp;
+    union { /* the start's storage, then the iteration's */
+        struct {
+            ccal_real H[9 * CCAL_MAX_VIEWS]; /* the views' homographies */
+            ccal_pnp_ws pnp;
+        } st;
+        struct {
+            ccal_real V[CCAL_MAX_VIEWS][36];                   /* J_v^T J_v per view */
+            ccal_real Vf[CCAL_MAX_VIEWS][36];                  /* its damped factor */
+            ccal_real Vs[CCAL_MAX_VIEWS][6];                   /* ... and its scaling */
+            ccal_real W[CCAL_MAX_VIEWS][CCAL_CALIB_NINTR * 6]; /* J_c^T J_v */
+        } lm;
+    } u;
 } ccal_calib_ws;
 
 /* The homography H (3,3, row-major, H[8] = 1) with uv ~ H [X Y 1]^T from
