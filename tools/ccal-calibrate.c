@@ -147,15 +147,15 @@ static int read_corners(views_in *v, const char *path, int cols, int rows, doubl
         for (q = 0; q < v->nv && strcmp(v->label[q], lab) != 0; q++) {
         }
         if (q == v->nv) {
-            size_t len = strlen(lab) + 1;
-            v->label[q] = malloc(len);
-            v->nv++;
-            if (v->label[q] == NULL) {
+            const size_t len = strlen(lab) + 1;
+            char *copy = malloc(len);
+            if (copy == NULL) {
                 (void)fprintf(stderr, "ccal-calibrate: out of memory\n");
                 bad = 1;
                 break;
             }
-            memcpy(v->label[q], lab, len);
+            memcpy(copy, lab, len);
+            v->label[v->nv++] = copy; /* views_free frees it */
         }
         if (csv_int(&t, r, ci[1], 0, (long)cols * rows - 1, &c) != 0 || csv_double(&t, r, ci[2], &u) != 0 ||
             csv_double(&t, r, ci[3], &w) != 0) {
@@ -191,8 +191,11 @@ static int read_corners(views_in *v, const char *path, int cols, int rows, doubl
         }
         j = v->n[q]++;
         v->cid[q][j] = c;
-        v->X[q][3 * j] = (ccal_real)(sq * (c % cols));
-        v->X[q][3 * j + 1] = (ccal_real)(sq * (c / cols));
+        {
+            const int col = c % cols, row = c / cols; /* the corner's place on the board */
+            v->X[q][3 * j] = (ccal_real)(sq * col);
+            v->X[q][3 * j + 1] = (ccal_real)(sq * row);
+        }
         v->X[q][3 * j + 2] = 0;
         v->uv[q][2 * j] = (ccal_real)u;
         v->uv[q][2 * j + 1] = (ccal_real)w;
