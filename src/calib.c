@@ -595,6 +595,23 @@ static int grad_small_(const ccal_calib_ws *ws, int nv, int nfc, ccal_real cost,
     return worst <= tol;
 }
 
+/* 1 when the undamped Gauss-Newton decrease g^T N^-1 g is no more than
+ * residuals of rounding size produce, nfree ulp^2 (ulp^2 = floor_cost /
+ * 2 nobs), plus the cost's own rounding 2 sqrt(floor_cost cost) (ccal_refine's
+ * test): no step's decrease can be told from rounding there, whatever ftol
+ * asks. Overwrites the step. */
+static int gn_at_rounding_(ccal_calib_ws *ws, const ccal_calib_result *res, int nv, int nfc, ccal_real floor_cost,
+                           ccal_real cost)
+{
+    ccal_real dec;
+    if (!step_(ws, &dec, nv, nfc, CCAL_R(0), CCAL_R(16) * CCAL_EPS_)) {
+        return 0;
+    }
+    /* undamped, the predicted decrease -g^T dx is g^T N^-1 g */
+    return dec <= (ccal_real)res->nfree * floor_cost / (ccal_real)(2 * res->nobs) +
+                      CCAL_R(2) * ccal_sqrt_(floor_cost * cost);
+}
+
 ccal_status ccal_calibrate(ccal_camera *cam, ccal_real *poses, ccal_calib_result *res, ccal_calib_ws *ws,
                            const ccal_calib_view *views, int nviews, const ccal_calib_cfg *cfg)
 {
@@ -645,7 +662,7 @@ ccal_status ccal_calibrate(ccal_camera *cam, ccal_real *poses, ccal_calib_result
     }
     res->nfree = nfc + 6 * nviews;
     res->dof = 2 * res->nobs - res->nfree;
-    ftol = (cfg != NULL && cfg->ftol > CCAL_R(0)) ? cfg->ftol : (CCAL_REAL_IS_FLOAT ? CCAL_R(1e-6) : CCAL_R(1e-12));
+    ftol = (cfg != NULL && cfg->ftol > CCAL_R(0)) ? cfg->ftol : CCAL_LM_FTOL_;
     alpha = (cfg != NULL && cfg->alpha > CCAL_R(0)) ? cfg->alpha : CCAL_R(1e-3);
     max_iter = (cfg != NULL && cfg->max_iter > 0) ? cfg->max_iter : 100;
     *c = *cam;
@@ -707,6 +724,10 @@ ccal_status ccal_calibrate(ccal_camera *cam, ccal_real *poses, ccal_calib_result
                 /* the model promises no gain the cost could show, and not
                  * because the step was damped to nothing */
                 s = CCAL_OK;
+                break;
+            }
+            if (gn_at_rounding_(ws, res, nviews, nfc, floor_cost, cost)) {
+                s = CCAL_OK; /* the step failed at the rounding floor */
                 break;
             }
             lambda *= CCAL_R(10);

@@ -7,6 +7,14 @@
 #include "ccal/refine.h"
 #include "ccal_internal.h"
 
+/* The default relative cost decrease at which a damped least-squares fit
+ * stops (ccal_refine, ccal_calibrate). */
+#if CCAL_REAL_IS_FLOAT
+#define CCAL_LM_FTOL_ CCAL_R(1e-6)
+#else
+#define CCAL_LM_FTOL_ CCAL_R(1e-12)
+#endif
+
 /* A refine/kaneko configuration is valid (NULL is). */
 int ccal_lm_cfg_ok_(const ccal_refine_cfg *cfg);
 /* The configuration with its zero fields replaced by the defaults given

@@ -761,9 +761,9 @@ ccal_status ccal_refine(ccal_camera *cam, ccal_refine_result *res, ccal_refine_w
      * the same minimum, a cheaper Jacobian */
     local_rot = (free_mask & CCAL_P_R) == CCAL_P_R;
 #if CCAL_REAL_IS_FLOAT
-    ccal_lm_settings_(cfg, 50, CCAL_R(1e-6), CCAL_R(1e-6), &max_iter, &ftol, &xtol, &lambda);
+    ccal_lm_settings_(cfg, 50, CCAL_LM_FTOL_, CCAL_R(1e-6), &max_iter, &ftol, &xtol, &lambda);
 #else
-    ccal_lm_settings_(cfg, 50, CCAL_R(1e-12), CCAL_R(1e-12), &max_iter, &ftol, &xtol, &lambda);
+    ccal_lm_settings_(cfg, 50, CCAL_LM_FTOL_, CCAL_R(1e-12), &max_iter, &ftol, &xtol, &lambda);
 #endif
     s = eval_(ws->N, ws->g, &cost, &ssq, &qsum, &ws->prep, cam, X, uv, w, n, idx, nf, local_rot, &L);
     if (s != CCAL_OK) {

@@ -414,6 +414,89 @@ static void test_ray_sigma(void **state)
     }
 }
 
+/* The stopping rules: an ftol no step can meet still ends at the minimum
+ * (the rounding test of a rejected step) with OK and the same estimate;
+ * the start from a guess (use_guess) and its failure on a view of
+ * collinear points; the degrees of freedom at their bound (3 views of the
+ * board's 4 outer corners: 24 observations for 23 parameters fit, 24 do
+ * not). */
+static void test_calibrate_stopping(void **state)
+{
+    enum { NV = 8 };
+    ccal_camera c = truth_camera(1), e, ref;
+    ccal_real poses[6 * NV], pref[6 * NV];
+    ccal_calib_result res, rref;
+    ccal_calib_cfg cfg;
+    test_rng rng = {17};
+    int k, it_ref;
+    (void)state;
+    make_views(&rng, &c, NV, 0.3);
+    memset(&ref, 0, sizeof ref);
+    ref.width = 640;
+    ref.height = 480;
+    ref.lens.model = CCAL_LENS_RADTAN;
+    assert_status(ccal_calibrate(&ref, pref, &rref, &ws, views, NV, NULL), CCAL_OK);
+    it_ref = rref.iterations;
+    memset(&cfg, 0, sizeof cfg);
+    cfg.ftol = (ccal_real)1e-30;
+    e = ref;
+    memset(&e.lens.k, 0, sizeof e.lens.k);
+    assert_status(ccal_calibrate(&e, poses, &res, &ws, views, NV, &cfg), CCAL_OK);
+    print_message("stopping: %d iterations with the default ftol, %d with 1e-30\n", it_ref, res.iterations);
+    assert_true(res.iterations < 60);
+    /* the same minimum: the default stop leaves a cost excess of at most
+     * about ftol cost = ftol dof sigma^2, i.e. each parameter within
+     * sqrt(ftol dof) of its sigma (2.8e-5 double, 0.028 float; seen 4e-6
+     * in double); twice that */
+    {
+        const double b = 2 * sqrt(TOL(1e-12, 1e-6) * rref.dof);
+        assert_near((double)e.f, (double)ref.f, b * (double)rref.sigma[2]);
+        assert_near((double)e.cu, (double)ref.cu, b * (double)rref.sigma[0]);
+        assert_near((double)e.lens.k[0], (double)ref.lens.k[0], b * (double)rref.sigma[4]);
+    }
+    /* from a guess: the estimate again, in fewer steps */
+    memset(&cfg, 0, sizeof cfg);
+    cfg.use_guess = 1;
+    e = ref;
+    e.f += 5;
+    e.cu -= 3;
+    assert_status(ccal_calibrate(&e, poses, &res, &ws, views, NV, &cfg), CCAL_OK);
+    assert_int_equal(res.start, 2);
+    assert_near((double)e.f, (double)ref.f, 2 * sqrt(TOL(1e-12, 1e-6) * rref.dof) * (double)rref.sigma[2]);
+    /* ... but a view of one row of corners has no pose */
+    views[4].uv = UV[4] + 2 * COLS;
+    views[4].X = Xb + 3 * COLS;
+    views[4].n = COLS; /* row 1 only: nine collinear points */
+    e = ref;
+    assert_status(ccal_calibrate(&e, poses, &res, &ws, views, NV, &cfg), CCAL_E_DEGENERATE);
+    assert_status(res.status, CCAL_E_DEGENERATE);
+    /* the degrees of freedom at their bound */
+    {
+        static const int corner[4] = {0, COLS - 1, NPT - COLS, NPT - 1};
+        static ccal_real X4[3][12], uv4[3][8];
+        ccal_calib_view v4[3];
+        int v, q;
+        for (v = 0; v < 3; v++) {
+            for (q = 0; q < 4; q++) {
+                memcpy(X4[v] + 3 * q, Xb + 3 * corner[q], 3 * sizeof(ccal_real));
+                memcpy(uv4[v] + 2 * q, UV[v] + 2 * corner[q], 2 * sizeof(ccal_real));
+            }
+            v4[v].X = X4[v];
+            v4[v].uv = uv4[v];
+            v4[v].n = 4;
+        }
+        memset(&cfg, 0, sizeof cfg);
+        cfg.free_mask = CCAL_P_CU | CCAL_P_CV | CCAL_P_F | CCAL_P_P | CCAL_P_K(0);
+        e = ref;
+        k = (int)ccal_calibrate(&e, poses, &res, &ws, v4, 3, &cfg);
+        assert_int_equal(res.dof, 1);
+        assert_true(k != (int)CCAL_E_DEGENERATE && k != (int)CCAL_E_INVALID);
+        cfg.free_mask |= CCAL_P_K(1);
+        assert_status(ccal_calibrate(&e, poses, &res, &ws, v4, 3, &cfg), CCAL_E_DEGENERATE);
+        assert_int_equal(res.dof, 0);
+    }
+}
+
 static void test_calibrate_bad_input(void **state)
 {
     ccal_camera c = truth_camera(1), e;
@@ -493,6 +576,7 @@ int main(void)
         cmocka_unit_test(test_calibrate_montecarlo),
         cmocka_unit_test(test_calibrate_bad_view),
         cmocka_unit_test(test_ray_sigma),
+        cmocka_unit_test(test_calibrate_stopping),
         cmocka_unit_test(test_calibrate_bad_input),
     };
     return cmocka_run_group_tests_name("calib", tests, NULL, NULL);
