@@ -21,5 +21,6 @@
 #include "ccal/stats.h"
 #include "ccal/pnp.h"
 #include "ccal/calib.h"
+#include "ccal/chessboard.h"
 
 #endif /* CCAL_CCAL_H */

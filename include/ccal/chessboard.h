@@ -1,0 +1,99 @@
+/* SPDX-License-Identifier: MIT */
+/* cornercal chessboard: the inner corners of a chessboard in an 8-bit grey
+ * frame (the caller's buffer, any stride), ordered, to sub-pixel precision,
+ * with no heap (the caller's workspace).
+ *
+ *  1. A saddle response at every pixel from 16 samples on a circle of
+ *     radius 5 (the sum response of Bennett and Lasenby's ChESS detector:
+ *     opposite samples alike and quarter-turned ones unlike, minus the
+ *     difference response and the local-mean term), computed row by row
+ *     with three rows kept; its 3 x 3 local maxima above cfg->min_response
+ *     are the candidates (the CCAL_CHESSBOARD_MAX_CAND strongest).
+ *  2. Each candidate refined to sub-pixel by the gradient-orthogonality
+ *     condition of cv::cornerSubPix: q minimises sum_i (g_i . (q - p_i))^2
+ *     over a (2 win + 1)^2 window, g_i the image gradient, at most 20
+ *     steps, stopped below 0.01 px; candidates that leave their window
+ *     are dropped, and the weaker of two within 2 px.
+ *  3. The lattice: from a seed whose four nearest candidates form two
+ *     opposite pairs, grown cell by cell, each neighbour predicted from the
+ *     node and the one behind it (so a lens's curvature is followed) and
+ *     taken when a candidate lies within 0.4 of the step; the board is
+ *     found when the lattice is exactly cols x rows.
+ *  4. The order (OpenCV's for boards of one odd and one even square count,
+ *     e.g. 9 x 6 inner corners): row-major, corner 0 the one whose square
+ *     towards the board's inside is dark, with the row direction a
+ *     quarter-turn clockwise on the screen from the column direction (u
+ *     right, v down). A board whose squares are both odd or both even in
+ *     number looks the same turned half round: its order is then taken
+ *     with corner 0 nearest the image's origin and res.symmetric is set.
+ * Pixels: u right, v down, (0, 0) the centre of the top-left pixel. */
+#ifndef CCAL_CHESSBOARD_H
+#define CCAL_CHESSBOARD_H
+
+#include <stdint.h>
+
+#include "ccal/config.h"
+#include "ccal/status.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#ifndef CCAL_CHESSBOARD_MAX_WIDTH
+#define CCAL_CHESSBOARD_MAX_WIDTH 2048 /* widest frame: three response rows of it */
+#endif
+#ifndef CCAL_CHESSBOARD_MAX_CAND
+#define CCAL_CHESSBOARD_MAX_CAND 1024 /* candidates kept (the strongest) */
+#endif
+#define CCAL_CHESSBOARD_RADIUS 5       /* the sampling circle's radius (px) */
+
+/* Zeroed: the defaults. */
+typedef struct ccal_chessboard_cfg {
+    int32_t min_response; /* candidates below it are not kept (0: 64, in grey
+                             levels: a clear saddle of 25 % contrast is ~1000) */
+    int win;              /* half-size of the refinement window (0: 5) */
+} ccal_chessboard_cfg;
+
+typedef struct ccal_chessboard_result {
+    ccal_status status;
+    int candidates;   /* saddles kept after the refinement */
+    int found;        /* corners in the largest lattice grown */
+    int symmetric;    /* 1: the board looks the same turned half round; the order
+                         is one of two */
+} ccal_chessboard_result;
+
+typedef struct ccal_chessboard_cand_ {
+    ccal_real u, v;
+    int32_t score;
+    int16_t gi, gj; /* lattice cell; INT16_MIN when none */
+} ccal_chessboard_cand_;
+
+/* Caller-owned workspace (about 45 KB: sizeof tells). */
+typedef struct ccal_chessboard_ws {
+    int32_t resp[3][CCAL_CHESSBOARD_MAX_WIDTH];
+    ccal_chessboard_cand_ cand[CCAL_CHESSBOARD_MAX_CAND];
+    int16_t queue[CCAL_CHESSBOARD_MAX_CAND];
+    int n;
+} ccal_chessboard_ws;
+
+/* Finds a chessboard of cols x rows inner corners (each >= 2, cols * rows
+ * <= CCAL_CHESSBOARD_MAX_CAND / 2) in img (width x height pixels, row y at
+ * img + y stride, 8-bit grey; width <= CCAL_CHESSBOARD_MAX_WIDTH, both >=
+ * 4 CCAL_CHESSBOARD_RADIUS). uv (cols rows, 2) receives the corners in the
+ * order above. Returns (and stores in res->status, res may be NULL):
+ *   CCAL_OK             found
+ *   CCAL_E_NO_SOLUTION  no lattice of cols x rows corners: the board is not
+ *                       in the frame, partly visible (res->found says how
+ *                       much), too blurred or too small (squares under about
+ *                       2 CCAL_CHESSBOARD_RADIUS px)
+ *   CCAL_E_INVALID      NULL, sizes out of range, stride < width, cfg out of
+ *                       range (min_response < 0, win outside 0..15) */
+ccal_status ccal_chessboard_find(ccal_real *uv, ccal_chessboard_result *res, ccal_chessboard_ws *ws,
+                                 const uint8_t *img, int width, int height, int stride, int cols, int rows,
+                                 const ccal_chessboard_cfg *cfg);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif
