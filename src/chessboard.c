@@ -86,7 +86,8 @@ static CCAL_NOINLINE_ void candidates_(ccal_chessboard_ws *ws, const uint8_t *im
 }
 
 /* gradient-orthogonality refinement of (u, v) (cv::cornerSubPix's
- * condition, Gaussian weights exp(-d^2 / win^2) about the estimate); 0
+ * condition, Gaussian weights exp(-d^2 / win^2) about the estimate, each
+ * term over |g|); 0
  * when it leaves the window or the frame, or the system is singular */
 static CCAL_NOINLINE_ int refine_(ccal_real *u, ccal_real *v, const uint8_t *img, int width, int height,
                                   int stride, int win)
@@ -112,7 +113,13 @@ static CCAL_NOINLINE_ int refine_(ccal_real *u, ccal_real *v, const uint8_t *img
             for (dx = -win; dx <= win; dx++, p++) {
                 const ccal_real gx = CCAL_R(0.5) * (ccal_real)((int)p[1] - (int)p[-1]);
                 const ccal_real gy = CCAL_R(0.5) * (ccal_real)((int)p[stride] - (int)p[-(ptrdiff_t)stride]);
-                const ccal_real w = wx[dx + win] * wy[dy + win], px = (ccal_real)(cx + dx);
+                const ccal_real gn = ccal_sqrt_(gx * gx + gy * gy);
+                /* each term over |g|: along an edge the estimate is then the
+                 * |g|-weighted centre of the gradient profile, exact for a
+                 * symmetric blur; cornerSubPix's g^2 weights put it up to
+                 * 0.06 px off an edge a quarter-pixel from the pixel grid */
+                const ccal_real w = gn > CCAL_R(0) ? wx[dx + win] * wy[dy + win] / gn : CCAL_R(0);
+                const ccal_real px = (ccal_real)(cx + dx);
                 const ccal_real gxx = w * gx * gx, gxy = w * gx * gy, gyy = w * gy * gy;
                 a += gxx;
                 b += gxy;
@@ -383,12 +390,15 @@ static CCAL_NOINLINE_ int order_(ccal_real *uv, int *symmetric, const ccal_chess
 }
 
 /* the fully taken window of cols x rows (either way round) in the lattice
- * [i0, i1] x [j0, j1] whose weakest corner is strongest; 0 when none */
+ * [i0, i1] x [j0, j1] whose weakest corner is strongest, provided that
+ * corner is twice as strong as every other window's weakest (a lattice
+ * grown over a line of other structure); 0 when none is, e.g. a board
+ * larger than the one asked for, whose windows are alike */
 static CCAL_NOINLINE_ int window_(const ccal_chessboard_ws *ws, int *i0, int *j0, int *i1, int *j1, int cols,
                                   int rows)
 {
     int sw, a, b, best = 0, bi = 0, bj = 0, bw = 0, bh = 0;
-    int32_t bmin = -1;
+    int32_t bmin = -1, second = -1;
     for (sw = 0; sw < 2; sw++) {
         const int w = sw ? rows : cols, h = sw ? cols : rows;
         for (a = *i0; a + w - 1 <= *i1; a++) {
@@ -402,7 +412,11 @@ static CCAL_NOINLINE_ int window_(const ccal_chessboard_ws *ws, int *i0, int *j0
                         mn = (full && ws->cand[k].score < mn) ? ws->cand[k].score : mn;
                     }
                 }
+                if (full && mn <= bmin) {
+                    second = mn > second ? mn : second;
+                }
                 if (full && mn > bmin) {
+                    second = bmin;
                     best = 1;
                     bmin = mn;
                     bi = a;
@@ -417,7 +431,7 @@ static CCAL_NOINLINE_ int window_(const ccal_chessboard_ws *ws, int *i0, int *j0
     *j0 = bj;
     *i1 = bi + bw - 1;
     *j1 = bj + bh - 1;
-    return best;
+    return best && bmin > 2 * second;
 }
 
 static ccal_status done_(ccal_chessboard_result *res, ccal_status s)

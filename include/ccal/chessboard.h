@@ -10,10 +10,14 @@
  *     with three rows kept; its 3 x 3 local maxima above cfg->min_response
  *     are the candidates (the CCAL_CHESSBOARD_MAX_CAND strongest).
  *  2. Each candidate refined to sub-pixel by the gradient-orthogonality
- *     condition of cv::cornerSubPix: q minimises sum_i (g_i . (q - p_i))^2
- *     over a (2 win + 1)^2 window, g_i the image gradient, at most 20
- *     steps, stopped below 0.01 px; candidates that leave their window
- *     are dropped, and the weaker of two within 2 px.
+ *     condition of cv::cornerSubPix: q minimises sum_i w_i (g_i . (q -
+ *     p_i))^2 / |g_i| over a (2 win + 1)^2 window, g_i the image gradient
+ *     (central differences), w_i Gaussian about q (cornerSubPix's g^2
+ *     weighting, divided by |g|: along an edge the estimate is the centre
+ *     of the gradient profile, exact for a symmetric blur, where g^2
+ *     leaves up to 0.06 px), at most 20 steps, stopped below 0.01 px;
+ *     candidates that leave their window are dropped, and the weaker of two
+ *     within 2 px.
  *  3. The lattice: from a seed whose four nearest candidates form two
  *     opposite pairs, grown cell by cell, each neighbour predicted from the
  *     node and the one behind it (so a lens's curvature is followed) and

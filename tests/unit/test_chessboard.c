@@ -1,0 +1,327 @@
+/* SPDX-License-Identifier: MIT */
+/* The chessboard detector on rendered frames of a known camera (320 x 240,
+ * the Cortex-M4F's size): every corner found, in the stated order, within
+ * a stated distance of its true projection -- sharp, blurred and noisy
+ * under uneven light, through a barrel lens, turned half round -- and the
+ * statuses of a board partly out of the frame, an empty frame, a board
+ * that looks the same turned round, and bad input. */
+#include <string.h>
+
+#include "test_util.h"
+#include "ccal/chessboard.h"
+#include "ccal/camera.h"
+#include "ccal/geom.h"
+
+enum { W = 320, H = 240, MAXC = 9 * 6 };
+
+static ccal_chessboard_ws ws;
+static uint8_t img[H * W];
+static uint8_t tmp[H * W];
+static ccal_real uv[2 * MAXC], truth[2 * MAXC];
+
+typedef struct scene {
+    ccal_camera cam;
+    int cols, rows;    /* inner corners */
+    double sq;         /* square side (m) */
+    double blur;       /* box blurs of 3 x 3 */
+    double noise;      /* grey levels, sd */
+    double light;      /* brightness falls from 1 to 1 - light across the frame */
+} scene;
+
+static ccal_camera base_camera(void)
+{
+    ccal_camera c;
+    memset(&c, 0, sizeof c);
+    c.cu = (ccal_real)159.5;
+    c.cv = (ccal_real)119.5;
+    c.f = (ccal_real)300;
+    c.p = 1;
+    c.width = W;
+    c.height = H;
+    return c;
+}
+
+/* the board's plane point seen at pixel (x, y): the undistorted ray met
+ * with Z = 0 in the board's frame; 0 when it misses */
+static int board_point(const ccal_camera_prep *prep, const double Rt[9], const double C[3], double x, double y,
+                       double *X, double *Y)
+{
+    ccal_real px[2], xn[2];
+    double d[3], t;
+    int k;
+    px[0] = (ccal_real)x;
+    px[1] = (ccal_real)y;
+    if (ccal_camera_normalise(prep, px, xn, 50, NULL) != CCAL_OK) {
+        return 0;
+    }
+    for (k = 0; k < 3; k++) { /* the ray in the board's frame: R^T (xn, 1) */
+        d[k] = Rt[3 * k] * (double)xn[0] + Rt[3 * k + 1] * (double)xn[1] + Rt[3 * k + 2];
+    }
+    if (!(fabs(d[2]) > 1e-12)) {
+        return 0;
+    }
+    t = -C[2] / d[2];
+    if (!(t > 0)) {
+        return 0;
+    }
+    *X = C[0] + t * d[0];
+    *Y = C[1] + t * d[1];
+    return 1;
+}
+
+/* renders the board (cols + 1) x (rows + 1) squares with a white margin of
+ * one square on grey, 16 samples a pixel, then light, blur and noise;
+ * truth[] the inner corners' projections in row-major board order */
+static void render(const scene *s, test_rng *rng)
+{
+    ccal_camera_prep prep;
+    ccal_real R[9];
+    double Rt[9], C[3];
+    const double bw = (s->cols + 1) * s->sq, bh = (s->rows + 1) * s->sq;
+    int x, y, i, j, k, b;
+    assert_status(ccal_camera_prepare(&prep, &s->cam), CCAL_OK);
+    assert_status(ccal_rodrigues(R, NULL, s->cam.r), CCAL_OK);
+    for (i = 0; i < 3; i++) {
+        for (j = 0; j < 3; j++) {
+            Rt[3 * i + j] = (double)R[3 * j + i];
+        }
+    }
+    for (i = 0; i < 3; i++) { /* the lens centre in the board's frame: -R^T t */
+        C[i] = -(Rt[3 * i] * (double)s->cam.t[0] + Rt[3 * i + 1] * (double)s->cam.t[1] +
+                 Rt[3 * i + 2] * (double)s->cam.t[2]);
+    }
+    for (y = 0; y < H; y++) {
+        for (x = 0; x < W; x++) {
+            double acc = 0;
+            for (k = 0; k < 16; k++) {
+                double X, Y, g = 128;
+                /* 16 samples, one in each sixteenth of the pixel along u
+                 * and along v (an edge along either axis is quantised to
+                 * 1/16 px, not to 1/4 as on a 4 x 4 grid) */
+                const double ox = (k + 0.5) / 16 - 0.5, oy = ((5 * k + 3) % 16 + 0.5) / 16 - 0.5;
+                if (board_point(&prep, Rt, C, x + ox, y + oy, &X, &Y)) {
+                    if (X >= -s->sq && X < bw + s->sq && Y >= -s->sq && Y < bh + s->sq) {
+                        g = 235; /* the margin */
+                        if (X >= 0 && X < bw && Y >= 0 && Y < bh) {
+                            const int qi = (int)floor(X / s->sq), qj = (int)floor(Y / s->sq);
+                            g = ((qi + qj) % 2 == 0) ? 25 : 235; /* square (0, 0) dark */
+                        }
+                    }
+                }
+                acc += g;
+            }
+            acc = acc / 16 * (1 - s->light * (double)x / W);
+            tmp[W * y + x] = (uint8_t)(acc < 0 ? 0 : acc > 255 ? 255 : acc + 0.5);
+        }
+    }
+    for (b = 0; b < (int)s->blur; b++) {
+        memcpy(img, tmp, sizeof img);
+        for (y = 1; y < H - 1; y++) {
+            for (x = 1; x < W - 1; x++) {
+                int sum = 0, dx, dy;
+                for (dy = -1; dy <= 1; dy++) {
+                    for (dx = -1; dx <= 1; dx++) {
+                        sum += img[W * (y + dy) + x + dx];
+                    }
+                }
+                tmp[W * y + x] = (uint8_t)((sum + 4) / 9);
+            }
+        }
+    }
+    for (k = 0; k < W * H; k++) {
+        const double g = tmp[k] + s->noise * test_gauss(rng);
+        img[k] = (uint8_t)(g < 0 ? 0 : g > 255 ? 255 : g + 0.5);
+    }
+    for (j = 0; j < s->rows; j++) {
+        for (i = 0; i < s->cols; i++) {
+            ccal_real X[3];
+            X[0] = (ccal_real)((i + 1) * s->sq);
+            X[1] = (ccal_real)((j + 1) * s->sq);
+            X[2] = 0;
+            assert_status(ccal_camera_project(&s->cam, X, truth + 2 * (i + s->cols * j), NULL, NULL, NULL), CCAL_OK);
+        }
+    }
+}
+
+/* a board of cols x rows inner corners, 25 mm squares, its centre 0.6 m in
+ * front, turned by r (rad) */
+static scene make_scene(int cols, int rows, double r0, double r1, double r2)
+{
+    scene s;
+    ccal_real R[9];
+    int k;
+    memset(&s, 0, sizeof s);
+    s.cam = base_camera();
+    s.cols = cols;
+    s.rows = rows;
+    s.sq = 0.025;
+    s.cam.r[0] = (ccal_real)r0;
+    s.cam.r[1] = (ccal_real)r1;
+    s.cam.r[2] = (ccal_real)r2;
+    assert_status(ccal_rodrigues(R, NULL, s.cam.r), CCAL_OK);
+    for (k = 0; k < 3; k++) { /* the board's centre at (0, 0, 0.6) */
+        const double cx = 0.5 * (cols + 1) * s.sq, cy = 0.5 * (rows + 1) * s.sq;
+        s.cam.t[k] = (ccal_real)((k == 2 ? 0.6 : 0.0) - ((double)R[3 * k] * cx + (double)R[3 * k + 1] * cy));
+    }
+    return s;
+}
+
+/* detects and returns the worst distance to the truth (px), -1 when not found */
+static double detect_worst(const scene *s, ccal_chessboard_result *res)
+{
+    double worst = 0;
+    int k;
+    if (ccal_chessboard_find(uv, res, &ws, img, W, H, W, s->cols, s->rows, NULL) != CCAL_OK) {
+        return -1;
+    }
+    for (k = 0; k < s->cols * s->rows; k++) {
+        worst = fmax(worst, hypot((double)(uv[2 * k] - truth[2 * k]), (double)(uv[2 * k + 1] - truth[2 * k + 1])));
+    }
+    return worst;
+}
+
+static void test_sharp_views(void **state)
+{
+    static const double turns[6][3] = {{0, 0, 0}, {0.35, 0, 0}, {0, -0.4, 0.2}, {0.3, 0.3, -0.5}, {-0.45, 0.2, 1.2},
+                                       {0.2, -0.25, 3.0}};
+    test_rng rng = {1};
+    int q;
+    (void)state;
+    for (q = 0; q < 6; q++) {
+        scene s = make_scene(9, 6, turns[q][0], turns[q][1], turns[q][2]);
+        ccal_chessboard_result res;
+        double worst;
+        render(&s, &rng);
+        worst = detect_worst(&s, &res);
+        print_message("view %d: worst %.3f px, %d candidates\n", q, worst, res.candidates);
+        /* found, in the board's own order (corner 0 stays the board's
+         * whatever the roll: the view turned by 3 rad too), each corner
+         * within 0.25 px: the renderer's 1/16 px steps, and the edges of
+         * the neighbouring squares inside the 11 px window, which under
+         * perspective do not cancel (squares of 7-12 px here; seen 0.02
+         * fronto-parallel, 0.18 at the worst slant; cv::cornerSubPix with
+         * the same window, started at the truth, leaves 0.08-0.12 on the
+         * first four of these frames, where ours leave 0.02-0.13) */
+        assert_status(res.status, CCAL_OK);
+        assert_true(worst >= 0 && worst < 0.25);
+        assert_int_equal(res.symmetric, 0);
+    }
+}
+
+static void test_hard_views(void **state)
+{
+    test_rng rng = {2};
+    scene s = make_scene(9, 6, 0.3, -0.35, 0.15);
+    ccal_chessboard_result res;
+    double worst;
+    (void)state;
+    /* blurred twice, noise of 4 grey levels, the light falling by half */
+    s.blur = 2;
+    s.noise = 4;
+    s.light = 0.5;
+    render(&s, &rng);
+    worst = detect_worst(&s, &res);
+    print_message("blur, noise, light: worst %.3f px\n", worst);
+    assert_true(worst >= 0 && worst < 0.25);
+    /* a cheap lens's barrel distortion (k1 -0.35: corners 9 px in) */
+    s = make_scene(9, 6, 0.2, 0.3, -0.1);
+    s.cam.lens.model = CCAL_LENS_RADTAN;
+    s.cam.lens.k[0] = (ccal_real)-0.35;
+    s.cam.lens.k[1] = (ccal_real)0.1;
+    s.noise = 2;
+    s.blur = 1;
+    render(&s, &rng);
+    worst = detect_worst(&s, &res);
+    print_message("barrel lens: worst %.3f px\n", worst);
+    assert_true(worst >= 0 && worst < 0.15);
+}
+
+static void test_not_found(void **state)
+{
+    test_rng rng = {3};
+    scene s = make_scene(9, 6, 0.1, 0.1, 0);
+    ccal_chessboard_result res;
+    (void)state;
+    /* a column of corners out of the frame */
+    s.cam.t[0] += (ccal_real)0.24;
+    render(&s, &rng);
+    assert_status(ccal_chessboard_find(uv, &res, &ws, img, W, H, W, 9, 6, NULL), CCAL_E_NO_SOLUTION);
+    print_message("partly visible: %d corners in the lattice\n", res.found);
+    assert_true(res.found >= 30 && res.found < 54);
+    /* the right board asked for the wrong size: too large, or too small
+     * (two windows of 8 x 6 in it, alike: which one is not known) */
+    s = make_scene(9, 6, 0.1, 0.1, 0);
+    render(&s, &rng);
+    assert_status(ccal_chessboard_find(uv, &res, &ws, img, W, H, W, 8, 6, NULL), CCAL_E_NO_SOLUTION);
+    assert_status(ccal_chessboard_find(uv, &res, &ws, img, W, H, W, 10, 6, NULL), CCAL_E_NO_SOLUTION);
+    /* an empty frame */
+    memset(img, 128, sizeof img);
+    assert_status(ccal_chessboard_find(uv, &res, &ws, img, W, H, W, 9, 6, NULL), CCAL_E_NO_SOLUTION);
+    assert_int_equal(res.candidates, 0);
+}
+
+static void test_symmetric_and_strides(void **state)
+{
+    test_rng rng = {4};
+    scene s = make_scene(8, 6, 0.2, -0.2, 0.3);
+    ccal_chessboard_result res;
+    double worst;
+    static uint8_t wide[H * (W + 13)];
+    int y, k;
+    (void)state;
+    /* 9 x 7 squares: the same turned half round */
+    render(&s, &rng);
+    assert_status(ccal_chessboard_find(uv, &res, &ws, img, W, H, W, 8, 6, NULL), CCAL_OK);
+    assert_int_equal(res.symmetric, 1);
+    /* a stride wider than the rows gives the same corners */
+    s = make_scene(9, 6, 0.2, -0.2, 0.3);
+    render(&s, &rng);
+    worst = detect_worst(&s, &res);
+    assert_true(worst >= 0);
+    for (y = 0; y < H; y++) {
+        memcpy(wide + (size_t)y * (W + 13), img + (size_t)y * W, W);
+        memset(wide + (size_t)y * (W + 13) + W, 255, 13);
+    }
+    memcpy(truth, uv, sizeof uv);
+    assert_status(ccal_chessboard_find(uv, &res, &ws, wide, W, H, W + 13, 9, 6, NULL), CCAL_OK);
+    for (k = 0; k < 2 * 54; k++) {
+        assert_true(uv[k] == truth[k]);
+    }
+}
+
+static void test_bad_input(void **state)
+{
+    ccal_chessboard_result res;
+    ccal_chessboard_cfg cfg;
+    (void)state;
+    memset(&cfg, 0, sizeof cfg);
+    assert_status(ccal_chessboard_find(NULL, &res, &ws, img, W, H, W, 9, 6, NULL), CCAL_E_INVALID);
+    assert_status(res.status, CCAL_E_INVALID);
+    assert_status(ccal_chessboard_find(uv, &res, NULL, img, W, H, W, 9, 6, NULL), CCAL_E_INVALID);
+    assert_status(ccal_chessboard_find(uv, &res, &ws, NULL, W, H, W, 9, 6, NULL), CCAL_E_INVALID);
+    assert_status(ccal_chessboard_find(uv, &res, &ws, img, W, H, W - 1, 9, 6, NULL), CCAL_E_INVALID);
+    assert_status(ccal_chessboard_find(uv, &res, &ws, img, W, H, W, 1, 6, NULL), CCAL_E_INVALID);
+    assert_status(ccal_chessboard_find(uv, &res, &ws, img, W, H, W, 30, 30, NULL), CCAL_E_INVALID);
+    assert_status(ccal_chessboard_find(uv, &res, &ws, img, 19, H, 19, 9, 6, NULL), CCAL_E_INVALID);
+    assert_status(ccal_chessboard_find(uv, &res, &ws, img, CCAL_CHESSBOARD_MAX_WIDTH + 1, 1, CCAL_CHESSBOARD_MAX_WIDTH + 1, 9, 6, NULL),
+                  CCAL_E_INVALID);
+    cfg.win = 16;
+    assert_status(ccal_chessboard_find(uv, &res, &ws, img, W, H, W, 9, 6, &cfg), CCAL_E_INVALID);
+    cfg.win = 0;
+    cfg.min_response = -1;
+    assert_status(ccal_chessboard_find(uv, &res, &ws, img, W, H, W, 9, 6, &cfg), CCAL_E_INVALID);
+    /* res may be NULL */
+    assert_status(ccal_chessboard_find(uv, NULL, &ws, img, W, H, W, 1, 6, NULL), CCAL_E_INVALID);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_sharp_views),
+        cmocka_unit_test(test_hard_views),
+        cmocka_unit_test(test_not_found),
+        cmocka_unit_test(test_symmetric_and_strides),
+        cmocka_unit_test(test_bad_input),
+    };
+    return cmocka_run_group_tests_name("chessboard", tests, NULL, NULL);
+}
