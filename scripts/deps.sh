@@ -4,19 +4,19 @@
 # Usage: scripts/deps.sh demo|test
 set -euo pipefail
 case "${1:-}" in
-  demo) pkgs=(meson ninja-build gcc pkg-config libc6-dev python3 libyaml-dev libpng-dev) ;;
+  demo) pkgs=(meson ninja-build gcc pkg-config libc6-dev python3 libyaml-dev libpng-dev libjpeg62-turbo-dev) ;;
   test) pkgs=(meson ninja-build gcc pkg-config libc6-dev python3 libcmocka-dev xz-utils dpkg-dev
               gcc-arm-none-eabi binutils-arm-none-eabi picolibc-arm-none-eabi qemu-system-arm
               qemu-user gcc-arm-linux-gnueabihf libc6-dev-armhf-cross binutils-arm-linux-gnueabihf
               clang libclang-rt-14-dev clang-tidy cppcheck gcovr cmake
               pipewire pipewire-bin pipewire-v4l2 wireplumber gstreamer1.0-pipewire gstreamer1.0-tools
               gstreamer1.0-plugins-base dbus-daemon python3-opencv python3-numpy python3-yaml libyaml-dev
-              libpng-dev librsvg2-bin opencv-doc) ;;
+              libpng-dev libjpeg62-turbo-dev librsvg2-bin opencv-doc) ;;
   *) echo "usage: $0 demo|test" >&2; exit 2 ;;
 esac
 # the armhf build's own libyaml comes from Debian's armhf architecture
 if [ "$1" = test ]; then
-  pkgs+=(libyaml-dev:armhf libpng-dev:armhf)
+  pkgs+=(libyaml-dev:armhf libpng-dev:armhf libjpeg62-turbo-dev:armhf)
 fi
 missing=()
 for p in "${pkgs[@]}"; do

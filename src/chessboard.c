@@ -86,40 +86,48 @@ static CCAL_NOINLINE_ void candidates_(ccal_chessboard_ws *ws, const uint8_t *im
 }
 
 /* gradient-orthogonality refinement of (u, v) (cv::cornerSubPix's
- * condition, Gaussian weights exp(-d^2 / win^2) about the estimate, each
- * term over |g|); 0
- * when it leaves the window or the frame, or the system is singular */
-static CCAL_NOINLINE_ int refine_(ccal_real *u, ccal_real *v, const uint8_t *img, int width, int height,
-                                  int stride, int win)
+ * condition on the window resampled about the estimate by bilinear
+ * interpolation, Gaussian weights exp(-d^2 / win^2), each term over |g|);
+ * 0 when it leaves the window or the frame, or the system is singular */
+static CCAL_NOINLINE_ int refine_(ccal_real *u, ccal_real *v, ccal_real *P, const uint8_t *img, int width,
+                                  int height, int stride, int win)
 {
     const ccal_real u0 = *u, v0 = *v;
-    ccal_real qu = u0, qv = v0, wx[33], wy[33];
+    const int n = 2 * win + 3; /* the patch: the window and a ring for the gradients */
+    ccal_real qu = u0, qv = v0, wg[33];
     int it, k;
+    for (k = -win; k <= win; k++) {
+        wg[k + win] = ccal_exp_(-(ccal_real)(k * k) / (ccal_real)(win * win));
+    }
     for (it = 0; it < 20; it++) {
-        const int cx = (int)(qu + CCAL_R(0.5)), cy = (int)(qv + CCAL_R(0.5));
-        ccal_real a = CCAL_R(0), b = CCAL_R(0), c = CCAL_R(0), bu = CCAL_R(0), bv = CCAL_R(0), det, nu, nv;
-        int dx, dy;
-        if (cx - win - 1 < 0 || cy - win - 1 < 0 || cx + win + 1 >= width || cy + win + 1 >= height) {
+        const int x0 = (int)qu - (qu < CCAL_R(0) ? 1 : 0), y0 = (int)qv - (qv < CCAL_R(0) ? 1 : 0);
+        const ccal_real fx = qu - (ccal_real)x0, fy = qv - (ccal_real)y0;
+        ccal_real a = CCAL_R(0), b = CCAL_R(0), c = CCAL_R(0), bu = CCAL_R(0), bv = CCAL_R(0), det, du, dv;
+        int x, y;
+        if (x0 - win - 1 < 0 || y0 - win - 1 < 0 || x0 + win + 2 >= width || y0 + win + 2 >= height) {
             return 0;
         }
-        for (k = -win; k <= win; k++) {
-            const ccal_real ex = (ccal_real)(cx + k) - qu, ey = (ccal_real)(cy + k) - qv;
-            wx[k + win] = ccal_exp_(-ex * ex / (ccal_real)(win * win));
-            wy[k + win] = ccal_exp_(-ey * ey / (ccal_real)(win * win));
+        /* P(x, y) = I(q + (x - win - 1, y - win - 1)), bilinear */
+        for (y = 0; y < n; y++) {
+            const uint8_t *r0 = img + (size_t)(y0 + y - win - 1) * (size_t)stride + (size_t)(x0 - win - 1);
+            const uint8_t *r1 = r0 + stride;
+            for (x = 0; x < n; x++) {
+                P[n * y + x] = (CCAL_R(1) - fy) * ((CCAL_R(1) - fx) * (ccal_real)r0[x] + fx * (ccal_real)r0[x + 1]) +
+                               fy * ((CCAL_R(1) - fx) * (ccal_real)r1[x] + fx * (ccal_real)r1[x + 1]);
+            }
         }
-        for (dy = -win; dy <= win; dy++) {
-            const uint8_t *p = img + (size_t)(cy + dy) * (size_t)stride + (size_t)(cx - win);
-            const ccal_real py = (ccal_real)(cy + dy);
-            for (dx = -win; dx <= win; dx++, p++) {
-                const ccal_real gx = CCAL_R(0.5) * (ccal_real)((int)p[1] - (int)p[-1]);
-                const ccal_real gy = CCAL_R(0.5) * (ccal_real)((int)p[stride] - (int)p[-(ptrdiff_t)stride]);
+        for (y = 1; y < n - 1; y++) {
+            const ccal_real py = (ccal_real)(y - win - 1);
+            for (x = 1; x < n - 1; x++) {
+                const ccal_real gx = CCAL_R(0.5) * (P[n * y + x + 1] - P[n * y + x - 1]);
+                const ccal_real gy = CCAL_R(0.5) * (P[n * (y + 1) + x] - P[n * (y - 1) + x]);
                 const ccal_real gn = ccal_sqrt_(gx * gx + gy * gy);
                 /* each term over |g|: along an edge the estimate is then the
                  * |g|-weighted centre of the gradient profile, exact for a
                  * symmetric blur; cornerSubPix's g^2 weights put it up to
                  * 0.06 px off an edge a quarter-pixel from the pixel grid */
-                const ccal_real w = gn > CCAL_R(0) ? wx[dx + win] * wy[dy + win] / gn : CCAL_R(0);
-                const ccal_real px = (ccal_real)(cx + dx);
+                const ccal_real w = gn > CCAL_R(0) ? wg[x - 1] * wg[y - 1] / gn : CCAL_R(0);
+                const ccal_real px = (ccal_real)(x - win - 1);
                 const ccal_real gxx = w * gx * gx, gxy = w * gx * gy, gyy = w * gy * gy;
                 a += gxx;
                 b += gxy;
@@ -132,15 +140,14 @@ static CCAL_NOINLINE_ int refine_(ccal_real *u, ccal_real *v, const uint8_t *img
         if (!(det > CCAL_EPS_ * (a * c))) {
             return 0;
         }
-        nu = (c * bu - b * bv) / det;
-        nv = (a * bv - b * bu) / det;
-        if (!(ccal_fabs_(nu - u0) <= (ccal_real)win && ccal_fabs_(nv - v0) <= (ccal_real)win)) {
+        du = (c * bu - b * bv) / det; /* the step from q */
+        dv = (a * bv - b * bu) / det;
+        qu += du;
+        qv += dv;
+        if (!(ccal_fabs_(qu - u0) <= (ccal_real)win && ccal_fabs_(qv - v0) <= (ccal_real)win)) {
             return 0;
         }
-        k = ccal_fabs_(nu - qu) < CCAL_R(0.01) && ccal_fabs_(nv - qv) < CCAL_R(0.01);
-        qu = nu;
-        qv = nv;
-        if (k) {
+        if (ccal_fabs_(du) < CCAL_R(0.01) && ccal_fabs_(dv) < CCAL_R(0.01)) {
             break;
         }
     }
@@ -465,7 +472,7 @@ ccal_status ccal_chessboard_find(ccal_real *uv, ccal_chessboard_result *res, cca
     for (k = 0, m = 0; k < ws->n; k++) {
         ccal_chessboard_cand_ c = ws->cand[k];
         int q, dup = 0;
-        if (!refine_(&c.u, &c.v, img, width, height, stride, win)) {
+        if (!refine_(&c.u, &c.v, ws->patch, img, width, height, stride, win)) {
             continue;
         }
         for (q = 0; q < m && !dup; q++) {

@@ -14,29 +14,37 @@
 #include "args.h"
 #include "out.h"
 #include "plot.h"
+#include "image_file.h"
 
 static void usage(FILE *f)
 {
     (void)fprintf(f,
-        "usage: ccal-calibrate --pattern COLSxROWS --square-mm S --size WxH --corners FILE.csv\n"
-        "                      [--dist LIST|none] [--fisheye] [--fix-principal-point]\n"
-        "                      [--fix-aspect] [--drop-flagged] [--json] [-o CAMERA.yaml [--ros]]\n"
-        "                      [--svg OUT.svg]\n"
+        "usage: ccal-calibrate --pattern COLSxROWS --square-mm S [options] IMAGE...\n"
+        "       ccal-calibrate --pattern COLSxROWS --square-mm S --size WxH --corners FILE.csv [options]\n"
+        "options: [--dist LIST|none] [--fisheye] [--fix-principal-point] [--fix-aspect]\n"
+        "         [--drop-flagged] [--corners-out FILE.csv] [--json] [-o CAMERA.yaml [--ros]]\n"
+        "         [--svg OUT.svg]\n"
         "\n"
         "Calibrates a camera (focal lengths, principal point, lens) from views of a\n"
-        "flat chessboard: per view the homography, Zhang's closed form, then one least-\n"
-        "squares fit of the intrinsics, the lens and every view's pose, with the\n"
-        "covariance of the result and a test of each view against the others.\n"
+        "flat chessboard: the board found in every image (ccal/chessboard.h), per view\n"
+        "the homography, Zhang's closed form, then one least-squares fit of the\n"
+        "intrinsics, the lens and every view's pose, with the covariance of the result\n"
+        "and a test of each view against the others.\n"
         "\n"
+        "  IMAGE...              photos of the board: binary PGM, PNG or JPEG, all of one\n"
+        "                        size; progress on stderr; an image without the whole\n"
+        "                        board is not used (the report says so)\n"
         "  --pattern COLSxROWS   inner corners of the board (OpenCV's patternSize), e.g. 9x6\n"
         "  --square-mm S         the squares' side; the board's corner (c, r) is at\n"
         "                        X = S c, Y = S r, Z = 0 (mm), c along a row\n"
-        "  --size WxH            the image size in pixels\n"
-        "  --corners FILE.csv    columns view,corner,u,v: a view's label (e.g. its image\n"
-        "                        file), the corner's index c + COLS r (row-major, as\n"
-        "                        cv::findChessboardCorners orders them) and its pixel (u\n"
-        "                        right, v down, origin at the top-left pixel's centre);\n"
-        "                        a view may miss corners (at least 4); '#' lines are comments\n"
+        "  --corners FILE.csv    instead of images: columns view,corner,u,v -- a view's\n"
+        "                        label (e.g. its image file), the corner's index c + COLS r\n"
+        "                        (row-major, as cv::findChessboardCorners orders them)\n"
+        "                        and its pixel (u right, v down, origin at the top-left\n"
+        "                        pixel's centre); a view may miss corners (at least 4);\n"
+        "                        '#' lines are comments; needs --size\n"
+        "  --size WxH            the image size in pixels (with images: checked)\n"
+        "  --corners-out FILE    write the views' corners in the --corners format\n"
         "  --dist LIST           the free lens coefficients, OpenCV's names, comma-separated:\n"
         "                        k1,k2,p1,p2,k3 (the default), k1,k2,p1,p2 (k3 = 0), k1,k2,\n"
         "                        ...; any of k4,k5,k6 selects the rational model; 'none'\n"
@@ -49,9 +57,9 @@ static void usage(FILE *f)
         "                        (listed as dropped; at least 3 views are kept)\n"
         "  --json                one JSON object: status, image_size, fx, fy, cx, cy, dist\n"
         "                        (OpenCV's order), rms_px, sigma {fx, fy, cx, cy, dist},\n"
-        "                        views [{file, found, rms_px, p, flagged, rvec, tvec}],\n"
-        "                        ray_sigma_mrad {centre, max}, start, iterations,\n"
-        "                        dropped [{file, rms_px, p, why}]\n"
+        "                        views [{file, found, points, rms_px, p, flagged, rvec, tvec}\n"
+        "                        or {file, found: false, why}], ray_sigma_mrad {centre,\n"
+        "                        max}, start, iterations, dropped [{file, rms_px, p, why}]\n"
         "  -o CAMERA.yaml        write the camera (OpenCV FileStorage YAML, or ROS\n"
         "                        camera_info with --ros); nothing is written when the\n"
         "                        calibration fails\n"
@@ -59,7 +67,8 @@ static void usage(FILE *f)
         "                        coverage by the board's corners and the ray-direction\n"
         "                        error across the image, with axes and units\n"
         "  --help                this text\n"
-        "\n"
+        "\n");
+    (void)fprintf(f,
         "The report gives each parameter with its standard deviation (from the fit's\n"
         "own noise estimate), the RMS (sqrt(sum |e|^2 / points), as cv::calibrateCamera\n"
         "returns), each view's RMS and the F test of its residuals against the other\n"
@@ -67,12 +76,10 @@ static void usage(FILE *f)
         "image), and the ray-direction error (visual-line error) that the intrinsics'\n"
         "uncertainty leaves at the centre and in the worst corner.\n"
         "Exit status: 0 calibrated, 3 calibrated but a view is flagged (the result\n"
-        "includes it: --drop-flagged leaves it out), 1 no calibration (too few views,\n"
-        "views that do not fix the parameters), 2 bad usage or input.\n"
-        "Images as input need the chessboard detector of a later version; detect the\n"
-        "corners elsewhere (e.g. cv::findChessboardCorners) and pass them as --corners.\n"
-        "Example: ccal-calibrate --pattern 9x6 --square-mm 25 --size 640x480 \\\n"
-        "           --corners data/calib-demo/corners.csv --json\n");
+        "includes it: --drop-flagged leaves it out), 1 no calibration (fewer than 3\n"
+        "views with the board, views that do not fix the parameters), 2 bad usage or\n"
+        "input (an unreadable image, images of different sizes).\n"
+        "Example: ccal-calibrate --pattern 9x6 --square-mm 25 photos/*.jpg -o camera.yaml\n");
 }
 
 /* a view left out by --drop-flagged */
@@ -206,6 +213,123 @@ static int read_corners(views_in *v, const char *path, int cols, int rows, doubl
         return 2;
     }
     return 0;
+}
+
+/* a frame that gave no view, for the report */
+typedef struct unused_view {
+    const char *path;
+    int found;
+} unused_view;
+
+/* the chessboard in every image (views in the order of the images; the
+ * ones without it in unused[], *nun of them); *w, *h the images' size
+ * (given: each must match); 0 ok, 2 with a message */
+static int read_images(views_in *v, unused_view *unused, int *nun, char **paths, int np, int cols, int rows,
+                       double sq, long *w, long *h)
+{
+    static ccal_chessboard_ws cws;
+    image im;
+    int k, c;
+    memset(v, 0, sizeof *v);
+    memset(&im, 0, sizeof im);
+    *nun = 0;
+    v->label = calloc((size_t)np, sizeof *v->label);
+    v->n = calloc((size_t)np, sizeof *v->n);
+    v->cap = calloc((size_t)np, sizeof *v->cap);
+    v->cid = calloc((size_t)np, sizeof *v->cid);
+    v->X = calloc((size_t)np, sizeof *v->X);
+    v->uv = calloc((size_t)np, sizeof *v->uv);
+    if (v->label == NULL || v->n == NULL || v->cap == NULL || v->cid == NULL || v->X == NULL || v->uv == NULL) {
+        (void)fprintf(stderr, "ccal-calibrate: out of memory\n");
+        views_free(v);
+        return 2;
+    }
+    for (k = 0; k < np; k++) {
+        ccal_chessboard_result res;
+        const int q = v->nv, npt = cols * rows;
+        if (!image_load(&im, "ccal-calibrate", paths[k])) {
+            free(im.px);
+            views_free(v);
+            return 2;
+        }
+        if (*w == 0) {
+            *w = im.w;
+            *h = im.h;
+        } else if (im.w != *w || im.h != *h) {
+            (void)fprintf(stderr, "ccal-calibrate: %s: %dx%d pixels, the other images %ldx%ld: one camera, one size\n",
+                          paths[k], im.w, im.h, *w, *h);
+            free(im.px);
+            views_free(v);
+            return 2;
+        }
+        v->cid[q] = malloc((size_t)npt * sizeof(int));
+        v->X[q] = malloc((size_t)npt * 3 * sizeof(ccal_real));
+        v->uv[q] = malloc((size_t)npt * 2 * sizeof(ccal_real));
+        if (v->cid[q] == NULL || v->X[q] == NULL || v->uv[q] == NULL) {
+            (void)fprintf(stderr, "ccal-calibrate: out of memory\n");
+            free(im.px);
+            v->nv++; /* freed with the others */
+            views_free(v);
+            return 2;
+        }
+        if (im.w > CCAL_CHESSBOARD_MAX_WIDTH ||
+            ccal_chessboard_find(v->uv[q], &res, &cws, im.px, im.w, im.h, im.w, cols, rows, NULL) != CCAL_OK) {
+            (void)fprintf(stderr, "ccal-calibrate: [%d/%d] %s: no %dx%d board (%d corners in the largest lattice)\n",
+                          k + 1, np, paths[k], cols, rows, im.w > CCAL_CHESSBOARD_MAX_WIDTH ? 0 : res.found);
+            unused[*nun].path = paths[k];
+            unused[*nun].found = im.w > CCAL_CHESSBOARD_MAX_WIDTH ? 0 : res.found;
+            (*nun)++;
+            free(v->cid[q]);
+            free(v->X[q]);
+            free(v->uv[q]);
+            v->cid[q] = NULL;
+            v->X[q] = NULL;
+            v->uv[q] = NULL;
+            continue;
+        }
+        (void)fprintf(stderr, "ccal-calibrate: [%d/%d] %s: %d corners%s\n", k + 1, np, paths[k], npt,
+                      res.symmetric ? " (a board that looks the same turned round: its order may be flipped)" : "");
+        v->label[q] = malloc(strlen(paths[k]) + 1);
+        if (v->label[q] == NULL) {
+            (void)fprintf(stderr, "ccal-calibrate: out of memory\n");
+            free(im.px);
+            v->nv++;
+            views_free(v);
+            return 2;
+        }
+        memcpy(v->label[q], paths[k], strlen(paths[k]) + 1);
+        for (c = 0; c < npt; c++) {
+            const int col = c % cols, row = c / cols;
+            v->cid[q][c] = c;
+            v->X[q][3 * c] = (ccal_real)(sq * col);
+            v->X[q][3 * c + 1] = (ccal_real)(sq * row);
+            v->X[q][3 * c + 2] = 0;
+        }
+        v->n[q] = npt;
+        v->cap[q] = npt;
+        v->nv++;
+    }
+    free(im.px);
+    return 0;
+}
+
+/* the views' corners as view,corner,u,v (what --corners reads); 0 ok */
+static int write_corners(const char *path, const views_in *v)
+{
+    FILE *f = fopen(path, "w");
+    int q, j;
+    if (f == NULL) {
+        (void)fprintf(stderr, "ccal-calibrate: %s: cannot write\n", path);
+        return 2;
+    }
+    (void)fprintf(f, "view,corner,u,v\n");
+    for (q = 0; q < v->nv; q++) {
+        for (j = 0; j < v->n[q]; j++) {
+            (void)fprintf(f, "%s,%d,%.6f,%.6f\n", v->label[q], v->cid[q][j], (double)v->uv[q][2 * j],
+                          (double)v->uv[q][2 * j + 1]);
+        }
+    }
+    return tool_close_written(f, "ccal-calibrate", path) != 0 ? 2 : 0;
 }
 
 /* COLSxROWS or WxH */
@@ -383,15 +507,18 @@ static int write_svg(const char *path, const views_in *vi, const ccal_camera *c,
 
 static const tool_opt OPTS_[] = {{"--pattern", 1}, {"--square-mm", 1}, {"--size", 1}, {"--corners", 1},
                                  {"--dist", 1}, {"--fisheye", 0}, {"--fix-principal-point", 0},
-                                 {"--fix-aspect", 0}, {"--drop-flagged", 0}, {"--json", 0}, {"-o", 1}, {"--ros", 0}, {"--svg", 1}};
+                                 {"--fix-aspect", 0}, {"--drop-flagged", 0}, {"--corners-out", 1}, {"--json", 0}, {"-o", 1}, {"--ros", 0}, {"--svg", 1}};
 
 int main(int argc, char **argv)
 {
-    const char *corners = NULL, *out_path = NULL, *svg = NULL, *dist = NULL;
+    const char *corners = NULL, *out_path = NULL, *svg = NULL, *dist = NULL, *corners_out = NULL;
     long cols = 0, rows = 0, width = 0, height = 0;
     double sq = 0, rc_centre, rc_max = 0;
     int json = 0, ros = 0, fisheye = 0, fix_pp = 0, fix_aspect = 0, i, k, rc, nk, flagged = 0, drop = 0, ndrop = 0;
     dropped_view *dropped = NULL;
+    char **paths = NULL;
+    int npaths = 0, nunused = 0;
+    unused_view *unused = NULL;
     unsigned dbits;
     ccal_lens_model model;
     views_in vi;
@@ -405,6 +532,11 @@ int main(int argc, char **argv)
     rc = tool_args("ccal-calibrate", &argc, &argv, OPTS_, (int)(sizeof OPTS_ / sizeof OPTS_[0]));
     if (rc != 0) {
         return rc;
+    }
+    paths = malloc((size_t)argc * sizeof *paths);
+    if (paths == NULL) {
+        (void)fprintf(stderr, "ccal-calibrate: out of memory\n");
+        return 2;
     }
     for (i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
@@ -439,25 +571,24 @@ int main(int argc, char **argv)
             corners = argv[++i];
         } else if (strcmp(argv[i], "--dist") == 0 && i + 1 < argc) {
             dist = argv[++i];
+        } else if (strcmp(argv[i], "--corners-out") == 0 && i + 1 < argc) {
+            corners_out = argv[++i];
         } else if (strcmp(argv[i], "-o") == 0 && i + 1 < argc) {
             out_path = argv[++i];
         } else if (strcmp(argv[i], "--svg") == 0 && i + 1 < argc) {
             svg = argv[++i];
         } else if (argv[i][0] != '-') {
-            (void)fprintf(stderr,
-                          "ccal-calibrate: '%s': images as input need the chessboard detector of a later "
-                          "version; pass the corners with --corners\n",
-                          argv[i]);
-            return 2;
+            paths[npaths++] = argv[i]; /* an image */
         } else {
             (void)fprintf(stderr, "ccal-calibrate: unexpected argument '%s'\n\n", argv[i]);
             usage(stderr);
             return 2;
         }
     }
-    if (corners == NULL || cols == 0 || sq == 0 || width == 0 || (ros && out_path == NULL)) {
-        (void)fprintf(stderr,
-                      "ccal-calibrate: --pattern, --square-mm, --size and --corners are required (--ros needs -o)\n\n");
+    if ((corners == NULL) == (npaths == 0) || cols == 0 || sq == 0 || (corners != NULL && width == 0) ||
+        (ros && out_path == NULL)) {
+        (void)fprintf(stderr, "ccal-calibrate: --pattern, --square-mm and either images or --corners with --size "
+                              "are required (--ros needs -o)\n\n");
         usage(stderr);
         return 2;
     }
@@ -466,13 +597,21 @@ int main(int argc, char **argv)
                       fisheye ? "k1..k4" : "k1 k2 p1 p2 k3 k4 k5 k6");
         return 2;
     }
-    if (read_corners(&vi, corners, (int)cols, (int)rows, sq) != 0) {
+    unused = calloc((size_t)npaths + 1, sizeof *unused);
+    if (unused == NULL || (corners != NULL ? read_corners(&vi, corners, (int)cols, (int)rows, sq)
+                                           : read_images(&vi, unused, &nunused, paths, npaths, (int)cols, (int)rows,
+                                                         sq, &width, &height)) != 0) {
+        free(unused);
+        free(paths);
         return 2;
     }
     if (vi.nv < 3 || vi.nv > CCAL_MAX_VIEWS) {
         const int nv = vi.nv;
-        (void)fprintf(stderr, "ccal-calibrate: %s: %d views; need 3 to %d\n", corners, nv, CCAL_MAX_VIEWS);
+        (void)fprintf(stderr, "ccal-calibrate: %s: %d views%s; need 3 to %d\n", corners != NULL ? corners : "the images",
+                      nv, corners != NULL ? "" : " with the board", CCAL_MAX_VIEWS);
         views_free(&vi);
+        free(unused);
+        free(paths);
         return nv < 3 ? 1 : 2;
     }
     for (k = 0; k < vi.nv; k++) {
@@ -482,6 +621,12 @@ int main(int argc, char **argv)
             views_free(&vi);
             return 2;
         }
+    }
+    if (corners_out != NULL && write_corners(corners_out, &vi) != 0) {
+        views_free(&vi);
+        free(unused);
+        free(paths);
+        return 2;
     }
     views = calloc((size_t)vi.nv, sizeof *views);
     poses = calloc((size_t)vi.nv * 6, sizeof *poses);
@@ -612,6 +757,12 @@ int main(int argc, char **argv)
             print_arr(stdout, tv, 3);
             (void)printf("}");
         }
+        for (k = 0; k < nunused; k++) {
+            (void)printf("%s\n  {\"file\": ", vi.nv + k ? "," : "");
+            tool_jstr(stdout, unused[k].path);
+            (void)printf(", \"found\": false, \"why\": \"no %ldx%ld board (%d corners in the largest lattice)\"}",
+                         cols, rows, unused[k].found);
+        }
         (void)printf("],\n \"dropped\": [");
         for (k = 0; k < ndrop; k++) {
             (void)printf("%s{\"file\": ", k ? ", " : "");
@@ -645,6 +796,10 @@ int main(int argc, char **argv)
             (void)printf("dropped  %-24s rms %.4g px, p %.3g (flagged in the first fit)\n", dropped[k].label,
                          dropped[k].rms, dropped[k].p);
         }
+        for (k = 0; k < nunused; k++) {
+            (void)printf("not used %-24s no %ldx%ld board (%d corners in the largest lattice)\n", unused[k].path,
+                         cols, rows, unused[k].found);
+        }
     }
     rc = flagged ? 3 : 0;
     if (s == CCAL_E_NOT_CONVERGED) {
@@ -660,6 +815,8 @@ int main(int argc, char **argv)
         rc = 2;
     }
 done:
+    free(unused);
+    free(paths);
     for (k = 0; k < ndrop; k++) {
         free(dropped[k].label);
     }

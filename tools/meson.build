@@ -26,10 +26,18 @@ ccal_pose = executable('ccal-pose', 'ccal-pose.c',
   include_directories: ccal_inc,
   dependencies: [libm, yaml_dep],
   install: true)
+# images for ccal-calibrate: Debian's libpng and libjpeg-turbo, required on
+# the host; a cross build without the target's libraries reads PGM only
+img_png_dep = dependency('libpng', required: not meson.is_cross_build())
+img_jpeg_dep = dependency('libjpeg', required: not meson.is_cross_build())
+tool_image = static_library('ccal_tool_image', 'image_file.c', 'pgm.c',
+  c_args: ['-DCCAL_HAVE_PNG=@0@'.format(img_png_dep.found() ? 1 : 0),
+           '-DCCAL_HAVE_JPEG=@0@'.format(img_jpeg_dep.found() ? 1 : 0)],
+  dependencies: [img_png_dep, img_jpeg_dep])
 ccal_calibrate = executable('ccal-calibrate', 'ccal-calibrate.c',
-  link_with: [libccal_static, tool_csv, tool_common, tool_camfile],
+  link_with: [libccal_static, tool_csv, tool_common, tool_camfile, tool_image],
   include_directories: ccal_inc,
-  dependencies: [libm, yaml_dep],
+  dependencies: [libm, yaml_dep, img_png_dep, img_jpeg_dep],
   install: true)
 ccal_corner = executable('ccal-corner', 'ccal-corner.c', 'corner_file.c',
   link_with: [libccal_static, tool_common, tool_camfile],

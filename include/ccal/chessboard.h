@@ -11,13 +11,13 @@
  *     are the candidates (the CCAL_CHESSBOARD_MAX_CAND strongest).
  *  2. Each candidate refined to sub-pixel by the gradient-orthogonality
  *     condition of cv::cornerSubPix: q minimises sum_i w_i (g_i . (q -
- *     p_i))^2 / |g_i| over a (2 win + 1)^2 window, g_i the image gradient
- *     (central differences), w_i Gaussian about q (cornerSubPix's g^2
- *     weighting, divided by |g|: along an edge the estimate is the centre
- *     of the gradient profile, exact for a symmetric blur, where g^2
- *     leaves up to 0.06 px), at most 20 steps, stopped below 0.01 px;
- *     candidates that leave their window are dropped, and the weaker of two
- *     within 2 px.
+ *     p_i))^2 / |g_i| over a (2 win + 1)^2 window resampled about q by
+ *     bilinear interpolation, g_i the gradient (central differences), w_i
+ *     Gaussian (cornerSubPix's g^2 weighting, divided by |g|: along an edge
+ *     the estimate is the centre of the gradient profile, exact for a
+ *     symmetric blur, where g^2 leaves up to 0.06 px), at most 20 steps,
+ *     stopped below 0.01 px; candidates that leave their window are
+ *     dropped, and the weaker of two within 2 px.
  *  3. The lattice: from a seed whose four nearest candidates form two
  *     opposite pairs, grown cell by cell, each neighbour predicted from the
  *     node and the one behind it (so a lens's curvature is followed) and
@@ -77,6 +77,7 @@ typedef struct ccal_chessboard_ws {
     int32_t resp[3][CCAL_CHESSBOARD_MAX_WIDTH];
     ccal_chessboard_cand_ cand[CCAL_CHESSBOARD_MAX_CAND];
     int16_t queue[CCAL_CHESSBOARD_MAX_CAND];
+    ccal_real patch[33 * 33]; /* the refinement's resampled window */
     int n;
 } ccal_chessboard_ws;
 

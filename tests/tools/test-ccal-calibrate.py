@@ -3,6 +3,15 @@
 """ccal-calibrate against OpenCV itself (Debian's python3-opencv) on real
 photos and on rendered corners of a known camera.
 
+  - The photos as images: the board found in every one of opencv-doc's
+    left and right photos by ccal/chessboard.h, in OpenCV's order, each
+    corner within 0.35 px of cv2.findChessboardCorners + cv2.cornerSubPix
+    (the same 11 px window), and the calibration within 0.5 px of
+    fx, fy, cx, cy of cv2.calibrateCamera on OpenCV's corners, its RMS no
+    more than 1 % above OpenCV's (it is 2-3 % below);
+    a PNG gives the JPEG's corners; a frame without the board is
+    reported and not used; images of two sizes are refused.
+
   - Real: the left*.jpg and right*.jpg chessboard photos of Debian's
     opencv-doc (9 x 6, 640 x 480), their corners found by
     cv2.findChessboardCorners and cv2.cornerSubPix (OpenCV's tutorial
@@ -177,6 +186,82 @@ compare_photos("left", left, cv2.CALIB_FIX_K1 | cv2.CALIB_FIX_K2 | cv2.CALIB_FIX
 compare_photos("left", left, cv2.CALIB_FIX_ASPECT_RATIO, ["--fix-aspect"], 5)
 compare_photos("left", left, cv2.CALIB_FIX_PRINCIPAL_POINT, ["--fix-principal-point"], 5)
 
+# ---- the photos themselves: the board found by ccal/chessboard.h
+def cv_pipeline(files, win):
+    obj, img, found = [], [], {}
+    for f in files:
+        g = cv2.imread(f, cv2.IMREAD_GRAYSCALE)
+        ok, c = cv2.findChessboardCorners(g, (COLS, ROWS))
+        if ok:
+            c = cv2.cornerSubPix(g, c, (win, win), (-1, -1),
+                                 (cv2.TERM_CRITERIA_EPS + cv2.TERM_CRITERIA_MAX_ITER, 30, 0.001))
+            obj.append(OBJ)
+            img.append(c)
+            found[f] = c.reshape(-1, 2)
+    rms, K, d, _, _ = cv2.calibrateCamera(obj, img, (640, 480), None, None)
+    return rms, K, d, found
+
+
+for side in ("left", "right"):
+    files = [os.path.join(PHOTOS, "%s%02d.jpg" % (side, k)) for k in range(1, 15)
+             if os.path.exists(os.path.join(PHOTOS, "%s%02d.jpg" % (side, k)))]
+    rms, K, d, found = cv_pipeline(files, 5)
+    out = T.path("%s-found.csv" % side)
+    p = T.run("--pattern", "9x6", "--square-mm", "25", "--json", "--corners-out", out, *files)
+    j = json.loads(p.stdout) if p.returncode in (0, 3) else None
+    check(j is not None and all(v["found"] for v in j["views"]) and len(j["views"]) == len(found),
+          "%s photos: every board found (exit %d: %s)" % (side, p.returncode, p.stderr.strip()[-200:]))
+    check(p.stderr.count("54 corners") == len(files), "%s photos: progress for every image" % side)
+    if j is None:
+        continue
+    # the whole pipeline against OpenCV's (findChessboardCorners, cornerSubPix
+    # with the same 11 px window, calibrateCamera): within 0.5 px, the RMS
+    # no more than 1 % above OpenCV's (ours is 2-3 % below: the corners fit
+    # the model better)
+    for key, ref in (("fx", K[0, 0]), ("fy", K[1, 1]), ("cx", K[0, 2]), ("cy", K[1, 2])):
+        check(abs(j[key] - ref) <= 0.5, "%s photos: %s %.4f, OpenCV's pipeline %.4f" % (side, key, j[key], ref))
+    check(j["rms_px"] <= 1.01 * rms, "%s photos: rms %.5f, OpenCV's pipeline %.5f" % (side, j["rms_px"], rms))
+    # each board in OpenCV's order, its corners within 0.35 px of cornerSubPix's
+    rows_ = [l.split(",") for l in open(out).read().splitlines()[1:]]
+    worst = 0.0
+    for f, c in found.items():
+        mine = np.array([[float(r[2]), float(r[3])] for r in rows_ if r[0] == f])
+        check(len(mine) == 54, "%s: 54 corners written" % f)
+        if len(mine) == 54:
+            worst = max(worst, float(np.linalg.norm(mine - c, axis=1).max()))
+    check(worst <= 0.35, "%s photos: corners within %.3f px of cv2.cornerSubPix's" % (side, worst))
+    print("%s photos: fx %.3f (OpenCV %.3f), cx %.3f (%.3f), rms %.4f (%.4f), corners within %.3f px" % (
+        side, j["fx"], K[0, 0], j["cx"], K[0, 2], j["rms_px"], rms, worst))
+# a PNG of a photo gives the JPEG's corners; a frame without the board is reported, not used
+png = T.path("left03.png")
+cv2.imwrite(png, cv2.imread(os.path.join(PHOTOS, "left03.jpg"), cv2.IMREAD_GRAYSCALE))
+blank = T.path("blank.pgm")
+with open(blank, "wb") as fh:
+    fh.write(b"P5 640 480 255\n" + bytes([128]) * (640 * 480))
+files = [os.path.join(PHOTOS, "left%02d.jpg" % k) for k in (1, 3, 4, 5)]
+p = T.run("--pattern", "9x6", "--square-mm", "25", "--json", "--corners-out", T.path("four.csv"), *(files + [png, blank]))
+j = json.loads(p.stdout) if p.returncode in (0, 3) else None
+check(j is not None and [v["found"] for v in j["views"]] == [True] * 5 + [False] and "blank.pgm" in j["views"][5]["file"],
+      "a PNG and a blank frame: exit %d, %s" % (p.returncode, None if j is None else [v["found"] for v in j["views"]]))
+if j is not None:
+    got = [l.split(",") for l in open(T.path("four.csv")).read().splitlines()[1:]]
+    a = [r[2:] for r in got if r[0].endswith("left03.jpg")]
+    b = [r[2:] for r in got if r[0].endswith("left03.png")]
+    check(a == b and len(a) == 54, "the PNG's corners are the JPEG's")
+# images of two sizes: refused, nothing written
+p = T.run("--pattern", "9x6", "--square-mm", "25", "-o", out, os.path.join(PHOTOS, "left01.jpg"),
+          os.path.join(PHOTOS, "left.jpg") if os.path.exists(os.path.join(PHOTOS, "left.jpg")) else blank + "x")
+check(p.returncode == 2 and not os.path.exists(out + "x"), "two sizes: exit %d (%s)" % (p.returncode, p.stderr.strip()[-160:]))
+small = T.path("small.pgm")
+with open(small, "wb") as fh:
+    fh.write(b"P5 320 240 255\n" + bytes([128]) * (320 * 240))
+cam = T.path("never2.yaml")
+p = T.run("--pattern", "9x6", "--square-mm", "25", "-o", cam, os.path.join(PHOTOS, "left01.jpg"), small)
+check(p.returncode == 2 and "one camera, one size" in p.stderr and not os.path.exists(cam),
+      "mixed sizes: exit %d (%s)" % (p.returncode, p.stderr.strip()[-160:]))
+p = T.run("--pattern", "9x6", "--square-mm", "25", T.path("missing.jpg"))
+check(p.returncode == 2 and "cannot open" in p.stderr, "a missing image: exit %d" % p.returncode)
+
 # ---- rendered corners of known cameras
 rng = random.Random(20261216)
 
@@ -312,8 +397,10 @@ for name, text, what in (("rep.csv", "view,corner,u,v\na,0,1,2\na,0,3,4\n", "rep
     p, _ = calibrate(path)
     check(p.returncode == 2 and what in p.stderr and ("%s:" % path) in p.stderr,
           "%s: exit %d (%s)" % (name, p.returncode, p.stderr.strip()))
-p = T.run("--pattern", "9x6", "--square-mm", "25", "--size", "640x480", os.path.join(PHOTOS, "left01.jpg"))
-check(p.returncode == 2 and "--corners" in p.stderr, "an image argument: exit %d (%s)" % (p.returncode, p.stderr.strip()))
+p = T.run("--pattern", "9x6", "--square-mm", "25", "--size", "640x480", "--corners", path,
+          os.path.join(PHOTOS, "left01.jpg"))
+check(p.returncode == 2 and "either images or --corners" in p.stderr,
+      "images and --corners both: exit %d (%s)" % (p.returncode, p.stderr.strip()))
 p = T.run("--help")
 check(p.returncode == 0 and "usage: ccal-calibrate" in p.stdout, "--help")
 # the picture

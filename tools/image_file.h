@@ -1,0 +1,17 @@
+/* SPDX-License-Identifier: MIT */
+/* Grey frames from image files for the host tools: binary PGM, PNG (libpng)
+ * and JPEG (libjpeg-turbo), the format told by the file's first bytes;
+ * colour converted to 8-bit grey as cv::imread(..., IMREAD_GRAYSCALE)
+ * does (JPEG: libjpeg's own grey output; PNG: libpng's weights 0.299,
+ * 0.587, 0.114). Linux host: uses the heap. */
+#ifndef CCAL_TOOLS_IMAGE_FILE_H
+#define CCAL_TOOLS_IMAGE_FILE_H
+
+#include "pgm.h"
+
+/* Loads path into im (its pixels replaced; im zeroed before the first
+ * call, free(im->px) after the last). 1 ok; 0 with a message "prog: path:
+ * ..." on stderr. */
+int image_load(image *im, const char *prog, const char *path);
+
+#endif
