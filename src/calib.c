@@ -574,27 +574,6 @@ static CCAL_NOINLINE_ ccal_status start_poses_(ccal_calib_ws *ws, const ccal_cam
     return CCAL_OK;
 }
 
-/* the scaled gradient max |g_k| / sqrt(N_kk cost) below tol (as
- * ccal_refine's test: a step is small because the gradient is) */
-static int grad_small_(const ccal_calib_ws *ws, int nv, int nfc, ccal_real cost, ccal_real tol)
-{
-    ccal_real worst = CCAL_R(0);
-    int v, k;
-    for (k = 0; k < nfc; k++) {
-        const ccal_real d = ws->U[nfc * k + k] * cost;
-        const ccal_real g = d > CCAL_R(0) ? ccal_fabs_(ws->gc[k]) / ccal_sqrt_(d) : CCAL_R(0);
-        worst = g > worst ? g : worst;
-    }
-    for (v = 0; v < nv; v++) {
-        for (k = 0; k < 6; k++) {
-            const ccal_real d = ws->u.lm.V[v][7 * k] * cost;
-            const ccal_real g = d > CCAL_R(0) ? ccal_fabs_(ws->gp[v][k]) / ccal_sqrt_(d) : CCAL_R(0);
-            worst = g > worst ? g : worst;
-        }
-    }
-    return worst <= tol;
-}
-
 /* 1 when the undamped Gauss-Newton decrease g^T N^-1 g is no more than
  * residuals of rounding size produce, nfree ulp^2 (ulp^2 = floor_cost /
  * 2 nobs), plus the cost's own rounding 2 sqrt(floor_cost cost) (ccal_refine's
@@ -719,10 +698,10 @@ ccal_status ccal_calibrate(ccal_camera *cam, ccal_real *poses, ccal_calib_result
                 break;
             }
         } else {
-            if (pred <= ftol * cost &&
-                (lambda <= CCAL_R(1e-3) || grad_small_(ws, nviews, nfc, cost, CCAL_REAL_IS_FLOAT ? CCAL_R(1e-3) : CCAL_R(1e-6)))) {
+            if (pred <= ftol * cost && lambda <= CCAL_R(1e-3)) {
                 /* the model promises no gain the cost could show, and not
-                 * because the step was damped to nothing */
+                 * because the step was damped to nothing (a damped one goes
+                 * on: the rounding test below, or more damping) */
                 s = CCAL_OK;
                 break;
             }
