@@ -30,6 +30,14 @@ photos and on rendered corners of a known camera.
   - OpenCV's flags: CALIB_FIX_K3 (--dist k1,k2,p1,p2), no lens
     (--dist none), CALIB_FIX_ASPECT_RATIO (--fix-aspect),
     CALIB_FIX_PRINCIPAL_POINT (--fix-principal-point) on the left photos.
+  - Rendered photos (this test's renderer: perspective, a radtan lens,
+    blur 0.5-1.5 px, noise, vignetting; 16 sets of 8 views at 400 x 300):
+    every board found by both, and against the truth, summed over the
+    sets, the error of fx, fy, cx, cy no more than 5 % above that of
+    OpenCV's pipeline (findChessboardCorners, cornerSubPix,
+    calibrateCamera) on the same images, of the lens coefficients 10 %
+    (they trade off against each other), and the image mapped through the
+    estimated camera (each pixel's true ray) no worse than OpenCV's.
   - Rendered corners of 20 known cameras (radtan lens, 0.3 px noise, 8 to
     12 views): every parameter's error against the truth no larger than
     cv2.calibrateCamera's (+ 1e-6 relative; float: + 5 %).
@@ -261,6 +269,123 @@ check(p.returncode == 2 and "one camera, one size" in p.stderr and not os.path.e
       "mixed sizes: exit %d (%s)" % (p.returncode, p.stderr.strip()[-160:]))
 p = T.run("--pattern", "9x6", "--square-mm", "25", T.path("missing.jpg"))
 check(p.returncode == 2 and "cannot open" in p.stderr, "a missing image: exit %d" % p.returncode)
+
+# ---- rendered photos of known cameras (this test's renderer)
+def render_image(K, d, rv, tv, W=640, H=480, sq=25.0, cols=9, rows=6, blur=1.0, noise=2.0, vig=0.3, seed=0):
+    rng = np.random.default_rng(seed)
+    k = np.arange(16)
+    ox = ((k + 0.5) / 16 - 0.5).astype(np.float32); oy = (((5 * k + 3) % 16 + 0.5) / 16 - 0.5).astype(np.float32)
+    xs, ys = np.meshgrid(np.arange(W, dtype=np.float64), np.arange(H, dtype=np.float64))
+    pts = np.stack([xs.ravel(), ys.ravel()], axis=1).reshape(-1, 1, 2)
+    n = cv2.undistortPointsIter(pts, K, d, None, None, (cv2.TERM_CRITERIA_COUNT | cv2.TERM_CRITERIA_EPS, 50, 1e-12)).reshape(-1, 2)
+    R, _ = cv2.Rodrigues(np.asarray(rv, float))
+    ray = np.stack([n[:, 0], n[:, 1], np.ones(len(n))], axis=1) @ R
+    C = -R.T @ np.asarray(tv, float)
+    s = -C[2] / ray[:, 2]
+    X = (C[0] + s * ray[:, 0]).reshape(H, W); Y = (C[1] + s * ray[:, 1]).reshape(H, W)
+    front = (s > 0).reshape(H, W)
+    # the board point of each sample by the map's local Jacobian (its
+    # second-order error ~1e-4 of a pixel's footprint)
+    Xu, Xv = np.gradient(X, axis=1), np.gradient(X, axis=0)
+    Yu, Yv = np.gradient(Y, axis=1), np.gradient(Y, axis=0)
+    Xs = (X[..., None] + Xu[..., None] * ox + Xv[..., None] * oy).astype(np.float64)
+    Ys = (Y[..., None] + Yu[..., None] * ox + Yv[..., None] * oy).astype(np.float64)
+    bw, bh = (cols + 1) * sq, (rows + 1) * sq
+    qi = np.floor(Xs / sq); qj = np.floor(Ys / sq)
+    inb = (qi >= 0) & (qi <= cols) & (qj >= 0) & (qj <= rows)
+    inm = (qi >= -1) & (qi <= cols + 1) & (qj >= -1) & (qj <= rows + 1)
+    dark = inb & (((qi + qj) % 2) == 0)
+    g = np.where(dark, 25.0, np.where(inm, 235.0, 128.0))
+    img = g.mean(axis=2)
+    img[~front] = 128.0
+    r2 = ((xs - W / 2) ** 2 + (ys - H / 2) ** 2) / (W / 2) ** 2
+    img = img * (1 - vig * r2)
+    if blur > 0:
+        img = cv2.GaussianBlur(img, (0, 0), blur)
+    img = img + rng.normal(0, noise, img.shape)
+    return np.clip(np.round(img), 0, 255).astype(np.uint8)
+
+
+def rendered_set(seed, nv, W, H):
+    r = random.Random(seed)
+    f = r.uniform(0.9, 1.1) * 0.95 * W
+    K = np.array([[f, 0, W / 2 + r.uniform(-8, 8)], [0, f * r.uniform(0.99, 1.01), H / 2 + r.uniform(-6, 6)], [0, 0, 1]])
+    d = np.array([r.uniform(-0.3, -0.15), r.uniform(0.02, 0.1), r.uniform(-1e-3, 1e-3), r.uniform(-1e-3, 1e-3), 0.0])
+    files = []
+    while len(files) < nv:
+        rv = np.array([r.uniform(0.2, 0.55) * r.choice((-1, 1)), r.uniform(0.2, 0.55) * r.choice((-1, 1)),
+                       r.uniform(-0.3, 0.3)])
+        R, _ = cv2.Rodrigues(rv)
+        tv = np.array([r.uniform(-30, 30), r.uniform(-20, 20), r.uniform(330, 420)]) - R @ np.array([125.0, 87.5, 0])
+        p, _ = cv2.projectPoints(np.array([[-25.0, -25, 0], [275, -25, 0], [-25, 200, 0], [275, 200, 0]]), rv, tv, K, d)
+        p = p.reshape(-1, 2)
+        if p.min() < 4 or p[:, 0].max() > W - 5 or p[:, 1].max() > H - 5:
+            continue
+        img = render_image(K, d, rv, tv, W=W, H=H, blur=r.uniform(0.5, 1.5), noise=2.0, vig=0.3,
+                           seed=seed * 100 + len(files))
+        path = T.path("r%d-%02d.png" % (seed, len(files)))
+        cv2.imwrite(path, img)
+        files.append(path)
+    return K, d, files
+
+
+# per parameter, the error against the truth summed over the sets, ours
+# and OpenCV's pipeline (findChessboardCorners, cornerSubPix with the same
+# 11 px window, calibrateCamera) on the same rendered photos
+err = {"ours": np.zeros(9), "opencv": np.zeros(9)}
+mapsq = {"ours": 0.0, "opencv": 0.0}
+
+
+def map_error2(K, d, Ke, de, W, H):
+    """sum over a 16 x 12 grid of pixels of |pixel through the estimate -
+    pixel|^2, each pixel's true ray projected through the estimated camera
+    (what the intrinsics and lens are for, whatever their trade-offs)"""
+    g = np.array([[(i + 0.5) * W / 16, (j + 0.5) * H / 12] for j in range(12) for i in range(16)])
+    n = cv2.undistortPointsIter(g.reshape(-1, 1, 2), K, d, None, None,
+                                (cv2.TERM_CRITERIA_COUNT | cv2.TERM_CRITERIA_EPS, 50, 1e-12)).reshape(-1, 2)
+    X = np.hstack([n, np.ones((len(n), 1))])
+    q, _ = cv2.projectPoints(X, np.zeros(3), np.zeros(3), Ke, de)
+    return float(((q.reshape(-1, 2) - g) ** 2).sum()), len(g)
+nsets = 16
+for seed in range(1, nsets + 1):
+    K, d, files = rendered_set(seed, 8, 400, 300)
+    p = T.run("--pattern", "9x6", "--square-mm", "25", "--json", *files)
+    j = json.loads(p.stdout) if p.returncode in (0, 3) else None
+    obj, img = [], []
+    for f in files:
+        g = cv2.imread(f, cv2.IMREAD_GRAYSCALE)
+        ok, c = cv2.findChessboardCorners(g, (COLS, ROWS))
+        if ok:
+            obj.append(OBJ)
+            img.append(cv2.cornerSubPix(g, c, (5, 5), (-1, -1),
+                                        (cv2.TERM_CRITERIA_EPS + cv2.TERM_CRITERIA_MAX_ITER, 30, 0.001)))
+    check(j is not None and all(v["found"] for v in j["views"]) and len(img) == len(files),
+          "rendered photos %d: every board found by both (ours %s, OpenCV %d of %d)" % (
+              seed, None if j is None else sum(v["found"] for v in j["views"]), len(img), len(files)))
+    if j is None or len(img) < 3:
+        continue
+    rms, Kc, dc, _, _ = cv2.calibrateCamera(obj, img, (400, 300), None, None)
+    true = np.array([K[0, 0], K[1, 1], K[0, 2], K[1, 2]] + list(d))
+    err["ours"] += np.abs(np.array([j["fx"], j["fy"], j["cx"], j["cy"]] + j["dist"]) - true)
+    err["opencv"] += np.abs(np.array([Kc[0, 0], Kc[1, 1], Kc[0, 2], Kc[1, 2]] + list(dc.ravel()[:5])) - true)
+    Ke = np.array([[j["fx"], 0, j["cx"]], [0, j["fy"], j["cy"]], [0, 0, 1]])
+    mapsq["ours"] += map_error2(K, d, Ke, np.array(j["dist"]), 400, 300)[0]
+    mapsq["opencv"] += map_error2(K, d, Kc, dc.ravel()[:5], 400, 300)[0]
+    print("rendered photos %d: rms %.4f (OpenCV %.4f)" % (seed, j["rms_px"], rms))
+names = ["fx", "fy", "cx", "cy", "k1", "k2", "p1", "p2", "k3"]
+print("rendered photos, summed |error| per parameter: " +
+      ", ".join("%s %.3g (OpenCV %.3g)" % (n, a, b) for n, a, b in zip(names, err["ours"], err["opencv"])))
+print("rendered photos, the image mapped through the estimate: rms %.4f px (OpenCV %.4f)" % (
+    math.sqrt(mapsq["ours"] / (192 * nsets)), math.sqrt(mapsq["opencv"] / (192 * nsets))))
+# fx fy cx cy no worse than 5 % above OpenCV's summed errors; the lens
+# coefficients, which trade off against each other (k1 k2 k3 nearly
+# collinear over a board in the middle of the image), 10 % (seen: k3 7 %
+# above, k2 level, the rest below); the image mapped through the estimate,
+# which those trade-offs leave alone, no worse at all
+worse = [n for k, (n, a, b) in enumerate(zip(names, err["ours"], err["opencv"]))
+         if a > b * (1.05 if k < 4 else 1.10) + 1e-9]
+check(not worse, "rendered photos: errors above OpenCV's for %s" % worse)
+check(mapsq["ours"] <= mapsq["opencv"], "rendered photos: the image mapped through the estimate no worse than OpenCV's")
 
 # ---- rendered corners of known cameras
 rng = random.Random(20261216)
