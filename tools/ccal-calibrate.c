@@ -533,11 +533,7 @@ int main(int argc, char **argv)
     if (rc != 0) {
         return rc;
     }
-    paths = malloc((size_t)argc * sizeof *paths);
-    if (paths == NULL) {
-        (void)fprintf(stderr, "ccal-calibrate: out of memory\n");
-        return 2;
-    }
+    paths = argv + 1; /* the images, gathered in place: argv[1 + k] for k < i is read already */
     for (i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
             usage(stdout);
@@ -578,7 +574,7 @@ int main(int argc, char **argv)
         } else if (strcmp(argv[i], "--svg") == 0 && i + 1 < argc) {
             svg = argv[++i];
         } else if (argv[i][0] != '-') {
-            paths[npaths++] = argv[i]; /* an image */
+            paths[npaths++] = argv[i]; /* an image (npaths < i) */
         } else {
             (void)fprintf(stderr, "ccal-calibrate: unexpected argument '%s'\n\n", argv[i]);
             usage(stderr);
@@ -602,7 +598,6 @@ int main(int argc, char **argv)
                                            : read_images(&vi, unused, &nunused, paths, npaths, (int)cols, (int)rows,
                                                          sq, &width, &height)) != 0) {
         free(unused);
-        free(paths);
         return 2;
     }
     if (vi.nv < 3 || vi.nv > CCAL_MAX_VIEWS) {
@@ -611,7 +606,6 @@ int main(int argc, char **argv)
                       nv, corners != NULL ? "" : " with the board", CCAL_MAX_VIEWS);
         views_free(&vi);
         free(unused);
-        free(paths);
         return nv < 3 ? 1 : 2;
     }
     for (k = 0; k < vi.nv; k++) {
@@ -625,7 +619,6 @@ int main(int argc, char **argv)
     if (corners_out != NULL && write_corners(corners_out, &vi) != 0) {
         views_free(&vi);
         free(unused);
-        free(paths);
         return 2;
     }
     views = calloc((size_t)vi.nv, sizeof *views);
@@ -816,7 +809,6 @@ int main(int argc, char **argv)
     }
 done:
     free(unused);
-    free(paths);
     for (k = 0; k < ndrop; k++) {
         free(dropped[k].label);
     }
