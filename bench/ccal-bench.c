@@ -12,6 +12,7 @@
 
 #include "ccal/ccal.h"
 #include "csv.h"
+#include "image_file.h"
 
 #define MAXN 256
 
@@ -130,7 +131,7 @@ static double now_s(void)
 /* 0 when the run converged to the same minimum as a tight solve from the
  * truth, else 1 (the benchmark then fails: a fast wrong answer is not a
  * result). */
-static int report(const char *name, const problem *p, int calls, int timing)
+static int report(const char *key, const char *name, const problem *p, int calls, int timing)
 {
     int bad = 0;
     ccal_camera c;
@@ -144,6 +145,9 @@ static int report(const char *name, const problem *p, int calls, int timing)
     printf("%s: n = %d, %d free parameters, status %s, %d iterations, RMS %.4f px per coordinate"
            " (%.4f px per point)\n", name, p->n, res.nfree, ccal_status_str(s), res.iterations,
            (double)res.rms_px, (double)res.rms_px * sqrt(2.0));
+    printf("RESULT %s %.10g %.10g %.10g %.10g %.10g %.10g %.10g %.10g %.10g %.10g\n", key, (double)c.f, (double)c.p,
+           (double)c.cu, (double)c.cv, (double)c.r[0], (double)c.r[1], (double)c.r[2], (double)c.t[0],
+           (double)c.t[1], (double)c.t[2]);
     printf("  f %.4f p %.6f cu %.4f cv %.4f  r (%.6f %.6f %.6f)  t (%.6f %.6f %.6f)\n", (double)c.f,
            (double)c.p, (double)c.cu, (double)c.cv, (double)c.r[0], (double)c.r[1], (double)c.r[2],
            (double)c.t[0], (double)c.t[1], (double)c.t[2]);
@@ -386,6 +390,38 @@ static int calib10(const char *dir, int calls)
     }
     printf("multi-view calibration, 10 views: fx %.6f fy %.6f cx %.6f cy %.6f rms %.9f px, %d iterations\n",
            (double)c.f, (double)(c.f * c.p), (double)c.cu, (double)c.cv, (double)res.rms_px, res.iterations);
+    printf("RESULT calib10 %.10g %.10g %.10g %.10g\n", (double)c.f, (double)(c.f * c.p), (double)c.cu, (double)c.cv);
+    return 0;
+}
+
+/* the chessboard (9 x 6) in opencv-doc's left01.jpg, 640 x 480, as
+ * bench/peer-chessboard.py runs cv::findChessboardCorners and
+ * cv::cornerSubPix on it; the corners' mean printed */
+static int chessboard640(int calls)
+{
+    static ccal_chessboard_ws cws;
+    static ccal_real uv[2 * 54];
+    image im;
+    double mu = 0, mv = 0;
+    int k, call;
+    memset(&im, 0, sizeof im);
+    if (!image_load(&im, "ccal-bench", "/usr/share/doc/opencv-doc/examples/data/left01.jpg")) {
+        return 1;
+    }
+    for (call = 0; call < calls; call++) {
+        if (ccal_chessboard_find(uv, NULL, &cws, im.px, im.w, im.h, im.w, 9, 6, NULL) != CCAL_OK) {
+            free(im.px);
+            fprintf(stderr, "chessboard640: not found\n");
+            return 1;
+        }
+    }
+    for (k = 0; k < 54; k++) {
+        mu += (double)uv[2 * k] / 54;
+        mv += (double)uv[2 * k + 1] / 54;
+    }
+    printf("chessboard 9 x 6 in left01.jpg: corners' mean (%.4f, %.4f)\n", mu, mv);
+    printf("RESULT cb %.6f %.6f\n", mu, mv);
+    free(im.px);
     return 0;
 }
 
@@ -494,7 +530,7 @@ int main(int argc, char **argv)
         } else if (strcmp(argv[i], "--time") == 0) {
             timing = 1;
         } else if (strcmp(argv[i], "--help") == 0) {
-            printf("usage: ccal-bench [--data DIR] [--case pose|calib|calib10|project|project-1|epnp|ransac|tri-linear|tri-refined|tri-linear-1|tri-refined-1|all] [--calls K] [--time]\n"
+            printf("usage: ccal-bench [--data DIR] [--case pose6|pose|pose100|calib|calib10|cb|project|project-1|epnp|ransac|tri-linear|tri-refined|tri-linear-1|tri-refined-1|all] [--calls K] [--time]\n"
                    "Runs pose refinement (pnp_22.csv) and the 10-parameter two-plane calibration\n"
                    "(calib_twoplane_1view.csv) K times each and prints the estimate; project:\n"
                    "100 points through a radtan camera with every Jacobian in one batch call\n"
@@ -513,17 +549,28 @@ int main(int argc, char **argv)
     if (calls < 1) {
         calls = 1;
     }
-    if (strcmp(which, "all") == 0 || strcmp(which, "pose") == 0) {
-        if (load(&pose22, dir, "pnp_22.csv", 0) != 0) {
-            return 2;
+    {
+        static const char *keys[3] = {"pose6", "pose", "pose100"}, *files[3] = {"pnp_6.csv", "pnp_22.csv", "pnp_100.csv"};
+        int q;
+        for (q = 0; q < 3; q++) {
+            if (strcmp(which, "all") == 0 || strcmp(which, keys[q]) == 0) {
+                char name[64];
+                if (load(&pose22, dir, files[q], 0) != 0) {
+                    return 2;
+                }
+                snprintf(name, sizeof name, "pose refinement, %s", files[q]);
+                bad |= report(q == 1 ? "pose22" : keys[q], name, &pose22, calls, timing);
+            }
         }
-        bad |= report("pose refinement, pnp_22", &pose22, calls, timing);
+    }
+    if (strcmp(which, "all") == 0 || strcmp(which, "cb") == 0) {
+        bad |= chessboard640(calls);
     }
     if (strcmp(which, "all") == 0 || strcmp(which, "calib") == 0) {
         if (load(&calib, dir, "calib_twoplane_1view.csv", 1) != 0) {
             return 2;
         }
-        bad |= report("two-plane calibration, 10 parameters", &calib, calls, timing);
+        bad |= report("calib", "two-plane calibration, 10 parameters", &calib, calls, timing);
     }
     if (strcmp(which, "all") == 0 || strcmp(which, "calib10") == 0) {
         bad |= calib10(dir, calls);
