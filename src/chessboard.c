@@ -18,7 +18,7 @@ static const int8_t ring_[16][2] = {{5, 0},  {5, 2},   {4, 4},   {2, 5},  {0, 5}
  * of the 5-pixel cross| (the local-mean term without a division) */
 static int32_t response_(const uint8_t *img, int stride, int x, int y)
 {
-    int32_t I[16], sr = 0, dr = 0, sum = 0, cross, mr;
+    int32_t I[16] = {0}, sr = 0, dr = 0, sum = 0, cross, mr; /* zeroed: gcc's -fanalyzer does not follow the loop */
     int n;
     const uint8_t *p = img + (size_t)y * (size_t)stride + (size_t)x;
     for (n = 0; n < 16; n++) {
@@ -271,7 +271,7 @@ static void step_of_(const ccal_chessboard_ws *ws, int n, int di, int dj, ccal_r
 /* grows the lattice from seed s; returns the cells taken */
 static CCAL_NOINLINE_ int grow_(ccal_chessboard_ws *ws, int s, ccal_real st[2][2], int lim)
 {
-    static const int8_t dirs[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
+    static const int dirs[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
     int head = 0, tail = 0, count = 1, k;
     for (k = 0; k < ws->n; k++) {
         ws->cand[k].gi = NONE_;
@@ -329,6 +329,15 @@ static int grey_(const uint8_t *img, int width, int height, int stride, ccal_rea
     return s / 9;
 }
 
+/* the candidate at board corner (c, r) under layout o of order_ (bit 2:
+ * columns along j; bits 0, 1: i, j counted down), or -1 */
+static int cell_(const ccal_chessboard_ws *ws, int o, int c, int r, int i0, int j0, int ni, int nj)
+{
+    const int swap = o >> 2, a = swap ? r : c, b = swap ? c : r;
+    const int i = (o & 1) ? i0 + ni - 1 - a : i0 + a, j = (o & 2) ? j0 + nj - 1 - b : j0 + b;
+    return at_(ws, i, j);
+}
+
 /* uv in the stated order from the lattice (i0 .. i0 + ni - 1, j0 ..);
  * returns 0 when no ordering fits */
 static CCAL_NOINLINE_ int order_(ccal_real *uv, int *symmetric, const ccal_chessboard_ws *ws, const uint8_t *img,
@@ -339,21 +348,18 @@ static CCAL_NOINLINE_ int order_(ccal_real *uv, int *symmetric, const ccal_chess
     ccal_real bestd = CCAL_R(0);
     /* the 8 ways to lay (col, row) on (i, j): swap, and a sign for each */
     for (o = 0; o < 8; o++) {
-        const int swap = o >> 2, si = (o & 1) ? -1 : 1, sj = (o & 2) ? -1 : 1;
+        const int swap = o >> 2, c2 = 2 < cols ? 2 : 1;
         int p00, p10, p01, p20, p11, p21, g1, g2;
         ccal_real cr, d;
         if ((swap ? nj : ni) != cols || (swap ? ni : nj) != rows) {
             continue;
         }
-#define CELL_(cc, rr)                                                                                     \
-    at_(ws, swap ? (si > 0 ? i0 + (rr) : i0 + ni - 1 - (rr)) : (si > 0 ? i0 + (cc) : i0 + ni - 1 - (cc)), \
-        swap ? (sj > 0 ? j0 + (cc) : j0 + nj - 1 - (cc)) : (sj > 0 ? j0 + (rr) : j0 + nj - 1 - (rr)))
-        p00 = CELL_(0, 0);
-        p10 = CELL_(1, 0);
-        p01 = CELL_(0, 1);
-        p20 = CELL_(2 < cols ? 2 : 1, 0);
-        p11 = CELL_(1, 1);
-        p21 = CELL_(2 < cols ? 2 : 1, 1);
+        p00 = cell_(ws, o, 0, 0, i0, j0, ni, nj);
+        p10 = cell_(ws, o, 1, 0, i0, j0, ni, nj);
+        p01 = cell_(ws, o, 0, 1, i0, j0, ni, nj);
+        p20 = cell_(ws, o, c2, 0, i0, j0, ni, nj);
+        p11 = cell_(ws, o, 1, 1, i0, j0, ni, nj);
+        p21 = cell_(ws, o, c2, 1, i0, j0, ni, nj);
         if (p00 < 0 || p10 < 0 || p01 < 0 || p20 < 0 || p11 < 0 || p21 < 0) {
             return 0;
         }
@@ -383,16 +389,14 @@ static CCAL_NOINLINE_ int order_(ccal_real *uv, int *symmetric, const ccal_chess
     }
     *symmetric = nbest > 1;
     {
-        const int swap = best >> 2, si = (best & 1) ? -1 : 1, sj = (best & 2) ? -1 : 1;
         for (r = 0; r < rows; r++) {
             for (c = 0; c < cols; c++) {
-                const int k = CELL_(c, r);
+                const int k = cell_(ws, best, c, r, i0, j0, ni, nj);
                 uv[2 * (c + cols * r)] = ws->cand[k].u;
                 uv[2 * (c + cols * r) + 1] = ws->cand[k].v;
             }
         }
     }
-#undef CELL_
     return 1;
 }
 

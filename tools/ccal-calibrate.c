@@ -96,6 +96,13 @@ typedef struct views_in {
     ccal_real **X, **uv;
 } views_in;
 
+/* gcc's -fanalyzer loses the pointers stored in v's arrays (views_free frees
+ * them all) and reports them leaked: off for views_free and the two readers */
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wanalyzer-malloc-leak"
+#endif
+
 static void views_free(views_in *v)
 {
     int k;
@@ -331,6 +338,10 @@ static int write_corners(const char *path, const views_in *v)
     }
     return tool_close_written(f, "ccal-calibrate", path) != 0 ? 2 : 0;
 }
+
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 
 /* COLSxROWS or WxH */
 static int parse_pair(const char *opt, const char *s, long lo, long hi, long *a, long *b)
