@@ -100,13 +100,18 @@ static CCAL_NOINLINE_ int refine_(ccal_real *u, ccal_real *v, ccal_real *P, cons
         wg[k + win] = ccal_exp_(-(ccal_real)(k * k) / (ccal_real)(win * win));
     }
     for (it = 0; it < 20; it++) {
-        const int x0 = (int)qu - (qu < CCAL_R(0) ? 1 : 0), y0 = (int)qv - (qv < CCAL_R(0) ? 1 : 0);
-        const ccal_real fx = qu - (ccal_real)x0, fy = qv - (ccal_real)y0;
-        ccal_real a = CCAL_R(0), b = CCAL_R(0), c = CCAL_R(0), bu = CCAL_R(0), bv = CCAL_R(0), det, du, dv;
-        int x, y;
-        if (x0 - win - 1 < 0 || y0 - win - 1 < 0 || x0 + win + 2 >= width || y0 + win + 2 >= height) {
+        int x0, y0, x, y;
+        ccal_real fx, fy, a = CCAL_R(0), b = CCAL_R(0), c = CCAL_R(0), bu = CCAL_R(0), bv = CCAL_R(0), det, du, dv;
+        /* the patch inside the frame: q at least win + 1 from its edges
+         * (q >= 0 there, so the truncation is the floor) */
+        if (!(qu >= (ccal_real)(win + 1) && qv >= (ccal_real)(win + 1) && qu < (ccal_real)(width - win - 2) &&
+              qv < (ccal_real)(height - win - 2))) {
             return 0;
         }
+        x0 = (int)qu;
+        y0 = (int)qv;
+        fx = qu - (ccal_real)x0;
+        fy = qv - (ccal_real)y0;
         /* P(x, y) = I(q + (x - win - 1, y - win - 1)), bilinear */
         for (y = 0; y < n; y++) {
             const uint8_t *r0 = img + (size_t)(y0 + y - win - 1) * (size_t)stride + (size_t)(x0 - win - 1);

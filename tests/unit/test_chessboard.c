@@ -182,12 +182,14 @@ static double detect_worst(const scene *s, ccal_chessboard_result *res)
 
 static void test_sharp_views(void **state)
 {
-    static const double turns[6][3] = {{0, 0, 0}, {0.35, 0, 0}, {0, -0.4, 0.2}, {0.3, 0.3, -0.5}, {-0.45, 0.2, 1.2},
-                                       {0.2, -0.25, 3.0}};
+    /* the last one rolled by an eighth of a turn, the board's rows then
+     * diagonal in the image */
+    static const double turns[7][3] = {{0, 0, 0}, {0.35, 0, 0}, {0, -0.4, 0.2}, {0.3, 0.3, -0.5}, {-0.45, 0.2, 1.2},
+                                       {0.2, -0.25, 3.0}, {0, 0, 0.7853981634}};
     test_rng rng = {1};
     int q;
     (void)state;
-    for (q = 0; q < 6; q++) {
+    for (q = 0; q < 7; q++) {
         scene s = make_scene(9, 6, turns[q][0], turns[q][1], turns[q][2]);
         ccal_chessboard_result res;
         double worst;
