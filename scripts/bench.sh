@@ -7,7 +7,8 @@
 # bench-results.json, {"case": {"cornercal_instr": N, "opencv_instr": M,
 # "same_minimum": true|false|null}}, and prints the table for
 # docs/benchmarks.md. same_minimum compares the two results: the refined
-# parameters to 1e-5 relative (refinement, calibration), the chessboard's
+# parameters to 1e-5 relative (the intrinsics each, the rotation and the
+# translation vectors against their lengths: refinement, calibration), the chessboard's
 # corners' mean to 0.1 px; null where the case has no minimum to compare
 # (projection, triangulation, pose from nothing: their checks are in the
 # peer scripts' output).
@@ -44,7 +45,7 @@ for p in refine calibrate chessboard projectpoints pnp triangulate; do
   /usr/bin/python3 "bench/peer-$p.py" > "$tmp/peer-$p.txt"
 done
 /usr/bin/python3 - "$tmp" <<'PY'
-import json, re, sys, os
+import json, math, re, sys, os
 tmp = sys.argv[1]
 ours = dict(l.split() for l in open(os.path.join(tmp, "ours")))
 mine = {l.split()[1]: [float(v) for v in l.split()[2:]] for l in open(os.path.join(tmp, "ours-results"))}
@@ -72,7 +73,12 @@ def same(case):
     a, b = mine[k], theirs[k]
     if case == "cb":
         return max(abs(x - y) for x, y in zip(a, b)) <= 0.1
-    return max(abs(x - y) / max(abs(y), 1e-3) for x, y in zip(a, b)) <= 1e-5
+    if len(a) == 10:  # f p cu cv, then r and t: each vector against its length
+        rel = [abs(x - y) / max(abs(y), 1e-12) for x, y in zip(a[:4], b[:4])]
+        for s0 in (4, 7):
+            rel.append(math.dist(a[s0:s0 + 3], b[s0:s0 + 3]) / max(math.hypot(*b[s0:s0 + 3]), 1e-12))
+        return max(rel) <= 1e-5
+    return max(abs(x - y) / max(abs(y), 1e-12) for x, y in zip(a, b)) <= 1e-5
 res = {}
 for case, n in ours.items():
     res[case] = {"cornercal_instr": int(n), "opencv_instr": peer.get(case), "same_minimum": same(case)}
