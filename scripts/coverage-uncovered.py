@@ -7,7 +7,8 @@ Usage: coverage-uncovered.py COVERAGE.json OUT.txt
 
 The reasons are classes of defensive code, each argued once here:
   propagate   CCAL_TRY_ of a callee whose inputs the caller has already
-              validated; the callee's failure branch cannot be taken (also:
+              validated; the callee's failure branch cannot be taken (also
+              the chessboard's order of a window already found full;
               a rotation of a finite small vector, a camera already prepared
               once given a finite pose, the points of a fit projected again).
   validate    one operand of a validation chain (CCAL_CHECK_, *_ok_): the
@@ -17,12 +18,16 @@ The reasons are classes of defensive code, each argued once here:
               whose one combination at this line no test needs.
   overflow    a non-finite / out-of-range guard on a result computed from
               inputs already checked finite: reached only by magnitudes the
-              catalogue of extremes does not produce at this point.
+              catalogue of extremes does not produce at this point. Also a
+              calibration's trial step outside the model (f <= 0, a folding
+              lens) and a chessboard's colour sample outside the frame.
   singular    a zero / non-positive pivot, norm or determinant guard behind an
               earlier rank or conditioning test that already returns (P3P's
               triangle frames and poses behind its collinearity test, a
               vanishing leading coefficient of its quartic, the pose
-              covariance after a refinement that passed its rank test).
+              covariance after a refinement that passed its rank test; the
+              centre start's 2 x 2 system and the corner refinement's, where
+              a candidate has the gradients of a saddle).
   cap         an iteration cap or sweep limit that no test problem reaches
               (the iterations converge first; a search that finds its item
               before the bound, as the closed-track orientation does once the
@@ -30,12 +35,18 @@ The reasons are classes of defensive code, each argued once here:
               the routine reports its iterations. Also the rounding-limit
               exit of a bracketed root, the generator's rejection loop
               (a draw is rejected with probability n / 2^32) and the fifth
-              P3P candidate when four solutions are already kept.
+              P3P candidate when four solutions are already kept; the
+              chessboard's lattice bound (a board of the size asked for
+              lies inside it), its 32 seeds and the strength bar (a tenth
+              of the strongest: it never removes every candidate).
   arm         one arm of a conditional expression or of a specialisation
               switch (a fast path chosen by the parameter set) that the
               suites reach through the other arm only; RANSAC's re-check
               that a re-classification left 4 inliers (the rounds' own
-              m >= 4 test stops first in every test scene).
+              m >= 4 test stops first in every test scene); the seed
+              tests a chessboard's candidates pass or fail together on the
+              test frames; a calibration's damped rejected step that
+              promises no gain (the rounding test decides it).
 A line no rule explains is listed as UNEXPLAINED and the script exits 1.
 """
 import json
@@ -44,17 +55,22 @@ import sys
 
 RULES = [
     ("propagate", re.compile(r"CCAL_TRY_\(|build_\(ws, &cost, pb\) != CCAL_OK|ccal_rodrigues\(Rv, NULL, r\)|"
+                             r"p00 < 0 \|\||window_\(ws, &i0|"
                              r"ccal_camera_prepare\(&ws->prep, e\)|"
                              r"ccal_camera_project_prepared\(prep, X \+ 3 \* i, p, NULL, NULL, NULL\) == CCAL_OK")),
     ("validate", re.compile(r"CCAL_CHECK_\(|_ok_\(|^return .*(!= NULL|== NULL).*&&|^\(?[a-z_>.\-]+ == NULL \|\||"
                             r"^[a-z_>.\-]+ (<|>=) .*\|\||isfinite\(pb->")),
     ("optional", re.compile(r"^if \(\w+ (!=|==) NULL\)|\? *\w+ *: *NULL|N \? ")),
     ("overflow", re.compile(r"isfinite|finite_n_|REAL_MAX_|cam_ok_|2147483648|!d->in_frame|p == NULL|"
+                            r"ccal_camera_prepare\(&ws->prep, c\) != CCAL_OK|eval_\(ws, &ct, ctr|"
+                            r"!\(u >= CCAL_R\(1\)\)|g1 >= 0 && g2 >= 0|"
                             r"ccal_chi2_sf\(|ccal_camera_prepare\(&ws->prep, cur\)")),
     ("cap", re.compile(r"max_iter|sweep|it < 100|dof <= 0|2 \* n <= nf|nout >= max_blobs|CCAL_DETECT_MAX_BLOBS|"
                        r"dcount\[j\] < 255|I > 4096|I < 2|used == 0|!found|n_tilt|lambda > CCAL_R\(1e12\)|"
-                       r"CCAL_LENS_R_MAX|i > 0; i--|it < 200|GAMMA_CAP_|r < lim|xn == lo|count < CCAL_P3P_MAX")),
+                       r"CCAL_LENS_R_MAX|i > 0; i--|it < 200|GAMMA_CAP_|r < lim|xn == lo|count < CCAL_P3P_MAX|"
+                       r"ti < -lim|tries < 32|while \(ws->n > 0 && ws->cand")),
     ("singular", re.compile(r"== CCAL_R\(0\)|> CCAL_R\(0\)\)|>= CCAL_R\(0\)\)|chol|inv3_|reduce_|factor_|"
+                            r"det > CCAL_R\(1e3\) \* CCAL_EPS_|det > CCAL_EPS_ \* \(a \* c\)|"
                             r"PARALLEL_TOL_|sym2_principal_|!= CCAL_R\(0\)|lo == hi|rcond|rank_tol_|^if \(ok\)|"
                             r"solve_damped_\(ws, nf, CCAL_R\(0\)\)|frame_\(|pose_of_depths_\(|A\[deg\]|"
                             r"ccal_refine_covariance\(ws->cov|CCAL_MASK_POSE, CCAL_COV_GIVEN\) != CCAL_OK|"
@@ -64,7 +80,8 @@ RULES = [
                        r"c > CCAL_R\(1\)|g0 <=|p > q|ccal_lens_distort\(|r_valid|e0 \|\||min_area|b\[0\]|"
                        r"!cnt.feasible|behind|bestc|ok = ok|p->status == CCAL_OK|-C / R|rv >|s != CCAL_OK|"
                        r"k != 0|x3\[2\]|fx > CCAL_R|ccal_camera_prepare_|ccal_camera_jac_|off <=|L\[n|U\[n|LD\[n|"
-                       r"mask >>|sy / sx|dY == |if \(n > |lim\)\)|nt > lo|local_rot|CCAL_E_DIVERGED;|"
+                       r"mask >>|sy / sx|dY == |if \(n > |lim\)\)|nt >= lo|local_rot|CCAL_E_DIVERGED;|"
+                       r"pred <= ftol \* cost && lambda|cr \* cr > CCAL_R\(0.25\)|l0 < CCAL_R\(9\) \* l1|"
                        r"^if \(m < 4\) \{")),
 ]
 

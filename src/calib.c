@@ -445,12 +445,11 @@ static CCAL_NOINLINE_ int step_(ccal_calib_ws *ws, ccal_real *pred, int nv, int 
             ws->S[nfc * b + a] = ws->S[nfc * a + b];
         }
     }
-    if (nfc > 0) {
-        if (!scaled_chol_(ws->S, ws->sc, ws->S, nfc, tol)) {
-            return 0;
-        }
-        scaled_solve_(ws->S, ws->sc, nfc, ws->dc);
+    /* nfc >= 1: a mask always frees an intrinsic (0 means the default) */
+    if (!scaled_chol_(ws->S, ws->sc, ws->S, nfc, tol)) {
+        return 0;
     }
+    scaled_solve_(ws->S, ws->sc, nfc, ws->dc);
     *pred = CCAL_R(0);
     for (a = 0; a < nfc; a++) {
         *pred += lambda * ws->U[nfc * a + a] * ws->dc[a] * ws->dc[a] - ws->gc[a] * ws->dc[a];
@@ -524,12 +523,10 @@ static CCAL_NOINLINE_ ccal_status stats_(ccal_calib_result *res, ccal_calib_ws *
     res->rms_px = ccal_sqrt_(cost / (ccal_real)res->nobs);
     memset(res->cov, 0, sizeof res->cov);
     memset(res->sigma, 0, sizeof res->sigma);
-    if (nfc > 0) {
-        CCAL_TRY_(ccal_chol_inverse_(ws->U, ws->S, nfc)); /* U is free now */
-        for (a = 0; a < nfc; a++) {
-            for (b = 0; b < nfc; b++) {
-                res->cov[NI_ * pos[a] + pos[b]] = res->sigma2 * ws->sc[a] * ws->sc[b] * ws->U[nfc * a + b];
-            }
+    CCAL_TRY_(ccal_chol_inverse_(ws->U, ws->S, nfc)); /* U is free now */
+    for (a = 0; a < nfc; a++) {
+        for (b = 0; b < nfc; b++) {
+            res->cov[NI_ * pos[a] + pos[b]] = res->sigma2 * ws->sc[a] * ws->sc[b] * ws->U[nfc * a + b];
         }
     }
     for (a = 0; a < NI_; a++) {

@@ -353,7 +353,7 @@ static CCAL_NOINLINE_ int order_(ccal_real *uv, int *symmetric, const ccal_chess
     ccal_real bestd = CCAL_R(0);
     /* the 8 ways to lay (col, row) on (i, j): swap, and a sign for each */
     for (o = 0; o < 8; o++) {
-        const int swap = o >> 2, c2 = 2 < cols ? 2 : 1;
+        const int swap = o >> 2;
         int p00, p10, p01, p20, p11, p21, g1, g2;
         ccal_real cr, d;
         if ((swap ? nj : ni) != cols || (swap ? ni : nj) != rows) {
@@ -362,9 +362,9 @@ static CCAL_NOINLINE_ int order_(ccal_real *uv, int *symmetric, const ccal_chess
         p00 = cell_(ws, o, 0, 0, i0, j0, ni, nj);
         p10 = cell_(ws, o, 1, 0, i0, j0, ni, nj);
         p01 = cell_(ws, o, 0, 1, i0, j0, ni, nj);
-        p20 = cell_(ws, o, c2, 0, i0, j0, ni, nj);
+        p20 = cell_(ws, o, 2, 0, i0, j0, ni, nj);
         p11 = cell_(ws, o, 1, 1, i0, j0, ni, nj);
-        p21 = cell_(ws, o, c2, 1, i0, j0, ni, nj);
+        p21 = cell_(ws, o, 2, 1, i0, j0, ni, nj);
         if (p00 < 0 || p10 < 0 || p01 < 0 || p20 < 0 || p11 < 0 || p21 < 0) {
             return 0;
         }
@@ -379,7 +379,7 @@ static CCAL_NOINLINE_ int order_(ccal_real *uv, int *symmetric, const ccal_chess
                    CCAL_R(0.25) * (ws->cand[p00].v + ws->cand[p10].v + ws->cand[p01].v + ws->cand[p11].v));
         g2 = grey_(img, width, height, stride, CCAL_R(0.25) * (ws->cand[p10].u + ws->cand[p20].u + ws->cand[p11].u + ws->cand[p21].u),
                    CCAL_R(0.25) * (ws->cand[p10].v + ws->cand[p20].v + ws->cand[p11].v + ws->cand[p21].v));
-        if (cols >= 3 && !(g1 >= 0 && g2 >= 0 && g1 < g2)) {
+        if (!(g1 >= 0 && g2 >= 0 && g1 < g2)) {
             continue;
         }
         d = ws->cand[p00].u * ws->cand[p00].u + ws->cand[p00].v * ws->cand[p00].v;
@@ -471,7 +471,7 @@ ccal_status ccal_chessboard_find(ccal_real *uv, ccal_chessboard_result *res, cca
     }
     memset(res, 0, sizeof *res);
     res->status = CCAL_E_INVALID;
-    CCAL_CHECK_(uv != NULL && ws != NULL && img != NULL && cols >= 2 && rows >= 2 &&
+    CCAL_CHECK_(uv != NULL && ws != NULL && img != NULL && cols >= 3 && rows >= 3 &&
                 cols * rows <= NC_ / 2 && width >= 4 * R_ && height >= 4 * R_ &&
                 width <= CCAL_CHESSBOARD_MAX_WIDTH && stride >= width);
     CCAL_CHECK_(cfg == NULL || (cfg->min_response >= 0 && cfg->win >= 0 && cfg->win <= 15));

@@ -81,7 +81,8 @@ typedef struct ccal_chessboard_ws {
     int n;
 } ccal_chessboard_ws;
 
-/* Finds a chessboard of cols x rows inner corners (each >= 2, cols * rows
+/* Finds a chessboard of cols x rows inner corners (each >= 3: a seed is a
+ * corner with neighbours on all four sides; cols * rows
  * <= CCAL_CHESSBOARD_MAX_CAND / 2) in img (width x height pixels, row y at
  * img + y stride, 8-bit grey; width <= CCAL_CHESSBOARD_MAX_WIDTH, both >=
  * 4 CCAL_CHESSBOARD_RADIUS). uv (cols rows, 2) receives the corners in the

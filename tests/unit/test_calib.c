@@ -148,6 +148,15 @@ static void test_homography_exact(void **state)
             uvl[2 * k + 1] = (ccal_real)(5 * k + 1);
         }
         assert_status(ccal_homography(H, Xl, uvl, 6), CCAL_E_DEGENERATE);
+        /* distinct target points seen at one pixel */
+        {
+            ccal_real uv1[2 * 6];
+            for (k = 0; k < 6; k++) {
+                uv1[2 * k] = (ccal_real)100;
+                uv1[2 * k + 1] = (ccal_real)50;
+            }
+            assert_status(ccal_homography(H, Xb, uv1, 6), CCAL_E_DEGENERATE);
+        }
         assert_status(ccal_homography(H, Xl, uvl, 3), CCAL_E_INVALID);
         assert_status(ccal_homography(NULL, Xl, uvl, 6), CCAL_E_INVALID);
         uvl[3] = (ccal_real)NAN;

@@ -260,6 +260,20 @@ static void test_not_found(void **state)
     memset(img, 128, sizeof img);
     assert_status(ccal_chessboard_find(uv, &res, &ws, img, W, H, W, 9, 6, NULL), CCAL_E_NO_SOLUTION);
     assert_int_equal(res.candidates, 0);
+    /* a frame of noise: more saddles than the list holds (the strongest kept) */
+    {
+        int k;
+        for (k = 0; k < W * H; k++) {
+            img[k] = (uint8_t)(128 + 100 * test_gauss(&rng) > 255 ? 255 : 128 + 100 * test_gauss(&rng) < 0 ? 0 : 128 + 60 * test_gauss(&rng));
+        }
+        assert_status(ccal_chessboard_find(uv, &res, &ws, img, W, H, W, 9, 6, NULL), CCAL_E_NO_SOLUTION);
+        assert_true(res.candidates <= CCAL_CHESSBOARD_MAX_CAND);
+    }
+    /* one inner corner (a 2 x 2 board) asked as 9 x 6: too few candidates for a seed */
+    s = make_scene(1, 1, 0.1, 0.1, 0);
+    render(&s, &rng);
+    assert_status(ccal_chessboard_find(uv, &res, &ws, img, W, H, W, 9, 6, NULL), CCAL_E_NO_SOLUTION);
+    assert_int_equal(res.found, 0);
 }
 
 static void test_symmetric_and_strides(void **state)
@@ -303,6 +317,9 @@ static void test_bad_input(void **state)
     assert_status(ccal_chessboard_find(uv, &res, &ws, NULL, W, H, W, 9, 6, NULL), CCAL_E_INVALID);
     assert_status(ccal_chessboard_find(uv, &res, &ws, img, W, H, W - 1, 9, 6, NULL), CCAL_E_INVALID);
     assert_status(ccal_chessboard_find(uv, &res, &ws, img, W, H, W, 1, 6, NULL), CCAL_E_INVALID);
+    /* a seed needs a corner with neighbours on all four sides: 3 x 3 at least */
+    assert_status(ccal_chessboard_find(uv, &res, &ws, img, W, H, W, 2, 6, NULL), CCAL_E_INVALID);
+    assert_status(ccal_chessboard_find(uv, &res, &ws, img, W, H, W, 6, 2, NULL), CCAL_E_INVALID);
     assert_status(ccal_chessboard_find(uv, &res, &ws, img, W, H, W, 30, 30, NULL), CCAL_E_INVALID);
     assert_status(ccal_chessboard_find(uv, &res, &ws, img, 19, H, 19, 9, 6, NULL), CCAL_E_INVALID);
     assert_status(ccal_chessboard_find(uv, &res, &ws, img, CCAL_CHESSBOARD_MAX_WIDTH + 1, 1, CCAL_CHESSBOARD_MAX_WIDTH + 1, 9, 6, NULL),
