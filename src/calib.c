@@ -124,6 +124,23 @@ static void zhang_h_(ccal_real Hn[9], const ccal_real *H, ccal_real u0, ccal_rea
     }
 }
 
+/* Zhang's two constraints of homography H (in pixels centred at (u0, v0)
+ * and scaled by s): v12 . b = 0 (h1^T B h2) and v11 . b = 0 (h1^T B h1 -
+ * h2^T B h2) */
+static void zhang_rows_(ccal_real v12[5], ccal_real v11[5], const ccal_real *H, ccal_real u0, ccal_real v0,
+                        ccal_real s)
+{
+    ccal_real Hn[9], v22[5];
+    int k;
+    zhang_h_(Hn, H, u0, v0, s);
+    zhang_v_(v12, Hn, 0, 1);
+    zhang_v_(v11, Hn, 0, 0);
+    zhang_v_(v22, Hn, 1, 1);
+    for (k = 0; k < 5; k++) {
+        v11[k] -= v22[k];
+    }
+}
+
 /* the views' orientations differ enough to fix the principal point when
  * the constraint system's second-smallest eigenvalue is above this share
  * of its largest (about (1 degree)^2 on a 640 x 480 image; noise alone
@@ -143,14 +160,8 @@ static CCAL_NOINLINE_ ccal_status zhang_(ccal_camera *cam, ccal_real *spread, co
     s = CCAL_R(0.5) * (ccal_real)(width + height);
     memset(A, 0, sizeof A);
     for (i = 0; i < nh; i++) {
-        ccal_real Hn[9], v12[5], v11[5], v22[5];
-        zhang_h_(Hn, H + 9 * i, u0, v0, s);
-        zhang_v_(v12, Hn, 0, 1);
-        zhang_v_(v11, Hn, 0, 0);
-        zhang_v_(v22, Hn, 1, 1);
-        for (k = 0; k < 5; k++) {
-            v11[k] -= v22[k];
-        }
+        ccal_real v12[5], v11[5];
+        zhang_rows_(v12, v11, H + 9 * i, u0, v0, s);
         for (k = 0; k < 5; k++) {
             for (l = 0; l < 5; l++) {
                 A[5 * k + l] += v12[k] * v12[l] + v11[k] * v11[l];
@@ -221,15 +232,8 @@ static ccal_status centre_start_(ccal_camera *cam, const ccal_real *H, int nh, i
     ccal_real a00 = CCAL_R(0), a01 = CCAL_R(0), a11 = CCAL_R(0), r0 = CCAL_R(0), r1 = CCAL_R(0), det, x0, x1;
     int i;
     for (i = 0; i < nh; i++) {
-        ccal_real Hn[9], v12[5], v11[5], v22[5];
-        int k;
-        zhang_h_(Hn, H + 9 * i, u0, v0, s);
-        zhang_v_(v12, Hn, 0, 1);
-        zhang_v_(v11, Hn, 0, 0);
-        zhang_v_(v22, Hn, 1, 1);
-        for (k = 0; k < 5; k++) {
-            v11[k] -= v22[k];
-        }
+        ccal_real v12[5], v11[5];
+        zhang_rows_(v12, v11, H + 9 * i, u0, v0, s);
         /* B13 = B23 = 0, B33 = 1: [v0 v1] (1/fx^2, 1/fy^2) = -v4 */
         a00 += v12[0] * v12[0] + v11[0] * v11[0];
         a01 += v12[0] * v12[1] + v11[0] * v11[1];

@@ -127,19 +127,15 @@ static int read_corners(views_in *v, const char *path, int cols, int rows, doubl
 {
     static const char *names[4] = {"view", "corner", "u", "v"};
     csv_table t;
-    int ci[4], k, bad = 0;
+    int ci[4], bad = 0;
     size_t r;
     memset(v, 0, sizeof *v);
     if (csv_read(&t, path) != 0) {
         return 2;
     }
-    for (k = 0; k < 4; k++) {
-        ci[k] = csv_col(&t, names[k]);
-        if (ci[k] < 0) {
-            (void)fprintf(stderr, "ccal-calibrate: %s: no column '%s' (need view,corner,u,v)\n", path, names[k]);
-            csv_free(&t);
-            return 2;
-        }
+    if (csv_cols(&t, names, 4, ci, "ccal-calibrate", "view,corner,u,v") != 0) {
+        csv_free(&t);
+        return 2;
     }
     /* at most one view per row: the arrays sized by the rows */
     v->label = calloc(t.nrows + 1, sizeof *v->label);

@@ -87,13 +87,9 @@ static int read_points(pts *p, const char *path)
     if (csv_read(&t, path) != 0) {
         return 2;
     }
-    for (k = 0; k < 6; k++) {
-        ci[k] = csv_col(&t, cols[k]);
-        if (ci[k] < 0) {
-            (void)fprintf(stderr, "ccal-pose: %s: no column '%s' (need id,X,Y,Z,u,v)\n", path, cols[k]);
-            csv_free(&t);
-            return 2;
-        }
+    if (csv_cols(&t, cols, 6, ci, "ccal-pose", "id,X,Y,Z,u,v") != 0) {
+        csv_free(&t);
+        return 2;
     }
     if (t.nrows < 4 || t.nrows > 1000000) {
         (void)fprintf(stderr, "ccal-pose: %s: %zu points; need 4 to 1000000\n", path, t.nrows);

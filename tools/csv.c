@@ -180,7 +180,7 @@ void csv_free(csv_table *t)
     memset(t, 0, sizeof *t);
 }
 
-int csv_col(const csv_table *t, const char *name)
+static int find_col_(const csv_table *t, const char *name)
 {
     size_t i;
     for (i = 0; i < t->ncols; i++) {
@@ -188,8 +188,29 @@ int csv_col(const csv_table *t, const char *name)
             return (int)i;
         }
     }
-    (void)fprintf(stderr, "%s: no column '%s'\n", t->path, name);
     return -1;
+}
+
+int csv_col(const csv_table *t, const char *name)
+{
+    const int c = find_col_(t, name);
+    if (c < 0) {
+        (void)fprintf(stderr, "%s: no column '%s'\n", t->path, name);
+    }
+    return c;
+}
+
+int csv_cols(const csv_table *t, const char *const *names, int n, int *ci, const char *prog, const char *need)
+{
+    int k;
+    for (k = 0; k < n; k++) {
+        ci[k] = find_col_(t, names[k]);
+        if (ci[k] < 0) {
+            (void)fprintf(stderr, "%s: %s: no column '%s' (need %s)\n", prog, t->path, names[k], need);
+            return -1;
+        }
+    }
+    return 0;
 }
 
 const char *csv_cell(const csv_table *t, size_t row, int col)

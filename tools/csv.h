@@ -23,6 +23,9 @@ int csv_read_stream(csv_table *t, FILE *f, const char *path);
 void csv_free(csv_table *t);
 /* Column index of name, or -1 (and a message naming the file) if absent. */
 int csv_col(const csv_table *t, const char *name);
+/* The columns names[0 .. n) of t into ci[]: 0, or -1 after one message
+ * "prog: path: no column 'x' (need <need>)". */
+int csv_cols(const csv_table *t, const char *const *names, int n, int *ci, const char *prog, const char *need);
 const char *csv_cell(const csv_table *t, size_t row, int col);
 /* Parses a finite number from row/col; on failure prints path:line and
  * returns -1. */
