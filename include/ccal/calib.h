@@ -143,10 +143,12 @@ ccal_status ccal_calib_zhang(ccal_camera *cam, const ccal_real *H, int nh, int w
 /* Calibrates a camera from nviews (3 .. CCAL_MAX_VIEWS) views of a flat
  * target. On entry cam gives the image size (width, height > 0), the lens
  * model to fit and, with cfg->use_guess, the start; the lens coefficients
- * not free keep their values (zero unless use_guess). The start: the
- * closed form (ccal_calib_zhang on the views' homographies, or when that is
- * degenerate or puts the principal point outside the image, the principal
- * point at the image centre with f and p by least squares from the same
+ * not free keep their values (zero unless use_guess; a fixed p is cam's,
+ * 1 when cam's is not positive). The start: the closed form
+ * (ccal_calib_zhang on the views' homographies; when its l/B11 or l/B22 is
+ * not positive, it puts the principal point outside the image, or the
+ * principal point is fixed: the principal point at the image centre,
+ * ((w - 1)/2, (h - 1)/2), with f and p by least squares from the same
  * constraints), then each view's pose by IPPE (ccal_pose_planar) through
  * it; then Levenberg-Marquardt over the free intrinsics and all poses
  * (damping x10 / x0.1 relative to the diagonal, the views eliminated by
