@@ -175,10 +175,13 @@ static int report(const char *key, const char *name, const problem *p, int calls
         }
         {
             /* the parameters agree to 4 digits; in float, where a flat valley
-             * (f against t_z) lets them wander by the rounding of the cost,
-             * the costs must agree to 1e-5 instead */
+             * (f against t_z, or six points' pose) lets them wander by the
+             * rounding of the cost, the costs must agree to 1e-4 instead
+             * (the cost of pixels near 400 px carries float's rounding of
+             * each residual, 2 sum |e| 3e-5 px: about 2e-4 of it for six
+             * points of 0.3 px) */
             double dc = fabs((double)res.cost - (double)rr.cost) / (double)rr.cost;
-            int same = worst < 5e-5 || (CCAL_REAL_IS_FLOAT && dc < 1e-5);
+            int same = worst < 5e-5 || (CCAL_REAL_IS_FLOAT && dc < 1e-4);
             printf("  largest relative difference from a tight solve started at the truth: %.1e, cost %.1e (%s)\n",
                    worst, dc, same ? "the same minimum" : "NOT the same minimum");
             bad = !same || s != CCAL_OK || rr.status != CCAL_OK;

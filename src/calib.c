@@ -742,6 +742,7 @@ static CCAL_NOINLINE_ ccal_status ray_jac_(ccal_real A[2][NI_], ccal_real X[3], 
     int a;
     memset(c.r, 0, sizeof c.r);
     memset(c.t, 0, sizeof c.t);
+    prep.lens_magic = 0; /* a fresh preparation */
     CCAL_TRY_(ccal_camera_prepare(&prep, &c));
     CCAL_TRY_(ccal_camera_normalise(&prep, uv, xn, 50, NULL));
     /* the camera at the identity: u(x) for the ray's point (x, y, 1) */

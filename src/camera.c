@@ -480,6 +480,7 @@ ccal_status ccal_camera_project(const ccal_camera *cam, const ccal_real X[3], cc
                                 ccal_real J_intr[8], ccal_real J_pose[12], ccal_real J_point[6])
 {
     ccal_camera_prep prep;
+    prep.lens_magic = 0; /* a fresh preparation: nothing on the stack is taken for a lens's */
     CCAL_TRY_(ccal_camera_prepare(&prep, cam));
     return ccal_camera_project_prepared(&prep, X, uv, J_intr, J_pose, J_point);
 }

@@ -376,6 +376,7 @@ ccal_status ccal_pose_p3p(ccal_camera sol[CCAL_P3P_MAX], int *nsol, const ccal_c
     int i, m;
     CCAL_CHECK_(sol != NULL && nsol != NULL && cam != NULL && X != NULL && uv != NULL);
     *nsol = 0;
+    prep.lens_magic = 0; /* a fresh preparation */
     CCAL_TRY_(ccal_camera_prepare(&prep, cam));
     for (i = 0; i < 3; i++) {
         CCAL_TRY_(ccal_camera_normalise(&prep, uv + 2 * i, xn + 2 * i, 20, NULL));

@@ -34,6 +34,7 @@ static ccal_status prep_of_(const ccal_camera_prep **p, ccal_camera_prep *local,
         return CCAL_OK;
     }
     *p = local;
+    local->lens_magic = 0; /* a fresh preparation: nothing on the stack is taken for a lens's */
     return ccal_camera_prepare(local, &cams[i]);
 }
 
@@ -184,6 +185,7 @@ static CCAL_NOINLINE_ ccal_status cam_m_(ccal_real M[30], const ccal_camera *cam
     const int nc = lens ? CCAL_LENS_NK : 10;
     int a, d;
     if (pp == NULL) {
+        prep.lens_magic = 0; /* a fresh preparation */
         CCAL_TRY_(ccal_camera_prepare(&prep, cam));
         pp = &prep;
     }

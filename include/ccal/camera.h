@@ -42,7 +42,10 @@ typedef struct ccal_camera {
 } ccal_camera;
 
 /* A camera with its rotation matrix and the matrix's derivatives evaluated
- * once, for projecting many points. Fill with ccal_camera_prepare. */
+ * once, for projecting many points. Fill with ccal_camera_prepare, starting
+ * from a zeroed struct (= {0}, memset) or one it prepared before: it reuses
+ * the lens's valid radius when lens_magic says the struct holds that lens's
+ * (a struct of stack garbage must not pass for a prepared one). */
 typedef struct ccal_camera_prep {
     ccal_camera cam;
     ccal_real R[9];      /* (3,3) */

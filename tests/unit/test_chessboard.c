@@ -264,7 +264,8 @@ static void test_not_found(void **state)
     {
         int k;
         for (k = 0; k < W * H; k++) {
-            img[k] = (uint8_t)(128 + 100 * test_gauss(&rng) > 255 ? 255 : 128 + 100 * test_gauss(&rng) < 0 ? 0 : 128 + 60 * test_gauss(&rng));
+            const double g = 128 + 60 * test_gauss(&rng);
+            img[k] = (uint8_t)(g < 0 ? 0 : g > 255 ? 255 : g);
         }
         assert_status(ccal_chessboard_find(uv, &res, &ws, img, W, H, W, 9, 6, NULL), CCAL_E_NO_SOLUTION);
         assert_true(res.candidates <= CCAL_CHESSBOARD_MAX_CAND);
