@@ -154,7 +154,10 @@ static int read_corners(views_in *v, const char *path, int cols, int rows, doubl
         const char *lab = csv_cell(&t, r, ci[0]);
         double u, w;
         int c, q, j;
-        for (q = 0; q < v->nv && strcmp(v->label[q], lab) != 0; q++) {
+        for (q = 0; q < v->nv; q++) { /* the view of this label (every stored one has its label) */
+            if (v->label[q] != NULL && strcmp(v->label[q], lab) == 0) {
+                break;
+            }
         }
         if (q == v->nv) {
             const size_t len = strlen(lab) + 1;
