@@ -18,15 +18,7 @@ COLS, ROWS, SQ, SIGMA = 9, 6, 25.0, 0.25
 
 
 def project(rv, tv, X):
-    R = pinhole.rodrigues(rv)
-    x = [sum(R[i][j] * X[j] for j in range(3)) + tv[i] for i in range(3)]
-    a, b = x[0] / x[2], x[1] / x[2]
-    k1, k2, p1, p2, k3 = DIST
-    r2 = a * a + b * b
-    rad = 1 + k1 * r2 + k2 * r2 * r2 + k3 * r2 * r2 * r2
-    xd = a * rad + 2 * p1 * a * b + p2 * (r2 + 2 * a * a)
-    yd = b * rad + p1 * (r2 + 2 * b * b) + 2 * p2 * a * b
-    return CX + FX * xd, CY + FY * yd
+    return pinhole.project_radtan(FX, FY, CX, CY, DIST, rv, tv, X)
 
 
 rng = random.Random(2027)
