@@ -276,9 +276,10 @@ static void intr_set_(ccal_camera *c, const ccal_real x[NI_])
     memcpy(c->lens.k, x + 4, sizeof c->lens.k);
 }
 
-/* The sum of squared residuals of every view at intrinsics cam and poses P
- * (ws->ssq per view); with jac, J^T J and J^T e in blocks: U, gc (the nfc
- * free intrinsics, positions pos), V, W, gp per view. */
+/* The sum of squared residuals of every view at intrinsics cam and poses P;
+ * with jac, each view's sum in ws->ssq and J^T J and J^T e in blocks: U, gc
+ * (the nfc free intrinsics, positions pos), V, W, gp per view. A trial
+ * (jac 0) leaves all of these as they were, so they stay the estimate's. */
 static CCAL_NOINLINE_ ccal_status eval_(ccal_calib_ws *ws, ccal_real *total, const ccal_camera *intr,
                                         ccal_real (*P)[6], const ccal_calib_view *views, int nv,
                                         const int *pos, int nfc, int jac)
@@ -339,7 +340,9 @@ static CCAL_NOINLINE_ ccal_status eval_(ccal_calib_ws *ws, ccal_real *total, con
                 ws->gp[v][j] += Jp[j] * e[0] + Jp[6 + j] * e[1];
             }
         }
-        ws->ssq[v] = ssq;
+        if (jac) {
+            ws->ssq[v] = ssq;
+        }
         *total += ssq;
     }
     if (!isfinite(*total)) {
@@ -717,8 +720,8 @@ ccal_status ccal_calibrate(ccal_camera *cam, ccal_real *poses, ccal_calib_result
             }
         }
     }
-    /* the figures at the estimate (the last evaluation may have been a trial) */
-    CCAL_TRY_(finish_(res, eval_(ws, &cost, c, ws->pose, views, nviews, pos, nfc, 1)));
+    /* the figures at the estimate: its blocks and per-view sums are those of
+     * its last evaluation with jac (trials leave them) */
     CCAL_TRY_(finish_(res, stats_(res, ws, c, views, nviews, pos, nfc, cost, alpha)));
     for (v = 0; v < nviews; v++) {
         memcpy(poses + 6 * v, ws->pose[v], 6 * sizeof(ccal_real));
