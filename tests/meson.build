@@ -143,7 +143,7 @@ if is_variable('ccal_calibrate') and yaml_dep.found()
   test('ccal-calibrate', find_program('tools/test-ccal-calibrate.py'),
        args: [ccal_calibrate.full_path()],
        env: {'CCAL_TOOL_WRAPPER': meson.get_external_property('tool_wrapper', ''),
-             'CCAL_REAL': get_option('real')},
+             'CCAL_REAL': get_option('real'), 'CCAL_SANITIZE': get_option('b_sanitize')},
        depends: [ccal_calibrate], suite: 'tools', timeout: 600)
 endif
 

@@ -31,13 +31,17 @@ photos and on rendered corners of a known camera.
     (--dist none), CALIB_FIX_ASPECT_RATIO (--fix-aspect),
     CALIB_FIX_PRINCIPAL_POINT (--fix-principal-point) on the left photos.
   - Rendered photos (this test's renderer: perspective, a radtan lens,
-    blur 0.5-1.5 px, noise, vignetting; 16 sets of 8 views at 400 x 300):
+    blur 0.5-1.5 px, noise, vignetting; 64 sets of 8 views at 400 x 300):
     every board found by both, and against the truth, summed over the
-    sets, the error of fx, fy, cx, cy no more than 5 % above that of
-    OpenCV's pipeline (findChessboardCorners, cornerSubPix,
-    calibrateCamera) on the same images, of the lens coefficients 10 %
-    (they trade off against each other), and the image mapped through the
-    estimated camera (each pixel's true ray) no worse than OpenCV's.
+    sets, the error of every parameter (fx, fy, cx, cy, k1, k2, p1, p2,
+    k3) no larger than that of OpenCV's pipeline (findChessboardCorners,
+    cornerSubPix, calibrateCamera) on the same images, and the image
+    mapped through the estimated camera (each pixel's true ray) no worse
+    than OpenCV's. Under the sanitizers (CCAL_SANITIZE set) 8 sets: every
+    board found and the mapped image no worse; the per-parameter sums
+    need the 64 (with 16, sets 1-16, cx came out 4 % and k3 7 % above
+    OpenCV's, sampling noise between two estimators of like quality: over
+    all 64 each is 5-10 % below).
   - Rendered corners of 20 known cameras (radtan lens, 0.3 px noise, 8 to
     12 views): every parameter's error against the truth no larger than
     cv2.calibrateCamera's (+ 1e-6 relative; float: + 5 %).
@@ -346,7 +350,10 @@ def map_error2(K, d, Ke, de, W, H):
     X = np.hstack([n, np.ones((len(n), 1))])
     q, _ = cv2.projectPoints(X, np.zeros(3), np.zeros(3), Ke, de)
     return float(((q.reshape(-1, 2) - g) ** 2).sum()), len(g)
-nsets = 16
+# 64 sets: the per-parameter sums of two estimators of like quality need
+# them (the sums over 16 sets differ from those over 64 by up to 10 %)
+sanitized = os.environ.get("CCAL_SANITIZE", "none") not in ("", "none")
+nsets = 8 if sanitized else 64
 for seed in range(1, nsets + 1):
     K, d, files = rendered_set(seed, 8, 400, 300)
     p = T.run("--pattern", "9x6", "--square-mm", "25", "--json", *files)
@@ -377,14 +384,11 @@ print("rendered photos, summed |error| per parameter: " +
       ", ".join("%s %.3g (OpenCV %.3g)" % (n, a, b) for n, a, b in zip(names, err["ours"], err["opencv"])))
 print("rendered photos, the image mapped through the estimate: rms %.4f px (OpenCV %.4f)" % (
     math.sqrt(mapsq["ours"] / (192 * nsets)), math.sqrt(mapsq["opencv"] / (192 * nsets))))
-# fx fy cx cy no worse than 5 % above OpenCV's summed errors; the lens
-# coefficients, which trade off against each other (k1 k2 k3 nearly
-# collinear over a board in the middle of the image), 10 % (seen: k3 7 %
-# above, k2 level, the rest below); the image mapped through the estimate,
-# which those trade-offs leave alone, no worse at all
-worse = [n for k, (n, a, b) in enumerate(zip(names, err["ours"], err["opencv"]))
-         if a > b * (1.05 if k < 4 else 1.10) + 1e-9]
-check(not worse, "rendered photos: errors above OpenCV's for %s" % worse)
+# every parameter's summed error no larger than OpenCV's (seen over the
+# 64 sets: 5-22 % below), and the image mapped through the estimate no
+# worse (seen: 1.85 px against 2.26 px)
+worse = [n for n, a, b in zip(names, err["ours"], err["opencv"]) if a > b]
+check(sanitized or not worse, "rendered photos: errors above OpenCV's for %s" % worse)
 check(mapsq["ours"] <= mapsq["opencv"], "rendered photos: the image mapped through the estimate no worse than OpenCV's")
 
 # ---- rendered corners of known cameras
