@@ -2,7 +2,7 @@
 /* ccal-bench: instructions and time per call of pose refinement and of the
  * 10-parameter two-plane calibration on the benchmark data (bench/data).
  * Host program (stdio, heap via the CSV reader). Run it under
- * bench/run-callgrind.sh for instruction counts. */
+ * scripts/bench.sh for instruction counts, beside OpenCV's (bench/ccal-peer). */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <stdio.h>
@@ -333,7 +333,7 @@ static int pose_from_nothing(const problem *p, int calls, int ransac)
 /* Multi-view calibration on calib_planar_10views.csv (10 views of a 9 x 6
  * board, 0.5 px noise, no lens: OpenCV's flags 232 fix k1 k2 k3 and zero
  * the tangential terms), from the closed-form start, as cv::calibrateCamera
- * is run on it by bench/peer-calibrate.py */
+ * is run on it by bench/ccal-peer */
 static int calib10(const char *dir, int calls)
 {
     static ccal_real X[10][54 * 3], uv[10][54 * 2], poses[60];
@@ -398,7 +398,7 @@ static int calib10(const char *dir, int calls)
 }
 
 /* the chessboard (9 x 6) in opencv-doc's left01.jpg, 640 x 480, as
- * bench/peer-chessboard.py runs cv::findChessboardCorners and
+ * bench/ccal-peer runs cv::findChessboardCorners and
  * cv::cornerSubPix on it; the corners' mean printed */
 static int chessboard640(int calls)
 {
@@ -542,7 +542,7 @@ int main(int argc, char **argv)
                    "nothing (ccal_pose_epnp; ccal_pose_ransac with 30 %% of the points moved);\n"
                    "tri-linear, tri-refined: the 100 points of triangulate_100.csv through two\n"
                    "cameras prepared once (-1: the per-call functions).\n"
-                   "Instruction counts: bench/run-callgrind.sh.\n");
+                   "Instruction counts: scripts/bench.sh.\n");
             return 0;
         } else {
             fprintf(stderr, "ccal-bench: unexpected argument '%s'\n", argv[i]);

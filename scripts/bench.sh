@@ -1,19 +1,23 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
-# The peer benchmark: both sides under valgrind's callgrind on the same data,
-# cornercal's bench/ccal-bench (a release build) and OpenCV 4.6 through
-# Debian's python3-opencv (bench/peer-*.py: the inclusive cost of the
-# OpenCV function itself, the Python around it not counted). Writes
+# The peer benchmark: both sides under valgrind's callgrind on the same data
+# and counted by the same rule, cornercal's bench/ccal-bench and OpenCV's
+# bench/ccal-peer (bench/peer-opencv.cpp against Debian's libopencv-dev,
+# OpenCV's thread pool off), both release builds: each program is run with
+# one call and with n calls of a case, and (difference) / (n - 1) is the
+# instructions per call (start-up and file reading cancel). Writes
 # bench-results.json, {"case": {"cornercal_instr": N, "opencv_instr": M,
 # "same_minimum": true|false|null}}, and prints the table for
 # docs/benchmarks.md. same_minimum compares the two results: the refined
 # parameters to 1e-5 relative (the intrinsics each, the rotation and the
 # translation vectors against their lengths: refinement, calibration), the chessboard's
 # corners' mean to 0.1 px; null where the case has no minimum to compare
-# (projection, triangulation, pose from nothing: their checks are in the
-# peer scripts' output).
+# (projection, triangulation, pose from nothing: ccal-peer exits 1 when
+# OpenCV's answer is off the data's truth, ccal-bench when ours is). The
+# "-1" cases are ours one call per point, against the same OpenCV call.
 # Usage: bash scripts/bench.sh [BUILD_DIR]   (default build/bench-release;
-#        needs valgrind, python3-opencv, opencv-doc; about 5 minutes)
+#        needs valgrind, g++, libopencv-dev, opencv-doc: scripts/deps.sh
+#        bench; about 5 minutes)
 set -euo pipefail
 top=$(cd "$(dirname "$0")/.." && pwd)
 cd "$top"
@@ -23,48 +27,46 @@ if [ ! -f "$build/build.ninja" ]; then
 fi
 ninja -C "$build" bench/ccal-bench > /dev/null
 for t in valgrind callgrind_annotate; do
-  command -v $t > /dev/null || { echo "bench: $t is not installed (apt-get install valgrind)"; exit 1; }
+  command -v $t > /dev/null || { echo "bench: $t is not installed (scripts/deps.sh bench)"; exit 1; }
 done
-/usr/bin/python3 -c "import cv2" 2> /dev/null || { echo "bench: python3-opencv is not installed"; exit 1; }
+if ! ninja -C "$build" bench/ccal-peer > /dev/null 2>&1; then
+  echo "bench: bench/ccal-peer is not built: meson found no C++ compiler or no opencv4" \
+       "(scripts/deps.sh bench, then meson setup --reconfigure $build)"
+  exit 1
+fi
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-count() { # case calls -> instructions of the whole run
-  valgrind --tool=callgrind --callgrind-out-file=/dev/null "$build/bench/ccal-bench" \
-    --data bench/data --case "$1" --calls "$2" 2>&1 >/dev/null | awk '/Collected :/ {print $NF}'
+count() { # program case calls -> instructions of the whole run
+  valgrind --tool=callgrind --callgrind-out-file=/dev/null "$build/bench/$1" \
+    --data bench/data --case "$2" --calls "$3" 2>&1 >/dev/null | awk '/Collected :/ {print $NF}'
 }
 : > "$tmp/ours"
-for c in pose6 pose pose100 calib calib10 cb project epnp ransac tri-linear tri-refined; do
+: > "$tmp/peer"
+for c in pose6 pose pose100 calib calib10 cb project project-1 epnp ransac tri-linear tri-refined \
+         tri-linear-1 tri-refined-1; do
   n=11
   case $c in calib10|cb) n=3 ;; esac
-  a=$(count "$c" 1)
-  b=$(count "$c" "$n")
+  a=$(count ccal-bench "$c" 1)
+  b=$(count ccal-bench "$c" "$n")
   echo "$c $(( (b - a) / (n - 1) ))" >> "$tmp/ours"
+  case $c in *-1) continue ;; esac
+  a=$(count ccal-peer "$c" 1)
+  b=$(count ccal-peer "$c" "$n")
+  echo "$c $(( (b - a) / (n - 1) ))" >> "$tmp/peer"
 done
 "$build/bench/ccal-bench" --data bench/data | grep '^RESULT' > "$tmp/ours-results"
-for p in refine calibrate chessboard projectpoints pnp triangulate; do
-  /usr/bin/python3 "bench/peer-$p.py" > "$tmp/peer-$p.txt"
+for c in pose6 pose pose100 calib calib10 cb project epnp ransac tri-linear tri-refined; do
+  "$build/bench/ccal-peer" --data bench/data --case "$c" >> "$tmp/peer-results" ||
+    { echo "bench: OpenCV's answer is wrong in case $c"; exit 1; }
 done
 /usr/bin/python3 - "$tmp" <<'PY'
 import json, math, re, sys, os
 tmp = sys.argv[1]
 ours = dict(l.split() for l in open(os.path.join(tmp, "ours")))
 mine = {l.split()[1]: [float(v) for v in l.split()[2:]] for l in open(os.path.join(tmp, "ours-results"))}
-peer_txt = {p: open(os.path.join(tmp, "peer-%s.txt" % p)).read() for p in
-            ("refine", "calibrate", "chessboard", "projectpoints", "pnp", "triangulate")}
-theirs = {l.split()[1]: [float(v) for v in l.split()[2:]] for t in peer_txt.values() for l in t.splitlines()
+theirs = {l.split()[1]: [float(v) for v in l.split()[2:]] for l in open(os.path.join(tmp, "peer-results"))
           if l.startswith("RESULT")}
-m = re.search(r"fx ([\d.]+) fy ([\d.]+) cx ([\d.]+) cy ([\d.]+)", peer_txt["calibrate"])
-theirs["calib10"] = [float(v) for v in m.groups()]
-def instr(text, key):
-    m = re.search(key + r"[^\n]*?: (\d+) instructions per call", text)
-    return int(m.group(1)) if m else None
-peer = {"pose6": instr(peer_txt["refine"], "peer pose6"), "pose": instr(peer_txt["refine"], "peer pose22"),
-        "pose100": instr(peer_txt["refine"], "peer pose100"), "calib": instr(peer_txt["refine"], "peer calib"),
-        "calib10": instr(peer_txt["calibrate"], "peer cv::calibrateCamera"),
-        "cb": instr(peer_txt["chessboard"], "peer cb"), "project": instr(peer_txt["projectpoints"], "peer cv::projectPoints"),
-        "epnp": instr(peer_txt["pnp"], "peer cv::solvePnP"), "ransac": instr(peer_txt["pnp"], "peer cv::solvePnPRansac"),
-        "tri-linear": instr(peer_txt["triangulate"], "peer cv::triangulatePoints"),
-        "tri-refined": instr(peer_txt["triangulate"], "peer cv::correctMatches")}
+peer = dict((l.split()[0], int(l.split()[1])) for l in open(os.path.join(tmp, "peer")))
 keymap = {"pose": "pose22"}
 def same(case):
     k = keymap.get(case, case)
@@ -81,7 +83,8 @@ def same(case):
     return max(abs(x - y) / max(abs(y), 1e-12) for x, y in zip(a, b)) <= 1e-5
 res = {}
 for case, n in ours.items():
-    res[case] = {"cornercal_instr": int(n), "opencv_instr": peer.get(case), "same_minimum": same(case)}
+    res[case] = {"cornercal_instr": int(n), "opencv_instr": peer.get(case.removesuffix("-1")),
+                 "same_minimum": same(case)}
 json.dump(res, open("bench-results.json", "w"), indent=1, sort_keys=True)
 print("| case | cornercal | OpenCV 4.6 | ratio | same minimum |")
 print("|---|---:|---:|---:|---|")

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
 # Installs the Debian packages that are missing (apt-get; root or sudo).
-# Usage: scripts/deps.sh demo|test
+# Usage: scripts/deps.sh demo|test|bench
 set -euo pipefail
 case "${1:-}" in
   demo) pkgs=(meson ninja-build gcc pkg-config libc6-dev python3 libyaml-dev libpng-dev libjpeg62-turbo-dev) ;;
@@ -11,8 +11,10 @@ case "${1:-}" in
               clang libclang-rt-14-dev clang-tidy cppcheck gcovr cmake
               pipewire pipewire-bin pipewire-v4l2 wireplumber gstreamer1.0-pipewire gstreamer1.0-tools
               gstreamer1.0-plugins-base dbus-daemon python3-opencv python3-numpy python3-yaml libyaml-dev
-              libpng-dev libjpeg62-turbo-dev librsvg2-bin opencv-doc) ;;
-  *) echo "usage: $0 demo|test" >&2; exit 2 ;;
+              libpng-dev libjpeg62-turbo-dev librsvg2-bin opencv-doc g++ libopencv-dev) ;;
+  bench) pkgs=(meson ninja-build gcc g++ pkg-config libc6-dev python3 libpng-dev libjpeg62-turbo-dev
+               valgrind libopencv-dev opencv-doc) ;;
+  *) echo "usage: $0 demo|test|bench" >&2; exit 2 ;;
 esac
 # the armhf build's own libyaml comes from Debian's armhf architecture
 if [ "$1" = test ]; then
