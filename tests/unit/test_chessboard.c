@@ -2,7 +2,8 @@
 /* The chessboard detector on rendered frames of a known camera (320 x 240,
  * the Cortex-M4F's size): every corner found, in the stated order, within
  * a stated distance of its true projection -- sharp, blurred and noisy
- * under uneven light, through a barrel lens, turned half round -- and the
+ * under uneven light, through a barrel lens, turned half round; a board
+ * drawn symmetric about every corner to the rounding -- and the
  * statuses of a board partly out of the frame, an empty frame, a board
  * that looks the same turned round, and bad input. */
 #include <string.h>
@@ -256,6 +257,22 @@ static void test_not_found(void **state)
     render(&s, &rng);
     assert_status(ccal_chessboard_find(uv, &res, &ws, img, W, H, W, 8, 6, NULL), CCAL_E_NO_SOLUTION);
     assert_status(ccal_chessboard_find(uv, &res, &ws, img, W, H, W, 10, 6, NULL), CCAL_E_NO_SOLUTION);
+    /* a board one column or row larger than asked, the light falling across
+     * the frame so that the strongest corner (the first seed) lies at one
+     * end of it, the board turned four ways: the lattice grown from an end
+     * spans the whole board (cols - 1 cells), so the two windows are
+     * alike and the board is refused whichever end the seed is at */
+    {
+        int q;
+        for (q = 0; q < 4; q++) {
+            s = make_scene(9, 6, 0.1, 0.1, q * PI_D / 2);
+            s.light = 0.6;
+            render(&s, &rng);
+            assert_status(ccal_chessboard_find(uv, &res, &ws, img, W, H, W, 9, 6, NULL), CCAL_OK);
+            assert_status(ccal_chessboard_find(uv, &res, &ws, img, W, H, W, 8, 6, NULL), CCAL_E_NO_SOLUTION);
+            assert_status(ccal_chessboard_find(uv, &res, &ws, img, W, H, W, 9, 5, NULL), CCAL_E_NO_SOLUTION);
+        }
+    }
     /* an empty frame */
     memset(img, 128, sizeof img);
     assert_status(ccal_chessboard_find(uv, &res, &ws, img, W, H, W, 9, 6, NULL), CCAL_E_NO_SOLUTION);
@@ -306,6 +323,46 @@ static void test_symmetric_and_strides(void **state)
     }
 }
 
+/* An axis-aligned board of 20 px squares drawn in two grey levels, every
+ * corner on the pixel grid's boundaries (at x.5, y.5): the frame about each
+ * corner is the same turned half round, so the refinement's condition is
+ * met exactly at the corner (the window, its weights and the bilinear
+ * resampling are all symmetric there) and nowhere else near. Every corner
+ * must come back to within the iteration's rounding (seen: 2e-6 px in
+ * double, 0 in float; the bounds, 1e-4 and 1e-3 px, are far below the
+ * 1/16 px the rendered frames' truth rests on, and above float's rounding
+ * of the resampled window, about 255 x 6e-8 grey levels over a 210-level
+ * edge). */
+static void test_exact_corners(void **state)
+{
+    enum { S = 20, COLS = 7, ROWS = 5 };
+    const double ox = 70.5, oy = 60.5; /* the first inner corner */
+    ccal_chessboard_result res;
+    double worst = 0;
+    int x, y, k;
+    (void)state;
+    for (y = 0; y < H; y++) {
+        for (x = 0; x < W; x++) {
+            const double bx = (x - (ox - S)) / S, by = (y - (oy - S)) / S;
+            int g = 235;
+            if (bx >= 0 && bx < COLS + 1 && by >= 0 && by < ROWS + 1) {
+                g = (((int)floor(bx) + (int)floor(by)) % 2 == 0) ? 25 : 235;
+            }
+            img[W * y + x] = (uint8_t)g;
+        }
+    }
+    assert_status(ccal_chessboard_find(uv, &res, &ws, img, W, H, W, COLS, ROWS, NULL), CCAL_OK);
+    for (k = 0; k < COLS * ROWS; k++) {
+        /* the nearest lattice point (the order is tested elsewhere) */
+        const double i = floor(((double)uv[2 * k] - ox) / S + 0.5), j = floor(((double)uv[2 * k + 1] - oy) / S + 0.5);
+        assert_in_range((long)i, 0, COLS - 1);
+        assert_in_range((long)j, 0, ROWS - 1);
+        worst = fmax(worst, hypot((double)uv[2 * k] - (ox + S * i), (double)uv[2 * k + 1] - (oy + S * j)));
+    }
+    print_message("exact corners: worst %.2g px\n", worst);
+    assert_true(worst < TOL(1e-4, 1e-3));
+}
+
 static void test_bad_input(void **state)
 {
     ccal_chessboard_result res;
@@ -341,6 +398,7 @@ int main(void)
         cmocka_unit_test(test_hard_views),
         cmocka_unit_test(test_not_found),
         cmocka_unit_test(test_symmetric_and_strides),
+        cmocka_unit_test(test_exact_corners),
         cmocka_unit_test(test_bad_input),
     };
     return cmocka_run_group_tests_name("chessboard", tests, NULL, NULL);

@@ -676,6 +676,22 @@ static int ref_below(uint64_t *st, int m)
     return (int)(r % (uint32_t)m);
 }
 
+/* the first sample of n points for seed, by the stated rule */
+static void ref_sample(int id[3], uint32_t seed, int n)
+{
+    uint64_t st = 0x853c49e6748fea9bULL + (uint64_t)seed;
+    int lo, hi;
+    (void)ref_pcg(&st);
+    id[0] = ref_below(&st, n);
+    id[1] = ref_below(&st, n - 1);
+    id[1] += id[1] >= id[0];
+    id[2] = ref_below(&st, n - 2);
+    lo = id[0] < id[1] ? id[0] : id[1];
+    hi = id[0] < id[1] ? id[1] : id[0];
+    id[2] += id[2] >= lo;
+    id[2] += id[2] >= hi;
+}
+
 /* Five points, one of them 60 px off, one trial: RANSAC succeeds exactly
  * for the seeds whose first sample (drawn by the stated generator, three
  * distinct points) leaves the bad point out. */
@@ -695,18 +711,9 @@ static void test_ransac_sampling(void **state)
         ccal_camera e = c;
         ccal_ransac_cfg cfg;
         ccal_ransac_result res;
-        uint64_t st = 0x853c49e6748fea9bULL + (uint64_t)seed;
-        int id[3], lo, hi, expect;
+        int id[3], expect;
         ccal_status s;
-        (void)ref_pcg(&st);
-        id[0] = ref_below(&st, N);
-        id[1] = ref_below(&st, N - 1);
-        id[1] += id[1] >= id[0];
-        id[2] = ref_below(&st, N - 2);
-        lo = id[0] < id[1] ? id[0] : id[1];
-        hi = id[0] < id[1] ? id[1] : id[0];
-        id[2] += id[2] >= lo;
-        id[2] += id[2] >= hi;
+        ref_sample(id, (uint32_t)seed, N);
         assert_true(id[0] != id[1] && id[0] != id[2] && id[1] != id[2]);
         for (i = 0; i < 3; i++) {
             assert_in_range(id[i], 0, N - 1);
@@ -729,6 +736,59 @@ static void test_ransac_sampling(void **state)
     /* 4 of 10 samples leave point 3 out: 24 of 60 expected */
     print_message("sampling: %d of 60 seeds drew the good three\n", ok_count);
     assert_in_range(ok_count, 10, 40);
+}
+
+/* The index rule's rejection: seed 84983613's first draw for 100 points is
+ * below 2^32 mod 100 = 96 (found by a search over seeds with the stated
+ * generator; the test checks it), so the first index comes from the next
+ * draw. Among 100 points only the sample's three and one more are good (the
+ * rest 40-100 px off); one trial must find exactly those four. */
+static void test_ransac_sampling_rejection(void **state)
+{
+    enum { N = 100 };
+    static ccal_real X[3 * N], uv[2 * N], scratch[5 * N];
+    static unsigned char in[N];
+    const uint32_t seed = 84983613u;
+    ccal_camera c = base_camera(), e;
+    ccal_ransac_cfg cfg;
+    ccal_ransac_result res;
+    test_rng rng = {77};
+    uint64_t st = 0x853c49e6748fea9bULL + (uint64_t)seed;
+    int id[3], good[N], i, extra;
+    (void)state;
+    (void)ref_pcg(&st);
+    assert_true(ref_pcg(&st) < (uint32_t)(0u - 100u) % 100u); /* the first draw is rejected */
+    ref_sample(id, seed, N);
+    random_pose(&rng, &c);
+    make_scene(&rng, &c, X, uv, N, N, 0.0, 40);
+    memset(good, 0, sizeof good);
+    for (i = 0; i < 3; i++) {
+        good[id[i]] = 1;
+    }
+    for (extra = 0; good[extra]; extra++) {
+    }
+    good[extra] = 1;
+    for (i = 0; i < N; i++) {
+        if (good[i]) {
+            assert_status(ccal_camera_project(&c, X + 3 * i, uv + 2 * i, NULL, NULL, NULL), CCAL_OK);
+        }
+    }
+    memset(&cfg, 0, sizeof cfg);
+    cfg.seed = seed;
+    cfg.max_trials = 1;
+    cfg.sigma_px = (ccal_real)0.5;
+    e = c;
+    assert_status(ccal_pose_ransac(&e, &res, &ws, X, uv, N, &cfg, in, scratch), CCAL_OK);
+    assert_int_equal(res.trials, 1);
+    assert_int_equal(res.n_inliers, 4);
+    for (i = 0; i < N; i++) {
+        assert_int_equal(in[i], good[i]);
+    }
+    for (i = 0; i < 3; i++) {
+        /* exact pixels: the pose to the rounding of a four-point fit */
+        assert_true(fabs((double)(e.r[i] - c.r[i])) < TOL(1e-9, 2e-3));
+        assert_true(fabs((double)(e.t[i] - c.t[i])) < TOL(1e-9, 2e-3));
+    }
 }
 
 /* a radtan lens: RANSAC scores with the distorted projection */
@@ -789,6 +849,7 @@ int main(void)
         cmocka_unit_test(test_pose_planar),
         cmocka_unit_test(test_pose_epnp),
         cmocka_unit_test(test_ransac_sampling),
+        cmocka_unit_test(test_ransac_sampling_rejection),
         cmocka_unit_test(test_ransac_lens),
     };
     return cmocka_run_group_tests_name("pnp", tests, NULL, NULL);
