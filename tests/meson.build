@@ -147,6 +147,16 @@ if is_variable('ccal_calibrate') and yaml_dep.found()
        depends: [ccal_calibrate], suite: 'tools', timeout: 600)
 endif
 
+# ccal-chessboard against cv2.findChessboardCorners + cornerSubPix on opencv-doc's photos
+if is_variable('ccal_chessboard')
+  test('ccal-chessboard', find_program('tools/test-ccal-chessboard.py'),
+       args: [ccal_chessboard.full_path()] + (is_variable('ccal_calibrate') ? [ccal_calibrate.full_path()] : []),
+       env: {'CCAL_TOOL_WRAPPER': meson.get_external_property('tool_wrapper', ''),
+             'CCAL_REAL': get_option('real')},
+       depends: is_variable('ccal_calibrate') ? [ccal_chessboard, ccal_calibrate] : [ccal_chessboard],
+       suite: 'tools', timeout: 300)
+endif
+
 # camera files against OpenCV and a YAML parser (needs the tools' libyaml)
 if is_variable('ccal_project') and is_variable('ccal_corner') and is_variable('ccal_triangulate') and yaml_dep.found()
   test('camera-files', find_program('tools/test-camera-files.py'),
@@ -174,7 +184,8 @@ tool_input_args = [meson.project_source_root() / 'data']
 tool_input_deps = []
 foreach t : [['ccal-corner', 'ccal_corner'], ['ccal-project', 'ccal_project'], ['ccal-triangulate', 'ccal_triangulate'],
              ['ccal-plan', 'ccal_plan'], ['ccal-capture', 'ccal_capture'],
-             ['ccal-serial', 'ccal_serial_tool'], ['ccal-calibrate', 'ccal_calibrate']]
+             ['ccal-serial', 'ccal_serial_tool'], ['ccal-calibrate', 'ccal_calibrate'],
+             ['ccal-chessboard', 'ccal_chessboard']]
   if is_variable(t[1])
     built_tool_args += {t[0]: t[0] + '=' + get_variable(t[1]).full_path()}
     built_tool_deps += {t[0]: get_variable(t[1])}
@@ -193,7 +204,7 @@ endif
 # with units, legend, scale bar, rendered by librsvg (rsvg-convert)
 pic_args = [meson.project_source_root() / 'data']
 pic_deps = []
-foreach name : ['ccal-corner', 'ccal-triangulate', 'ccal-plan', 'ccal-capture', 'ccal-calibrate']
+foreach name : ['ccal-corner', 'ccal-triangulate', 'ccal-plan', 'ccal-capture', 'ccal-calibrate', 'ccal-chessboard']
   if name in built_tool_args
     pic_args += built_tool_args[name]
     pic_deps += built_tool_deps[name]

@@ -25,6 +25,24 @@ int tool_parse_double(const char *s, double lo, double hi, double *v)
     return errno == 0 && e != s && *e == '\0' && *v > lo && *v < hi;
 }
 
+int tool_parse_pair(const char *prog, const char *opt, const char *s, long lo, long hi, long *a, long *b)
+{
+    const char *x = strchr(s, 'x');
+    char buf[32];
+    size_t len = x != NULL ? (size_t)(x - s) : 0;
+    if (x == NULL || len == 0 || len >= sizeof buf) {
+        (void)fprintf(stderr, "%s: %s: '%s' is not of the form AxB\n", prog, opt, s);
+        return 0;
+    }
+    memcpy(buf, s, len);
+    buf[len] = '\0';
+    if (!tool_parse_long(buf, lo, hi, a) || !tool_parse_long(x + 1, lo, hi, b)) {
+        (void)fprintf(stderr, "%s: %s: '%s' needs two integers in %ld..%ld\n", prog, opt, s, lo, hi);
+        return 0;
+    }
+    return 1;
+}
+
 /* edit distance of a and b (both short), for the hint */
 static size_t distance_(const char *a, const char *b)
 {

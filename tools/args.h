@@ -10,6 +10,11 @@ int tool_parse_long(const char *s, long lo, long hi, long *v);
  * 1 ok, 0 not. */
 int tool_parse_double(const char *s, double lo, double hi, double *v);
 
+/* Parses all of s as AxB (e.g. 9x6, 640x480), two decimal integers in
+ * lo..hi, into *a and *b; 1 ok, 0 with the message "prog: opt: ..." on
+ * stderr. */
+int tool_parse_pair(const char *prog, const char *opt, const char *s, long lo, long hi, long *a, long *b);
+
 /* An option of a tool: its name ("--json", "-o") and how many values follow
  * it (0, 1 or 2). */
 typedef struct tool_opt {

@@ -342,25 +342,6 @@ static int write_corners(const char *path, const views_in *v)
 #pragma GCC diagnostic pop
 #endif
 
-/* COLSxROWS or WxH */
-static int parse_pair(const char *opt, const char *s, long lo, long hi, long *a, long *b)
-{
-    const char *x = strchr(s, 'x');
-    char buf[32];
-    size_t len = x != NULL ? (size_t)(x - s) : 0;
-    if (x == NULL || len == 0 || len >= sizeof buf) {
-        (void)fprintf(stderr, "ccal-calibrate: %s: '%s' is not of the form AxB\n", opt, s);
-        return 0;
-    }
-    memcpy(buf, s, len);
-    buf[len] = '\0';
-    if (!tool_parse_long(buf, lo, hi, a) || !tool_parse_long(x + 1, lo, hi, b)) {
-        (void)fprintf(stderr, "ccal-calibrate: %s: '%s' needs two integers in %ld..%ld\n", opt, s, lo, hi);
-        return 0;
-    }
-    return 1;
-}
-
 /* the free coefficients of LIST as mask bits and the model they need */
 static int parse_dist(const char *s, int fisheye, unsigned *bits, ccal_lens_model *model)
 {
@@ -561,11 +542,11 @@ int main(int argc, char **argv)
         } else if (strcmp(argv[i], "--drop-flagged") == 0) {
             drop = 1;
         } else if (strcmp(argv[i], "--pattern") == 0 && i + 1 < argc) {
-            if (!parse_pair("--pattern", argv[++i], 2, 1000, &cols, &rows)) {
+            if (!tool_parse_pair("ccal-calibrate", "--pattern", argv[++i], 2, 1000, &cols, &rows)) {
                 return 2;
             }
         } else if (strcmp(argv[i], "--size") == 0 && i + 1 < argc) {
-            if (!parse_pair("--size", argv[++i], 1, 100000, &width, &height)) {
+            if (!tool_parse_pair("ccal-calibrate", "--size", argv[++i], 1, 100000, &width, &height)) {
                 return 2;
             }
         } else if (strcmp(argv[i], "--square-mm") == 0 && i + 1 < argc) {

@@ -16,9 +16,7 @@
 #include "ccal_v4l2.h"
 #include "out.h"
 #include "plot.h"
-#if CCAL_HAVE_PNG
-#include "png_embed.h"
-#endif
+#include "frame_plot.h"
 #include "pgm.h"
 #include <linux/videodev2.h>
 
@@ -77,7 +75,7 @@ static int read_frame(image *im, const char *path, int raw_w, int raw_h)
  * each detection's box, centroid and index, a scale bar and a legend. */
 static int write_svg(const char *path, const image *im, const ccal_blob *b, int nb)
 {
-    const double s = im->w > 640 ? 640.0 / im->w : 1.0, bx = 75, by = 40;
+    const double bx = 75, by = 40, bw = im->w > 640 ? 640 : im->w, bh = im->w > 640 ? 640.0 * im->h / im->w : im->h;
     plot_panel p;
     char buf[64];
     FILE *f = fopen(path, "w");
@@ -86,27 +84,13 @@ static int write_svg(const char *path, const image *im, const ccal_blob *b, int 
         (void)fprintf(stderr, "ccal-capture: %s: %s\n", path, strerror(errno));
         return -1;
     }
-    p.bx = bx;
-    p.by = by;
-    p.bw = s * im->w;
-    p.bh = s * im->h;
-    p.x0 = -0.5;
-    p.x1 = im->w - 0.5;
-    p.y0 = -0.5;
-    p.y1 = im->h - 0.5;
-    p.y_down = 1;
-    plot_begin(f, bx + p.bw + 30 > 420 ? bx + p.bw + 30 : 420, by + p.bh + 110);
+    plot_begin(f, bx + bw + 30 > 420 ? bx + bw + 30 : 420, by + bh + 110);
     (void)snprintf(buf, sizeof buf, "last frame, %d x %d px: %d detection%s", im->w, im->h, nb, nb == 1 ? "" : "s");
     plot_text(f, bx, by - 12, 13, "start", "title", buf);
-    plot_axes(f, &p, "u (px)", "v (px)");
-#if CCAL_HAVE_PNG
-    if (png_embed_grey(f, im->px, im->w, im->h, p.bx, p.by, p.bw, p.bh) != 0) {
+    if (frame_panel(f, &p, im->px, im->w, im->h, bx, by) != 0) {
         (void)fclose(f);
         return -1;
     }
-#else
-    plot_text(f, bx + p.bw / 2, by + p.bh / 2, 12, "middle", "note", "(frame not drawn: built without libpng)");
-#endif
     for (k = 0; k < nb; k++) {
         const double x0 = plot_px(&p, b[k].x0 - 0.5), y0 = plot_py(&p, b[k].y0 - 0.5);
         (void)fprintf(f, "<rect class='mark' x='%.1f' y='%.1f' width='%.1f' height='%.1f' fill='none' "

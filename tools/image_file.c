@@ -2,6 +2,7 @@
 /* Grey frames from image files (see image_file.h): binary PGM, PNG (Debian's
  * libpng) and JPEG (Debian's libjpeg-turbo), told apart by their first
  * bytes. Linux host: uses the heap. */
+#define _POSIX_C_SOURCE 200809L /* fmemopen */
 #include <setjmp.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -145,14 +146,65 @@ static int read_jpeg_(image *im, FILE *f, const char *prog, const char *path)
 }
 #endif
 
+/* a stream that cannot seek (a pipe: standard input) read whole into memory
+ * and reopened there, so that its first bytes can be read twice; NULL
+ * with a message when memory runs out or the read fails */
+static FILE *in_memory_(FILE *f, char **buf, const char *prog, const char *path)
+{
+    size_t n = 0, cap = 1 << 16;
+    FILE *m = NULL;
+    *buf = malloc(cap);
+    while (*buf != NULL) {
+        n += fread(*buf + n, 1, cap - n, f);
+        if (n < cap) {
+            break;
+        }
+        if (cap > (size_t)MAX_PIXELS_ * 2) {
+            (void)fprintf(stderr, "%s: %s: larger than %ld bytes\n", prog, path, MAX_PIXELS_ * 2);
+            free(*buf);
+            *buf = NULL;
+            return NULL;
+        }
+        {
+            char *q = realloc(*buf, cap * 2);
+            if (q == NULL) {
+                free(*buf);
+                *buf = NULL;
+            } else {
+                *buf = q;
+                cap *= 2;
+            }
+        }
+    }
+    if (*buf != NULL && !ferror(f) && n > 0) {
+        m = fmemopen(*buf, n, "rb");
+    }
+    if (m == NULL) {
+        (void)fprintf(stderr, "%s: %s: %s\n", prog, path,
+                      *buf == NULL ? "out of memory" : n == 0 ? "too short for an image" : "read error");
+        free(*buf);
+        *buf = NULL;
+    }
+    return m;
+}
+
 int image_load(image *im, const char *prog, const char *path)
 {
     unsigned char magic[4] = {0, 0, 0, 0};
     FILE *f = fopen(path, "rb");
+    char *buf = NULL;
     int ok = 0;
     if (f == NULL) {
         (void)fprintf(stderr, "%s: %s: cannot open\n", prog, path);
         return 0;
+    }
+    if (fseek(f, 0, SEEK_SET) != 0) {
+        FILE *m = in_memory_(f, &buf, prog, path);
+        (void)fclose(f); /* read only */
+        if (m == NULL) {
+            return 0;
+        }
+        f = m;
     }
     if (fread(magic, 1, 4, f) != 4 || fseek(f, 0, SEEK_SET) != 0) {
         (void)fprintf(stderr, "%s: %s: too short for an image\n", prog, path);
@@ -174,5 +226,6 @@ int image_load(image *im, const char *prog, const char *path)
         (void)fprintf(stderr, "%s: %s: not a PGM (P5), PNG or JPEG file\n", prog, path);
     }
     (void)fclose(f);
+    free(buf);
     return ok;
 }

@@ -10,8 +10,9 @@
 #include "pgm.h"
 
 /* Loads path into im (its pixels replaced; im zeroed before the first
- * call, free(im->px) after the last). 1 ok; 0 with a message "prog: path:
- * ..." on stderr. */
+ * call, free(im->px) after the last); path may be a pipe (/dev/stdin),
+ * which is read whole into memory first. 1 ok; 0 with a message "prog:
+ * path: ..." on stderr. */
 int image_load(image *im, const char *prog, const char *path);
 
 #endif

@@ -34,6 +34,15 @@ tool_image = static_library('ccal_tool_image', 'image_file.c', 'pgm.c',
   c_args: ['-DCCAL_HAVE_PNG=@0@'.format(img_png_dep.found() ? 1 : 0),
            '-DCCAL_HAVE_JPEG=@0@'.format(img_jpeg_dep.found() ? 1 : 0)],
   dependencies: [img_png_dep, img_jpeg_dep])
+# a frame as a picture's panel (the PNG through libpng when found)
+tool_frame = static_library('ccal_tool_frame', 'frame_plot.c', img_png_dep.found() ? files('png_embed.c') : [],
+  c_args: ['-DCCAL_HAVE_PNG=@0@'.format(img_png_dep.found() ? 1 : 0)],
+  dependencies: img_png_dep)
+ccal_chessboard = executable('ccal-chessboard', 'ccal-chessboard.c',
+  link_with: [libccal_static, tool_common, tool_image, tool_frame],
+  include_directories: ccal_inc,
+  dependencies: [libm, img_png_dep, img_jpeg_dep],
+  install: true)
 ccal_calibrate = executable('ccal-calibrate', 'ccal-calibrate.c',
   link_with: [libccal_static, tool_csv, tool_common, tool_camfile, tool_image],
   include_directories: ccal_inc,
@@ -55,14 +64,11 @@ ccal_triangulate = executable('ccal-triangulate', 'ccal-triangulate.c', 'tri_fil
   dependencies: [libm, yaml_dep],
   install: true)
 if is_variable('ccal_serial_dep') and is_variable('ccal_v4l2_dep')
-  # the SVG's frame as a PNG through Debian's libpng: required on the host;
-  # a cross build without the target's libpng draws the detections only
-  png_dep = dependency('libpng', required: not meson.is_cross_build())
+  # the SVG's frame as a PNG through tool_frame (libpng: required on the
+  # host; a cross build without the target's libpng draws the detections only)
   ccal_capture = executable('ccal-capture', 'ccal-capture.c', 'pgm.c',
-    png_dep.found() ? files('png_embed.c') : [],
-    c_args: ['-DCCAL_HAVE_PNG=@0@'.format(png_dep.found() ? 1 : 0)],
-    link_with: tool_common,
-    dependencies: [ccal_serial_dep, ccal_v4l2_dep, png_dep],
+    link_with: [tool_common, tool_frame],
+    dependencies: [ccal_serial_dep, ccal_v4l2_dep, img_png_dep],
     install: true)
 endif
 if is_variable('ccal_serial_dep')

@@ -6,7 +6,8 @@ photos and on rendered corners of a known camera.
   - The photos as images: the board found in every one of opencv-doc's
     left and right photos by ccal/chessboard.h, in OpenCV's order, each
     corner within 0.35 px of cv2.findChessboardCorners + cv2.cornerSubPix
-    (the same 11 px window), and the calibration within 0.5 px of
+    (the same 11 px window) and their mean distance at most 0.1 px on
+    each side's photos, and the calibration within 0.5 px of
     fx, fy, cx, cy of cv2.calibrateCamera on OpenCV's corners, its RMS no
     more than 1 % above OpenCV's (it is 2-3 % below);
     a PNG gives the JPEG's corners; a frame without the board is
@@ -234,16 +235,24 @@ for side in ("left", "right"):
         check(abs(j[key] - ref) <= 0.5, "%s photos: %s %.4f, OpenCV's pipeline %.4f" % (side, key, j[key], ref))
     check(j["rms_px"] <= 1.01 * rms, "%s photos: rms %.5f, OpenCV's pipeline %.5f" % (side, j["rms_px"], rms))
     # each board in OpenCV's order, its corners within 0.35 px of cornerSubPix's
+    # (the bound on the mean distance over all corners: 0.1 px; seen
+    # 0.06-0.08, the worst image's own mean 0.102)
     rows_ = [l.split(",") for l in open(out).read().splitlines()[1:]]
-    worst = 0.0
+    worst, dists, img_means = 0.0, [], []
     for f, c in found.items():
         mine = np.array([[float(r[2]), float(r[3])] for r in rows_ if r[0] == f])
         check(len(mine) == 54, "%s: 54 corners written" % f)
         if len(mine) == 54:
-            worst = max(worst, float(np.linalg.norm(mine - c, axis=1).max()))
+            d = np.linalg.norm(mine - c, axis=1)
+            worst = max(worst, float(d.max()))
+            dists.extend(d)
+            img_means.append(float(d.mean()))
     check(worst <= 0.35, "%s photos: corners within %.3f px of cv2.cornerSubPix's" % (side, worst))
-    print("%s photos: fx %.3f (OpenCV %.3f), cx %.3f (%.3f), rms %.4f (%.4f), corners within %.3f px" % (
-        side, j["fx"], K[0, 0], j["cx"], K[0, 2], j["rms_px"], rms, worst))
+    check(len(dists) > 0 and float(np.mean(dists)) <= 0.1,
+          "%s photos: mean distance to cv2.cornerSubPix's corners %.4f px" % (side, float(np.mean(dists or [1]))))
+    print("%s photos: fx %.3f (OpenCV %.3f), cx %.3f (%.3f), rms %.4f (%.4f), corners within %.3f px, "
+          "mean distance %.4f px (worst image %.4f)" % (side, j["fx"], K[0, 0], j["cx"], K[0, 2], j["rms_px"], rms,
+                                                     worst, float(np.mean(dists or [0])), max(img_means or [0])))
 # a PNG of a photo gives the JPEG's corners; a frame without the board is reported, not used
 png = T.path("left03.png")
 cv2.imwrite(png, cv2.imread(os.path.join(PHOTOS, "left03.jpg"), cv2.IMREAD_GRAYSCALE))

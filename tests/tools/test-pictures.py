@@ -10,10 +10,12 @@ person would look at it:
      triangulation, capture) have a scale bar;
   4. rendered by librsvg (rsvg-convert, Debian's librsvg2-bin) it is not
      blank: its panels hold drawn pixels;
-  5. ccal-capture embeds the frame as a PNG whose pixels are the input
-     frame's exactly, and the file stays small.
+  5. ccal-capture and ccal-chessboard embed the frames as PNGs whose
+     pixels are the input frames' exactly, and ccal-capture's file stays
+     small.
 Usage: test-pictures.py DATA_DIR NAME=TOOL...   (NAME: ccal-corner, ccal-triangulate,
-       ccal-plan, ccal-capture, ccal-calibrate; the ones not built are left out)"""
+       ccal-plan, ccal-capture, ccal-calibrate, ccal-chessboard; the ones not built are
+       left out)"""
 import base64, os, re, shutil, subprocess, sys
 import xml.etree.ElementTree as ET
 
@@ -197,4 +199,26 @@ if "ccal-capture" in tools:
             want = cv2.imread(frames[-1], cv2.IMREAD_UNCHANGED)
             check(got is not None and want is not None and got.shape == want.shape and np.array_equal(got, want),
                   "ccal-capture: the embedded PNG is the last frame, pixel for pixel")
+if "ccal-chessboard" in tools:
+    photo = "/usr/share/doc/opencv-doc/examples/data/left01.jpg"
+    check(os.path.exists(photo), "ccal-chessboard: %s (Debian's opencv-doc)" % photo)
+    if os.path.exists(photo):
+        png = T.path("left01.png")
+        want = cv2.imread(photo, cv2.IMREAD_GRAYSCALE)
+        cv2.imwrite(png, want)
+        blank = T.path("blank.pgm")
+        with open(blank, "wb") as fh:
+            fh.write(b"P5 320 240 255\n" + bytes([128]) * (320 * 240))
+        path = T.path("ccal-chessboard.svg")
+        r = run("ccal-chessboard", "--svg", path, "--pattern", "9x6", png, blank)
+        check(r.returncode == 1 and os.path.exists(path), "ccal-chessboard --svg: rc %d %s" % (r.returncode, r.stderr))
+        if os.path.exists(path):
+            root = picture("ccal-chessboard", path, True)
+            imgs = [] if root is None else list(root.iter(NS + "image"))
+            check(len(imgs) == 2, "ccal-chessboard: two embedded frames (%d)" % len(imgs))
+            if imgs:
+                got = cv2.imdecode(np.frombuffer(base64.b64decode(imgs[0].attrib.get("href", ",").split(",", 1)[1]),
+                                                 np.uint8), cv2.IMREAD_UNCHANGED)
+                check(got is not None and got.shape == want.shape and np.array_equal(got, want),
+                      "ccal-chessboard: the embedded PNG is the photo, pixel for pixel")
 T.finish()

@@ -3,7 +3,8 @@
 """Hostile input to the host tools (regression tests of the hardening work):
 every case once crashed, overflowed, hung or exited 0 with a wrong answer.
 Usage: test-tool-inputs.py DATA_DIR NAME=PATH... (tools: ccal-project,
-ccal-triangulate, ccal-plan, ccal-capture, ccal-serial, ccal-calibrate; any may be absent).
+ccal-triangulate, ccal-plan, ccal-capture, ccal-serial, ccal-calibrate,
+ccal-chessboard; any may be absent).
 CCAL_TOOL_WRAPPER names an emulator for cross builds."""
 import atexit, json, os, resource, shlex, shutil, subprocess, sys, tempfile
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
@@ -174,7 +175,7 @@ if "ccal-serial" in tools:
 misspelt = {"ccal-corner": ("--jsn", "--json"), "ccal-project": ("--camrea", "--camera"),
             "ccal-triangulate": ("--cvs", "--csv"), "ccal-plan": ("--focal", "--focal-mm"),
             "ccal-capture": ("--threshhold", "--threshold"), "ccal-serial": ("--baud-rate", "--baud"),
-            "ccal-calibrate": ("--corner", "--corners")}
+            "ccal-calibrate": ("--corner", "--corners"), "ccal-chessboard": ("--patern", "--pattern")}
 for name in sorted(tools):
     r = run(name, "--version")
     check(r.returncode == 0 and r.stdout.decode().strip() == "%s (cornercal) 0.1.0" % name,
