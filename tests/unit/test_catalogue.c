@@ -7,7 +7,8 @@
  * Whatever the status, a CCAL_OK must come with every output finite.
  * Functions taking structures with counts and indices (screening, refine,
  * Kaneko estimate, detection) have their own extreme cases in test_extreme.c
- * and in their module's tests. */
+ * and in their module's tests; the chessboard detector's inputs are an
+ * image's bytes and sizes (test_chessboard.c: bad input, a frame of noise). */
 #include <float.h>
 #include <string.h>
 
@@ -608,6 +609,98 @@ static ccal_status a_match(const ccal_real *in, ccal_real *out, int *n)
     return s;
 }
 
+/* ---- calib, stats ---- */
+/* in: 4 target points (x, y) then their pixels */
+static ccal_status a_homography(const ccal_real *in, ccal_real *out, int *n)
+{
+    ccal_real X[12];
+    int k;
+    for (k = 0; k < 4; k++) {
+        X[3 * k] = in[2 * k];
+        X[3 * k + 1] = in[2 * k + 1];
+        X[3 * k + 2] = 0;
+    }
+    *n = 9;
+    return ccal_homography(out, X, in + 8, 4);
+}
+/* in: 3 homographies of a 640 x 480 camera */
+static ccal_status a_zhang(const ccal_real *in, ccal_real *out, int *n)
+{
+    ccal_camera c;
+    ccal_status s;
+    memset(&c, 0, sizeof c);
+    s = ccal_calib_zhang(&c, in, 3, 640, 480);
+    out[0] = c.cu;
+    out[1] = c.cv;
+    out[2] = c.f;
+    out[3] = c.p;
+    *n = 4;
+    return s;
+}
+static ccal_status a_f_sf(const ccal_real *in, ccal_real *out, int *n)
+{
+    *n = 1;
+    return ccal_f_sf(out, in[0], 5, 20);
+}
+/* in: the pixels of a 3 x 2 grid of 0.1 m in three views (no lens, 640 x
+ * 480): the intrinsics, the poses, the RMS, the intrinsics' sigmas, then
+ * the ray error at the image centre */
+static ccal_status a_calibrate(const ccal_real *in, ccal_real *out, int *n)
+{
+    static ccal_calib_ws cws;
+    static ccal_calib_result res;
+    ccal_real X[18], poses[18];
+    ccal_calib_view v[3];
+    const ccal_real mid[2] = {320, 240};
+    ccal_camera c;
+    int k;
+    for (k = 0; k < 6; k++) {
+        X[3 * k] = R_(0.1) * (ccal_real)(k % 3);
+        X[3 * k + 1] = R_(0.1) * (ccal_real)(k / 3);
+        X[3 * k + 2] = 0;
+    }
+    for (k = 0; k < 3; k++) {
+        v[k].X = X;
+        v[k].uv = in + 12 * k;
+        v[k].n = 6;
+    }
+    memset(&c, 0, sizeof c);
+    c.width = 640;
+    c.height = 480;
+    *n = 0;
+    STEP_(ccal_calibrate(&c, poses, &res, &cws, v, 3, NULL), n, 0);
+    out[0] = c.cu;
+    out[1] = c.cv;
+    out[2] = c.f;
+    out[3] = c.p;
+    *n = 4;
+    put(out, n, poses, 18);
+    put(out, n, &res.rms_px, 1);
+    put(out, n, res.sigma, 4);
+    STEP_(ccal_calib_ray_sigma(out + *n, &c, res.cov, mid), n, *n);
+    *n += 1;
+    return CCAL_OK;
+}
+/* in: a pixel, a camera's cu cv f p (no lens) and the diagonal of their
+ * covariance */
+static ccal_status a_ray_sigma(const ccal_real *in, ccal_real *out, int *n)
+{
+    ccal_real C[CCAL_CALIB_NINTR * CCAL_CALIB_NINTR];
+    ccal_camera c;
+    int k;
+    memset(&c, 0, sizeof c);
+    memset(C, 0, sizeof C);
+    c.cu = in[2];
+    c.cv = in[3];
+    c.f = in[4];
+    c.p = in[5];
+    for (k = 0; k < 4; k++) {
+        C[k * (CCAL_CALIB_NINTR + 1)] = in[6 + k];
+    }
+    *n = 1;
+    return ccal_calib_ray_sigma(out, &c, C, in);
+}
+
 /* nominal values: rotations from angles written out, cameras in front */
 #define ROT_A 0.93575480327791882, -0.30293271340263711, -0.18054007669439776, 0.28316496056507373, 0.95058061790609139, -0.12733457491763028, 0.21019170595074288, 0.06803131640494002, 0.97529030895304569 /* Rodrigues of (0.1, -0.2, 0.3) */
 static const entry table[] = {
@@ -666,6 +759,23 @@ static const entry table[] = {
     {"ccal_pose_epnp", a_epnp, 30, {0.0, 0.0, 0.0, 1.0, 0.0, 0.2, 0.0, 1.0, 0.5, 1.0, 1.0, -0.4, -1.0, 0.5, 0.9, 0.5, -1.0, -0.7, 320.0, 240.0, 416.15384615384613, 240.0, 320.0, 330.9090909090909, 428.69565217391306, 348.69565217391306, 235.25423728813558, 282.3728813559322, 378.13953488372096, 123.72093023255813}, 0},
     {"ccal_p3p", a_p3p, 15, {0, 0, 0, 1, 0, 0, 0, 1, 0.5, 0, 0, 0.2, 0, 0, 0.18181818181818182}, 0},
     {"ccal_match", a_match, 13, {10, 10, 50, 50, 90, 90, 11, 10, 50, 51, 89, 90, 5}, 0},
+    {"ccal_homography", a_homography, 16, {0, 0, 1, 0, 0, 1, 1, 1, 100, 100, 200, 110, 95, 190, 210, 205}, 0},
+    /* K = (800, 800, 320, 240) viewing z = 0 turned by (0.3, 0, 0), (0, 0.35, 0), (0.2, -0.25, 0.1) */
+    {"ccal_calib_zhang", a_zhang, 27, {800, 94.566466131628658, 240, 0, 835.19404089920624, 200, 0, 0.29552020666133955, 1,
+                                       583.42806535650777, 0, 232.72727272727272, -74.814067081189378, 727.27272727272725,
+                                       210.90909090909088, -0.31172527950495577, 0, 1, 897.84145760364845,
+                                       -41.555289520052256, 252.63157894736844, 126.26748276571136, 867.70512314687028,
+                                       189.47368421052633, 0.26867936581943586, 0.19356609080597798, 1}, 0},
+    {"ccal_f_sf", a_f_sf, 1, {1.7}, 0},
+    /* the same camera and views, the grid's pixels */
+    {"ccal_calibrate, ccal_calib_ray_sigma", a_calibrate, 36,
+     {240, 200, 320, 200, 400, 200, 242.29630130953564, 275.38132935378997, 320, 275.38132935378997, 397.70369869046436,
+      275.38132935378997, 232.72727272727275, 210.90909090909091, 300.43541049386204, 209.97307577440102,
+      372.64548968418717, 208.97482461539997, 232.72727272727275, 283.63636363636363, 300.43541049386204,
+      285.04038633839849, 372.64548968418717, 286.53776307690003, 252.63157894736844, 189.47368421052633,
+      333.45643827141606, 196.81248706607164, 410.15958692798364, 203.77704340551776, 243.75772696414316,
+      270.99858289472417, 323.31510205729154, 276.10797892229868, 398.8885847199241, 280.96151829126762}, 0},
+    {"ccal_calib_ray_sigma", a_ray_sigma, 10, {100, 50, 320, 240, 800, 1, 0.25, 0.25, 1, 1e-6}, 0},
 };
 
 static void test_every_function_every_extreme(void **state)
