@@ -39,6 +39,9 @@ elif hosted
   subdir('ports')
 elif host_machine.cpu_family() == 'arm'
   subdir('ports/cortex-m')
+  if not is_sub
+    subdir('bench/m4f')
+  endif
 endif
 if hosted and (get_option('tools').enabled() or (get_option('tools').auto() and not is_sub))
   subdir('tools')

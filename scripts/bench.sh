@@ -15,6 +15,9 @@
 # (projection, triangulation, pose from nothing: ccal-peer exits 1 when
 # OpenCV's answer is off the data's truth, ccal-bench when ours is). The
 # "-1" cases are ours one call per point, against the same OpenCV call.
+# With the arm-none-eabi toolchain and qemu-system-arm it also runs
+# bench/m4f (a float build for the Cortex-M4F, instructions counted under
+# QEMU's -icount) and adds m4f_corner_pairs_instr and m4f_pose22_instr.
 # Usage: bash scripts/bench.sh [BUILD_DIR]   (default build/bench-release;
 #        needs valgrind, g++, libopencv-dev, opencv-doc: scripts/deps.sh
 #        bench; about 5 minutes)
@@ -55,6 +58,21 @@ for c in pose6 pose pose100 calib calib10 cb project project-1 epnp ransac tri-l
   echo "$c $(( (b - a) / (n - 1) ))" >> "$tmp/peer"
 done
 "$build/bench/ccal-bench" --data bench/data | grep '^RESULT' > "$tmp/ours-results"
+# the Cortex-M4F's figures (bench/m4f: instructions under QEMU's -icount)
+m4f=build/bench-m4f
+: > "$tmp/m4f"
+if command -v arm-none-eabi-gcc > /dev/null && command -v qemu-system-arm > /dev/null; then
+  if [ ! -f "$m4f/build.ninja" ]; then
+    meson setup "$m4f" --cross-file ports/cross/cortex-m4f.ini -Dreal=float -Dbuildtype=release \
+      -Dtests=disabled > /dev/null
+  fi
+  ninja -C "$m4f" bench/m4f/ccal-m4f-bench > /dev/null
+  qemu-system-arm -M mps2-an386 -nographic -monitor none -serial none \
+    -semihosting-config enable=on,target=native -icount shift=6 -kernel "$m4f/bench/m4f/ccal-m4f-bench" 2>&1 |
+    tee "$tmp/m4f-out" | grep '^RESULT' > "$tmp/m4f" || { cat "$tmp/m4f-out"; echo "bench: the M4F benchmark failed"; exit 1; }
+else
+  echo "bench: no arm-none-eabi-gcc or qemu-system-arm: the Cortex-M4F figures are left out"
+fi
 for c in pose6 pose pose100 calib calib10 cb project epnp ransac tri-linear tri-refined; do
   "$build/bench/ccal-peer" --data bench/data --case "$c" >> "$tmp/peer-results" ||
     { echo "bench: OpenCV's answer is wrong in case $c"; exit 1; }
@@ -85,15 +103,22 @@ res = {}
 for case, n in ours.items():
     res[case] = {"cornercal_instr": int(n), "opencv_instr": peer.get(case.removesuffix("-1")),
                  "same_minimum": same(case)}
+for l in open(os.path.join(tmp, "m4f")):
+    res[l.split()[1]] = int(l.split()[2])  # m4f_corner_pairs_instr, m4f_pose22_instr
 json.dump(res, open("bench-results.json", "w"), indent=1, sort_keys=True)
 print("| case | cornercal | OpenCV 4.6 | ratio | same minimum |")
 print("|---|---:|---:|---:|---|")
 for case, r in res.items():
+    if not isinstance(r, dict):
+        continue
     o, c = r["opencv_instr"], r["cornercal_instr"]
     print("| %s | %s | %s | %s | %s |" % (case, format(c, ","), format(o, ",") if o else "—",
                                          "%.1f×" % (o / c) if o else "—",
                                          {True: "yes", False: "NO", None: "—"}[r["same_minimum"]]))
-bad = [c for c, r in res.items() if r["same_minimum"] is False]
+for case, r in res.items():
+    if not isinstance(r, dict):
+        print("%s: %s instructions on the Cortex-M4F (QEMU -icount)" % (case, format(r, ",")))
+bad = [c for c, r in res.items() if isinstance(r, dict) and r["same_minimum"] is False]
 if bad:
     sys.exit("bench: not the same minimum: %s" % ", ".join(bad))
 PY
