@@ -10,7 +10,7 @@ case "${1:-}" in
               qemu-user gcc-arm-linux-gnueabihf libc6-dev-armhf-cross binutils-arm-linux-gnueabihf
               clang libclang-rt-14-dev clang-tidy cppcheck gcovr cmake
               pipewire pipewire-bin pipewire-v4l2 wireplumber gstreamer1.0-pipewire gstreamer1.0-tools
-              gstreamer1.0-plugins-base dbus-daemon python3-opencv python3-numpy python3-yaml libyaml-dev
+              gstreamer1.0-plugins-base gstreamer1.0-plugins-good dbus-daemon python3-opencv python3-numpy python3-yaml libyaml-dev
               libpng-dev libjpeg62-turbo-dev librsvg2-bin opencv-doc g++ libopencv-dev) ;;
   bench) pkgs=(meson ninja-build gcc g++ pkg-config libc6-dev python3 libpng-dev libjpeg62-turbo-dev
                valgrind libopencv-dev opencv-doc) ;;

@@ -38,6 +38,7 @@ if cmocka_dep.found()
   if is_variable('ccal_v4l2_dep')
     test_v4l2 = executable('test_v4l2', 'ports' / 'test_v4l2.c',
       include_directories: [include_directories('unit')],
+      c_args: ['-DCCAL_V4L2_TEST_JPEG=@0@'.format(v4l2_jpeg_dep.found() ? 1 : 0)],
       dependencies: [ccal_v4l2_dep, cmocka_dep])
     test('v4l2', test_v4l2, suite: 'ports', timeout: 60)
   endif
@@ -143,7 +144,8 @@ if is_variable('ccal_calibrate') and yaml_dep.found()
   test('ccal-calibrate', find_program('tools/test-ccal-calibrate.py'),
        args: [ccal_calibrate.full_path()],
        env: {'CCAL_TOOL_WRAPPER': meson.get_external_property('tool_wrapper', ''),
-             'CCAL_REAL': get_option('real'), 'CCAL_SANITIZE': get_option('b_sanitize')},
+             'CCAL_REAL': get_option('real'), 'CCAL_SANITIZE': get_option('b_sanitize'),
+             'CCAL_COVERAGE': get_option('b_coverage') ? 'true' : 'false'},
        depends: [ccal_calibrate], suite: 'tools', timeout: 600)
 endif
 

@@ -17,6 +17,7 @@
 #include "out.h"
 #include "plot.h"
 #include "frame_plot.h"
+#include "image_file.h"
 #include "pgm.h"
 #include <linux/videodev2.h>
 
@@ -24,7 +25,7 @@ static void usage(FILE *f)
 {
     (void)fprintf(f,
         "usage: ccal-capture [options] FRAME...\n"
-        "       ccal-capture [options] --device /dev/videoN [--count N] [--size WxH] [--yuyv]\n"
+        "       ccal-capture [options] --device /dev/videoN [--count N] [--size WxH] [--yuyv|--mjpeg]\n"
         "\n"
         "Detects bright (or dark) round marks in each 8-bit grey frame and sends\n"
         "their centroids as one wire frame per image (unlabelled records, quality =\n"
@@ -38,6 +39,11 @@ static void usage(FILE *f)
         "  --size WxH         requested capture size (default 640x480; the driver may\n"
         "                     pick another)\n"
         "  --yuyv             capture YUYV (luma is used) instead of GREY\n"
+        "  --mjpeg            capture Motion-JPEG (decoded to grey by libjpeg; most USB\n"
+        "                     webcams above 640x480)\n"
+        "  --save PATTERN     also write each frame as grey, PATTERN with one %%d for\n"
+        "                     its index from 0 (e.g. frame%%03d.png): PNG when it ends in\n"
+        "                     .png, else PGM\n"
         "  -o, --output PATH  '-' (stdout, the default), a file, or a serial device\n"
         "  --baud B           raw 8N1 at B baud when the output is a tty (default 115200)\n"
         "  --threshold T      fixed threshold 1..255 (default: automatic, Otsu)\n"
@@ -55,6 +61,31 @@ static void usage(FILE *f)
         "Exit status: 0 ok, 1 detection or output failed, 2 bad usage or an unreadable\n"
         "frame (the other frames are still sent).\n",
         CCAL_WIRE_MAX_OBS, CCAL_WIRE_MAX_OBS);
+}
+
+/* a --save pattern: exactly one conversion, %d with optional 0 flag and
+ * width (so that snprintf takes the frame index and nothing else) */
+static int save_pattern_ok(const char *p)
+{
+    int convs = 0;
+    for (; *p != '\0'; p++) {
+        if (*p != '%') {
+            continue;
+        }
+        if (p[1] == '%') {
+            p++;
+            continue;
+        }
+        p++;
+        while (*p >= '0' && *p <= '9') {
+            p++;
+        }
+        if (*p != 'd') {
+            return 0;
+        }
+        convs++;
+    }
+    return convs == 1;
 }
 
 static int read_frame(image *im, const char *path, int raw_w, int raw_h)
@@ -125,7 +156,8 @@ static int run(int argc, char **argv)
     uint16_t seq = 0;
     const char *device = NULL;
     long count = 1;
-    int cap_w = 640, cap_h = 480, yuyv = 0, nframes;
+    int cap_w = 640, cap_h = 480, yuyv = 0, mjpeg = 0, nframes;
+    const char *save = NULL;
     ccal_v4l2 cam;
     memset(&cfg, 0, sizeof cfg);
     cfg.min_area = 9;
@@ -143,6 +175,14 @@ static int run(int argc, char **argv)
             cfg.dark = 1;
         } else if (strcmp(a, "--yuyv") == 0) {
             yuyv = 1;
+        } else if (strcmp(a, "--mjpeg") == 0) {
+            mjpeg = 1;
+        } else if (n != NULL && strcmp(a, "--save") == 0) {
+            if (!save_pattern_ok(n)) {
+                (void)fprintf(stderr, "ccal-capture: --save '%s': wants one %%d (e.g. frame%%03d.png)\n", n);
+                return 2;
+            }
+            save = argv[++i];
         } else if (n != NULL && strcmp(a, "--device") == 0) {
             device = argv[++i];
             /* NOLINTNEXTLINE(bugprone-branch-clone): one branch per option, each only consumes its value */
@@ -203,8 +243,12 @@ static int run(int argc, char **argv)
             argv[nfiles++] = argv[i]; /* the frames, compacted to the front of argv */
         }
     }
-    if ((nfiles == 0) == (device == NULL)) {
+    if ((nfiles == 0) == (device == NULL) || (yuyv && mjpeg)) {
         usage(stderr);
+        return 2;
+    }
+    if (mjpeg && !ccal_v4l2_has_mjpeg()) {
+        (void)fprintf(stderr, "ccal-capture: --mjpeg: the v4l2 port was built without libjpeg\n");
         return 2;
     }
     memset(&cam, 0, sizeof cam);
@@ -212,7 +256,7 @@ static int run(int argc, char **argv)
     nframes = nfiles;
     if (device != NULL) {
         ccal_status s = ccal_v4l2_open(&cam, NULL, device, (uint32_t)cap_w, (uint32_t)cap_h,
-                                       yuyv ? V4L2_PIX_FMT_YUYV : V4L2_PIX_FMT_GREY, 4);
+                                       yuyv ? V4L2_PIX_FMT_YUYV : mjpeg ? V4L2_PIX_FMT_MJPEG : V4L2_PIX_FMT_GREY, 4);
         if (s != CCAL_OK) {
             (void)fprintf(stderr, "ccal-capture: %s: %s: %s failed (%s)\n", device, ccal_status_str(s),
                     cam.failed != NULL ? cam.failed : "argument check", strerror(cam.err));
@@ -227,7 +271,7 @@ static int run(int argc, char **argv)
         }
         nframes = (int)count;
         (void)fprintf(stderr, "ccal-capture: %s: %ux%u %s, %d buffers\n", device, (unsigned)cam.width,
-                (unsigned)cam.height, yuyv ? "YUYV" : "GREY", cam.nbufs);
+                (unsigned)cam.height, yuyv ? "YUYV" : mjpeg ? "MJPEG" : "GREY", cam.nbufs);
     }
     port.fd = -1;
     if (strcmp(out_path, "-") == 0) {
@@ -269,6 +313,14 @@ static int run(int argc, char **argv)
         } else if (!read_frame(&im, argv[i], raw_w, raw_h)) {
             failed = 2;
             continue;
+        }
+        if (save != NULL) {
+            char path[4096];
+            if (snprintf(path, sizeof path, save, i) >= (int)sizeof path ||
+                !image_save("ccal-capture", path, im.px, im.w, im.h)) {
+                failed = 1;
+                break;
+            }
         }
         s = ccal_detect(blobs, CCAL_DETECT_MAX_BLOBS, &nb, &thr, &ws, im.px, im.w, im.h, (size_t)im.w, &cfg);
         if (s != CCAL_OK && s != CCAL_E_RANGE) {
@@ -336,7 +388,7 @@ done:
     return failed;
 }
 
-static const tool_opt OPTS_[] = {{"--dark", 0}, {"--yuyv", 0}, {"--device", 1}, {"--count", 1}, {"--size", 1}, {"--keep-border", 0}, {"-o", 1}, {"--output", 1}, {"--svg", 1}, {"--raw", 1}, {"--baud", 1}, {"--period-us", 1}, {"--threshold", 1}, {"--min-area", 1}, {"--max-area", 1}, {"--min-roundness", 1}};
+static const tool_opt OPTS_[] = {{"--dark", 0}, {"--yuyv", 0}, {"--mjpeg", 0}, {"--save", 1}, {"--device", 1}, {"--count", 1}, {"--size", 1}, {"--keep-border", 0}, {"-o", 1}, {"--output", 1}, {"--svg", 1}, {"--raw", 1}, {"--baud", 1}, {"--period-us", 1}, {"--threshold", 1}, {"--min-area", 1}, {"--max-area", 1}, {"--min-roundness", 1}};
 
 int main(int argc, char **argv)
 {

@@ -229,3 +229,42 @@ int image_load(image *im, const char *prog, const char *path)
     free(buf);
     return ok;
 }
+
+int image_save(const char *prog, const char *path, const uint8_t *px, int w, int h)
+{
+    const size_t n = strlen(path);
+    FILE *f;
+    if (n > 4 && strcmp(path + n - 4, ".png") == 0) {
+#if CCAL_HAVE_PNG
+        png_image pi;
+        memset(&pi, 0, sizeof pi);
+        pi.version = PNG_IMAGE_VERSION;
+        pi.width = (png_uint_32)w;
+        pi.height = (png_uint_32)h;
+        pi.format = PNG_FORMAT_GRAY;
+        if (!png_image_write_to_file(&pi, path, 0, px, (png_int_32)w, NULL)) {
+            (void)fprintf(stderr, "%s: %s: %s\n", prog, path, pi.message);
+            return 0;
+        }
+        return 1;
+#else
+        (void)fprintf(stderr, "%s: %s: PNG support was not built (libpng)\n", prog, path);
+        return 0;
+#endif
+    }
+    f = fopen(path, "wb");
+    if (f == NULL) {
+        (void)fprintf(stderr, "%s: %s: cannot write\n", prog, path);
+        return 0;
+    }
+    if (fprintf(f, "P5\n%d %d\n255\n", w, h) < 0 || fwrite(px, 1, (size_t)w * (size_t)h, f) != (size_t)w * (size_t)h) {
+        (void)fprintf(stderr, "%s: %s: write error\n", prog, path);
+        (void)fclose(f);
+        return 0;
+    }
+    if (fclose(f) != 0) {
+        (void)fprintf(stderr, "%s: %s: write error\n", prog, path);
+        return 0;
+    }
+    return 1;
+}

@@ -15,4 +15,9 @@
  * path: ..." on stderr. */
 int image_load(image *im, const char *prog, const char *path);
 
+/* Writes the w x h grey pixels (rows packed) to path: PNG (libpng) when
+ * the name ends in ".png", else binary PGM (P5). 1 ok; 0 with a message
+ * "prog: path: ..." on stderr (also for PNG when built without libpng). */
+int image_save(const char *prog, const char *path, const uint8_t *px, int w, int h);
+
 #endif

@@ -66,9 +66,9 @@ ccal_triangulate = executable('ccal-triangulate', 'ccal-triangulate.c', 'tri_fil
 if is_variable('ccal_serial_dep') and is_variable('ccal_v4l2_dep')
   # the SVG's frame as a PNG through tool_frame (libpng: required on the
   # host; a cross build without the target's libpng draws the detections only)
-  ccal_capture = executable('ccal-capture', 'ccal-capture.c', 'pgm.c',
-    link_with: [tool_common, tool_frame],
-    dependencies: [ccal_serial_dep, ccal_v4l2_dep, img_png_dep],
+  ccal_capture = executable('ccal-capture', 'ccal-capture.c',
+    link_with: [tool_common, tool_frame, tool_image],
+    dependencies: [ccal_serial_dep, ccal_v4l2_dep, img_png_dep, img_jpeg_dep],
     install: true)
 endif
 if is_variable('ccal_serial_dep')

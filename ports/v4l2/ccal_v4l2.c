@@ -8,11 +8,17 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <linux/videodev2.h>
+#include <stdio.h> /* jpeglib.h needs FILE */
 #include <string.h>
 #include <sys/ioctl.h>
 #include <sys/mman.h>
 #include <time.h>
 #include <unistd.h>
+
+#if CCAL_V4L2_HAVE_JPEG
+#include <jpeglib.h>
+#include <setjmp.h>
+#endif
 
 static int sys_open(const char *path, int flags)
 {
@@ -25,6 +31,17 @@ static int sys_ioctl(int fd, unsigned long request, void *arg)
 }
 
 const ccal_v4l2_ops ccal_v4l2_sys_ops = {sys_open, close, sys_ioctl, mmap, munmap, poll};
+
+int ccal_v4l2_has_mjpeg(void)
+{
+    return CCAL_V4L2_HAVE_JPEG;
+}
+
+/* bytes of one pixel in a row of the format (MJPEG: none, it is compressed) */
+static uint32_t pixel_bytes(uint32_t fourcc)
+{
+    return fourcc == V4L2_PIX_FMT_YUYV ? 2u : fourcc == V4L2_PIX_FMT_GREY ? 1u : 0u;
+}
 
 static long now_ms(void)
 {
@@ -104,7 +121,9 @@ ccal_status ccal_v4l2_open(ccal_v4l2 *c, const ccal_v4l2_ops *ops, const char *p
     c->fd = -1;
     c->ops = ops != NULL ? ops : &ccal_v4l2_sys_ops;
     if (path == NULL || nbufs < 1 || nbufs > CCAL_V4L2_MAX_BUFS || width < 1 || height < 1 || width > 16384 ||
-        height > 16384 || (fourcc != V4L2_PIX_FMT_GREY && fourcc != V4L2_PIX_FMT_YUYV)) {
+        height > 16384 ||
+        (fourcc != V4L2_PIX_FMT_GREY && fourcc != V4L2_PIX_FMT_YUYV &&
+         !(fourcc == V4L2_PIX_FMT_MJPEG && ccal_v4l2_has_mjpeg()))) {
         return CCAL_E_INVALID;
     }
     do {
@@ -140,8 +159,8 @@ ccal_status ccal_v4l2_open(ccal_v4l2 *c, const ccal_v4l2_ops *ops, const char *p
     c->height = fmt.fmt.pix.height;
     c->fourcc = fourcc;
     c->bytesperline = fmt.fmt.pix.bytesperline;
-    if (c->bytesperline < c->width * (fourcc == V4L2_PIX_FMT_YUYV ? 2u : 1u)) {
-        c->bytesperline = c->width * (fourcc == V4L2_PIX_FMT_YUYV ? 2u : 1u);
+    if (c->bytesperline < c->width * pixel_bytes(fourcc)) {
+        c->bytesperline = c->width * pixel_bytes(fourcc);
     }
     c->sizeimage = fmt.fmt.pix.sizeimage;
     memset(&rb, 0, sizeof rb);
@@ -188,12 +207,68 @@ ccal_status ccal_v4l2_open(ccal_v4l2 *c, const ccal_v4l2_ops *ops, const char *p
     return CCAL_OK;
 }
 
+#if CCAL_V4L2_HAVE_JPEG
+typedef struct jpeg_fail_ {
+    struct jpeg_error_mgr pub;
+    jmp_buf jb;
+} jpeg_fail_;
+
+static void jpeg_exit_(j_common_ptr j)
+{
+    longjmp(((jpeg_fail_ *)(void *)j->err)->jb, 1);
+}
+
+static void jpeg_quiet_(j_common_ptr j)
+{
+    (void)j; /* a corrupt frame is a status, not a message */
+}
+
+/* A Motion-JPEG frame (n bytes; libjpeg-turbo supplies the standard Huffman
+ * tables that many webcams leave out) decoded to grey, libjpeg's own
+ * luminance: 0 when it is corrupt (an error, or a warning such as data
+ * ending early) or not the negotiated size. The heap:
+ * libjpeg's own working memory (a Linux host port). */
+static int mjpeg_to_grey(const ccal_v4l2 *c, const uint8_t *p, size_t n, uint8_t *grey)
+{
+    struct jpeg_decompress_struct d;
+    jpeg_fail_ err;
+    volatile int ok = 0; /* set after the setjmp */
+    d.err = jpeg_std_error(&err.pub);
+    err.pub.error_exit = jpeg_exit_;
+    err.pub.output_message = jpeg_quiet_;
+    if (setjmp(err.jb) != 0) {
+        jpeg_destroy_decompress(&d);
+        return 0;
+    }
+    jpeg_create_decompress(&d);
+    jpeg_mem_src(&d, p, (unsigned long)n);
+    if (jpeg_read_header(&d, TRUE) == JPEG_HEADER_OK) {
+        d.out_color_space = JCS_GRAYSCALE;
+        (void)jpeg_start_decompress(&d);
+        if (d.output_width == c->width && d.output_height == c->height && d.output_components == 1) {
+            while (d.output_scanline < d.output_height) {
+                JSAMPROW row = grey + (size_t)c->width * d.output_scanline;
+                (void)jpeg_read_scanlines(&d, &row, 1);
+            }
+            (void)jpeg_finish_decompress(&d);
+            ok = err.pub.num_warnings == 0; /* e.g. data ending early, which libjpeg pads */
+        }
+    }
+    jpeg_destroy_decompress(&d);
+    return ok;
+}
+#endif
+
 /* Frame in buffer p (used bytes n) to packed grey. 0 if too short. */
 static int to_grey(const ccal_v4l2 *c, const uint8_t *p, size_t n, uint8_t *grey)
 {
     uint32_t x, y;
-    size_t need = (size_t)c->bytesperline * (c->height - 1u) +
-                  (size_t)c->width * (c->fourcc == V4L2_PIX_FMT_YUYV ? 2u : 1u);
+    size_t need = (size_t)c->bytesperline * (c->height - 1u) + (size_t)c->width * pixel_bytes(c->fourcc);
+#if CCAL_V4L2_HAVE_JPEG
+    if (c->fourcc == V4L2_PIX_FMT_MJPEG) {
+        return mjpeg_to_grey(c, p, n, grey);
+    }
+#endif
     if (n < need) {
         return 0;
     }

@@ -4,8 +4,11 @@
 PipeWire's V4L2 emulation (pw-v4l2, an LD_PRELOAD library) serving frames
 that GStreamer plays from a file rendered here (12 discs of known sub-pixel
 centres, soft edges, no noise). ccal-capture --device /dev/video0 captures
-through real system calls, in GREY and in YUYV (converted by GStreamer),
-and every sent centroid must lie within 0.05 px of a rendered centre.
+through real system calls, in GREY, in YUYV (converted by GStreamer) and
+in Motion-JPEG (encoded by GStreamer's jpegenc, decoded by the port with
+libjpeg), and every sent centroid must lie within 0.05 px of a rendered
+centre; the frames saved by --save are the rendered ones (MJPEG: within
+JPEG's rounding).
 There is no kernel video device here; this is the only real-driver test.
 Run inside a D-Bus session: dbus-run-session -- test-v4l2-pipewire.py CCAL_CAPTURE"""
 import math, os, shutil, signal, struct, subprocess, sys, tempfile, time
@@ -75,10 +78,13 @@ try:
         return "wireplumber" in clients.lower() and 'metadata.name = "default"' in meta
     if not wait_for(wp_up, 20):
         raise SystemExit("wireplumber did not connect: " + open(os.path.join(tmp, "wireplumber.log")).read())
-    for fmt, caps in (("GREY", None), ("YUYV", "YUY2")):
+    for fmt, caps in (("GREY", None), ("YUYV", "YUY2"), ("MJPEG", "jpeg")):
         chain = ["gst-launch-1.0", "-q", "filesrc", "location=" + os.path.join(tmp, "frames.gray"), "!",
                  "rawvideoparse", "format=gray8", "width=%d" % W, "height=%d" % H, "framerate=30/1", "!"]
-        if caps:
+        if caps == "jpeg":  # Motion-JPEG, as a webcam sends it (GStreamer's jpegenc, plugins-good)
+            chain += ["videoconvert", "!", "video/x-raw,format=I420", "!", "jpegenc", "quality=100", "!",
+                      "image/jpeg", "!"]
+        elif caps:
             chain += ["videoconvert", "!", "video/x-raw,format=" + caps, "!"]
         chain += ["pipewiresink", "mode=provide",
                   "stream-properties=props,media.class=Video/Source,node.name=ccal-frames,node.description=ccal-frames"]
@@ -86,9 +92,13 @@ try:
         if not wait_for(node_up, 10):
             fails.append("%s: the GStreamer node did not appear" % fmt)
             continue
-        args = ["pw-v4l2", capture, "--device", "/dev/video0", "--count", "5", "--size", "%dx%d" % (W, H)]
+        saved = os.path.join(tmp, fmt + "%d.pgm")
+        args = ["pw-v4l2", capture, "--device", "/dev/video0", "--count", "5", "--size", "%dx%d" % (W, H),
+                "--save", saved]
         if fmt == "YUYV":
             args.append("--yuyv")
+        if fmt == "MJPEG":
+            args.append("--mjpeg")
         r = subprocess.run(args, env=env, capture_output=True, timeout=60)
         frames = [parse(raw) for raw in cobs_frames(r.stdout)]
         worst = 0.0
@@ -100,6 +110,16 @@ try:
                  r.stderr.decode().splitlines()[0] if r.stderr else ""))
         if r.returncode != 0 or len(frames) != 5 or any(len(f) != 12 for f in frames) or worst > 0.05:
             fails.append("%s capture: %s" % (fmt, r.stderr.decode()))
+        # --save: the grey frame the marks came from (GREY and YUYV's luma are
+        # the rendered bytes exactly; MJPEG within JPEG's rounding)
+        if r.returncode == 0:
+            got = open(saved % 4, "rb").read()[-W * H:]
+            err = max(abs(a - b) for a, b in zip(got, frame))
+            print("%s: the saved frame differs from the rendered one by at most %d grey levels" % (fmt, err))
+            # MJPEG: GStreamer's grey -> I420 conversion, then JPEG's
+            # rounding: seen 6 levels
+            if len(got) != W * H or err > (12 if fmt == "MJPEG" else 0):
+                fails.append("%s: the saved frame is not the captured one (%d levels off)" % (fmt, err))
         os.killpg(gst.pid, signal.SIGTERM)
         gst.wait(timeout=10)
         wait_for(lambda: not node_up(), 5)

@@ -1,7 +1,8 @@
 /* SPDX-License-Identifier: MIT */
 /* The v4l2 port through its ops table: a fake device serves recorded
- * frames (GREY and YUYV, padded rows) and injects each failure; after every
- * failure nothing is left open, mapped or allocated in the "driver". */
+ * frames (GREY and YUYV, padded rows; Motion-JPEG encoded here by libjpeg,
+ * when the port has it) and injects each failure; after every failure
+ * nothing is left open, mapped or allocated in the "driver". */
 #define _DEFAULT_SOURCE
 
 #include <errno.h>
@@ -12,6 +13,10 @@
 
 #include "test_util.h"
 #include "ccal_v4l2.h"
+#if CCAL_V4L2_TEST_JPEG
+#include <stdio.h> /* jpeglib.h needs FILE */
+#include <jpeglib.h>
+#endif
 
 #define FAKE_MAX 4
 #define PAD 16
@@ -21,6 +26,8 @@ typedef struct fake {
     int open_errno, no_streaming, sfmt_errno, sfmt_other, reqbufs_zero, dqbuf_eagain, dqbuf_eio, poll_timeout;
     int poll_eintr;
     uint32_t w, h, fourcc, bpl, size, frame;
+    const uint8_t *jpeg; /* the MJPEG frame served (jpeg_len bytes) */
+    size_t jpeg_len;
     int streaming;
     int queued[FAKE_MAX];
     uint8_t *mem[FAKE_MAX];
@@ -81,8 +88,8 @@ static int f_ioctl(int fd, unsigned long req, void *arg)
         fk.w = f->fmt.pix.width > 64 ? 64 : f->fmt.pix.width; /* the driver adjusts the size */
         fk.h = f->fmt.pix.height;
         fk.fourcc = fk.sfmt_other ? V4L2_PIX_FMT_MJPEG : f->fmt.pix.pixelformat;
-        fk.bpl = fk.w * (fk.fourcc == V4L2_PIX_FMT_YUYV ? 2u : 1u) + PAD;
-        fk.size = fk.bpl * fk.h;
+        fk.bpl = fk.fourcc == V4L2_PIX_FMT_MJPEG ? 0u : fk.w * (fk.fourcc == V4L2_PIX_FMT_YUYV ? 2u : 1u) + PAD;
+        fk.size = fk.fourcc == V4L2_PIX_FMT_MJPEG ? 2u * fk.w * fk.h : fk.bpl * fk.h; /* compressed: no rows */
         f->fmt.pix.width = fk.w;
         f->fmt.pix.pixelformat = fk.fourcc;
         f->fmt.pix.bytesperline = fk.bpl;
@@ -135,6 +142,14 @@ static int f_ioctl(int fd, unsigned long req, void *arg)
         assert_true(fk.streaming && i < (uint32_t)fk.driver_bufs);
         fk.queued[i] = 0;
         memset(fk.mem[i], 0xEE, fk.size); /* padding the port must skip */
+        if (fk.fourcc == V4L2_PIX_FMT_MJPEG) {
+            assert_true(fk.jpeg_len <= fk.size);
+            memcpy(fk.mem[i], fk.jpeg, fk.jpeg_len);
+            b->index = i;
+            b->bytesused = (uint32_t)fk.jpeg_len;
+            b->sequence = fk.frame++;
+            return 0;
+        }
         for (y = 0; y < fk.h; y++) {
             for (x = 0; x < fk.w; x++) {
                 uint8_t *p = fk.mem[i] + fk.bpl * y;
@@ -249,6 +264,92 @@ static void test_capture_grey_and_yuyv(void **state)
     capture_run(V4L2_PIX_FMT_YUYV);
 }
 
+#if CCAL_V4L2_TEST_JPEG
+/* the pattern of frame 0, w x h, as a JPEG of quality 100 (heap: the caller frees) */
+static unsigned char *encode_(uint32_t w, uint32_t h, unsigned long *len)
+{
+    struct jpeg_compress_struct j;
+    struct jpeg_error_mgr err;
+    unsigned char *out = NULL;
+    uint8_t row[64];
+    uint32_t x;
+    j.err = jpeg_std_error(&err);
+    jpeg_create_compress(&j);
+    *len = 0;
+    jpeg_mem_dest(&j, &out, len);
+    j.image_width = w;
+    j.image_height = h;
+    j.input_components = 1;
+    j.in_color_space = JCS_GRAYSCALE;
+    jpeg_set_defaults(&j);
+    jpeg_set_quality(&j, 100, TRUE);
+    jpeg_start_compress(&j, TRUE);
+    while (j.next_scanline < h) {
+        JSAMPROW r = row;
+        for (x = 0; x < w; x++) {
+            row[x] = pattern(x, j.next_scanline, 0);
+        }
+        (void)jpeg_write_scanlines(&j, &r, 1);
+    }
+    jpeg_finish_compress(&j);
+    jpeg_destroy_compress(&j);
+    return out;
+}
+#endif
+
+/* Motion-JPEG: a frame decoded to within JPEG's rounding of the pattern
+ * (quality 100: a grey level or two); a frame cut short, one of another
+ * size and bytes that are no JPEG are CCAL_E_FRAME, and the next good
+ * frame is read again. Without libjpeg the port refuses the format. */
+static void test_capture_mjpeg(void **state)
+{
+    ccal_v4l2 c;
+    (void)state;
+    assert_int_equal(ccal_v4l2_has_mjpeg(), CCAL_V4L2_TEST_JPEG);
+#if CCAL_V4L2_TEST_JPEG
+    {
+        static uint8_t grey[64 * 48];
+        static const uint8_t junk[200] = {0xff, 0xd8, 0xff, 0x00, 1, 2, 3};
+        unsigned long len, small_len;
+        unsigned char *jpg = encode_(64, 48, &len), *small = encode_(32, 24, &small_len);
+        uint32_t x, y, worst = 0;
+        assert_non_null(jpg);
+        assert_non_null(small);
+        fk.jpeg = jpg;
+        fk.jpeg_len = len;
+        assert_status(ccal_v4l2_open(&c, &fake_ops, "/dev/video0", 80, 48, V4L2_PIX_FMT_MJPEG, 2), CCAL_OK);
+        assert_int_equal(c.width, 64);
+        assert_status(ccal_v4l2_grab(&c, grey, sizeof grey, NULL, 100), CCAL_OK);
+        for (y = 0; y < 48; y++) {
+            for (x = 0; x < 64; x++) {
+                const int d = (int)grey[64 * y + x] - (int)pattern(x, y, 0);
+                worst = (uint32_t)(d < 0 ? -d : d) > worst ? (uint32_t)(d < 0 ? -d : d) : worst;
+            }
+        }
+        print_message("mjpeg: %lu bytes, worst grey error %u\n", len, worst);
+        assert_true(worst <= 2);
+        fk.jpeg_len = len / 2; /* cut short */
+        assert_status(ccal_v4l2_grab(&c, grey, sizeof grey, NULL, 100), CCAL_E_FRAME);
+        fk.jpeg = small;
+        fk.jpeg_len = small_len;
+        assert_status(ccal_v4l2_grab(&c, grey, sizeof grey, NULL, 100), CCAL_E_FRAME);
+        fk.jpeg = junk;
+        fk.jpeg_len = sizeof junk;
+        assert_status(ccal_v4l2_grab(&c, grey, sizeof grey, NULL, 100), CCAL_E_FRAME);
+        fk.jpeg = jpg;
+        fk.jpeg_len = len;
+        assert_status(ccal_v4l2_grab(&c, grey, sizeof grey, NULL, 100), CCAL_OK);
+        ccal_v4l2_close(&c);
+        assert_released();
+        free(jpg);
+        free(small);
+    }
+#else
+    assert_status(ccal_v4l2_open(&c, &fake_ops, "/dev/video0", 64, 48, V4L2_PIX_FMT_MJPEG, 2), CCAL_E_INVALID);
+    assert_released();
+#endif
+}
+
 static void open_fails(const char *call, int err)
 {
     ccal_v4l2 c;
@@ -278,7 +379,7 @@ static void test_open_failures(void **state)
     open_fails("VIDIOC_REQBUFS", ENOMEM);
     {
         ccal_v4l2 c;
-        assert_status(ccal_v4l2_open(&c, &fake_ops, "/dev/video0", 64, 48, V4L2_PIX_FMT_MJPEG, 2), CCAL_E_INVALID);
+        assert_status(ccal_v4l2_open(&c, &fake_ops, "/dev/video0", 64, 48, V4L2_PIX_FMT_RGB24, 2), CCAL_E_INVALID);
         assert_status(ccal_v4l2_open(&c, &fake_ops, "/dev/video0", 64, 48, V4L2_PIX_FMT_GREY, 0), CCAL_E_INVALID);
         assert_status(ccal_v4l2_open(&c, &fake_ops, NULL, 64, 48, V4L2_PIX_FMT_GREY, 2), CCAL_E_INVALID);
         assert_status(ccal_v4l2_open(NULL, &fake_ops, "/dev/video0", 64, 48, V4L2_PIX_FMT_GREY, 2), CCAL_E_INVALID);
@@ -311,6 +412,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test_setup(test_capture_grey_and_yuyv, setup),
+        cmocka_unit_test_setup(test_capture_mjpeg, setup),
         cmocka_unit_test_setup(test_open_failures, setup),
         cmocka_unit_test_setup(test_grab_failures, setup),
     };

@@ -5,8 +5,8 @@ marks, soft edges, noise sigma 2 grey levels, fixed seed) -> ccal-capture
 (file input) -> wire bytes -> a pseudo-terminal -> ccal-serial (opening the
 pty slave with its own raw termios set-up) -> one pose per frame, compared
 with the truth: rotation within 5e-4 rad and translation within 0.5 mm per
-component, RMS residual below 0.05 px (about 5 times what a run shows). Also ccal-capture --svg and usage
-errors of both tools.
+component, RMS residual below 0.05 px (about 5 times what a run shows). Also ccal-capture --svg, --save
+(PGM and PNG written back pixel for pixel) and usage errors of both tools.
 Usage: test-capture-serial.py CCAL_CAPTURE CCAL_SERIAL (CCAL_TOOL_WRAPPER
 may name an emulator, e.g. qemu-arm)."""
 import json, math, os, random, shlex, subprocess, sys, tempfile, termios, time
@@ -72,6 +72,27 @@ check(cap.returncode == 0, "ccal-capture exit status %d: %s" % (cap.returncode, 
 wire = cap.stdout
 check(b"12 marks" in cap.stderr, "ccal-capture found 12 marks per frame: " + cap.stderr.decode())
 check(os.path.getsize(os.path.join(tmp, "last.svg")) > 1000, "--svg written")
+# --save writes every frame back, PGM or PNG by the name, pixel for pixel
+def pgm_pixels(path):
+    data = open(path, "rb").read()
+    head = [t for t in data.split(b"\n", 4)[:4] if not t.startswith(b"#")]
+    w, h = (int(v) for v in head[1].split())
+    return w, h, data[-w * h:]
+for ext in ("pgm", "png"):
+    pattern = os.path.join(tmp, "saved%03d." + ext)
+    sv = run([capture, "--save", pattern, "-o", os.devnull] + frames[:3])
+    ok = sv.returncode == 0 and all(os.path.exists(pattern % i) for i in range(3))
+    if ok and ext == "pgm":
+        ok = all(pgm_pixels(pattern % i)[2] == pgm_pixels(frames[i])[2] for i in range(3))
+    if ok and ext == "png":
+        import peer
+        cv2, np = peer.require("cv2", "numpy")  # OpenCV decodes the PNGs (Debian's python3-opencv)
+        ok = all(cv2.imread(pattern % i, cv2.IMREAD_UNCHANGED).tobytes() == pgm_pixels(frames[i])[2]
+                 for i in range(3))
+    check(ok, "--save %s: every frame written back exactly (exit %d %s)" % (ext, sv.returncode, sv.stderr[-200:]))
+for bad in ("frame.png", "frame%s.png", "frame%d%d.png"):
+    sv = run([capture, "--save", os.path.join(tmp, bad), "-o", os.devnull, frames[0]])
+    check(sv.returncode == 2 and b"wants one %d" in sv.stderr, "--save %s refused (exit %d)" % (bad, sv.returncode))
 
 master, slave = os.openpty()
 name = os.ttyname(slave)

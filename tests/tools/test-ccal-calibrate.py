@@ -38,11 +38,11 @@ photos and on rendered corners of a known camera.
     k3) no larger than that of OpenCV's pipeline (findChessboardCorners,
     cornerSubPix, calibrateCamera) on the same images, and the image
     mapped through the estimated camera (each pixel's true ray) no worse
-    than OpenCV's. Under the sanitizers (CCAL_SANITIZE set) 8 sets: every
-    board found and the mapped image no worse; the per-parameter sums
-    need the 64 (with 16, sets 1-16, cx came out 4 % and k3 7 % above
-    OpenCV's, sampling noise between two estimators of like quality: over
-    all 64 each is 5-10 % below).
+    than OpenCV's. The per-parameter sums need the 64 (with 16, sets 1-16,
+    cx came out 4 % and k3 7 % above OpenCV's, sampling noise between two
+    estimators of like quality: over all 64 each is 5-22 % below), which
+    only the plain double build runs; float, cross, sanitizer and coverage
+    builds run 8 sets: every board found and the mapped image no worse.
   - Rendered corners of 20 known cameras (radtan lens, 0.3 px noise, 8 to
     12 views): every parameter's error against the truth no larger than
     cv2.calibrateCamera's (+ 1e-6 relative; float: + 5 %).
@@ -360,9 +360,15 @@ def map_error2(K, d, Ke, de, W, H):
     q, _ = cv2.projectPoints(X, np.zeros(3), np.zeros(3), Ke, de)
     return float(((q.reshape(-1, 2) - g) ** 2).sum()), len(g)
 # 64 sets: the per-parameter sums of two estimators of like quality need
-# them (the sums over 16 sets differ from those over 64 by up to 10 %)
+# them (the sums over 16 sets differ from those over 64 by up to 10 %); they
+# take a minute natively and two or more under an emulator, a sanitizer or
+# coverage, so only the plain double build runs them: the others run 8 sets
+# (every board found, the mapped image no worse), the same code in their
+# precision or instrumentation; the float path's accuracy is checked on the
+# photos and the rendered corners above and below
 sanitized = os.environ.get("CCAL_SANITIZE", "none") not in ("", "none")
-nsets = 8 if sanitized else 64
+full = not (sanitized or flt or T.wrapper or os.environ.get("CCAL_COVERAGE", "false") == "true")
+nsets = 64 if full else 8
 for seed in range(1, nsets + 1):
     K, d, files = rendered_set(seed, 8, 400, 300)
     p = T.run("--pattern", "9x6", "--square-mm", "25", "--json", *files)
@@ -397,7 +403,7 @@ print("rendered photos, the image mapped through the estimate: rms %.4f px (Open
 # 64 sets: 5-22 % below), and the image mapped through the estimate no
 # worse (seen: 1.85 px against 2.26 px)
 worse = [n for n, a, b in zip(names, err["ours"], err["opencv"]) if a > b]
-check(sanitized or not worse, "rendered photos: errors above OpenCV's for %s" % worse)
+check(not full or not worse, "rendered photos: errors above OpenCV's for %s" % worse)
 check(mapsq["ours"] <= mapsq["opencv"], "rendered photos: the image mapped through the estimate no worse than OpenCV's")
 
 # ---- rendered corners of known cameras
