@@ -76,15 +76,12 @@ static ccal_status solve_(ccal_real *f, ccal_real t[3], ccal_real *rcond, const 
     return CCAL_E_INVALID;
 }
 
-ccal_status ccal_twopoint_frame4(ccal_fukada_frame4_t *out, const ccal_real R4w[9],
-                                 const ccal_real X[6], const ccal_real uv[4],
-                                 ccal_twopoint_method method)
+/* ccal_twopoint_frame4 on checked arguments */
+static ccal_status frame4_(ccal_fukada_frame4_t *out, const ccal_real R4w[9], const ccal_real X[6],
+                           const ccal_real uv[4], ccal_twopoint_method method)
 {
     ccal_fukada_frame4_t r;
     ccal_real a[6];
-    CCAL_CHECK_(out != NULL && X != NULL && uv != NULL && ccal_is_rotation_(R4w));
-    CCAL_CHECK_(ccal_finite_n_(X, 6) && ccal_finite_n_(uv, 4));
-    CCAL_CHECK_(method == CCAL_TWOPOINT_FULL || method == CCAL_TWOPOINT_RADIAL);
     /* a_k = X.r_k (eq 23), r_k = row k of R4w */
     ccal_m3_apply_(a, R4w, X);
     ccal_m3_apply_(a + 3, R4w, X + 3);
@@ -96,24 +93,31 @@ ccal_status ccal_twopoint_frame4(ccal_fukada_frame4_t *out, const ccal_real R4w[
     return CCAL_OK;
 }
 
+ccal_status ccal_twopoint_frame4(ccal_fukada_frame4_t *out, const ccal_real R4w[9],
+                                 const ccal_real X[6], const ccal_real uv[4],
+                                 ccal_twopoint_method method)
+{
+    CCAL_CHECK_(out != NULL && X != NULL && uv != NULL && ccal_is_rotation_(R4w));
+    CCAL_CHECK_(ccal_finite_n_(X, 6) && ccal_finite_n_(uv, 4));
+    CCAL_CHECK_(method == CCAL_TWOPOINT_FULL || method == CCAL_TWOPOINT_RADIAL);
+    return frame4_(out, R4w, X, uv, method);
+}
+
 static int frame4_ok_(const ccal_fukada_frame4_t *f4)
 {
     return f4 != NULL && isfinite(f4->f) && f4->f != CCAL_R(0) && ccal_finite_n_(f4->Tr, 3) &&
            ccal_finite_n_(f4->T, 3);
 }
 
-ccal_status ccal_twopoint_frame3(ccal_fukada_frame3_t *out, const ccal_fukada_frame4_t *f4,
-                                 const ccal_real R4w[9], ccal_real psi, ccal_real phi,
-                                 const ccal_real X[6], const ccal_real uv3[4],
-                                 ccal_twopoint_method method)
+/* ccal_twopoint_frame3 on checked arguments, R43 the rotation from frame 4
+ * to frame 3 (ccal_fukada_rot of phi, psi) */
+static ccal_status frame3_(ccal_fukada_frame3_t *out, const ccal_fukada_frame4_t *f4, const ccal_real R4w[9],
+                           const ccal_real R43[9], const ccal_real X[6], const ccal_real uv3[4],
+                           ccal_twopoint_method method)
 {
     ccal_fukada_frame3_t r;
-    ccal_real R43[9], IR[9], a[6], x4[3], chk[3], sn, e;
+    ccal_real IR[9], a[6], x4[3], chk[3], sn, e;
     int k, i;
-    CCAL_CHECK_(out != NULL && frame4_ok_(f4) && ccal_is_rotation_(R4w));
-    CCAL_CHECK_(X != NULL && uv3 != NULL && ccal_finite_n_(X, 6) && ccal_finite_n_(uv3, 4));
-    CCAL_CHECK_(method == CCAL_TWOPOINT_FULL || method == CCAL_TWOPOINT_RADIAL);
-    CCAL_TRY_(ccal_fukada_rot(R43, phi, psi, CCAL_R(0)));
     for (k = 0; k < 2; k++) {
         /* camera-4 coordinates X4 = X.r_k - T4.r_k (eq 22), then X4 R43 (eq 27) */
         ccal_m3_apply_(x4, R4w, X + 3 * k);
@@ -143,6 +147,19 @@ ccal_status ccal_twopoint_frame3(ccal_fukada_frame3_t *out, const ccal_fukada_fr
     denom37_(&r.denom37, &r.denom37_rel, a, uv3);
     *out = r;
     return CCAL_OK;
+}
+
+ccal_status ccal_twopoint_frame3(ccal_fukada_frame3_t *out, const ccal_fukada_frame4_t *f4,
+                                 const ccal_real R4w[9], ccal_real psi, ccal_real phi,
+                                 const ccal_real X[6], const ccal_real uv3[4],
+                                 ccal_twopoint_method method)
+{
+    ccal_real R43[9];
+    CCAL_CHECK_(out != NULL && frame4_ok_(f4) && ccal_is_rotation_(R4w));
+    CCAL_CHECK_(X != NULL && uv3 != NULL && ccal_finite_n_(X, 6) && ccal_finite_n_(uv3, 4));
+    CCAL_CHECK_(method == CCAL_TWOPOINT_FULL || method == CCAL_TWOPOINT_RADIAL);
+    CCAL_TRY_(ccal_fukada_rot(R43, phi, psi, CCAL_R(0)));
+    return frame3_(out, f4, R4w, R43, X, uv3, method);
 }
 
 ccal_status ccal_twopoint_back(ccal_fukada_pose *pose2, ccal_real *f2, ccal_fukada_pose *pose1,
@@ -201,7 +218,7 @@ static int setup_ok_(const ccal_corner_setup *s)
 
 /* Calculated raw coordinates of point k for a solved pair. */
 static ccal_status project_(ccal_real c4[2], ccal_real c3[2], const ccal_corner_setup *s,
-                            const ccal_corner_pair_t *p, ccal_real R43[9], int k)
+                            const ccal_corner_pair_t *p, const ccal_real R43[9], int k)
 {
     ccal_real x4[3], x3[3];
     int i;
@@ -302,21 +319,22 @@ static int big_enough_(const ccal_real T[3], const ccal_corner_screen_cfg *c)
     return m >= c->t_min_count;
 }
 
-ccal_status ccal_corner_pair_solve(ccal_corner_pair_t *out, const ccal_corner_setup *s, int i,
-                                   int j, const ccal_corner_screen_cfg *cfg)
+static int cfg_ok_(const ccal_corner_screen_cfg *cfg)
 {
-    ccal_corner_pair_t *p = out;
-    ccal_corner_screen_cfg c;
-    ccal_real X[6], uv[4], uv3[4], R43[9];
+    return cfg == NULL || (isfinite(cfg->fratio_max) && isfinite(cfg->t_min_mm) && cfg->fratio_max >= CCAL_R(0) &&
+                           cfg->t_min_mm >= CCAL_R(0) && cfg->t_min_count >= 0 && cfg->t_min_count <= 3 &&
+                           isfinite(cfg->rcond_min) && cfg->rcond_min >= CCAL_R(0) && cfg->rcond_min < CCAL_R(1));
+}
+
+/* ccal_corner_pair_solve on a checked setup and settings (c with its
+ * defaults), R43 the setup's rotation from frame 4 to frame 3: what the
+ * screening repeats for every pair, checked once */
+static ccal_status pair_solve_(ccal_corner_pair_t *p, const ccal_corner_setup *s, int i, int j,
+                               const ccal_corner_screen_cfg *cc, const ccal_real R43[9])
+{
+    const ccal_corner_screen_cfg c = *cc;
+    ccal_real X[6], uv[4], uv3[4];
     int k, m;
-    CCAL_CHECK_(out != NULL && setup_ok_(s));
-    CCAL_CHECK_(i >= 0 && j >= 0 && i < s->n && j < s->n && i != j);
-    CCAL_CHECK_(cfg == NULL || (isfinite(cfg->fratio_max) && isfinite(cfg->t_min_mm) &&
-                                cfg->fratio_max >= CCAL_R(0) && cfg->t_min_mm >= CCAL_R(0) &&
-                                cfg->t_min_count >= 0 && cfg->t_min_count <= 3 &&
-                                isfinite(cfg->rcond_min) && cfg->rcond_min >= CCAL_R(0) &&
-                                cfg->rcond_min < CCAL_R(1)));
-    c = cfg_defaults_(cfg);
     memset(p, 0, sizeof *p);
     p->i = i;
     p->j = j;
@@ -331,18 +349,18 @@ ccal_status ccal_corner_pair_solve(ccal_corner_pair_t *out, const ccal_corner_se
             uv3[2 * k + 1] = s->rat * s->uv3[2 * idx + 1];
         }
     }
-    p->status = ccal_twopoint_frame4(&p->f4, s->R4w, X, uv, s->method);
+    p->status = frame4_(&p->f4, s->R4w, X, uv, s->method);
     if (p->status == CCAL_OK && !(p->f4.rcond >= c.rcond_min)) {
         p->status = CCAL_E_DEGENERATE; /* f4 and T4 are rounding noise */
     }
     if (p->status == CCAL_OK && s->uv3 != NULL) {
-        p->status = ccal_twopoint_frame3(&p->f3, &p->f4, s->R4w, s->psi, s->phi, X, uv3, s->method);
+        /* (ccal_twopoint_frame3 refuses an f4 that overflowed) */
+        p->status = frame4_ok_(&p->f4) ? frame3_(&p->f3, &p->f4, s->R4w, R43, X, uv3, s->method) : CCAL_E_INVALID;
         if (p->status == CCAL_OK && !(p->f3.rcond >= c.rcond_min)) {
             p->status = CCAL_E_DEGENERATE;
         }
     }
     if (p->status == CCAL_OK) {
-        CCAL_TRY_(ccal_fukada_rot(R43, s->phi, s->psi, CCAL_R(0)));
         for (k = 0; k < s->n && p->status == CCAL_OK; k++) {
             ccal_real c4[2], c3[2];
             p->status = project_(c4, s->uv3 != NULL ? c3 : NULL, s, p, R43, k);
@@ -375,13 +393,28 @@ ccal_status ccal_corner_pair_solve(ccal_corner_pair_t *out, const ccal_corner_se
     return p->status;
 }
 
+ccal_status ccal_corner_pair_solve(ccal_corner_pair_t *out, const ccal_corner_setup *s, int i,
+                                   int j, const ccal_corner_screen_cfg *cfg)
+{
+    ccal_corner_screen_cfg c;
+    ccal_real R43[9];
+    CCAL_CHECK_(out != NULL && setup_ok_(s));
+    CCAL_CHECK_(i >= 0 && j >= 0 && i < s->n && j < s->n && i != j);
+    CCAL_CHECK_(cfg_ok_(cfg));
+    c = cfg_defaults_(cfg);
+    CCAL_TRY_(ccal_fukada_rot(R43, s->phi, s->psi, CCAL_R(0)));
+    return pair_solve_(out, s, i, j, &c, R43);
+}
+
 ccal_status ccal_corner_screen(ccal_corner_pair_t *pairs, int max_pairs, int *npairs, int *best,
                                const ccal_corner_setup *s, const int *cand, int ncand,
                                const ccal_corner_screen_cfg *cfg)
 {
+    ccal_corner_screen_cfg c;
+    ccal_real R43[9];
     int a, b, n = 0, bi = -1;
     CCAL_CHECK_(pairs != NULL && npairs != NULL && best != NULL && setup_ok_(s));
-    CCAL_CHECK_(cand != NULL && ncand >= 2 && ncand <= s->n);
+    CCAL_CHECK_(cand != NULL && ncand >= 2 && ncand <= s->n && cfg_ok_(cfg));
     for (a = 0; a < ncand; a++) {
         CCAL_CHECK_(cand[a] >= 0 && cand[a] < s->n);
         for (b = 0; b < a; b++) {
@@ -391,9 +424,11 @@ ccal_status ccal_corner_screen(ccal_corner_pair_t *pairs, int max_pairs, int *np
     if ((long)ncand * (long)(ncand - 1) / 2 > (long)max_pairs) {
         return CCAL_E_RANGE;
     }
+    c = cfg_defaults_(cfg);
+    CCAL_TRY_(ccal_fukada_rot(R43, s->phi, s->psi, CCAL_R(0)));
     for (a = 0; a < ncand; a++) {
         for (b = a + 1; b < ncand; b++) {
-            ccal_status st = ccal_corner_pair_solve(&pairs[n], s, cand[a], cand[b], cfg);
+            ccal_status st = pair_solve_(&pairs[n], s, cand[a], cand[b], &c, R43);
             if (st == CCAL_E_INVALID) {
                 return st;
             }

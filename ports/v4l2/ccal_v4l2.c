@@ -15,6 +15,9 @@
 #include <time.h>
 #include <unistd.h>
 
+#ifndef CCAL_V4L2_HAVE_JPEG
+#define CCAL_V4L2_HAVE_JPEG 0 /* the build says (ports/v4l2/meson.build) */
+#endif
 #if CCAL_V4L2_HAVE_JPEG
 #include <jpeglib.h>
 #include <setjmp.h>
