@@ -14,29 +14,39 @@
 static const int8_t ring_[16][2] = {{5, 0},  {5, 2},   {4, 4},   {2, 5},  {0, 5},  {-2, 5}, {-4, 4}, {-5, 2},
                                     {-5, 0}, {-5, -2}, {-4, -4}, {-2, -5}, {0, -5}, {2, -5}, {4, -4}, {5, -2}};
 
-/* 5 times the ChESS response at (x, y): 5 SR - 5 DR - |5 sum ring - 16 sum
- * of the 5-pixel cross| (the local-mean term without a division) */
-static int32_t response_(const uint8_t *img, int stride, int x, int y)
+/* 5 times the ChESS response along row y, at x in [R_, width - R_) (0 at
+ * the ends): 5 SR - 5 DR - |5 sum ring - 16 sum of the 5-pixel cross| (the
+ * local-mean term without a division). Each ring sample is one row pointer
+ * stepped along x, so the loop is the same integer arithmetic for every x
+ * (an optimising compiler runs it in vector registers). */
+static CCAL_NOINLINE_ void response_row_(int32_t *restrict out, const uint8_t *img, int stride, int width, int y)
 {
-    int32_t I[16] = {0}, sr = 0, dr = 0, sum = 0, cross, mr; /* zeroed: gcc's -fanalyzer does not follow the loop */
-    int n;
-    const uint8_t *p = img + (size_t)y * (size_t)stride + (size_t)x;
+    const uint8_t *r[16], *c = img + (size_t)y * (size_t)stride;
+    const uint8_t *cu = c - stride, *cd = c + stride;
+    int n, x;
     for (n = 0; n < 16; n++) {
-        I[n] = p[(ptrdiff_t)ring_[n][1] * stride + ring_[n][0]];
-        sum += I[n];
+        r[n] = c + (ptrdiff_t)ring_[n][1] * stride + ring_[n][0];
     }
-    for (n = 0; n < 4; n++) {
-        const int32_t d = (I[n] + I[n + 8]) - (I[n + 4] + I[n + 12]);
-        sr += d < 0 ? -d : d;
+    for (x = 0; x < R_; x++) {
+        out[x] = 0;
+        out[width - 1 - x] = 0;
     }
-    for (n = 0; n < 8; n++) {
-        const int32_t d = I[n] - I[n + 8];
-        dr += d < 0 ? -d : d;
+    for (x = R_; x < width - R_; x++) {
+        const int32_t i0 = r[0][x], i1 = r[1][x], i2 = r[2][x], i3 = r[3][x], i4 = r[4][x], i5 = r[5][x];
+        const int32_t i6 = r[6][x], i7 = r[7][x], i8 = r[8][x], i9 = r[9][x], i10 = r[10][x], i11 = r[11][x];
+        const int32_t i12 = r[12][x], i13 = r[13][x], i14 = r[14][x], i15 = r[15][x];
+        const int32_t sum = i0 + i1 + i2 + i3 + i4 + i5 + i6 + i7 + i8 + i9 + i10 + i11 + i12 + i13 + i14 + i15;
+        const int32_t s0 = i0 + i8 - i4 - i12, s1 = i1 + i9 - i5 - i13, s2 = i2 + i10 - i6 - i14,
+                      s3 = i3 + i11 - i7 - i15;
+        const int32_t d0 = i0 - i8, d1 = i1 - i9, d2 = i2 - i10, d3 = i3 - i11, d4 = i4 - i12, d5 = i5 - i13,
+                      d6 = i6 - i14, d7 = i7 - i15;
+        const int32_t sr = (s0 < 0 ? -s0 : s0) + (s1 < 0 ? -s1 : s1) + (s2 < 0 ? -s2 : s2) + (s3 < 0 ? -s3 : s3);
+        const int32_t dr = (d0 < 0 ? -d0 : d0) + (d1 < 0 ? -d1 : d1) + (d2 < 0 ? -d2 : d2) + (d3 < 0 ? -d3 : d3) +
+                           (d4 < 0 ? -d4 : d4) + (d5 < 0 ? -d5 : d5) + (d6 < 0 ? -d6 : d6) + (d7 < 0 ? -d7 : d7);
+        const int32_t cross = (int32_t)c[x] + c[x - 1] + c[x + 1] + cu[x] + cd[x];
+        const int32_t mr = 5 * sum - 16 * cross;
+        out[x] = 5 * sr - 5 * dr - (mr < 0 ? -mr : mr);
     }
-    cross = (int32_t)p[0] + p[-1] + p[1] + p[-(ptrdiff_t)stride] + p[stride];
-    mr = 5 * sum - 16 * cross;
-    mr = mr < 0 ? -mr : mr;
-    return 5 * sr - 5 * dr - mr;
 }
 
 /* keeps the candidate when there is room or it beats the weakest kept */
@@ -69,9 +79,7 @@ static CCAL_NOINLINE_ void candidates_(ccal_chessboard_ws *ws, const uint8_t *im
     ws->n = 0;
     for (y = R_; y < height - R_; y++) {
         int32_t *row = ws->resp[y % 3];
-        for (x = 0; x < width; x++) {
-            row[x] = (x >= R_ && x < width - R_) ? response_(img, stride, x, y) : 0;
-        }
+        response_row_(row, img, stride, width, y);
         if (y >= R_ + 2) { /* row y - 1 has both neighbours now */
             const int32_t *up = ws->resp[(y - 2) % 3], *mid = ws->resp[(y - 1) % 3], *dn = row;
             for (x = R_ + 1; x < width - R_ - 1; x++) {
@@ -477,10 +485,16 @@ ccal_status ccal_chessboard_find(ccal_real *uv, ccal_chessboard_result *res, cca
     CCAL_CHECK_(cfg == NULL || (cfg->min_response >= 0 && cfg->win >= 0 && cfg->win <= 15));
     candidates_(ws, img, width, height, stride, min_resp);
     sort_(ws);
-    /* refined; the weaker of two within 2 px dropped */
+    /* refined; the weaker of two within 2 px dropped. Once the middle of the
+     * strongest cols x rows is kept, the bar below is known (the candidates
+     * come strongest first): those under it are not refined, as the bar
+     * would drop them anyway */
     for (k = 0, m = 0; k < ws->n; k++) {
         ccal_chessboard_cand_ c = ws->cand[k];
         int q, dup = 0;
+        if (m > cols * rows / 2 && c.score < ws->cand[cols * rows / 2].score / 10) {
+            break;
+        }
         if (!refine_(&c.u, &c.v, ws->patch, img, width, height, stride, win)) {
             continue;
         }

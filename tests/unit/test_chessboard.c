@@ -361,6 +361,48 @@ static void test_exact_corners(void **state)
     }
     print_message("exact corners: worst %.2g px\n", worst);
     assert_true(worst < TOL(1e-4, 1e-3));
+    {
+        /* cfg.min_response keeps a candidate whose response equals it: the
+         * documented response (5 SR - 5 DR - |5 sum ring - 16 sum cross|,
+         * the ring's 16 samples a sixteenth of a turn apart at radius 5,
+         * rounded to whole pixels), computed here at each corner's saddle
+         * pixel (of the four about a corner on pixel boundaries, which
+         * respond alike, the one up and left is the 3 x 3 maximum); the
+         * weakest decides whether the board is found */
+        static const int ring[16][2] = {{5, 0},  {5, 2},   {4, 4},   {2, 5},   {0, 5},  {-2, 5}, {-4, 4}, {-5, 2},
+                                        {-5, 0}, {-5, -2}, {-4, -4}, {-2, -5}, {0, -5}, {2, -5}, {4, -4}, {5, -2}};
+        ccal_chessboard_cfg cfg;
+        long weakest = -1;
+        int i, j, n;
+        for (j = 0; j < ROWS; j++) {
+            for (i = 0; i < COLS; i++) {
+                const int px = (int)floor(ox) + S * i, py = (int)floor(oy) + S * j;
+                long I[16], sum = 0, sr = 0, dr = 0, cross, mr, resp;
+                for (n = 0; n < 16; n++) {
+                    I[n] = img[W * (py + ring[n][1]) + px + ring[n][0]];
+                    sum += I[n];
+                }
+                for (n = 0; n < 4; n++) {
+                    sr += labs(I[n] + I[n + 8] - I[n + 4] - I[n + 12]);
+                }
+                for (n = 0; n < 8; n++) {
+                    dr += labs(I[n] - I[n + 8]);
+                }
+                cross = (long)img[W * py + px] + img[W * py + px - 1] + img[W * py + px + 1] +
+                        img[W * (py - 1) + px] + img[W * (py + 1) + px];
+                mr = labs(5 * sum - 16 * cross);
+                resp = 5 * sr - 5 * dr - mr;
+                weakest = (weakest < 0 || resp < weakest) ? resp : weakest;
+            }
+        }
+        print_message("exact corners: the weakest response %ld\n", weakest);
+        assert_true(weakest > 0 && weakest < INT32_MAX);
+        memset(&cfg, 0, sizeof cfg);
+        cfg.min_response = (int32_t)weakest;
+        assert_status(ccal_chessboard_find(uv, &res, &ws, img, W, H, W, COLS, ROWS, &cfg), CCAL_OK);
+        cfg.min_response = (int32_t)weakest + 1;
+        assert_status(ccal_chessboard_find(uv, &res, &ws, img, W, H, W, COLS, ROWS, &cfg), CCAL_E_NO_SOLUTION);
+    }
 }
 
 static void test_bad_input(void **state)
