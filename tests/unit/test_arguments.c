@@ -433,6 +433,8 @@ static void test_twopoint_arguments(void **state)
     memset(&cfg, 0, sizeof cfg);
     cfg.t_min_count = 4;
     BAD(ccal_corner_pair_solve(&p, &s, 13, 16, &cfg));
+    cfg.t_min_count = -1;
+    BAD(ccal_corner_pair_solve(&p, &s, 13, 16, &cfg));
     memset(&cfg, 0, sizeof cfg);
     cfg.rcond_min = R_(-1);
     BAD(ccal_corner_pair_solve(&p, &s, 13, 16, &cfg));
@@ -484,6 +486,13 @@ static void test_twopoint_arguments(void **state)
     BAD(ccal_corner_screen(pairs, 36, &np, &best, &s, bad_cand, 9, NULL));
     bad_cand[8] = -1;
     BAD(ccal_corner_screen(pairs, 36, &np, &best, &s, bad_cand, 9, NULL));
+    /* the settings, checked once for all pairs */
+    memset(&cfg, 0, sizeof cfg);
+    cfg.t_min_count = -1;
+    BAD(ccal_corner_screen(pairs, 36, &np, &best, &s, cand, 9, &cfg));
+    memset(&cfg, 0, sizeof cfg);
+    cfg.rcond_min = R_(1);
+    BAD(ccal_corner_screen(pairs, 36, &np, &best, &s, cand, 9, &cfg));
 
     OK(ccal_corner_screen(pairs, 36, &np, &best, &s, cand, 9, NULL));
     OK(ccal_corner_summarise(&sum, pairs, np));
