@@ -330,9 +330,8 @@ static int cfg_ok_(const ccal_corner_screen_cfg *cfg)
  * defaults), R43 the setup's rotation from frame 4 to frame 3: what the
  * screening repeats for every pair, checked once */
 static ccal_status pair_solve_(ccal_corner_pair_t *p, const ccal_corner_setup *s, int i, int j,
-                               const ccal_corner_screen_cfg *cc, const ccal_real R43[9])
+                               const ccal_corner_screen_cfg *c, const ccal_real R43[9])
 {
-    const ccal_corner_screen_cfg c = *cc;
     ccal_real X[6], uv[4], uv3[4];
     int k, m;
     memset(p, 0, sizeof *p);
@@ -350,13 +349,13 @@ static ccal_status pair_solve_(ccal_corner_pair_t *p, const ccal_corner_setup *s
         }
     }
     p->status = frame4_(&p->f4, s->R4w, X, uv, s->method);
-    if (p->status == CCAL_OK && !(p->f4.rcond >= c.rcond_min)) {
+    if (p->status == CCAL_OK && !(p->f4.rcond >= c->rcond_min)) {
         p->status = CCAL_E_DEGENERATE; /* f4 and T4 are rounding noise */
     }
     if (p->status == CCAL_OK && s->uv3 != NULL) {
         /* (ccal_twopoint_frame3 refuses an f4 that overflowed) */
         p->status = frame4_ok_(&p->f4) ? frame3_(&p->f3, &p->f4, s->R4w, R43, X, uv3, s->method) : CCAL_E_INVALID;
-        if (p->status == CCAL_OK && !(p->f3.rcond >= c.rcond_min)) {
+        if (p->status == CCAL_OK && !(p->f3.rcond >= c->rcond_min)) {
             p->status = CCAL_E_DEGENERATE;
         }
     }
@@ -382,11 +381,11 @@ static ccal_status pair_solve_(ccal_corner_pair_t *p, const ccal_corner_setup *s
     }
     if (p->status == CCAL_OK) {
         /* §7.3: both f positive, ratio bounded, translation large enough */
-        int ok = p->f4.f > CCAL_R(0) && big_enough_(p->f4.T, &c);
+        int ok = p->f4.f > CCAL_R(0) && big_enough_(p->f4.T, c);
         if (s->uv3 != NULL) {
             ccal_real hi = p->f4.f > p->f3.f ? p->f4.f : p->f3.f;
             ccal_real lo = p->f4.f > p->f3.f ? p->f3.f : p->f4.f;
-            ok = ok && p->f3.f > CCAL_R(0) && hi <= c.fratio_max * lo && big_enough_(p->f3.T, &c);
+            ok = ok && p->f3.f > CCAL_R(0) && hi <= c->fratio_max * lo && big_enough_(p->f3.T, c);
         }
         p->accepted = ok;
     }

@@ -106,7 +106,8 @@ static int read_frame(image *im, const char *path, int raw_w, int raw_h)
  * each detection's box, centroid and index, a scale bar and a legend. */
 static int write_svg(const char *path, const image *im, const ccal_blob *b, int nb)
 {
-    const double bx = 75, by = 40, bw = im->w > 640 ? 640 : im->w, bh = im->w > 640 ? 640.0 * im->h / im->w : im->h;
+    const double bx = 75, by = 40;
+    double bw, bh;
     plot_panel p;
     char buf[64];
     FILE *f = fopen(path, "w");
@@ -115,6 +116,7 @@ static int write_svg(const char *path, const image *im, const ccal_blob *b, int 
         (void)fprintf(stderr, "ccal-capture: %s: %s\n", path, strerror(errno));
         return -1;
     }
+    frame_panel_size(im->w, im->h, &bw, &bh);
     plot_begin(f, bx + bw + 30 > 420 ? bx + bw + 30 : 420, by + bh + 110);
     (void)snprintf(buf, sizeof buf, "last frame, %d x %d px: %d detection%s", im->w, im->h, nb, nb == 1 ? "" : "s");
     plot_text(f, bx, by - 12, 13, "start", "title", buf);

@@ -88,9 +88,10 @@ static int write_svg(const char *path, const found_ *fs, const image *ims, int n
         return -1;
     }
     for (k = 0; k < n; k++) {
-        const double bw = ims[k].w > 640 ? 640 : ims[k].w;
+        double bw, bh;
+        frame_panel_size(ims[k].w, ims[k].h, &bw, &bh);
         width = bx + bw + 30 > width ? bx + bw + 30 : width;
-        height += (ims[k].w > 640 ? 640.0 * ims[k].h / ims[k].w : ims[k].h) + gap;
+        height += bh + gap;
     }
     plot_begin(f, width, height + 40);
     for (k = 0; k < n; k++) {

@@ -6,13 +6,18 @@
 #include "png_embed.h"
 #endif
 
-int frame_panel(FILE *f, plot_panel *p, const uint8_t *px, int w, int h, double bx, double by)
+void frame_panel_size(int w, int h, double *bw, double *bh)
 {
     const double s = w > 640 ? 640.0 / w : 1.0;
+    *bw = s * w;
+    *bh = s * h;
+}
+
+int frame_panel(FILE *f, plot_panel *p, const uint8_t *px, int w, int h, double bx, double by)
+{
     p->bx = bx;
     p->by = by;
-    p->bw = s * w;
-    p->bh = s * h;
+    frame_panel_size(w, h, &p->bw, &p->bh);
     p->x0 = -0.5;
     p->x1 = w - 0.5;
     p->y0 = -0.5;

@@ -11,6 +11,10 @@
 
 #include "plot.h"
 
+/* The size on the canvas of a w x h frame's panel: scaled down to at most
+ * 640 px wide, the aspect kept (what frame_panel draws). */
+void frame_panel_size(int w, int h, double *bw, double *bh);
+
 /* Sets p to the frame's panel at (bx, by), scaled down to at most 640 px
  * wide, and draws its axes and the frame. 0 ok; -1 when the PNG cannot be
  * made (a message on stderr). */

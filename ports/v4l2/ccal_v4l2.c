@@ -266,12 +266,13 @@ static int mjpeg_to_grey(const ccal_v4l2 *c, const uint8_t *p, size_t n, uint8_t
 static int to_grey(const ccal_v4l2 *c, const uint8_t *p, size_t n, uint8_t *grey)
 {
     uint32_t x, y;
-    size_t need = (size_t)c->bytesperline * (c->height - 1u) + (size_t)c->width * pixel_bytes(c->fourcc);
+    size_t need;
 #if CCAL_V4L2_HAVE_JPEG
     if (c->fourcc == V4L2_PIX_FMT_MJPEG) {
         return mjpeg_to_grey(c, p, n, grey);
     }
 #endif
+    need = (size_t)c->bytesperline * (c->height - 1u) + (size_t)c->width * pixel_bytes(c->fourcc);
     if (n < need) {
         return 0;
     }

@@ -126,9 +126,10 @@ check(j is not None and j["images"][0]["found"] and j["images"][0]["symmetric"] 
 if j is not None and j["images"][0]["found"]:
     c = np.array(j["images"][0]["corners"])
     truth = np.array([[X0 + S * i, Y0 + S * r] for r in range(6) for i in range(8)])
-    # corner 0 the one nearest the origin: the drawn order or its reverse
-    # along both axes, whichever starts there (the rows along u or along v)
-    d = min(np.abs(c - t).max() for t in (truth, truth.reshape(6, 8, 2).transpose(1, 0, 2).reshape(-1, 2)))
+    # corner 0 the one nearest the origin; 8 corners a row, so the rows run
+    # along the board's long side (u here), the columns a quarter-turn
+    # clockwise from them (down): the drawn order itself
+    d = float(np.abs(c - truth).max())
     check(np.argmin(np.hypot(c[:, 0], c[:, 1])) == 0 and d <= 0.1,
           "symmetric board: corner 0 nearest the origin, corners within %.3f px of the drawing" % d)
 
