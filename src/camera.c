@@ -123,263 +123,303 @@ ccal_status ccal_camera_project_prepared(const ccal_camera_prep *prep, const cca
 /* ---- the radtan lens's own path: points side by side ----
  *
  * The same formulas as the general path (ccal_camera_jac_lens_ with
- * ccal_lens_distort_), every output at once, for nl = 1 or 2 points in
- * lanes: each statement is written for every lane alike and without
- * branches, so an optimising compiler can pack a pair into vector
- * registers (gcc -O3 does, with SSE2's two doubles). The pose and point
- * columns go through the 2 x 3 derivative G = d[u v]/d x_cam: G R for the
- * point, (w x g_i)^T Jl for the rotation (d x_cam/dr = -[w]x Jl, w = R X).
- * The checks become per-lane values, turned into statuses afterwards in
- * the general path's order; o receives every lane's outputs, whatever
- * its status (radtan_store_ copies one lane out). */
-/* two lanes where the target has vector registers for ccal_real (x86-64's
- * SSE2, AArch64's NEON; ARMv7's NEON for float only), else one (the
- * Cortex-M4F: lanes would only cost stack) */
-#if defined(__SSE2__) || defined(__aarch64__) || (defined(__ARM_NEON) && CCAL_REAL_IS_FLOAT)
+ * ccal_lens_distort_), every output at once, for NL_ = 1 or 2 points in
+ * the lanes of one vector value (rt_v_): each operation acts on every
+ * lane alike and without branches. The pose and point columns go through
+ * the 2 x 3 derivative G = d[u v]/d x_cam: G R for the point, (w x g_i)^T Jl
+ * for the rotation (d x_cam/dr = -[w]x Jl, w = R X). The checks become
+ * per-lane values, turned into statuses afterwards in the general path's
+ * order. ccal_camera_project_full writes nothing unless the point
+ * projects; a batch writes each lane straight into the caller's arrays,
+ * whatever its status. */
+/* two lanes where GNU C's vector types meet vector registers for
+ * ccal_real (x86-64's SSE2, AArch64's NEON; ARMv7's NEON for float
+ * only), else one (the Cortex-M4F: lanes would only cost stack) */
+#if defined(__GNUC__) && (defined(__SSE2__) || defined(__aarch64__) || (defined(__ARM_NEON) && CCAL_REAL_IS_FLOAT))
 #define NL_ 2
 #else
 #define NL_ 1
 #endif
-/* the outputs of one lane: uv (0, 1), pose rows (2..13), point rows
- * (14..19), lens columns for u (20..24) and v (25..29), and J_intr's
- * xd, p yd, f yd (30..32) */
-#define RT_NOUT_ 33
-enum { RT_UV_ = 0, RT_POSE_ = 2, RT_POINT_ = 14, RT_DU_ = 20, RT_DV_ = 25, RT_INTR_ = 30 };
+/* a value of every lane: a vector of NL_ reals (GNU C's vector_size, which
+ * gcc and clang map onto the vector registers), or one real */
+#if NL_ == 2
+typedef ccal_real rt_v_ __attribute__((vector_size(2 * sizeof(ccal_real))));
+#define RT_LANE_(x, q) ((x)[q])
+#define RT_LANES_(a, b) ((rt_v_){(a), (b)})
+#else
+typedef ccal_real rt_v_;
+#define RT_LANE_(x, q) ((void)(q), (x))
+#define RT_LANES_(a, b) (a)
+#endif
 
-/* one to NL_ points' intermediate values, lane by lane */
+/* the lanes' intermediate values */
 typedef struct rt_lanes_ {
-    ccal_real w0[NL_], w1[NL_], w2[NL_], iz[NL_], zr[NL_], xin[NL_], xn[NL_], yn[NL_], r2[NL_], xy[NL_];
-    ccal_real xd[NL_], yd[NL_], J0[NL_], J1[NL_], J3[NL_], e1[NL_], ej[NL_];
+    rt_v_ w0, w1, w2, iz, xn, yn, r2, xy, xd, yd, J0, J1, J3, u, v, e1, ej;
+    ccal_real zr[NL_], xin[NL_];
 } rt_lanes_;
 
-/* the lanes' values (o's uv) and what the Jacobians and checks need */
-static CCAL_INLINE_ALWAYS_ void rt_value_(const ccal_camera_prep *prep, int nl, const ccal_real *const Xl[NL_],
-                                          rt_lanes_ *v, ccal_real o[RT_NOUT_][NL_])
+/* the camera's numbers as values of the kernel's own (stores into the
+ * caller's arrays cannot alias them) */
+typedef struct rt_cam_ {
+    ccal_real R[9], L[9], t[3], k[5], f, fp, p, cu, cv;
+} rt_cam_;
+
+static CCAL_INLINE_ALWAYS_ void rt_cam_load_(rt_cam_ *m, const ccal_camera_prep *prep)
 {
     const ccal_camera *c = &prep->cam;
-    const ccal_real *R = prep->R, *k = c->lens.k, *t = c->t;
-    const ccal_real f = c->f, fp = c->f * c->p, p1 = k[2], p2 = k[3];
+    int j;
+    for (j = 0; j < 9; j++) {
+        m->R[j] = prep->R[j];
+        m->L[j] = prep->Jl[j];
+    }
+    for (j = 0; j < 3; j++) {
+        m->t[j] = c->t[j];
+    }
+    for (j = 0; j < 5; j++) {
+        m->k[j] = c->lens.k[j];
+    }
+    m->f = c->f;
+    m->fp = c->f * c->p;
+    m->p = c->p;
+    m->cu = c->cu;
+    m->cv = c->cv;
+}
+
+/* the values of points Xa (lane 0) and Xb (lane 1, when there is one) and
+ * what the Jacobians and checks need */
+static CCAL_INLINE_ALWAYS_ void rt_value_(const rt_cam_ *m, const ccal_real *Xa, const ccal_real *Xb, rt_lanes_ *v)
+{
+    const ccal_real *R = m->R, *k = m->k, *t = m->t;
+    const ccal_real p1 = k[2], p2 = k[3];
+    const ccal_real *Xl[2];
+    const rt_v_ x0 = RT_LANES_(Xa[0], Xb[0]), x1 = RT_LANES_(Xa[1], Xb[1]), x2 = RT_LANES_(Xa[2], Xb[2]);
+    const rt_v_ z = R[6] * x0 + R[7] * x1 + R[8] * x2 + t[2];
+    rt_v_ qq, dq;
     int q;
-    /* the value */
-    for (q = 0; q < nl; q++) {
+    Xl[0] = Xa;
+    Xl[1] = Xb;
+    v->iz = CCAL_R(1) / z;
+    v->w0 = R[0] * x0 + R[1] * x1 + R[2] * x2;
+    v->w1 = R[3] * x0 + R[4] * x1 + R[5] * x2;
+    v->w2 = z - t[2];
+    for (q = 0; q < NL_; q++) {
         const ccal_real *X = Xl[q];
-        const ccal_real z = R[6] * X[0] + R[7] * X[1] + R[8] * X[2] + t[2];
-        ccal_real qq, dq;
-        v->iz[q] = CCAL_R(1) / z;
-        v->w0[q] = R[0] * X[0] + R[1] * X[1] + R[2] * X[2];
-        v->w1[q] = R[3] * X[0] + R[4] * X[1] + R[5] * X[2];
-        v->w2[q] = z - t[2];
         /* z above its own rounding (as ccal_camera_jack_): z - that bound */
-        v->zr[q] = z - CCAL_R(8) * CCAL_EPS_ *
-                        (ccal_fabs_(R[6] * X[0]) + ccal_fabs_(R[7] * X[1]) + ccal_fabs_(R[8] * X[2]) +
-                         ccal_fabs_(t[2]));
+        v->zr[q] = RT_LANE_(z, q) - CCAL_R(8) * CCAL_EPS_ *
+                                        (ccal_fabs_(R[6] * X[0]) + ccal_fabs_(R[7] * X[1]) +
+                                         ccal_fabs_(R[8] * X[2]) + ccal_fabs_(t[2]));
         v->xin[q] = X[0] * CCAL_R(0) + X[1] * CCAL_R(0) + X[2] * CCAL_R(0); /* 0 when X is finite */
-        v->xn[q] = (v->w0[q] + t[0]) * v->iz[q];
-        v->yn[q] = (v->w1[q] + t[1]) * v->iz[q];
-        v->r2[q] = v->xn[q] * v->xn[q] + v->yn[q] * v->yn[q];
-        v->xy[q] = v->xn[q] * v->yn[q];
-        qq = CCAL_R(1) + v->r2[q] * (k[0] + v->r2[q] * (k[1] + v->r2[q] * k[4]));
-        dq = k[0] + v->r2[q] * (CCAL_R(2) * k[1] + CCAL_R(3) * v->r2[q] * k[4]);
-        v->xd[q] = v->xn[q] * qq + CCAL_R(2) * p1 * v->xy[q] + p2 * (v->r2[q] + CCAL_R(2) * v->xn[q] * v->xn[q]);
-        v->yd[q] = v->yn[q] * qq + p1 * (v->r2[q] + CCAL_R(2) * v->yn[q] * v->yn[q]) + CCAL_R(2) * p2 * v->xy[q];
-        v->J0[q] = qq + CCAL_R(2) * v->xn[q] * v->xn[q] * dq + CCAL_R(2) * p1 * v->yn[q] + CCAL_R(6) * p2 * v->xn[q];
-        v->J1[q] = CCAL_R(2) * v->xy[q] * dq + CCAL_R(2) * p1 * v->xn[q] + CCAL_R(2) * p2 * v->yn[q];
-        v->J3[q] = qq + CCAL_R(2) * v->yn[q] * v->yn[q] * dq + CCAL_R(6) * p1 * v->yn[q] + CCAL_R(2) * p2 * v->xn[q];
-        o[RT_UV_][q] = c->cu + f * v->xd[q];
-        o[RT_UV_ + 1][q] = c->cv + fp * v->yd[q];
-        /* 0 when the lens map and its Jacobian are finite */
-        v->e1[q] = v->xd[q] * CCAL_R(0) + v->yd[q] * CCAL_R(0) + v->J0[q] * CCAL_R(0) + v->J1[q] * CCAL_R(0) +
-                v->J3[q] * CCAL_R(0);
-        v->ej[q] = CCAL_R(0);
     }
+    v->xn = (v->w0 + t[0]) * v->iz;
+    v->yn = (v->w1 + t[1]) * v->iz;
+    v->r2 = v->xn * v->xn + v->yn * v->yn;
+    v->xy = v->xn * v->yn;
+    qq = CCAL_R(1) + v->r2 * (k[0] + v->r2 * (k[1] + v->r2 * k[4]));
+    dq = k[0] + v->r2 * (CCAL_R(2) * k[1] + CCAL_R(3) * v->r2 * k[4]);
+    v->xd = v->xn * qq + CCAL_R(2) * p1 * v->xy + p2 * (v->r2 + CCAL_R(2) * v->xn * v->xn);
+    v->yd = v->yn * qq + p1 * (v->r2 + CCAL_R(2) * v->yn * v->yn) + CCAL_R(2) * p2 * v->xy;
+    v->J0 = qq + CCAL_R(2) * v->xn * v->xn * dq + CCAL_R(2) * p1 * v->yn + CCAL_R(6) * p2 * v->xn;
+    v->J1 = CCAL_R(2) * v->xy * dq + CCAL_R(2) * p1 * v->xn + CCAL_R(2) * p2 * v->yn;
+    v->J3 = qq + CCAL_R(2) * v->yn * v->yn * dq + CCAL_R(6) * p1 * v->yn + CCAL_R(2) * p2 * v->xn;
+    v->u = m->cu + m->f * v->xd;
+    v->v = m->cv + m->fp * v->yd;
+    /* 0 when the lens map and its Jacobian are finite */
+    v->e1 = v->xd * CCAL_R(0) + v->yd * CCAL_R(0) + v->J0 * CCAL_R(0) + v->J1 * CCAL_R(0) + v->J3 * CCAL_R(0);
+    v->ej = v->e1; /* (set by rt_jac_ where the Jacobians are formed) */
 }
 
-/* the lanes' Jacobians into o, and their finiteness sums */
-static CCAL_INLINE_ALWAYS_ void rt_jac_(const ccal_camera_prep *prep, int nl, rt_lanes_ *v,
-                                        ccal_real o[RT_NOUT_][NL_])
+/* the lanes' Jacobians */
+typedef struct rt_jac_v_ {
+    rt_v_ pa[3], pb[3], qa[3], qb[3], g[3], h[3], du[5], dv[5], i6, i7;
+} rt_jac_v_;
+
+/* the lanes' Jacobians into J, their finiteness sum into v */
+static CCAL_INLINE_ALWAYS_ void rt_jac_(const rt_cam_ *m, rt_lanes_ *v, rt_jac_v_ *J)
 {
-    const ccal_camera *c = &prep->cam;
-    const ccal_real *R = prep->R, *L = prep->Jl;
-    const ccal_real f = c->f, fp = c->f * c->p;
-    int q, j;
-    /* the Jacobians */
-    for (q = 0; q < nl; q++) {
-        const ccal_real fz = f * v->iz[q], pz = fp * v->iz[q];
-        const ccal_real g0 = fz * v->J0[q], g1 = fz * v->J1[q], g2 = -(g0 * v->xn[q] + g1 * v->yn[q]);
-        const ccal_real h0 = pz * v->J1[q], h1 = pz * v->J3[q], h2 = -(h0 * v->xn[q] + h1 * v->yn[q]);
-        const ccal_real a0 = v->w1[q] * g2 - v->w2[q] * g1, a1 = v->w2[q] * g0 - v->w0[q] * g2, a2 = v->w0[q] * g1 - v->w1[q] * g0;
-        const ccal_real b0 = v->w1[q] * h2 - v->w2[q] * h1, b1 = v->w2[q] * h0 - v->w0[q] * h2, b2 = v->w0[q] * h1 - v->w1[q] * h0;
-        const ccal_real r4 = v->r2[q] * v->r2[q], r6 = r4 * v->r2[q];
-        ccal_real sum = g0 + g1 + g2 + h0 + h1 + h2;
-        for (j = 0; j < 3; j++) {
-            o[RT_POSE_ + j][q] = a0 * L[j] + a1 * L[3 + j] + a2 * L[6 + j];
-            o[RT_POSE_ + 6 + j][q] = b0 * L[j] + b1 * L[3 + j] + b2 * L[6 + j];
-            o[RT_POINT_ + j][q] = g0 * R[j] + g1 * R[3 + j] + g2 * R[6 + j];
-            o[RT_POINT_ + 3 + j][q] = h0 * R[j] + h1 * R[3 + j] + h2 * R[6 + j];
-            sum += o[RT_POSE_ + j][q] + o[RT_POSE_ + 6 + j][q] + o[RT_POINT_ + j][q] + o[RT_POINT_ + 3 + j][q];
-        }
-        o[RT_POSE_ + 3][q] = g0;
-        o[RT_POSE_ + 4][q] = g1;
-        o[RT_POSE_ + 5][q] = g2;
-        o[RT_POSE_ + 9][q] = h0;
-        o[RT_POSE_ + 10][q] = h1;
-        o[RT_POSE_ + 11][q] = h2;
-        o[RT_DU_][q] = f * (v->xn[q] * v->r2[q]);
-        o[RT_DU_ + 1][q] = f * (v->xn[q] * r4);
-        o[RT_DU_ + 2][q] = f * (CCAL_R(2) * v->xy[q]);
-        o[RT_DU_ + 3][q] = f * (v->r2[q] + CCAL_R(2) * v->xn[q] * v->xn[q]);
-        o[RT_DU_ + 4][q] = f * (v->xn[q] * r6);
-        o[RT_DV_][q] = fp * (v->yn[q] * v->r2[q]);
-        o[RT_DV_ + 1][q] = fp * (v->yn[q] * r4);
-        o[RT_DV_ + 2][q] = fp * (v->r2[q] + CCAL_R(2) * v->yn[q] * v->yn[q]);
-        o[RT_DV_ + 3][q] = fp * (CCAL_R(2) * v->xy[q]);
-        o[RT_DV_ + 4][q] = fp * (v->yn[q] * r6);
-        o[RT_INTR_][q] = v->xd[q];
-        o[RT_INTR_ + 1][q] = c->p * v->yd[q];
-        o[RT_INTR_ + 2][q] = f * v->yd[q];
-        /* finite when the Jacobian is (a sum: finite values whose sum
-         * overflows lie at the top of the range, a range failure anyway) */
-        v->ej[q] = sum + o[RT_DU_][q] + o[RT_DU_ + 1][q] + o[RT_DU_ + 2][q] + o[RT_DU_ + 3][q] + o[RT_DU_ + 4][q] +
-                o[RT_DV_][q] + o[RT_DV_ + 1][q] + o[RT_DV_ + 2][q] + o[RT_DV_ + 3][q] + o[RT_DV_ + 4][q] +
-                o[RT_INTR_ + 1][q] + o[RT_INTR_ + 2][q];
+    const ccal_real *R = m->R, *L = m->L;
+    const ccal_real f = m->f, fp = m->fp;
+    const rt_v_ fz = f * v->iz, pz = fp * v->iz;
+    const rt_v_ g0 = fz * v->J0, g1 = fz * v->J1, g2 = -(g0 * v->xn + g1 * v->yn);
+    const rt_v_ h0 = pz * v->J1, h1 = pz * v->J3, h2 = -(h0 * v->xn + h1 * v->yn);
+    const rt_v_ a0 = v->w1 * g2 - v->w2 * g1, a1 = v->w2 * g0 - v->w0 * g2, a2 = v->w0 * g1 - v->w1 * g0;
+    const rt_v_ b0 = v->w1 * h2 - v->w2 * h1, b1 = v->w2 * h0 - v->w0 * h2, b2 = v->w0 * h1 - v->w1 * h0;
+    const rt_v_ r4 = v->r2 * v->r2, r6 = r4 * v->r2;
+    rt_v_ sum = g0 + g1 + g2 + h0 + h1 + h2;
+    int j;
+    J->g[0] = g0;
+    J->g[1] = g1;
+    J->g[2] = g2;
+    J->h[0] = h0;
+    J->h[1] = h1;
+    J->h[2] = h2;
+    for (j = 0; j < 3; j++) {
+        J->pa[j] = a0 * L[j] + a1 * L[3 + j] + a2 * L[6 + j];
+        J->pb[j] = b0 * L[j] + b1 * L[3 + j] + b2 * L[6 + j];
+        J->qa[j] = g0 * R[j] + g1 * R[3 + j] + g2 * R[6 + j];
+        J->qb[j] = h0 * R[j] + h1 * R[3 + j] + h2 * R[6 + j];
+        sum += J->pa[j] + J->pb[j] + J->qa[j] + J->qb[j];
+    }
+    J->du[0] = f * (v->xn * v->r2);
+    J->du[1] = f * (v->xn * r4);
+    J->du[2] = f * (CCAL_R(2) * v->xy);
+    J->du[3] = f * (v->r2 + CCAL_R(2) * v->xn * v->xn);
+    J->du[4] = f * (v->xn * r6);
+    J->dv[0] = fp * (v->yn * v->r2);
+    J->dv[1] = fp * (v->yn * r4);
+    J->dv[2] = fp * (v->r2 + CCAL_R(2) * v->yn * v->yn);
+    J->dv[3] = fp * (CCAL_R(2) * v->xy);
+    J->dv[4] = fp * (v->yn * r6);
+    J->i6 = m->p * v->yd;
+    J->i7 = f * v->yd;
+    /* finite when the Jacobian is (a sum: finite values whose sum
+     * overflows lie at the top of the range, a range failure anyway) */
+    v->ej = sum + J->du[0] + J->du[1] + J->du[2] + J->du[3] + J->du[4] + J->dv[0] + J->dv[1] + J->dv[2] +
+            J->dv[3] + J->dv[4] + J->i6 + J->i7;
+}
+
+/* lane q's value and Jacobians into uv and the four arrays */
+static CCAL_INLINE_ALWAYS_ void rt_store_(const rt_lanes_ *v, const rt_jac_v_ *J, int q, ccal_real uv[2],
+                                          ccal_real J_intr[8], ccal_real J_pose[12], ccal_real J_point[6],
+                                          ccal_real J_dist[2 * CCAL_LENS_NK])
+{
+    int j;
+    uv[0] = RT_LANE_(v->u, q);
+    uv[1] = RT_LANE_(v->v, q);
+    J_intr[0] = CCAL_R(1); J_intr[1] = CCAL_R(0); J_intr[2] = RT_LANE_(v->xd, q); J_intr[3] = CCAL_R(0);
+    J_intr[4] = CCAL_R(0); J_intr[5] = CCAL_R(1); J_intr[6] = RT_LANE_(J->i6, q);
+    J_intr[7] = RT_LANE_(J->i7, q);
+    for (j = 0; j < 3; j++) {
+        J_pose[j] = RT_LANE_(J->pa[j], q);
+        J_pose[3 + j] = RT_LANE_(J->g[j], q);
+        J_pose[6 + j] = RT_LANE_(J->pb[j], q);
+        J_pose[9 + j] = RT_LANE_(J->h[j], q);
+        J_point[j] = RT_LANE_(J->qa[j], q);
+        J_point[3 + j] = RT_LANE_(J->qb[j], q);
+    }
+    for (j = 0; j < 5; j++) {
+        J_dist[j] = RT_LANE_(J->du[j], q);
+        J_dist[CCAL_LENS_NK + j] = RT_LANE_(J->dv[j], q);
+    }
+    for (j = 5; j < CCAL_LENS_NK; j++) {
+        J_dist[j] = CCAL_R(0);
+        J_dist[CCAL_LENS_NK + j] = CCAL_R(0);
     }
 }
 
-static CCAL_INLINE_ALWAYS_ void rt_status_(const ccal_camera_prep *prep, int nl, const rt_lanes_ *v,
-                                           ccal_real o[RT_NOUT_][NL_], ccal_status st[NL_])
+static CCAL_INLINE_ALWAYS_ void rt_status_(const ccal_camera_prep *prep, const rt_lanes_ *v, ccal_status st[NL_])
 {
     int q;
     /* statuses, in the order of the general path */
-    for (q = 0; q < nl; q++) {
+    for (q = 0; q < NL_; q++) {
         st[q] = !(v->xin[q] == CCAL_R(0))       ? CCAL_E_INVALID
                 : !(v->zr[q] > CCAL_R(0))       ? CCAL_E_BEHIND
-                : !(v->r2[q] <= prep->r_valid2) ? CCAL_E_RANGE /* beyond the valid radius */
-                : !(v->e1[q] == CCAL_R(0))      ? CCAL_E_RANGE
-                : !(o[RT_UV_][q] * CCAL_R(0) + o[RT_UV_ + 1][q] * CCAL_R(0) == CCAL_R(0)) ? CCAL_E_BEHIND
-                : !(v->ej[q] * CCAL_R(0) == CCAL_R(0)) ? CCAL_E_RANGE /* the Jacobian overflows */
+                : !(RT_LANE_(v->r2, q) <= prep->r_valid2) ? CCAL_E_RANGE /* beyond the valid radius */
+                : !(RT_LANE_(v->e1, q) == CCAL_R(0))      ? CCAL_E_RANGE
+                : !(RT_LANE_(v->u, q) * CCAL_R(0) + RT_LANE_(v->v, q) * CCAL_R(0) == CCAL_R(0)) ? CCAL_E_BEHIND
+                : !(RT_LANE_(v->ej, q) * CCAL_R(0) == CCAL_R(0)) ? CCAL_E_RANGE /* the Jacobian overflows */
                                              : CCAL_OK;
     }
 }
 
-/* lane q of o into the outputs asked for */
-static CCAL_INLINE_ALWAYS_ void radtan_store_(ccal_real o[RT_NOUT_][NL_], int q, ccal_real uv[2],
-                                              ccal_real J_intr[8], ccal_real J_pose[12], ccal_real J_point[6],
-                                              ccal_real J_dist[2 * CCAL_LENS_NK])
-{
-    int j;
-    uv[0] = o[RT_UV_][q];
-    uv[1] = o[RT_UV_ + 1][q];
-    if (J_intr != NULL) {
-        J_intr[0] = CCAL_R(1); J_intr[1] = CCAL_R(0); J_intr[2] = o[RT_INTR_][q]; J_intr[3] = CCAL_R(0);
-        J_intr[4] = CCAL_R(0); J_intr[5] = CCAL_R(1); J_intr[6] = o[RT_INTR_ + 1][q];
-        J_intr[7] = o[RT_INTR_ + 2][q];
-    }
-    if (J_pose != NULL) {
-        for (j = 0; j < 12; j++) {
-            J_pose[j] = o[RT_POSE_ + j][q];
-        }
-    }
-    if (J_point != NULL) {
-        for (j = 0; j < 6; j++) {
-            J_point[j] = o[RT_POINT_ + j][q];
-        }
-    }
-    if (J_dist != NULL) {
-        for (j = 0; j < 5; j++) {
-            J_dist[j] = o[RT_DU_ + j][q];
-            J_dist[CCAL_LENS_NK + j] = o[RT_DV_ + j][q];
-        }
-        for (j = 5; j < CCAL_LENS_NK; j++) {
-            J_dist[j] = CCAL_R(0);
-            J_dist[CCAL_LENS_NK + j] = CCAL_R(0);
-        }
-    }
-}
-
 /* ccal_camera_project_full for the radtan lens: one lane; nothing is
- * written unless the point projects (a function of its own: its lane
- * arrays stay out of the caller's frame) */
+ * written unless the point projects, a Jacobian not asked for into sink
+ * (a function of its own: its lane values stay out of the caller's frame) */
 static CCAL_NOINLINE_ ccal_status radtan_one_(const ccal_camera_prep *prep, const ccal_real X[3],
                                               ccal_real uv[2], ccal_real J_intr[8], ccal_real J_pose[12],
                                               ccal_real J_point[6], ccal_real J_dist[2 * CCAL_LENS_NK])
 {
-    const ccal_real *Xl[NL_];
-    ccal_real o[RT_NOUT_][NL_];
+    ccal_real sink[2 * CCAL_LENS_NK];
     ccal_status st[NL_];
     rt_lanes_ v;
-    int q;
-    for (q = 0; q < NL_; q++) {
-        Xl[q] = X;
-    }
+    rt_jac_v_ J;
+    rt_cam_ m;
+    rt_cam_load_(&m, prep);
+    rt_value_(&m, X, X, &v);
     /* each variant its own copy of the arithmetic (no dead one) */
     if (J_intr != NULL || J_pose != NULL || J_point != NULL || J_dist != NULL) {
-        rt_value_(prep, 1, Xl, &v, o);
-        rt_jac_(prep, 1, &v, o);
-        rt_status_(prep, 1, &v, o, st);
+        rt_jac_(&m, &v, &J);
+        rt_status_(prep, &v, st);
         if (st[0] == CCAL_OK) {
-            radtan_store_(o, 0, uv, J_intr, J_pose, J_point, J_dist);
+            rt_store_(&v, &J, 0, uv, J_intr ? J_intr : sink, J_pose ? J_pose : sink, J_point ? J_point : sink,
+                      J_dist ? J_dist : sink);
         }
     } else {
-        rt_value_(prep, 1, Xl, &v, o);
-        rt_status_(prep, 1, &v, o, st);
+        rt_status_(prep, &v, st);
         if (st[0] == CCAL_OK) {
-            uv[0] = o[RT_UV_][0];
-            uv[1] = o[RT_UV_ + 1][0];
+            uv[0] = RT_LANE_(v.u, 0);
+            uv[1] = RT_LANE_(v.v, 0);
         }
     }
     return st[0];
 }
 
-/* the NL_ points from i of ccal_camera_project_n, m <= NL_ of them real
- * (a lone last point twice) */
-static CCAL_INLINE_ALWAYS_ void rt_points_(const ccal_real *Xl[NL_], const ccal_real *X, int i, int m)
-{
-    int q;
-    for (q = 0; q < NL_; q++) {
-        Xl[q] = X + 3 * (i + (q < m ? q : m - 1));
-    }
-}
-
-/* ccal_camera_project_n for the radtan lens: NL_ points at a time;
- * statuses into status (may be NULL), the first failure returned */
+/* ccal_camera_project_n for the radtan lens: NL_ points at a time (a
+ * lone last point through radtan_one_), each lane's outputs stored
+ * whatever its status, a Jacobian not asked for into sink (every
+ * Jacobian asked for, the usual case, is a copy of its own without the
+ * choice); statuses into status (may be NULL), the first failure
+ * returned */
 static CCAL_NOINLINE_ ccal_status radtan_batch_(const ccal_camera_prep *prep, const ccal_real *X, int n,
                                                 ccal_real *uv, ccal_real *J_intr, ccal_real *J_pose,
                                                 ccal_real *J_point, ccal_real *J_dist, ccal_status *status)
 {
+    const int all = J_intr != NULL && J_pose != NULL && J_point != NULL && J_dist != NULL;
     const int jac = J_intr != NULL || J_pose != NULL || J_point != NULL || J_dist != NULL;
+    ccal_real sink[2 * CCAL_LENS_NK];
     ccal_status first = CCAL_OK;
+    rt_cam_ m;
     int i, q;
-    for (i = 0; i < n; i += NL_) {
-        const int m = n - i < NL_ ? n - i : NL_;
-        const ccal_real *Xl[NL_];
-        ccal_real o[RT_NOUT_][NL_];
+    rt_cam_load_(&m, prep);
+    for (i = 0; i + NL_ <= n; i += NL_) {
+        const size_t i0 = (size_t)i;
         ccal_status st[NL_];
         rt_lanes_ v;
-        rt_points_(Xl, X, i, m);
+        rt_jac_v_ J;
+        rt_value_(&m, X + 3 * i0, X + 3 * (i0 + NL_ - 1), &v);
         /* each variant its own copy of the arithmetic (no dead one) */
-        if (jac) {
-            rt_value_(prep, NL_, Xl, &v, o);
-            rt_jac_(prep, NL_, &v, o);
-            rt_status_(prep, NL_, &v, o, st);
-        } else {
-            rt_value_(prep, NL_, Xl, &v, o);
-            rt_status_(prep, NL_, &v, o, st);
-        }
-        for (q = 0; q < m; q++) {
-            const size_t a = (size_t)i + (size_t)q;
-            if (st[q] == CCAL_OK && jac) {
-                radtan_store_(o, q, uv + 2 * a, J_intr ? J_intr + 8 * a : NULL, J_pose ? J_pose + 12 * a : NULL,
-                              J_point ? J_point + 6 * a : NULL, J_dist ? J_dist + 2 * CCAL_LENS_NK * a : NULL);
-            } else if (st[q] == CCAL_OK) {
-                uv[2 * a] = o[RT_UV_][q];
-                uv[2 * a + 1] = o[RT_UV_ + 1][q];
+        if (all) {
+            rt_jac_(&m, &v, &J);
+            rt_status_(prep, &v, st);
+            for (q = 0; q < NL_; q++) {
+                const size_t a = i0 + (size_t)q;
+                rt_store_(&v, &J, q, uv + 2 * a, J_intr + 8 * a, J_pose + 12 * a, J_point + 6 * a,
+                          J_dist + 2 * CCAL_LENS_NK * a);
             }
+        } else if (jac) {
+            rt_jac_(&m, &v, &J);
+            rt_status_(prep, &v, st);
+            for (q = 0; q < NL_; q++) {
+                const size_t a = i0 + (size_t)q;
+                rt_store_(&v, &J, q, uv + 2 * a, J_intr ? J_intr + 8 * a : sink, J_pose ? J_pose + 12 * a : sink,
+                          J_point ? J_point + 6 * a : sink, J_dist ? J_dist + 2 * CCAL_LENS_NK * a : sink);
+            }
+        } else {
+            rt_status_(prep, &v, st);
+            for (q = 0; q < NL_; q++) {
+                const size_t a = i0 + (size_t)q;
+                uv[2 * a] = RT_LANE_(v.u, q);
+                uv[2 * a + 1] = RT_LANE_(v.v, q);
+            }
+        }
+        for (q = 0; q < NL_; q++) {
             if (status != NULL) {
-                status[a] = st[q];
+                status[i0 + (size_t)q] = st[q];
             }
             if (first == CCAL_OK) {
                 first = st[q];
             }
+        }
+    }
+    for (; i < n; i++) {
+        const size_t a = (size_t)i;
+        const ccal_status s = radtan_one_(prep, X + 3 * a, uv + 2 * a, J_intr ? J_intr + 8 * a : NULL,
+                                          J_pose ? J_pose + 12 * a : NULL, J_point ? J_point + 6 * a : NULL,
+                                          J_dist ? J_dist + 2 * CCAL_LENS_NK * a : NULL);
+        if (status != NULL) {
+            status[a] = s;
+        }
+        if (first == CCAL_OK) {
+            first = s;
         }
     }
     return first;

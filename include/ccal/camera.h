@@ -85,11 +85,12 @@ ccal_status ccal_camera_project_full(const ccal_camera_prep *prep, const ccal_re
  * outputs at uv + 2i, J_intr + 8i, J_pose + 12i, J_point + 6i and
  * J_dist + 2 CCAL_LENS_NK i (each Jacobian array may be NULL), its status
  * at status[i] (status may be NULL). Returns CCAL_OK when every point
- * projected, else the status of the first one that did not (whose outputs
- * are unspecified; the others are written); CCAL_E_INVALID for a NULL
- * prep, X or uv or n < 0. The radtan lens takes two points at a time
- * through the same arithmetic, which an optimising compiler vectorises
- * (cv::projectPoints is a batch call too); other models call
+ * projected, else the status of the first one that did not; the outputs
+ * of a point that does not project are unspecified, every other point's
+ * are written. CCAL_E_INVALID for a NULL prep, X or uv or n < 0. The
+ * radtan lens takes two points at a time through the same arithmetic
+ * where the compiler has GNU C's vector types for the target's vector
+ * registers (cv::projectPoints is a batch call too); other models call
  * ccal_camera_project_full per point. */
 ccal_status ccal_camera_project_n(const ccal_camera_prep *prep, const ccal_real *X, int n, ccal_real *uv,
                                   ccal_real *J_intr, ccal_real *J_pose, ccal_real *J_point,
