@@ -33,11 +33,13 @@ The reasons are classes of defensive code, each argued once here:
               before the bound, as the closed-track orientation does once the
               degenerate case has returned); the cap itself is tested where
               the routine reports its iterations. Also the rounding-limit
-              exit of a bracketed root, the generator's rejection loop
-              (a draw is rejected with probability n / 2^32) and the fifth
-              P3P candidate when four solutions are already kept; the
-              chessboard's lattice bound (a board of the size asked for
-              lies inside it), its 32 seeds and the strength bar (a tenth
+              exit of a bracketed root, the generator's cap of 16 draws
+              (a draw is rejected with probability below n / 2^32, so 16
+              in a row never are) and the fifth P3P candidate when four
+              solutions are already kept; the chessboard's lattice bound
+              along the second axis (test_chessboard's hand-placed lattice
+              meets it along the first; a board of the size asked for lies
+              inside it), its 32 seeds and the strength bar (a tenth
               of the strongest: it never removes every candidate).
   arm         one arm of a conditional expression or of a specialisation
               switch (a fast path chosen by the parameter set) that the

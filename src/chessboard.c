@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "ccal/chessboard.h"
+#include "ccal_chessboard_internal.h"
 #include "ccal_internal.h"
 
 #define R_ CCAL_CHESSBOARD_RADIUS
@@ -200,8 +201,9 @@ static int at_(const ccal_chessboard_ws *ws, int i, int j)
 }
 
 /* the two lattice steps at seed s from its four nearest candidates (two
- * opposite pairs, not parallel, of like length); 0 when they are not */
-static int seed_steps_(const ccal_chessboard_ws *ws, int s, ccal_real st[2][2])
+ * opposite pairs, more than 30 degrees apart, of like length); 0 when
+ * they are not */
+int ccal_chessboard_seed_steps_(const ccal_chessboard_ws *ws, int s, ccal_real st[2][2])
 {
     int near[4] = {-1, -1, -1, -1}, k, q, m, pa = -1;
     ccal_real d[4][2];
@@ -281,8 +283,11 @@ static void step_of_(const ccal_chessboard_ws *ws, int n, int di, int dj, ccal_r
     s[1] = (ccal_real)(di + dj) * st[di != 0 ? 0 : 1][1];
 }
 
-/* grows the lattice from seed s; returns the cells taken */
-static CCAL_NOINLINE_ int grow_(ccal_chessboard_ws *ws, int s, ccal_real st[2][2], int lim)
+/* grows the lattice from seed s, at most lim cells each way; each cell
+ * takes the nearest free candidate within 0.4 steps of its prediction (of
+ * two at the same distance the earlier, i.e. the stronger); returns the
+ * cells taken */
+CCAL_NOINLINE_ int ccal_chessboard_grow_(ccal_chessboard_ws *ws, int s, ccal_real st[2][2], int lim)
 {
     static const int dirs[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
     int head = 0, tail = 0, count = 1, k;
@@ -520,11 +525,11 @@ ccal_status ccal_chessboard_find(ccal_real *uv, ccal_chessboard_result *res, cca
     for (s = 0; s < ws->n && tries < 32; s++) {
         ccal_real st[2][2];
         int count, i0 = 0, i1 = 0, j0 = 0, j1 = 0;
-        if (!seed_steps_(ws, s, st)) {
+        if (!ccal_chessboard_seed_steps_(ws, s, st)) {
             continue;
         }
         tries++;
-        count = grow_(ws, s, st, lim);
+        count = ccal_chessboard_grow_(ws, s, st, lim);
         res->found = count > res->found ? count : res->found;
         for (k = 0; k < ws->n; k++) {
             if (ws->cand[k].gi != NONE_) {

@@ -5,13 +5,15 @@
  * under uneven light, through a barrel lens, turned half round; a board
  * drawn symmetric about every corner to the rounding -- and the
  * statuses of a board partly out of the frame, an empty frame, a board
- * that looks the same turned round, and bad input. */
+ * that looks the same turned round, and bad input; the lattice's seed
+ * test and growth on candidates placed by hand. */
 #include <string.h>
 
 #include "test_util.h"
 #include "ccal/chessboard.h"
 #include "ccal/camera.h"
 #include "ccal/geom.h"
+#include "ccal_chessboard_internal.h"
 
 enum { W = 320, H = 240, MAXC = 9 * 6 };
 
@@ -321,6 +323,14 @@ static void test_symmetric_and_strides(void **state)
     for (k = 0; k < 2 * 54; k++) {
         assert_true(uv[k] == truth[k]);
     }
+    /* so does a workspace full of garbage (all bytes 0x5a, or 0xff) */
+    for (y = 0; y < 2; y++) {
+        memset(&ws, y ? 0xff : 0x5a, sizeof ws);
+        assert_status(ccal_chessboard_find(uv, &res, &ws, img, W, H, W, 9, 6, NULL), CCAL_OK);
+        for (k = 0; k < 2 * 54; k++) {
+            assert_true(uv[k] == truth[k]);
+        }
+    }
 }
 
 /* An axis-aligned board of 20 px squares drawn in two grey levels, every
@@ -405,6 +415,121 @@ static void test_exact_corners(void **state)
     }
 }
 
+/* ws holds the n candidates (u, v) pairs of c, the workspace filled with
+ * 0x5a bytes first (a caller's workspace holds anything: nothing may be
+ * read that the detector did not write) */
+static void set_cands(const double *c, int n)
+{
+    int k;
+    memset(&ws, 0x5a, sizeof ws);
+    ws.n = n;
+    for (k = 0; k < n; k++) {
+        ws.cand[k].u = (ccal_real)c[2 * k];
+        ws.cand[k].v = (ccal_real)c[2 * k + 1];
+        ws.cand[k].score = 1000 - k;
+    }
+}
+
+/* The seed's two steps must be more than 30 degrees apart, strictly: a
+ * seed at (0, 0) with pairs +-(x, y) and +-(4, 0), where x and y (near
+ * sqrt 3 and 1) are searched so that the detector's own arithmetic meets
+ * sin^2 = 1/4 exactly (cr^2 = 16 fl(y^2) against l0 l1 / 4 = 4 fl(x^2 +
+ * y^2), all in powers of two but the one sum), is refused, and x a
+ * rounding less is taken. */
+static void test_seed_angle_boundary(void **state)
+{
+    ccal_real st[2][2];
+    ccal_real x = 0, y = 0;
+    int a, b, found = 0;
+    (void)state;
+    for (a = -64; a <= 64 && !found; a++) {
+        for (b = -64; b <= 64 && !found; b++) {
+            volatile ccal_real yy = (ccal_real)1 + (ccal_real)a * (ccal_real)EPS;
+            volatile ccal_real xx = (ccal_real)sqrt(3.0) * yy + (ccal_real)b * (ccal_real)EPS;
+            volatile ccal_real y2 = yy * yy, x2 = xx * xx, l0 = x2 + y2;
+            if ((ccal_real)16 * y2 == (ccal_real)4 * l0) {
+                x = xx;
+                y = yy;
+                found = 1;
+            }
+        }
+    }
+    assert_true(found);
+    {
+        const double c[10] = {0, 0, (double)x, (double)y, -(double)x, -(double)y, 4, 0, -4, 0};
+        set_cands(c, 5);
+        assert_int_equal(ccal_chessboard_seed_steps_(&ws, 0, st), 0);
+    }
+    {
+        volatile ccal_real xs = x - x * (ccal_real)EPS; /* l0 a little smaller: sin^2 above 1/4 */
+        const double c[10] = {0, 0, (double)xs, (double)y, -(double)xs, -(double)y, 4, 0, -4, 0};
+        set_cands(c, 5);
+        assert_int_equal(ccal_chessboard_seed_steps_(&ws, 0, st), 1);
+        assert_true(st[0][0] == xs && st[0][1] == y && st[1][0] == 4 && st[1][1] == 0);
+    }
+}
+
+/* Growth on exact lattices (candidate 0 the seed at cell (0, 0), as in use:
+ * the first seed is the strongest candidate), the workspace's queue full
+ * of garbage beforehand (set_cands). */
+static void test_lattice_growth(void **state)
+{
+    double c[2 * 40];
+    ccal_real st[2][2] = {{10, 0}, {0, 10}};
+    int i, j, k, n;
+    (void)state;
+    /* a 9 x 3 grid of 10 px, grown at most 3 cells each way: the cells
+     * at exactly -3 and 3 are taken, those at -4 and 4 not */
+    n = 1;
+    c[0] = 0;
+    c[1] = 0;
+    for (i = -4; i <= 4; i++) {
+        for (j = -1; j <= 1; j++) {
+            if (i != 0 || j != 0) {
+                c[2 * n] = 10 * i;
+                c[2 * n + 1] = 10 * j;
+                n++;
+            }
+        }
+    }
+    set_cands(c, n);
+    assert_int_equal(ccal_chessboard_grow_(&ws, 0, st, 3), 7 * 3);
+    for (k = 0; k < n; k++) {
+        const int ci = (int)(c[2 * k] / 10), cj = (int)(c[2 * k + 1] / 10);
+        if (ci < -3 || ci > 3) {
+            assert_int_equal(ws.cand[k].gi, INT16_MIN);
+        } else {
+            assert_int_equal(ws.cand[k].gi, ci);
+            assert_int_equal(ws.cand[k].gj, cj);
+        }
+    }
+    /* two candidates at the same distance (1 px) from the prediction of
+     * cell (1, 0): the earlier (the stronger) takes it, the other stays out */
+    {
+        const double t[20] = {0, 0, 10, 1, 10, -1, -10, 0, 0, 10, 0, -10, 10, 10, -10, 10, 10, -10, -10, -10};
+        set_cands(t, 10);
+        assert_int_equal(ccal_chessboard_grow_(&ws, 0, st, 3), 9);
+        assert_int_equal(ws.cand[1].gi, 1);
+        assert_int_equal(ws.cand[1].gj, 0);
+        assert_int_equal(ws.cand[2].gi, INT16_MIN);
+    }
+    /* the step towards a cell comes from the node behind, else from a
+     * neighbour across that has its own step -- here the seed itself,
+     * candidate 0 -- and only then from the seed's steps: on a grid of 2
+     * columns and 3 rows whose cell (1, 1) lies 3 px off, with the seed's
+     * steps given 20 % short, (1, 1) is predicted within reach (0.4
+     * steps) from (1, 0) and from (0, 1) by the steps across the seed,
+     * but from neither by the seed's own */
+    {
+        const double t[12] = {0, 0, 10, 0, 0, 10, 0, -10, 10, 13, 10, -10};
+        ccal_real sh[2][2] = {{8, 0}, {0, 8}};
+        set_cands(t, 6);
+        assert_int_equal(ccal_chessboard_grow_(&ws, 0, sh, 3), 6);
+        assert_int_equal(ws.cand[4].gi, 1);
+        assert_int_equal(ws.cand[4].gj, 1);
+    }
+}
+
 static void test_bad_input(void **state)
 {
     ccal_chessboard_result res;
@@ -441,6 +566,8 @@ int main(void)
         cmocka_unit_test(test_not_found),
         cmocka_unit_test(test_symmetric_and_strides),
         cmocka_unit_test(test_exact_corners),
+        cmocka_unit_test(test_seed_angle_boundary),
+        cmocka_unit_test(test_lattice_growth),
         cmocka_unit_test(test_bad_input),
     };
     return cmocka_run_group_tests_name("chessboard", tests, NULL, NULL);
