@@ -229,7 +229,7 @@ static ccal_status centre_start_(ccal_camera *cam, const ccal_real *H, int nh, i
 {
     const ccal_real u0 = CCAL_R(0.5) * (ccal_real)(width - 1), v0 = CCAL_R(0.5) * (ccal_real)(height - 1);
     const ccal_real s = CCAL_R(0.5) * (ccal_real)(width + height);
-    ccal_real a00 = CCAL_R(0), a01 = CCAL_R(0), a11 = CCAL_R(0), r0 = CCAL_R(0), r1 = CCAL_R(0), det, x0, x1;
+    ccal_real a00 = CCAL_R(0), a01 = CCAL_R(0), a11 = CCAL_R(0), r0 = CCAL_R(0), r1 = CCAL_R(0), rr[2], x[2], x0, x1;
     int i;
     for (i = 0; i < nh; i++) {
         ccal_real v12[5], v11[5];
@@ -241,12 +241,13 @@ static ccal_status centre_start_(ccal_camera *cam, const ccal_real *H, int nh, i
         r0 -= v12[0] * v12[4] + v11[0] * v11[4];
         r1 -= v12[1] * v12[4] + v11[1] * v11[4];
     }
-    det = a00 * a11 - a01 * a01;
-    if (!(det > CCAL_R(1e3) * CCAL_EPS_ * (a00 * a11))) {
+    rr[0] = r0;
+    rr[1] = r1;
+    if (!ccal_solve_sym2_(a00, a01, a11, rr, x, CCAL_R(1e3))) {
         return CCAL_E_DEGENERATE;
     }
-    x0 = (a11 * r0 - a01 * r1) / det;
-    x1 = (a00 * r1 - a01 * r0) / det;
+    x0 = x[0];
+    x1 = x[1];
     if (!(x0 > CCAL_R(0)) || !(x1 > CCAL_R(0))) {
         return CCAL_E_DEGENERATE;
     }

@@ -61,4 +61,9 @@ void ccal_sym_eig_(ccal_real *A, ccal_real *V, ccal_real *w, int n);
 ccal_status ccal_lstsq_(ccal_real *A, int m, int n, ccal_real *b, ccal_real *x,
                         ccal_real *work, ccal_real *rcond);
 
+/* Solves the symmetric 2 x 2 system [a b; b c] x = r by Cramer's rule when
+ * it is conditioned, det = a c - b^2 > k eps a c (k >= 1: det is then
+ * positive and a c finite); returns 0 otherwise, x untouched. */
+int ccal_solve_sym2_(ccal_real a, ccal_real b, ccal_real c, const ccal_real r[2], ccal_real x[2], ccal_real k);
+
 #endif /* CCAL_LINALG_H */

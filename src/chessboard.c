@@ -6,6 +6,7 @@
 #include "ccal/chessboard.h"
 #include "ccal_chessboard_internal.h"
 #include "ccal_internal.h"
+#include "ccal_linalg.h"
 
 #define R_ CCAL_CHESSBOARD_RADIUS
 #define NC_ CCAL_CHESSBOARD_MAX_CAND
@@ -110,7 +111,7 @@ static CCAL_NOINLINE_ int refine_(ccal_real *u, ccal_real *v, ccal_real *P, cons
     }
     for (it = 0; it < 20; it++) {
         int x0, y0, x, y;
-        ccal_real fx, fy, a = CCAL_R(0), b = CCAL_R(0), c = CCAL_R(0), bu = CCAL_R(0), bv = CCAL_R(0), det, du, dv;
+        ccal_real fx, fy, a = CCAL_R(0), b = CCAL_R(0), c = CCAL_R(0), bu = CCAL_R(0), bv = CCAL_R(0), rb[2], dq[2], du, dv;
         /* the patch inside the frame: q at least win + 1 from its edges
          * (q >= 0 there, so the truncation is the floor) */
         if (!(qu >= (ccal_real)(win + 1) && qv >= (ccal_real)(win + 1) && qu < (ccal_real)(width - win - 2) &&
@@ -150,12 +151,13 @@ static CCAL_NOINLINE_ int refine_(ccal_real *u, ccal_real *v, ccal_real *P, cons
                 bv += gxy * px + gyy * py;
             }
         }
-        det = a * c - b * b;
-        if (!(det > CCAL_EPS_ * (a * c))) {
+        rb[0] = bu;
+        rb[1] = bv;
+        if (!ccal_solve_sym2_(a, b, c, rb, dq, CCAL_R(1))) {
             return 0;
         }
-        du = (c * bu - b * bv) / det; /* the step from q */
-        dv = (a * bv - b * bu) / det;
+        du = dq[0]; /* the step from q */
+        dv = dq[1];
         qu += du;
         qv += dv;
         if (!(ccal_fabs_(qu - u0) <= (ccal_real)win && ccal_fabs_(qv - v0) <= (ccal_real)win)) {

@@ -9,6 +9,7 @@
 #include "ccal_camera_internal.h"
 #include "ccal_internal.h"
 #include "ccal_linalg.h"
+#include "ccal_pnp_internal.h"
 
 /* c[0] + c[1] x + ... + c[d] x^d by Horner, *err a bound on its rounding */
 static ccal_real horner_(const ccal_real *c, int d, ccal_real x, ccal_real *err)
@@ -987,8 +988,9 @@ static ccal_real lb_(const ccal_real *Li, const ccal_real b[4])
 }
 
 /* The betas of the kernel combination, Gauss-Newton on the six distance
- * equations L b(beta) = rho (at most 5 steps, each kept only if it helps). */
-static CCAL_NOINLINE_ void epnp_gn_(ccal_real beta[4], const ccal_real L[60], const ccal_real rho[6])
+ * equations L b(beta) = rho (at most 5 steps, each kept only if it helps);
+ * returns the steps kept */
+CCAL_NOINLINE_ int ccal_epnp_gn_(ccal_real beta[4], const ccal_real L[60], const ccal_real rho[6])
 {
     int it, i, k;
     for (it = 0; it < 5; it++) {
@@ -1004,7 +1006,7 @@ static CCAL_NOINLINE_ void epnp_gn_(ccal_real beta[4], const ccal_real L[60], co
             A[4 * i + 3] = Li[6] * b[0] + Li[7] * b[1] + Li[8] * b[2] + CCAL_R(2) * Li[9] * b[3];
         }
         if (ccal_lstsq_(A, 6, 4, r, x, work, NULL) != CCAL_OK) {
-            return;
+            return it;
         }
         for (k = 0; k < 4; k++) {
             nb[k] = beta[k] + x[k];
@@ -1014,10 +1016,11 @@ static CCAL_NOINLINE_ void epnp_gn_(ccal_real beta[4], const ccal_real L[60], co
             e1 += d * d;
         }
         if (!(e1 < e0)) {
-            return;
+            return it;
         }
         memcpy(beta, nb, sizeof nb);
     }
+    return it;
 }
 
 /* R, t with R p + t = q in the least-squares sense over the points whose
@@ -1097,7 +1100,7 @@ static CCAL_NOINLINE_ void epnp_l_(ccal_real L[60], ccal_real rho[6], const ccal
 }
 
 /* the betas' starts from three linearisations (kernel dimension 4, 2, 3),
- * each then refined by epnp_gn_: beta[3][4] */
+ * each then refined by ccal_epnp_gn_: beta[3][4] */
 static CCAL_NOINLINE_ void epnp_betas_(ccal_real *beta, const ccal_real L[60], const ccal_real rho[6])
 {
     static const int c4[4] = {0, 1, 3, 6}, c2[3] = {0, 1, 2}, c3[5] = {0, 1, 2, 3, 4};
@@ -1135,7 +1138,7 @@ static CCAL_NOINLINE_ void epnp_betas_(ccal_real *beta, const ccal_real L[60], c
                 beta[4 * s + 2] = (neg ? -x[3] : x[3]) / beta[4 * s + 0];
             }
         }
-        epnp_gn_(beta + 4 * s, L, rho);
+        (void)ccal_epnp_gn_(beta + 4 * s, L, rho);
     }
 }
 

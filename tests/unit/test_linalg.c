@@ -419,6 +419,39 @@ static void test_chol_core_pivot_extremes(void **state)
     assert_near(pmax, 4, 0);
 }
 
+/* The 2 x 2 symmetric solve: Cramer's values for a conditioned system;
+ * the conditioning bound det > k eps a c strict, met exactly by a = c = 1,
+ * b = 1 - (k/2) eps (b^2 rounds to 1 - k eps, det is then exactly k eps:
+ * refused, x untouched) and taken one rounding further (x then to 1e-3:
+ * det ~ k eps carries the rounding of b^2, eps / 4, in double arithmetic
+ * as in the reference); a singular, an indefinite and a non-finite system
+ * refused. */
+static void test_solve_sym2(void **state)
+{
+    const ccal_real r[2] = {3, -1};
+    ccal_real x[2];
+    int q;
+    (void)state;
+    assert_int_equal(ccal_solve_sym2_(4, 1, 2, r, x, 1), 1); /* det 7 */
+    assert_near((double)x[0], 7.0 / 7, TOLK(4));
+    assert_near((double)x[1], -7.0 / 7, TOLK(4));
+    for (q = 0; q < 2; q++) {
+        const ccal_real k = q ? CCAL_R(1e3) : CCAL_R(1);
+        const ccal_real eps = (ccal_real)EPS;
+        volatile ccal_real b0 = CCAL_R(1) - CCAL_R(0.5) * k * eps, b1 = CCAL_R(1) - (CCAL_R(0.5) * k + 1) * eps;
+        x[0] = x[1] = 42;
+        assert_true(CCAL_R(1) - b0 * b0 == k * eps);
+        assert_int_equal(ccal_solve_sym2_(1, b0, 1, r, x, k), 0);
+        assert_true(x[0] == 42 && x[1] == 42);
+        assert_int_equal(ccal_solve_sym2_(1, b1, 1, r, x, k), 1);
+        assert_near((double)x[0], (3.0 + (double)b1) / (1.0 - (double)b1 * (double)b1),
+                    1e-3 * fabs((3.0 + (double)b1) / (1.0 - (double)b1 * (double)b1)));
+    }
+    assert_int_equal(ccal_solve_sym2_(1, 1, 1, r, x, 1), 0);
+    assert_int_equal(ccal_solve_sym2_(1, 2, 1, r, x, 1), 0);
+    assert_int_equal(ccal_solve_sym2_((ccal_real)NAN, 0, 1, r, x, 1), 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -430,6 +463,7 @@ int main(void)
         cmocka_unit_test(test_ldlt_indefinite_and_semidefinite),
         cmocka_unit_test(test_sym3_eig),
         cmocka_unit_test(test_lstsq),
+        cmocka_unit_test(test_solve_sym2),
     };
     return cmocka_run_group_tests_name("linalg", tests, NULL, NULL);
 }

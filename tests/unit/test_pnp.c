@@ -8,6 +8,7 @@
 #include "test_util.h"
 #include "ccal/pnp.h"
 #include "ccal/geom.h"
+#include "ccal_pnp_internal.h"
 
 static ccal_pnp_ws ws;
 static ccal_refine_ws rws;
@@ -792,6 +793,50 @@ static void test_ransac_sampling_rejection(void **state)
 }
 
 /* a radtan lens: RANSAC scores with the distorted projection */
+/* EPnP's Gauss-Newton on its distance equations converges quadratically:
+ * 200 random consistent systems (L uniform in [-1, 1], rho = L b(beta*)
+ * for beta* in [0.5, 1.5]^4), each started 5 % off: every run keeps at
+ * least one step, and after its at most 5 the betas equal beta* to the
+ * rounding (the error squares each step, 5e-2 -> ~1e-3 -> ~1e-6 ->
+ * ~1e-12; the bound allows the conditioning of a random 6 x 4 Jacobian,
+ * up to ~1e3, times eps) -- a wrong Jacobian converges only linearly and
+ * stays far above it. */
+static void test_epnp_gauss_newton(void **state)
+{
+    test_rng rng = {8128};
+    double worst = 0;
+    int trial, k, i;
+    (void)state;
+    for (trial = 0; trial < 200; trial++) {
+        ccal_real L[60], rho[6], bt[4], beta[4];
+        double err = 0, nb = 0;
+        for (k = 0; k < 60; k++) {
+            L[k] = (ccal_real)test_range(&rng, -1, 1);
+        }
+        for (k = 0; k < 4; k++) {
+            bt[k] = (ccal_real)test_range(&rng, 0.5, 1.5);
+            beta[k] = bt[k] * (ccal_real)(1 + 0.05 * test_range(&rng, -1, 1));
+        }
+        for (i = 0; i < 6; i++) {
+            const ccal_real *Li = L + 10 * i;
+            const ccal_real b[10] = {bt[0] * bt[0], bt[0] * bt[1], bt[1] * bt[1], bt[0] * bt[2], bt[1] * bt[2],
+                                     bt[2] * bt[2], bt[0] * bt[3], bt[1] * bt[3], bt[2] * bt[3], bt[3] * bt[3]};
+            rho[i] = 0;
+            for (k = 0; k < 10; k++) {
+                rho[i] += Li[k] * b[k];
+            }
+        }
+        assert_true(ccal_epnp_gn_(beta, L, rho) >= 1);
+        for (k = 0; k < 4; k++) {
+            err = fmax(err, fabs((double)(beta[k] - bt[k])));
+            nb = fmax(nb, fabs((double)bt[k]));
+        }
+        worst = fmax(worst, err / nb);
+    }
+    print_message("EPnP Gauss-Newton: worst relative error after its steps %.3g\n", worst);
+    assert_true(worst <= TOLK(1e3));
+}
+
 static void test_ransac_lens(void **state)
 {
     enum { N = 30 };
@@ -851,6 +896,7 @@ int main(void)
         cmocka_unit_test(test_ransac_sampling),
         cmocka_unit_test(test_ransac_sampling_rejection),
         cmocka_unit_test(test_ransac_lens),
+        cmocka_unit_test(test_epnp_gauss_newton),
     };
     return cmocka_run_group_tests_name("pnp", tests, NULL, NULL);
 }
