@@ -390,6 +390,7 @@ static CCAL_NOINLINE_ ccal_status radtan_batch_(const ccal_camera_prep *prep, co
             rt_status_(prep, &v, st);
             for (q = 0; q < NL_; q++) {
                 const size_t a = i0 + (size_t)q;
+                /* cppcheck-suppress legacyUninitvar ; sink is only written (the Jacobians not asked for) */
                 rt_store_(&v, &J, q, uv + 2 * a, J_intr ? J_intr + 8 * a : sink, J_pose ? J_pose + 12 * a : sink,
                           J_point ? J_point + 6 * a : sink, J_dist ? J_dist + 2 * CCAL_LENS_NK * a : sink);
             }
