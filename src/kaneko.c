@@ -502,7 +502,10 @@ ccal_status ccal_kaneko_estimate(ccal_kaneko_problem *pb, ccal_kaneko_result *re
             break;
         }
         res->iterations = it + 1;
-        ok = reduce_(ws, pb, lambda) && factor_(ws, n, CCAL_EPS_ * CCAL_R(16), NULL);
+        /* damped, the reduced system is positive definite: a factor with
+         * a pivot at the rounding gives a wild step, which the cost test
+         * refuses like any other */
+        ok = reduce_(ws, pb, lambda) && factor_(ws, n, CCAL_R(0), NULL);
         if (ok) {
             ccal_real x[NC_];
             solve_(ws, pb);
