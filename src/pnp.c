@@ -240,6 +240,28 @@ static CCAL_NOINLINE_ int pose_of_depths_(ccal_real rv[3], ccal_real t[3], const
     return ccal_rodrigues_inv(rv, R) == CCAL_OK && ccal_finite_n_(t, 3);
 }
 
+/* one more P3P solution: ccal_pnp_internal.h */
+int ccal_p3p_keep_(ccal_real rvec[3 * CCAL_P3P_MAX], ccal_real tvec[3 * CCAL_P3P_MAX], int count,
+                   const ccal_real rv[3], const ccal_real t[3])
+{
+    int k, dup = 0;
+    for (k = 0; k < count && !dup; k++) { /* one solution reached from two roots */
+        ccal_real dd = CCAL_R(0), tt = CCAL_R(0);
+        int l;
+        for (l = 0; l < 3; l++) {
+            dd += ccal_fabs_(rvec[3 * k + l] - rv[l]) + ccal_fabs_(tvec[3 * k + l] - t[l]);
+            tt += ccal_fabs_(t[l]);
+        }
+        dup = dd <= ccal_sqrt_(CCAL_EPS_) * (CCAL_R(1) + tt);
+    }
+    if (!dup && count < CCAL_P3P_MAX) {
+        memcpy(rvec + 3 * count, rv, 3 * sizeof *rv);
+        memcpy(tvec + 3 * count, t, 3 * sizeof *t);
+        count++;
+    }
+    return count;
+}
+
 ccal_status ccal_p3p(ccal_real rvec[3 * CCAL_P3P_MAX], ccal_real tvec[3 * CCAL_P3P_MAX], int *nsol,
                      const ccal_real X[9], const ccal_real xn[6])
 {
@@ -319,7 +341,7 @@ ccal_status ccal_p3p(ccal_real rvec[3 * CCAL_P3P_MAX], ccal_real tvec[3 * CCAL_P
     for (i = 0; i < nv; i++) {
         ccal_real s[3], q1 = CCAL_R(1) + v[i] * v[i] - CCAL_R(2) * v[i] * cb, disc, best = -CCAL_R(1);
         ccal_real t[3], rv[3];
-        int sgn, dup = 0;
+        int sgn;
         if (!(v[i] > CCAL_R(0)) || !(q1 > CCAL_R(0))) {
             continue;
         }
@@ -350,20 +372,7 @@ ccal_status ccal_p3p(ccal_real rvec[3 * CCAL_P3P_MAX], ccal_real tvec[3 * CCAL_P
         if (!pose_of_depths_(rv, t, s, j, Fw, X)) {
             continue;
         }
-        for (k = 0; k < count && !dup; k++) { /* one solution reached from two roots */
-            ccal_real dd = CCAL_R(0), tt = CCAL_R(0);
-            int l;
-            for (l = 0; l < 3; l++) {
-                dd += ccal_fabs_(rvec[3 * k + l] - rv[l]) + ccal_fabs_(tvec[3 * k + l] - t[l]);
-                tt += ccal_fabs_(t[l]);
-            }
-            dup = dd <= ccal_sqrt_(CCAL_EPS_) * (CCAL_R(1) + tt);
-        }
-        if (!dup && count < CCAL_P3P_MAX) {
-            memcpy(rvec + 3 * count, rv, sizeof rv);
-            memcpy(tvec + 3 * count, t, sizeof t);
-            count++;
-        }
+        count = ccal_p3p_keep_(rvec, tvec, count, rv, t);
     }
     *nsol = count;
     return count > 0 ? CCAL_OK : CCAL_E_NO_SOLUTION;
@@ -1069,7 +1078,8 @@ static CCAL_NOINLINE_ int abs_orient_(ccal_real R[9], ccal_real t[3], const ccal
 
 /* L (6 x 10) and rho of the six control-point distances for kernel
  * vectors v (4 of 12, columns of V at the given indices) */
-static CCAL_NOINLINE_ void epnp_l_(ccal_real L[60], ccal_real rho[6], const ccal_real *V, const int col[4], const ccal_real cw[12])
+CCAL_NOINLINE_ void ccal_epnp_l_(ccal_real L[60], ccal_real rho[6], const ccal_real *V, const int col[4],
+                                 const ccal_real cw[12])
 {
     static const int pa[6] = {0, 0, 0, 1, 1, 2}, pb[6] = {1, 2, 3, 2, 3, 3};
     int i, k, m;
@@ -1208,7 +1218,7 @@ ccal_status ccal_pose_epnp(ccal_camera *cam, ccal_real *rms_px, ccal_pnp_ws *ws,
         }
         col[k] = m;
     }
-    epnp_l_(L, rho, V, col, cw);
+    ccal_epnp_l_(L, rho, V, col, cw);
     epnp_betas_(beta, L, rho);
     /* camera control points of each start, in front of the camera */
     for (s = 0; s < 3; s++) {

@@ -837,6 +837,98 @@ static void test_epnp_gauss_newton(void **state)
     assert_true(worst <= TOLK(1e3));
 }
 
+/* P3P's solution list: a pose within sqrt(eps) (1 + |t|_1) of a kept one,
+ * in the sum of absolute differences, is the same solution reached from
+ * another root and not added; one twice that far is; and at most
+ * CCAL_P3P_MAX are kept: a fifth distinct pose is dropped and nothing is
+ * written past the caller's arrays. */
+static void test_p3p_solution_list(void **state)
+{
+    ccal_real rvec[3 * CCAL_P3P_MAX + 3], tvec[3 * CCAL_P3P_MAX + 3], rv[3], t[3];
+    const double tol = sqrt(EPS) * 3; /* t = (0, 0, 2): 1 + |t|_1 = 3 */
+    int k, count = 0;
+    (void)state;
+    for (k = 0; k < 3 * CCAL_P3P_MAX + 3; k++) {
+        rvec[k] = tvec[k] = 7;
+    }
+    for (k = 0; k <= CCAL_P3P_MAX; k++) {
+        rv[0] = (ccal_real)(0.1 * k);
+        rv[1] = rv[2] = 0;
+        t[0] = t[1] = 0;
+        t[2] = 2;
+        count = ccal_p3p_keep_(rvec, tvec, count, rv, t);
+        assert_int_equal(count, k < CCAL_P3P_MAX ? k + 1 : CCAL_P3P_MAX);
+    }
+    for (k = 3 * CCAL_P3P_MAX; k < 3 * CCAL_P3P_MAX + 3; k++) {
+        assert_true(rvec[k] == 7 && tvec[k] == 7);
+    }
+    assert_true(rvec[9] == (ccal_real)(0.1 * 3) && tvec[11] == 2);
+    /* the same solution to the rounding, and one just apart */
+    count = 1;
+    rv[0] = 0;
+    t[2] = 2;
+    rv[1] = (ccal_real)(0.25 * tol);
+    t[0] = (ccal_real)(0.25 * tol);
+    assert_int_equal(ccal_p3p_keep_(rvec, tvec, count, rv, t), 1);
+    rv[1] = (ccal_real)(tol);
+    t[0] = (ccal_real)(tol);
+    assert_int_equal(ccal_p3p_keep_(rvec, tvec, count, rv, t), 2);
+    assert_true(rvec[4] == rv[1] && tvec[3] == t[0]);
+}
+
+/* EPnP's distance equations from their definition: for random kernels,
+ * column choices, control points and betas, L_i b(beta) equals the squared
+ * distance between the combined control points of pair i, and rho_i the
+ * world pair's, to the rounding of sums of a few dozen products. */
+static void test_epnp_distance_equations(void **state)
+{
+    static const int pa[6] = {0, 0, 0, 1, 1, 2}, pb[6] = {1, 2, 3, 2, 3, 3};
+    test_rng rng = {496};
+    double worst = 0;
+    int trial, i, k, m;
+    (void)state;
+    for (trial = 0; trial < 100; trial++) {
+        ccal_real V[144], cw[12], L[60], rho[6], beta[4];
+        int col[4];
+        for (k = 0; k < 144; k++) {
+            V[k] = (ccal_real)test_range(&rng, -1, 1);
+        }
+        for (k = 0; k < 12; k++) {
+            cw[k] = (ccal_real)test_range(&rng, -2, 2);
+        }
+        for (k = 0; k < 4; k++) {
+            col[k] = (trial + 5 * k) % 12;
+            beta[k] = (ccal_real)test_range(&rng, -1, 1);
+        }
+        ccal_epnp_l_(L, rho, V, col, cw);
+        for (i = 0; i < 6; i++) {
+            const double b0 = (double)beta[0], b1 = (double)beta[1], b2 = (double)beta[2], b3 = (double)beta[3];
+            const double b[10] = {b0 * b0, b0 * b1, b1 * b1, b0 * b2, b1 * b2, b2 * b2, b0 * b3, b1 * b3, b2 * b3, b3 * b3};
+            double lb = 0, d2 = 0, w2 = 0;
+            for (k = 0; k < 10; k++) {
+                lb += (double)L[10 * i + k] * b[k];
+            }
+            for (m = 0; m < 3; m++) {
+                double d = 0;
+                for (k = 0; k < 4; k++) {
+                    d += (double)beta[k] * ((double)V[12 * (3 * pa[i] + m) + col[k]] -
+                                            (double)V[12 * (3 * pb[i] + m) + col[k]]);
+                }
+                d2 += d * d;
+                {
+                    const double w = (double)cw[3 * pa[i] + m] - (double)cw[3 * pb[i] + m];
+                    w2 += w * w;
+                }
+            }
+            /* both sides are at most 4 x 4 x 4 x (2 x 1)^2 = 256 in size */
+            worst = fmax(worst, fabs(lb - d2) / 256);
+            assert_true(fabs((double)rho[i] - w2) <= TOLK(8) * 48);
+        }
+    }
+    print_message("EPnP distance equations: worst |L b - d^2| / 256 = %.3g\n", worst);
+    assert_true(worst <= TOLK(64));
+}
+
 static void test_ransac_lens(void **state)
 {
     enum { N = 30 };
@@ -897,6 +989,8 @@ int main(void)
         cmocka_unit_test(test_ransac_sampling_rejection),
         cmocka_unit_test(test_ransac_lens),
         cmocka_unit_test(test_epnp_gauss_newton),
+        cmocka_unit_test(test_p3p_solution_list),
+        cmocka_unit_test(test_epnp_distance_equations),
     };
     return cmocka_run_group_tests_name("pnp", tests, NULL, NULL);
 }
