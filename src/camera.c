@@ -322,13 +322,13 @@ static CCAL_INLINE_ALWAYS_ void rt_status_(const ccal_camera_prep *prep, const r
 }
 
 /* ccal_camera_project_full for the radtan lens: one lane; nothing is
- * written unless the point projects, a Jacobian not asked for into sink
- * (a function of its own: its lane values stay out of the caller's frame) */
+ * written unless the point projects; with jac every output array is given
+ * (the caller's scratch for those not asked for), without it only uv (a
+ * function of its own: its lane values stay out of the caller's frame) */
 static CCAL_NOINLINE_ ccal_status radtan_one_(const ccal_camera_prep *prep, const ccal_real X[3],
                                               ccal_real uv[2], ccal_real J_intr[8], ccal_real J_pose[12],
-                                              ccal_real J_point[6], ccal_real J_dist[2 * CCAL_LENS_NK])
+                                              ccal_real J_point[6], ccal_real J_dist[2 * CCAL_LENS_NK], int jac)
 {
-    ccal_real sink[2 * CCAL_LENS_NK];
     ccal_status st[NL_];
     rt_lanes_ v;
     rt_jac_v_ J;
@@ -336,12 +336,11 @@ static CCAL_NOINLINE_ ccal_status radtan_one_(const ccal_camera_prep *prep, cons
     rt_cam_load_(&m, prep);
     rt_value_(&m, X, X, &v);
     /* each variant its own copy of the arithmetic (no dead one) */
-    if (J_intr != NULL || J_pose != NULL || J_point != NULL || J_dist != NULL) {
+    if (jac) {
         rt_jac_(&m, &v, &J);
         rt_status_(prep, &v, st);
         if (st[0] == CCAL_OK) {
-            rt_store_(&v, &J, 0, uv, J_intr ? J_intr : sink, J_pose ? J_pose : sink, J_point ? J_point : sink,
-                      J_dist ? J_dist : sink);
+            rt_store_(&v, &J, 0, uv, J_intr, J_pose, J_point, J_dist);
         }
     } else {
         rt_status_(prep, &v, st);
@@ -413,9 +412,9 @@ static CCAL_NOINLINE_ ccal_status radtan_batch_(const ccal_camera_prep *prep, co
     }
     for (; i < n; i++) {
         const size_t a = (size_t)i;
-        const ccal_status s = radtan_one_(prep, X + 3 * a, uv + 2 * a, J_intr ? J_intr + 8 * a : NULL,
-                                          J_pose ? J_pose + 12 * a : NULL, J_point ? J_point + 6 * a : NULL,
-                                          J_dist ? J_dist + 2 * CCAL_LENS_NK * a : NULL);
+        const ccal_status s = radtan_one_(prep, X + 3 * a, uv + 2 * a, J_intr ? J_intr + 8 * a : sink,
+                                          J_pose ? J_pose + 12 * a : sink, J_point ? J_point + 6 * a : sink,
+                                          J_dist ? J_dist + 2 * CCAL_LENS_NK * a : sink, jac);
         if (status != NULL) {
             status[a] = s;
         }
@@ -434,7 +433,10 @@ ccal_status ccal_camera_project_full(const ccal_camera_prep *prep, const ccal_re
     int k;
     CCAL_CHECK_(prep != NULL && X != NULL && uv != NULL && ccal_finite_n_(X, 3));
     if (prep->cam.lens.model == CCAL_LENS_RADTAN) {
-        return radtan_one_(prep, X, uv, J_intr, J_pose, J_point, J_dist);
+        /* K, 2 CCAL_LENS_NK long, the scratch for the Jacobians not asked for */
+        return radtan_one_(prep, X, uv, J_intr ? J_intr : K, J_pose ? J_pose : K, J_point ? J_point : K,
+                           J_dist ? J_dist : K,
+                           J_intr != NULL || J_pose != NULL || J_point != NULL || J_dist != NULL);
     }
     if (J_dist != NULL) {
         memset(K, 0, sizeof K);
