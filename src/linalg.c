@@ -569,14 +569,3 @@ void ccal_sym_eig_(ccal_real *A, ccal_real *V, ccal_real *w, int n)
         w[p] = A[n * p + p];
     }
 }
-
-int ccal_solve_sym2_(ccal_real a, ccal_real b, ccal_real c, const ccal_real r[2], ccal_real x[2], ccal_real k)
-{
-    const ccal_real det = a * c - b * b;
-    if (!(det > k * CCAL_EPS_ * (a * c))) {
-        return 0;
-    }
-    x[0] = (c * r[0] - b * r[1]) / det;
-    x[1] = (a * r[1] - b * r[0]) / det;
-    return 1;
-}
