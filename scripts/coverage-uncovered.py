@@ -72,7 +72,7 @@ RULES = [
                        r"CCAL_LENS_R_MAX|i > 0; i--|it < 200|GAMMA_CAP_|r < lim|xn == lo|count < CCAL_P3P_MAX|"
                        r"ti < -lim|tries < 32|while \(ws->n > 0 && ws->cand")),
     ("singular", re.compile(r"== CCAL_R\(0\)|> CCAL_R\(0\)\)|>= CCAL_R\(0\)\)|chol|inv3_|reduce_|factor_|"
-                            r"det > CCAL_R\(1e3\) \* CCAL_EPS_|det > CCAL_EPS_ \* \(a \* c\)|"
+                            r"det > k \* CCAL_EPS_ \* \(a \* c\)|!ccal_solve_sym2_\(|"
                             r"PARALLEL_TOL_|sym2_principal_|!= CCAL_R\(0\)|lo == hi|rcond|rank_tol_|^if \(ok\)|"
                             r"solve_damped_\(ws, nf, CCAL_R\(0\)\)|frame_\(|pose_of_depths_\(|A\[deg\]|"
                             r"ccal_refine_covariance\(ws->cov|CCAL_MASK_POSE, CCAL_COV_GIVEN\) != CCAL_OK|"

@@ -64,9 +64,10 @@ ccal_status ccal_lstsq_(ccal_real *A, int m, int n, ccal_real *b, ccal_real *x,
 /* Solves the symmetric 2 x 2 system [a b; b c] x = r by Cramer's rule when
  * it is conditioned, det = a c - b^2 > k eps a c (k >= 1: det is then
  * positive and a c finite); returns 0 otherwise, x untouched. Inline: the
- * chessboard's sub-pixel loop calls it per iteration. */
-static CCAL_INLINE_ALWAYS_ int ccal_solve_sym2_(ccal_real a, ccal_real b, ccal_real c, const ccal_real r[2],
-                                                ccal_real x[2], ccal_real k)
+ * chessboard's sub-pixel loop calls it per iteration (optimising builds
+ * inline it). */
+static inline int ccal_solve_sym2_(ccal_real a, ccal_real b, ccal_real c, const ccal_real r[2], ccal_real x[2],
+                                   ccal_real k)
 {
     const ccal_real det = a * c - b * b;
     if (!(det > k * CCAL_EPS_ * (a * c))) {
