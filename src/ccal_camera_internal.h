@@ -115,4 +115,30 @@ static inline ccal_status ccal_camera_jac_(const ccal_camera_prep *prep, const c
     return ccal_camera_jack_(prep, X, uv, J0, J1, NULL, NULL, local_rot, 1);
 }
 
+/* ccal_camera_project_prepared(prep, X, uv, NULL, NULL, Jx) for a prep
+ * ccal_camera_prepare accepted (Jx may be NULL), inline for a pinhole: the
+ * triangulation's inner loop. A lens, or a non-finite X, goes through
+ * ccal_camera_project_full. The pinhole's overflow test is on uv and Jx
+ * (project_full's is on every Jacobian column it forms). */
+static CCAL_INLINE_ALWAYS_ ccal_status ccal_camera_point_(const ccal_camera_prep *prep, const ccal_real X[3],
+                                                          ccal_real uv[2], ccal_real Jx[6])
+{
+    const ccal_real *R = prep->R;
+    ccal_real J0[10], J1[10];
+    int k;
+    if (prep->cam.lens.model != CCAL_LENS_NONE || !ccal_finite_n_(X, 3)) {
+        return ccal_camera_project_full(prep, X, uv, NULL, NULL, Jx, NULL);
+    }
+    if (Jx == NULL) {
+        return ccal_camera_jack_(prep, X, uv, NULL, NULL, NULL, NULL, 1, 0);
+    }
+    CCAL_TRY_(ccal_camera_jack_(prep, X, uv, J0, J1, NULL, NULL, 1, 0));
+    /* d x_cam / d X = R: the translation columns times R */
+    for (k = 0; k < 3; k++) {
+        Jx[k] = J0[7] * R[k] + J0[8] * R[3 + k] + J0[9] * R[6 + k];
+        Jx[3 + k] = J1[7] * R[k] + J1[8] * R[3 + k] + J1[9] * R[6 + k];
+    }
+    return ccal_finite_n_(Jx, 6) ? CCAL_OK : CCAL_E_RANGE;
+}
+
 #endif

@@ -11,7 +11,14 @@
 #include "ccal_internal.h"
 
 /* Relative pivot tolerance for rank decisions: a pivot below
- * ccal_rank_tol_(n) * (largest diagonal of the input) counts as zero. */
+ * ccal_rank_tol_(n) * (largest diagonal of the input) counts as zero.
+ * About n^2 eps for a product of n pivots: CCAL_RANK_TOL_, 1e-12 in
+ * double, 1e-5 in float, for the sizes used here. */
+#if CCAL_REAL_IS_FLOAT
+#define CCAL_RANK_TOL_ CCAL_R(1e-5)
+#else
+#define CCAL_RANK_TOL_ CCAL_R(1e-12)
+#endif
 ccal_real ccal_rank_tol_(int n);
 
 /* Cholesky A = L L^T of the symmetric n x n matrix (lower triangle read),
@@ -75,6 +82,47 @@ static inline int ccal_solve_sym2_(ccal_real a, ccal_real b, ccal_real c, const 
     }
     x[0] = (c * r[0] - b * r[1]) / det;
     x[1] = (a * r[1] - b * r[0]) / det;
+    return 1;
+}
+
+/* Solves the symmetric 3 x 3 system A x = b, A's upper triangle given as
+ * a = {A00, A01, A02, A11, A12, A22}, by ccal_chol_ and ccal_chol_solve_'s
+ * arithmetic unrolled (each pivot above CCAL_RANK_TOL_ times the largest
+ * diagonal entry). Returns 0 when a pivot fails, x untouched: also for a
+ * non-finite entry, which reaches a pivot test as inf or NaN (a diagonal
+ * one through the bound). Inline: the triangulation's per-point solve. */
+static inline int ccal_solve_spd3_(const ccal_real a[6], const ccal_real b[3], ccal_real x[3])
+{
+    ccal_real m = ccal_fabs_(a[0]), l00, l10, l20, l11, l21, l22, d, y0, y1, y2;
+    m = ccal_fabs_(a[3]) > m ? ccal_fabs_(a[3]) : m;
+    m = ccal_fabs_(a[5]) > m ? ccal_fabs_(a[5]) : m;
+    if (!(m > CCAL_R(0))) {
+        return 0;
+    }
+    m *= CCAL_RANK_TOL_;
+    if (!(a[0] > m)) {
+        return 0;
+    }
+    l00 = ccal_sqrt_(a[0]);
+    l10 = a[1] / l00;
+    l20 = a[2] / l00;
+    d = a[3] - l10 * l10;
+    if (!(d > m)) {
+        return 0;
+    }
+    l11 = ccal_sqrt_(d);
+    l21 = (a[4] - l20 * l10) / l11;
+    d = a[5] - l20 * l20 - l21 * l21;
+    if (!(d > m)) {
+        return 0;
+    }
+    l22 = ccal_sqrt_(d);
+    y0 = b[0] / l00;
+    y1 = (b[1] - l10 * y0) / l11;
+    y2 = (b[2] - l20 * y0 - l21 * y1) / l22;
+    x[2] = y2 / l22;
+    x[1] = (y1 - l21 * x[2]) / l11;
+    x[0] = (y0 - l10 * x[1] - l20 * x[2]) / l00;
     return 1;
 }
 

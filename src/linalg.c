@@ -25,15 +25,8 @@ int ccal_cov_ok_(const ccal_real *C, int n, int ld)
 
 ccal_real ccal_rank_tol_(int n)
 {
-    /* About n^2 * eps for a product of n pivots; 1e-10 relative in double,
-     * 1e-5 in float for the sizes used here. */
-#if CCAL_REAL_IS_FLOAT
     (void)n;
-    return CCAL_R(1e-5);
-#else
-    (void)n;
-    return CCAL_R(1e-12);
-#endif
+    return CCAL_RANK_TOL_;
 }
 
 static int sym_ok_(const ccal_real *A, int n)

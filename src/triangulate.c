@@ -7,6 +7,7 @@
 #include "ccal/geom.h"
 #include "ccal/refine.h"
 #include "ccal/triangulate.h"
+#include "ccal_camera_internal.h"
 #include "ccal_internal.h"
 
 /* undistortion steps per observation (Newton converges in < 20) */
@@ -87,34 +88,67 @@ static CCAL_NOINLINE_ ccal_real ray_angle_(const ccal_camera *cams, const ccal_c
     return best;
 }
 
-/* The linear estimate through cams, or through preps when given. */
+/* Some pair of the rays from the centres C (k) to X stands more than
+ * BASE_TOL_ apart (C: k centres, (k,3)): atan2(|a x b|, a . b) > BASE_TOL_ for the unit
+ * directions a, b, taken as a . b < 0 or |a x b|^2 > BASE_TOL_^2 (a . b)^2
+ * (tan BASE_TOL_ = BASE_TOL_ to 1e-10 relative), without the atan2. */
+static int rays_apart_(const ccal_real *C, int k, const ccal_real X[3])
+{
+    ccal_real d[CCAL_TRI_MAX_VIEWS][3];
+    int i, j, a;
+    for (i = 0; i < k; i++) {
+        ccal_real n;
+        for (a = 0; a < 3; a++) {
+            d[i][a] = X[a] - C[3 * i + a];
+        }
+        n = ccal_sqrt_(d[i][0] * d[i][0] + d[i][1] * d[i][1] + d[i][2] * d[i][2]);
+        if (n > CCAL_R(0)) { /* else a zero direction, apart from nothing */
+            for (a = 0; a < 3; a++) {
+                d[i][a] /= n;
+            }
+        }
+    }
+    for (i = 0; i < k; i++) {
+        for (j = i + 1; j < k; j++) {
+            const ccal_real *u = d[i], *w = d[j];
+            const ccal_real c0 = u[1] * w[2] - u[2] * w[1], c1 = u[2] * w[0] - u[0] * w[2],
+                            c2 = u[0] * w[1] - u[1] * w[0];
+            const ccal_real dot = u[0] * w[0] + u[1] * w[1] + u[2] * w[2];
+            if (dot < CCAL_R(0) || c0 * c0 + c1 * c1 + c2 * c2 > BASE_TOL_ * BASE_TOL_ * (dot * dot)) {
+                return 1;
+            }
+        }
+    }
+    return 0;
+}
+
+/* The linear estimate through cams, or through preps when given: eq (6)'s
+ * two rows per view, (u - cu) (R2.X + t2) = f (R0.X + t0) divided by f and
+ * likewise v, in the normal equations N X = g (N's upper triangle, 6). */
 static ccal_status linear_(ccal_real X[3], const ccal_camera *cams, const ccal_camera_prep *preps,
                            const ccal_real *uv, int k)
 {
-    ccal_real N[9], g[3], C0[3] = {CCAL_R(0), CCAL_R(0), CCAL_R(0)}, base = CCAL_R(0);
-    ccal_real dist = CCAL_R(0);
-    int i, a, b;
+    ccal_real N[6], g[3], C[3 * CCAL_TRI_MAX_VIEWS], x[3], base2 = CCAL_R(0), dist2 = CCAL_R(0);
+    ccal_camera_prep local;
+    const ccal_camera_prep *p;
+    int i, a;
     memset(N, 0, sizeof N);
     memset(g, 0, sizeof g);
     for (i = 0; i < k; i++) {
-        ccal_camera_prep local;
-        const ccal_camera_prep *p;
         const ccal_camera *c;
         const ccal_real *R;
-        ccal_real du, dv, r0[3], r1[3], b0, b1, C[3];
+        ccal_real du, dv, r0[3], r1[3], b0, b1, n2;
         CCAL_TRY_(prep_of_(&p, &local, cams, preps, i));
         c = &p->cam;
         R = p->R;
-        centre_(C, p);
-        if (i == 0) {
-            memcpy(C0, C, sizeof C0);
-        } else {
-            ccal_real d[3] = {C[0] - C0[0], C[1] - C0[1], C[2] - C0[2]};
-            ccal_real n = ccal_v3_norm_(d);
-            base = n > base ? n : base;
+        centre_(C + 3 * i, p);
+        if (i > 0) {
+            const ccal_real e0 = C[3 * i] - C[0], e1 = C[3 * i + 1] - C[1], e2 = C[3 * i + 2] - C[2];
+            n2 = e0 * e0 + e1 * e1 + e2 * e2;
+            base2 = n2 > base2 ? n2 : base2;
         }
-        dist = ccal_v3_norm_(c->t) > dist ? ccal_v3_norm_(c->t) : dist;
-        /* (u - cu) (R2.X + t2) = f (R0.X + t0), divided by f; likewise v */
+        n2 = c->t[0] * c->t[0] + c->t[1] * c->t[1] + c->t[2] * c->t[2];
+        dist2 = n2 > dist2 ? n2 : dist2;
         if (c->lens.model != CCAL_LENS_NONE) {
             /* the ray of the undistorted pixel */
             ccal_real xn[2];
@@ -131,29 +165,31 @@ static ccal_status linear_(ccal_real X[3], const ccal_camera *cams, const ccal_c
         }
         b0 = c->t[0] - du * c->t[2];
         b1 = c->t[1] - dv * c->t[2];
+        N[0] += r0[0] * r0[0] + r1[0] * r1[0];
+        N[1] += r0[0] * r0[1] + r1[0] * r1[1];
+        N[2] += r0[0] * r0[2] + r1[0] * r1[2];
+        N[3] += r0[1] * r0[1] + r1[1] * r1[1];
+        N[4] += r0[1] * r0[2] + r1[1] * r1[2];
+        N[5] += r0[2] * r0[2] + r1[2] * r1[2];
         for (a = 0; a < 3; a++) {
-            for (b = 0; b < 3; b++) {
-                N[3 * a + b] += r0[a] * r0[b] + r1[a] * r1[b];
-            }
             g[a] += r0[a] * b0 + r1[a] * b1;
         }
     }
-    if (!(base > BASE_TOL_ * (dist + CCAL_R(1)))) {
+    if (!(ccal_sqrt_(base2) > BASE_TOL_ * (ccal_sqrt_(dist2) + CCAL_R(1)))) {
         return CCAL_E_DEGENERATE; /* one centre: depth undetermined */
     }
-    if (ccal_chol_(N, 3, NULL) != CCAL_OK) {
+    if (!ccal_solve_spd3_(N, g, x)) {
         return CCAL_E_DEGENERATE; /* parallel rays */
     }
-    CCAL_TRY_(ccal_chol_solve_(N, 3, g));
     for (i = 0; i < k; i++) {
         ccal_real uvp[2];
-        CCAL_TRY_(preps != NULL ? ccal_camera_project_prepared(&preps[i], g, uvp, NULL, NULL, NULL)
-                                : ccal_camera_project(&cams[i], g, uvp, NULL, NULL, NULL));
+        CCAL_TRY_(prep_of_(&p, &local, cams, preps, i));
+        CCAL_TRY_(ccal_camera_point_(p, x, uvp, NULL)); /* in front of every camera */
     }
-    if (!(ray_angle_(cams, preps, k, g) > BASE_TOL_)) {
+    if (!rays_apart_(C, k, x)) {
         return CCAL_E_DEGENERATE;
     }
-    memcpy(X, g, 3 * sizeof(ccal_real));
+    memcpy(X, x, sizeof x);
     return CCAL_OK;
 }
 
@@ -300,9 +336,9 @@ static ccal_status refined_(ccal_real X[3], ccal_real cov[9], ccal_tri_result *r
                             const ccal_camera_prep *preps, const ccal_real *uv, int k, ccal_real sigma_px,
                             const ccal_real *cam_cov, int cam_np, int max_iter)
 {
-    ccal_real x[3], N[9], g[3], ss = CCAL_R(0);
+    ccal_real x[3], N[6], g[3], ss = CCAL_R(0); /* N: the upper triangle */
     ccal_tri_result r;
-    int it, i, a, b;
+    int it, i, a;
     ccal_status s = CCAL_E_NOT_CONVERGED;
     CCAL_CHECK_(isfinite(sigma_px) && sigma_px >= CCAL_R(0) && max_iter >= 0);
     CCAL_CHECK_(cam_cov == NULL ||
@@ -314,37 +350,37 @@ static ccal_status refined_(ccal_real X[3], ccal_real cov[9], ccal_tri_result *r
         max_iter = 20;
     }
     for (it = 0;; it++) {
-        ccal_real step[3], sn, xn, L[9];
+        ccal_real step[3], sn, xn;
         int converged = (s == CCAL_OK);
         memset(N, 0, sizeof N);
         memset(g, 0, sizeof g);
         ss = CCAL_R(0);
         for (i = 0; i < k; i++) {
-            ccal_real p[2], Jx[6], e0, e1;
-            CCAL_TRY_(preps != NULL ? ccal_camera_project_prepared(&preps[i], x, p, NULL, NULL, Jx)
-                                    : ccal_camera_project(&cams[i], x, p, NULL, NULL, Jx));
+            ccal_real p[2], J[6], e0, e1;
+            CCAL_TRY_(preps != NULL ? ccal_camera_point_(&preps[i], x, p, J)
+                                    : ccal_camera_project(&cams[i], x, p, NULL, NULL, J));
             e0 = p[0] - uv[2 * i];
             e1 = p[1] - uv[2 * i + 1];
             ss += e0 * e0 + e1 * e1;
+            N[0] += J[0] * J[0] + J[3] * J[3];
+            N[1] += J[0] * J[1] + J[3] * J[4];
+            N[2] += J[0] * J[2] + J[3] * J[5];
+            N[3] += J[1] * J[1] + J[4] * J[4];
+            N[4] += J[1] * J[2] + J[4] * J[5];
+            N[5] += J[2] * J[2] + J[5] * J[5];
             for (a = 0; a < 3; a++) {
-                for (b = 0; b < 3; b++) {
-                    N[3 * a + b] += Jx[a] * Jx[b] + Jx[3 + a] * Jx[3 + b];
-                }
-                g[a] += Jx[a] * e0 + Jx[3 + a] * e1;
+                g[a] += J[a] * e0 + J[3 + a] * e1;
             }
         }
         if (converged || it == max_iter) {
             break; /* N, g and ss are those of the estimate */
         }
         /* Gauss-Newton step on the reprojection error */
-        memcpy(step, g, sizeof step);
-        memcpy(L, N, sizeof L);
-        if (ccal_chol_(L, 3, NULL) != CCAL_OK) {
+        if (!ccal_solve_spd3_(N, g, step)) {
             return CCAL_E_DEGENERATE;
         }
-        CCAL_TRY_(ccal_chol_solve_(L, 3, step));
-        sn = ccal_v3_norm_(step);
-        xn = ccal_v3_norm_(x);
+        sn = ccal_sqrt_(step[0] * step[0] + step[1] * step[1] + step[2] * step[2]);
+        xn = ccal_sqrt_(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
         for (a = 0; a < 3; a++) {
             x[a] -= step[a];
         }
@@ -357,7 +393,8 @@ static ccal_status refined_(ccal_real X[3], ccal_real cov[9], ccal_tri_result *r
     r.rms_px = ccal_sqrt_(ss / (ccal_real)(2 * k));
     r.angle_rad = ray_angle_(cams, preps, k, x);
     if (cov != NULL) {
-        CCAL_TRY_(tri_cov_(cov, N, cams, preps, k, x, sigma_px, cam_cov, cam_np));
+        const ccal_real Nf[9] = {N[0], N[1], N[2], N[1], N[3], N[4], N[2], N[4], N[5]};
+        CCAL_TRY_(tri_cov_(cov, Nf, cams, preps, k, x, sigma_px, cam_cov, cam_np));
     }
     memcpy(X, x, sizeof x);
     *res = r;

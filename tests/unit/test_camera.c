@@ -7,6 +7,7 @@
 #include "lens_ref.h"
 #include "ccal/camera.h"
 #include "kaneko_fixture.h"
+#include "ccal_camera_internal.h"
 
 static ccal_camera sample_camera(void)
 {
@@ -636,6 +637,54 @@ static void test_project_n_matches_per_point(void **state)
     }
 }
 
+/* ccal_camera_point_ (the triangulation's inline projection) is
+ * ccal_camera_project_prepared with J_point alone: the same status, uv and
+ * J_point bit for bit, for pinholes and lenses, with and without J_point,
+ * for points in front, behind, at the lens centre and non-finite. */
+static void test_point_path_equals_project(void **state)
+{
+    test_rng rng = {4321};
+    int trial, nfail = 0, nok = 0;
+    (void)state;
+    for (trial = 0; trial < 400; trial++) {
+        ccal_camera a;
+        ccal_camera_prep pa;
+        ccal_real X[3], uv[2] = {0, 0}, uv1[2] = {0, 0}, J[6] = {0}, J1[6] = {0};
+        ccal_status s, s1;
+        const int with_j = trial % 3 != 0;
+        int i;
+        random_pinhole(&a, &rng);
+        if (trial % 4 == 1) {
+            a.lens.model = CCAL_LENS_RADTAN;
+            a.lens.k[0] = (ccal_real)test_range(&rng, -0.4, 0.2);
+            a.lens.k[1] = (ccal_real)test_range(&rng, -0.1, 0.2);
+        }
+        assert_status(ccal_camera_prepare(&pa, &a), CCAL_OK);
+        for (i = 0; i < 3; i++) {
+            X[i] = (ccal_real)test_range(&rng, -1.5, 1.5);
+        }
+        if (trial % 11 == 5) { /* the lens centre -R^T t */
+            for (i = 0; i < 3; i++) {
+                X[i] = -(pa.R[i] * a.t[0] + pa.R[3 + i] * a.t[1] + pa.R[6 + i] * a.t[2]);
+            }
+        } else if (trial % 13 == 7) {
+            X[trial % 3] = (ccal_real)NAN;
+        }
+        s = ccal_camera_point_(&pa, X, uv, with_j ? J : NULL);
+        s1 = ccal_camera_project_prepared(&pa, X, uv1, NULL, NULL, with_j ? J1 : NULL);
+        assert_status(s, s1);
+        if (s != CCAL_OK) {
+            nfail++;
+            continue;
+        }
+        nok++;
+        assert_memory_equal(uv, uv1, sizeof uv);
+        assert_memory_equal(J, J1, sizeof J);
+    }
+    print_message("point path: %d projected, %d refused\n", nok, nfail);
+    assert_true(nok > 200 && nfail > 40);
+}
+
 static void test_radtan_path_equals_the_general_one(void **state)
 {
     test_rng rng = {99};
@@ -709,6 +758,7 @@ int main(void)
         cmocka_unit_test(test_prepare_reuses_the_valid_radius_only_for_the_same_lens),
         cmocka_unit_test(test_radtan_path_equals_the_general_one),
         cmocka_unit_test(test_project_n_matches_per_point),
+        cmocka_unit_test(test_point_path_equals_project),
         cmocka_unit_test(test_adapters_refuse_a_lens),
         cmocka_unit_test(test_lens_camera_range_and_normalise),
         cmocka_unit_test(test_lens_camera_against_double_differences),

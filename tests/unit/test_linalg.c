@@ -452,6 +452,78 @@ static void test_solve_sym2(void **state)
     assert_int_equal(ccal_solve_sym2_((ccal_real)NAN, 0, 1, r, x, 1), 0);
 }
 
+/* ccal_solve_spd3_ is ccal_chol_ + ccal_chol_solve_ unrolled: the same x
+ * bit for bit on random SPD systems (and x solves them); each pivot refused
+ * where it meets CCAL_RANK_TOL_ times the largest diagonal exactly, taken
+ * one rounding above (both as ccal_chol_ decides); a zero, an indefinite and
+ * every non-finite entry refused with x untouched. */
+static void test_solve_spd3(void **state)
+{
+    test_rng rng = {UINT64_C(0x2545f4914f6cdd1d)};
+    const ccal_real b[3] = {1, -2, 0.5};
+    ccal_real x[3];
+    int trial, q, i, ok, taken = 0;
+    (void)state;
+    for (trial = 0; trial < 200; trial++) {
+        double A[9], xt[3], bt[3];
+        ccal_real a[6], L[9], bb[3];
+        random_spd(A, 3, &rng, trial % 2 ? 1e-4 : 0.5);
+        for (i = 0; i < 3; i++) {
+            xt[i] = test_range(&rng, -2, 2);
+        }
+        for (i = 0; i < 3; i++) {
+            bt[i] = A[3 * i] * xt[0] + A[3 * i + 1] * xt[1] + A[3 * i + 2] * xt[2];
+        }
+        to_real(L, A, 9);
+        to_real(bb, bt, 3);
+        a[0] = L[0], a[1] = L[1], a[2] = L[2], a[3] = L[4], a[4] = L[5], a[5] = L[8];
+        ok = ccal_solve_spd3_(a, bb, x);
+        assert_int_equal(ok, ccal_chol_(L, 3, NULL) == CCAL_OK); /* the same decision */
+        if (!ok) {
+            continue; /* a near-singular draw (float) */
+        }
+        taken++;
+        assert_status(ccal_chol_solve_(L, 3, bb), CCAL_OK);
+        for (i = 0; i < 3; i++) {
+            assert_true(x[i] == bb[i]);
+        }
+        if (trial % 2 == 0) { /* conditioned: x is the solution */
+            for (i = 0; i < 3; i++) {
+                assert_near_rel(x[i], xt[i], TOLK(100));
+            }
+        }
+    }
+    assert_true(taken >= 150);
+    for (q = 0; q < 3; q++) { /* pivot q of diag(1, 1, 1) with entry q at the bound */
+        const ccal_real tol = CCAL_RANK_TOL_;
+        const ccal_real above = tol + tol * (ccal_real)EPS;
+        ccal_real a[6] = {1, 0, 0, 1, 0, 1}, F[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+        const int di[3] = {0, 3, 5};
+        a[di[q]] = tol;
+        F[4 * q] = tol;
+        x[0] = x[1] = x[2] = 42;
+        assert_int_equal(ccal_solve_spd3_(a, b, x), 0);
+        assert_true(x[0] == 42 && x[1] == 42 && x[2] == 42);
+        assert_status(ccal_chol_(F, 3, NULL), CCAL_E_DEGENERATE);
+        assert_true(above > tol);
+        a[di[q]] = above;
+        assert_int_equal(ccal_solve_spd3_(a, b, x), 1);
+        assert_near_rel(x[q], (double)b[q] / (double)above, TOLK(4));
+    }
+    {
+        const ccal_real zero[6] = {0, 0, 0, 0, 0, 0}, indef[6] = {1, 2, 0, 1, 0, 1};
+        assert_int_equal(ccal_solve_spd3_(zero, b, x), 0);
+        assert_int_equal(ccal_solve_spd3_(indef, b, x), 0);
+    }
+    for (q = 0; q < 12; q++) {
+        ccal_real a[6] = {4, 1, 0.5, 3, 0.25, 2};
+        a[q % 6] = q < 6 ? (ccal_real)NAN : (ccal_real)INFINITY;
+        x[0] = x[1] = x[2] = 42;
+        assert_int_equal(ccal_solve_spd3_(a, b, x), 0);
+        assert_true(x[0] == 42 && x[1] == 42 && x[2] == 42);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -464,6 +536,7 @@ int main(void)
         cmocka_unit_test(test_sym3_eig),
         cmocka_unit_test(test_lstsq),
         cmocka_unit_test(test_solve_sym2),
+        cmocka_unit_test(test_solve_spd3),
     };
     return cmocka_run_group_tests_name("linalg", tests, NULL, NULL);
 }
