@@ -38,42 +38,6 @@ void ccal_m3_transpose_(ccal_real At[9], const ccal_real A[9])
     }
 }
 
-void ccal_m3_apply_(ccal_real y[3], const ccal_real A[9], const ccal_real x[3])
-{
-    ccal_real x0 = x[0], x1 = x[1], x2 = x[2];
-    y[0] = A[0] * x0 + A[1] * x1 + A[2] * x2;
-    y[1] = A[3] * x0 + A[4] * x1 + A[5] * x2;
-    y[2] = A[6] * x0 + A[7] * x1 + A[8] * x2;
-}
-
-void ccal_m3_apply_t_(ccal_real y[3], const ccal_real A[9], const ccal_real x[3])
-{
-    ccal_real x0 = x[0], x1 = x[1], x2 = x[2];
-    y[0] = A[0] * x0 + A[3] * x1 + A[6] * x2;
-    y[1] = A[1] * x0 + A[4] * x1 + A[7] * x2;
-    y[2] = A[2] * x0 + A[5] * x1 + A[8] * x2;
-}
-
-ccal_real ccal_v3_dot_(const ccal_real a[3], const ccal_real b[3])
-{
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-
-void ccal_v3_cross_(ccal_real c[3], const ccal_real a[3], const ccal_real b[3])
-{
-    ccal_real c0 = a[1] * b[2] - a[2] * b[1];
-    ccal_real c1 = a[2] * b[0] - a[0] * b[2];
-    ccal_real c2 = a[0] * b[1] - a[1] * b[0];
-    c[0] = c0;
-    c[1] = c1;
-    c[2] = c2;
-}
-
-ccal_real ccal_v3_norm_(const ccal_real a[3])
-{
-    return ccal_sqrt_(ccal_v3_dot_(a, a));
-}
-
 int ccal_is_rotation_(const ccal_real R[9])
 {
     ccal_real P[9], det;

@@ -9,6 +9,7 @@
 #include "ccal/triangulate.h"
 #include "ccal_camera_internal.h"
 #include "ccal_internal.h"
+#include "ccal_triangulate_internal.h"
 
 /* undistortion steps per observation (Newton converges in < 20) */
 #define CCAL_TRI_UNDISTORT_ITER_ 50
@@ -88,11 +89,8 @@ static CCAL_NOINLINE_ ccal_real ray_angle_(const ccal_camera *cams, const ccal_c
     return best;
 }
 
-/* Some pair of the rays from the centres C (k) to X stands more than
- * BASE_TOL_ apart (C: k centres, (k,3)): atan2(|a x b|, a . b) > BASE_TOL_ for the unit
- * directions a, b, taken as a . b < 0 or |a x b|^2 > BASE_TOL_^2 (a . b)^2
- * (tan BASE_TOL_ = BASE_TOL_ to 1e-10 relative), without the atan2. */
-static int rays_apart_(const ccal_real *C, int k, const ccal_real X[3])
+/* see ccal_triangulate_internal.h */
+int ccal_tri_rays_apart_(const ccal_real *C, int k, const ccal_real X[3])
 {
     ccal_real d[CCAL_TRI_MAX_VIEWS][3];
     int i, j, a;
@@ -186,7 +184,7 @@ static ccal_status linear_(ccal_real X[3], const ccal_camera *cams, const ccal_c
         CCAL_TRY_(prep_of_(&p, &local, cams, preps, i));
         CCAL_TRY_(ccal_camera_point_(p, x, uvp, NULL)); /* in front of every camera */
     }
-    if (!rays_apart_(C, k, x)) {
+    if (!ccal_tri_rays_apart_(C, k, x)) {
         return CCAL_E_DEGENERATE;
     }
     memcpy(X, x, sizeof x);

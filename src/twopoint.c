@@ -20,34 +20,111 @@ static void denom37_(ccal_real *d, ccal_real *drel, const ccal_real a[6], const 
     *drel = (s > CCAL_R(0)) ? *d / s : CCAL_R(0);
 }
 
+/* FULL for two points (a: (2,3), uv: (2,2)): the 4 x 4 system in
+ * (f, f t1, f t2, t3) with rows f a_k1 - q1 + u_k t3 = u_k a_k3 and
+ * f a_k2 - q2 + v_k t3 = v_k a_k3. The q columns are -1 in both points'
+ * rows, so the difference of the points' rows leaves the 2 x 2 system
+ *   f (a11 - a21) + (u1 - u2) t3 = u1 a13 - u2 a23   (and with v, a_k2)
+ * whose determinant D is the 4 x 4's up to sign; q1, q2 follow from point
+ * 1. rcond is ccal_lstsq_'s, min/max |R_kk| of the QR of the matrix with
+ * unit columns: by Gram-Schmidt R_00 = 1, R_11 and R_22 the residual norms
+ * of the q columns, and |R_33| = |det| / (R_11 R_22), the scaled matrix's
+ * |det| = |D| / (2 |c_0| |c_3|); below CCAL_RANK_TOL_ it is degenerate. */
+static ccal_status full_(ccal_real *f, ccal_real t[3], ccal_real *rcond, const ccal_real a[6],
+                         const ccal_real uv[4])
+{
+    const ccal_real u1 = uv[0], v1 = uv[1], u2 = uv[2], v2 = uv[3];
+    const ccal_real h = CCAL_R(0.70710678118654752440); /* 1 / sqrt 2: the q columns' scale */
+    const ccal_real n0 = ccal_sqrt_(a[0] * a[0] + a[1] * a[1] + a[3] * a[3] + a[4] * a[4]);
+    const ccal_real n3 = ccal_sqrt_(u1 * u1 + v1 * v1 + u2 * u2 + v2 * v2);
+    ccal_real q[4], w1[4], w2[4], r, r11, r22, r33, lo, hi, d1, d2, e1, e2, D, fv, t3;
+    int i;
+    if (!(n0 > CCAL_R(0)) || !(n3 > CCAL_R(0))) {
+        return CCAL_E_DEGENERATE; /* a zero column */
+    }
+    q[0] = a[0] / n0;
+    q[1] = a[1] / n0;
+    q[2] = a[3] / n0;
+    q[3] = a[4] / n0;
+    /* w1 = c1 - (q . c1) q with c1 = -(1, 0, 1, 0) h */
+    r = -(q[0] + q[2]) * h;
+    for (i = 0; i < 4; i++) {
+        w1[i] = ((i % 2 == 0) ? -h : CCAL_R(0)) - r * q[i];
+    }
+    r11 = ccal_sqrt_(w1[0] * w1[0] + w1[1] * w1[1] + w1[2] * w1[2] + w1[3] * w1[3]);
+    if (!(r11 > CCAL_RANK_TOL_)) {
+        return CCAL_E_DEGENERATE;
+    }
+    /* w2 = c2 - (q . c2) q - (q1 . w2) q1 with c2 = -(0, 1, 0, 1) h, q1 = w1 / r11 */
+    r = -(q[1] + q[3]) * h;
+    for (i = 0; i < 4; i++) {
+        w2[i] = ((i % 2 == 1) ? -h : CCAL_R(0)) - r * q[i];
+    }
+    r = (w1[0] * w2[0] + w1[1] * w2[1] + w1[2] * w2[2] + w1[3] * w2[3]) / (r11 * r11);
+    for (i = 0; i < 4; i++) {
+        w2[i] -= r * w1[i];
+    }
+    r22 = ccal_sqrt_(w2[0] * w2[0] + w2[1] * w2[1] + w2[2] * w2[2] + w2[3] * w2[3]);
+    d1 = a[0] - a[3];
+    d2 = a[1] - a[4];
+    e1 = u1 - u2;
+    e2 = v1 - v2;
+    D = d1 * e2 - e1 * d2;
+    r33 = ccal_fabs_(D) / (CCAL_R(2) * n0 * n3) / (r11 * r22);
+    lo = r11 < r22 ? r11 : r22;
+    lo = r33 < lo ? r33 : lo;
+    hi = r11 > r22 ? r11 : r22;
+    hi = r33 > hi ? r33 : hi;
+    hi = hi > CCAL_R(1) ? hi : CCAL_R(1);
+    if (!(lo > CCAL_RANK_TOL_ * hi)) {
+        return CCAL_E_DEGENERATE;
+    }
+    {
+        /* the solve, then one step of refinement on its residual (the
+         * difference of two points' rows cancels; the step restores the
+         * accuracy of a backward-stable solve) */
+        ccal_real b1 = u1 * a[2] - u2 * a[5], b2 = v1 * a[2] - v2 * a[5], q1, q2, ru1, rv1, ru2, rv2;
+        fv = (b1 * e2 - e1 * b2) / D;
+        t3 = (d1 * b2 - b1 * d2) / D;
+        q1 = fv * a[0] - u1 * (a[2] - t3);
+        q2 = fv * a[1] - v1 * (a[2] - t3);
+        ru1 = u1 * (a[2] - t3) - (fv * a[0] - q1);
+        rv1 = v1 * (a[2] - t3) - (fv * a[1] - q2);
+        ru2 = u2 * (a[5] - t3) - (fv * a[3] - q1);
+        rv2 = v2 * (a[5] - t3) - (fv * a[4] - q2);
+        b1 = ru1 - ru2;
+        b2 = rv1 - rv2;
+        {
+            const ccal_real df = (b1 * e2 - e1 * b2) / D, dt = (d1 * b2 - b1 * d2) / D;
+            fv += df;
+            t3 += dt;
+            q1 += df * a[0] + u1 * dt - ru1;
+            q2 += df * a[1] + v1 * dt - rv1;
+        }
+        if (fv == CCAL_R(0)) {
+            return CCAL_E_DEGENERATE;
+        }
+        t[0] = q1 / fv;
+        t[1] = q2 / fv;
+        t[2] = t3;
+    }
+    *f = fv;
+    *rcond = lo / hi;
+    if (!(isfinite(fv) && ccal_finite_n_(t, 3) && isfinite(*rcond))) {
+        return CCAL_E_RANGE; /* the data's products overflow */
+    }
+    return CCAL_OK;
+}
+
 /* Solves u_k = f (a_k1 - t1)/(a_k3 - t3), v_k = f (a_k2 - t2)/(a_k3 - t3)
  * for two points (a: (2,3), uv: (2,2)).
- * FULL: linear in (f, f t1, f t2, t3):  f a1 - q1 + u t3 = u a3, and for v.
+ * FULL: linear in (f, f t1, f t2, t3) (full_).
  * RADIAL (eq 24): t1 = t2 = 0, f rhoc + rho t3 = rho a3. */
 static ccal_status solve_(ccal_real *f, ccal_real t[3], ccal_real *rcond, const ccal_real a[6],
                           const ccal_real uv[4], ccal_twopoint_method method)
 {
     if (method == CCAL_TWOPOINT_FULL) {
-        ccal_real M[16], rhs[4], x[4], work[8];
-        int k;
-        for (k = 0; k < 2; k++) {
-            const ccal_real *ak = a + 3 * k;
-            ccal_real u = uv[2 * k], v = uv[2 * k + 1];
-            ccal_real *ru = M + 8 * k, *rv = M + 8 * k + 4;
-            ru[0] = ak[0]; ru[1] = CCAL_R(-1); ru[2] = CCAL_R(0); ru[3] = u;
-            rv[0] = ak[1]; rv[1] = CCAL_R(0); rv[2] = CCAL_R(-1); rv[3] = v;
-            rhs[2 * k] = u * ak[2];
-            rhs[2 * k + 1] = v * ak[2];
-        }
-        CCAL_TRY_(ccal_lstsq_(M, 4, 4, rhs, x, work, rcond));
-        if (x[0] == CCAL_R(0)) {
-            return CCAL_E_DEGENERATE;
-        }
-        *f = x[0];
-        t[0] = x[1] / x[0];
-        t[1] = x[2] / x[0];
-        t[2] = x[3];
-        return CCAL_OK;
+        return full_(f, t, rcond, a, uv);
     }
     if (method == CCAL_TWOPOINT_RADIAL) {
         ccal_real r1 = ccal_sqrt_(uv[0] * uv[0] + uv[1] * uv[1]);
@@ -217,7 +294,7 @@ static int setup_ok_(const ccal_corner_setup *s)
 }
 
 /* Calculated raw coordinates of point k for a solved pair. */
-static ccal_status project_(ccal_real c4[2], ccal_real c3[2], const ccal_corner_setup *s,
+static CCAL_INLINE_ALWAYS_ ccal_status project_(ccal_real c4[2], ccal_real c3[2], const ccal_corner_setup *s,
                             const ccal_corner_pair_t *p, const ccal_real R43[9], int k)
 {
     ccal_real x4[3], x3[3];
@@ -360,22 +437,24 @@ static ccal_status pair_solve_(ccal_corner_pair_t *p, const ccal_corner_setup *s
         }
     }
     if (p->status == CCAL_OK) {
-        for (k = 0; k < s->n && p->status == CCAL_OK; k++) {
+        /* the sums in locals: a store into *p could alias the setup's arrays */
+        ccal_real m4[2] = {CCAL_R(0), CCAL_R(0)}, m3[2] = {CCAL_R(0), CCAL_R(0)};
+        for (k = 0; k < s->n; k++) {
             ccal_real c4[2], c3[2];
             p->status = project_(c4, s->uv3 != NULL ? c3 : NULL, s, p, R43, k);
             if (p->status != CCAL_OK) {
                 break;
             }
             for (m = 0; m < 2; m++) {
-                p->mean4[m] += ccal_fabs_(c4[m] - s->uv4[2 * k + m]);
+                m4[m] += ccal_fabs_(c4[m] - s->uv4[2 * k + m]);
                 if (s->uv3 != NULL) {
-                    p->mean3[m] += ccal_fabs_(c3[m] - s->uv3[2 * k + m]);
+                    m3[m] += ccal_fabs_(c3[m] - s->uv3[2 * k + m]);
                 }
             }
         }
         for (m = 0; m < 2; m++) {
-            p->mean4[m] /= (ccal_real)s->n;
-            p->mean3[m] /= (ccal_real)s->n;
+            p->mean4[m] = m4[m] / (ccal_real)s->n;
+            p->mean3[m] = m3[m] / (ccal_real)s->n;
         }
         p->score = p->mean4[0] + p->mean4[1] + p->mean3[0] + p->mean3[1];
     }

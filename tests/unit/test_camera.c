@@ -683,6 +683,33 @@ static void test_point_path_equals_project(void **state)
     }
     print_message("point path: %d projected, %d refused\n", nok, nfail);
     assert_true(nok > 200 && nfail > 40);
+    {
+        /* f near the largest real, turned 45 degrees about y, a point at
+         * x/z = 1: u and every Jacobian column are finite but J_point's
+         * sums f/z (cos + sin) overflow; both paths refuse it */
+        ccal_camera a;
+        ccal_camera_prep pa;
+        ccal_real uv[2], J[6];
+        const double th = 0.25 * PI_D;
+        ccal_real X[3];
+        memset(&a, 0, sizeof a);
+#if CCAL_REAL_IS_FLOAT
+        a.f = (ccal_real)2.5e38;
+#else
+        a.f = (ccal_real)1.5e308;
+#endif
+        a.p = 1;
+        a.r[1] = (ccal_real)th;
+        assert_status(ccal_camera_prepare(&pa, &a), CCAL_OK);
+        /* camera frame (1, 0, 1) -> world R^T (1, 0, 1) */
+        X[0] = pa.R[0] + pa.R[6];
+        X[1] = pa.R[1] + pa.R[7];
+        X[2] = pa.R[2] + pa.R[8];
+        assert_status(ccal_camera_project_prepared(&pa, X, uv, NULL, NULL, NULL), CCAL_OK);
+        assert_status(ccal_camera_point_(&pa, X, uv, NULL), CCAL_OK);
+        assert_status(ccal_camera_project_prepared(&pa, X, uv, NULL, NULL, J), CCAL_E_RANGE);
+        assert_status(ccal_camera_point_(&pa, X, uv, J), CCAL_E_RANGE);
+    }
 }
 
 static void test_radtan_path_equals_the_general_one(void **state)

@@ -9,6 +9,7 @@
 #include "ccal/triangulate.h"
 #include "ccal/kaneko.h"
 #include "kaneko_fixture.h"
+#include "ccal_triangulate_internal.h"
 
 static void three_cameras(ccal_camera c[3])
 {
@@ -480,6 +481,88 @@ static void test_reported_numbers_independently(void **state)
     }
 }
 
+#define R_(x) ((ccal_real)(x))
+#if CCAL_REAL_IS_FLOAT
+#define RAY_TOL_ 1e-5
+#define RAY_FAR_ 1e12 /* |X - C|^4 overflows float */
+#else
+#define RAY_TOL_ 1e-9
+#define RAY_FAR_ 1e100
+#endif
+
+/* The linear triangulation's ray test on hand-placed rays meeting at X:
+ * two rays 2x the bound apart are apart, at half the bound not; opposite
+ * rays are apart (atan2 gives pi); a centre at X gives no direction; a
+ * third view's pair counts; rays of length 1e12 (float) or 1e100 (double)
+ * at 0.1 rad are apart (the directions are made unit before squaring). */
+static void test_rays_apart(void **state)
+{
+    const ccal_real X[3] = {R_(0.25), R_(-0.5), R_(2)};
+    ccal_real C[9];
+    int q, a;
+    (void)state;
+    for (q = 0; q < 2; q++) {
+        const double th = q ? 0.5 * RAY_TOL_ : 2 * RAY_TOL_;
+        const double d0[3] = {0, 0, 1}, d1[3] = {sin(th), 0, cos(th)};
+        for (a = 0; a < 3; a++) {
+            C[a] = X[a] - (ccal_real)(3 * d0[a]);
+            C[3 + a] = X[a] - (ccal_real)(3 * d1[a]);
+        }
+        /* the centres hold the rays' directions to rounding: use their own */
+        assert_int_equal(ccal_tri_rays_apart_(C, 2, X), q ? 0 : 1);
+    }
+    for (a = 0; a < 3; a++) { /* opposite */
+        C[a] = X[a] + (a == 2 ? R_(1) : R_(0));
+        C[3 + a] = X[a] - (a == 2 ? R_(1) : R_(0));
+    }
+    assert_int_equal(ccal_tri_rays_apart_(C, 2, X), 1);
+    memcpy(C, X, sizeof X); /* centre 0 at X */
+    assert_int_equal(ccal_tri_rays_apart_(C, 2, X), 0);
+    for (a = 0; a < 3; a++) { /* views 0 and 1 one ray, view 2 apart from them */
+        C[a] = X[a] - (a == 2 ? R_(1) : R_(0));
+        C[3 + a] = X[a] - (a == 2 ? R_(2) : R_(0));
+        C[6 + a] = X[a] - (a == 0 ? R_(1) : R_(0));
+    }
+    assert_int_equal(ccal_tri_rays_apart_(C, 2, X), 0);
+    assert_int_equal(ccal_tri_rays_apart_(C, 3, X), 1);
+    {
+        const ccal_real far = (ccal_real)RAY_FAR_;
+        const ccal_real O[3] = {0, 0, 0};
+        C[0] = 0, C[1] = 0, C[2] = -far;
+        C[3] = -far * (ccal_real)sin(0.1), C[4] = 0, C[5] = -far * (ccal_real)cos(0.1);
+        assert_int_equal(ccal_tri_rays_apart_(C, 2, O), 1);
+    }
+}
+
+/* A short baseline is a baseline: centres 1e3 times the bound's scale apart
+ * (1e-6 in double, 1e-2 in float, cameras 1 unit from the origin) see a
+ * point ten baselines away, and the linear estimate finds it. */
+static void test_short_baseline(void **state)
+{
+    const double b = 1000 * RAY_TOL_;
+    ccal_camera c[2];
+    ccal_real X[3], uv[4], Y[3];
+    int j;
+    (void)state;
+    for (j = 0; j < 2; j++) {
+        memset(&c[j], 0, sizeof c[j]);
+        c[j].cu = 320;
+        c[j].cv = 240;
+        c[j].f = 800;
+        c[j].p = 1;
+        c[j].t[2] = R_(1);
+    }
+    c[1].t[0] = (ccal_real)-b; /* centre (b, 0, -1) */
+    X[0] = (ccal_real)(0.5 * b);
+    X[1] = (ccal_real)(0.2 * b);
+    X[2] = (ccal_real)(10 * b - 1);
+    project_all(uv, c, 2, X);
+    assert_status(ccal_triangulate_linear(Y, c, uv, 2), CCAL_OK);
+    for (j = 0; j < 3; j++) {
+        assert_near(Y[j], X[j], 1e-3 * b);
+    }
+}
+
 static void test_degenerate_views(void **state)
 {
     ccal_camera c[3];
@@ -669,6 +752,8 @@ int main(void)
         cmocka_unit_test(test_compensation_against_reprojection),
         cmocka_unit_test(test_reported_numbers_independently),
         cmocka_unit_test(test_degenerate_views),
+        cmocka_unit_test(test_rays_apart),
+        cmocka_unit_test(test_short_baseline),
         cmocka_unit_test(test_line_fit3),
         cmocka_unit_test(test_prepared_same_bits),
     };

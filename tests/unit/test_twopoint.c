@@ -8,6 +8,7 @@
 #include "ccal/geom.h"
 #include "ccal/twopoint.h"
 #include "fukada_fixture.h"
+#include "ccal_linalg.h"
 
 /* candidate points of §7 (1-based ids) */
 static const int cand_ids[9] = {2, 3, 4, 8, 11, 12, 14, 15, 17};
@@ -503,10 +504,79 @@ static void test_corner_refinement_exp1_exp2(void **state)
     }
 }
 
+/* The FULL two-point solve (elimination of the q columns, one refinement
+ * step, rcond by Gram-Schmidt) against ccal_lstsq_ on the same 4 x 4
+ * system over 300 random pairs: f and T agree to 100 eps / rcond, rcond to
+ * 100 eps / rcond relative, and both recover the true f and T; coincident
+ * points and an all-zero image are degenerate. */
+static void test_frame4_full_against_lstsq(void **state)
+{
+    test_rng rng = {UINT64_C(0x5bd1e995)};
+    const ccal_real R[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+    ccal_fukada_frame4_t r;
+    ccal_real X[6], uv[4];
+    int trial, k, used = 0;
+    (void)state;
+    for (trial = 0; trial < 300; trial++) {
+        const double f = test_range(&rng, 500, 5000);
+        double T[3];
+        ccal_real M[16], rhs[4], x[4], work[8], rc;
+        for (k = 0; k < 3; k++) {
+            T[k] = test_range(&rng, -2000, 2000);
+        }
+        T[2] = test_range(&rng, -8000, -3000);
+        for (k = 0; k < 2; k++) {
+            double P[3];
+            int c;
+            for (c = 0; c < 3; c++) {
+                P[c] = test_range(&rng, -1500, 1500);
+                X[3 * k + c] = (ccal_real)P[c];
+            }
+            uv[2 * k] = (ccal_real)(f * ((double)X[3 * k] - T[0]) / ((double)X[3 * k + 2] - T[2]));
+            uv[2 * k + 1] = (ccal_real)(f * ((double)X[3 * k + 1] - T[1]) / ((double)X[3 * k + 2] - T[2]));
+        }
+        for (k = 0; k < 2; k++) { /* the system as ccal_lstsq_ takes it */
+            ccal_real *ru = M + 8 * k, *rv = M + 8 * k + 4;
+            ru[0] = X[3 * k]; ru[1] = -1; ru[2] = 0; ru[3] = uv[2 * k];
+            rv[0] = X[3 * k + 1]; rv[1] = 0; rv[2] = -1; rv[3] = uv[2 * k + 1];
+            rhs[2 * k] = uv[2 * k] * X[3 * k + 2];
+            rhs[2 * k + 1] = uv[2 * k + 1] * X[3 * k + 2];
+        }
+        if (ccal_lstsq_(M, 4, 4, rhs, x, work, &rc) != CCAL_OK || !((double)rc > 1e3 * EPS)) {
+            assert_status(ccal_twopoint_frame4(&r, R, X, uv, CCAL_TWOPOINT_FULL), CCAL_E_DEGENERATE);
+            continue;
+        }
+        used++;
+        assert_status(ccal_twopoint_frame4(&r, R, X, uv, CCAL_TWOPOINT_FULL), CCAL_OK);
+        {
+            const double tol = 100 * EPS / (double)rc;
+            assert_near_rel(r.rcond, rc, tol);
+            assert_near_rel(r.f, x[0], tol);
+            assert_near_rel(r.f, f, tol);
+            assert_near(r.Tr[0], (double)x[1] / (double)x[0], tol * 2000);
+            assert_near(r.Tr[1], (double)x[2] / (double)x[0], tol * 2000);
+            assert_near(r.Tr[2], x[3], tol * 8000);
+            for (k = 0; k < 3; k++) {
+                assert_near(r.Tr[k], T[k], tol * 8000);
+            }
+        }
+    }
+    print_message("frame 4 FULL: %d of 300 pairs conditioned\n", used);
+    assert_true(used > 250);
+    memcpy(X + 3, X, 3 * sizeof(ccal_real)); /* coincident points */
+    uv[2] = uv[0];
+    uv[3] = uv[1];
+    assert_status(ccal_twopoint_frame4(&r, R, X, uv, CCAL_TWOPOINT_FULL), CCAL_E_DEGENERATE);
+    memset(uv, 0, sizeof uv);
+    X[3] = 100;
+    assert_status(ccal_twopoint_frame4(&r, R, X, uv, CCAL_TWOPOINT_FULL), CCAL_E_DEGENERATE);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_table3_and_5_pair_14_17),
+        cmocka_unit_test(test_frame4_full_against_lstsq),
         cmocka_unit_test(test_table9_and_11_exp2_pair_4_14),
         cmocka_unit_test(test_table13_14_all_pairs_exp1),
         cmocka_unit_test(test_exp2_accepted_list_and_table12),
