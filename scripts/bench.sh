@@ -17,7 +17,9 @@
 # "-1" cases are ours one call per point, against the same OpenCV call.
 # With the arm-none-eabi toolchain and qemu-system-arm it also runs
 # bench/m4f (a float build for the Cortex-M4F, instructions counted under
-# QEMU's -icount) and adds m4f_corner_pairs_instr and m4f_pose22_instr.
+# QEMU's -icount) and adds its m4f_<case>_instr figures (corner_pairs,
+# pose6, pose22, pose100, calib, calib10, project, epnp, ransac, tri_linear,
+# tri_refined; docs/embedded.md).
 # Usage: bash scripts/bench.sh [BUILD_DIR]   (default build/bench-release;
 #        needs valgrind, g++, libopencv-dev, opencv-doc: scripts/deps.sh
 #        bench; about 5 minutes)
@@ -104,7 +106,7 @@ for case, n in ours.items():
     res[case] = {"cornercal_instr": int(n), "opencv_instr": peer.get(case.removesuffix("-1")),
                  "same_minimum": same(case)}
 for l in open(os.path.join(tmp, "m4f")):
-    res[l.split()[1]] = int(l.split()[2])  # m4f_corner_pairs_instr, m4f_pose22_instr
+    res[l.split()[1]] = int(l.split()[2])  # m4f_<case>_instr
 json.dump(res, open("bench-results.json", "w"), indent=1, sort_keys=True)
 print("| case | cornercal | OpenCV 4.6 | ratio | same minimum |")
 print("|---|---:|---:|---:|---|")

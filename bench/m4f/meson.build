@@ -3,9 +3,14 @@
 # 12's hot paths counted in instructions under QEMU with -icount shift=6
 # (see m4f-bench.c); CI builds it and runs it once, scripts/bench.sh
 # writes its figures into bench-results.json.
-pnp22_h = custom_target('pnp22.h', input: '../data/pnp_22.csv', output: 'pnp22.h',
-  command: [find_program('python3'), files('gen_pnp_header.py'), '@INPUT@', '@OUTPUT@', 'pnp22'])
-ccal_m4f_bench = executable('ccal-m4f-bench', 'm4f-bench.c', pnp22_h,
+m4f_headers = []
+foreach h : [['pnp_6.csv', 'pnp6'], ['pnp_22.csv', 'pnp22'], ['pnp_100.csv', 'pnp100'],
+             ['calib_twoplane_1view.csv', 'calib1'], ['calib_planar_10views.csv', 'calib10'],
+             ['triangulate_100.csv', 'tri100']]
+  m4f_headers += custom_target(h[1] + '.h', input: '../data/' + h[0], output: h[1] + '.h',
+    command: [find_program('python3'), files('gen_header.py'), '@INPUT@', '@OUTPUT@', h[1]])
+endforeach
+ccal_m4f_bench = executable('ccal-m4f-bench', 'm4f-bench.c', m4f_headers,
   include_directories: [ccal_inc, include_directories('../../tests/unit', '../../tests/data')],
   link_with: libccal_static,
   dependencies: libm)
