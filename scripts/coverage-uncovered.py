@@ -27,7 +27,9 @@ The reasons are classes of defensive code, each argued once here:
               vanishing leading coefficient of its quartic, the pose
               covariance after a refinement that passed its rank test; the
               centre start's 2 x 2 system and the corner refinement's, where
-              a candidate has the gradients of a saddle).
+              a candidate has the gradients of a saddle; the projection's
+              depth test in the inline copies a triangulation reaches only
+              with points its own tests placed in front).
   cap         an iteration cap or sweep limit that no test problem reaches
               (the iterations converge first; a search that finds its item
               before the bound, as the closed-track orientation does once the
@@ -76,7 +78,7 @@ RULES = [
                             r"PARALLEL_TOL_|sym2_principal_|!= CCAL_R\(0\)|lo == hi|rcond|rank_tol_|^if \(ok\)|"
                             r"solve_damped_\(ws, nf, CCAL_R\(0\)\)|frame_\(|pose_of_depths_\(|A\[deg\]|"
                             r"ccal_refine_covariance\(ws->cov|CCAL_MASK_POSE, CCAL_COV_GIVEN\) != CCAL_OK|"
-                            r"ccal_lstsq_\(A, 6, 4|abs_orient_\(")),
+                            r"ccal_lstsq_\(A, 6, 4|abs_orient_\(|ccal_fabs_\(c->t\[2\]\)\)\)\)")),
     ("arm", re.compile(r"\?|^\} else if|^if \(nf == |accum_|method == |with_lens|J0 == NULL|solved|step_\(|"
                        r"grad_scaled_|floor_cost|differs|accepted|nmatch|naccepted|\bst\b|best|lhs|"
                        r"c > CCAL_R\(1\)|g0 <=|p > q|ccal_lens_distort\(|r_valid|e0 \|\||min_area|b\[0\]|"

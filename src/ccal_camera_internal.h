@@ -125,7 +125,6 @@ static CCAL_INLINE_ALWAYS_ ccal_status ccal_camera_point_(const ccal_camera_prep
 {
     const ccal_real *R = prep->R;
     ccal_real J0[10], J1[10];
-    int k;
     if (prep->cam.lens.model != CCAL_LENS_NONE || !ccal_finite_n_(X, 3)) {
         return ccal_camera_project_full(prep, X, uv, NULL, NULL, Jx, NULL);
     }
@@ -133,11 +132,14 @@ static CCAL_INLINE_ALWAYS_ ccal_status ccal_camera_point_(const ccal_camera_prep
         return ccal_camera_jack_(prep, X, uv, NULL, NULL, NULL, NULL, 1, 0);
     }
     CCAL_TRY_(ccal_camera_jack_(prep, X, uv, J0, J1, NULL, NULL, 1, 0));
-    /* d x_cam / d X = R: the translation columns times R */
-    for (k = 0; k < 3; k++) {
-        Jx[k] = J0[7] * R[k] + J0[8] * R[3 + k] + J0[9] * R[6 + k];
-        Jx[3 + k] = J1[7] * R[k] + J1[8] * R[3 + k] + J1[9] * R[6 + k];
-    }
+    /* d x_cam / d X = R: the translation columns times R (each row as
+     * ccal_camera_project_full forms it) */
+    Jx[0] = J0[7] * R[0] + J0[8] * R[3] + J0[9] * R[6];
+    Jx[1] = J0[7] * R[1] + J0[8] * R[4] + J0[9] * R[7];
+    Jx[2] = J0[7] * R[2] + J0[8] * R[5] + J0[9] * R[8];
+    Jx[3] = J1[7] * R[0] + J1[8] * R[3] + J1[9] * R[6];
+    Jx[4] = J1[7] * R[1] + J1[8] * R[4] + J1[9] * R[7];
+    Jx[5] = J1[7] * R[2] + J1[8] * R[5] + J1[9] * R[8];
     return ccal_finite_n_(Jx, 6) ? CCAL_OK : CCAL_E_RANGE;
 }
 

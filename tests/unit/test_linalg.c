@@ -389,6 +389,14 @@ static void test_lstsq(void **state)
     }
     to_real(b, bd, M);
     assert_status(ccal_lstsq_(A, M, N, b, x, work, NULL), CCAL_E_DEGENERATE);
+    /* nearly: column 2 = 2 * column 0, each entry moved by 0.05 of the rank
+     * bound (relative), so R's third diagonal is below the bound but not
+     * zero */
+    to_real(A, Ad, M * N);
+    for (i = 0; i < M; i++) {
+        A[N * i + 2] = 2 * A[N * i + 0] * (1 + CCAL_R(0.05) * CCAL_RANK_TOL_ * (ccal_real)(i % 3 - 1));
+    }
+    assert_status(ccal_lstsq_(A, M, N, b, x, work, NULL), CCAL_E_DEGENERATE);
     to_real(A, Ad, M * N);
     for (i = 0; i < M; i++) {
         A[N * i + 1] = 0;

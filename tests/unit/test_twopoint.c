@@ -570,6 +570,13 @@ static void test_frame4_full_against_lstsq(void **state)
     memset(uv, 0, sizeof uv);
     X[3] = 100;
     assert_status(ccal_twopoint_frame4(&r, R, X, uv, CCAL_TWOPOINT_FULL), CCAL_E_DEGENERATE);
+    /* X.r1 equal and X.r2 = 0 for both: the f column is the q1 column's */
+    X[0] = X[3] = 100;
+    X[1] = X[4] = 0;
+    X[2] = 500;
+    X[5] = 900;
+    uv[0] = 20, uv[1] = 5, uv[2] = -30, uv[3] = 8;
+    assert_status(ccal_twopoint_frame4(&r, R, X, uv, CCAL_TWOPOINT_FULL), CCAL_E_DEGENERATE);
 }
 
 int main(void)
