@@ -431,6 +431,8 @@ static void test_twopoint_arguments(void **state)
     cfg.t_min_mm = R_(-1);
     BAD(ccal_corner_pair_solve(&p, &s, 13, 16, &cfg));
     memset(&cfg, 0, sizeof cfg);
+    cfg.t_min_count = 3; /* all three components: the largest count there is */
+    OK(ccal_corner_pair_solve(&p, &s, 13, 16, &cfg));
     cfg.t_min_count = 4;
     BAD(ccal_corner_pair_solve(&p, &s, 13, 16, &cfg));
     cfg.t_min_count = -1;

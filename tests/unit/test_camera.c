@@ -684,9 +684,10 @@ static void test_point_path_equals_project(void **state)
     print_message("point path: %d projected, %d refused\n", nok, nfail);
     assert_true(nok > 200 && nfail > 40);
     {
-        /* f near the largest real, turned 45 degrees about y, a point at
-         * x/z = 1: u and every Jacobian column are finite but J_point's
-         * sums f/z (cos + sin) overflow; both paths refuse it */
+        /* turned 45 degrees about y, f a twelfth of the largest real, the
+         * camera-frame point (0.1, 0, 0.1): u, f/z x/z and every pose and
+         * intrinsic column are finite (at most 0.83 of the largest), but
+         * J_point's (f/z) (cos + sin) is 1.18 of it; both paths refuse it */
         ccal_camera a;
         ccal_camera_prep pa;
         ccal_real uv[2], J[6];
@@ -694,18 +695,22 @@ static void test_point_path_equals_project(void **state)
         ccal_real X[3];
         memset(&a, 0, sizeof a);
 #if CCAL_REAL_IS_FLOAT
-        a.f = (ccal_real)2.5e38;
+        a.f = (ccal_real)(3.4028234663852886e38 / 12);
 #else
-        a.f = (ccal_real)1.5e308;
+        a.f = (ccal_real)(1.7976931348623157e308 / 12);
 #endif
         a.p = 1;
         a.r[1] = (ccal_real)th;
         assert_status(ccal_camera_prepare(&pa, &a), CCAL_OK);
-        /* camera frame (1, 0, 1) -> world R^T (1, 0, 1) */
-        X[0] = pa.R[0] + pa.R[6];
-        X[1] = pa.R[1] + pa.R[7];
-        X[2] = pa.R[2] + pa.R[8];
+        /* camera frame (0.1, 0, 0.1) -> world R^T (0.1, 0, 0.1) */
+        X[0] = (ccal_real)0.1 * (pa.R[0] + pa.R[6]);
+        X[1] = (ccal_real)0.1 * (pa.R[1] + pa.R[7]);
+        X[2] = (ccal_real)0.1 * (pa.R[2] + pa.R[8]);
         assert_status(ccal_camera_project_prepared(&pa, X, uv, NULL, NULL, NULL), CCAL_OK);
+        {
+            ccal_real Ji[8], Jp[12];
+            assert_status(ccal_camera_project_prepared(&pa, X, uv, Ji, Jp, NULL), CCAL_OK);
+        }
         assert_status(ccal_camera_point_(&pa, X, uv, NULL), CCAL_OK);
         assert_status(ccal_camera_project_prepared(&pa, X, uv, NULL, NULL, J), CCAL_E_RANGE);
         assert_status(ccal_camera_point_(&pa, X, uv, J), CCAL_E_RANGE);

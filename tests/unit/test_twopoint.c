@@ -506,21 +506,25 @@ static void test_corner_refinement_exp1_exp2(void **state)
 
 /* The FULL two-point solve (elimination of the q columns, one refinement
  * step, rcond by Gram-Schmidt) against ccal_lstsq_ on the same 4 x 4
- * system over 300 random pairs: f and T agree to 100 eps / rcond, rcond to
- * 100 eps / rcond relative, and both recover the true f and T; coincident
- * points and an all-zero image are degenerate. */
+ * system over 1000 random pairs: f and T agree to 100 eps / rcond, rcond
+ * to 100 eps / rcond relative, both recover the true f and T, and every
+ * row's residual is within 8 eps of its terms; coincident points, an
+ * all-zero image, a pair whose f column is its q1 column and a nearly
+ * singular pair are degenerate. */
 static void test_frame4_full_against_lstsq(void **state)
 {
     test_rng rng = {UINT64_C(0x5bd1e995)};
     const ccal_real R[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
     ccal_fukada_frame4_t r;
     ccal_real X[6], uv[4];
+    double worst = 0;
     int trial, k, used = 0;
     (void)state;
-    for (trial = 0; trial < 300; trial++) {
+    for (trial = 0; trial < 1000; trial++) {
         const double f = test_range(&rng, 500, 5000);
         double T[3];
         ccal_real M[16], rhs[4], x[4], work[8], rc;
+        ccal_status st;
         for (k = 0; k < 3; k++) {
             T[k] = test_range(&rng, -2000, 2000);
         }
@@ -542,12 +546,16 @@ static void test_frame4_full_against_lstsq(void **state)
             rhs[2 * k] = uv[2 * k] * X[3 * k + 2];
             rhs[2 * k + 1] = uv[2 * k + 1] * X[3 * k + 2];
         }
-        if (ccal_lstsq_(M, 4, 4, rhs, x, work, &rc) != CCAL_OK || !((double)rc > 1e3 * EPS)) {
-            assert_status(ccal_twopoint_frame4(&r, R, X, uv, CCAL_TWOPOINT_FULL), CCAL_E_DEGENERATE);
+        st = ccal_twopoint_frame4(&r, R, X, uv, CCAL_TWOPOINT_FULL);
+        if (ccal_lstsq_(M, 4, 4, rhs, x, work, &rc) != CCAL_OK) {
+            assert_status(st, CCAL_E_DEGENERATE);
             continue;
         }
+        if (!((double)rc > 1e3 * EPS)) {
+            continue; /* decided by rounding: nothing to compare */
+        }
         used++;
-        assert_status(ccal_twopoint_frame4(&r, R, X, uv, CCAL_TWOPOINT_FULL), CCAL_OK);
+        assert_status(st, CCAL_OK);
         {
             const double tol = 100 * EPS / (double)rc;
             assert_near_rel(r.rcond, rc, tol);
@@ -560,9 +568,24 @@ static void test_frame4_full_against_lstsq(void **state)
                 assert_near(r.Tr[k], T[k], tol * 8000);
             }
         }
+        for (k = 0; k < 2; k++) {
+            /* backward stable: each row's residual at (f, f t1, f t2, t3), in
+             * long double, within 8 eps of the row's terms (the elimination
+             * alone, without its refinement step, leaves up to 6000 eps) */
+            const long double F = (long double)r.f, q1 = F * (long double)r.Tr[0], q2 = F * (long double)r.Tr[1];
+            const long double t3 = (long double)r.Tr[2], a3 = (long double)X[3 * k + 2];
+            const long double a1 = (long double)X[3 * k], a2 = (long double)X[3 * k + 1];
+            const long double u = (long double)uv[2 * k], v = (long double)uv[2 * k + 1];
+            const long double eu = F * a1 - q1 + u * t3 - u * a3, ev = F * a2 - q2 + v * t3 - v * a3;
+            const long double su = fabsl(F * a1) + fabsl(q1) + fabsl(u * t3) + fabsl(u * a3);
+            const long double sv = fabsl(F * a2) + fabsl(q2) + fabsl(v * t3) + fabsl(v * a3);
+            const double e = (double)(fabsl(eu) / su > fabsl(ev) / sv ? fabsl(eu) / su : fabsl(ev) / sv) / EPS;
+            worst = e > worst ? e : worst;
+        }
     }
-    print_message("frame 4 FULL: %d of 300 pairs conditioned\n", used);
-    assert_true(used > 250);
+    print_message("frame 4 FULL: %d of 1000 pairs conditioned, largest row residual %.2f eps\n", used, worst);
+    assert_true(used > 900);
+    assert_true(worst <= 8);
     memcpy(X + 3, X, 3 * sizeof(ccal_real)); /* coincident points */
     uv[2] = uv[0];
     uv[3] = uv[1];
@@ -576,6 +599,13 @@ static void test_frame4_full_against_lstsq(void **state)
     X[2] = 500;
     X[5] = 900;
     uv[0] = 20, uv[1] = 5, uv[2] = -30, uv[3] = 8;
+    assert_status(ccal_twopoint_frame4(&r, R, X, uv, CCAL_TWOPOINT_FULL), CCAL_E_DEGENERATE);
+    /* the image differences parallel to the points' to 0.05 of the rank
+     * bound: |det| is not zero but R_33 is below the bound */
+    X[0] = 100, X[1] = 50, X[2] = 500, X[3] = 300, X[4] = 150, X[5] = 900;
+    uv[0] = 10, uv[1] = 20, uv[2] = 30;
+    uv[3] = 30 + 10 * CCAL_R(0.05) * CCAL_RANK_TOL_;
+    assert_true(uv[3] != 30);
     assert_status(ccal_twopoint_frame4(&r, R, X, uv, CCAL_TWOPOINT_FULL), CCAL_E_DEGENERATE);
 }
 
