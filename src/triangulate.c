@@ -120,6 +120,23 @@ int ccal_tri_rays_apart_(const ccal_real *C, int k, const ccal_real X[3])
     return 0;
 }
 
+/* N += r0 r0^T + r1 r1^T (N's upper triangle, 6) and g += r0 b0 + r1 b1:
+ * two rows of a 3-unknown least-squares system */
+static inline void normal_add_(ccal_real N[6], ccal_real g[3], const ccal_real r0[3], const ccal_real r1[3],
+                               ccal_real b0, ccal_real b1)
+{
+    int a;
+    N[0] += r0[0] * r0[0] + r1[0] * r1[0];
+    N[1] += r0[0] * r0[1] + r1[0] * r1[1];
+    N[2] += r0[0] * r0[2] + r1[0] * r1[2];
+    N[3] += r0[1] * r0[1] + r1[1] * r1[1];
+    N[4] += r0[1] * r0[2] + r1[1] * r1[2];
+    N[5] += r0[2] * r0[2] + r1[2] * r1[2];
+    for (a = 0; a < 3; a++) {
+        g[a] += r0[a] * b0 + r1[a] * b1;
+    }
+}
+
 /* The linear estimate through cams, or through preps when given: eq (6)'s
  * two rows per view, (u - cu) (R2.X + t2) = f (R0.X + t0) divided by f and
  * likewise v, in the normal equations N X = g (N's upper triangle, 6). */
@@ -163,15 +180,7 @@ static ccal_status linear_(ccal_real X[3], const ccal_camera *cams, const ccal_c
         }
         b0 = c->t[0] - du * c->t[2];
         b1 = c->t[1] - dv * c->t[2];
-        N[0] += r0[0] * r0[0] + r1[0] * r1[0];
-        N[1] += r0[0] * r0[1] + r1[0] * r1[1];
-        N[2] += r0[0] * r0[2] + r1[0] * r1[2];
-        N[3] += r0[1] * r0[1] + r1[1] * r1[1];
-        N[4] += r0[1] * r0[2] + r1[1] * r1[2];
-        N[5] += r0[2] * r0[2] + r1[2] * r1[2];
-        for (a = 0; a < 3; a++) {
-            g[a] += r0[a] * b0 + r1[a] * b1;
-        }
+        normal_add_(N, g, r0, r1, b0, b1);
     }
     if (!(ccal_sqrt_(base2) > BASE_TOL_ * (ccal_sqrt_(dist2) + CCAL_R(1)))) {
         return CCAL_E_DEGENERATE; /* one centre: depth undetermined */
@@ -360,15 +369,7 @@ static ccal_status refined_(ccal_real X[3], ccal_real cov[9], ccal_tri_result *r
             e0 = p[0] - uv[2 * i];
             e1 = p[1] - uv[2 * i + 1];
             ss += e0 * e0 + e1 * e1;
-            N[0] += J[0] * J[0] + J[3] * J[3];
-            N[1] += J[0] * J[1] + J[3] * J[4];
-            N[2] += J[0] * J[2] + J[3] * J[5];
-            N[3] += J[1] * J[1] + J[4] * J[4];
-            N[4] += J[1] * J[2] + J[4] * J[5];
-            N[5] += J[2] * J[2] + J[5] * J[5];
-            for (a = 0; a < 3; a++) {
-                g[a] += J[a] * e0 + J[3 + a] * e1;
-            }
+            normal_add_(N, g, J, J + 3, e0, e1);
         }
         if (converged || it == max_iter) {
             break; /* N, g and ss are those of the estimate */
