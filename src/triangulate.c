@@ -99,7 +99,7 @@ int ccal_tri_rays_apart_(const ccal_real *C, int k, const ccal_real X[3])
         for (a = 0; a < 3; a++) {
             d[i][a] = X[a] - C[3 * i + a];
         }
-        n = ccal_sqrt_(d[i][0] * d[i][0] + d[i][1] * d[i][1] + d[i][2] * d[i][2]);
+        n = ccal_v3_norm_(d[i]);
         if (n > CCAL_R(0)) { /* else a zero direction, apart from nothing */
             for (a = 0; a < 3; a++) {
                 d[i][a] /= n;
@@ -108,11 +108,9 @@ int ccal_tri_rays_apart_(const ccal_real *C, int k, const ccal_real X[3])
     }
     for (i = 0; i < k; i++) {
         for (j = i + 1; j < k; j++) {
-            const ccal_real *u = d[i], *w = d[j];
-            const ccal_real c0 = u[1] * w[2] - u[2] * w[1], c1 = u[2] * w[0] - u[0] * w[2],
-                            c2 = u[0] * w[1] - u[1] * w[0];
-            const ccal_real dot = u[0] * w[0] + u[1] * w[1] + u[2] * w[2];
-            if (dot < CCAL_R(0) || c0 * c0 + c1 * c1 + c2 * c2 > BASE_TOL_ * BASE_TOL_ * (dot * dot)) {
+            ccal_real c[3], dot = ccal_v3_dot_(d[i], d[j]);
+            ccal_v3_cross_(c, d[i], d[j]);
+            if (dot < CCAL_R(0) || ccal_v3_dot_(c, c) > BASE_TOL_ * BASE_TOL_ * (dot * dot)) {
                 return 1;
             }
         }
@@ -162,7 +160,7 @@ static ccal_status linear_(ccal_real X[3], const ccal_camera *cams, const ccal_c
             n2 = e0 * e0 + e1 * e1 + e2 * e2;
             base2 = n2 > base2 ? n2 : base2;
         }
-        n2 = c->t[0] * c->t[0] + c->t[1] * c->t[1] + c->t[2] * c->t[2];
+        n2 = ccal_v3_dot_(c->t, c->t);
         dist2 = n2 > dist2 ? n2 : dist2;
         if (c->lens.model != CCAL_LENS_NONE) {
             /* the ray of the undistorted pixel */
@@ -378,8 +376,8 @@ static ccal_status refined_(ccal_real X[3], ccal_real cov[9], ccal_tri_result *r
         if (!ccal_solve_spd3_(N, g, step)) {
             return CCAL_E_DEGENERATE;
         }
-        sn = ccal_sqrt_(step[0] * step[0] + step[1] * step[1] + step[2] * step[2]);
-        xn = ccal_sqrt_(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
+        sn = ccal_v3_norm_(step);
+        xn = ccal_v3_norm_(x);
         for (a = 0; a < 3; a++) {
             x[a] -= step[a];
         }

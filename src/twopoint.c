@@ -293,9 +293,11 @@ static int setup_ok_(const ccal_corner_setup *s)
            (s->method == CCAL_TWOPOINT_FULL || s->method == CCAL_TWOPOINT_RADIAL);
 }
 
-/* Calculated raw coordinates of point k for a solved pair. */
-static CCAL_INLINE_ALWAYS_ ccal_status project_(ccal_real c4[2], ccal_real c3[2], const ccal_corner_setup *s,
-                            const ccal_corner_pair_t *p, const ccal_real R43[9], int k)
+/* Calculated raw coordinates of point k for a solved pair (inline: the
+ * screening calls it for every point of every pair). */
+static CCAL_INLINE_ALWAYS_ ccal_status project_(ccal_real c4[2], ccal_real c3[2],
+                                                const ccal_corner_setup *s, const ccal_corner_pair_t *p,
+                                                const ccal_real R43[9], int k)
 {
     ccal_real x4[3], x3[3];
     int i;

@@ -38,9 +38,12 @@ typedef struct ccal_fukada_frame4_t {
     ccal_real T[3];        /* T4, lens centre in world coordinates (eq 25 generalised) */
     ccal_real denom37;     /* eq (37)'s denominator rho1 rhoc2 - rho2 rhoc1 */
     ccal_real denom37_rel; /* denom37 / (|rho1 rhoc2| + |rho2 rhoc1|) in [-1, 1] */
-    /* Reciprocal condition estimate of the solve actually made: FULL, min/max
-     * |R_kk| of the column-scaled 4x4 QR; RADIAL, |denom37_rel|. Near 0: the
-     * pair's answer is decided by noise (§7.1); compare pairs by it. */
+    /* Reciprocal condition estimate of the solve: FULL, min/max |R_kk| of the
+     * QR of the 4x4 system with its columns scaled to unit length (found by
+     * Gram-Schmidt on the system's structure; the solve eliminates the
+     * translation columns and takes one refinement step); RADIAL,
+     * |denom37_rel|. Near 0: the pair's answer is decided by noise (§7.1);
+     * compare pairs by it. */
     ccal_real rcond;
 } ccal_fukada_frame4_t;
 
