@@ -468,15 +468,7 @@ ccal_status ccal_camera_project_full(const ccal_camera_prep *prep, const ccal_re
         }
     }
     if (J_point != NULL) {
-        /* d x_cam / d X = R: the translation columns times R */
-        const ccal_real *R = prep->R;
-        for (k = 0; k < 3; k++) {
-            J_point[k] = J0[7] * R[k] + J0[8] * R[3 + k] + J0[9] * R[6 + k];
-            J_point[3 + k] = J1[7] * R[k] + J1[8] * R[3 + k] + J1[9] * R[6 + k];
-        }
-        if (!ccal_finite_n_(J_point, 6)) {
-            return CCAL_E_RANGE; /* finite columns whose sums overflow */
-        }
+        return ccal_camera_point_rows_(J_point, J0, J1, prep->R);
     }
     return CCAL_OK;
 }

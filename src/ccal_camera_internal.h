@@ -115,6 +115,21 @@ static inline ccal_status ccal_camera_jac_(const ccal_camera_prep *prep, const c
     return ccal_camera_jack_(prep, X, uv, J0, J1, NULL, NULL, local_rot, 1);
 }
 
+/* J_point (2,3) from the rows J0, J1 over [cu cv f p r t]: d x_cam / d X
+ * = R, the translation columns times R; CCAL_E_RANGE when its sums
+ * overflow (every column finite) */
+static inline ccal_status ccal_camera_point_rows_(ccal_real Jx[6], const ccal_real J0[10], const ccal_real J1[10],
+                                                  const ccal_real R[9])
+{
+    Jx[0] = J0[7] * R[0] + J0[8] * R[3] + J0[9] * R[6];
+    Jx[1] = J0[7] * R[1] + J0[8] * R[4] + J0[9] * R[7];
+    Jx[2] = J0[7] * R[2] + J0[8] * R[5] + J0[9] * R[8];
+    Jx[3] = J1[7] * R[0] + J1[8] * R[3] + J1[9] * R[6];
+    Jx[4] = J1[7] * R[1] + J1[8] * R[4] + J1[9] * R[7];
+    Jx[5] = J1[7] * R[2] + J1[8] * R[5] + J1[9] * R[8];
+    return ccal_finite_n_(Jx, 6) ? CCAL_OK : CCAL_E_RANGE;
+}
+
 /* ccal_camera_project_prepared(prep, X, uv, NULL, NULL, Jx) for a prep
  * ccal_camera_prepare accepted (Jx may be NULL), inline for a pinhole: the
  * triangulation's inner loop. A lens, or a non-finite X, goes through
@@ -123,7 +138,6 @@ static inline ccal_status ccal_camera_jac_(const ccal_camera_prep *prep, const c
 static CCAL_INLINE_ALWAYS_ ccal_status ccal_camera_point_(const ccal_camera_prep *prep, const ccal_real X[3],
                                                           ccal_real uv[2], ccal_real Jx[6])
 {
-    const ccal_real *R = prep->R;
     ccal_real J0[10], J1[10];
     if (prep->cam.lens.model != CCAL_LENS_NONE || !ccal_finite_n_(X, 3)) {
         return ccal_camera_project_full(prep, X, uv, NULL, NULL, Jx, NULL);
@@ -132,15 +146,7 @@ static CCAL_INLINE_ALWAYS_ ccal_status ccal_camera_point_(const ccal_camera_prep
         return ccal_camera_jack_(prep, X, uv, NULL, NULL, NULL, NULL, 1, 0);
     }
     CCAL_TRY_(ccal_camera_jack_(prep, X, uv, J0, J1, NULL, NULL, 1, 0));
-    /* d x_cam / d X = R: the translation columns times R (each row as
-     * ccal_camera_project_full forms it) */
-    Jx[0] = J0[7] * R[0] + J0[8] * R[3] + J0[9] * R[6];
-    Jx[1] = J0[7] * R[1] + J0[8] * R[4] + J0[9] * R[7];
-    Jx[2] = J0[7] * R[2] + J0[8] * R[5] + J0[9] * R[8];
-    Jx[3] = J1[7] * R[0] + J1[8] * R[3] + J1[9] * R[6];
-    Jx[4] = J1[7] * R[1] + J1[8] * R[4] + J1[9] * R[7];
-    Jx[5] = J1[7] * R[2] + J1[8] * R[5] + J1[9] * R[8];
-    return ccal_finite_n_(Jx, 6) ? CCAL_OK : CCAL_E_RANGE;
+    return ccal_camera_point_rows_(Jx, J0, J1, prep->R);
 }
 
 #endif

@@ -540,18 +540,13 @@ static void test_rays_apart(void **state)
 static void test_short_baseline(void **state)
 {
     const double b = 1000 * RAY_TOL_;
-    ccal_camera c[2];
+    ccal_camera c[3];
     ccal_real X[3], uv[4], Y[3];
     int j;
     (void)state;
-    for (j = 0; j < 2; j++) {
-        memset(&c[j], 0, sizeof c[j]);
-        c[j].cu = 320;
-        c[j].cv = 240;
-        c[j].f = 800;
-        c[j].p = 1;
-        c[j].t[2] = R_(1);
-    }
+    three_cameras(c); /* camera 0: K and no pose, taken for both */
+    c[0].t[2] = R_(1);
+    c[1] = c[0];
     c[1].t[0] = (ccal_real)-b; /* centre (b, 0, -1) */
     X[0] = (ccal_real)(0.5 * b);
     X[1] = (ccal_real)(0.2 * b);
