@@ -64,6 +64,7 @@ typedef struct ccal_chessboard_result {
     int found;        /* corners in the largest lattice grown */
     int symmetric;    /* 1: the board looks the same turned half round; the order
                          is one of two */
+    int pass;         /* found by the coarse pass (1) or the full pass (2); 0: not found */
 } ccal_chessboard_result;
 
 typedef struct ccal_chessboard_cand_ {
@@ -75,9 +76,16 @@ typedef struct ccal_chessboard_cand_ {
 /* Caller-owned workspace (about 45 KB: sizeof tells). */
 typedef struct ccal_chessboard_ws {
     int32_t resp[3][CCAL_CHESSBOARD_MAX_WIDTH];
+    uint8_t strip[16][CCAL_CHESSBOARD_MAX_WIDTH / 7 + 1]; /* the coarse pass's ring samples along a row */
+    uint16_t hist[160];                                    /* and its scores' histogram */
     ccal_chessboard_cand_ cand[CCAL_CHESSBOARD_MAX_CAND];
     int16_t queue[CCAL_CHESSBOARD_MAX_CAND];
-    ccal_real patch[33 * 33]; /* the refinement's resampled window */
+    int16_t cell[2 * CCAL_CHESSBOARD_MAX_CAND]; /* lattice cell -> candidate, hashed */
+    int16_t bucket[256];                        /* candidates by place, hashed: the first */
+    int16_t next[CCAL_CHESSBOARD_MAX_CAND];     /* and the next in its bucket */
+    ccal_real side;                             /* the buckets' side (px) */
+    ccal_real patch[34 * 33]; /* the refinement's resampled window */
+    ccal_real gauss[31];      /* and its weights */
     int n;
 } ccal_chessboard_ws;
 
