@@ -1,6 +1,7 @@
 /* SPDX-License-Identifier: MIT */
-/* The chessboard detector's lattice steps, for the unit tests (internal,
- * not installed): both read the candidates ws->cand[0 .. ws->n). */
+/* The chessboard detector's parts, for the unit tests (internal, not
+ * installed): the lattice's steps (both read the candidates ws->cand[0 ..
+ * ws->n)), each pass alone and the refinement. */
 #ifndef CCAL_CHESSBOARD_INTERNAL_H
 #define CCAL_CHESSBOARD_INTERNAL_H
 
@@ -16,5 +17,17 @@ int ccal_chessboard_seed_steps_(const ccal_chessboard_ws *ws, int s, ccal_real s
  * at most lim cells each way; each candidate's cell in ws->cand[k].gi, gj
  * (INT16_MIN when none). Returns the cells taken. */
 int ccal_chessboard_grow_(ccal_chessboard_ws *ws, int s, ccal_real st[2][2], int lim);
+
+/* ccal_chessboard_find with the coarse pass only (passes 1), the full pass
+ * only (2) or both (3: ccal_chessboard_find). */
+ccal_status ccal_chessboard_find_passes_(ccal_real *uv, ccal_chessboard_result *res, ccal_chessboard_ws *ws,
+                                         const uint8_t *img, int width, int height, int stride, int cols, int rows,
+                                         const ccal_chessboard_cfg *cfg, int passes);
+
+/* The sub-pixel refinement of (u, v) with the window's half-size win
+ * (1..15, the frame as for ccal_chessboard_find); 0 when the estimate
+ * leaves the window or the frame or the system is singular. */
+int ccal_chessboard_refine_(ccal_real *u, ccal_real *v, ccal_chessboard_ws *ws, const uint8_t *img, int width,
+                            int height, int stride, int win);
 
 #endif

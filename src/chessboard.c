@@ -620,7 +620,79 @@ static void step_of_(const ccal_chessboard_ws *ws, int n, int di, int dj, ccal_r
  * takes the nearest free candidate within 0.4 steps of its prediction (of
  * two at the same distance the earlier, i.e. the stronger); returns the
  * cells taken */
-CCAL_NOINLINE_ int ccal_chessboard_grow_(ccal_chessboard_ws *ws, int s, ccal_real st[2][2], int lim)
+/* the frame, for grow_'s fill */
+typedef struct frame_ {
+    const uint8_t *img;
+    int width, height, stride;
+    int32_t min_response;
+} frame_;
+
+/* a candidate of chess_ for a cell without one: its largest value within
+ * sqrt(r2) of the prediction (pu, pv) (searched to 2 R_ px at most, in
+ * the full pass's domain), taken when at or above min_response, not on
+ * the search's rim and over 3 px from every taken candidate (a free one
+ * within 3 px is moved there); its index, or -1 (also when the candidates
+ * are full) */
+static int fill_(ccal_chessboard_ws *ws, const frame_ *f, ccal_real pu, ccal_real pv, ccal_real r2)
+{
+    const ccal_real rr = r2 < CCAL_R(4 * R_ * R_) ? r2 : CCAL_R(4 * R_ * R_), r = ccal_sqrt_(rr);
+    ptrdiff_t off[16];
+    ccal_chessboard_cand_ c;
+    int k, x, y, bx = -1, by = -1, x0, x1, y0, y1;
+    int32_t best = INT32_MIN;
+    if (ws->n >= NC_ || !(pu - r > (ccal_real)R_ && pv - r > (ccal_real)R_ &&
+                          pu + r < (ccal_real)(f->width - R_ - 1) && pv + r < (ccal_real)(f->height - R_ - 1))) {
+        return -1;
+    }
+    for (k = 0; k < 16; k++) {
+        off[k] = (ptrdiff_t)ring_[k][1] * f->stride + ring_[k][0];
+    }
+    x0 = (int)(pu - r) + 1; /* positive: the truncation is the floor */
+    x1 = (int)(pu + r);
+    y0 = (int)(pv - r) + 1;
+    y1 = (int)(pv + r);
+    for (y = y0; y <= y1; y++) {
+        for (x = x0; x <= x1; x++) {
+            c.u = (ccal_real)x;
+            c.v = (ccal_real)y;
+            if (dist2_(&c, pu, pv) < rr) {
+                const int32_t e = response_at_(f->img, f->stride, off, x, y);
+                if (e > best) {
+                    best = e;
+                    bx = x;
+                    by = y;
+                }
+            }
+        }
+    }
+    if (best < f->min_response || bx <= x0 || bx >= x1 || by <= y0 || by >= y1) {
+        return -1;
+    }
+    c.u = (ccal_real)bx;
+    c.v = (ccal_real)by;
+    if (!(dist2_(&c, pu, pv) < (r - CCAL_R(1)) * (r - CCAL_R(1)))) {
+        return -1; /* on the rim */
+    }
+    c.score = best;
+    c.gi = NONE_;
+    c.gj = NONE_;
+    for (k = 0; k < ws->n; k++) {
+        if (dist2_(&ws->cand[k], c.u, c.v) < CCAL_R(9)) {
+            if (ws->cand[k].gi != NONE_) {
+                return -1;
+            }
+            ws->cand[k] = c; /* a free one there, placed too far from the prediction */
+            return k;
+        }
+    }
+    k = ws->n++;
+    ws->cand[k] = c;
+    return k;
+}
+
+/* ccal_chessboard_grow_; with f, a cell without a candidate is filled
+ * by fill_ */
+static int grow_(ccal_chessboard_ws *ws, int s, ccal_real st[2][2], int lim, const frame_ *f)
 {
     static const int dirs[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
     int head = 0, tail = 0, count = 1, k;
@@ -652,6 +724,10 @@ CCAL_NOINLINE_ int ccal_chessboard_grow_(ccal_chessboard_ws *ws, int s, ccal_rea
             step_of_(ws, n, di, dj, st, sv);
             b = nearest_free_(ws, ws->cand[n].u + sv[0], ws->cand[n].v + sv[1],
                               CCAL_R(0.16) * (sv[0] * sv[0] + sv[1] * sv[1]));
+            if (b < 0 && f != NULL) {
+                b = fill_(ws, f, ws->cand[n].u + sv[0], ws->cand[n].v + sv[1],
+                          CCAL_R(0.16) * (sv[0] * sv[0] + sv[1] * sv[1]));
+            }
             if (b >= 0) {
                 take_(ws, b, ti, tj);
                 ws->queue[tail++] = (int16_t)b;
@@ -660,6 +736,11 @@ CCAL_NOINLINE_ int ccal_chessboard_grow_(ccal_chessboard_ws *ws, int s, ccal_rea
         }
     }
     return count;
+}
+
+CCAL_NOINLINE_ int ccal_chessboard_grow_(ccal_chessboard_ws *ws, int s, ccal_real st[2][2], int lim)
+{
+    return grow_(ws, s, st, lim, NULL);
 }
 
 /* mean grey level of the 3 x 3 pixels about (u, v), -1 outside */
@@ -752,8 +833,9 @@ static CCAL_NOINLINE_ int order_(ccal_real *uv, int *symmetric, const ccal_chess
 /* the fully taken window of cols x rows (either way round) in the lattice
  * [i0, i1] x [j0, j1] whose weakest corner is strongest, provided that
  * corner is twice as strong as every other window's weakest (a lattice
- * grown over a line of other structure); 0 when none is, e.g. a board
- * larger than the one asked for, whose windows are alike */
+ * grown over a line of other structure) and as every corner of the
+ * lattice beside the window; 0 when none is, e.g. a board larger than the
+ * one asked for, whose windows are alike */
 static CCAL_NOINLINE_ int window_(const ccal_chessboard_ws *ws, int *i0, int *j0, int *i1, int *j1, int cols,
                                   int rows)
 {
@@ -791,7 +873,22 @@ static CCAL_NOINLINE_ int window_(const ccal_chessboard_ws *ws, int *i0, int *j0
     *j0 = bj;
     *i1 = bi + bw - 1;
     *j1 = bj + bh - 1;
-    return best && bmin > 2 * second;
+    if (!(best && bmin > 2 * second)) {
+        return 0;
+    }
+    /* and no corner of the lattice next to the window (sharing a side with
+     * it) half as strong as its weakest: a larger board, seen with a hole */
+    for (a = bi - 1; a <= bi + bw; a++) {
+        for (b = bj - 1; b <= bj + bh; b++) {
+            const int inside = a >= bi && a < bi + bw && b >= bj && b < bj + bh;
+            const int corner = (a < bi || a >= bi + bw) && (b < bj || b >= bj + bh);
+            const int k = inside || corner ? -1 : at_(ws, a, b);
+            if (k >= 0 && ws->cand[k].score > bmin / 2) {
+                return 0;
+            }
+        }
+    }
+    return 1;
 }
 
 static ccal_status done_(ccal_chessboard_result *res, ccal_status s)
@@ -800,6 +897,49 @@ static ccal_status done_(ccal_chessboard_result *res, ccal_status s)
         res->status = s;
     }
     return s;
+}
+
+/* one lattice from seed s (steps st; with fill, its holes filled by
+ * fill_): the board's corners in uv, each refined to sub-pixel. Returns 1
+ * found; -1 when a window of the board was taken but a corner failed its
+ * refinement or two met; 0 when no window was. In the coarse pass the
+ * lattice's corners are first climbed to chess_, and those under
+ * min_response leave it. */
+static int lattice_(ccal_real *uv, ccal_chessboard_result *res, ccal_chessboard_ws *ws, const frame_ *f, int s,
+                    ccal_real st[2][2], int lim, int cols, int rows, int win, int coarse, int fill)
+{
+    int count = grow_(ws, s, st, lim, fill ? f : NULL), i0 = 0, i1 = 0, j0 = 0, j1 = 0, ok = 1, k;
+    res->found = count > res->found ? count : res->found;
+    for (k = 0; k < ws->n; k++) {
+        if (ws->cand[k].gi != NONE_ && coarse) {
+            climb_(&ws->cand[k], f->img, f->width, f->height, f->stride);
+            if (ws->cand[k].score < f->min_response) {
+                ws->cand[k].gi = NONE_;
+                ws->cand[k].gj = NONE_;
+                count--;
+            }
+        }
+        if (ws->cand[k].gi != NONE_) {
+            i0 = ws->cand[k].gi < i0 ? ws->cand[k].gi : i0;
+            i1 = ws->cand[k].gi > i1 ? ws->cand[k].gi : i1;
+            j0 = ws->cand[k].gj < j0 ? ws->cand[k].gj : j0;
+            j1 = ws->cand[k].gj > j1 ? ws->cand[k].gj : j1;
+        }
+    }
+    if (count < cols * rows || !window_(ws, &i0, &j0, &i1, &j1, cols, rows) ||
+        !order_(uv, &res->symmetric, ws, f->img, f->width, f->height, f->stride, cols, rows, i0, j0, i1 - i0 + 1,
+                j1 - j0 + 1)) {
+        return 0;
+    }
+    for (k = 0; k < cols * rows && ok; k++) {
+        int q;
+        ok = refine_(&uv[2 * k], &uv[2 * k + 1], ws, f->img, f->width, f->height, f->stride, win);
+        for (q = 0; q < k && ok; q++) { /* two corners refined to one */
+            const ccal_real du = uv[2 * k] - uv[2 * q], dv = uv[2 * k + 1] - uv[2 * q + 1];
+            ok = du * du + dv * dv >= CCAL_R(4);
+        }
+    }
+    return ok ? 1 : -1;
 }
 
 /* the candidates sorted, the weaker of two within 2 px dropped and those
@@ -813,6 +953,7 @@ static int board_(ccal_real *uv, ccal_chessboard_result *res, ccal_chessboard_ws
                   int coarse)
 {
     const int half = cols * rows / 2, lim = cols > rows ? cols : rows, bar_div = coarse ? COARSE_BAR_ : 10;
+    const frame_ fr = {img, width, height, stride, min_response}, *f = &fr;
     int k, m, s, tries = 0;
     sort_(ws);
     for (k = 0, m = 0; k < ws->n; k++) {
@@ -822,7 +963,7 @@ static int board_(ccal_real *uv, ccal_chessboard_result *res, ccal_chessboard_ws
             break;
         }
         for (q = 0; q < m && !dup && !coarse; q++) { /* the coarse maxima are 6 px apart or more */
-            dup = dist2_(&ws->cand[q], c.u, c.v) < CCAL_R(4);
+            dup = dist2_(&ws->cand[q], c.u, c.v) < CCAL_R(9);
         }
         if (!dup) {
             ws->cand[m++] = c;
@@ -838,58 +979,48 @@ static int board_(ccal_real *uv, ccal_chessboard_result *res, ccal_chessboard_ws
     res->candidates = ws->n > res->candidates ? ws->n : res->candidates;
     for (s = 0; s < ws->n && tries < 32; s++) {
         ccal_real st[2][2];
-        int count, i0 = 0, i1 = 0, j0 = 0, j1 = 0, ok = 1;
+        int fill;
         if (!ccal_chessboard_seed_steps_(ws, s, st)) {
             continue;
         }
         tries++;
-        count = ccal_chessboard_grow_(ws, s, st, lim);
-        res->found = count > res->found ? count : res->found;
-        for (k = 0; k < ws->n; k++) {
-            /* the coarse lattice's corners climbed to chess_; those under
-             * min_response leave it */
-            if (ws->cand[k].gi != NONE_ && coarse) {
-                climb_(&ws->cand[k], img, width, height, stride);
-                if (ws->cand[k].score < min_response) {
-                    ws->cand[k].gi = NONE_;
-                    ws->cand[k].gj = NONE_;
-                    count--;
+        /* the coarse pass grows again with its cells' holes filled from the
+         * full response when its lattice holds no board */
+        for (fill = 0; fill <= coarse; fill++) {
+            const int r = lattice_(uv, res, ws, f, s, st, lim, cols, rows, win, coarse, fill);
+            if (r != 0) {
+                if (r > 0) {
+                    return 1;
                 }
+                break;
             }
-            if (ws->cand[k].gi != NONE_) {
-                i0 = ws->cand[k].gi < i0 ? ws->cand[k].gi : i0;
-                i1 = ws->cand[k].gi > i1 ? ws->cand[k].gi : i1;
-                j0 = ws->cand[k].gj < j0 ? ws->cand[k].gj : j0;
-                j1 = ws->cand[k].gj > j1 ? ws->cand[k].gj : j1;
-            }
-        }
-        if (count < cols * rows || !window_(ws, &i0, &j0, &i1, &j1, cols, rows) ||
-            !order_(uv, &res->symmetric, ws, img, width, height, stride, cols, rows, i0, j0, i1 - i0 + 1,
-                    j1 - j0 + 1)) {
-            continue;
-        }
-        for (k = 0; k < cols * rows && ok; k++) {
-            int q;
-            ok = refine_(&uv[2 * k], &uv[2 * k + 1], ws, img, width, height, stride, win);
-            for (q = 0; q < k && ok; q++) { /* two corners refined to one */
-                const ccal_real du = uv[2 * k] - uv[2 * q], dv = uv[2 * k + 1] - uv[2 * q + 1];
-                ok = du * du + dv * dv >= CCAL_R(4);
-            }
-        }
-        if (ok) {
-            return 1;
         }
     }
     return 0;
 }
 
-ccal_status ccal_chessboard_find(ccal_real *uv, ccal_chessboard_result *res, ccal_chessboard_ws *ws,
-                                 const uint8_t *img, int width, int height, int stride, int cols, int rows,
-                                 const ccal_chessboard_cfg *cfg)
+/* the refinement's Gaussian weights, exp(-k^2 / win^2) for |k| <= win */
+static void gauss_(ccal_chessboard_ws *ws, int win)
+{
+    int k;
+    for (k = -win; k <= win; k++) {
+        ws->gauss[k + win] = ccal_exp_(-(ccal_real)(k * k) / (ccal_real)(win * win));
+    }
+}
+
+int ccal_chessboard_refine_(ccal_real *u, ccal_real *v, ccal_chessboard_ws *ws, const uint8_t *img, int width,
+                            int height, int stride, int win)
+{
+    gauss_(ws, win);
+    return refine_(u, v, ws, img, width, height, stride, win);
+}
+
+ccal_status ccal_chessboard_find_passes_(ccal_real *uv, ccal_chessboard_result *res, ccal_chessboard_ws *ws,
+                                         const uint8_t *img, int width, int height, int stride, int cols, int rows,
+                                         const ccal_chessboard_cfg *cfg, int passes)
 {
     const int32_t min_resp = (cfg != NULL && cfg->min_response > 0) ? cfg->min_response : 64;
     const int win = (cfg != NULL && cfg->win > 0) ? cfg->win : 5;
-    int k;
     ccal_chessboard_result local;
     if (res == NULL) {
         res = &local;
@@ -900,22 +1031,29 @@ ccal_status ccal_chessboard_find(ccal_real *uv, ccal_chessboard_result *res, cca
                 cols * rows <= NC_ / 2 && width >= 4 * R_ && height >= 4 * R_ &&
                 width <= CCAL_CHESSBOARD_MAX_WIDTH && stride >= width);
     CCAL_CHECK_(cfg == NULL || (cfg->min_response >= 0 && cfg->win >= 0 && cfg->win <= 15));
-    for (k = -win; k <= win; k++) { /* the refinement's Gaussian weights */
-        ws->gauss[k + win] = ccal_exp_(-(ccal_real)(k * k) / (ccal_real)(win * win));
-    }
+    gauss_(ws, win);
     /* the coarse pass first; the full one when it finds no board (squares
      * under about 2 x 2 R_ px, corners within 2 R_ of the frame's edge) */
-    if (width > 4 * R_ && height > 4 * R_) {
+    if ((passes & 1) && width > 4 * R_ && height > 4 * R_) {
         coarse_candidates_(ws, img, width, height, stride, min_resp, cols * rows / 2);
         if (board_(uv, res, ws, img, width, height, stride, cols, rows, win, min_resp, 1)) {
             res->pass = 1;
             return done_(res, CCAL_OK);
         }
     }
-    candidates_(ws, img, width, height, stride, min_resp);
-    if (board_(uv, res, ws, img, width, height, stride, cols, rows, win, min_resp, 0)) {
-        res->pass = 2;
-        return done_(res, CCAL_OK);
+    if (passes & 2) {
+        candidates_(ws, img, width, height, stride, min_resp);
+        if (board_(uv, res, ws, img, width, height, stride, cols, rows, win, min_resp, 0)) {
+            res->pass = 2;
+            return done_(res, CCAL_OK);
+        }
     }
     return done_(res, CCAL_E_NO_SOLUTION);
+}
+
+ccal_status ccal_chessboard_find(ccal_real *uv, ccal_chessboard_result *res, ccal_chessboard_ws *ws,
+                                 const uint8_t *img, int width, int height, int stride, int cols, int rows,
+                                 const ccal_chessboard_cfg *cfg)
+{
+    return ccal_chessboard_find_passes_(uv, res, ws, img, width, height, stride, cols, rows, cfg, 3);
 }

@@ -146,9 +146,9 @@ static void render(const scene *s, test_rng *rng)
     }
 }
 
-/* a board of cols x rows inner corners, 25 mm squares, its centre 0.6 m in
- * front, turned by r (rad) */
-static scene make_scene(int cols, int rows, double r0, double r1, double r2)
+/* a board of cols x rows inner corners, 25 mm squares, its centre dist m
+ * in front, turned by r (rad) */
+static scene make_scene_at(int cols, int rows, double r0, double r1, double r2, double dist)
 {
     scene s;
     ccal_real R[9];
@@ -164,9 +164,15 @@ static scene make_scene(int cols, int rows, double r0, double r1, double r2)
     assert_status(ccal_rodrigues(R, NULL, s.cam.r), CCAL_OK);
     for (k = 0; k < 3; k++) { /* the board's centre at (0, 0, 0.6) */
         const double cx = 0.5 * (cols + 1) * s.sq, cy = 0.5 * (rows + 1) * s.sq;
-        s.cam.t[k] = (ccal_real)((k == 2 ? 0.6 : 0.0) - ((double)R[3 * k] * cx + (double)R[3 * k + 1] * cy));
+        s.cam.t[k] = (ccal_real)((k == 2 ? dist : 0.0) - ((double)R[3 * k] * cx + (double)R[3 * k + 1] * cy));
     }
     return s;
+}
+
+/* the same 0.6 m away (squares of 7-12 px) */
+static scene make_scene(int cols, int rows, double r0, double r1, double r2)
+{
+    return make_scene_at(cols, rows, r0, r1, r2, 0.6);
 }
 
 /* detects and returns the worst distance to the truth (px), -1 when not found */
@@ -198,7 +204,7 @@ static void test_sharp_views(void **state)
         double worst;
         render(&s, &rng);
         worst = detect_worst(&s, &res);
-        print_message("view %d: worst %.3f px, %d candidates\n", q, worst, res.candidates);
+        print_message("view %d: worst %.3f px, %d candidates, pass %d\n", q, worst, res.candidates, res.pass);
         /* found, in the board's own order (corner 0 stays the board's
          * whatever the roll: the view turned by 3 rad too), each corner
          * within 0.25 px: the renderer's 1/16 px steps, and the edges of
@@ -239,6 +245,131 @@ static void test_hard_views(void **state)
     worst = detect_worst(&s, &res);
     print_message("barrel lens: worst %.3f px\n", worst);
     assert_true(worst >= 0 && worst < 0.15);
+}
+
+/* the worst distance (px) between the corners of a and b */
+static double worst_apart(const ccal_real *a, const ccal_real *b, int n)
+{
+    double worst = 0;
+    int k;
+    for (k = 0; k < n; k++) {
+        worst = fmax(worst, hypot((double)(a[2 * k] - b[2 * k]), (double)(a[2 * k + 1] - b[2 * k + 1])));
+    }
+    return worst;
+}
+
+static void test_coarse_pass(void **state)
+{
+    /* squares of 16-22 px (the board 0.34-0.36 m away): the coarse pass
+     * finds the board -- sharp, slanted, rolled, blurred and noisy under
+     * uneven light, through a barrel lens -- with the corners of the full
+     * pass run alone, where it finds the board, to 0.01 px (both end in
+     * the same refinement, from starts a pixel or two apart) */
+    static const double views[6][5] = {{0, 0, 0, 0.34, 0},       {0.45, 0, 0, 0.34, 0},      {0, -0.5, 0.3, 0.36, 0},
+                                       {0.3, 0.3, -0.6, 0.36, 0}, {0.3, -0.35, 0.15, 0.36, 1}, {0.2, 0.3, -0.1, 0.36, 2}};
+    test_rng rng = {7};
+    ccal_real full[2 * MAXC];
+    int q, compared = 0;
+    (void)state;
+    for (q = 0; q < 6; q++) {
+        scene s = make_scene_at(9, 6, views[q][0], views[q][1], views[q][2], views[q][3]);
+        ccal_chessboard_result res, res2;
+        double worst, apart;
+        if (views[q][4] == 1) { /* blurred twice, noise of 4 grey levels, the light falling by half */
+            s.blur = 2;
+            s.noise = 4;
+            s.light = 0.5;
+        } else if (views[q][4] == 2) { /* barrel distortion */
+            s.cam.lens.model = CCAL_LENS_RADTAN;
+            s.cam.lens.k[0] = (ccal_real)-0.35;
+            s.cam.lens.k[1] = (ccal_real)0.1;
+            s.noise = 2;
+            s.blur = 1;
+        }
+        render(&s, &rng);
+        worst = detect_worst(&s, &res);
+        print_message("coarse view %d: pass %d, worst %.3f px\n", q, res.pass, worst);
+        assert_status(res.status, CCAL_OK);
+        assert_int_equal(res.pass, 1);
+        assert_true(worst >= 0 && worst < 0.25);
+        if (ccal_chessboard_find_passes_(full, &res2, &ws, img, W, H, W, 9, 6, NULL, 2) == CCAL_OK) {
+            apart = worst_apart(uv, full, MAXC);
+            print_message("  the full pass's corners within %.4f px\n", apart);
+            assert_int_equal(res2.pass, 2);
+            assert_true(apart < 0.01);
+            compared++;
+        }
+        /* the coarse pass alone finds the same */
+        assert_status(ccal_chessboard_find_passes_(full, &res2, &ws, img, W, H, W, 9, 6, NULL, 1), CCAL_OK);
+        assert_true(worst_apart(uv, full, MAXC) == 0);
+    }
+    /* the full pass alone misses view 2: two maxima of its response 2-3 px
+     * apart about some corners spoil every seed (121 candidates) */
+    assert_true(compared >= 4);
+    /* squares of 12 px, fronto-parallel, are under twice the coarse ring's
+     * radius, whose maxima there merge: the full pass finds them (the
+     * coarse one does some slanted views of such squares: their growth
+     * fills what the grid missed) */
+    {
+        scene s = make_scene(9, 6, 0, 0, 0);
+        ccal_chessboard_result res;
+        render(&s, &rng);
+        assert_true(detect_worst(&s, &res) >= 0);
+        assert_int_equal(res.pass, 2);
+        assert_status(ccal_chessboard_find_passes_(full, &res, &ws, img, W, H, W, 9, 6, NULL, 1),
+                      CCAL_E_NO_SOLUTION);
+        assert_int_equal(res.pass, 0);
+    }
+}
+
+static void test_refine_start(void **state)
+{
+    /* the refinement ends where it ends whatever its start: from every
+     * pixel within 2 px of each corner the results agree to 0.004 px with
+     * the 11 px window (0.015 with the 7 px one), the steps stopped under
+     * 0.01 px and the rest extrapolated; from the truth a step's
+     * stopping alone leaves up to 0.01 */
+    test_rng rng = {8};
+    scene s = make_scene_at(9, 6, 0.3, -0.3, 0.2, 0.4);
+    static const struct {
+        int win;
+        double tol;
+    } wins[2] = {{5, 0.004}, {3, 0.015}};
+    int w, k;
+    (void)state;
+    s.blur = 1;
+    s.noise = 2;
+    render(&s, &rng);
+    for (w = 0; w < 2; w++) {
+        double spread = 0;
+        for (k = 0; k < MAXC; k += 5) {
+            double lo_u = 1e9, hi_u = -1e9, lo_v = 1e9, hi_v = -1e9;
+            int dx, dy;
+            for (dy = -2; dy <= 2; dy++) {
+                for (dx = -2; dx <= 2; dx++) {
+                    ccal_real u = (ccal_real)floor((double)truth[2 * k] + 0.5) + (ccal_real)dx;
+                    ccal_real v = (ccal_real)floor((double)truth[2 * k + 1] + 0.5) + (ccal_real)dy;
+                    assert_int_equal(ccal_chessboard_refine_(&u, &v, &ws, img, W, H, W, wins[w].win), 1);
+                    lo_u = fmin(lo_u, (double)u);
+                    hi_u = fmax(hi_u, (double)u);
+                    lo_v = fmin(lo_v, (double)v);
+                    hi_v = fmax(hi_v, (double)v);
+                }
+            }
+            spread = fmax(spread, fmax(hi_u - lo_u, hi_v - lo_v));
+        }
+        print_message("refinement, win %d: results from 25 starts within %.4f px\n", wins[w].win, spread);
+        assert_true(spread < wins[w].tol);
+    }
+    /* a start whose window leaves the frame, or a start in a flat field
+     * (a singular system), fails */
+    {
+        ccal_real u = 3, v = 100;
+        assert_int_equal(ccal_chessboard_refine_(&u, &v, &ws, img, W, H, W, 5), 0);
+        memset(img, 90, sizeof img);
+        u = 100;
+        assert_int_equal(ccal_chessboard_refine_(&u, &v, &ws, img, W, H, W, 5), 0);
+    }
 }
 
 static void test_not_found(void **state)
@@ -563,6 +694,8 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_sharp_views),
         cmocka_unit_test(test_hard_views),
+        cmocka_unit_test(test_coarse_pass),
+        cmocka_unit_test(test_refine_start),
         cmocka_unit_test(test_not_found),
         cmocka_unit_test(test_symmetric_and_strides),
         cmocka_unit_test(test_exact_corners),
