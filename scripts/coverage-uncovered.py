@@ -42,7 +42,8 @@ The reasons are classes of defensive code, each argued once here:
               along the second axis (test_chessboard's hand-placed lattice
               meets it along the first; a board of the size asked for lies
               inside it), its 32 seeds and the strength bar (a tenth
-              of the strongest: it never removes every candidate).
+              of the strongest: it never removes every candidate), and its
+              refinement's 20 steps (it converges in 2-5).
   arm         one arm of a conditional expression or of a specialisation
               switch (a fast path chosen by the parameter set) that the
               suites reach through the other arm only; RANSAC's re-check
@@ -72,7 +73,7 @@ RULES = [
     ("cap", re.compile(r"max_iter|sweep|it < 100|dof <= 0|2 \* n <= nf|nout >= max_blobs|CCAL_DETECT_MAX_BLOBS|"
                        r"dcount\[j\] < 255|I > 4096|I < 2|used == 0|!found|n_tilt|lambda > CCAL_R\(1e12\)|"
                        r"CCAL_LENS_R_MAX|i > 0; i--|it < 200|GAMMA_CAP_|r < lim|xn == lo|count < CCAL_P3P_MAX|"
-                       r"ti < -lim|tries < 32|while \(ws->n > 0 && ws->cand")),
+                       r"ti < -lim|tries < 32|while \(ws->n > 0 && ws->cand|for \(it = 0; it < 20; it\+\+\)")),
     ("singular", re.compile(r"== CCAL_R\(0\)|> CCAL_R\(0\)\)|>= CCAL_R\(0\)\)|chol|inv3_|reduce_|factor_|"
                             r"det > k \* CCAL_EPS_ \* \(a \* c\)|!ccal_solve_sym2_\(|"
                             r"PARALLEL_TOL_|sym2_principal_|!= CCAL_R\(0\)|lo == hi|rcond|rank_tol_|^if \(ok\)|"

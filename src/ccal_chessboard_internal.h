@@ -18,6 +18,20 @@ int ccal_chessboard_seed_steps_(const ccal_chessboard_ws *ws, int s, ccal_real s
  * (INT16_MIN when none). Returns the cells taken. */
 int ccal_chessboard_grow_(ccal_chessboard_ws *ws, int s, ccal_real st[2][2], int lim);
 
+/* ccal_chessboard_grow_ with a cell without a candidate filled from the
+ * frame's response (the coarse pass's second growth): the largest value
+ * within 0.4 steps of the prediction (at most 2 CCAL_CHESSBOARD_RADIUS px)
+ * off the search's rim, at or above min_response, over 3 px from every
+ * taken candidate (a free one within 3 px is moved there), appended when
+ * the candidates are not full. */
+int ccal_chessboard_grow_fill_(ccal_chessboard_ws *ws, int s, ccal_real st[2][2], int lim, const uint8_t *img,
+                               int width, int height, int stride, int32_t min_response);
+
+/* The lattice's cells, hashed into ws->cell (all -1: empty): the
+ * candidate at cell (i, j) or -1, and candidate k taking cell (i, j). */
+int ccal_chessboard_at_(const ccal_chessboard_ws *ws, int i, int j);
+void ccal_chessboard_take_(ccal_chessboard_ws *ws, int k, int i, int j);
+
 /* ccal_chessboard_find with the coarse pass only (passes 1), the full pass
  * only (2) or both (3: ccal_chessboard_find). */
 ccal_status ccal_chessboard_find_passes_(ccal_real *uv, ccal_chessboard_result *res, ccal_chessboard_ws *ws,

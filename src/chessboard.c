@@ -117,7 +117,7 @@ static void climb_(ccal_chessboard_cand_ *cand, const uint8_t *img, int width, i
     }
     x = x < R_ + 1 ? R_ + 1 : x > width - R_ - 2 ? width - R_ - 2 : x;
     y = y < R_ + 1 ? R_ + 1 : y > height - R_ - 2 ? height - R_ - 2 : y;
-    for (t = 0; t <= CLIMB_; t++) {
+    for (t = 0;; t++) { /* left at a maximum or at step CLIMB_ */
         int b = 4, dx, dy;
         for (k = 0; k < 9; k++) {
             old[k] = nb[k];
@@ -330,7 +330,7 @@ static CCAL_NOINLINE_ void coarse_candidates_(ccal_chessboard_ws *ws, const uint
         for (k = 0; k < ws->n; k++) {
             ws->hist[ws->cand[k].score / 64]++;
         }
-        for (b = NHIST_ - 1; b > 0 && above + ws->hist[b] <= half; b--) {
+        for (b = NHIST_ - 1; above + ws->hist[b] <= half; b--) { /* ends by b = 0: ws->n > half */
             above += ws->hist[b];
         }
         for (k = 0, m = 0; k < ws->n; k++) {
@@ -510,12 +510,12 @@ static void buckets_(ccal_chessboard_ws *ws, ccal_real side)
 
 /* the free candidate nearest (pu, pv), nearer than sqrt(r2) (of two at the
  * same distance the earlier), or -1 */
-static int nearest_free_(const ccal_chessboard_ws *ws, ccal_real pu, ccal_real pv, ccal_real r2)
+static CCAL_NOINLINE_ int nearest_free_(const ccal_chessboard_ws *ws, ccal_real pu, ccal_real pv, ccal_real r2)
 {
     const ccal_real r = ccal_sqrt_(r2);
     const int x0 = bucket_of_(pu - r, ws->side), x1 = bucket_of_(pu + r, ws->side);
     const int y0 = bucket_of_(pv - r, ws->side), y1 = bucket_of_(pv + r, ws->side);
-    const int all = x1 - x0 > 7 || y1 - y0 > 7; /* then every candidate */
+    const int all = r > CCAL_R(3.5) * ws->side; /* over 8 buckets a side: every candidate */
     int bx, by, b = -1;
     ccal_real best = CCAL_R(0);
     for (by = all ? 0 : y0; by <= (all ? 0 : y1); by++) {
@@ -741,6 +741,23 @@ static int grow_(ccal_chessboard_ws *ws, int s, ccal_real st[2][2], int lim, con
 CCAL_NOINLINE_ int ccal_chessboard_grow_(ccal_chessboard_ws *ws, int s, ccal_real st[2][2], int lim)
 {
     return grow_(ws, s, st, lim, NULL);
+}
+
+int ccal_chessboard_grow_fill_(ccal_chessboard_ws *ws, int s, ccal_real st[2][2], int lim, const uint8_t *img,
+                               int width, int height, int stride, int32_t min_response)
+{
+    const frame_ f = {img, width, height, stride, min_response};
+    return grow_(ws, s, st, lim, &f);
+}
+
+int ccal_chessboard_at_(const ccal_chessboard_ws *ws, int i, int j)
+{
+    return at_(ws, i, j);
+}
+
+void ccal_chessboard_take_(ccal_chessboard_ws *ws, int k, int i, int j)
+{
+    take_(ws, k, i, j);
 }
 
 /* mean grey level of the 3 x 3 pixels about (u, v), -1 outside */

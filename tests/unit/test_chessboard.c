@@ -361,13 +361,38 @@ static void test_refine_start(void **state)
         print_message("refinement, win %d: results from 25 starts within %.4f px\n", wins[w].win, spread);
         assert_true(spread < wins[w].tol);
     }
-    /* a start whose window leaves the frame, or a start in a flat field
-     * (a singular system), fails */
+    /* a start 4 px from a corner along both axes with the 5 px window:
+     * the estimate moves to the corner, 5.7 px away, out of the window
+     * along one axis at least, and fails */
     {
-        ccal_real u = 3, v = 100;
-        assert_int_equal(ccal_chessboard_refine_(&u, &v, &ws, img, W, H, W, 5), 0);
+        ccal_real u = (ccal_real)floor((double)truth[2 * 20] + 0.5) + 4;
+        ccal_real v = (ccal_real)floor((double)truth[2 * 20 + 1] + 0.5) + 4;
+        ccal_real u2 = u, v2 = v;
+        assert_int_equal(ccal_chessboard_refine_(&u2, &v2, &ws, img, W, H, W, 9), 1);
+        assert_true(hypot((double)u2 - (double)truth[40], (double)v2 - (double)truth[41]) < 0.2);
+        assert_int_equal(ccal_chessboard_refine_(&u, &v, &ws, img, W, H, W, 2), 0);
+        /* and along each axis alone */
+        u = (ccal_real)floor((double)truth[2 * 20] + 0.5) + 4;
+        v = (ccal_real)floor((double)truth[2 * 20 + 1] + 0.5);
+        assert_int_equal(ccal_chessboard_refine_(&u, &v, &ws, img, W, H, W, 2), 0);
+        u = (ccal_real)floor((double)truth[2 * 20] + 0.5);
+        v = (ccal_real)floor((double)truth[2 * 20 + 1] + 0.5) + 4;
+        assert_int_equal(ccal_chessboard_refine_(&u, &v, &ws, img, W, H, W, 2), 0);
+    }
+    /* a start whose window leaves the frame at any edge, or a start in a
+     * flat field (a singular system), fails */
+    {
+        static const ccal_real at[4][2] = {{5, 100}, {100, 5}, {W - 7, 100}, {100, H - 7}};
+        ccal_real u, v;
+        int e;
+        for (e = 0; e < 4; e++) {
+            u = at[e][0];
+            v = at[e][1];
+            assert_int_equal(ccal_chessboard_refine_(&u, &v, &ws, img, W, H, W, 5), 0);
+        }
         memset(img, 90, sizeof img);
         u = 100;
+        v = 100;
         assert_int_equal(ccal_chessboard_refine_(&u, &v, &ws, img, W, H, W, 5), 0);
     }
 }
@@ -405,6 +430,33 @@ static void test_not_found(void **state)
             assert_status(ccal_chessboard_find(uv, &res, &ws, img, W, H, W, 8, 6, NULL), CCAL_E_NO_SOLUTION);
             assert_status(ccal_chessboard_find(uv, &res, &ws, img, W, H, W, 9, 5, NULL), CCAL_E_NO_SOLUTION);
         }
+    }
+    /* the board shifted right until its last column lies 6.5 px from the
+     * frame's edge: the full pass's lattice holds it (the response's ring
+     * fits), but those corners' refinement window does not: refused */
+    {
+        double right = 0;
+        int x, y, k, dx;
+        s = make_scene(9, 6, 0, 0, 0);
+        render(&s, &rng);
+        for (k = 0; k < MAXC; k++) {
+            right = fmax(right, (double)truth[2 * k]);
+        }
+        dx = (int)floor(W - 6.5 - right + 0.5);
+        memcpy(tmp, img, sizeof tmp);
+        for (y = 0; y < H; y++) {
+            for (x = 0; x < W; x++) {
+                img[W * y + x] = x - dx >= 0 && x - dx < W ? tmp[W * y + x - dx] : 235;
+            }
+        }
+        assert_status(ccal_chessboard_find(uv, &res, &ws, img, W, H, W, 9, 6, NULL), CCAL_E_NO_SOLUTION);
+        print_message("board at the edge: a lattice of %d\n", res.found);
+        assert_true(res.found >= MAXC);
+        /* a frame 4 rings wide (20 px): the coarse pass does not fit */
+        assert_status(ccal_chessboard_find(uv, &res, &ws, img, 4 * CCAL_CHESSBOARD_RADIUS, H, W, 9, 6, NULL),
+                      CCAL_E_NO_SOLUTION);
+        assert_status(ccal_chessboard_find(uv, &res, &ws, img, W, 4 * CCAL_CHESSBOARD_RADIUS, W, 9, 6, NULL),
+                      CCAL_E_NO_SOLUTION);
     }
     /* an empty frame */
     memset(img, 128, sizeof img);
@@ -661,6 +713,116 @@ static void test_lattice_growth(void **state)
     }
 }
 
+static void test_lattice_hash_and_reach(void **state)
+{
+    ccal_real st[2][2] = {{10, 0}, {0, 10}};
+    double c[2 * 13], x = 0, step = 10;
+    int k;
+    (void)state;
+    /* 1024 cells in the 2048-slot table, two rows of 512: cells that hash
+     * alike share probes, and each is still found, an absent one not */
+    memset(&ws, 0x5a, sizeof ws);
+    memset(ws.cell, 0xff, sizeof ws.cell);
+    ws.n = CCAL_CHESSBOARD_MAX_CAND;
+    for (k = 0; k < CCAL_CHESSBOARD_MAX_CAND; k++) {
+        ccal_chessboard_take_(&ws, k, k / 512, k % 512 - 256);
+    }
+    for (k = 0; k < CCAL_CHESSBOARD_MAX_CAND; k++) {
+        assert_int_equal(ccal_chessboard_at_(&ws, k / 512, k % 512 - 256), k);
+    }
+    assert_int_equal(ccal_chessboard_at_(&ws, 2, 0), -1);
+    assert_int_equal(ccal_chessboard_at_(&ws, 0, 300), -1);
+    /* a row whose steps grow by a quarter a cell (within the growth's 0.4
+     * steps of each prediction): taken to its end, 12 cells on; beyond it
+     * the reach (0.4 of a 116 px step) spans more buckets of the seed's
+     * step than the search visits one by one, so it looks at every
+     * candidate */
+    for (k = 0; k < 13; k++) {
+        c[2 * k] = x;
+        c[2 * k + 1] = 0;
+        x += step;
+        step *= 1.25;
+    }
+    set_cands(c, 13);
+    assert_int_equal(ccal_chessboard_grow_(&ws, 0, st, 13), 13);
+    for (k = 0; k < 13; k++) {
+        assert_int_equal(ws.cand[k].gi, k);
+        assert_int_equal(ws.cand[k].gj, 0);
+    }
+    /* the same down a column */
+    for (k = 0; k < 13; k++) {
+        c[2 * k + 1] = c[2 * k];
+        c[2 * k] = 0;
+    }
+    set_cands(c, 13);
+    assert_int_equal(ccal_chessboard_grow_(&ws, 0, st, 13), 13);
+    for (k = 0; k < 13; k++) {
+        assert_int_equal(ws.cand[k].gi, 0);
+        assert_int_equal(ws.cand[k].gj, k);
+    }
+}
+
+static void test_lattice_fill(void **state)
+{
+    /* the coarse pass's second growth on a rendered board whose candidates
+     * (the true corners rounded) lack corner 22: filled from the response
+     * there, within 1 px of the truth; refused when the candidates are
+     * full; the plain growth leaves the hole */
+    test_rng rng = {9};
+    scene s = make_scene_at(9, 6, 0, 0, 0, 0.36);
+    double c[2 * MAXC];
+    ccal_real st[2][2];
+    int k, n = 0, seed = 0;
+    (void)state;
+    render(&s, &rng);
+    for (k = 0; k < MAXC; k++) {
+        if (k != 22) {
+            seed = k == 31 ? n : seed;
+            c[2 * n] = floor((double)truth[2 * k] + 0.5);
+            c[2 * n + 1] = floor((double)truth[2 * k + 1] + 0.5);
+            n++;
+        }
+    }
+    st[0][0] = truth[2 * 32] - truth[2 * 31];
+    st[0][1] = truth[2 * 32 + 1] - truth[2 * 31 + 1];
+    st[1][0] = truth[2 * 40] - truth[2 * 31];
+    st[1][1] = truth[2 * 40 + 1] - truth[2 * 31 + 1];
+    set_cands(c, n);
+    assert_int_equal(ccal_chessboard_grow_(&ws, seed, st, 9), MAXC - 1);
+    set_cands(c, n);
+    assert_int_equal(ccal_chessboard_grow_fill_(&ws, seed, st, 9, img, W, H, W, 64), MAXC);
+    assert_int_equal(ws.n, n + 1);
+    assert_true(hypot((double)ws.cand[n].u - (double)truth[44], (double)ws.cand[n].v - (double)truth[45]) < 1);
+    assert_int_equal(ws.cand[n].gi - ws.cand[seed].gi, 22 % 9 - 31 % 9);
+    assert_int_equal(ws.cand[n].gj - ws.cand[seed].gj, 22 / 9 - 31 / 9);
+    set_cands(c, n);
+    for (k = n; k < CCAL_CHESSBOARD_MAX_CAND; k++) { /* the rest full, far away */
+        ws.cand[k].u = (ccal_real)(-1000 - k);
+        ws.cand[k].v = (ccal_real)-1000;
+        ws.cand[k].score = 1;
+    }
+    ws.n = CCAL_CHESSBOARD_MAX_CAND;
+    assert_int_equal(ccal_chessboard_grow_fill_(&ws, seed, st, 9, img, W, H, W, 64), MAXC - 1);
+    /* a prediction whose search would leave the response's domain (each
+     * edge of the frame): not filled */
+    {
+        static const double edge[4][4] = {{28, 100, -10, 0}, {100, 28, 0, -10}, {W - 29, 100, 10, 0},
+                                          {100, H - 29, 0, 10}};
+        int e;
+        for (e = 0; e < 4; e++) {
+            const double t[4] = {edge[e][0], edge[e][1], edge[e][0] + edge[e][2], edge[e][1] + edge[e][3]};
+            ccal_real se[2][2];
+            se[0][0] = (ccal_real)edge[e][2];
+            se[0][1] = (ccal_real)edge[e][3];
+            se[1][0] = (ccal_real)-edge[e][3];
+            se[1][1] = (ccal_real)edge[e][2];
+            set_cands(t, 2);
+            assert_int_equal(ccal_chessboard_grow_fill_(&ws, 0, se, 9, img, W, H, W, 1), 2);
+            assert_int_equal(ws.n, 2);
+        }
+    }
+}
+
 static void test_bad_input(void **state)
 {
     ccal_chessboard_result res;
@@ -701,6 +863,8 @@ int main(void)
         cmocka_unit_test(test_exact_corners),
         cmocka_unit_test(test_seed_angle_boundary),
         cmocka_unit_test(test_lattice_growth),
+        cmocka_unit_test(test_lattice_hash_and_reach),
+        cmocka_unit_test(test_lattice_fill),
         cmocka_unit_test(test_bad_input),
     };
     return cmocka_run_group_tests_name("chessboard", tests, NULL, NULL);
