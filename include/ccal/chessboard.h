@@ -3,26 +3,44 @@
  * frame (the caller's buffer, any stride), ordered, to sub-pixel precision,
  * with no heap (the caller's workspace).
  *
- *  1. A saddle response at every pixel from 16 samples on a circle of
- *     radius 5 (the sum response of Bennett and Lasenby's ChESS detector:
- *     opposite samples alike and quarter-turned ones unlike, minus the
- *     difference response and the local-mean term), computed row by row
- *     with three rows kept; its 3 x 3 local maxima above cfg->min_response
- *     are the candidates (the CCAL_CHESSBOARD_MAX_CAND strongest).
- *  2. Each candidate refined to sub-pixel by the gradient-orthogonality
- *     condition of cv::cornerSubPix: q minimises sum_i w_i (g_i . (q -
- *     p_i))^2 / |g_i| over a (2 win + 1)^2 window resampled about q by
- *     bilinear interpolation, g_i the gradient (central differences), w_i
- *     Gaussian (cornerSubPix's g^2 weighting, divided by |g|: along an edge
- *     the estimate is the centre of the gradient profile, exact for a
- *     symmetric blur, where g^2 leaves up to 0.06 px), at most 20 steps,
- *     stopped below 0.01 px; candidates that leave their window are
- *     dropped, and the weaker of two within 2 px.
- *  3. The lattice: from a seed whose four nearest candidates form two
+ * Two passes find candidates; the first that yields the board decides:
+ *  1a. Coarse pass: SR - DR of ChESS (Bennett and Lasenby: 16 samples on a
+ *     circle, SR large where opposite samples are alike and quarter-turned
+ *     ones unlike, DR large on an edge) on a circle of radius 10, which is
+ *     broad about a corner, at the points of a grid 7 px apart along a row
+ *     and 6 px between rows, each other row offset by 3 px (no pixel over
+ *     4 px from a point: 1 pixel in 42 evaluated); its maxima over their
+ *     six neighbours of at least cfg->min_response, at the parabolas'
+ *     vertex through those neighbours, are the candidates, kept above a
+ *     third of the middle of the strongest cols x rows. For squares of
+ *     about 15 px and more (2 x the radius and a margin).
+ *  1b. Full pass, when the coarse one finds no board: the ChESS response
+ *     (SR - DR and its local-mean term) on a circle of radius 5 at every
+ *     pixel, row by row with three rows kept; its strict 3 x 3 maxima at
+ *     or above cfg->min_response (the CCAL_CHESSBOARD_MAX_CAND strongest),
+ *     the weaker of two within 3 px dropped, those under a tenth of the
+ *     middle of the strongest cols x rows too.
+ *  2. The lattice: from a seed whose four nearest candidates form two
  *     opposite pairs, grown cell by cell, each neighbour predicted from the
  *     node and the one behind it (so a lens's curvature is followed) and
- *     taken when a candidate lies within 0.4 of the step; the board is
- *     found when the lattice is exactly cols x rows.
+ *     taken when a candidate lies within 0.4 of the step. In the coarse
+ *     pass each corner of the lattice is then climbed up the full response
+ *     to its maximum (at most 4 steps) and dropped under min_response;
+ *     when no board results, the lattice is grown again with each cell
+ *     that has no candidate filled by the full response's largest value
+ *     within reach. The board: the window of cols x rows (either way
+ *     round) fully taken whose weakest corner is twice as strong as any
+ *     other such window's and as any corner of the lattice beside it.
+ *  3. Only the board's corners refined to sub-pixel by the
+ *     gradient-orthogonality condition of cv::cornerSubPix: q minimises
+ *     sum_i w_i (g_i . (q - p_i))^2 / |g_i| over a (2 win + 1)^2 window
+ *     resampled about q by bilinear interpolation, g_i the gradient
+ *     (central differences), w_i Gaussian (cornerSubPix's g^2 weighting,
+ *     divided by |g|: along an edge the estimate is the centre of the
+ *     gradient profile, exact for a symmetric blur, where g^2 leaves up to
+ *     0.06 px), at most 20 steps, stopped below 0.01 px and the steps left
+ *     extrapolated from the last two (Aitken); a corner that leaves its
+ *     window or the frame, or two that meet, fail the board.
  *  4. The order (OpenCV's for boards of one odd and one even square count,
  *     e.g. 9 x 6 inner corners): row-major, corner 0 the one whose square
  *     towards the board's inside is dark, with the row direction a
@@ -60,8 +78,8 @@ typedef struct ccal_chessboard_cfg {
 
 typedef struct ccal_chessboard_result {
     ccal_status status;
-    int candidates;   /* saddles kept after the refinement */
-    int found;        /* corners in the largest lattice grown */
+    int candidates;   /* candidates kept above the strength bar (the larger pass's) */
+    int found;        /* corners in the largest lattice grown (either pass) */
     int symmetric;    /* 1: the board looks the same turned half round; the order
                          is one of two */
     int pass;         /* found by the coarse pass (1) or the full pass (2); 0: not found */
@@ -73,7 +91,10 @@ typedef struct ccal_chessboard_cand_ {
     int16_t gi, gj; /* lattice cell; INT16_MIN when none */
 } ccal_chessboard_cand_;
 
-/* Caller-owned workspace (about 45 KB: sizeof tells). */
+/* Caller-owned workspace (sizeof tells): 72 KB in double with the default
+ * sizes, 59 KB in float, 35 KB in float with CCAL_CHESSBOARD_MAX_WIDTH
+ * 320; each of the CCAL_CHESSBOARD_MAX_CAND candidates takes 32 bytes of
+ * it in double, 24 in float. */
 typedef struct ccal_chessboard_ws {
     int32_t resp[3][CCAL_CHESSBOARD_MAX_WIDTH];
     uint8_t strip[16][CCAL_CHESSBOARD_MAX_WIDTH / 7 + 1]; /* the coarse pass's ring samples along a row */

@@ -263,13 +263,13 @@ static void test_coarse_pass(void **state)
     /* squares of 16-22 px (the board 0.34-0.36 m away): the coarse pass
      * finds the board -- sharp, slanted, rolled, blurred and noisy under
      * uneven light, through a barrel lens -- with the corners of the full
-     * pass run alone, where it finds the board, to 0.01 px (both end in
-     * the same refinement, from starts a pixel or two apart) */
+     * pass run alone to 0.005 px (both end in the same refinement, from
+     * starts a pixel or two apart) */
     static const double views[6][5] = {{0, 0, 0, 0.34, 0},       {0.45, 0, 0, 0.34, 0},      {0, -0.5, 0.3, 0.36, 0},
                                        {0.3, 0.3, -0.6, 0.36, 0}, {0.3, -0.35, 0.15, 0.36, 1}, {0.2, 0.3, -0.1, 0.36, 2}};
     test_rng rng = {7};
     ccal_real full[2 * MAXC];
-    int q, compared = 0;
+    int q;
     (void)state;
     for (q = 0; q < 6; q++) {
         scene s = make_scene_at(9, 6, views[q][0], views[q][1], views[q][2], views[q][3]);
@@ -292,20 +292,24 @@ static void test_coarse_pass(void **state)
         assert_status(res.status, CCAL_OK);
         assert_int_equal(res.pass, 1);
         assert_true(worst >= 0 && worst < 0.25);
-        if (ccal_chessboard_find_passes_(full, &res2, &ws, img, W, H, W, 9, 6, NULL, 2) == CCAL_OK) {
-            apart = worst_apart(uv, full, MAXC);
-            print_message("  the full pass's corners within %.4f px\n", apart);
-            assert_int_equal(res2.pass, 2);
-            assert_true(apart < 0.01);
-            compared++;
-        }
+        assert_status(ccal_chessboard_find_passes_(full, &res2, &ws, img, W, H, W, 9, 6, NULL, 2), CCAL_OK);
+        apart = worst_apart(uv, full, MAXC);
+        print_message("  the full pass's corners within %.4f px\n", apart);
+        assert_int_equal(res2.pass, 2);
+        assert_true(apart < 0.005);
         /* the coarse pass alone finds the same */
         assert_status(ccal_chessboard_find_passes_(full, &res2, &ws, img, W, H, W, 9, 6, NULL, 1), CCAL_OK);
         assert_true(worst_apart(uv, full, MAXC) == 0);
     }
-    /* the full pass alone misses view 2: two maxima of its response 2-3 px
-     * apart about some corners spoil every seed (121 candidates) */
-    assert_true(compared >= 4);
+    /* a view whose full response has two maxima 2-3 px apart about some
+     * corners (squares of about 17 px, slanted): the full pass alone finds
+     * it, those merged */
+    {
+        scene s = make_scene_at(9, 6, 0, -0.5, 0.3, 0.42);
+        ccal_chessboard_result res;
+        render(&s, &rng);
+        assert_status(ccal_chessboard_find_passes_(full, &res, &ws, img, W, H, W, 9, 6, NULL, 2), CCAL_OK);
+    }
     /* squares of 12 px, fronto-parallel, are under twice the coarse ring's
      * radius, whose maxima there merge: the full pass finds them (the
      * coarse one does some slanted views of such squares: their growth
@@ -320,6 +324,41 @@ static void test_coarse_pass(void **state)
                       CCAL_E_NO_SOLUTION);
         assert_int_equal(res.pass, 0);
     }
+}
+
+static void test_strength_bars(void **state)
+{
+    /* beside the board (contrast 210), a column of low-contrast squares of
+     * 20 px: at a fifth of the board's contrast its corners are under the
+     * coarse pass's bar (a third of the middle of the board's) and over
+     * the full pass's (a tenth); at a twentieth under both */
+    static const int contrast[3] = {0, 42, 10};
+    test_rng rng = {10};
+    ccal_real c[2 * MAXC];
+    int coarse[3], full[3], lvl;
+    (void)state;
+    for (lvl = 0; lvl < 3; lvl++) {
+        scene s = make_scene_at(9, 6, 0, 0, 0, 0.34);
+        ccal_chessboard_result res;
+        int x, y;
+        render(&s, &rng);
+        for (y = 20; y < 220; y++) {
+            for (x = 8; x < 56; x++) {
+                const int dark = ((x - 8) / 20 + (y - 20) / 20) % 2;
+                img[W * y + x] = (uint8_t)(128 + (dark ? -contrast[lvl] / 2 : contrast[lvl] / 2));
+            }
+        }
+        assert_status(ccal_chessboard_find_passes_(c, &res, &ws, img, W, H, W, 9, 6, NULL, 1), CCAL_OK);
+        coarse[lvl] = res.candidates;
+        assert_status(ccal_chessboard_find_passes_(c, &res, &ws, img, W, H, W, 9, 6, NULL, 2), CCAL_OK);
+        full[lvl] = res.candidates;
+        print_message("contrast %d beside the board: %d candidates in the coarse pass, %d in the full\n",
+                      contrast[lvl], coarse[lvl], full[lvl]);
+    }
+    assert_int_equal(coarse[1], coarse[0]);
+    assert_int_equal(coarse[2], coarse[0]);
+    assert_true(full[1] >= full[0] + 8); /* the column's 8 corners, and its rim's */
+    assert_int_equal(full[2], full[0]);
 }
 
 static void test_refine_start(void **state)
@@ -690,7 +729,14 @@ static void test_lattice_growth(void **state)
      * cell (1, 0): the earlier (the stronger) takes it, the other stays out */
     {
         const double t[20] = {0, 0, 10, 1, 10, -1, -10, 0, 0, 10, 0, -10, 10, 10, -10, 10, 10, -10, -10, -10};
+        const double m[20] = {0, 0, 10, -1, 10, 1, -10, 0, 0, 10, 0, -10, 10, 10, -10, 10, 10, -10, -10, -10};
         set_cands(t, 10);
+        assert_int_equal(ccal_chessboard_grow_(&ws, 0, st, 3), 9);
+        assert_int_equal(ws.cand[1].gi, 1);
+        assert_int_equal(ws.cand[1].gj, 0);
+        assert_int_equal(ws.cand[2].gi, INT16_MIN);
+        /* the same mirrored (the search meets the two in the other order) */
+        set_cands(m, 10);
         assert_int_equal(ccal_chessboard_grow_(&ws, 0, st, 3), 9);
         assert_int_equal(ws.cand[1].gi, 1);
         assert_int_equal(ws.cand[1].gj, 0);
@@ -795,6 +841,46 @@ static void test_lattice_fill(void **state)
     assert_true(hypot((double)ws.cand[n].u - (double)truth[44], (double)ws.cand[n].v - (double)truth[45]) < 1);
     assert_int_equal(ws.cand[n].gi - ws.cand[seed].gi, 22 % 9 - 31 % 9);
     assert_int_equal(ws.cand[n].gj - ws.cand[seed].gj, 22 / 9 - 31 / 9);
+    /* corner 22's candidate back, 2.5 px off the truth, and the seed corner
+     * 21 with a step to 22 put 6.5 px off the other way: the seed's first
+     * prediction (the cell right of it) misses the candidate (9 px, the
+     * reach 0.4 steps or 8.5 px), so the fill finds the corner there and
+     * moves that candidate to it; the plain growth takes the candidate
+     * where it lies, from a neighbour's prediction later */
+    {
+        double c2[2 * MAXC], e[2], l;
+        int m = 0, c22 = -1, s21 = -1;
+        ccal_real sp[2][2];
+        sp[0][0] = truth[2 * 22] - truth[2 * 21];
+        sp[0][1] = truth[2 * 22 + 1] - truth[2 * 21 + 1];
+        sp[1][0] = truth[2 * 30] - truth[2 * 21];
+        sp[1][1] = truth[2 * 30 + 1] - truth[2 * 21 + 1];
+        l = hypot((double)sp[0][0], (double)sp[0][1]);
+        e[0] = (double)sp[0][1] / l; /* across the step */
+        e[1] = -(double)sp[0][0] / l;
+        sp[0][0] += (ccal_real)(6.5 * e[0]);
+        sp[0][1] += (ccal_real)(6.5 * e[1]);
+        for (k = 0; k < MAXC; k++) {
+            c2[2 * m] = k == 21 ? (double)truth[2 * k] : floor((double)truth[2 * k] + 0.5);
+            c2[2 * m + 1] = k == 21 ? (double)truth[2 * k + 1] : floor((double)truth[2 * k + 1] + 0.5);
+            if (k == 22) {
+                c2[2 * m] = (double)truth[2 * k] - 2.5 * e[0];
+                c2[2 * m + 1] = (double)truth[2 * k + 1] - 2.5 * e[1];
+                c22 = m;
+            }
+            s21 = k == 21 ? m : s21;
+            m++;
+        }
+        set_cands(c2, m);
+        assert_int_equal(ccal_chessboard_grow_(&ws, s21, sp, 9), MAXC);
+        assert_true(ws.cand[c22].u == (ccal_real)c2[2 * c22] && ws.cand[c22].v == (ccal_real)c2[2 * c22 + 1]);
+        set_cands(c2, m);
+        assert_int_equal(ccal_chessboard_grow_fill_(&ws, s21, sp, 9, img, W, H, W, 64), MAXC);
+        assert_int_equal(ws.n, m);
+        assert_true(hypot((double)ws.cand[c22].u - (double)truth[44], (double)ws.cand[c22].v - (double)truth[45]) < 1);
+        assert_int_equal(ws.cand[c22].gi - ws.cand[s21].gi, 1);
+        assert_int_equal(ws.cand[c22].gj - ws.cand[s21].gj, 0);
+    }
     set_cands(c, n);
     for (k = n; k < CCAL_CHESSBOARD_MAX_CAND; k++) { /* the rest full, far away */
         ws.cand[k].u = (ccal_real)(-1000 - k);
@@ -857,6 +943,7 @@ int main(void)
         cmocka_unit_test(test_sharp_views),
         cmocka_unit_test(test_hard_views),
         cmocka_unit_test(test_coarse_pass),
+        cmocka_unit_test(test_strength_bars),
         cmocka_unit_test(test_refine_start),
         cmocka_unit_test(test_not_found),
         cmocka_unit_test(test_symmetric_and_strides),
