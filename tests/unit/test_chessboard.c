@@ -175,6 +175,25 @@ static scene make_scene(int cols, int rows, double r0, double r1, double r2)
     return make_scene_at(cols, rows, r0, r1, r2, 0.6);
 }
 
+/* blurred twice, noise of 4 grey levels, the light falling by half */
+static void make_hard(scene *s)
+{
+    s->blur = 2;
+    s->noise = 4;
+    s->light = 0.5;
+}
+
+/* a cheap lens's barrel distortion (k1 -0.35: corners 9 px in), a little
+ * blur and noise */
+static void make_lens(scene *s)
+{
+    s->cam.lens.model = CCAL_LENS_RADTAN;
+    s->cam.lens.k[0] = (ccal_real)-0.35;
+    s->cam.lens.k[1] = (ccal_real)0.1;
+    s->noise = 2;
+    s->blur = 1;
+}
+
 /* detects and returns the worst distance to the truth (px), -1 when not found */
 static double detect_worst(const scene *s, ccal_chessboard_result *res)
 {
@@ -226,21 +245,13 @@ static void test_hard_views(void **state)
     ccal_chessboard_result res;
     double worst;
     (void)state;
-    /* blurred twice, noise of 4 grey levels, the light falling by half */
-    s.blur = 2;
-    s.noise = 4;
-    s.light = 0.5;
+    make_hard(&s);
     render(&s, &rng);
     worst = detect_worst(&s, &res);
     print_message("blur, noise, light: worst %.3f px\n", worst);
     assert_true(worst >= 0 && worst < 0.25);
-    /* a cheap lens's barrel distortion (k1 -0.35: corners 9 px in) */
     s = make_scene(9, 6, 0.2, 0.3, -0.1);
-    s.cam.lens.model = CCAL_LENS_RADTAN;
-    s.cam.lens.k[0] = (ccal_real)-0.35;
-    s.cam.lens.k[1] = (ccal_real)0.1;
-    s.noise = 2;
-    s.blur = 1;
+    make_lens(&s);
     render(&s, &rng);
     worst = detect_worst(&s, &res);
     print_message("barrel lens: worst %.3f px\n", worst);
@@ -275,16 +286,10 @@ static void test_coarse_pass(void **state)
         scene s = make_scene_at(9, 6, views[q][0], views[q][1], views[q][2], views[q][3]);
         ccal_chessboard_result res, res2;
         double worst, apart;
-        if (views[q][4] == 1) { /* blurred twice, noise of 4 grey levels, the light falling by half */
-            s.blur = 2;
-            s.noise = 4;
-            s.light = 0.5;
-        } else if (views[q][4] == 2) { /* barrel distortion */
-            s.cam.lens.model = CCAL_LENS_RADTAN;
-            s.cam.lens.k[0] = (ccal_real)-0.35;
-            s.cam.lens.k[1] = (ccal_real)0.1;
-            s.noise = 2;
-            s.blur = 1;
+        if (views[q][4] == 1) {
+            make_hard(&s);
+        } else if (views[q][4] == 2) {
+            make_lens(&s);
         }
         render(&s, &rng);
         worst = detect_worst(&s, &res);
