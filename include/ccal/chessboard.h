@@ -120,7 +120,9 @@ typedef struct ccal_chessboard_ws {
  *   CCAL_E_NO_SOLUTION  no lattice of cols x rows corners: the board is not
  *                       in the frame, partly visible (res->found says how
  *                       much), too blurred or too small (squares under about
- *                       2 CCAL_CHESSBOARD_RADIUS px)
+ *                       2 CCAL_CHESSBOARD_RADIUS px); or a corner within
+ *                       win + 2 px of the frame's edge, where its
+ *                       refinement's window does not fit
  *   CCAL_E_INVALID      NULL, sizes out of range, stride < width, cfg out of
  *                       range (min_response < 0, win outside 0..15) */
 ccal_status ccal_chessboard_find(ccal_real *uv, ccal_chessboard_result *res, ccal_chessboard_ws *ws,
