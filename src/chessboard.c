@@ -274,8 +274,10 @@ static CCAL_NOINLINE_ void coarse_candidates_(ccal_chessboard_ws *ws, const uint
             row[gx] = -1;
         }
         if (gy < ny) {
-            /* the row's points: x = 2 R_ + its offset + GX_ k, to width - 2 R_ - 1 */
-            const int x0 = 2 * R_ + (gy & 1) * (GX_ / 2), nx = (width - 2 * R_ - 1 - x0) / GX_ + 1;
+            /* the row's points: x = 2 R_ + its offset + GX_ k, to width - 2 R_ - 1
+             * (none when the offset passes it) */
+            const int x0 = 2 * R_ + (gy & 1) * (GX_ / 2), span = width - 2 * R_ - 1 - x0;
+            const int nx = span >= 0 ? span / GX_ + 1 : 0;
             const uint8_t *c = img + (size_t)(2 * R_ + GY_ * gy) * (size_t)stride + (size_t)x0;
             for (n = 0; n < 16; n++) {
                 rw[row_of[n]] = c + (ptrdiff_t)(2 * ring_[n][1]) * stride;

@@ -502,6 +502,23 @@ static void test_not_found(void **state)
         assert_status(ccal_chessboard_find(uv, &res, &ws, img, W, 4 * CCAL_CHESSBOARD_RADIUS, W, 9, 6, NULL),
                       CCAL_E_NO_SOLUTION);
     }
+    /* frames of 20-31 px a side, each in a buffer of exactly its size (the
+     * sanitizer builds see any read past it), cut from the board: too
+     * small for a board, and no pass reads outside them */
+    {
+        int w, h;
+        for (w = 4 * CCAL_CHESSBOARD_RADIUS; w < 32; w++) {
+            for (h = 4 * CCAL_CHESSBOARD_RADIUS; h < 32; h++) {
+                uint8_t *small = (uint8_t *)test_malloc((size_t)(w * h));
+                int y;
+                for (y = 0; y < h; y++) {
+                    memcpy(small + w * y, img + W * (100 + y) + 150, (size_t)w);
+                }
+                assert_status(ccal_chessboard_find(uv, &res, &ws, small, w, h, w, 3, 3, NULL), CCAL_E_NO_SOLUTION);
+                test_free(small);
+            }
+        }
+    }
     /* an empty frame */
     memset(img, 128, sizeof img);
     assert_status(ccal_chessboard_find(uv, &res, &ws, img, W, H, W, 9, 6, NULL), CCAL_E_NO_SOLUTION);
