@@ -13,7 +13,8 @@
  *     six neighbours of at least cfg->min_response, at the parabolas'
  *     vertex through those neighbours, are the candidates, kept above a
  *     third of the middle of the strongest cols x rows. For squares of
- *     about 15 px and more (2 x the radius and a margin).
+ *     about 18 px and more (the circle inside the four squares about a
+ *     corner, neighbouring corners' maxima apart), and many smaller.
  *  1b. Full pass, when the coarse one finds no board: the ChESS response
  *     (SR - DR and its local-mean term) on a circle of radius 5 at every
  *     pixel, row by row with three rows kept; its strict 3 x 3 maxima at
