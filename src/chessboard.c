@@ -346,8 +346,10 @@ static CCAL_NOINLINE_ void coarse_candidates_(ccal_chessboard_ws *ws, const uint
 
 /* gradient-orthogonality refinement of (u, v) (cv::cornerSubPix's
  * condition on the window resampled about the estimate by bilinear
- * interpolation, Gaussian weights exp(-d^2 / win^2), each term over |g|);
- * 0 when it leaves the window or the frame, or the system is singular */
+ * interpolation, Gaussian weights exp(-d^2 / win^2) from ws->gauss, each
+ * term over |g|), at most 20 steps, stopped under 0.01 px and the steps
+ * left extrapolated; 0 when it leaves the window or the frame, or the
+ * system is singular */
 static CCAL_NOINLINE_ int refine_(ccal_real *u, ccal_real *v, ccal_chessboard_ws *ws, const uint8_t *img, int width,
                                   int height, int stride, int win)
 {
@@ -961,12 +963,13 @@ static int lattice_(ccal_real *uv, ccal_chessboard_result *res, ccal_chessboard_
     return ok ? 1 : -1;
 }
 
-/* the candidates sorted, the weaker of two within 2 px dropped and those
- * under a tenth of the middle of the strongest cols x rows (a board's
- * corners are of like strength: the rest is other structure); then the
- * first seed, strongest first (at most 32 tried), whose lattice holds the
- * board: its corners in uv, each refined to sub-pixel (a corner that
- * leaves its window fails the seed). Returns 1 when found. */
+/* the candidates sorted, in the full pass the weaker of two within 3 px
+ * dropped, and those under a tenth (the full pass) or a third (the coarse)
+ * of the middle of the strongest cols x rows (a board's corners are of
+ * like strength: the rest is other structure); then the first seed,
+ * strongest first (at most 32 tried), whose lattice_ holds the board
+ * (the coarse pass's a second time with its holes filled). Returns 1 when
+ * found, the corners in uv. */
 static int board_(ccal_real *uv, ccal_chessboard_result *res, ccal_chessboard_ws *ws, const uint8_t *img,
                   int width, int height, int stride, int cols, int rows, int win, int32_t min_response,
                   int coarse)
