@@ -99,19 +99,38 @@ static int32_t response_at_(const uint8_t *img, int stride, const ptrdiff_t off[
     return chess_(i, p, stride);
 }
 
+/* the frame and what the passes read of it: the ring's offsets from a
+ * pixel (ring_ at the frame's stride), min_response */
+typedef struct frame_ {
+    const uint8_t *img;
+    int width, height, stride;
+    int32_t min_response;
+    ptrdiff_t off[16];
+} frame_;
+
+static void frame_init_(frame_ *f, const uint8_t *img, int width, int height, int stride, int32_t min_response)
+{
+    int k;
+    f->img = img;
+    f->width = width;
+    f->height = height;
+    f->stride = stride;
+    f->min_response = min_response;
+    for (k = 0; k < 16; k++) {
+        f->off[k] = (ptrdiff_t)ring_[k][1] * stride + ring_[k][0];
+    }
+}
+
 /* the candidate climbed up chess_ from its place rounded: moved to its
  * largest neighbour while there is a larger one, at most CLIMB_ times, in
  * the full pass's domain (x in (R_, width - R_ - 1)); its score the
  * response where it stops. The 3 x 3 values are kept across a move
  * (INT32_MIN: outside the domain) */
-static void climb_(ccal_chessboard_cand_ *cand, const uint8_t *img, int width, int height, int stride)
+static void climb_(ccal_chessboard_cand_ *cand, const frame_ *f)
 {
-    ptrdiff_t off[16];
+    const int width = f->width, height = f->height;
     int32_t nb[9], old[9];
     int x = (int)(cand->u + CCAL_R(0.5)), y = (int)(cand->v + CCAL_R(0.5)), t, k, mx = 0, my = 0;
-    for (k = 0; k < 16; k++) {
-        off[k] = (ptrdiff_t)ring_[k][1] * stride + ring_[k][0];
-    }
     for (k = 0; k < 9; k++) {
         nb[k] = INT32_MIN;
     }
@@ -131,7 +150,7 @@ static void climb_(ccal_chessboard_cand_ *cand, const uint8_t *img, int width, i
                 } else if (xx <= R_ || yy <= R_ || xx >= width - R_ - 1 || yy >= height - R_ - 1) {
                     *r = INT32_MIN;
                 } else {
-                    *r = response_at_(img, stride, off, xx, yy);
+                    *r = response_at_(f->img, f->stride, f->off, xx, yy);
                 }
             }
         }
@@ -624,13 +643,6 @@ static void step_of_(const ccal_chessboard_ws *ws, int n, int di, int dj, ccal_r
  * takes the nearest free candidate within 0.4 steps of its prediction (of
  * two at the same distance the earlier, i.e. the stronger); returns the
  * cells taken */
-/* the frame, for grow_'s fill */
-typedef struct frame_ {
-    const uint8_t *img;
-    int width, height, stride;
-    int32_t min_response;
-} frame_;
-
 /* a candidate of chess_ for a cell without one: its largest value within
  * sqrt(r2) of the prediction (pu, pv) (searched to 2 R_ px at most, in
  * the full pass's domain), taken when at or above min_response, not on
@@ -640,16 +652,12 @@ typedef struct frame_ {
 static int fill_(ccal_chessboard_ws *ws, const frame_ *f, ccal_real pu, ccal_real pv, ccal_real r2)
 {
     const ccal_real rr = r2 < CCAL_R(4 * R_ * R_) ? r2 : CCAL_R(4 * R_ * R_), r = ccal_sqrt_(rr);
-    ptrdiff_t off[16];
     ccal_chessboard_cand_ c;
     int k, x, y, bx = -1, by = -1, x0, x1, y0, y1;
     int32_t best = INT32_MIN;
     if (ws->n >= NC_ || !(pu - r > (ccal_real)R_ && pv - r > (ccal_real)R_ &&
                           pu + r < (ccal_real)(f->width - R_ - 1) && pv + r < (ccal_real)(f->height - R_ - 1))) {
         return -1;
-    }
-    for (k = 0; k < 16; k++) {
-        off[k] = (ptrdiff_t)ring_[k][1] * f->stride + ring_[k][0];
     }
     x0 = (int)(pu - r) + 1; /* positive: the truncation is the floor */
     x1 = (int)(pu + r);
@@ -660,7 +668,7 @@ static int fill_(ccal_chessboard_ws *ws, const frame_ *f, ccal_real pu, ccal_rea
             c.u = (ccal_real)x;
             c.v = (ccal_real)y;
             if (dist2_(&c, pu, pv) < rr) {
-                const int32_t e = response_at_(f->img, f->stride, off, x, y);
+                const int32_t e = response_at_(f->img, f->stride, f->off, x, y);
                 if (e > best) {
                     best = e;
                     bx = x;
@@ -720,17 +728,18 @@ static int grow_(ccal_chessboard_ws *ws, int s, ccal_real st[2][2], int lim, con
         for (d = 0; d < 4; d++) {
             const int di = dirs[d][0], dj = dirs[d][1];
             const int ti = ws->cand[n].gi + di, tj = ws->cand[n].gj + dj;
-            ccal_real sv[2];
+            ccal_real sv[2], pu, pv, r2;
             int b;
             if (ti < -lim || ti > lim || tj < -lim || tj > lim || at_(ws, ti, tj) >= 0) {
                 continue;
             }
             step_of_(ws, n, di, dj, st, sv);
-            b = nearest_free_(ws, ws->cand[n].u + sv[0], ws->cand[n].v + sv[1],
-                              CCAL_R(0.16) * (sv[0] * sv[0] + sv[1] * sv[1]));
+            pu = ws->cand[n].u + sv[0];
+            pv = ws->cand[n].v + sv[1];
+            r2 = CCAL_R(0.16) * (sv[0] * sv[0] + sv[1] * sv[1]);
+            b = nearest_free_(ws, pu, pv, r2);
             if (b < 0 && f != NULL) {
-                b = fill_(ws, f, ws->cand[n].u + sv[0], ws->cand[n].v + sv[1],
-                          CCAL_R(0.16) * (sv[0] * sv[0] + sv[1] * sv[1]));
+                b = fill_(ws, f, pu, pv, r2);
             }
             if (b >= 0) {
                 take_(ws, b, ti, tj);
@@ -750,7 +759,8 @@ CCAL_NOINLINE_ int ccal_chessboard_grow_(ccal_chessboard_ws *ws, int s, ccal_rea
 int ccal_chessboard_grow_fill_(ccal_chessboard_ws *ws, int s, ccal_real st[2][2], int lim, const uint8_t *img,
                                int width, int height, int stride, int32_t min_response)
 {
-    const frame_ f = {img, width, height, stride, min_response};
+    frame_ f;
+    frame_init_(&f, img, width, height, stride, min_response);
     return grow_(ws, s, st, lim, &f);
 }
 
@@ -933,7 +943,7 @@ static int lattice_(ccal_real *uv, ccal_chessboard_result *res, ccal_chessboard_
     res->found = count > res->found ? count : res->found;
     for (k = 0; k < ws->n; k++) {
         if (ws->cand[k].gi != NONE_ && coarse) {
-            climb_(&ws->cand[k], f->img, f->width, f->height, f->stride);
+            climb_(&ws->cand[k], f);
             if (ws->cand[k].score < f->min_response) {
                 ws->cand[k].gi = NONE_;
                 ws->cand[k].gj = NONE_;
@@ -970,12 +980,10 @@ static int lattice_(ccal_real *uv, ccal_chessboard_result *res, ccal_chessboard_
  * strongest first (at most 32 tried), whose lattice_ holds the board
  * (the coarse pass's a second time with its holes filled). Returns 1 when
  * found, the corners in uv. */
-static int board_(ccal_real *uv, ccal_chessboard_result *res, ccal_chessboard_ws *ws, const uint8_t *img,
-                  int width, int height, int stride, int cols, int rows, int win, int32_t min_response,
-                  int coarse)
+static int board_(ccal_real *uv, ccal_chessboard_result *res, ccal_chessboard_ws *ws, const frame_ *f, int cols,
+                  int rows, int win, int coarse)
 {
     const int half = cols * rows / 2, lim = cols > rows ? cols : rows, bar_div = coarse ? COARSE_BAR_ : 10;
-    const frame_ fr = {img, width, height, stride, min_response}, *f = &fr;
     int k, m, s, tries = 0;
     sort_(ws);
     for (k = 0, m = 0; k < ws->n; k++) {
@@ -1044,6 +1052,7 @@ ccal_status ccal_chessboard_find_passes_(ccal_real *uv, ccal_chessboard_result *
     const int32_t min_resp = (cfg != NULL && cfg->min_response > 0) ? cfg->min_response : 64;
     const int win = (cfg != NULL && cfg->win > 0) ? cfg->win : 5;
     ccal_chessboard_result local;
+    frame_ f;
     if (res == NULL) {
         res = &local;
     }
@@ -1054,18 +1063,19 @@ ccal_status ccal_chessboard_find_passes_(ccal_real *uv, ccal_chessboard_result *
                 width <= CCAL_CHESSBOARD_MAX_WIDTH && stride >= width);
     CCAL_CHECK_(cfg == NULL || (cfg->min_response >= 0 && cfg->win >= 0 && cfg->win <= 15));
     gauss_(ws, win);
+    frame_init_(&f, img, width, height, stride, min_resp);
     /* the coarse pass first; the full one when it finds no board (squares
-     * under about 2 x 2 R_ px, corners within 2 R_ of the frame's edge) */
+     * under about 18 px, corners within 2 R_ of the frame's edge) */
     if ((passes & 1) && width > 4 * R_ && height > 4 * R_) {
         coarse_candidates_(ws, img, width, height, stride, min_resp, cols * rows / 2);
-        if (board_(uv, res, ws, img, width, height, stride, cols, rows, win, min_resp, 1)) {
+        if (board_(uv, res, ws, &f, cols, rows, win, 1)) {
             res->pass = 1;
             return done_(res, CCAL_OK);
         }
     }
     if (passes & 2) {
         candidates_(ws, img, width, height, stride, min_resp);
-        if (board_(uv, res, ws, img, width, height, stride, cols, rows, win, min_resp, 0)) {
+        if (board_(uv, res, ws, &f, cols, rows, win, 0)) {
             res->pass = 2;
             return done_(res, CCAL_OK);
         }
