@@ -16,7 +16,7 @@ else
 endif
 
 if cmocka_dep.found()
-  unit_tests = ['status', 'linalg', 'geom', 'camera', 'intrinsic', 'corner', 'twopoint', 'refine', 'uncertainty', 'kaneko', 'dlt', 'triangulate', 'wire', 'detect', 'lens', 'extreme', 'catalogue', 'arguments', 'stats', 'pnp', 'calib', 'chessboard']
+  unit_tests = ['status', 'linalg', 'geom', 'camera', 'intrinsic', 'corner', 'twopoint', 'refine', 'uncertainty', 'kaneko', 'dlt', 'triangulate', 'wire', 'detect', 'lens', 'extreme', 'catalogue', 'arguments', 'stats', 'pnp', 'calib', 'chessboard', 'circles']
   # CMocka's own sources need POSIX-ish prototypes; the tests themselves are
   # strict C99 like the library.
   test_args = []
@@ -157,6 +157,15 @@ if is_variable('ccal_chessboard')
              'CCAL_REAL': get_option('real')},
        depends: is_variable('ccal_calibrate') ? [ccal_chessboard, ccal_calibrate] : [ccal_chessboard],
        suite: 'tools', timeout: 300)
+endif
+
+# ccal-chessboard --circles/--acircles against cv2.findCirclesGrid, rendered and printed grids
+if is_variable('ccal_chessboard')
+  test('ccal-circles', find_program('tools/test-ccal-circles.py'),
+       args: [ccal_chessboard.full_path()],
+       env: {'CCAL_TOOL_WRAPPER': meson.get_external_property('tool_wrapper', ''),
+             'CCAL_REAL': get_option('real')},
+       depends: ccal_chessboard, suite: 'tools', timeout: 300)
 endif
 
 # camera files against OpenCV and a YAML parser (needs the tools' libyaml)

@@ -1,7 +1,8 @@
 /* SPDX-License-Identifier: MIT */
-/* ccal-chessboard: the inner corners of a chessboard in each image
- * (ccal/chessboard.h), as CSV for ccal-calibrate --corners, as JSON, and
- * drawn on the frames. A Linux host program: uses the heap. */
+/* ccal-chessboard: the inner corners of a chessboard (ccal/chessboard.h),
+ * or the centres of a circle grid (ccal/circles.h), in each image, as CSV
+ * for ccal-calibrate --corners, as JSON, and drawn on the frames. A Linux
+ * host program: uses the heap. */
 #include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -9,6 +10,7 @@
 
 #include "args.h"
 #include "ccal/chessboard.h"
+#include "ccal/circles.h"
 #include "frame_plot.h"
 #include "image_file.h"
 #include "out.h"
@@ -18,7 +20,8 @@ static void usage(FILE *f)
 {
     (void)fprintf(
         f,
-        "usage: ccal-chessboard --pattern COLSxROWS [--win N] [--json] [--svg OUT] IMAGE...\n"
+        "usage: ccal-chessboard --pattern COLSxROWS [--circles|--acircles] [--win N] [--json]\n"
+        "                       [--svg OUT] IMAGE...\n"
         "\n"
         "Finds the chessboard of COLS x ROWS inner corners (each >= 3) in each image\n"
         "(binary PGM, PNG or JPEG, read as grey; '-' is standard input) and refines its\n"
@@ -28,21 +31,34 @@ static void usage(FILE *f)
         "counts odd or both even) starts nearest the image's origin and is reported as\n"
         "symmetric. Pixels: u right, v down, (0, 0) the centre of the top-left pixel.\n"
         "\n"
-        "  --pattern COLSxROWS  inner corners across and down, e.g. 9x6\n"
+        "With --circles or --acircles: the centres of a grid of dark circles on a light\n"
+        "ground instead, COLS circles a row, ROWS rows, in OpenCV's order\n"
+        "(cv::findCirclesGrid): row-major. --acircles: OpenCV's asymmetric grid, each\n"
+        "row offset by half a step from the one before (4x11 for OpenCV's printed\n"
+        "pattern); with an odd ROWS its order is the pattern's own, circle 0 its (0, 0).\n"
+        "A symmetric grid (or an asymmetric one of even ROWS) is ordered by the image:\n"
+        "rows running most nearly to the right, circle 0 at their start, and is\n"
+        "reported as symmetric.\n"
+        "\n"
+        "  --pattern COLSxROWS  inner corners (circles) across and down, e.g. 9x6\n"
+        "  --circles            a symmetric circle grid\n"
+        "  --acircles           an asymmetric circle grid\n"
         "  --win N              half-size of the sub-pixel window, 1..15 (default 5:\n"
         "                       cv::cornerSubPix's winSize (5, 5)); about a fifth of a\n"
-        "                       square is right\n"
-        "  --json               {\"pattern\": [COLS, ROWS], \"images\": [{\"file\", \"width\",\n"
+        "                       square is right (chessboards only)\n"
+        "  --json               {\"pattern\": [COLS, ROWS], \"target\": \"chessboard\" |\n"
+        "                       \"circles\" | \"acircles\", \"images\": [{\"file\", \"width\",\n"
         "                       \"height\", \"found\", \"lattice\", \"symmetric\", \"corners\":\n"
         "                       [[u, v], ...]}]} (corners [] when not found; lattice: the\n"
-        "                       corners of the largest lattice grown)\n"
+        "                       corners (circles) of the largest lattice grown)\n"
         "  --svg OUT            each frame with its corners in order, corner 0 ringed\n"
         "\n"
         "Without --json: CSV view,corner,u,v on standard output (view: the file), which\n"
         "ccal-calibrate --corners reads. An image without the board is reported on\n"
         "standard error.\n"
         "Exit status: 0 the board found in every image, 1 not in some, 2 bad usage or\n"
-        "an image that cannot be read (or wider than %d px, the detector's limit).\n",
+        "an image that cannot be read (or wider than %d px, the chessboard detector's\n"
+        "limit).\n",
         CCAL_CHESSBOARD_MAX_WIDTH);
 }
 
@@ -52,10 +68,12 @@ typedef struct found_ {
     ccal_real *uv; /* cols rows, 2 when found */
 } found_;
 
-static void json_out(const found_ *fs, int n, long cols, long rows)
+static const char *const TARGET_[3] = {"chessboard", "circles", "acircles"};
+
+static void json_out(const found_ *fs, int n, long cols, long rows, int target)
 {
     int k, j;
-    printf("{\"pattern\": [%ld, %ld], \"images\": [", cols, rows);
+    printf("{\"pattern\": [%ld, %ld], \"target\": \"%s\", \"images\": [", cols, rows, TARGET_[target]);
     for (k = 0; k < n; k++) {
         printf("%s\n  {\"file\": ", k ? "," : "");
         tool_jstr(stdout, fs[k].file);
@@ -76,7 +94,7 @@ static void json_out(const found_ *fs, int n, long cols, long rows)
 /* one panel per image, one below the other: the frame, the corners joined
  * in their order (row by row), corner 0 ringed and each row's first
  * corner numbered */
-static int write_svg(const char *path, const found_ *fs, const image *ims, int n, long cols, long rows)
+static int write_svg(const char *path, const found_ *fs, const image *ims, int n, long cols, long rows, int target)
 {
     const double bx = 75, gap = 120;
     double by = 40, width = 420, height = 0;
@@ -99,11 +117,14 @@ static int write_svg(const char *path, const found_ *fs, const image *ims, int n
         const char *base = strrchr(fs[k].file, '/');
         base = base != NULL ? base + 1 : fs[k].file;
         if (fs[k].found) {
-            (void)snprintf(buf, sizeof buf, "%.100s: %ld x %ld corners%s", base, cols, rows,
-                           fs[k].symmetric ? " (symmetric board: the order is one of two)" : "");
+            (void)snprintf(buf, sizeof buf, "%.100s: %ld x %ld %s%s", base, cols, rows,
+                           target ? "circles" : "corners",
+                           !fs[k].symmetric ? ""
+                           : target ? " (symmetric grid: ordered by the image)"
+                                    : " (symmetric board: the order is one of two)");
         } else {
-            (void)snprintf(buf, sizeof buf, "%.100s: no %ld x %ld board (%d corners in the largest lattice)", base,
-                           cols, rows, fs[k].lattice);
+            (void)snprintf(buf, sizeof buf, "%.100s: no %ld x %ld %s (%d in the largest lattice)", base, cols,
+                           rows, TARGET_[target], fs[k].lattice);
         }
         plot_text(f, bx, by - 12, 13, "start", "title", buf);
         if (frame_panel(f, &p, ims[k].px, ims[k].w, ims[k].h, bx, by) != 0) {
@@ -132,9 +153,9 @@ static int write_svg(const char *path, const found_ *fs, const image *ims, int n
         }
         plot_scale_bar(f, &p, "px");
         {
-            const plot_key keys[3] = {{"circle", "#e00", "corner (sub-pixel)"},
-                                      {"line", "#0a0", "the order, row by row (each row's first corner numbered)"},
-                                      {"ring", "#06f", "corner 0"}};
+            const plot_key keys[3] = {{"circle", "#e00", target ? "circle centre" : "corner (sub-pixel)"},
+                                      {"line", "#0a0", "the order, row by row (each row's first numbered)"},
+                                      {"ring", "#06f", target ? "circle 0" : "corner 0"}};
             plot_legend(f, bx, by + p.bh + 50, keys, fs[k].found ? 3 : 1);
         }
         by += p.bh + gap;
@@ -143,18 +164,21 @@ static int write_svg(const char *path, const found_ *fs, const image *ims, int n
     return tool_close_written(f, "ccal-chessboard", path);
 }
 
-static const tool_opt OPTS_[] = {{"--pattern", 1}, {"--win", 1}, {"--json", 0}, {"--svg", 1}};
+static const tool_opt OPTS_[] = {{"--pattern", 1}, {"--circles", 0}, {"--acircles", 0},
+                                 {"--win", 1},     {"--json", 0},    {"--svg", 1}};
 
 int main(int argc, char **argv)
 {
     static ccal_chessboard_ws ws;
+    static ccal_circles_ws cws;
     const char *svg = NULL;
     long cols = 0, rows = 0, win = 5;
-    int json = 0, i, k, n = 0, rc, missing = 0;
+    int json = 0, i, k, n = 0, rc, missing = 0, target = 0; /* 0 chessboard, 1 circles, 2 acircles */
     char **paths;
     found_ *fs = NULL;
     image *ims = NULL;
     ccal_chessboard_cfg cfg;
+    ccal_circles_cfg ccfg;
     rc = tool_args("ccal-chessboard", &argc, &argv, OPTS_, (int)(sizeof OPTS_ / sizeof OPTS_[0]));
     if (rc != 0) {
         return rc;
@@ -166,6 +190,13 @@ int main(int argc, char **argv)
             return 0;
         } else if (strcmp(argv[i], "--json") == 0) {
             json = 1;
+        } else if (strcmp(argv[i], "--circles") == 0 || strcmp(argv[i], "--acircles") == 0) {
+            const int t = argv[i][2] == 'c' ? 1 : 2;
+            if (target != 0 && target != t) {
+                (void)fprintf(stderr, "ccal-chessboard: --circles and --acircles exclude each other\n");
+                return 2;
+            }
+            target = t;
         } else if (strcmp(argv[i], "--pattern") == 0 && i + 1 < argc) {
             if (!tool_parse_pair("ccal-chessboard", "--pattern", argv[++i], 3, 1000, &cols, &rows)) {
                 return 2;
@@ -190,6 +221,11 @@ int main(int argc, char **argv)
         usage(stderr);
         return 2;
     }
+    if (target != 0 && cols * rows > CCAL_DETECT_MAX_BLOBS) {
+        (void)fprintf(stderr, "ccal-chessboard: --pattern %ldx%ld: at most %d circles (the detector's limit)\n",
+                      cols, rows, CCAL_DETECT_MAX_BLOBS);
+        return 2;
+    }
     if (cols * rows > CCAL_CHESSBOARD_MAX_CAND / 2) {
         (void)fprintf(stderr, "ccal-chessboard: --pattern %ldx%ld: at most %d corners (the detector's limit)\n", cols,
                       rows, CCAL_CHESSBOARD_MAX_CAND / 2);
@@ -197,6 +233,8 @@ int main(int argc, char **argv)
     }
     memset(&cfg, 0, sizeof cfg);
     cfg.win = (int)win;
+    memset(&ccfg, 0, sizeof ccfg);
+    ccfg.asymmetric = target == 2;
     fs = calloc((size_t)n, sizeof *fs);
     ims = calloc((size_t)n, sizeof *ims);
     rc = fs == NULL || ims == NULL ? 2 : 0;
@@ -213,7 +251,7 @@ int main(int argc, char **argv)
         }
         fs[k].w = ims[k].w;
         fs[k].h = ims[k].h;
-        if (ims[k].w > CCAL_CHESSBOARD_MAX_WIDTH) {
+        if (target == 0 && ims[k].w > CCAL_CHESSBOARD_MAX_WIDTH) {
             (void)fprintf(stderr, "ccal-chessboard: %s: %d px wide; the detector takes at most %d\n", paths[k],
                           ims[k].w, CCAL_CHESSBOARD_MAX_WIDTH);
             rc = 2;
@@ -225,8 +263,16 @@ int main(int argc, char **argv)
             rc = 2;
             break;
         }
-        s = ccal_chessboard_find(fs[k].uv, &res, &ws, ims[k].px, ims[k].w, ims[k].h, ims[k].w, (int)cols, (int)rows,
-                                 &cfg);
+        if (target != 0) {
+            ccal_circles_result cres;
+            s = ccal_circles_find(fs[k].uv, &cres, &cws, ims[k].px, ims[k].w, ims[k].h, (size_t)ims[k].w, (int)cols,
+                                  (int)rows, &ccfg);
+            res.found = cres.found;
+            res.symmetric = cres.symmetric;
+        } else {
+            s = ccal_chessboard_find(fs[k].uv, &res, &ws, ims[k].px, ims[k].w, ims[k].h, ims[k].w, (int)cols,
+                                     (int)rows, &cfg);
+        }
         if (s == CCAL_OK) {
             fs[k].found = 1;
             fs[k].symmetric = res.symmetric;
@@ -236,8 +282,8 @@ int main(int argc, char **argv)
             rc = 2;
             break;
         } else {
-            (void)fprintf(stderr, "ccal-chessboard: %s: no %ldx%ld board (%d corners in the largest lattice)\n",
-                          paths[k], cols, rows, res.found);
+            (void)fprintf(stderr, "ccal-chessboard: %s: no %ldx%ld %s (%d %s in the largest lattice)\n", paths[k],
+                          cols, rows, target ? "circle grid" : "board", res.found, target ? "circles" : "corners");
             missing++;
         }
         fs[k].lattice = fs[k].found ? (int)(cols * rows) : res.found;
@@ -248,7 +294,7 @@ int main(int argc, char **argv)
     }
     if (rc == 0) {
         if (json) {
-            json_out(fs, n, cols, rows);
+            json_out(fs, n, cols, rows, target);
         } else {
             printf("view,corner,u,v\n");
             for (k = 0; k < n; k++) {
@@ -257,7 +303,7 @@ int main(int argc, char **argv)
                 }
             }
         }
-        if (svg != NULL && write_svg(svg, fs, ims, n, cols, rows) != 0) {
+        if (svg != NULL && write_svg(svg, fs, ims, n, cols, rows, target) != 0) {
             rc = 2;
         }
         if (tool_close_stdout("ccal-chessboard") != 0) {

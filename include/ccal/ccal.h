@@ -22,5 +22,6 @@
 #include "ccal/pnp.h"
 #include "ccal/calib.h"
 #include "ccal/chessboard.h"
+#include "ccal/circles.h"
 
 #endif /* CCAL_CCAL_H */

@@ -1,0 +1,529 @@
+/* SPDX-License-Identifier: MIT */
+/* Circle grids on rendered frames of a known camera (320 x 240, the
+ * Cortex-M4F's size): every centre found, in the stated order, within a
+ * stated distance of its circle's true projection -- symmetric and
+ * asymmetric grids, tilted, turned every way, blurred and noisy under
+ * uneven light, light on dark, in a wider buffer; the levels beyond
+ * Otsu's under steep light; specks that fill the blob buffer; and the
+ * statuses of a circle missing, a larger grid, a grid cut by the frame's
+ * edge, an empty frame and bad input. */
+#include <string.h>
+
+#include "test_util.h"
+#include "ccal/circles.h"
+#include "ccal/camera.h"
+#include "ccal/geom.h"
+
+enum { W = 320, H = 240, MAXC = 64, STRIDE = W + 13 };
+
+/* 0 <= x <= bound (a distance; -1 for not found fails) */
+#define TEST_TOL(x, bound)                                                                    \
+    do {                                                                                      \
+        double x_ = (double)(x);                                                              \
+        if (!(x_ >= 0 && x_ <= (double)(bound))) {                                            \
+            fail_msg("%s = %.4g, expected within 0..%.4g", #x, x_, (double)(bound));          \
+        }                                                                                     \
+    } while (0)
+
+static ccal_circles_ws ws;
+static uint8_t img[H * STRIDE];
+static uint8_t tmp[H * W];
+static uint8_t edge[(H + 1) * (W + 1)];
+static ccal_real uv[2 * MAXC], truth[2 * MAXC];
+
+typedef struct scene {
+    ccal_camera cam;
+    int cols, rows, asym;
+    double step;   /* s: the grid's step (m); a symmetric grid's circles s apart,
+                      an asymmetric one's rows s apart, 2 s along a row */
+    double rad;    /* circle radius (m) */
+    double blur;   /* box blurs of 3 x 3 */
+    double noise;  /* grey levels, sd */
+    double light;  /* brightness falls from 1 to 1 - light across the frame */
+    int bright;    /* light circles on dark */
+    int extra;     /* one more column drawn than asked for */
+    int hole;      /* circle index left out, -1 none */
+} scene;
+
+/* circle (j, i)'s centre on the board */
+static void centre(const scene *s, int j, int i, double *X, double *Y)
+{
+    *X = s->asym ? (2 * j + i % 2) * s->step : j * s->step;
+    *Y = i * s->step;
+}
+
+/* grey of board point (X, Y): circles 25 on a margin of 235 two steps
+ * wide, 128 beyond (inverted when bright) */
+static double shade(const scene *s, double X, double Y)
+{
+    const int cols = s->cols + s->extra;
+    const double w = s->asym ? (2 * cols - 1) * s->step : (cols - 1) * s->step, h = (s->rows - 1) * s->step;
+    int i, j, i0 = (int)floor(Y / s->step + 0.5);
+    double g = 128;
+    if (X >= -2 * s->step && X <= w + 2 * s->step && Y >= -2 * s->step && Y <= h + 2 * s->step) {
+        g = 235;
+        for (i = i0 - 1; i <= i0 + 1; i++) {
+            for (j = 0; i >= 0 && i < s->rows && j < cols; j++) {
+                double cx, cy;
+                centre(s, j, i, &cx, &cy);
+                if ((cx - X) * (cx - X) + (cy - Y) * (cy - Y) < s->rad * s->rad && i * s->cols + j != s->hole) {
+                    g = 25;
+                }
+            }
+        }
+    }
+    return s->bright ? 260 - g : g;
+}
+
+/* the board point seen at pixel (x, y); 0 when the ray misses */
+static int board_point(const ccal_camera_prep *prep, const double Rt[9], const double C[3], double x, double y,
+                       double *X, double *Y)
+{
+    ccal_real px[2], xn[2];
+    double d[3], t;
+    int k;
+    px[0] = (ccal_real)x;
+    px[1] = (ccal_real)y;
+    if (ccal_camera_normalise(prep, px, xn, 50, NULL) != CCAL_OK) {
+        return 0;
+    }
+    for (k = 0; k < 3; k++) {
+        d[k] = Rt[3 * k] * (double)xn[0] + Rt[3 * k + 1] * (double)xn[1] + Rt[3 * k + 2];
+    }
+    if (!(fabs(d[2]) > 1e-12)) {
+        return 0;
+    }
+    t = -C[2] / d[2];
+    if (!(t > 0)) {
+        return 0;
+    }
+    *X = C[0] + t * d[0];
+    *Y = C[1] + t * d[1];
+    return 1;
+}
+
+static double sample(const scene *s, const ccal_camera_prep *prep, const double Rt[9], const double C[3], double x,
+                     double y)
+{
+    double X, Y;
+    return board_point(prep, Rt, C, x, y, &X, &Y) ? shade(s, X, Y) : 128;
+}
+
+/* renders the frame into img (stride STRIDE): a pixel whose four corners
+ * see one grey is that grey, else 16 samples; then light, blur, noise;
+ * truth[] the circles' centres projected, row-major */
+static void render(const scene *s, test_rng *rng)
+{
+    ccal_camera_prep prep;
+    ccal_real R[9];
+    double Rt[9], C[3];
+    int x, y, i, j, k, b;
+    assert_status(ccal_camera_prepare(&prep, &s->cam), CCAL_OK);
+    assert_status(ccal_rodrigues(R, NULL, s->cam.r), CCAL_OK);
+    for (i = 0; i < 3; i++) {
+        for (j = 0; j < 3; j++) {
+            Rt[3 * i + j] = (double)R[3 * j + i];
+        }
+    }
+    for (i = 0; i < 3; i++) {
+        C[i] = -(Rt[3 * i] * (double)s->cam.t[0] + Rt[3 * i + 1] * (double)s->cam.t[1] +
+                 Rt[3 * i + 2] * (double)s->cam.t[2]);
+    }
+    for (y = 0; y <= H; y++) {
+        for (x = 0; x <= W; x++) {
+            edge[(W + 1) * y + x] = (uint8_t)sample(s, &prep, Rt, C, x - 0.5, y - 0.5);
+        }
+    }
+    for (y = 0; y < H; y++) {
+        for (x = 0; x < W; x++) {
+            const uint8_t *e = edge + (W + 1) * y + x;
+            double acc = e[0];
+            if (e[0] != e[1] || e[0] != e[W + 1] || e[0] != e[W + 2]) {
+                acc = 0;
+                for (k = 0; k < 16; k++) {
+                    const double ox = (k + 0.5) / 16 - 0.5, oy = ((5 * k + 3) % 16 + 0.5) / 16 - 0.5;
+                    acc += sample(s, &prep, Rt, C, x + ox, y + oy) / 16;
+                }
+            }
+            acc *= 1 - s->light * (double)x / W;
+            tmp[W * y + x] = (uint8_t)(acc < 0 ? 0 : acc > 255 ? 255 : acc + 0.5);
+        }
+    }
+    for (b = 0; b < (int)s->blur; b++) {
+        for (y = 0; y < H; y++) {
+            memcpy(img + STRIDE * y, tmp + W * y, W);
+        }
+        for (y = 1; y < H - 1; y++) {
+            for (x = 1; x < W - 1; x++) {
+                int sum = 0, dx, dy;
+                for (dy = -1; dy <= 1; dy++) {
+                    for (dx = -1; dx <= 1; dx++) {
+                        sum += img[STRIDE * (y + dy) + x + dx];
+                    }
+                }
+                tmp[W * y + x] = (uint8_t)((sum + 4) / 9);
+            }
+        }
+    }
+    memset(img, 7, sizeof img); /* the stride's padding: neither ground nor circle */
+    for (y = 0; y < H; y++) {
+        for (x = 0; x < W; x++) {
+            const double g = tmp[W * y + x] + s->noise * test_gauss(rng);
+            img[STRIDE * y + x] = (uint8_t)(g < 0 ? 0 : g > 255 ? 255 : g + 0.5);
+        }
+    }
+    for (i = 0; i < s->rows; i++) {
+        for (j = 0; j < s->cols; j++) {
+            ccal_real X[3];
+            double cx, cy;
+            centre(s, j, i, &cx, &cy);
+            X[0] = (ccal_real)cx;
+            X[1] = (ccal_real)cy;
+            X[2] = 0;
+            assert_status(ccal_camera_project(&s->cam, X, truth + 2 * (i * s->cols + j), NULL, NULL, NULL), CCAL_OK);
+        }
+    }
+}
+
+/* a grid of cols x rows circles, step 25 mm (asymmetric: 18 mm), radius
+ * a third of the nearest spacing, its centre 0.7 m in front, turned by r */
+static scene make_scene(int cols, int rows, int asym, double r0, double r1, double r2)
+{
+    scene s;
+    ccal_real R[9];
+    double cx, cy;
+    int k;
+    memset(&s, 0, sizeof s);
+    s.cam.cu = (ccal_real)159.5;
+    s.cam.cv = (ccal_real)119.5;
+    s.cam.f = (ccal_real)300;
+    s.cam.p = 1;
+    s.cam.width = W;
+    s.cam.height = H;
+    s.cols = cols;
+    s.rows = rows;
+    s.asym = asym;
+    s.step = asym ? 0.018 : 0.025;
+    s.rad = asym ? 0.018 * 0.45 : 0.025 / 3;
+    s.hole = -1;
+    s.cam.r[0] = (ccal_real)r0;
+    s.cam.r[1] = (ccal_real)r1;
+    s.cam.r[2] = (ccal_real)r2;
+    assert_status(ccal_rodrigues(R, NULL, s.cam.r), CCAL_OK);
+    cx = 0.5 * (asym ? (2 * cols - 1) * s.step : (cols - 1) * s.step);
+    cy = 0.5 * (rows - 1) * s.step;
+    for (k = 0; k < 3; k++) {
+        s.cam.t[k] = (ccal_real)((k == 2 ? 0.7 : 0.0) - ((double)R[3 * k] * cx + (double)R[3 * k + 1] * cy));
+    }
+    return s;
+}
+
+/* finds the grid; the worst distance of uv[k] to truth[perm(k)] where
+ * perm is the identity (turned 0) or the reversal (turned 1); -1 when not
+ * found */
+static double find_worst(const scene *s, int turned, ccal_circles_result *res, double *mean)
+{
+    ccal_circles_cfg cfg;
+    const int n = s->cols * s->rows;
+    double worst = 0, sum = 0;
+    int k;
+    memset(&cfg, 0, sizeof cfg);
+    cfg.asymmetric = s->asym;
+    cfg.bright = s->bright;
+    if (ccal_circles_find(uv, res, &ws, img, W, H, STRIDE, s->cols, s->rows, &cfg) != CCAL_OK) {
+        return -1;
+    }
+    for (k = 0; k < n; k++) {
+        const int t = turned ? n - 1 - k : k;
+        const double d = hypot((double)(uv[2 * k] - truth[2 * t]), (double)(uv[2 * k + 1] - truth[2 * t + 1]));
+        worst = d > worst ? d : worst;
+        sum += d;
+    }
+    if (mean != NULL) {
+        *mean = sum / n;
+    }
+    return worst;
+}
+
+/* views of 7 x 5 and 5 x 4 symmetric grids: upright (rows to the right:
+ * the board's own order) and turned half round (reversed), tilted 25 deg
+ * either way and rolled 30; sharp, then blurred, noisy, the light falling
+ * by 40 % */
+static void test_symmetric_views(void **state)
+{
+    static const double pose[][4] = {
+        /* r0, r1, r2, turned */
+        {0, 0, 0, 0},       {0.44, 0, 0, 0},       {0, -0.44, 0, 0}, {0.3, 0.3, 0.52, 0},
+        {0, 0, 3.14159, 1}, {0.4, 0.2, -2.8, 1},
+    };
+    test_rng rng = {11};
+    int p, hard, g;
+    (void)state;
+    for (g = 0; g < 2; g++) {
+        for (hard = 0; hard < 2; hard++) {
+            for (p = 0; p < (int)(sizeof pose / sizeof pose[0]); p++) {
+                scene s = make_scene(g ? 5 : 7, g ? 4 : 5, 0, pose[p][0], pose[p][1], pose[p][2]);
+                ccal_circles_result res;
+                double worst, mean = 0;
+                if (hard) {
+                    s.blur = 2;
+                    s.noise = 4;
+                    s.light = 0.4;
+                }
+                render(&s, &rng);
+                worst = find_worst(&s, (int)pose[p][3], &res, &mean);
+                print_message("symmetric %dx%d pose %d %s: worst %.3f mean %.3f px, level %d, %d levels, %d seeds\n",
+                              s.cols, s.rows, p, hard ? "hard" : "sharp", worst, mean, res.threshold, res.levels,
+                              res.seeds);
+                assert_true(worst >= 0);
+                TEST_TOL(worst, 0.25);
+                TEST_TOL(mean, 0.12);
+                assert_int_equal(res.symmetric, 1);
+                assert_int_equal(res.found, s.cols * s.rows);
+                assert_status(res.status, CCAL_OK);
+            }
+        }
+    }
+}
+
+/* OpenCV's 4 x 11 and a 5 x 7 asymmetric grid (odd rows: one reading)
+ * turned every quarter and between, tilted: always the pattern's own
+ * order; 4 x 6 (even rows) looks the same turned half round: either
+ * order, reported symmetric */
+static void test_asymmetric_views(void **state)
+{
+    static const double roll[] = {0, 0.65, 1.5708, 3.14159, -1.5708, -2.4};
+    test_rng rng = {12};
+    int p, g;
+    (void)state;
+    for (g = 0; g < 3; g++) {
+        for (p = 0; p < (int)(sizeof roll / sizeof roll[0]); p++) {
+            const int cols = g == 0 ? 4 : g == 1 ? 5 : 4, rows = g == 0 ? 11 : g == 1 ? 7 : 6;
+            scene s = make_scene(cols, rows, 1, 0.35 * (p % 2), -0.25 * (p % 3 == 1), roll[p]);
+            ccal_circles_result res;
+            double worst, other, mean = 0, omean = 0;
+            s.blur = 1;
+            s.noise = 3;
+            s.light = 0.3;
+            render(&s, &rng);
+            worst = find_worst(&s, 0, &res, &mean);
+            other = find_worst(&s, 1, &res, &omean);
+            print_message("asymmetric %dx%d roll %.2f: worst %.3f (reversed %.3f) mean %.3f px, %d levels\n", cols,
+                          rows, roll[p], worst, other, mean, res.levels);
+            if (rows % 2 == 0) {
+                assert_int_equal(res.symmetric, 1);
+                if (other < worst) {
+                    worst = other;
+                    mean = omean;
+                }
+            } else {
+                assert_int_equal(res.symmetric, 0);
+            }
+            assert_true(worst >= 0);
+            TEST_TOL(worst, 0.25);
+            TEST_TOL(mean, 0.12);
+        }
+    }
+}
+
+/* light circles on a dark ground found with bright set, not without */
+static void test_bright(void **state)
+{
+    scene s = make_scene(6, 4, 0, 0.2, 0.1, 0.1);
+    ccal_circles_cfg cfg;
+    ccal_circles_result res;
+    test_rng rng = {13};
+    (void)state;
+    s.bright = 1;
+    s.noise = 2;
+    render(&s, &rng);
+    TEST_TOL(find_worst(&s, 0, &res, NULL), 0.25);
+    memset(&cfg, 0, sizeof cfg);
+    assert_status(ccal_circles_find(uv, &res, &ws, img, W, H, STRIDE, 6, 4, &cfg), CCAL_E_NO_SOLUTION);
+    assert_int_equal(res.levels, 8);
+}
+
+/* A dim board under a bright window: the top 70 rows at 250, the rest at
+ * 55 % (ground 129, circles 14, beyond the board 70). Otsu's level splits
+ * the window from the rest, and the board is one dark blob; a level
+ * further on finds the grid. With one level, or a fixed level below the
+ * circles' grey, it is not found; with that level fixed, it is. */
+static void test_levels(void **state)
+{
+    scene s = make_scene(7, 5, 0, 0, 0, 0);
+    ccal_circles_cfg cfg;
+    ccal_circles_result res;
+    test_rng rng = {14};
+    int x, y, level;
+    (void)state;
+    s.noise = 2;
+    render(&s, &rng);
+    for (y = 0; y < H; y++) {
+        for (x = 0; x < W; x++) {
+            uint8_t *p = img + STRIDE * y + x;
+            *p = (uint8_t)(y < 70 ? 250 : (*p * 55 + 50) / 100);
+        }
+    }
+    TEST_TOL(find_worst(&s, 0, &res, NULL), 0.25);
+    print_message("dim board, bright window: found at level %d, the %d-th level tried\n", res.threshold,
+                  res.levels);
+    assert_true(res.levels > 1);
+    level = res.threshold;
+    memset(&cfg, 0, sizeof cfg);
+    cfg.max_thresholds = 1;
+    assert_status(ccal_circles_find(uv, &res, &ws, img, W, H, STRIDE, 7, 5, &cfg), CCAL_E_NO_SOLUTION);
+    assert_int_equal(res.levels, 1);
+    assert_true(res.threshold > 129); /* Otsu's: above the board's ground */
+    cfg.threshold = 6;
+    assert_status(ccal_circles_find(uv, &res, &ws, img, W, H, STRIDE, 7, 5, &cfg), CCAL_E_NO_SOLUTION);
+    assert_int_equal(res.levels, 1);
+    assert_int_equal(res.threshold, 6);
+    cfg.threshold = level;
+    assert_status(ccal_circles_find(uv, &res, &ws, img, W, H, STRIDE, 7, 5, &cfg), CCAL_OK);
+    assert_int_equal(res.levels, 1);
+}
+
+/* 200 specks of 3 x 3 dark pixels: the blob buffer fills at the smallest
+ * area of 9 px; doubling it drops them and the grid is found */
+static void test_specks(void **state)
+{
+    scene s = make_scene(7, 5, 0, 0.1, 0, 0);
+    ccal_circles_result res;
+    test_rng rng = {15};
+    int k;
+    (void)state;
+    render(&s, &rng);
+    for (k = 0; k < 200; k++) {
+        const int x = 2 + 5 * (k % 60), y = 3 + 4 * (k / 60), dy = k >= 120 ? 200 : 0;
+        int a, b;
+        for (a = 0; a < 3; a++) {
+            for (b = 0; b < 3; b++) {
+                img[STRIDE * (y + dy + a) + x + b] = 20;
+            }
+        }
+    }
+    TEST_TOL(find_worst(&s, 0, &res, NULL), 0.25);
+    assert_true(res.blobs >= 35 && res.blobs < CCAL_DETECT_MAX_BLOBS);
+}
+
+/* refused: a circle missing, a larger grid than asked for, the grid cut
+ * by the frame's edge, an empty frame, a grid asked for the wrong way */
+static void test_not_found(void **state)
+{
+    ccal_circles_cfg cfg;
+    ccal_circles_result res;
+    test_rng rng = {16};
+    scene s = make_scene(7, 5, 0, 0.1, 0.1, 0);
+    (void)state;
+    memset(&cfg, 0, sizeof cfg);
+    s.hole = 17;
+    render(&s, &rng);
+    assert_status(ccal_circles_find(uv, &res, &ws, img, W, H, STRIDE, 7, 5, &cfg), CCAL_E_NO_SOLUTION);
+    assert_int_equal(res.found, 34);
+    assert_int_equal(res.status, CCAL_E_NO_SOLUTION);
+    assert_int_equal(res.seeds, 8 * 16);
+    s.hole = -1;
+    s.extra = 1;
+    render(&s, &rng);
+    assert_status(ccal_circles_find(uv, &res, &ws, img, W, H, STRIDE, 7, 5, &cfg), CCAL_E_NO_SOLUTION);
+    assert_int_equal(res.found, 40);
+    assert_status(ccal_circles_find(uv, &res, &ws, img, W, H, STRIDE, 8, 5, &cfg), CCAL_OK);
+    /* asked as 5 x 7: the one reading with 5 a row has its rows running
+     * down (or up) the frame */
+    s.extra = 0;
+    render(&s, &rng);
+    assert_status(ccal_circles_find(uv, &res, &ws, img, W, H, STRIDE, 5, 7, &cfg), CCAL_OK);
+    assert_true(fabs((double)(uv[8] - uv[0])) < 0.2 * fabs((double)(uv[9] - uv[1])));
+    assert_int_equal(res.symmetric, 1);
+    /* a symmetric grid is not an asymmetric one */
+    cfg.asymmetric = 1;
+    assert_status(ccal_circles_find(uv, &res, &ws, img, W, H, STRIDE, 7, 5, &cfg), CCAL_E_NO_SOLUTION);
+    cfg.asymmetric = 0;
+    /* moved left until its first column is cut by the edge (centred on x = 0) */
+    s.cam.t[0] = (ccal_real)((double)s.cam.t[0] - 0.7 * (159.5 - 3 * 0.025 * 300 / 0.7) / 300);
+    render(&s, &rng);
+    assert_status(ccal_circles_find(uv, &res, &ws, img, W, H, STRIDE, 7, 5, &cfg), CCAL_E_NO_SOLUTION);
+    assert_int_equal(res.found, 30);
+    /* no contrast: one level, no blobs */
+    memset(img, 90, sizeof img);
+    assert_status(ccal_circles_find(uv, &res, &ws, img, W, H, STRIDE, 7, 5, &cfg), CCAL_E_NO_SOLUTION);
+    assert_int_equal(res.levels, 1);
+    assert_int_equal(res.blobs, 0);
+    assert_int_equal(res.found, 0);
+    /* max_seeds caps the seeds per level */
+    s = make_scene(7, 5, 0, 0.1, 0.1, 0);
+    s.hole = 3;
+    render(&s, &rng);
+    cfg.max_seeds = 5;
+    cfg.max_thresholds = 3;
+    assert_status(ccal_circles_find(uv, &res, &ws, img, W, H, STRIDE, 7, 5, &cfg), CCAL_E_NO_SOLUTION);
+    assert_int_equal(res.levels, 3);
+    assert_int_equal(res.seeds, 15);
+}
+
+static void test_bad_input(void **state)
+{
+    ccal_circles_cfg cfg;
+    ccal_circles_result res;
+    (void)state;
+    memset(&cfg, 0, sizeof cfg);
+    memset(img, 200, sizeof img);
+    assert_status(ccal_circles_find(NULL, &res, &ws, img, W, H, W, 4, 4, &cfg), CCAL_E_INVALID);
+    assert_int_equal(res.status, CCAL_E_INVALID);
+    assert_status(ccal_circles_find(uv, &res, NULL, img, W, H, W, 4, 4, &cfg), CCAL_E_INVALID);
+    assert_status(ccal_circles_find(uv, &res, &ws, NULL, W, H, W, 4, 4, &cfg), CCAL_E_INVALID);
+    assert_status(ccal_circles_find(uv, NULL, &ws, img, 0, H, W, 4, 4, &cfg), CCAL_E_INVALID);
+    assert_status(ccal_circles_find(uv, NULL, &ws, img, W, 0, W, 4, 4, &cfg), CCAL_E_INVALID);
+    assert_status(ccal_circles_find(uv, NULL, &ws, img, 65536, 1, 65536, 4, 4, &cfg), CCAL_E_INVALID);
+    assert_status(ccal_circles_find(uv, NULL, &ws, img, 1, 65536, 1, 4, 4, &cfg), CCAL_E_INVALID);
+    assert_status(ccal_circles_find(uv, NULL, &ws, img, W, H, W - 1, 4, 4, &cfg), CCAL_E_INVALID);
+    assert_status(ccal_circles_find(uv, NULL, &ws, img, W, H, W, 2, 4, &cfg), CCAL_E_INVALID);
+    assert_status(ccal_circles_find(uv, NULL, &ws, img, W, H, W, 4, 2, &cfg), CCAL_E_INVALID);
+    assert_status(ccal_circles_find(uv, NULL, &ws, img, W, H, W, 3, CCAL_DETECT_MAX_BLOBS / 3 + 1, &cfg),
+                  CCAL_E_INVALID);
+    assert_status(ccal_circles_find(uv, NULL, &ws, img, W, H, W, CCAL_DETECT_MAX_BLOBS / 3 + 1, 3, &cfg),
+                  CCAL_E_INVALID);
+    assert_status(ccal_circles_find(uv, NULL, &ws, img, W, H, W, 8, 9, &cfg), CCAL_E_INVALID); /* 72 > 64 */
+    assert_status(ccal_circles_find(uv, NULL, &ws, img, W, H, W, 8, 8, &cfg), CCAL_E_NO_SOLUTION);
+    cfg.asymmetric = 2;
+    assert_status(ccal_circles_find(uv, NULL, &ws, img, W, H, W, 4, 4, &cfg), CCAL_E_INVALID);
+    cfg.asymmetric = 0;
+    cfg.bright = -1;
+    assert_status(ccal_circles_find(uv, NULL, &ws, img, W, H, W, 4, 4, &cfg), CCAL_E_INVALID);
+    cfg.bright = 0;
+    cfg.threshold = 256;
+    assert_status(ccal_circles_find(uv, NULL, &ws, img, W, H, W, 4, 4, &cfg), CCAL_E_INVALID);
+    cfg.threshold = -1;
+    assert_status(ccal_circles_find(uv, NULL, &ws, img, W, H, W, 4, 4, &cfg), CCAL_E_INVALID);
+    cfg.threshold = 0;
+    cfg.max_thresholds = 33;
+    assert_status(ccal_circles_find(uv, NULL, &ws, img, W, H, W, 4, 4, &cfg), CCAL_E_INVALID);
+    cfg.max_thresholds = -1;
+    assert_status(ccal_circles_find(uv, NULL, &ws, img, W, H, W, 4, 4, &cfg), CCAL_E_INVALID);
+    cfg.max_thresholds = 0;
+    cfg.max_seeds = CCAL_DETECT_MAX_BLOBS + 1;
+    assert_status(ccal_circles_find(uv, NULL, &ws, img, W, H, W, 4, 4, &cfg), CCAL_E_INVALID);
+    cfg.max_seeds = -1;
+    assert_status(ccal_circles_find(uv, NULL, &ws, img, W, H, W, 4, 4, &cfg), CCAL_E_INVALID);
+    cfg.max_seeds = 0;
+    cfg.min_roundness = (ccal_real)1.5;
+    assert_status(ccal_circles_find(uv, NULL, &ws, img, W, H, W, 4, 4, &cfg), CCAL_E_INVALID);
+    cfg.min_roundness = (ccal_real)-0.1;
+    assert_status(ccal_circles_find(uv, NULL, &ws, img, W, H, W, 4, 4, &cfg), CCAL_E_INVALID);
+    cfg.min_roundness = (ccal_real)NAN;
+    assert_status(ccal_circles_find(uv, NULL, &ws, img, W, H, W, 4, 4, &cfg), CCAL_E_INVALID);
+    cfg.min_roundness = 0;
+    /* a 1 x 1 frame is valid: nothing in it */
+    assert_status(ccal_circles_find(uv, &res, &ws, img, 1, 1, 1, 4, 4, NULL), CCAL_E_NO_SOLUTION);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_symmetric_views), cmocka_unit_test(test_asymmetric_views),
+        cmocka_unit_test(test_bright),          cmocka_unit_test(test_levels),
+        cmocka_unit_test(test_specks),          cmocka_unit_test(test_not_found),
+        cmocka_unit_test(test_bad_input),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
