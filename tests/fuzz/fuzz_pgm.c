@@ -4,6 +4,9 @@
  * side and its pixels were in the input (w h <= input size: nothing is
  * allocated from the header alone); detection returns OK or RANGE, and
  * every blob has a finite centroid inside the frame and a box that holds it.
+ * Then a 3 x 3 circle grid, symmetric or asymmetric by the first byte's
+ * lowest bit: OK or NO_SOLUTION within the level and seed caps, every
+ * centre found finite and inside the frame.
  * The first input byte chooses PGM or raw (then its width). */
 #include <math.h>
 #include <string.h>
@@ -15,12 +18,16 @@
 static image im;
 static ccal_detect_ws ws;
 static ccal_blob blobs[CCAL_DETECT_MAX_BLOBS];
+static ccal_circles_ws cws;
+static ccal_real uv[2 * 9];
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     FILE *f;
     int raw_w = 0, raw_h = 0, ok, nb = 0, thr = 0, k;
     ccal_status st;
+    ccal_circles_cfg cc;
+    ccal_circles_result cr;
     if (size < 2) {
         return 0;
     }
@@ -51,6 +58,18 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         FUZZ_REQUIRE(b->x0 <= b->x1 && b->y0 <= b->y1 && b->x1 < im.w && b->y1 < im.h);
         FUZZ_REQUIRE(b->cx >= (ccal_real)b->x0 - (ccal_real)0.5 && b->cx <= (ccal_real)b->x1 + (ccal_real)0.5);
         FUZZ_REQUIRE(b->cy >= (ccal_real)b->y0 - (ccal_real)0.5 && b->cy <= (ccal_real)b->y1 + (ccal_real)0.5);
+    }
+    memset(&cc, 0, sizeof cc);
+    cc.asymmetric = data[0] & 1;
+    cc.max_thresholds = 3;
+    cc.max_seeds = 4;
+    st = ccal_circles_find(uv, &cr, &cws, im.px, im.w, im.h, (size_t)im.w, 3, 3, &cc);
+    FUZZ_REQUIRE((st == CCAL_OK || st == CCAL_E_NO_SOLUTION) && cr.status == st);
+    FUZZ_REQUIRE(cr.levels >= 1 && cr.levels <= 3 && cr.seeds >= 0 && cr.seeds <= 3 * 4);
+    for (k = 0; st == CCAL_OK && k < 9; k++) {
+        FUZZ_REQUIRE(isfinite(uv[2 * k]) && isfinite(uv[2 * k + 1]));
+        FUZZ_REQUIRE(uv[2 * k] >= 0 && uv[2 * k] <= (ccal_real)(im.w - 1) && uv[2 * k + 1] >= 0 &&
+                     uv[2 * k + 1] <= (ccal_real)(im.h - 1));
     }
     return 0;
 }
