@@ -28,7 +28,7 @@ static int cell_(const ccal_circles_ws *ws, int m, int p, int q)
 /* areas within a factor 2 of each other (perspective shrinks neighbours little) */
 static int alike_(const ccal_blob *a, const ccal_blob *b)
 {
-    return a->area <= 2u * b->area && b->area <= 2u * a->area;
+    return (uint64_t)a->area <= 2u * (uint64_t)b->area && (uint64_t)b->area <= 2u * (uint64_t)a->area;
 }
 
 /* The seed's steps: e1 to its nearest alike blob, e2 to the nearest alike
@@ -205,9 +205,9 @@ static ccal_real rightward_(const ccal_circles_ws *ws, int m, const int16_t *idx
 
 /* The lattice as the pattern: the readings that fit, the most rightward
  * chosen (the first of equals); uv filled. Returns the number that fit. */
-static int order_(const ccal_circles_ws *ws, int m, const grid_ *g, ccal_real *uv)
+static int order_(ccal_circles_ws *ws, int m, const grid_ *g, ccal_real *uv)
 {
-    int16_t idx[CCAL_DETECT_MAX_BLOBS], pick[CCAL_DETECT_MAX_BLOBS];
+    int16_t *idx = ws->idx, *pick = ws->pick;
     ccal_real best = CCAL_R(-3);
     int r, h, fits = 0;
     for (r = 0; r < 4; r++) {
@@ -318,6 +318,8 @@ static ccal_status blobs_(ccal_circles_ws *ws, int *n, int *T, const uint8_t *im
         if (*n == 0) {
             return s; /* runs beyond CCAL_DETECT_MAX_RUNS: no blobs */
         }
+        /* no wrap: more than 64 blobs of min_area fit in 2^32 px, so min_area
+         * < 2^26 and 4 doublings stay below 2^30 */
         d.min_area *= 2u;
     }
     return CCAL_E_RANGE;
@@ -330,7 +332,8 @@ ccal_status ccal_circles_find(ccal_real *uv, ccal_circles_result *res, ccal_circ
     ccal_circles_result r0;
     ccal_circles_cfg c;
     grid_ g;
-    int lo = -1, hi = -1, levels, t, tried[32], ntried = 0;
+    int lo = -1, hi = -1, levels, t, ntried = 0;
+    uint8_t tried[32]; /* the levels tried (1..255) */
     ccal_status st;
     if (res == NULL) {
         res = &r0;
@@ -378,7 +381,7 @@ ccal_status ccal_circles_find(ccal_real *uv, ccal_circles_result *res, ccal_circ
         }
         /* a level with more runs or blobs than fit is passed over */
         st = blobs_(ws, &n, &T, img, width, height, stride, &c);
-        tried[ntried++] = T;
+        tried[ntried++] = (uint8_t)T;
         res->levels++;
         res->threshold = T;
         res->blobs = n;

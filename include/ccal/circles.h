@@ -68,9 +68,10 @@ typedef struct ccal_circles_result {
 typedef struct ccal_circles_ws {
     ccal_detect_ws det;
     ccal_blob blob[CCAL_DETECT_MAX_BLOBS];
-    int16_t gp[CCAL_DETECT_MAX_BLOBS], gq[CCAL_DETECT_MAX_BLOBS]; /* a blob's lattice cell */
-    int16_t member[CCAL_DETECT_MAX_BLOBS];                          /* the lattice, in growth order */
-    uint8_t used[CCAL_DETECT_MAX_BLOBS];                            /* in a lattice already tried */
+    int16_t gp[CCAL_DETECT_MAX_BLOBS], gq[CCAL_DETECT_MAX_BLOBS];  /* a blob's lattice cell */
+    int16_t member[CCAL_DETECT_MAX_BLOBS];                           /* the lattice, in growth order */
+    int16_t idx[CCAL_DETECT_MAX_BLOBS], pick[CCAL_DETECT_MAX_BLOBS]; /* a reading, the one kept */
+    uint8_t used[CCAL_DETECT_MAX_BLOBS];                             /* tried as a seed */
 } ccal_circles_ws;
 
 /* Finds a grid of cols x rows circles (each >= 3, cols * rows <=
