@@ -254,7 +254,7 @@ static int level_(ccal_real *uv, ccal_circles_result *res, ccal_circles_ws *ws, 
 {
     uint32_t med = median_area_(ws->blob, n);
     int tries;
-    memset(ws->used, 0, (size_t)n);
+    memset(ws->used, 0, sizeof ws->used);
     for (tries = 0; tries < max_seeds; tries++) {
         ccal_real e[4], bestr = CCAL_REAL_MAX_;
         int k, s = -1, m, fits;
