@@ -13,7 +13,7 @@ endif
 ccal_sources = files('status.c', 'linalg.c', 'geom.c', 'camera.c', 'intrinsic.c',
                      'corner.c', 'twopoint.c', 'refine.c', 'uncertainty.c', 'kaneko.c',
                      'dlt.c', 'triangulate.c', 'wire.c', 'detect.c', 'lens.c',
-                     'stats.c', 'pnp.c', 'calib.c', 'chessboard.c', 'circles.c')
+                     'stats.c', 'pnp.c', 'calib.c', 'chessboard.c', 'circles.c', 'cornerimg.c')
 
 libccal_static = static_library('cornercal', ccal_sources,
   include_directories: [ccal_inc, src_inc],

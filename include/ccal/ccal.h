@@ -23,5 +23,6 @@
 #include "ccal/calib.h"
 #include "ccal/chessboard.h"
 #include "ccal/circles.h"
+#include "ccal/cornerimg.h"
 
 #endif /* CCAL_CCAL_H */

@@ -16,5 +16,5 @@ config_h = configure_file(input: 'config.h.in', output: 'config.h',
 ccal_headers = files('ccal.h', 'status.h', 'geom.h', 'camera.h', 'intrinsic.h',
                      'corner.h', 'twopoint.h', 'refine.h', 'uncertainty.h', 'kaneko.h',
                      'dlt.h', 'triangulate.h', 'wire.h', 'detect.h', 'lens.h',
-                     'stats.h', 'pnp.h', 'calib.h', 'chessboard.h', 'circles.h')
+                     'stats.h', 'pnp.h', 'calib.h', 'chessboard.h', 'circles.h', 'cornerimg.h')
 install_headers(ccal_headers, config_h, subdir: 'ccal')

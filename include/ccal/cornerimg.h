@@ -1,0 +1,110 @@
+/* SPDX-License-Identifier: MIT */
+/* cornercal cornerimg: a photographed room (or box) corner in an 8-bit grey
+ * frame: the vertex, the three edges meeting there and the dark round
+ * marks, without heap (docs/corner-photo.md).
+ *
+ *  1. Marks: dark blobs by ccal_detect (ccal/detect.h) at a few levels
+ *     from the frame's darkest pixels up (0.25 % .. 4 % of them below the
+ *     level); the level with the most blobs that pass the filters (area,
+ *     roundness, off the frame's edge) is kept.
+ *  2. Edge points: Sobel gradients, thinned to their maxima across the
+ *     edge, above min_gradient (and above the level that keeps at most
+ *     CCAL_CORNERIMG_MAX_POINTS of them); points on or beside a mark are
+ *     left out.
+ *  3. Lines: RANSAC over pairs of edge points whose gradients are normal
+ *     to the line through them (max_iter samples a line, a fixed seed),
+ *     refined by total least squares, one line after another (at most 6).
+ *  4. The corner: of the lines, the three that meet nearest one point
+ *     with their points on one side of it (three rays). Then the vertex
+ *     and the rays are refined together: each ray's direction is
+ *     ccal_corner_edge_direction (ccal/corner.h) over its points relative
+ *     to the vertex, and the vertex the least-squares point of the three
+ *     rays' lines, repeated (refine_iter times).
+ * Pixels: u right, v down, (0, 0) the centre of the top-left pixel. */
+#ifndef CCAL_CORNERIMG_H
+#define CCAL_CORNERIMG_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "ccal/config.h"
+#include "ccal/detect.h"
+#include "ccal/status.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#ifndef CCAL_CORNERIMG_MAX_WIDTH
+#define CCAL_CORNERIMG_MAX_WIDTH 2048 /* widest frame: three gradient rows of it */
+#endif
+#ifndef CCAL_CORNERIMG_MAX_POINTS
+#define CCAL_CORNERIMG_MAX_POINTS 2048 /* edge points kept (the strongest) */
+#endif
+#ifndef CCAL_CORNERIMG_MAX_MARKS
+#define CCAL_CORNERIMG_MAX_MARKS 32
+#endif
+#define CCAL_CORNERIMG_MAX_LINES 6
+#define CCAL_CORNERIMG_RAY_SAMPLE 256 /* a ray's points handed to ccal_corner_edge_direction, at most */
+
+/* Zeroed: the defaults. */
+typedef struct ccal_cornerimg_cfg {
+    int min_gradient;            /* Sobel |gx| + |gy| at least (0: 40; a sharp step of
+                                    10 grey levels gives 40) */
+    int max_iter;                /* RANSAC samples a line, 1..100000 (0: 400) */
+    int refine_iter;             /* vertex and ray refinements, 1..50 (0: 5) */
+    uint32_t mark_min_area;      /* px (0: 12) */
+    uint32_t mark_max_area;      /* px (0: a hundredth of the frame) */
+    ccal_real mark_min_roundness; /* 0..1 (0: 0.5) */
+} ccal_cornerimg_cfg;
+
+typedef struct ccal_cornerimg_result {
+    ccal_status status;
+    ccal_real vertex[2];       /* px */
+    ccal_real edge[3][2];      /* unit image directions away from the vertex, by angle
+                                  atan2(v, u) from -pi */
+    int edge_points[3];        /* points on each ray */
+    ccal_real edge_rms[3];     /* their rms distance from the ray (px) */
+    int points;                /* edge points kept */
+    int gradient;              /* the level they passed */
+    int lines;                 /* lines found */
+    int iterations;            /* RANSAC samples drawn, all lines */
+    int nmarks;
+    ccal_real mark[CCAL_CORNERIMG_MAX_MARKS][2]; /* centres (px), by area, largest first */
+    uint32_t mark_area[CCAL_CORNERIMG_MAX_MARKS];
+    int mark_level;            /* the grey level the marks are below */
+} ccal_cornerimg_result;
+
+typedef struct ccal_cornerimg_pt_ {
+    int16_t x, y, gx, gy;
+} ccal_cornerimg_pt_;
+
+/* Caller-owned workspace (sizeof tells; with the defaults the blob
+ * detector's runs are most of it, CCAL_DETECT_MAX_RUNS in ccal/detect.h). */
+typedef struct ccal_cornerimg_ws {
+    int16_t grad[3][2][CCAL_CORNERIMG_MAX_WIDTH]; /* gx, gy of three rows */
+    ccal_cornerimg_pt_ pt[CCAL_CORNERIMG_MAX_POINTS];
+    uint8_t line[CCAL_CORNERIMG_MAX_POINTS];      /* the point's line, 255 none */
+    uint32_t hist[256];
+    ccal_real ray[2 * CCAL_CORNERIMG_RAY_SAMPLE];
+    ccal_detect_ws det;
+    ccal_blob blob[CCAL_DETECT_MAX_BLOBS];
+} ccal_cornerimg_ws;
+
+/* Finds the corner in img (width x height, 16..CCAL_CORNERIMG_MAX_WIDTH
+ * wide, 16..65535 high, row y at img + y stride). Returns (and stores in
+ * res->status):
+ *   CCAL_OK             vertex, edges and marks (perhaps none) found
+ *   CCAL_E_NO_SOLUTION  no three edge lines meeting at one point: no
+ *                       corner, too little contrast between the faces, or
+ *                       the vertex out of the frame (res->lines says how
+ *                       many lines were found)
+ *   CCAL_E_INVALID      NULL, sizes or cfg out of range */
+ccal_status ccal_cornerimg_find(ccal_cornerimg_result *res, ccal_cornerimg_ws *ws, const uint8_t *img, int width,
+                                int height, size_t stride, const ccal_cornerimg_cfg *cfg);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* CCAL_CORNERIMG_H */

@@ -1,0 +1,530 @@
+/* SPDX-License-Identifier: MIT */
+/* A photographed corner: vertex, edges and marks; see ccal/cornerimg.h. */
+#include <string.h>
+
+#include "ccal/corner.h"
+#include "ccal/cornerimg.h"
+#include "ccal_internal.h"
+
+#define MIN_LINE_ 24 /* edge points for a line, and for a ray */
+#define NONE_ 255
+
+typedef struct line_ {
+    ccal_real cu, cv, du, dv; /* a point on it and its unit direction */
+    int n;
+} line_;
+
+static uint32_t rng_(uint32_t *s)
+{
+    *s ^= *s << 13;
+    *s ^= *s >> 17;
+    *s ^= *s << 5;
+    return *s;
+}
+
+/* the gradient is normal to direction (du, dv): within about 18 deg */
+static int normal_(const ccal_cornerimg_pt_ *p, ccal_real du, ccal_real dv)
+{
+    const ccal_real gx = (ccal_real)p->gx, gy = (ccal_real)p->gy, a = gx * du + gy * dv;
+    return a * a <= CCAL_R(0.1) * (gx * gx + gy * gy);
+}
+
+/* ---- marks ---- */
+
+static int detect_at_(ccal_cornerimg_ws *ws, int *nb, int T, const uint8_t *img, int w, int h, size_t stride,
+                      const ccal_cornerimg_cfg *c)
+{
+    ccal_detect_cfg d;
+    memset(&d, 0, sizeof d);
+    d.threshold = T;
+    d.dark = 1;
+    d.min_area = c->mark_min_area;
+    d.max_area = c->mark_max_area;
+    d.min_roundness = c->mark_min_roundness;
+    d.reject_border = 1;
+    return ccal_detect(ws->blob, CCAL_DETECT_MAX_BLOBS, nb, NULL, &ws->det, img, w, h, stride, &d) == CCAL_OK;
+}
+
+/* the levels below which 0.25, 0.5, 1, 2, 4 % of the pixels lie; the one
+ * with the most blobs (the lowest of equals) is kept, its blobs left in
+ * ws->blob, the marks in res by area */
+static int marks_(ccal_cornerimg_result *res, ccal_cornerimg_ws *ws, const uint8_t *img, int w, int h,
+                  size_t stride, const ccal_cornerimg_cfg *c)
+{
+    static const uint32_t frac[5] = {25, 50, 100, 200, 400}; /* per 10000 */
+    uint64_t total = (uint64_t)w * (uint64_t)h, acc;
+    int x, y, k, g, best = -1, bestT = 0, last = -1, nb = 0, i, j;
+    memset(ws->hist, 0, sizeof ws->hist);
+    for (y = 0; y < h; y++) {
+        const uint8_t *row = img + stride * (size_t)y;
+        for (x = 0; x < w; x++) {
+            ws->hist[row[x]]++;
+        }
+    }
+    for (k = 0; k < 5; k++) {
+        int T;
+        acc = 0;
+        for (g = 0; g < 255; g++) {
+            acc += ws->hist[g];
+            if (acc * 10000u >= total * frac[k]) {
+                break;
+            }
+        }
+        T = g + 1; /* pixels <= g */
+        if (T == last) {
+            continue;
+        }
+        last = T;
+        if (detect_at_(ws, &nb, T, img, w, h, stride, c) && nb > best) {
+            best = nb;
+            bestT = T;
+        }
+    }
+    res->nmarks = 0;
+    res->mark_level = bestT;
+    if (best <= 0 || !detect_at_(ws, &nb, bestT, img, w, h, stride, c)) {
+        return 0;
+    }
+    /* largest first */
+    for (i = 0; i < nb; i++) {
+        for (j = i + 1; j < nb; j++) {
+            if (ws->blob[j].area > ws->blob[i].area) {
+                const ccal_blob t = ws->blob[i];
+                ws->blob[i] = ws->blob[j];
+                ws->blob[j] = t;
+            }
+        }
+    }
+    for (i = 0; i < nb && i < CCAL_CORNERIMG_MAX_MARKS; i++) {
+        res->mark[i][0] = ws->blob[i].cx;
+        res->mark[i][1] = ws->blob[i].cy;
+        res->mark_area[i] = ws->blob[i].area;
+    }
+    res->nmarks = i;
+    return nb;
+}
+
+/* ---- edge points ---- */
+
+/* Sobel gx, gy of row y (1..h-2) into slot s; 0 at the row's ends */
+static void sobel_(ccal_cornerimg_ws *ws, const uint8_t *img, int w, size_t stride, int y, int s)
+{
+    const uint8_t *a = img + stride * (size_t)(y - 1), *b = a + stride, *c = b + stride;
+    int16_t *gx = ws->grad[s][0], *gy = ws->grad[s][1];
+    int x;
+    gx[0] = gy[0] = gx[w - 1] = gy[w - 1] = 0;
+    for (x = 1; x < w - 1; x++) {
+        gx[x] = (int16_t)((a[x + 1] + 2 * b[x + 1] + c[x + 1]) - (a[x - 1] + 2 * b[x - 1] + c[x - 1]));
+        gy[x] = (int16_t)((c[x - 1] + 2 * c[x] + c[x + 1]) - (a[x - 1] + 2 * a[x] + a[x + 1]));
+    }
+}
+
+static int mag_(const ccal_cornerimg_ws *ws, int s, int x)
+{
+    const int gx = ws->grad[s][0][x], gy = ws->grad[s][1][x];
+    return (gx < 0 ? -gx : gx) + (gy < 0 ? -gy : gy);
+}
+
+/* a point on or within 3 px of a mark's box */
+static int on_mark_(const ccal_cornerimg_ws *ws, int nb, int x, int y)
+{
+    int k;
+    for (k = 0; k < nb; k++) {
+        const ccal_blob *b = &ws->blob[k];
+        if (x + 3 >= (int)b->x0 && x <= (int)b->x1 + 3 && y + 3 >= (int)b->y0 && y <= (int)b->y1 + 3) {
+            return 1;
+        }
+    }
+    return 0;
+}
+
+/* One sweep of the frame: the gradient maxima across the edge of at
+ * least t; keep 0: their histogram (|g| / 4); keep 1: stored in ws->pt
+ * (not beside a mark). Returns the number stored. */
+static int sweep_(ccal_cornerimg_ws *ws, const uint8_t *img, int w, int h, size_t stride, int t, int keep, int nb)
+{
+    int y, x, n = 0;
+    sobel_(ws, img, w, stride, 1, 1);
+    sobel_(ws, img, w, stride, 2, 2);
+    for (y = 2; y < h - 2; y++) {
+        const int s0 = (y - 1) % 3, s1 = y % 3, s2 = (y + 1) % 3;
+        sobel_(ws, img, w, stride, y + 1, s2);
+        for (x = 2; x < w - 2; x++) {
+            const int gx = ws->grad[s1][0][x], gy = ws->grad[s1][1][x];
+            const int ax = gx < 0 ? -gx : gx, ay = gy < 0 ? -gy : gy, m = ax + ay;
+            int m1, m2;
+            if (m < t) {
+                continue;
+            }
+            /* the neighbours across the edge: the gradient's direction
+             * to the nearest 45 deg (tan 22.5 = 0.414 ~ 5 / 12) */
+            if (12 * ay <= 5 * ax) {
+                m1 = mag_(ws, s1, x - 1);
+                m2 = mag_(ws, s1, x + 1);
+            } else if (12 * ax <= 5 * ay) {
+                m1 = mag_(ws, s0, x);
+                m2 = mag_(ws, s2, x);
+            } else if ((gx > 0) == (gy > 0)) {
+                m1 = mag_(ws, s0, x - 1);
+                m2 = mag_(ws, s2, x + 1);
+            } else {
+                m1 = mag_(ws, s0, x + 1);
+                m2 = mag_(ws, s2, x - 1);
+            }
+            if (!(m > m1 && m >= m2)) {
+                continue;
+            }
+            if (!keep) {
+                ws->hist[m / 4 > 255 ? 255 : m / 4]++;
+            } else if (n < CCAL_CORNERIMG_MAX_POINTS && !on_mark_(ws, nb, x, y)) {
+                ws->pt[n].x = (int16_t)x;
+                ws->pt[n].y = (int16_t)y;
+                ws->pt[n].gx = (int16_t)gx;
+                ws->pt[n].gy = (int16_t)gy;
+                n++;
+            }
+        }
+    }
+    return n;
+}
+
+/* ---- lines ---- */
+
+/* total least squares over the free points within gate px of line l with
+ * normal gradients: l moved to their centroid and principal direction;
+ * returns their number */
+static int fit_(const ccal_cornerimg_ws *ws, int n, line_ *l, ccal_real gate)
+{
+    ccal_real su = 0, sv = 0, suu = 0, svv = 0, suv = 0, mu, mv, cuu, cvv, cuv, a;
+    int k, m = 0;
+    for (k = 0; k < n; k++) {
+        const ccal_cornerimg_pt_ *p = &ws->pt[k];
+        const ccal_real du = (ccal_real)p->x - l->cu, dv = (ccal_real)p->y - l->cv;
+        const ccal_real d = -du * l->dv + dv * l->du;
+        if (ws->line[k] == NONE_ && d * d <= gate * gate && normal_(p, l->du, l->dv)) {
+            su += du;
+            sv += dv;
+            suu += du * du;
+            svv += dv * dv;
+            suv += du * dv;
+            m++;
+        }
+    }
+    if (m < 2) {
+        return m;
+    }
+    mu = su / (ccal_real)m;
+    mv = sv / (ccal_real)m;
+    cuu = suu / (ccal_real)m - mu * mu;
+    cvv = svv / (ccal_real)m - mv * mv;
+    cuv = suv / (ccal_real)m - mu * mv;
+    a = CCAL_R(0.5) * ccal_atan2_(CCAL_R(2) * cuv, cuu - cvv);
+    l->cu += mu;
+    l->cv += mv;
+    l->du = ccal_cos_(a);
+    l->dv = ccal_sin_(a);
+    return m;
+}
+
+/* up to CCAL_CORNERIMG_MAX_LINES lines, one after another */
+static int lines_(ccal_cornerimg_result *res, ccal_cornerimg_ws *ws, int n, line_ *L, int max_iter)
+{
+    const int st = 1 + n / 512; /* the samples' inliers counted on every st-th point */
+    uint32_t seed = 0x9e3779b9u;
+    int nl = 0, it, k;
+    memset(ws->line, NONE_, sizeof ws->line);
+    while (nl < CCAL_CORNERIMG_MAX_LINES && n >= 2) {
+        line_ best;
+        int bn = 0, m;
+        memset(&best, 0, sizeof best);
+        for (it = 0; it < max_iter; it++) {
+            const int i = (int)(rng_(&seed) % (uint32_t)n), j = (int)(rng_(&seed) % (uint32_t)n);
+            const ccal_cornerimg_pt_ *a = &ws->pt[i], *b = &ws->pt[j];
+            ccal_real du = (ccal_real)(b->x - a->x), dv = (ccal_real)(b->y - a->y), len;
+            int cnt = 0;
+            res->iterations++;
+            if (ws->line[i] != NONE_ || ws->line[j] != NONE_ || du * du + dv * dv < CCAL_R(100)) {
+                continue;
+            }
+            len = ccal_sqrt_(du * du + dv * dv);
+            du /= len;
+            dv /= len;
+            if (!normal_(a, du, dv) || !normal_(b, du, dv)) {
+                continue;
+            }
+            for (k = 0; k < n; k += st) {
+                const ccal_cornerimg_pt_ *p = &ws->pt[k];
+                const ccal_real d = -(ccal_real)(p->x - a->x) * dv + (ccal_real)(p->y - a->y) * du;
+                cnt += ws->line[k] == NONE_ && d * d <= CCAL_R(2.25) && normal_(p, du, dv);
+            }
+            if (cnt > bn) {
+                bn = cnt;
+                best.cu = (ccal_real)a->x;
+                best.cv = (ccal_real)a->y;
+                best.du = du;
+                best.dv = dv;
+            }
+        }
+        if (bn * st < MIN_LINE_) {
+            break;
+        }
+        (void)fit_(ws, n, &best, CCAL_R(2));
+        m = fit_(ws, n, &best, CCAL_R(1.5));
+        if (m < MIN_LINE_) {
+            break;
+        }
+        best.n = 0;
+        for (k = 0; k < n; k++) { /* the line's points */
+            const ccal_cornerimg_pt_ *p = &ws->pt[k];
+            const ccal_real d = -((ccal_real)p->x - best.cu) * best.dv + ((ccal_real)p->y - best.cv) * best.du;
+            if (ws->line[k] == NONE_ && d * d <= CCAL_R(2.25) && normal_(p, best.du, best.dv)) {
+                ws->line[k] = (uint8_t)nl;
+                best.n++;
+            }
+        }
+        L[nl++] = best;
+    }
+    return nl;
+}
+
+/* the least-squares point of lines a, b, c: 0 when they are near parallel */
+static int meet_(const line_ *l3[3], ccal_real v[2])
+{
+    ccal_real A = 0, B = 0, C = 0, bu = 0, bv = 0, det;
+    int k;
+    for (k = 0; k < 3; k++) {
+        const ccal_real nu = -l3[k]->dv, nv = l3[k]->du, c = nu * l3[k]->cu + nv * l3[k]->cv;
+        A += nu * nu;
+        B += nu * nv;
+        C += nv * nv;
+        bu += nu * c;
+        bv += nv * c;
+    }
+    det = A * C - B * B;
+    if (!(det > CCAL_R(1e-3))) {
+        return 0;
+    }
+    v[0] = (C * bu - B * bv) / det;
+    v[1] = (A * bv - B * bu) / det;
+    return 1;
+}
+
+/* Line l's points seen from v: the side most lie on (+1 / -1) and the
+ * score (their number) when they are a ray from v -- 85 % on one side,
+ * the nearest within 30 px of v -- else 0. */
+static int ray_(const ccal_cornerimg_ws *ws, int n, int li, const line_ *l, const ccal_real v[2], int *side)
+{
+    ccal_real near_pos = CCAL_REAL_MAX_, near_neg = CCAL_REAL_MAX_;
+    int k, pos = 0, neg = 0;
+    for (k = 0; k < n; k++) {
+        if (ws->line[k] == li) {
+            const ccal_real t = ((ccal_real)ws->pt[k].x - v[0]) * l->du + ((ccal_real)ws->pt[k].y - v[1]) * l->dv;
+            if (t >= 0) {
+                pos++;
+                near_pos = t < near_pos ? t : near_pos;
+            } else {
+                neg++;
+                near_neg = -t < near_neg ? -t : near_neg;
+            }
+        }
+    }
+    *side = pos >= neg ? 1 : -1;
+    if (100 * (pos >= neg ? pos : neg) < 85 * (pos + neg) || (pos >= neg ? near_pos : near_neg) > CCAL_R(30)) {
+        return 0;
+    }
+    return pos >= neg ? pos : neg;
+}
+
+/* ---- the corner ---- */
+
+/* The three rays refined with the vertex: each ray's direction from its
+ * points (within 2 px, beyond 4 px of the vertex, normal gradients) by
+ * ccal_corner_edge_direction, then the vertex as the least-squares point
+ * of the rays' lines over all their points. */
+static int refine_(ccal_cornerimg_result *res, ccal_cornerimg_ws *ws, int n, ccal_real v[2], ccal_real d[3][2],
+                   int iters)
+{
+    int it, k, r;
+    for (it = 0; it < iters; it++) {
+        ccal_real A = 0, B = 0, C = 0, bu = 0, bv = 0, det;
+        for (r = 0; r < 3; r++) {
+            ccal_real su = 0, sv = 0, ss = 0, nu, nv, c;
+            int cnt = 0, m = 0, stride;
+            for (k = 0; k < n; k++) {
+                const ccal_cornerimg_pt_ *p = &ws->pt[k];
+                const ccal_real pu = (ccal_real)p->x - v[0], pv = (ccal_real)p->y - v[1];
+                const ccal_real t = pu * d[r][0] + pv * d[r][1], e = -pu * d[r][1] + pv * d[r][0];
+                cnt += t > CCAL_R(4) && e * e <= CCAL_R(4) && normal_(p, d[r][0], d[r][1]);
+            }
+            if (cnt < MIN_LINE_) {
+                return 0;
+            }
+            stride = (cnt + CCAL_CORNERIMG_RAY_SAMPLE - 1) / CCAL_CORNERIMG_RAY_SAMPLE;
+            cnt = 0;
+            for (k = 0; k < n; k++) {
+                const ccal_cornerimg_pt_ *p = &ws->pt[k];
+                const ccal_real pu = (ccal_real)p->x - v[0], pv = (ccal_real)p->y - v[1];
+                const ccal_real t = pu * d[r][0] + pv * d[r][1], e = -pu * d[r][1] + pv * d[r][0];
+                if (t > CCAL_R(4) && e * e <= CCAL_R(4) && normal_(p, d[r][0], d[r][1])) {
+                    if (cnt % stride == 0 && m < CCAL_CORNERIMG_RAY_SAMPLE) {
+                        ws->ray[2 * m] = pu;
+                        ws->ray[2 * m + 1] = pv;
+                        m++;
+                    }
+                    su += (ccal_real)p->x;
+                    sv += (ccal_real)p->y;
+                    ss += e * e;
+                    cnt++;
+                }
+            }
+            if (ccal_corner_edge_direction(d[r], ws->ray, m) != CCAL_OK) {
+                return 0; /* not reached: the points are beyond 4 px */
+            }
+            res->edge_points[r] = cnt;
+            res->edge_rms[r] = ccal_sqrt_(ss / (ccal_real)cnt);
+            /* the ray's line through its points' centroid: n . x = n . centroid */
+            nu = -d[r][1];
+            nv = d[r][0];
+            c = nu * su + nv * sv; /* times cnt */
+            A += (ccal_real)cnt * nu * nu;
+            B += (ccal_real)cnt * nu * nv;
+            C += (ccal_real)cnt * nv * nv;
+            bu += nu * c;
+            bv += nv * c;
+        }
+        det = A * C - B * B;
+        if (!(det > CCAL_R(0))) {
+            return 0; /* not reached: the rays are 15 deg apart or more */
+        }
+        v[0] = (C * bu - B * bv) / det;
+        v[1] = (A * bv - B * bu) / det;
+    }
+    return 1;
+}
+
+ccal_status ccal_cornerimg_find(ccal_cornerimg_result *res, ccal_cornerimg_ws *ws, const uint8_t *img, int width,
+                                int height, size_t stride, const ccal_cornerimg_cfg *cfg)
+{
+    ccal_cornerimg_cfg c;
+    line_ L[CCAL_CORNERIMG_MAX_LINES];
+    ccal_real v[2] = {0, 0}, d[3][2];
+    int n, nb, nl, t, acc, b, i, j, k, best = 0, pick[3] = {0, 0, 0};
+    if (res == NULL) {
+        return CCAL_E_INVALID;
+    }
+    memset(res, 0, sizeof *res);
+    memset(&c, 0, sizeof c);
+    if (cfg != NULL) {
+        c = *cfg;
+    }
+    if (ws == NULL || img == NULL || width < 16 || width > CCAL_CORNERIMG_MAX_WIDTH || height < 16 ||
+        height > 65535 || stride < (size_t)width || c.min_gradient < 0 || c.min_gradient > 2040 || c.max_iter < 0 ||
+        c.max_iter > 100000 || c.refine_iter < 0 || c.refine_iter > 50 || !isfinite(c.mark_min_roundness) ||
+        c.mark_min_roundness < CCAL_R(0) || c.mark_min_roundness > CCAL_R(1) ||
+        (c.mark_max_area > 0 && c.mark_max_area < c.mark_min_area)) {
+        res->status = CCAL_E_INVALID;
+        return CCAL_E_INVALID;
+    }
+    c.min_gradient = c.min_gradient > 0 ? c.min_gradient : 40;
+    c.max_iter = c.max_iter > 0 ? c.max_iter : 400;
+    c.refine_iter = c.refine_iter > 0 ? c.refine_iter : 5;
+    c.mark_min_area = c.mark_min_area > 0 ? c.mark_min_area : 12u;
+    c.mark_max_area = c.mark_max_area > 0 ? c.mark_max_area : (uint32_t)((uint64_t)width * (uint64_t)height / 100u);
+    c.mark_min_roundness = c.mark_min_roundness > CCAL_R(0) ? c.mark_min_roundness : CCAL_R(0.5);
+    nb = marks_(res, ws, img, width, height, stride, &c);
+    /* the gradient level: at least min_gradient, and few enough maxima to keep */
+    memset(ws->hist, 0, sizeof ws->hist);
+    (void)sweep_(ws, img, width, height, stride, c.min_gradient, 0, 0);
+    t = 255;
+    acc = 0;
+    for (b = 255; b >= 0; b--) {
+        acc += (int)ws->hist[b];
+        if (acc > CCAL_CORNERIMG_MAX_POINTS) {
+            break;
+        }
+        t = b;
+    }
+    t = 4 * t > c.min_gradient ? 4 * t : c.min_gradient;
+    res->gradient = t;
+    n = sweep_(ws, img, width, height, stride, t, 1, nb);
+    res->points = n;
+    nl = lines_(res, ws, n, L, c.max_iter);
+    res->lines = nl;
+    /* the three lines that are three rays from one point */
+    for (i = 0; i < nl; i++) {
+        for (j = i + 1; j < nl; j++) {
+            for (k = j + 1; k < nl; k++) {
+                const line_ *l3[3];
+                ccal_real p[2], dd[3][2];
+                int q, score = 0, ok = 1, side;
+                l3[0] = &L[i];
+                l3[1] = &L[j];
+                l3[2] = &L[k];
+                if (!meet_(l3, p)) {
+                    continue;
+                }
+                for (q = 0; q < 3 && ok; q++) {
+                    const int li = q == 0 ? i : q == 1 ? j : k;
+                    const ccal_real e = -(p[0] - l3[q]->cu) * l3[q]->dv + (p[1] - l3[q]->cv) * l3[q]->du;
+                    const int s = ray_(ws, n, li, l3[q], p, &side);
+                    ok = e * e <= CCAL_R(16) && s > 0;
+                    score += s;
+                    dd[q][0] = (ccal_real)side * l3[q]->du;
+                    dd[q][1] = (ccal_real)side * l3[q]->dv;
+                }
+                /* rays at least 15 deg apart (cos 15 = 0.966) */
+                for (q = 0; q < 3 && ok; q++) {
+                    ok = dd[q][0] * dd[(q + 1) % 3][0] + dd[q][1] * dd[(q + 1) % 3][1] < CCAL_R(0.966);
+                }
+                if (ok && score > best && p[0] >= 0 && p[1] >= 0 && p[0] <= (ccal_real)(width - 1) &&
+                    p[1] <= (ccal_real)(height - 1)) {
+                    best = score;
+                    pick[0] = i;
+                    pick[1] = j;
+                    pick[2] = k;
+                    v[0] = p[0];
+                    v[1] = p[1];
+                    memcpy(d, dd, sizeof d);
+                }
+            }
+        }
+    }
+    if (best == 0 || !refine_(res, ws, n, v, d, c.refine_iter) || !(v[0] >= 0 && v[1] >= 0 &&
+                                                                      v[0] <= (ccal_real)(width - 1) &&
+                                                                      v[1] <= (ccal_real)(height - 1))) {
+        res->status = CCAL_E_NO_SOLUTION;
+        return CCAL_E_NO_SOLUTION;
+    }
+    (void)pick;
+    /* by angle from -pi */
+    {
+        int order[3] = {0, 1, 2}, e[3], q, r;
+        ccal_real ang[3], tr[3];
+        for (q = 0; q < 3; q++) {
+            ang[q] = ccal_atan2_(d[q][1], d[q][0]);
+        }
+        for (q = 0; q < 3; q++) {
+            for (r = q + 1; r < 3; r++) {
+                if (ang[order[r]] < ang[order[q]]) {
+                    const int s = order[q];
+                    order[q] = order[r];
+                    order[r] = s;
+                }
+            }
+        }
+        for (q = 0; q < 3; q++) {
+            e[q] = res->edge_points[order[q]];
+            tr[q] = res->edge_rms[order[q]];
+        }
+        for (q = 0; q < 3; q++) {
+            res->edge[q][0] = d[order[q]][0];
+            res->edge[q][1] = d[order[q]][1];
+            res->edge_points[q] = e[q];
+            res->edge_rms[q] = tr[q];
+        }
+    }
+    res->vertex[0] = v[0];
+    res->vertex[1] = v[1];
+    res->status = CCAL_OK;
+    return CCAL_OK;
+}
