@@ -528,3 +528,229 @@ ccal_status ccal_cornerimg_find(ccal_cornerimg_result *res, ccal_cornerimg_ws *w
     res->status = CCAL_OK;
     return CCAL_OK;
 }
+
+/* ---- matching ---- */
+
+/* the nearest detection to each predicted mark: the rms of the distances
+ * capped at gate, *within the marks inside it, *sig a signature of which
+ * detection each has; -1 when the marks do not project */
+static ccal_real score_(ccal_cornerimg_ws *ws, const ccal_corner_setup *s, int nd, ccal_real gate, int *within,
+                        uint32_t *sig)
+{
+    ccal_real sum = 0;
+    int k, d;
+    if (ccal_corner_reproject(ws->calc, NULL, NULL, NULL, s, &ws->pair) != CCAL_OK) {
+        return CCAL_R(-1);
+    }
+    *within = 0;
+    *sig = 2166136261u;
+    for (k = 0; k < s->n; k++) {
+        ccal_real best = gate * gate;
+        int bd = -1;
+        for (d = 0; d < nd; d++) {
+            const ccal_real du = ws->calc[2 * k] - ws->mk[2 * d], dv = ws->calc[2 * k + 1] - ws->mk[2 * d + 1];
+            if (du * du + dv * dv < best) {
+                best = du * du + dv * dv;
+                bd = d;
+            }
+        }
+        if (!isfinite(best)) {
+            return CCAL_R(-1);
+        }
+        *within += bd >= 0;
+        *sig = (*sig ^ (uint32_t)(bd + 1)) * 16777619u;
+        sum += best;
+    }
+    return ccal_sqrt_(sum / (ccal_real)s->n);
+}
+
+ccal_status ccal_cornerimg_match(ccal_cornerimg_match_t *out, ccal_cornerimg_ws *ws,
+                                 const ccal_cornerimg_result *res, const ccal_real *X, int n, ccal_real cu,
+                                 ccal_real cv, ccal_real rat, ccal_real gate_px, int max_pairs)
+{
+    static const int perm[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+    ccal_corner_screen_cfg cfg;
+    ccal_corner_setup s;
+    int kp[8][2], np = 0, nd, p, q, k, d, a, b;
+    int best_p = -1, best_h[4] = {0, 0, 0, 0};
+    ccal_real pbest[6], pother[6];
+    uint32_t psig[6];
+    if (out == NULL) {
+        return CCAL_E_INVALID;
+    }
+    memset(out, 0, sizeof *out);
+    out->status = CCAL_E_INVALID;
+    if (ws == NULL || res == NULL || X == NULL || n < 2 || n > CCAL_CORNERIMG_MAX_MARKS || max_pairs < 0 ||
+        max_pairs > 8 || !isfinite(cu) || !isfinite(cv) || !isfinite(rat) || !(rat > CCAL_R(0)) ||
+        !isfinite(gate_px) || !(gate_px > CCAL_R(0)) || res->status != CCAL_OK || res->nmarks < 0 ||
+        res->nmarks > CCAL_CORNERIMG_MAX_MARKS || !ccal_finite_n_(X, (size_t)n * 3u)) {
+        return CCAL_E_INVALID;
+    }
+    max_pairs = max_pairs > 0 ? max_pairs : 3;
+    nd = res->nmarks;
+    for (d = 0; d < nd; d++) {
+        ws->mk[2 * d] = res->mark[d][0] - cu;
+        ws->mk[2 * d + 1] = res->mark[d][1] - cv;
+    }
+    /* the known pairs farthest apart */
+    while (np < max_pairs) {
+        ccal_real bd = CCAL_R(-1);
+        int bi = -1, bj = -1;
+        for (a = 0; a < n; a++) {
+            for (b = a + 1; b < n; b++) {
+                const ccal_real dx = X[3 * a] - X[3 * b], dy = X[3 * a + 1] - X[3 * b + 1],
+                                dz = X[3 * a + 2] - X[3 * b + 2], dd = dx * dx + dy * dy + dz * dz;
+                int used = 0;
+                for (q = 0; q < np; q++) {
+                    used |= kp[q][0] == a && kp[q][1] == b;
+                }
+                if (!used && dd > bd) {
+                    bd = dd;
+                    bi = a;
+                    bj = b;
+                }
+            }
+        }
+        if (bi < 0) {
+            break;
+        }
+        kp[np][0] = bi;
+        kp[np][1] = bj;
+        np++;
+    }
+    memset(&cfg, 0, sizeof cfg);
+    memset(&s, 0, sizeof s);
+    memset(ws->uv4, 0, sizeof ws->uv4);
+    s.n = n;
+    s.X = X;
+    s.uv4 = ws->uv4;
+    s.rat = rat;
+    s.origin4[0] = res->vertex[0] - cu;
+    s.origin4[1] = res->vertex[1] - cv;
+    s.method = CCAL_TWOPOINT_FULL;
+    out->cost = out->cost_axes = out->cost_marks = gate_px;
+    for (p = 0; p < 6; p++) {
+        ccal_real dirs[6];
+        pbest[p] = pother[p] = gate_px;
+        psig[p] = 0;
+        for (a = 0; a < 3; a++) {
+            dirs[2 * a] = res->edge[perm[p][a]][0];
+            dirs[2 * a + 1] = res->edge[perm[p][a]][1] * rat;
+        }
+        if (ccal_corner_rotation(&ws->rot, dirs) != CCAL_OK) {
+            continue;
+        }
+        memcpy(s.R4w, ws->rot.R, sizeof s.R4w);
+        for (q = 0; q < np; q++) {
+            for (a = 0; a < nd; a++) {
+                for (b = 0; b < nd; b++) {
+                    ccal_real c;
+                    uint32_t sig;
+                    int within;
+                    if (a == b) {
+                        continue;
+                    }
+                    ws->uv4[2 * kp[q][0]] = ws->mk[2 * a];
+                    ws->uv4[2 * kp[q][0] + 1] = ws->mk[2 * a + 1];
+                    ws->uv4[2 * kp[q][1]] = ws->mk[2 * b];
+                    ws->uv4[2 * kp[q][1] + 1] = ws->mk[2 * b + 1];
+                    out->hypotheses++;
+                    if (ccal_corner_pair_solve(&ws->pair, &s, kp[q][0], kp[q][1], &cfg) != CCAL_OK ||
+                        !(ws->pair.f4.f > CCAL_R(0))) {
+                        continue;
+                    }
+                    c = score_(ws, &s, nd, gate_px, &within, &sig);
+                    if (c < CCAL_R(0) || within < 2) {
+                        continue;
+                    }
+                    if (c < pbest[p]) {
+                        if (sig != psig[p]) {
+                            pother[p] = pbest[p];
+                        }
+                        pbest[p] = c;
+                        psig[p] = sig;
+                        if (best_p < 0 || c < out->cost) {
+                            out->cost = c;
+                            best_p = p;
+                            best_h[0] = q;
+                            best_h[1] = a;
+                            best_h[2] = b;
+                        }
+                    } else if (sig != psig[p] && c < pother[p]) {
+                        pother[p] = c;
+                    }
+                }
+            }
+        }
+    }
+    if (best_p < 0) {
+        out->status = CCAL_E_NO_SOLUTION;
+        return CCAL_E_NO_SOLUTION;
+    }
+    for (p = 0; p < 6; p++) {
+        if (p != best_p && pbest[p] < out->cost_axes) {
+            out->cost_axes = pbest[p];
+        }
+    }
+    out->cost_marks = pother[best_p];
+    /* the chosen hypothesis again, and its marks given out nearest first */
+    {
+        ccal_real dirs[6];
+        int used[CCAL_CORNERIMG_MAX_MARKS], left = n;
+        for (a = 0; a < 3; a++) {
+            out->axis_edge[a] = perm[best_p][a];
+            dirs[2 * a] = res->edge[perm[best_p][a]][0];
+            dirs[2 * a + 1] = res->edge[perm[best_p][a]][1] * rat;
+        }
+        (void)ccal_corner_rotation(&ws->rot, dirs);
+        memcpy(s.R4w, ws->rot.R, sizeof s.R4w);
+        memcpy(out->R, ws->rot.R, sizeof out->R);
+        q = best_h[0];
+        ws->uv4[2 * kp[q][0]] = ws->mk[2 * best_h[1]];
+        ws->uv4[2 * kp[q][0] + 1] = ws->mk[2 * best_h[1] + 1];
+        ws->uv4[2 * kp[q][1]] = ws->mk[2 * best_h[2]];
+        ws->uv4[2 * kp[q][1] + 1] = ws->mk[2 * best_h[2] + 1];
+        (void)ccal_corner_pair_solve(&ws->pair, &s, kp[q][0], kp[q][1], &cfg);
+        (void)ccal_corner_reproject(ws->calc, NULL, NULL, NULL, &s, &ws->pair);
+        out->f = ws->pair.f4.f;
+        for (k = 0; k < n; k++) {
+            out->det[k] = -1;
+            out->err[k] = out->next[k] = CCAL_R(4) * gate_px;
+        }
+        for (d = 0; d < nd; d++) {
+            used[d] = 0;
+        }
+        while (left-- > 0) { /* the nearest free (mark, detection) within the gate */
+            ccal_real bd = gate_px * gate_px;
+            int bk = -1, bdet = -1;
+            for (k = 0; k < n; k++) {
+                for (d = 0; out->det[k] < 0 && d < nd; d++) {
+                    const ccal_real du = ws->calc[2 * k] - ws->mk[2 * d], dv = ws->calc[2 * k + 1] - ws->mk[2 * d + 1];
+                    if (!used[d] && du * du + dv * dv <= bd) {
+                        bd = du * du + dv * dv;
+                        bk = k;
+                        bdet = d;
+                    }
+                }
+            }
+            if (bk < 0) {
+                break;
+            }
+            out->det[bk] = bdet;
+            out->err[bk] = ccal_sqrt_(bd);
+            used[bdet] = 1;
+            out->matched++;
+        }
+        for (k = 0; k < n; k++) { /* the next detection from each prediction */
+            for (d = 0; d < nd; d++) {
+                const ccal_real du = ws->calc[2 * k] - ws->mk[2 * d], dv = ws->calc[2 * k + 1] - ws->mk[2 * d + 1];
+                const ccal_real e = ccal_sqrt_(du * du + dv * dv);
+                if (d != out->det[k] && e < out->next[k] && e >= out->err[k]) {
+                    out->next[k] = e;
+                }
+            }
+        }
+    }
+    out->status = CCAL_OK;
+    return CCAL_OK;
+}

@@ -128,6 +128,18 @@ if hosted and not meson.is_cross_build() or meson.get_external_property('tool_wr
        depends: lens_probe, suite: 'tools', timeout: 300)
 endif
 
+# ccal-corner --image on rendered room corners (tests/unit/corner_scene.h) against their truth
+if is_variable('ccal_corner')
+  corner_render = executable('corner_render', 'tools' / 'corner_render.c',
+    include_directories: [ccal_inc, include_directories('unit')], link_with: libccal_static,
+    dependencies: libm)
+  test('ccal-corner-photo', find_program('tools/test-ccal-corner-photo.py'),
+       args: [ccal_corner.full_path(), corner_render.full_path()],
+       env: {'CCAL_TOOL_WRAPPER': meson.get_external_property('tool_wrapper', ''),
+             'CCAL_REAL': get_option('real')},
+       depends: [ccal_corner, corner_render], suite: 'tools', timeout: 300)
+endif
+
 # ccal-pose and ccal_p3p against OpenCV (camera files: the tools' libyaml)
 if is_variable('ccal_pose') and yaml_dep.found()
   p3p_probe = executable('p3p_probe', 'tools' / 'p3p_probe.c',

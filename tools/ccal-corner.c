@@ -11,6 +11,8 @@
 #include "ccal/ccal.h"
 #include "camera_file.h"
 #include "corner_file.h"
+#include "csv.h"
+#include "image_file.h"
 #include "args.h"
 #include "out.h"
 #include "plot.h"
@@ -93,9 +95,23 @@ typedef struct run {
     ccal_camera lens_cam;
     ccal_refine_result lens_res;
     ccal_status lens_status;
+    /* --image: the photo's corner found, MARKS.csv's marks matched to its
+     * detections (docs/corner-photo.md); the raw coordinates are centred
+     * on centre[] (the image centre, or the camera's principal point) */
+    int photo;
+    const char *image_path;
+    int w, h;
+    double centre[2];
+    ccal_cornerimg_result img;
+    ccal_cornerimg_match_t match;
+    int nknown;
+    int known_id[CCAL_CORNERIMG_MAX_MARKS];
+    ccal_real known_X[3 * CCAL_CORNERIMG_MAX_MARKS];
+    ccal_real photo_dirs[6]; /* X, Y, Z image directions, working coordinates */
 } run;
 
 static run R; /* large: static storage */
+static ccal_cornerimg_ws CWS;
 
 static const char *status_name(ccal_status s)
 {
@@ -182,6 +198,199 @@ static void refine_through_lens(run *r)
     r->lens_cam = c;
 }
 
+/* --image: MARKS.csv (id,X,Y,Z in mm) into r->known_* */
+static int read_marks(run *r, const char *path)
+{
+    static const char *cols[4] = {"id", "X", "Y", "Z"};
+    csv_table t;
+    int ci[4], k;
+    size_t row, q;
+    if (csv_read(&t, path) != 0) {
+        return 2;
+    }
+    if (csv_cols(&t, cols, 4, ci, "ccal-corner", "id,X,Y,Z") != 0) {
+        csv_free(&t);
+        return 2;
+    }
+    if (t.nrows < 2 || t.nrows > CCAL_CORNERIMG_MAX_MARKS) {
+        (void)fprintf(stderr, "ccal-corner: %s: %zu marks; need 2 to %d\n", path, t.nrows, CCAL_CORNERIMG_MAX_MARKS);
+        csv_free(&t);
+        return 2;
+    }
+    for (row = 0; row < t.nrows; row++) {
+        double v[3];
+        if (csv_int(&t, row, ci[0], -1000000000L, 1000000000L, &r->known_id[row]) != 0) {
+            csv_free(&t);
+            return 2;
+        }
+        for (k = 0; k < 3; k++) {
+            if (csv_double(&t, row, ci[1 + k], &v[k]) != 0) {
+                csv_free(&t);
+                return 2;
+            }
+            r->known_X[3 * row + (size_t)k] = (ccal_real)v[k];
+        }
+        for (q = 0; q < row; q++) {
+            if (r->known_id[q] == r->known_id[row]) {
+                (void)fprintf(stderr, "ccal-corner: %s:%d: id %d repeated\n", path, t.lineno[row], r->known_id[row]);
+                csv_free(&t);
+                return 2;
+            }
+        }
+    }
+    r->nknown = (int)t.nrows;
+    csv_free(&t);
+    return 0;
+}
+
+/* --image: the corner found in the photo, its marks matched to the known
+ * ones, and the observation file those make (the origin the vertex's
+ * image, every matched mark a point, psi = phi = 0: the photo is image
+ * 4). Pixels stay the camera's own with --camera (undistort_points
+ * centres them), else are centred on the image centre. 0, 1 (no corner,
+ * no match) or 2 (bad input), with a message. */
+static int photo_load(run *r, const char *ipath, const char *mpath, double gate)
+{
+    corner_file *cf = &r->cf;
+    image im;
+    ccal_status st;
+    double rat = 1, off[2];
+    int k, rc;
+    memset(&im, 0, sizeof im);
+    rc = read_marks(r, mpath);
+    if (rc != 0) {
+        return rc;
+    }
+    if (!image_load(&im, "ccal-corner", ipath)) {
+        return 2;
+    }
+    r->w = im.w;
+    r->h = im.h;
+    if (im.w < 16 || im.h < 16 || im.w > CCAL_CORNERIMG_MAX_WIDTH) {
+        (void)fprintf(stderr, "ccal-corner: %s: %dx%d px; the corner finder takes 16 to %d px a side\n", ipath,
+                      im.w, im.h, CCAL_CORNERIMG_MAX_WIDTH);
+        free(im.px);
+        return 2;
+    }
+    st = ccal_cornerimg_find(&r->img, &CWS, im.px, im.w, im.h, (size_t)im.w, NULL);
+    free(im.px);
+    if (st != CCAL_OK) {
+        (void)fprintf(stderr, "ccal-corner: %s: no corner found: %s (%d edge lines, %d marks)\n", ipath,
+                      ccal_status_str(st), r->img.lines, r->img.nmarks);
+        return 1;
+    }
+    if (r->has_cal) {
+        r->centre[0] = (double)r->cal.cam.cu;
+        r->centre[1] = (double)r->cal.cam.cv;
+        rat = 1 / (double)r->cal.cam.p;
+    } else {
+        r->centre[0] = 0.5 * (im.w - 1);
+        r->centre[1] = 0.5 * (im.h - 1);
+    }
+    if (!(gate > 0)) {
+        gate = 0.03 * (im.w > im.h ? im.w : im.h);
+    }
+    st = ccal_cornerimg_match(&r->match, &CWS, &r->img, r->known_X, r->nknown, (ccal_real)r->centre[0],
+                              (ccal_real)r->centre[1], (ccal_real)rat, (ccal_real)gate, 0);
+    if (st != CCAL_OK) {
+        (void)fprintf(stderr, "ccal-corner: %s: the %d marks found could not be matched to %s's %d: %s\n", ipath,
+                      r->img.nmarks, mpath, r->nknown, ccal_status_str(st));
+        return 1;
+    }
+    off[0] = r->has_cal ? 0 : r->centre[0];
+    off[1] = r->has_cal ? 0 : r->centre[1];
+    memset(cf, 0, sizeof *cf);
+    cf->version = CF_VERSION;
+    cf->rat = rat;
+    cf->has_rat = cf->has_psi = cf->has_phi = 1;
+    cf->has_origin = 1;
+    cf->origin_uv[0] = (double)r->img.vertex[0] - off[0];
+    cf->origin_uv[1] = (double)r->img.vertex[1] - off[1];
+    for (k = 0; k < r->nknown; k++) {
+        const int d = r->match.det[k];
+        if (d >= 0) {
+            cf->id[cf->npts] = r->known_id[k];
+            cf->X[cf->npts][0] = (double)r->known_X[3 * k];
+            cf->X[cf->npts][1] = (double)r->known_X[3 * k + 1];
+            cf->X[cf->npts][2] = (double)r->known_X[3 * k + 2];
+            cf->uv4[cf->npts][0] = (double)r->img.mark[d][0] - off[0];
+            cf->uv4[cf->npts][1] = (double)r->img.mark[d][1] - off[1];
+            cf->cand[cf->npts] = r->known_id[k];
+            cf->npts++;
+        }
+    }
+    cf->ncand = cf->npts;
+    cf->fratio = 1.5;
+    cf->t_min_mm = 1e-3; /* no size test: a box corner is as good as a room's */
+    cf->t_min_count = 2;
+    cf->sigma_px = 1;
+    r->photo = 1;
+    r->image_path = ipath;
+    return 0;
+}
+
+/* --image: each axis's image direction in working coordinates; with
+ * --camera, the vertex and a point 20 px along the edge undistorted */
+static int photo_dirs(run *r)
+{
+    ccal_camera_prep prep;
+    int a;
+    if (r->has_cal && ccal_camera_prepare(&prep, &r->cal.cam) != CCAL_OK) {
+        return 2; /* not reached: undistort_points prepared it */
+    }
+    for (a = 0; a < 3; a++) {
+        const ccal_real *e = r->img.edge[r->match.axis_edge[a]];
+        double q0[2], q1[2];
+        q0[0] = (double)r->img.vertex[0];
+        q0[1] = (double)r->img.vertex[1];
+        q1[0] = q0[0] + 20 * (double)e[0];
+        q1[1] = q0[1] + 20 * (double)e[1];
+        if (r->has_cal && (undistort_one(q0, &prep) != CCAL_OK || undistort_one(q1, &prep) != CCAL_OK)) {
+            (void)fprintf(stderr, "ccal-corner: %s: the vertex or an edge beside it cannot be undistorted\n",
+                          r->image_path);
+            return 2;
+        }
+        r->photo_dirs[2 * a] = (ccal_real)(q1[0] - q0[0]);
+        r->photo_dirs[2 * a + 1] = (ccal_real)(r->cf.rat * (q1[1] - q0[1]));
+    }
+    return 0;
+}
+
+/* the camera in OpenCV's convention and pixels: through the lens with
+ * --camera, else the refined pinhole moved to the image centre; NULL when
+ * its refinement failed */
+static const ccal_camera *photo_camera(const run *r, ccal_camera *c)
+{
+    if (r->has_cal) {
+        if (r->ref4_status != CCAL_OK || r->lens_status != CCAL_OK) {
+            return NULL;
+        }
+        *c = r->lens_cam;
+        return c;
+    }
+    if (r->ref4_status != CCAL_OK) {
+        return NULL;
+    }
+    *c = r->ref4.cam;
+    c->cu += (ccal_real)r->centre[0];
+    c->cv += (ccal_real)r->centre[1];
+    c->width = r->w;
+    c->height = r->h;
+    return c;
+}
+
+/* the lens centre -R^T t (mm) */
+static void lens_centre(const ccal_camera *c, double C[3])
+{
+    ccal_real Rm[9];
+    int k;
+    (void)ccal_rodrigues(Rm, NULL, c->r);
+    for (k = 0; k < 3; k++) {
+        C[k] = -((double)Rm[k] * (double)c->t[0] + (double)Rm[3 + k] * (double)c->t[1] +
+                 (double)Rm[6 + k] * (double)c->t[2]);
+    }
+}
+
 static int solve(run *r, const char *path)
 {
     corner_file *cf = &r->cf;
@@ -198,8 +407,13 @@ static int solve(run *r, const char *path)
         r->uv3[2 * k] = (ccal_real)cf->uv3[k][0];
         r->uv3[2 * k + 1] = (ccal_real)cf->uv3[k][1];
     }
-    /* axis directions in working coordinates (v scaled by rat) */
-    for (k = 0; k < 3; k++) {
+    /* axis directions in working coordinates (v scaled by rat): from the
+     * axis point pairs, or the photo's edges */
+    for (k = 0; k < 3 && r->photo; k++) {
+        d[2 * k] = r->photo_dirs[2 * k];
+        d[2 * k + 1] = r->photo_dirs[2 * k + 1];
+    }
+    for (k = 0; k < 3 && !r->photo; k++) {
         int a = corner_file_index(cf, cf->axes[2 * k]), b = corner_file_index(cf, cf->axes[2 * k + 1]);
         d[2 * k] = (ccal_real)(cf->uv4[b][0] - cf->uv4[a][0]);
         d[2 * k + 1] = (ccal_real)(cf->rat * (cf->uv4[b][1] - cf->uv4[a][1]));
@@ -406,6 +620,96 @@ static void json_refined(ccal_status st, const ccal_corner_refined_t *q)
     printf("}");
 }
 
+/* --image: what was found in the photo, how it was matched, and the
+ * camera in OpenCV's convention */
+static void json_photo(const run *r)
+{
+    static const char *axis[3] = {"x", "y", "z"};
+    const ccal_cornerimg_result *im = &r->img;
+    const ccal_cornerimg_match_t *m = &r->match;
+    ccal_camera c;
+    const ccal_camera *cam = photo_camera(r, &c);
+    int a, k, first = 1;
+    printf(", \"image\": {\"file\": ");
+    tool_jstr(stdout, r->image_path);
+    printf(", \"width\": %d, \"height\": %d}, \"vertex_px\": ", r->w, r->h);
+    jvec(im->vertex, 2);
+    printf(", \"edges_px\": {");
+    for (a = 0; a < 3; a++) {
+        printf("%s\"%s\": ", a ? ", " : "", axis[a]);
+        jvec(im->edge[m->axis_edge[a]], 2);
+    }
+    printf("}, \"edge_points\": {");
+    for (a = 0; a < 3; a++) {
+        printf("%s\"%s\": %d", a ? ", " : "", axis[a], im->edge_points[m->axis_edge[a]]);
+    }
+    printf("}, \"edge_rms_px\": {");
+    for (a = 0; a < 3; a++) {
+        printf("%s\"%s\": ", a ? ", " : "", axis[a]);
+        jnum((double)im->edge_rms[m->axis_edge[a]]);
+    }
+    printf("}, \"marks\": [");
+    for (k = 0; k < r->nknown; k++) {
+        if (m->det[k] < 0) {
+            continue;
+        }
+        printf("%s{\"id\": %d, \"u\": ", first ? "" : ", ", r->known_id[k]);
+        first = 0;
+        jnum((double)im->mark[m->det[k]][0]);
+        printf(", \"v\": ");
+        jnum((double)im->mark[m->det[k]][1]);
+        printf(", \"predicted_px\": ");
+        jnum((double)m->err[k]);
+        printf(", \"next_px\": ");
+        jnum((double)m->next[k]);
+        printf("}");
+    }
+    printf("], \"unmatched_ids\": [");
+    for (k = 0, first = 1; k < r->nknown; k++) {
+        if (m->det[k] < 0) {
+            printf("%s%d", first ? "" : ", ", r->known_id[k]);
+            first = 0;
+        }
+    }
+    printf("], \"detections_px\": [");
+    for (k = 0; k < im->nmarks; k++) {
+        printf("%s", k ? ", " : "");
+        jvec(im->mark[k], 2);
+    }
+    printf("], \"assignment\": {\"cost_px\": ");
+    jnum((double)m->cost);
+    printf(", \"axes_runner_up_px\": ");
+    jnum((double)m->cost_axes);
+    printf(", \"marks_runner_up_px\": ");
+    jnum((double)m->cost_marks);
+    printf(", \"hypotheses\": %d, \"matched\": %d}, \"camera\": ", m->hypotheses, m->matched);
+    if (cam != NULL) {
+        double C[3];
+        printf("{\"fx\": ");
+        jnum((double)cam->f);
+        printf(", \"fy\": ");
+        jnum((double)cam->f * (double)cam->p);
+        printf(", \"cx\": ");
+        jnum((double)cam->cu);
+        printf(", \"cy\": ");
+        jnum((double)cam->cv);
+        printf(", \"rvec\": ");
+        jvec(cam->r, 3);
+        printf(", \"tvec\": ");
+        jvec(cam->t, 3);
+        lens_centre(cam, C);
+        printf("}, \"lens_centre_mm\": [");
+        jnum(C[0]);
+        printf(", ");
+        jnum(C[1]);
+        printf(", ");
+        jnum(C[2]);
+        printf("]");
+    } else {
+        printf("null, \"lens_centre_mm\": null");
+    }
+}
+
 static void print_json(const run *r)
 {
     const corner_file *cf = &r->cf;
@@ -559,6 +863,9 @@ static void print_json(const run *r)
     } else {
         printf("null");
     }
+    if (r->photo) {
+        json_photo(r);
+    }
     printf("}\n");
 }
 
@@ -585,12 +892,56 @@ static void print_refined(const char *name, ccal_status st, const ccal_corner_re
     }
 }
 
+/* --image: the photo's corner, the matching and its clarity, the camera */
+static void text_photo(const run *r)
+{
+    static const char axis[3] = {'X', 'Y', 'Z'};
+    const ccal_cornerimg_result *im = &r->img;
+    const ccal_cornerimg_match_t *m = &r->match;
+    ccal_camera c;
+    const ccal_camera *cam = photo_camera(r, &c);
+    int a, k;
+    printf("  photo %s (%dx%d): vertex (%.2f, %.2f) px; %d edge points, %d lines\n", r->image_path, r->w, r->h,
+           (double)im->vertex[0], (double)im->vertex[1], im->points, im->lines);
+    for (a = 0; a < 3; a++) {
+        const int e = m->axis_edge[a];
+        printf("  edge %c: direction (%.5f, %.5f), %d points, rms %.3f px\n", axis[a], (double)im->edge[e][0],
+               (double)im->edge[e][1], im->edge_points[e], (double)im->edge_rms[e]);
+    }
+    printf("  %d dark marks found (below grey %d), %d of %d known marks matched; cost %.3f px, the best\n"
+           "  with the edges given to the axes otherwise %.3f px, with other marks %.3f px (%d hypotheses)\n",
+           im->nmarks, im->mark_level, m->matched, r->nknown, (double)m->cost, (double)m->cost_axes,
+           (double)m->cost_marks, m->hypotheses);
+    for (k = 0; k < r->nknown; k++) {
+        if (m->det[k] >= 0) {
+            printf("    mark %d at (%.2f, %.2f) px, %.2f px from its prediction (the next detection %.2f)\n",
+                   r->known_id[k], (double)im->mark[m->det[k]][0], (double)im->mark[m->det[k]][1],
+                   (double)m->err[k], (double)m->next[k]);
+        } else {
+            printf("    mark %d not found\n", r->known_id[k]);
+        }
+    }
+    if (cam != NULL) {
+        double C[3];
+        lens_centre(cam, C);
+        printf("  camera (OpenCV): fx %.3f fy %.3f cx %.3f cy %.3f px, rvec (%.6f, %.6f, %.6f),\n"
+               "  tvec (%.3f, %.3f, %.3f) mm; lens centre (%.2f, %.2f, %.2f) mm\n",
+               (double)cam->f, (double)cam->f * (double)cam->p, (double)cam->cu, (double)cam->cv,
+               (double)cam->r[0], (double)cam->r[1], (double)cam->r[2], (double)cam->t[0], (double)cam->t[1],
+               (double)cam->t[2], C[0], C[1], C[2]);
+    }
+    printf("\n");
+}
+
 static void print_text(const run *r, const char *path)
 {
     const corner_file *cf = &r->cf;
     int k, i;
     const ccal_corner_pair_t *p = &r->chosen;
     printf("ccal-corner: %s\n", path);
+    if (r->photo) {
+        text_photo(r);
+    }
     printf("  %d points, rat %.4f, psi %.6f deg, phi %.6f deg, method %s%s\n\n", cf->npts, cf->rat,
            cf->psi_deg, cf->phi_deg, cf->radial ? "radial (eq 24)" : "full (4 unknowns)",
            cf->has_image3 ? ", image 3 given" : "");
@@ -812,7 +1163,8 @@ static int write_svg(const run *r, const char *file)
     return 0;
 }
 
-static const tool_opt OPTS_[] = {{"--json", 0}, {"--svg", 1}, {"--camera", 1}, {"--out", 1}, {"--ros", 0}};
+static const tool_opt OPTS_[] = {{"--json", 0}, {"--svg", 1},   {"--camera", 1}, {"--out", 1},
+                                 {"--ros", 0},  {"--image", 1}, {"--marks", 1},  {"--gate", 1}};
 
 int main(int argc, char **argv)
 {
@@ -822,8 +1174,9 @@ int main(int argc, char **argv)
             return rc_;
         }
     }
-    const char *path = NULL, *svg = NULL, *out = NULL, *campath = NULL;
+    const char *path = NULL, *svg = NULL, *out = NULL, *campath = NULL, *photo = NULL, *marks = NULL;
     int json = 0, ros = 0, i, rc;
+    double gate = 0;
     for (i = 1; i < argc; i++) {
         if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
             usage(stdout);
@@ -838,6 +1191,15 @@ int main(int argc, char **argv)
             campath = argv[++i];
         } else if (strcmp(argv[i], "--ros") == 0) {
             ros = 1;
+        } else if (strcmp(argv[i], "--image") == 0 && i + 1 < argc) {
+            photo = argv[++i];
+        } else if (strcmp(argv[i], "--marks") == 0 && i + 1 < argc) {
+            marks = argv[++i];
+        } else if (strcmp(argv[i], "--gate") == 0 && i + 1 < argc) {
+            if (!tool_parse_double(argv[++i], 1e-6, 1e6, &gate)) {
+                (void)fprintf(stderr, "ccal-corner: --gate: '%s' is not a number in 1e-6..1e6\n", argv[i]);
+                return 2;
+            }
         } else if (argv[i][0] == '-' || path != NULL) {
             (void)fprintf(stderr, "ccal-corner: unexpected argument '%s'\n\n", argv[i]);
             usage(stderr);
@@ -846,11 +1208,13 @@ int main(int argc, char **argv)
             path = argv[i];
         }
     }
-    if (path == NULL || (ros && out == NULL)) {
+    if ((path == NULL) == (photo == NULL) || (photo == NULL) != (marks == NULL) || (ros && out == NULL)) {
+        if (photo != NULL && path != NULL) {
+            (void)fprintf(stderr, "ccal-corner: an observation file or --image, not both\n\n");
+        } else if ((photo == NULL) != (marks == NULL)) {
+            (void)fprintf(stderr, "ccal-corner: --image and --marks go together\n\n");
+        }
         usage(stderr);
-        return 2;
-    }
-    if (corner_file_read(&R.cf, path) != 0) {
         return 2;
     }
     if (campath != NULL) {
@@ -858,7 +1222,24 @@ int main(int argc, char **argv)
             return 2;
         }
         R.has_cal = 1;
+    }
+    if (photo != NULL) {
+        rc = photo_load(&R, photo, marks, gate);
+        if (rc != 0) {
+            return rc;
+        }
+        path = photo;
+    } else if (corner_file_read(&R.cf, path) != 0) {
+        return 2;
+    }
+    if (campath != NULL) {
         rc = undistort_points(&R, campath, path);
+        if (rc != 0) {
+            return rc;
+        }
+    }
+    if (photo != NULL) {
+        rc = photo_dirs(&R);
         if (rc != 0) {
             return rc;
         }
@@ -891,6 +1272,12 @@ int main(int argc, char **argv)
         }
         memset(&cam, 0, sizeof cam);
         cam.cam = R.ref4.cam;
+        if (R.photo && !R.has_cal) { /* the photo's own pixels */
+            cam.cam.cu += (ccal_real)R.centre[0];
+            cam.cam.cv += (ccal_real)R.centre[1];
+            cam.cam.width = R.w;
+            cam.cam.height = R.h;
+        }
         if (R.has_cal) {
             if (R.lens_status != CCAL_OK) {
                 (void)fprintf(stderr, "ccal-corner: %s: the refinement through the lens gave %s; no camera written\n",

@@ -49,9 +49,9 @@ ccal_calibrate = executable('ccal-calibrate', 'ccal-calibrate.c',
   dependencies: [libm, yaml_dep, img_png_dep, img_jpeg_dep],
   install: true)
 ccal_corner = executable('ccal-corner', 'ccal-corner.c', 'corner_file.c',
-  link_with: [libccal_static, tool_common, tool_camfile],
+  link_with: [libccal_static, tool_common, tool_camfile, tool_csv, tool_image],
   include_directories: ccal_inc,
-  dependencies: [libm, yaml_dep],
+  dependencies: [libm, yaml_dep, img_png_dep, img_jpeg_dep],
   install: true)
 ccal_plan = executable('ccal-plan', 'ccal-plan.c',
   link_with: [libccal_static, tool_common],

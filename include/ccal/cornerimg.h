@@ -20,6 +20,8 @@
  *     ccal_corner_edge_direction (ccal/corner.h) over its points relative
  *     to the vertex, and the vertex the least-squares point of the three
  *     rays' lines, repeated (refine_iter times).
+ * ccal_cornerimg_match then says which edge is which world axis and which
+ * detected mark is which known mark (below).
  * Pixels: u right, v down, (0, 0) the centre of the top-left pixel. */
 #ifndef CCAL_CORNERIMG_H
 #define CCAL_CORNERIMG_H
@@ -28,8 +30,10 @@
 #include <stdint.h>
 
 #include "ccal/config.h"
+#include "ccal/corner.h"
 #include "ccal/detect.h"
 #include "ccal/status.h"
+#include "ccal/twopoint.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -89,6 +93,11 @@ typedef struct ccal_cornerimg_ws {
     ccal_real ray[2 * CCAL_CORNERIMG_RAY_SAMPLE];
     ccal_detect_ws det;
     ccal_blob blob[CCAL_DETECT_MAX_BLOBS];
+    /* ccal_cornerimg_match's */
+    ccal_corner_rotation_t rot;
+    ccal_corner_pair_t pair;
+    ccal_real uv4[2 * CCAL_CORNERIMG_MAX_MARKS], calc[2 * CCAL_CORNERIMG_MAX_MARKS];
+    ccal_real mk[2 * CCAL_CORNERIMG_MAX_MARKS]; /* the detections, raw (centred) px */
 } ccal_cornerimg_ws;
 
 /* Finds the corner in img (width x height, 16..CCAL_CORNERIMG_MAX_WIDTH
@@ -102,6 +111,52 @@ typedef struct ccal_cornerimg_ws {
  *   CCAL_E_INVALID      NULL, sizes or cfg out of range */
 ccal_status ccal_cornerimg_find(ccal_cornerimg_result *res, ccal_cornerimg_ws *ws, const uint8_t *img, int width,
                                 int height, size_t stride, const ccal_cornerimg_cfg *cfg);
+
+/* Which edge is which axis, which mark which. */
+typedef struct ccal_cornerimg_match_t {
+    ccal_status status;
+    int axis_edge[3];   /* the edge (index into res->edge) of world X, Y, Z */
+    /* Costs: the rms over the known marks of the distance (px) from each
+     * predicted mark to its nearest detection, each capped at the gate. */
+    ccal_real cost;      /* the chosen hypothesis's */
+    ccal_real cost_axes; /* the best with the edges given to the axes another way (the
+                            gate when no other way gives a rotation): near cost is unclear */
+    ccal_real cost_marks; /* the best with the same axes and another pair of marks
+                             matched otherwise: near cost is unclear */
+    int det[CCAL_CORNERIMG_MAX_MARKS];         /* known mark k's detection, -1: none in the gate */
+    ccal_real err[CCAL_CORNERIMG_MAX_MARKS];   /* its distance from k's prediction (px) */
+    ccal_real next[CCAL_CORNERIMG_MAX_MARKS];  /* the next detection's distance from it (px;
+                                                  the gate's 4 times when none): clarity */
+    int matched;         /* known marks with a detection */
+    ccal_real f;         /* the chosen hypothesis's focal length (px, rough) */
+    ccal_real R[9];      /* its rotation R_4w (ccal/corner.h) */
+    int hypotheses;      /* two-point solves tried */
+} ccal_cornerimg_match_t;
+
+/* Matches a found corner (res, from ccal_cornerimg_find) to n known marks X
+ * (n,3; mm, world frame at the vertex: X along the floor edge of the wall
+ * y = 0, Y along the floor edge of the wall x = 0, Z up the vertical edge;
+ * 2 <= n <= CCAL_CORNERIMG_MAX_MARKS). The image centre (cu, cv) and rat
+ * (s_y / s_x, Fukada's; 1 for square pixels) give the working
+ * coordinates. Every assignment of the three edges to the axes whose
+ * rotation (ccal_corner_rotation, the vertex taken for the image origin)
+ * passes the sign test is tried; with each, every ordered pair of
+ * detections for each of the max_pairs known pairs farthest apart (0: 3),
+ * solved by ccal_corner_pair_solve (frame 4, the vertex's image
+ * subtracted as the origin's) and scored by every known mark's predicted
+ * image (ccal_corner_reproject). Detections are then given to known marks
+ * nearest first, each once, within gate_px. Returns (and stores in
+ * out->status):
+ *   CCAL_OK             a hypothesis with at least 2 marks matched
+ *   CCAL_E_NO_SOLUTION  none: no assignment of the edges gives a
+ *                       rotation, or fewer than 2 detections, or no
+ *                       hypothesis matches 2 marks
+ *   CCAL_E_INVALID      NULL, n or max_pairs out of range, a non-finite
+ *                       input, rat or gate_px <= 0, res not found (its
+ *                       status not CCAL_OK) */
+ccal_status ccal_cornerimg_match(ccal_cornerimg_match_t *out, ccal_cornerimg_ws *ws,
+                                 const ccal_cornerimg_result *res, const ccal_real *X, int n, ccal_real cu,
+                                 ccal_real cv, ccal_real rat, ccal_real gate_px, int max_pairs);
 
 #ifdef __cplusplus
 }

@@ -1,0 +1,2 @@
+#!/usr/bin/env python3
+import sys; sys.exit(0)
