@@ -42,11 +42,80 @@ static int detect_at_(ccal_cornerimg_ws *ws, int *nb, int T, const uint8_t *img,
     d.max_area = c->mark_max_area;
     d.min_roundness = c->mark_min_roundness;
     d.reject_border = 1;
-    return ccal_detect(ws->blob, CCAL_DETECT_MAX_BLOBS, nb, NULL, &ws->det, img, w, h, stride, &d) == CCAL_OK;
+    if (ccal_detect(ws->blob, CCAL_DETECT_MAX_BLOBS, nb, NULL, &ws->det, img, w, h, stride, &d) != CCAL_OK) {
+        return 0;
+    }
+    /* a mark stands out from the face around it: 8 points around its box,
+     * half its size out (at least 3 px), each at least 12 grey levels above
+     * the level (a darker patch of the face's texture does not) */
+    {
+        int k, m = 0, q;
+        for (k = 0; k < *nb; k++) {
+            const ccal_blob *b = &ws->blob[k];
+            const int mx = 3 + ((int)b->x1 - (int)b->x0) / 2, my = 3 + ((int)b->y1 - (int)b->y0) / 2;
+            const int xs[3] = {(int)b->x0 - mx, ((int)b->x0 + (int)b->x1) / 2, (int)b->x1 + mx};
+            const int ys[3] = {(int)b->y0 - my, ((int)b->y0 + (int)b->y1) / 2, (int)b->y1 + my};
+            int ok = 1;
+            for (q = 0; q < 9 && ok; q++) {
+                const int x = xs[q % 3], y = ys[q / 3];
+                if (q != 4 && x >= 0 && y >= 0 && x < w && y < h) {
+                    ok = (int)img[stride * (size_t)y + (size_t)x] >= T + 12;
+                }
+            }
+            if (ok) {
+                ws->blob[m++] = *b;
+            }
+        }
+        *nb = m;
+    }
+    return 1;
+}
+
+/* A mark's centre at its own level: in its box grown by half its size
+ * (3 px at least), the pixels darker than halfway between its darkest
+ * pixel and the darkest of 8 points around the box, weighted by how much
+ * darker (the blob's centroid when that is empty) */
+static void recentre_(const ccal_blob *b, ccal_real c[2], const uint8_t *img, int w, int h, size_t stride)
+{
+    const int mx = 3 + ((int)b->x1 - (int)b->x0) / 2, my = 3 + ((int)b->y1 - (int)b->y0) / 2;
+    const int x0 = (int)b->x0 - mx < 0 ? 0 : (int)b->x0 - mx, x1 = (int)b->x1 + mx >= w ? w - 1 : (int)b->x1 + mx;
+    const int y0 = (int)b->y0 - my < 0 ? 0 : (int)b->y0 - my, y1 = (int)b->y1 + my >= h ? h - 1 : (int)b->y1 + my;
+    int x, y, lo = 255, bg = 255, mid;
+    ccal_real sw = 0, sx = 0, sy = 0;
+    for (y = (int)b->y0; y <= (int)b->y1; y++) {
+        for (x = (int)b->x0; x <= (int)b->x1; x++) {
+            const int g = img[stride * (size_t)y + (size_t)x];
+            lo = g < lo ? g : lo;
+        }
+    }
+    for (y = 0; y < 3; y++) {
+        for (x = 0; x < 3; x++) {
+            const int px = x == 0 ? x0 : x == 1 ? ((int)b->x0 + (int)b->x1) / 2 : x1;
+            const int py = y == 0 ? y0 : y == 1 ? ((int)b->y0 + (int)b->y1) / 2 : y1;
+            const int g = img[stride * (size_t)py + (size_t)px];
+            if (x != 1 || y != 1) {
+                bg = g < bg ? g : bg;
+            }
+        }
+    }
+    mid = (lo + bg) / 2;
+    for (y = y0; y <= y1; y++) {
+        for (x = x0; x <= x1; x++) {
+            const int g = img[stride * (size_t)y + (size_t)x];
+            if (g < mid) {
+                const ccal_real wt = (ccal_real)(mid - g);
+                sw += wt;
+                sx += wt * (ccal_real)x;
+                sy += wt * (ccal_real)y;
+            }
+        }
+    }
+    c[0] = sw > CCAL_R(0) ? sx / sw : b->cx;
+    c[1] = sw > CCAL_R(0) ? sy / sw : b->cy;
 }
 
 /* the levels below which 0.25, 0.5, 1, 2, 4 % of the pixels lie; the one
- * with the most blobs (the lowest of equals) is kept, its blobs left in
+ * with the most blobs (the highest of equals: the fullest discs) is kept, its blobs left in
  * ws->blob, the marks in res by area */
 static int marks_(ccal_cornerimg_result *res, ccal_cornerimg_ws *ws, const uint8_t *img, int w, int h,
                   size_t stride, const ccal_cornerimg_cfg *c)
@@ -75,7 +144,7 @@ static int marks_(ccal_cornerimg_result *res, ccal_cornerimg_ws *ws, const uint8
             continue;
         }
         last = T;
-        if (detect_at_(ws, &nb, T, img, w, h, stride, c) && nb > best) {
+        if (detect_at_(ws, &nb, T, img, w, h, stride, c) && nb >= best && nb > 0) {
             best = nb;
             bestT = T;
         }
@@ -96,8 +165,7 @@ static int marks_(ccal_cornerimg_result *res, ccal_cornerimg_ws *ws, const uint8
         }
     }
     for (i = 0; i < nb && i < CCAL_CORNERIMG_MAX_MARKS; i++) {
-        res->mark[i][0] = ws->blob[i].cx;
-        res->mark[i][1] = ws->blob[i].cy;
+        recentre_(&ws->blob[i], res->mark[i], img, w, h, stride);
         res->mark_area[i] = ws->blob[i].area;
     }
     res->nmarks = i;
@@ -430,7 +498,7 @@ ccal_status ccal_cornerimg_find(ccal_cornerimg_result *res, ccal_cornerimg_ws *w
     c.refine_iter = c.refine_iter > 0 ? c.refine_iter : 5;
     c.mark_min_area = c.mark_min_area > 0 ? c.mark_min_area : 12u;
     c.mark_max_area = c.mark_max_area > 0 ? c.mark_max_area : (uint32_t)((uint64_t)width * (uint64_t)height / 100u);
-    c.mark_min_roundness = c.mark_min_roundness > CCAL_R(0) ? c.mark_min_roundness : CCAL_R(0.5);
+    c.mark_min_roundness = c.mark_min_roundness > CCAL_R(0) ? c.mark_min_roundness : CCAL_R(0.25);
     nb = marks_(res, ws, img, width, height, stride, &c);
     /* the gradient level: at least min_gradient, and few enough maxima to keep */
     memset(ws->hist, 0, sizeof ws->hist);
@@ -531,35 +599,59 @@ ccal_status ccal_cornerimg_find(ccal_cornerimg_result *res, ccal_cornerimg_ws *w
 
 /* ---- matching ---- */
 
-/* the nearest detection to each predicted mark: the rms of the distances
- * capped at gate, *within the marks inside it, *sig a signature of which
- * detection each has; -1 when the marks do not project */
-static ccal_real score_(ccal_cornerimg_ws *ws, const ccal_corner_setup *s, int nd, ccal_real gate, int *within,
-                        uint32_t *sig)
+/* Gives detections to the predicted marks (ws->calc) nearest first, each
+ * once, within gate: det[k] (-1 none) and its distance err[k] (gate when
+ * none); the number given. */
+static int give_(const ccal_cornerimg_ws *ws, int n, int nd, ccal_real gate, int *det, ccal_real *err)
 {
-    ccal_real sum = 0;
-    int k, d;
-    if (ccal_corner_reproject(ws->calc, NULL, NULL, NULL, s, &ws->pair) != CCAL_OK) {
-        return CCAL_R(-1);
+    uint8_t used[CCAL_CORNERIMG_MAX_MARKS];
+    int k, d, given = 0;
+    memset(used, 0, sizeof used);
+    for (k = 0; k < n; k++) {
+        det[k] = -1;
+        err[k] = gate;
     }
-    *within = 0;
-    *sig = 2166136261u;
-    for (k = 0; k < s->n; k++) {
-        ccal_real best = gate * gate;
-        int bd = -1;
-        for (d = 0; d < nd; d++) {
-            const ccal_real du = ws->calc[2 * k] - ws->mk[2 * d], dv = ws->calc[2 * k + 1] - ws->mk[2 * d + 1];
-            if (du * du + dv * dv < best) {
-                best = du * du + dv * dv;
-                bd = d;
+    for (;;) {
+        ccal_real bd = gate * gate;
+        int bk = -1, bdet = -1;
+        for (k = 0; k < n; k++) {
+            for (d = 0; det[k] < 0 && d < nd; d++) {
+                const ccal_real du = ws->calc[2 * k] - ws->mk[2 * d], dv = ws->calc[2 * k + 1] - ws->mk[2 * d + 1];
+                if (!used[d] && du * du + dv * dv <= bd) {
+                    bd = du * du + dv * dv;
+                    bk = k;
+                    bdet = d;
+                }
             }
         }
-        if (!isfinite(best)) {
-            return CCAL_R(-1);
+        if (bk < 0) {
+            return given;
         }
-        *within += bd >= 0;
-        *sig = (*sig ^ (uint32_t)(bd + 1)) * 16777619u;
-        sum += best;
+        det[bk] = bdet;
+        err[bk] = ccal_sqrt_(bd);
+        used[bdet] = 1;
+        given++;
+    }
+}
+
+/* the pair in ws->pair scored: every known mark predicted, detections
+ * given out (give_), the rms of the distances (gate for a mark without
+ * one); *within the marks given one, *sig a signature of which; -1 when
+ * the marks do not project */
+static ccal_real score_(ccal_cornerimg_ws *ws, const ccal_corner_setup *s, int nd, ccal_real gate, int *within,
+                        uint32_t *sig, int *det, ccal_real *err)
+{
+    ccal_real sum = 0;
+    int k;
+    if (ccal_corner_reproject(ws->calc, NULL, NULL, NULL, s, &ws->pair) != CCAL_OK ||
+        !ccal_finite_n_(ws->calc, 2u * (size_t)s->n)) {
+        return CCAL_R(-1);
+    }
+    *within = give_(ws, s->n, nd, gate, det, err);
+    *sig = 2166136261u;
+    for (k = 0; k < s->n; k++) {
+        *sig = (*sig ^ (uint32_t)(det[k] + 1)) * 16777619u;
+        sum += err[k] * err[k];
     }
     return ccal_sqrt_(sum / (ccal_real)s->n);
 }
@@ -659,7 +751,7 @@ ccal_status ccal_cornerimg_match(ccal_cornerimg_match_t *out, ccal_cornerimg_ws 
                         !(ws->pair.f4.f > CCAL_R(0))) {
                         continue;
                     }
-                    c = score_(ws, &s, nd, gate_px, &within, &sig);
+                    c = score_(ws, &s, nd, gate_px, &within, &sig, out->det, out->err);
                     if (c < CCAL_R(0) || within < 2) {
                         continue;
                     }
@@ -696,7 +788,6 @@ ccal_status ccal_cornerimg_match(ccal_cornerimg_match_t *out, ccal_cornerimg_ws 
     /* the chosen hypothesis again, and its marks given out nearest first */
     {
         ccal_real dirs[6];
-        int used[CCAL_CORNERIMG_MAX_MARKS], left = n;
         for (a = 0; a < 3; a++) {
             out->axis_edge[a] = perm[best_p][a];
             dirs[2 * a] = res->edge[perm[best_p][a]][0];
@@ -713,35 +804,9 @@ ccal_status ccal_cornerimg_match(ccal_cornerimg_match_t *out, ccal_cornerimg_ws 
         (void)ccal_corner_pair_solve(&ws->pair, &s, kp[q][0], kp[q][1], &cfg);
         (void)ccal_corner_reproject(ws->calc, NULL, NULL, NULL, &s, &ws->pair);
         out->f = ws->pair.f4.f;
-        for (k = 0; k < n; k++) {
-            out->det[k] = -1;
-            out->err[k] = out->next[k] = CCAL_R(4) * gate_px;
-        }
-        for (d = 0; d < nd; d++) {
-            used[d] = 0;
-        }
-        while (left-- > 0) { /* the nearest free (mark, detection) within the gate */
-            ccal_real bd = gate_px * gate_px;
-            int bk = -1, bdet = -1;
-            for (k = 0; k < n; k++) {
-                for (d = 0; out->det[k] < 0 && d < nd; d++) {
-                    const ccal_real du = ws->calc[2 * k] - ws->mk[2 * d], dv = ws->calc[2 * k + 1] - ws->mk[2 * d + 1];
-                    if (!used[d] && du * du + dv * dv <= bd) {
-                        bd = du * du + dv * dv;
-                        bk = k;
-                        bdet = d;
-                    }
-                }
-            }
-            if (bk < 0) {
-                break;
-            }
-            out->det[bk] = bdet;
-            out->err[bk] = ccal_sqrt_(bd);
-            used[bdet] = 1;
-            out->matched++;
-        }
+        out->matched = give_(ws, n, nd, gate_px, out->det, out->err);
         for (k = 0; k < n; k++) { /* the next detection from each prediction */
+            out->next[k] = CCAL_R(4) * gate_px;
             for (d = 0; d < nd; d++) {
                 const ccal_real du = ws->calc[2 * k] - ws->mk[2 * d], dv = ws->calc[2 * k + 1] - ws->mk[2 * d + 1];
                 const ccal_real e = ccal_sqrt_(du * du + dv * dv);

@@ -59,7 +59,7 @@ typedef struct ccal_cornerimg_cfg {
     int refine_iter;             /* vertex and ray refinements, 1..50 (0: 5) */
     uint32_t mark_min_area;      /* px (0: 12) */
     uint32_t mark_max_area;      /* px (0: a hundredth of the frame) */
-    ccal_real mark_min_roundness; /* 0..1 (0: 0.5) */
+    ccal_real mark_min_roundness; /* 0..1 (0: 0.25, a disc seen 75 deg off its axis) */
 } ccal_cornerimg_cfg;
 
 typedef struct ccal_cornerimg_result {
