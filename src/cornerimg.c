@@ -672,7 +672,7 @@ ccal_status ccal_cornerimg_match(ccal_cornerimg_match_t *out, ccal_cornerimg_ws 
     }
     memset(out, 0, sizeof *out);
     out->status = CCAL_E_INVALID;
-    if (ws == NULL || res == NULL || X == NULL || n < 2 || n > CCAL_CORNERIMG_MAX_MARKS || max_pairs < 0 ||
+    if (ws == NULL || res == NULL || X == NULL || n < 3 || n > CCAL_CORNERIMG_MAX_MARKS || max_pairs < 0 ||
         max_pairs > 8 || !isfinite(cu) || !isfinite(cv) || !isfinite(rat) || !(rat > CCAL_R(0)) ||
         !isfinite(gate_px) || !(gate_px > CCAL_R(0)) || res->status != CCAL_OK || res->nmarks < 0 ||
         res->nmarks > CCAL_CORNERIMG_MAX_MARKS || !ccal_finite_n_(X, (size_t)n * 3u)) {
@@ -752,7 +752,7 @@ ccal_status ccal_cornerimg_match(ccal_cornerimg_match_t *out, ccal_cornerimg_ws 
                         continue;
                     }
                     c = score_(ws, &s, nd, gate_px, &within, &sig, out->det, out->err);
-                    if (c < CCAL_R(0) || within < 2) {
+                    if (c < CCAL_R(0) || within < 3) { /* the pair itself and one more */
                         continue;
                     }
                     if (c < pbest[p]) {

@@ -16,7 +16,7 @@ else
 endif
 
 if cmocka_dep.found()
-  unit_tests = ['status', 'linalg', 'geom', 'camera', 'intrinsic', 'corner', 'twopoint', 'refine', 'uncertainty', 'kaneko', 'dlt', 'triangulate', 'wire', 'detect', 'lens', 'extreme', 'catalogue', 'arguments', 'stats', 'pnp', 'calib', 'chessboard', 'circles']
+  unit_tests = ['status', 'linalg', 'geom', 'camera', 'intrinsic', 'corner', 'twopoint', 'refine', 'uncertainty', 'kaneko', 'dlt', 'triangulate', 'wire', 'detect', 'lens', 'extreme', 'catalogue', 'arguments', 'stats', 'pnp', 'calib', 'chessboard', 'circles', 'cornerimg']
   # CMocka's own sources need POSIX-ish prototypes; the tests themselves are
   # strict C99 like the library.
   test_args = []

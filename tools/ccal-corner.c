@@ -212,8 +212,8 @@ static int read_marks(run *r, const char *path)
         csv_free(&t);
         return 2;
     }
-    if (t.nrows < 2 || t.nrows > CCAL_CORNERIMG_MAX_MARKS) {
-        (void)fprintf(stderr, "ccal-corner: %s: %zu marks; need 2 to %d\n", path, t.nrows, CCAL_CORNERIMG_MAX_MARKS);
+    if (t.nrows < 3 || t.nrows > CCAL_CORNERIMG_MAX_MARKS) {
+        (void)fprintf(stderr, "ccal-corner: %s: %zu marks; need 3 to %d\n", path, t.nrows, CCAL_CORNERIMG_MAX_MARKS);
         csv_free(&t);
         return 2;
     }

@@ -136,7 +136,7 @@ typedef struct ccal_cornerimg_match_t {
 /* Matches a found corner (res, from ccal_cornerimg_find) to n known marks X
  * (n,3; mm, world frame at the vertex: X along the floor edge of the wall
  * y = 0, Y along the floor edge of the wall x = 0, Z up the vertical edge;
- * 2 <= n <= CCAL_CORNERIMG_MAX_MARKS). The image centre (cu, cv) and rat
+ * 3 <= n <= CCAL_CORNERIMG_MAX_MARKS). The image centre (cu, cv) and rat
  * (s_y / s_x, Fukada's; 1 for square pixels) give the working
  * coordinates. Every assignment of the three edges to the axes whose
  * rotation (ccal_corner_rotation, the vertex taken for the image origin)
@@ -147,10 +147,11 @@ typedef struct ccal_cornerimg_match_t {
  * image (ccal_corner_reproject). Detections are then given to known marks
  * nearest first, each once, within gate_px. Returns (and stores in
  * out->status):
- *   CCAL_OK             a hypothesis with at least 2 marks matched
+ *   CCAL_OK             a hypothesis with at least 3 marks matched (its
+ *                       pair, which it fits exactly, and one more)
  *   CCAL_E_NO_SOLUTION  none: no assignment of the edges gives a
- *                       rotation, or fewer than 2 detections, or no
- *                       hypothesis matches 2 marks
+ *                       rotation, or fewer than 3 detections, or no
+ *                       hypothesis matches 3 marks
  *   CCAL_E_INVALID      NULL, n or max_pairs out of range, a non-finite
  *                       input, rat or gate_px <= 0, res not found (its
  *                       status not CCAL_OK) */

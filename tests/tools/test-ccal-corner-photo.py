@@ -155,7 +155,7 @@ if got is not None:
     with open(one, "w") as fh:
         fh.write("id,X,Y,Z\n1,0,0,500\n")
     for args, code, what in ((["--image", blank, "--marks", marks], 1, "no corner found"),
-                             (["--image", img, "--marks", one], 2, "1 marks; need 2"),
+                             (["--image", img, "--marks", one], 2, "1 marks; need 3"),
                              (["--image", img], 2, "--image and --marks go together"),
                              (["--image", img, "--marks", marks, marks], 2, "not both")):
         p = T.run(*args)

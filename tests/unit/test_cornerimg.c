@@ -1,0 +1,309 @@
+/* SPDX-License-Identifier: MIT */
+/* The corner photo path on room corners rendered by ray casting
+ * (corner_scene.h) at 320 x 240, the Cortex-M4F's size: the vertex, the
+ * three edges and the marks against their projections; which edge is
+ * which axis and which detection which mark; then today's path on what
+ * was found (the pair screening and the refinement over every mark) to
+ * the camera, against the rendering camera. And the statuses: no corner,
+ * one edge only, the vertex outside the frame, too few marks, bad input,
+ * the caps. */
+#include <string.h>
+
+#include "test_util.h"
+#include "ccal/cornerimg.h"
+#include "ccal/refine.h"
+#include "corner_scene.h"
+
+enum { W = 320, H = 240 };
+
+static ccal_cornerimg_ws ws;
+static ccal_refine_ws rws;
+static uint8_t img[W * H], tmp[W * H], edge[(W + 1) * (H + 1)];
+static ccal_corner_pair_t pairs[CCAL_CORNERIMG_MAX_MARKS * CCAL_CORNERIMG_MAX_MARKS / 2];
+
+static double angle_deg(const double a[2], const ccal_real b[2])
+{
+    const double c = (a[0] * (double)b[0] + a[1] * (double)b[1]) / (hypot(a[0], a[1]) * hypot((double)b[0], (double)b[1]));
+    return acos(c > 1 ? 1 : c < -1 ? -1 : c) * 180 / PI_D;
+}
+
+static corner_scene scene(double ex, double ey, double ez, double roll_deg)
+{
+    const double eye[3] = {ex, ey, ez}, target[3] = {300, 300, 500};
+    corner_scene s = cs_default(W, H, 280, eye);
+    cs_look_at(&s.cam, eye, target, roll_deg * PI_D / 180);
+    s.blur = 1;
+    s.noise = 2;
+    s.vignette = 0.3;
+    return s;
+}
+
+/* three views, blurred, noisy, vignetted: found, matched, and the camera
+ * from the marks found */
+static void test_views(void **state)
+{
+    static const double views[3][4] = {{2600, 2000, 1500, 5}, {3000, 1500, 1200, 10}, {1800, 2600, 2000, -15}};
+    int v;
+    (void)state;
+    for (v = 0; v < 3; v++) {
+        corner_scene s = scene(views[v][0], views[v][1], views[v][2], views[v][3]);
+        ccal_cornerimg_result res;
+        ccal_cornerimg_match_t m;
+        ccal_corner_setup setup;
+        ccal_corner_refined_t ref;
+        ccal_real X[3 * CS_MAX_MARKS], uv4[2 * CS_MAX_MARKS], Xm[3 * CS_MAX_MARKS];
+        double tv[2] = {0, 0}, td[3][2], tm[2 * CS_MAX_MARKS], worst_edge = 0, worst_mark = 0, dC = 0;
+        const double cu = 0.5 * (W - 1), cv = 0.5 * (H - 1);
+        int a, k, n = 0, cand[CS_MAX_MARKS], npairs = 0, best = -1;
+        assert_true(cs_render(&s, img, tmp, edge));
+        assert_true(cs_truth(&s, tv, td, tm));
+        assert_status(ccal_cornerimg_find(&res, &ws, img, W, H, W, NULL), CCAL_OK);
+        assert_status(res.status, CCAL_OK);
+        assert_near(res.vertex[0], tv[0], 0.5);
+        assert_near(res.vertex[1], tv[1], 0.5);
+        assert_int_equal(res.nmarks, 6);
+        assert_true(res.iterations <= CCAL_CORNERIMG_MAX_LINES * 400 && res.lines >= 3);
+        for (k = 0; k < 3 * s.nmarks; k++) {
+            X[k] = (ccal_real)s.mark[k / 3][k % 3];
+        }
+        assert_status(ccal_cornerimg_match(&m, &ws, &res, X, s.nmarks, (ccal_real)cu, (ccal_real)cv, 1, 10, 0),
+                      CCAL_OK);
+        /* each axis's edge within 0.5 deg of its true image direction */
+        for (a = 0; a < 3; a++) {
+            const double e = angle_deg(td[a], res.edge[m.axis_edge[a]]);
+            worst_edge = e > worst_edge ? e : worst_edge;
+        }
+        assert_near(worst_edge, 0, 0.5);
+        /* every mark matched, within 0.5 px of its centre's projection */
+        assert_int_equal(m.matched, 6);
+        for (k = 0; k < s.nmarks; k++) {
+            double d;
+            assert_true(m.det[k] >= 0);
+            d = hypot((double)res.mark[m.det[k]][0] - tm[2 * k], (double)res.mark[m.det[k]][1] - tm[2 * k + 1]);
+            worst_mark = d > worst_mark ? d : worst_mark;
+            assert_true(m.next[k] > m.err[k]);
+        }
+        assert_near(worst_mark, 0, 0.5);
+        assert_true(m.cost < m.cost_axes && m.cost < m.cost_marks);
+        assert_near(m.f / 280, 1, 0.05);
+        /* today's path on the marks: screening over every pair, then the
+         * refinement of the best over all of them */
+        for (k = 0; k < s.nmarks; k++) {
+            uv4[2 * n] = res.mark[m.det[k]][0] - (ccal_real)cu;
+            uv4[2 * n + 1] = res.mark[m.det[k]][1] - (ccal_real)cv;
+            memcpy(Xm + 3 * n, X + 3 * k, 3 * sizeof(ccal_real));
+            cand[n] = n;
+            n++;
+        }
+        memset(&setup, 0, sizeof setup);
+        setup.n = n;
+        setup.X = Xm;
+        setup.uv4 = uv4;
+        setup.rat = 1;
+        setup.origin4[0] = res.vertex[0] - (ccal_real)cu;
+        setup.origin4[1] = res.vertex[1] - (ccal_real)cv;
+        memcpy(setup.R4w, m.R, sizeof setup.R4w);
+        setup.method = CCAL_TWOPOINT_FULL;
+        {
+            ccal_corner_screen_cfg cfg;
+            memset(&cfg, 0, sizeof cfg);
+            cfg.t_min_mm = (ccal_real)1e-3;
+            assert_status(ccal_corner_screen(pairs, (int)(sizeof pairs / sizeof pairs[0]), &npairs, &best, &setup,
+                                             cand, n, &cfg),
+                          CCAL_OK);
+        }
+        assert_true(best >= 0);
+        assert_status(ccal_corner_refine(&ref, &rws, &setup, &pairs[best], 4, NULL), CCAL_OK);
+        for (k = 0; k < 3; k++) {
+            const double e = (double)ref.fk.pose.T[k] - (k == 0 ? views[v][0] : k == 1 ? views[v][1] : views[v][2]);
+            dC += e * e;
+        }
+        dC = sqrt(dC) / sqrt(views[v][0] * views[v][0] + views[v][1] * views[v][1] + views[v][2] * views[v][2]);
+        print_message("view %d: vertex %.3f px, edges %.3f deg, marks %.3f px; f %.2f (280), lens centre %.3f %% "
+                      "of its distance off; cost %.2f, runners-up %.2f / %.2f px, %d hypotheses\n",
+                      v, hypot((double)res.vertex[0] - tv[0], (double)res.vertex[1] - tv[1]), worst_edge, worst_mark,
+                      (double)ref.fk.fx, 100 * dC, (double)m.cost, (double)m.cost_axes, (double)m.cost_marks,
+                      m.hypotheses);
+        assert_near((double)ref.fk.fx / 280, 1, 0.01);
+        assert_near(dC, 0, 0.01);
+    }
+}
+
+/* known marks listed in another order: the matching follows them */
+static void test_match_order(void **state)
+{
+    corner_scene s = scene(2600, 2000, 1500, 5);
+    ccal_cornerimg_result res;
+    ccal_cornerimg_match_t m, r;
+    ccal_real X[3 * CS_MAX_MARKS], Xr[3 * CS_MAX_MARKS];
+    int k;
+    (void)state;
+    assert_true(cs_render(&s, img, tmp, edge));
+    assert_status(ccal_cornerimg_find(&res, &ws, img, W, H, W, NULL), CCAL_OK);
+    for (k = 0; k < 3 * s.nmarks; k++) {
+        X[k] = (ccal_real)s.mark[k / 3][k % 3];
+        Xr[k] = (ccal_real)s.mark[s.nmarks - 1 - k / 3][k % 3];
+    }
+    assert_status(ccal_cornerimg_match(&m, &ws, &res, X, 6, (ccal_real)159.5, (ccal_real)119.5, 1, 10, 0), CCAL_OK);
+    assert_status(ccal_cornerimg_match(&r, &ws, &res, Xr, 6, (ccal_real)159.5, (ccal_real)119.5, 1, 10, 0), CCAL_OK);
+    for (k = 0; k < 6; k++) {
+        assert_int_equal(r.det[k], m.det[5 - k]);
+    }
+    assert_memory_equal(r.axis_edge, m.axis_edge, sizeof m.axis_edge);
+    /* three known marks are enough (the pair and one to confirm it); two are not */
+    assert_status(ccal_cornerimg_match(&r, &ws, &res, X, 3, (ccal_real)159.5, (ccal_real)119.5, 1, 10, 1), CCAL_OK);
+    assert_int_equal(r.matched, 3);
+    for (k = 0; k < 3; k++) {
+        assert_int_equal(r.det[k], m.det[k]);
+    }
+    assert_status(ccal_cornerimg_match(&r, &ws, &res, X, 2, (ccal_real)159.5, (ccal_real)119.5, 1, 10, 0),
+                  CCAL_E_INVALID);
+    /* two detections: a pair, nothing to confirm it */
+    res.nmarks = 2;
+    assert_status(ccal_cornerimg_match(&r, &ws, &res, X, 6, (ccal_real)159.5, (ccal_real)119.5, 1, 10, 0),
+                  CCAL_E_NO_SOLUTION);
+    assert_int_equal(r.status, CCAL_E_NO_SOLUTION);
+    res.nmarks = 6;
+    /* marks nowhere near where the corner puts them: no hypothesis matches three */
+    for (k = 0; k < 3 * 6; k++) {
+        Xr[k] = X[k] * (k % 3 == 2 ? -3 : 1);
+    }
+    assert_status(ccal_cornerimg_match(&r, &ws, &res, Xr, 6, (ccal_real)159.5, (ccal_real)119.5, 1, (ccal_real)0.5, 0),
+                  CCAL_E_NO_SOLUTION);
+    /* bad input */
+    assert_status(ccal_cornerimg_match(NULL, &ws, &res, X, 6, 0, 0, 1, 10, 0), CCAL_E_INVALID);
+    assert_status(ccal_cornerimg_match(&r, NULL, &res, X, 6, 0, 0, 1, 10, 0), CCAL_E_INVALID);
+    assert_status(ccal_cornerimg_match(&r, &ws, NULL, X, 6, 0, 0, 1, 10, 0), CCAL_E_INVALID);
+    assert_status(ccal_cornerimg_match(&r, &ws, &res, NULL, 6, 0, 0, 1, 10, 0), CCAL_E_INVALID);
+    assert_status(ccal_cornerimg_match(&r, &ws, &res, X, CCAL_CORNERIMG_MAX_MARKS + 1, 0, 0, 1, 10, 0),
+                  CCAL_E_INVALID);
+    assert_status(ccal_cornerimg_match(&r, &ws, &res, X, 6, 0, 0, 0, 10, 0), CCAL_E_INVALID);
+    assert_status(ccal_cornerimg_match(&r, &ws, &res, X, 6, 0, 0, 1, 0, 0), CCAL_E_INVALID);
+    assert_status(ccal_cornerimg_match(&r, &ws, &res, X, 6, 0, 0, 1, 10, 9), CCAL_E_INVALID);
+    assert_status(ccal_cornerimg_match(&r, &ws, &res, X, 6, 0, 0, 1, 10, -1), CCAL_E_INVALID);
+    assert_status(ccal_cornerimg_match(&r, &ws, &res, X, 6, (ccal_real)NAN, 0, 1, 10, 0), CCAL_E_INVALID);
+    X[4] = (ccal_real)INFINITY;
+    assert_status(ccal_cornerimg_match(&r, &ws, &res, X, 6, 0, 0, 1, 10, 0), CCAL_E_INVALID);
+    X[4] = 0;
+    res.status = CCAL_E_NO_SOLUTION;
+    assert_status(ccal_cornerimg_match(&r, &ws, &res, X, 6, 0, 0, 1, 10, 0), CCAL_E_INVALID);
+}
+
+/* no corner: a plain frame (no line), one edge between two faces (one
+ * line), the vertex outside the frame */
+static void test_not_found(void **state)
+{
+    ccal_cornerimg_result res;
+    corner_scene s;
+    int x, y;
+    (void)state;
+    memset(img, 150, sizeof img);
+    assert_status(ccal_cornerimg_find(&res, &ws, img, W, H, W, NULL), CCAL_E_NO_SOLUTION);
+    assert_int_equal(res.lines, 0);
+    assert_int_equal(res.points, 0);
+    assert_int_equal(res.nmarks, 0);
+    for (y = 0; y < H; y++) {
+        for (x = 0; x < W; x++) {
+            img[W * y + x] = (uint8_t)(2 * x + y < 400 ? 200 : 120);
+        }
+    }
+    assert_status(ccal_cornerimg_find(&res, &ws, img, W, H, W, NULL), CCAL_E_NO_SOLUTION);
+    assert_int_equal(res.lines, 1);
+    /* looking past the corner: the vertex 200 px left of the frame */
+    s = scene(2600, 2000, 1500, 0);
+    s.cam.cu = (ccal_real)(159.5 + 360);
+    assert_true(cs_render(&s, img, tmp, edge));
+    assert_status(ccal_cornerimg_find(&res, &ws, img, W, H, W, NULL), CCAL_E_NO_SOLUTION);
+    assert_int_equal(res.status, CCAL_E_NO_SOLUTION);
+}
+
+/* a wider buffer (stride), the caps on the samples and refinements */
+static void test_stride_and_caps(void **state)
+{
+    static uint8_t wide[(W + 7) * H];
+    corner_scene s = scene(2600, 2000, 1500, 5);
+    ccal_cornerimg_result a, b;
+    ccal_cornerimg_cfg cfg;
+    int y;
+    (void)state;
+    assert_true(cs_render(&s, img, tmp, edge));
+    memset(wide, 0, sizeof wide);
+    for (y = 0; y < H; y++) {
+        memcpy(wide + (W + 7) * y, img + W * y, W);
+    }
+    assert_status(ccal_cornerimg_find(&a, &ws, img, W, H, W, NULL), CCAL_OK);
+    assert_status(ccal_cornerimg_find(&b, &ws, wide, W, H, W + 7, NULL), CCAL_OK);
+    assert_memory_equal(&a, &b, sizeof a);
+    memset(&cfg, 0, sizeof cfg);
+    cfg.max_iter = 1;
+    (void)ccal_cornerimg_find(&b, &ws, img, W, H, W, &cfg);
+    assert_true(b.iterations <= CCAL_CORNERIMG_MAX_LINES);
+    cfg.max_iter = 0;
+    cfg.refine_iter = 1;
+    assert_status(ccal_cornerimg_find(&b, &ws, img, W, H, W, &cfg), CCAL_OK);
+    assert_near(b.vertex[0], a.vertex[0], 0.5);
+    cfg.refine_iter = 0;
+    cfg.min_gradient = 2040; /* nothing is that steep */
+    assert_status(ccal_cornerimg_find(&b, &ws, img, W, H, W, &cfg), CCAL_E_NO_SOLUTION);
+    assert_int_equal(b.points, 0);
+    cfg.min_gradient = 0;
+    cfg.mark_min_area = 100000;
+    cfg.mark_max_area = 200000;
+    assert_status(ccal_cornerimg_find(&b, &ws, img, W, H, W, &cfg), CCAL_OK);
+    assert_int_equal(b.nmarks, 0);
+}
+
+static void test_bad_input(void **state)
+{
+    ccal_cornerimg_result res;
+    ccal_cornerimg_cfg cfg;
+    (void)state;
+    memset(&cfg, 0, sizeof cfg);
+    memset(img, 100, sizeof img);
+    assert_status(ccal_cornerimg_find(NULL, &ws, img, W, H, W, NULL), CCAL_E_INVALID);
+    assert_status(ccal_cornerimg_find(&res, NULL, img, W, H, W, NULL), CCAL_E_INVALID);
+    assert_int_equal(res.status, CCAL_E_INVALID);
+    assert_status(ccal_cornerimg_find(&res, &ws, NULL, W, H, W, NULL), CCAL_E_INVALID);
+    assert_status(ccal_cornerimg_find(&res, &ws, img, 15, H, W, NULL), CCAL_E_INVALID);
+    assert_status(ccal_cornerimg_find(&res, &ws, img, W, 15, W, NULL), CCAL_E_INVALID);
+    assert_status(ccal_cornerimg_find(&res, &ws, img, CCAL_CORNERIMG_MAX_WIDTH + 1, 16, CCAL_CORNERIMG_MAX_WIDTH + 1,
+                                      NULL),
+                  CCAL_E_INVALID);
+    assert_status(ccal_cornerimg_find(&res, &ws, img, 16, 65536, 16, NULL), CCAL_E_INVALID);
+    assert_status(ccal_cornerimg_find(&res, &ws, img, W, H, W - 1, NULL), CCAL_E_INVALID);
+    cfg.min_gradient = -1;
+    assert_status(ccal_cornerimg_find(&res, &ws, img, W, H, W, &cfg), CCAL_E_INVALID);
+    cfg.min_gradient = 2041;
+    assert_status(ccal_cornerimg_find(&res, &ws, img, W, H, W, &cfg), CCAL_E_INVALID);
+    cfg.min_gradient = 0;
+    cfg.max_iter = -1;
+    assert_status(ccal_cornerimg_find(&res, &ws, img, W, H, W, &cfg), CCAL_E_INVALID);
+    cfg.max_iter = 100001;
+    assert_status(ccal_cornerimg_find(&res, &ws, img, W, H, W, &cfg), CCAL_E_INVALID);
+    cfg.max_iter = 0;
+    cfg.refine_iter = 51;
+    assert_status(ccal_cornerimg_find(&res, &ws, img, W, H, W, &cfg), CCAL_E_INVALID);
+    cfg.refine_iter = -1;
+    assert_status(ccal_cornerimg_find(&res, &ws, img, W, H, W, &cfg), CCAL_E_INVALID);
+    cfg.refine_iter = 0;
+    cfg.mark_min_roundness = (ccal_real)1.01;
+    assert_status(ccal_cornerimg_find(&res, &ws, img, W, H, W, &cfg), CCAL_E_INVALID);
+    cfg.mark_min_roundness = (ccal_real)-0.01;
+    assert_status(ccal_cornerimg_find(&res, &ws, img, W, H, W, &cfg), CCAL_E_INVALID);
+    cfg.mark_min_roundness = (ccal_real)NAN;
+    assert_status(ccal_cornerimg_find(&res, &ws, img, W, H, W, &cfg), CCAL_E_INVALID);
+    cfg.mark_min_roundness = 0;
+    cfg.mark_min_area = 50;
+    cfg.mark_max_area = 49;
+    assert_status(ccal_cornerimg_find(&res, &ws, img, W, H, W, &cfg), CCAL_E_INVALID);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_views),           cmocka_unit_test(test_match_order),
+        cmocka_unit_test(test_not_found),       cmocka_unit_test(test_stride_and_caps),
+        cmocka_unit_test(test_bad_input),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
