@@ -21,3 +21,23 @@ if m4f_qemu.found()
               '-semihosting-config', 'enable=on,target=native', '-icount', 'shift=6', '-kernel', ccal_m4f_bench],
        suite: 'bench', timeout: 300)
 endif
+
+# the corner photo path for 320 x 240 frames: the library again, with the
+# image modules' limits for that size (m4f-corner-photo.c)
+libccal_m4f320 = static_library('cornercal_m4f320', ccal_sources,
+  include_directories: [ccal_inc, src_inc],
+  c_args: ['-DCCAL_CORNERIMG_MAX_WIDTH=320', '-DCCAL_CORNERIMG_MAX_POINTS=768',
+           '-DCCAL_DETECT_MAX_RUNS=256', '-DCCAL_DETECT_MAX_BLOBS=32'],
+  dependencies: libm)
+ccal_m4f_corner = executable('ccal-m4f-corner-photo', 'm4f-corner-photo.c',
+  include_directories: [ccal_inc, include_directories('../../tests/unit')],
+  c_args: ['-DCCAL_CORNERIMG_MAX_WIDTH=320', '-DCCAL_CORNERIMG_MAX_POINTS=768',
+           '-DCCAL_DETECT_MAX_RUNS=256', '-DCCAL_DETECT_MAX_BLOBS=32'],
+  link_with: libccal_m4f320,
+  dependencies: libm)
+if m4f_qemu.found()
+  test('m4f-corner-photo', m4f_qemu,
+       args: ['-M', 'mps2-an386', '-nographic', '-monitor', 'none', '-serial', 'none',
+              '-semihosting-config', 'enable=on,target=native', '-icount', 'shift=6', '-kernel', ccal_m4f_corner],
+       suite: 'bench', timeout: 300)
+endif

@@ -1,0 +1,149 @@
+/* SPDX-License-Identifier: MIT */
+/* The photo -> camera path on the Cortex-M4F (QEMU's MPS2-AN386 with
+ * -icount shift=6, counted as m4f-bench.c counts): a 320 x 240 room corner
+ * rendered here by tests/unit/corner_scene.h (not counted), then, counted,
+ * ccal_cornerimg_find (vertex, edges, marks), ccal_cornerimg_match (which
+ * edge is which axis, which mark which), ccal_corner_rotation on the
+ * matched axes, ccal_corner_screen over every pair of matched marks and
+ * ccal_corner_refine of the best over all of them: the camera. Built
+ * against the library compiled for 320 x 240 frames
+ * (CCAL_CORNERIMG_MAX_WIDTH 320, CCAL_CORNERIMG_MAX_POINTS 768,
+ * CCAL_DETECT_MAX_RUNS 256, CCAL_DETECT_MAX_BLOBS 32; bench/m4f/meson.build).
+ * Prints "RESULT m4f_corner_photo_instr N" and "RESULT
+ * m4f_corner_photo_bytes N" (the workspaces and arrays the path needs
+ * beyond the frame, stack not included: docs/embedded.md has the stack);
+ * exits 1 when the camera is more than 1 % off the rendering camera. */
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "ccal/ccal.h"
+#include "corner_scene.h"
+
+#define SYST_CSR (*(volatile uint32_t *)0xE000E010u)
+#define SYST_RVR (*(volatile uint32_t *)0xE000E014u)
+#define SYST_CVR (*(volatile uint32_t *)0xE000E018u)
+#define SCB_ICSR (*(volatile uint32_t *)0xE000ED04u)
+
+enum { W = 320, H = 240 };
+
+/* the path's memory */
+static ccal_cornerimg_ws ws;
+static ccal_refine_ws rws;
+static ccal_corner_pair_t pairs[6 * 5 / 2]; /* the scene's 6 marks */
+static ccal_real Xm[3 * CS_MAX_MARKS], uv4[2 * CS_MAX_MARKS];
+/* the frame, and the renderer's scratch */
+static uint8_t img[W * H], tmp[W * H], edge[(W + 1) * (H + 1)];
+
+static volatile uint32_t wraps_;
+
+void arm_systick_isr(void);
+void arm_systick_isr(void)
+{
+    wraps_++;
+}
+
+static uint64_t ticks_(void)
+{
+    uint32_t w, c, pend;
+    do {
+        w = wraps_;
+        c = SYST_CVR;
+        pend = (SCB_ICSR >> 26) & 1u;
+    } while (w != wraps_);
+    if (pend && c > 0x800000u) {
+        w++;
+    }
+    return ((uint64_t)w << 24) + (uint64_t)(0xFFFFFFu - c);
+}
+
+static long instr_(uint64_t a, uint64_t b)
+{
+    return (long)(((b - a) * 5u + 4u) / 8u);
+}
+
+int main(void)
+{
+    static ccal_cornerimg_result res;
+    static ccal_cornerimg_match_t m;
+    const double eye[3] = {2600, 2000, 1500}, target[3] = {300, 300, 500};
+    corner_scene s = cs_default(W, H, 280, eye);
+    ccal_real X[3 * CS_MAX_MARKS];
+    ccal_corner_setup setup;
+    ccal_corner_screen_cfg cfg;
+    ccal_corner_refined_t ref;
+    int k, n = 0, cand[CS_MAX_MARKS], np = 0, best = -1, bad = 0;
+    long cnt, idle;
+    uint64_t a, b;
+    double dC = 0, dist = 0;
+    cs_look_at(&s.cam, eye, target, 5 * 3.14159265358979323846 / 180);
+    s.blur = 1;
+    s.noise = 2;
+    s.vignette = 0.3;
+    if (!cs_render(&s, img, tmp, edge)) {
+        return 1;
+    }
+    for (k = 0; k < 3 * s.nmarks; k++) {
+        X[k] = (ccal_real)s.mark[k / 3][k % 3];
+    }
+    SYST_RVR = 0xFFFFFFu;
+    SYST_CVR = 0;
+    SYST_CSR = 7u;
+    a = ticks_();
+    b = ticks_();
+    idle = instr_(a, b);
+    a = ticks_();
+    if (ccal_cornerimg_find(&res, &ws, img, W, H, W, NULL) != CCAL_OK ||
+        ccal_cornerimg_match(&m, &ws, &res, X, s.nmarks, (ccal_real)159.5, (ccal_real)119.5, 1, 10, 0) != CCAL_OK) {
+        printf("corner_photo: not found (%d lines, %d marks)\n", res.lines, res.nmarks);
+        return 1;
+    }
+    for (k = 0; k < s.nmarks; k++) {
+        if (m.det[k] >= 0) {
+            uv4[2 * n] = res.mark[m.det[k]][0] - (ccal_real)159.5;
+            uv4[2 * n + 1] = res.mark[m.det[k]][1] - (ccal_real)119.5;
+            memcpy(Xm + 3 * n, X + 3 * k, 3 * sizeof(ccal_real));
+            cand[n] = n;
+            n++;
+        }
+    }
+    memset(&setup, 0, sizeof setup);
+    setup.n = n;
+    setup.X = Xm;
+    setup.uv4 = uv4;
+    setup.rat = 1;
+    setup.origin4[0] = res.vertex[0] - (ccal_real)159.5;
+    setup.origin4[1] = res.vertex[1] - (ccal_real)119.5;
+    memcpy(setup.R4w, m.R, sizeof setup.R4w);
+    setup.method = CCAL_TWOPOINT_FULL;
+    memset(&cfg, 0, sizeof cfg);
+    cfg.t_min_mm = (ccal_real)1e-3;
+    if (ccal_corner_screen(pairs, (int)(sizeof pairs / sizeof pairs[0]), &np, &best, &setup, cand, n, &cfg) !=
+            CCAL_OK ||
+        ccal_corner_refine(&ref, &rws, &setup, &pairs[best], 4, NULL) != CCAL_OK) {
+        printf("corner_photo: no camera\n");
+        return 1;
+    }
+    b = ticks_();
+    cnt = instr_(a, b) - idle;
+    for (k = 0; k < 3; k++) {
+        dC += ((double)ref.fk.pose.T[k] - eye[k]) * ((double)ref.fk.pose.T[k] - eye[k]);
+        dist += eye[k] * eye[k];
+    }
+    dC = sqrt(dC / dist);
+    bad = !(fabs((double)ref.fk.fx / 280 - 1) <= 0.01 && dC <= 0.01);
+    printf("corner_photo: vertex (%.2f, %.2f), %d edge points, %d marks, %d matched, %d pairs; f %.2f (280), "
+           "lens centre (%.1f, %.1f, %.1f) mm (%.3f %% off)%s\n",
+           (double)res.vertex[0], (double)res.vertex[1], res.points, res.nmarks, m.matched, np, (double)ref.fk.fx,
+           (double)ref.fk.pose.T[0], (double)ref.fk.pose.T[1], (double)ref.fk.pose.T[2], 100 * dC,
+           bad ? ": WRONG" : "");
+    printf("RESULT m4f_corner_photo_instr %ld\n", cnt);
+    printf("RESULT m4f_corner_photo_bytes %ld\n",
+           (long)(sizeof ws + sizeof rws + sizeof pairs + sizeof Xm + sizeof uv4 + sizeof res + sizeof m));
+    printf("(workspace %ld B: ccal_cornerimg_ws %ld, of which the blob detector's %ld; ccal_refine_ws %ld; the "
+           "pairs %ld)\n",
+           (long)(sizeof ws + sizeof rws + sizeof pairs + sizeof Xm + sizeof uv4 + sizeof res + sizeof m),
+           (long)sizeof ws, (long)sizeof ws.det, (long)sizeof rws, (long)sizeof pairs);
+    return bad;
+}
