@@ -42,7 +42,8 @@ static int detect_at_(ccal_cornerimg_ws *ws, int *nb, int T, const uint8_t *img,
     d.max_area = c->mark_max_area;
     d.min_roundness = c->mark_min_roundness;
     d.reject_border = 1;
-    if (ccal_detect(ws->blob, CCAL_DETECT_MAX_BLOBS, nb, NULL, &ws->det, img, w, h, stride, &d) != CCAL_OK) {
+    if (ccal_detect(ws->blob, CCAL_DETECT_MAX_BLOBS, nb, NULL, &ws->scratch.det, img, w, h, stride, &d) !=
+        CCAL_OK) {
         return 0;
     }
     /* a mark stands out from the face around it: 8 points around its box,
@@ -115,14 +116,14 @@ static void recentre_(const ccal_blob *b, ccal_real c[2], const uint8_t *img, in
 }
 
 /* the levels below which 0.25, 0.5, 1, 2, 4 % of the pixels lie; the one
- * with the most blobs (the highest of equals: the fullest discs) is kept, its blobs left in
- * ws->blob, the marks in res by area */
+ * with the most blobs (the highest of equals: the fullest discs) is kept:
+ * its largest CCAL_CORNERIMG_MAX_MARKS blobs in ws->mark, the marks in res */
 static int marks_(ccal_cornerimg_result *res, ccal_cornerimg_ws *ws, const uint8_t *img, int w, int h,
                   size_t stride, const ccal_cornerimg_cfg *c)
 {
     static const uint32_t frac[5] = {25, 50, 100, 200, 400}; /* per 10000 */
     uint64_t total = (uint64_t)w * (uint64_t)h, acc;
-    int x, y, k, g, best = -1, bestT = 0, last = -1, nb = 0, i, j;
+    int x, y, k, g, best = -1, bestT = 0, last = -1, nb = 0, i, j, kept = 0;
     memset(ws->hist, 0, sizeof ws->hist);
     for (y = 0; y < h; y++) {
         const uint8_t *row = img + stride * (size_t)y;
@@ -147,29 +148,26 @@ static int marks_(ccal_cornerimg_result *res, ccal_cornerimg_ws *ws, const uint8
         if (detect_at_(ws, &nb, T, img, w, h, stride, c) && nb >= best && nb > 0) {
             best = nb;
             bestT = T;
-        }
-    }
-    res->nmarks = 0;
-    res->mark_level = bestT;
-    if (best <= 0 || !detect_at_(ws, &nb, bestT, img, w, h, stride, c)) {
-        return 0;
-    }
-    /* largest first */
-    for (i = 0; i < nb; i++) {
-        for (j = i + 1; j < nb; j++) {
-            if (ws->blob[j].area > ws->blob[i].area) {
-                const ccal_blob t = ws->blob[i];
-                ws->blob[i] = ws->blob[j];
-                ws->blob[j] = t;
+            for (i = 0; i < nb; i++) { /* largest first */
+                for (j = i + 1; j < nb; j++) {
+                    if (ws->blob[j].area > ws->blob[i].area) {
+                        const ccal_blob t = ws->blob[i];
+                        ws->blob[i] = ws->blob[j];
+                        ws->blob[j] = t;
+                    }
+                }
             }
+            kept = nb < CCAL_CORNERIMG_MAX_MARKS ? nb : CCAL_CORNERIMG_MAX_MARKS;
+            memcpy(ws->mark, ws->blob, sizeof(ccal_blob) * (size_t)kept);
         }
     }
-    for (i = 0; i < nb && i < CCAL_CORNERIMG_MAX_MARKS; i++) {
-        recentre_(&ws->blob[i], res->mark[i], img, w, h, stride);
-        res->mark_area[i] = ws->blob[i].area;
+    res->mark_level = bestT;
+    for (i = 0; i < kept; i++) {
+        recentre_(&ws->mark[i], res->mark[i], img, w, h, stride);
+        res->mark_area[i] = ws->mark[i].area;
     }
-    res->nmarks = i;
-    return nb;
+    res->nmarks = kept;
+    return kept;
 }
 
 /* ---- edge points ---- */
@@ -178,7 +176,7 @@ static int marks_(ccal_cornerimg_result *res, ccal_cornerimg_ws *ws, const uint8
 static void sobel_(ccal_cornerimg_ws *ws, const uint8_t *img, int w, size_t stride, int y, int s)
 {
     const uint8_t *a = img + stride * (size_t)(y - 1), *b = a + stride, *c = b + stride;
-    int16_t *gx = ws->grad[s][0], *gy = ws->grad[s][1];
+    int16_t *gx = ws->scratch.grad[s][0], *gy = ws->scratch.grad[s][1];
     int x;
     gx[0] = gy[0] = gx[w - 1] = gy[w - 1] = 0;
     for (x = 1; x < w - 1; x++) {
@@ -189,7 +187,7 @@ static void sobel_(ccal_cornerimg_ws *ws, const uint8_t *img, int w, size_t stri
 
 static int mag_(const ccal_cornerimg_ws *ws, int s, int x)
 {
-    const int gx = ws->grad[s][0][x], gy = ws->grad[s][1][x];
+    const int gx = ws->scratch.grad[s][0][x], gy = ws->scratch.grad[s][1][x];
     return (gx < 0 ? -gx : gx) + (gy < 0 ? -gy : gy);
 }
 
@@ -198,7 +196,7 @@ static int on_mark_(const ccal_cornerimg_ws *ws, int nb, int x, int y)
 {
     int k;
     for (k = 0; k < nb; k++) {
-        const ccal_blob *b = &ws->blob[k];
+        const ccal_blob *b = &ws->mark[k];
         if (x + 3 >= (int)b->x0 && x <= (int)b->x1 + 3 && y + 3 >= (int)b->y0 && y <= (int)b->y1 + 3) {
             return 1;
         }
@@ -206,10 +204,42 @@ static int on_mark_(const ccal_cornerimg_ws *ws, int nb, int x, int y)
     return 0;
 }
 
+static int absg_(const ccal_cornerimg_pt_ *p)
+{
+    return (p->gx < 0 ? -p->gx : p->gx) + (p->gy < 0 ? -p->gy : p->gy);
+}
+
+/* When ws->pt is full: the level raised to keep at most half the points
+ * held (by |g| / 4; at least 4 above t), those below it dropped; returns
+ * the new level */
+static int raise_(ccal_cornerimg_ws *ws, int *n, int t)
+{
+    int k, b, acc = 0, m = 0, nt = t + 4;
+    memset(ws->hist, 0, sizeof ws->hist);
+    for (k = 0; k < *n; k++) {
+        const int g = absg_(&ws->pt[k]);
+        ws->hist[g / 4 > 255 ? 255 : g / 4]++;
+    }
+    for (b = 255; b >= 0; b--) {
+        acc += (int)ws->hist[b];
+        if (2 * acc > CCAL_CORNERIMG_MAX_POINTS) {
+            nt = 4 * (b + 1) > nt ? 4 * (b + 1) : nt;
+            break;
+        }
+    }
+    for (k = 0; k < *n; k++) {
+        if (absg_(&ws->pt[k]) >= nt) {
+            ws->pt[m++] = ws->pt[k];
+        }
+    }
+    *n = m;
+    return nt;
+}
+
 /* One sweep of the frame: the gradient maxima across the edge of at
- * least t; keep 0: their histogram (|g| / 4); keep 1: stored in ws->pt
- * (not beside a mark). Returns the number stored. */
-static int sweep_(ccal_cornerimg_ws *ws, const uint8_t *img, int w, int h, size_t stride, int t, int keep, int nb)
+ * least *t, not beside a mark, into ws->pt (*t raised when it is full).
+ * Returns the number stored. */
+static int sweep_(ccal_cornerimg_ws *ws, const uint8_t *img, int w, int h, size_t stride, int *t, int nb)
 {
     int y, x, n = 0;
     sobel_(ws, img, w, stride, 1, 1);
@@ -218,10 +248,10 @@ static int sweep_(ccal_cornerimg_ws *ws, const uint8_t *img, int w, int h, size_
         const int s0 = (y - 1) % 3, s1 = y % 3, s2 = (y + 1) % 3;
         sobel_(ws, img, w, stride, y + 1, s2);
         for (x = 2; x < w - 2; x++) {
-            const int gx = ws->grad[s1][0][x], gy = ws->grad[s1][1][x];
+            const int gx = ws->scratch.grad[s1][0][x], gy = ws->scratch.grad[s1][1][x];
             const int ax = gx < 0 ? -gx : gx, ay = gy < 0 ? -gy : gy, m = ax + ay;
             int m1, m2;
-            if (m < t) {
+            if (m < *t) {
                 continue;
             }
             /* the neighbours across the edge: the gradient's direction
@@ -242,9 +272,16 @@ static int sweep_(ccal_cornerimg_ws *ws, const uint8_t *img, int w, int h, size_
             if (!(m > m1 && m >= m2)) {
                 continue;
             }
-            if (!keep) {
-                ws->hist[m / 4 > 255 ? 255 : m / 4]++;
-            } else if (n < CCAL_CORNERIMG_MAX_POINTS && !on_mark_(ws, nb, x, y)) {
+            if (on_mark_(ws, nb, x, y)) {
+                continue;
+            }
+            if (n == CCAL_CORNERIMG_MAX_POINTS) {
+                *t = raise_(ws, &n, *t);
+                if (m < *t) {
+                    continue;
+                }
+            }
+            {
                 ws->pt[n].x = (int16_t)x;
                 ws->pt[n].y = (int16_t)y;
                 ws->pt[n].gx = (int16_t)gx;
@@ -476,7 +513,7 @@ ccal_status ccal_cornerimg_find(ccal_cornerimg_result *res, ccal_cornerimg_ws *w
     ccal_cornerimg_cfg c;
     line_ L[CCAL_CORNERIMG_MAX_LINES];
     ccal_real v[2] = {0, 0}, d[3][2];
-    int n, nb, nl, t, acc, b, i, j, k, best = 0, pick[3] = {0, 0, 0};
+    int n, nb, nl, t, i, j, k, best = 0, pick[3] = {0, 0, 0};
     if (res == NULL) {
         return CCAL_E_INVALID;
     }
@@ -500,21 +537,9 @@ ccal_status ccal_cornerimg_find(ccal_cornerimg_result *res, ccal_cornerimg_ws *w
     c.mark_max_area = c.mark_max_area > 0 ? c.mark_max_area : (uint32_t)((uint64_t)width * (uint64_t)height / 100u);
     c.mark_min_roundness = c.mark_min_roundness > CCAL_R(0) ? c.mark_min_roundness : CCAL_R(0.25);
     nb = marks_(res, ws, img, width, height, stride, &c);
-    /* the gradient level: at least min_gradient, and few enough maxima to keep */
-    memset(ws->hist, 0, sizeof ws->hist);
-    (void)sweep_(ws, img, width, height, stride, c.min_gradient, 0, 0);
-    t = 255;
-    acc = 0;
-    for (b = 255; b >= 0; b--) {
-        acc += (int)ws->hist[b];
-        if (acc > CCAL_CORNERIMG_MAX_POINTS) {
-            break;
-        }
-        t = b;
-    }
-    t = 4 * t > c.min_gradient ? 4 * t : c.min_gradient;
+    t = c.min_gradient;
+    n = sweep_(ws, img, width, height, stride, &t, nb);
     res->gradient = t;
-    n = sweep_(ws, img, width, height, stride, t, 1, nb);
     res->points = n;
     nl = lines_(res, ws, n, L, c.max_iter);
     res->lines = nl;

@@ -28,9 +28,14 @@
 
 enum { W = 320, H = 240 };
 
-/* the path's memory */
-static ccal_cornerimg_ws ws;
-static ccal_refine_ws rws;
+/* the path's memory: the refinement comes after the image work, so their
+ * workspaces share it */
+static union {
+    ccal_cornerimg_ws img;
+    ccal_refine_ws ref;
+} mem;
+#define ws mem.img
+#define rws mem.ref
 static ccal_corner_pair_t pairs[6 * 5 / 2]; /* the scene's 6 marks */
 static ccal_real Xm[3 * CS_MAX_MARKS], uv4[2 * CS_MAX_MARKS];
 /* the frame, and the renderer's scratch */
@@ -140,10 +145,10 @@ int main(void)
            bad ? ": WRONG" : "");
     printf("RESULT m4f_corner_photo_instr %ld\n", cnt);
     printf("RESULT m4f_corner_photo_bytes %ld\n",
-           (long)(sizeof ws + sizeof rws + sizeof pairs + sizeof Xm + sizeof uv4 + sizeof res + sizeof m));
-    printf("(workspace %ld B: ccal_cornerimg_ws %ld, of which the blob detector's %ld; ccal_refine_ws %ld; the "
-           "pairs %ld)\n",
-           (long)(sizeof ws + sizeof rws + sizeof pairs + sizeof Xm + sizeof uv4 + sizeof res + sizeof m),
-           (long)sizeof ws, (long)sizeof ws.det, (long)sizeof rws, (long)sizeof pairs);
+           (long)(sizeof mem + sizeof pairs + sizeof Xm + sizeof uv4 + sizeof res + sizeof m));
+    printf("(%ld B: ccal_cornerimg_ws %ld sharing with ccal_refine_ws %ld, the pairs %ld, the result and the "
+           "match %ld, the marks' arrays %ld)\n",
+           (long)(sizeof mem + sizeof pairs + sizeof Xm + sizeof uv4 + sizeof res + sizeof m), (long)sizeof ws,
+           (long)sizeof rws, (long)sizeof pairs, (long)(sizeof res + sizeof m), (long)(sizeof Xm + sizeof uv4));
     return bad;
 }

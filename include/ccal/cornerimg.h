@@ -3,14 +3,17 @@
  * frame: the vertex, the three edges meeting there and the dark round
  * marks, without heap (docs/corner-photo.md).
  *
- *  1. Marks: dark blobs by ccal_detect (ccal/detect.h) at a few levels
+ *  1. Marks: dark blobs by ccal_detect (ccal/detect.h) at five levels
  *     from the frame's darkest pixels up (0.25 % .. 4 % of them below the
- *     level); the level with the most blobs that pass the filters (area,
- *     roundness, off the frame's edge) is kept.
+ *     level) that pass the filters (area, roundness, off the frame's edge)
+ *     and stand 12 grey levels above the level all round; the level with
+ *     the most (the highest of equals) is kept, and each mark's centre
+ *     taken at its own level, halfway between its darkest pixel and the
+ *     face around it.
  *  2. Edge points: Sobel gradients, thinned to their maxima across the
- *     edge, above min_gradient (and above the level that keeps at most
- *     CCAL_CORNERIMG_MAX_POINTS of them); points on or beside a mark are
- *     left out.
+ *     edge, above min_gradient (raised during the sweep whenever
+ *     CCAL_CORNERIMG_MAX_POINTS are held, to keep the strongest half);
+ *     points on or beside a mark are left out.
  *  3. Lines: RANSAC over pairs of edge points whose gradients are normal
  *     to the line through them (max_iter samples a line, a fixed seed),
  *     refined by total least squares, one line after another (at most 6).
@@ -86,13 +89,16 @@ typedef struct ccal_cornerimg_pt_ {
 /* Caller-owned workspace (sizeof tells; with the defaults the blob
  * detector's runs are most of it, CCAL_DETECT_MAX_RUNS in ccal/detect.h). */
 typedef struct ccal_cornerimg_ws {
-    int16_t grad[3][2][CCAL_CORNERIMG_MAX_WIDTH]; /* gx, gy of three rows */
+    union {
+        ccal_detect_ws det;                           /* the marks' levels, */
+        int16_t grad[3][2][CCAL_CORNERIMG_MAX_WIDTH]; /* then gx, gy of three rows */
+    } scratch;
     ccal_cornerimg_pt_ pt[CCAL_CORNERIMG_MAX_POINTS];
     uint8_t line[CCAL_CORNERIMG_MAX_POINTS];      /* the point's line, 255 none */
     uint32_t hist[256];
     ccal_real ray[2 * CCAL_CORNERIMG_RAY_SAMPLE];
-    ccal_detect_ws det;
-    ccal_blob blob[CCAL_DETECT_MAX_BLOBS];
+    ccal_blob blob[CCAL_DETECT_MAX_BLOBS];        /* a level's blobs */
+    ccal_blob mark[CCAL_CORNERIMG_MAX_MARKS];     /* the kept level's, largest first */
     /* ccal_cornerimg_match's */
     ccal_corner_rotation_t rot;
     ccal_corner_pair_t pair;
