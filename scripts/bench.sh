@@ -68,10 +68,12 @@ if command -v arm-none-eabi-gcc > /dev/null && command -v qemu-system-arm > /dev
     meson setup "$m4f" --cross-file ports/cross/cortex-m4f.ini -Dreal=float -Dbuildtype=release \
       -Dtests=disabled > /dev/null
   fi
-  ninja -C "$m4f" bench/m4f/ccal-m4f-bench > /dev/null
-  qemu-system-arm -M mps2-an386 -nographic -monitor none -serial none \
-    -semihosting-config enable=on,target=native -icount shift=6 -kernel "$m4f/bench/m4f/ccal-m4f-bench" 2>&1 |
-    tee "$tmp/m4f-out" | grep '^RESULT' > "$tmp/m4f" || { cat "$tmp/m4f-out"; echo "bench: the M4F benchmark failed"; exit 1; }
+  ninja -C "$m4f" bench/m4f/ccal-m4f-bench bench/m4f/ccal-m4f-corner-photo > /dev/null
+  for prog in ccal-m4f-bench ccal-m4f-corner-photo; do
+    qemu-system-arm -M mps2-an386 -nographic -monitor none -serial none \
+      -semihosting-config enable=on,target=native -icount shift=6 -kernel "$m4f/bench/m4f/$prog" 2>&1 |
+      tee "$tmp/m4f-out" | grep '^RESULT' >> "$tmp/m4f" || { cat "$tmp/m4f-out"; echo "bench: $prog failed"; exit 1; }
+  done
 else
   echo "bench: no arm-none-eabi-gcc or qemu-system-arm: the Cortex-M4F figures are left out"
 fi
@@ -106,7 +108,7 @@ for case, n in ours.items():
     res[case] = {"cornercal_instr": int(n), "opencv_instr": peer.get(case.removesuffix("-1")),
                  "same_minimum": same(case)}
 for l in open(os.path.join(tmp, "m4f")):
-    res[l.split()[1]] = int(l.split()[2])  # m4f_<case>_instr
+    res[l.split()[1]] = int(l.split()[2])  # m4f_<case>_instr (and _bytes)
 json.dump(res, open("bench-results.json", "w"), indent=1, sort_keys=True)
 print("| case | cornercal | OpenCV 4.6 | ratio | same minimum |")
 print("|---|---:|---:|---:|---|")
@@ -119,7 +121,8 @@ for case, r in res.items():
                                          {True: "yes", False: "NO", None: "—"}[r["same_minimum"]]))
 for case, r in res.items():
     if not isinstance(r, dict):
-        print("%s: %s instructions on the Cortex-M4F (QEMU -icount)" % (case, format(r, ",")))
+        print("%s: %s %s on the Cortex-M4F (QEMU -icount)" % (case, format(r, ","),
+                                                               "bytes" if case.endswith("_bytes") else "instructions"))
 bad = [c for c, r in res.items() if isinstance(r, dict) and r["same_minimum"] is False]
 if bad:
     sys.exit("bench: not the same minimum: %s" % ", ".join(bad))
