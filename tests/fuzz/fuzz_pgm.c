@@ -6,7 +6,10 @@
  * every blob has a finite centroid inside the frame and a box that holds it.
  * Then a 3 x 3 circle grid, symmetric or asymmetric by the first byte's
  * lowest bit: OK or NO_SOLUTION within the level and seed caps, every
- * centre found finite and inside the frame.
+ * centre found finite and inside the frame. Then, on frames of 16 px a
+ * side and more, the corner finder: OK or NO_SOLUTION within its sample
+ * cap, and when found the vertex and the marks inside the frame and the
+ * edges unit vectors.
  * The first input byte chooses PGM or raw (then its width). */
 #include <math.h>
 #include <string.h>
@@ -19,6 +22,7 @@ static image im;
 static ccal_detect_ws ws;
 static ccal_blob blobs[CCAL_DETECT_MAX_BLOBS];
 static ccal_circles_ws cws;
+static ccal_cornerimg_ws kws;
 static ccal_real uv[2 * 9];
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
@@ -28,6 +32,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     ccal_status st;
     ccal_circles_cfg cc;
     ccal_circles_result cr;
+    ccal_cornerimg_cfg kc;
+    ccal_cornerimg_result kr;
     if (size < 2) {
         return 0;
     }
@@ -70,6 +76,27 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         FUZZ_REQUIRE(isfinite(uv[2 * k]) && isfinite(uv[2 * k + 1]));
         FUZZ_REQUIRE(uv[2 * k] >= 0 && uv[2 * k] <= (ccal_real)(im.w - 1) && uv[2 * k + 1] >= 0 &&
                      uv[2 * k + 1] <= (ccal_real)(im.h - 1));
+    }
+    if (im.w < 16 || im.h < 16 || im.w > CCAL_CORNERIMG_MAX_WIDTH) {
+        return 0;
+    }
+    memset(&kc, 0, sizeof kc);
+    kc.max_iter = 50;
+    st = ccal_cornerimg_find(&kr, &kws, im.px, im.w, im.h, (size_t)im.w, &kc);
+    FUZZ_REQUIRE((st == CCAL_OK || st == CCAL_E_NO_SOLUTION) && kr.status == st);
+    FUZZ_REQUIRE(kr.iterations <= CCAL_CORNERIMG_MAX_LINES * 50 && kr.lines <= CCAL_CORNERIMG_MAX_LINES);
+    FUZZ_REQUIRE(kr.nmarks >= 0 && kr.nmarks <= CCAL_CORNERIMG_MAX_MARKS);
+    for (k = 0; k < kr.nmarks; k++) {
+        FUZZ_REQUIRE(kr.mark[k][0] >= 0 && kr.mark[k][0] <= (ccal_real)(im.w - 1) && kr.mark[k][1] >= 0 &&
+                     kr.mark[k][1] <= (ccal_real)(im.h - 1));
+    }
+    if (st == CCAL_OK) {
+        FUZZ_REQUIRE(kr.vertex[0] >= 0 && kr.vertex[0] <= (ccal_real)(im.w - 1) && kr.vertex[1] >= 0 &&
+                     kr.vertex[1] <= (ccal_real)(im.h - 1));
+        for (k = 0; k < 3; k++) {
+            const ccal_real n = kr.edge[k][0] * kr.edge[k][0] + kr.edge[k][1] * kr.edge[k][1];
+            FUZZ_REQUIRE(n > (ccal_real)0.99 && n < (ccal_real)1.01 && kr.edge_points[k] >= 24);
+        }
     }
     return 0;
 }
