@@ -62,7 +62,8 @@ RULES = [
     ("propagate", re.compile(r"CCAL_TRY_\(|build_\(ws, &cost, pb\) != CCAL_OK|ccal_rodrigues\(Rv, NULL, r\)|"
                              r"p00 < 0 \|\||window_\(ws, &i0|"
                              r"ccal_camera_prepare\(&ws->prep, e\)|"
-                             r"ccal_camera_project_prepared\(prep, X \+ 3 \* i, p, NULL, NULL, NULL\) == CCAL_OK")),
+                             r"ccal_camera_project_prepared\(prep, X \+ 3 \* i, p, NULL, NULL, NULL\) == CCAL_OK|"
+                             r"ccal_corner_edge_direction\(d\[r\]|ccal_corner_reproject\(ws->calc")),
     ("validate", re.compile(r"CCAL_CHECK_\(|_ok_\(|^return .*(!= NULL|== NULL).*&&|^\(?[a-z_>.\-]+ == NULL \|\||"
                             r"^[a-z_>.\-]+ (<|>=) .*\|\||isfinite\(pb->")),
     ("optional", re.compile(r"^if \(\w+ (!=|==) NULL\)|\? *\w+ *: *NULL|N \? ")),
@@ -73,13 +74,17 @@ RULES = [
     ("cap", re.compile(r"max_iter|sweep|it < 100|dof <= 0|2 \* n <= nf|nout >= max_blobs|CCAL_DETECT_MAX_BLOBS|"
                        r"dcount\[j\] < 255|I > 4096|I < 2|used == 0|!found|n_tilt|lambda > CCAL_R\(1e12\)|"
                        r"CCAL_LENS_R_MAX|i > 0; i--|it < 200|GAMMA_CAP_|r < lim|xn == lo|count < CCAL_P3P_MAX|"
-                       r"ti < -lim|tries < 32|while \(ws->n > 0 && ws->cand|for \(it = 0; it < 20; it\+\+\)")),
+                       r"ti < -lim|tries < 32|while \(ws->n > 0 && ws->cand|for \(it = 0; it < 20; it\+\+\)|"
+                       r"dbl <= 4|CCAL_CORNERIMG_MAX_LINES|m < CCAL_CORNERIMG_RAY_SAMPLE")),
     ("singular", re.compile(r"== CCAL_R\(0\)|> CCAL_R\(0\)\)|>= CCAL_R\(0\)\)|chol|inv3_|reduce_|factor_|"
                             r"det > k \* CCAL_EPS_ \* \(a \* c\)|!ccal_solve_sym2_\(|"
                             r"PARALLEL_TOL_|sym2_principal_|!= CCAL_R\(0\)|lo == hi|rcond|rank_tol_|^if \(ok\)|"
                             r"solve_damped_\(ws, nf, CCAL_R\(0\)\)|frame_\(|pose_of_depths_\(|A\[deg\]|"
                             r"ccal_refine_covariance\(ws->cov|CCAL_MASK_POSE, CCAL_COV_GIVEN\) != CCAL_OK|"
-                            r"ccal_lstsq_\(A, 6, 4|abs_orient_\(|ccal_fabs_\(c->t\[2\]\)\)\)\)")),
+                            r"ccal_lstsq_\(A, 6, 4|abs_orient_\(|ccal_fabs_\(c->t\[2\]\)\)\)\)|"
+                            # cornerimg: fewer than two points, or a line's points lost in
+                            # a refit; two of three lines parallel
+                            r"^if \(m < 2\)|MIN_LINE_\)|det > CCAL_R\(1e-3\)|!meet_\(")),
     ("arm", re.compile(r"\?|^\} else if|^if \(nf == |accum_|method == |with_lens|J0 == NULL|solved|step_\(|"
                        r"grad_scaled_|floor_cost|differs|accepted|nmatch|naccepted|\bst\b|best|lhs|"
                        r"c > CCAL_R\(1\)|g0 <=|p > q|ccal_lens_distort\(|r_valid|e0 \|\||min_area|b\[0\]|"

@@ -173,8 +173,10 @@ static int read_(const ccal_circles_ws *ws, int m, int r, const grid_ *g, int16_
         i = y - y0;
         j = x - x0;
         if (g->asym) {
-            j -= i & 1; /* row i starts at x0 + i % 2, a step of 2 along it */
-            if (j < 0 || (j & 1) != 0) {
+            /* row i starts at x0 + i % 2, a step of 2 along it; x - x0 has
+             * the parity of i (a + b = 2 p), so j is even */
+            j -= i & 1;
+            if (j < 0) {
                 return 0;
             }
             j /= 2;
@@ -368,13 +370,11 @@ ccal_status ccal_circles_find(ccal_real *uv, ccal_circles_result *res, ccal_circ
             /* level t of levels - 1 spread over the 1..99 % grey range, from
              * the middle outwards */
             int step = (t + 1) / 2, side = (t & 1) ? 1 : -1;
-            T = (lo + hi) / 2 + side * step * (hi - lo) / levels;
-            if (T < 1 || T > 255) {
-                continue;
-            }
+            T = (lo + hi) / 2 + side * step * (hi - lo) / levels; /* lo..hi */
+            T = T < 1 ? 1 : T;
         }
         for (k = 0; k < ntried; k++) {
-            dup |= tried[k] == T && T > 0;
+            dup |= tried[k] == T; /* a narrow grey range repeats levels */
         }
         if (dup) {
             continue;
@@ -407,8 +407,8 @@ ccal_status ccal_circles_find(ccal_real *uv, ccal_circles_result *res, ccal_circ
                     hi = v;
                 }
             }
-            if (lo < 0 || hi <= lo) {
-                break; /* no contrast: no other level */
+            if (hi <= lo) {
+                break; /* no contrast: no other level (lo is set: total > 0) */
             }
         }
     }

@@ -140,7 +140,7 @@ static int marks_(ccal_cornerimg_result *res, ccal_cornerimg_ws *ws, const uint8
                 break;
             }
         }
-        T = g + 1; /* pixels <= g */
+        T = g + 1 > 255 ? 255 : g + 1; /* pixels <= g */
         if (T == last) {
             continue;
         }
@@ -220,13 +220,11 @@ static int raise_(ccal_cornerimg_ws *ws, int *n, int t)
         const int g = absg_(&ws->pt[k]);
         ws->hist[g / 4 > 255 ? 255 : g / 4]++;
     }
-    for (b = 255; b >= 0; b--) {
-        acc += (int)ws->hist[b];
-        if (2 * acc > CCAL_CORNERIMG_MAX_POINTS) {
-            nt = 4 * (b + 1) > nt ? 4 * (b + 1) : nt;
-            break;
-        }
-    }
+    b = 256;
+    do { /* ends by b = 0: the bins hold all *n = CCAL_CORNERIMG_MAX_POINTS */
+        acc += (int)ws->hist[--b];
+    } while (2 * acc <= CCAL_CORNERIMG_MAX_POINTS);
+    nt = 4 * (b + 1) > nt ? 4 * (b + 1) : nt;
     for (k = 0; k < *n; k++) {
         if (absg_(&ws->pt[k]) >= nt) {
             ws->pt[m++] = ws->pt[k];
@@ -569,8 +567,7 @@ ccal_status ccal_cornerimg_find(ccal_cornerimg_result *res, ccal_cornerimg_ws *w
                 for (q = 0; q < 3 && ok; q++) {
                     ok = dd[q][0] * dd[(q + 1) % 3][0] + dd[q][1] * dd[(q + 1) % 3][1] < CCAL_R(0.966);
                 }
-                if (ok && score > best && p[0] >= 0 && p[1] >= 0 && p[0] <= (ccal_real)(width - 1) &&
-                    p[1] <= (ccal_real)(height - 1)) {
+                if (ok && score > best) {
                     best = score;
                     pick[0] = i;
                     pick[1] = j;
@@ -582,9 +579,7 @@ ccal_status ccal_cornerimg_find(ccal_cornerimg_result *res, ccal_cornerimg_ws *w
             }
         }
     }
-    if (best == 0 || !refine_(res, ws, n, v, d, c.refine_iter) || !(v[0] >= 0 && v[1] >= 0 &&
-                                                                      v[0] <= (ccal_real)(width - 1) &&
-                                                                      v[1] <= (ccal_real)(height - 1))) {
+    if (best == 0 || !refine_(res, ws, n, v, d, c.refine_iter)) {
         res->status = CCAL_E_NO_SOLUTION;
         return CCAL_E_NO_SOLUTION;
     }
@@ -661,8 +656,8 @@ static int give_(const ccal_cornerimg_ws *ws, int n, int nd, ccal_real gate, int
 
 /* the pair in ws->pair scored: every known mark predicted, detections
  * given out (give_), the rms of the distances (gate for a mark without
- * one); *within the marks given one, *sig a signature of which; -1 when
- * the marks do not project */
+ * one); *within the marks given one, *sig a signature of which; none
+ * within when the marks do not project */
 static ccal_real score_(ccal_cornerimg_ws *ws, const ccal_corner_setup *s, int nd, ccal_real gate, int *within,
                         uint32_t *sig, int *det, ccal_real *err)
 {
@@ -670,7 +665,8 @@ static ccal_real score_(ccal_cornerimg_ws *ws, const ccal_corner_setup *s, int n
     int k;
     if (ccal_corner_reproject(ws->calc, NULL, NULL, NULL, s, &ws->pair) != CCAL_OK ||
         !ccal_finite_n_(ws->calc, 2u * (size_t)s->n)) {
-        return CCAL_R(-1);
+        *within = 0;
+        return gate;
     }
     *within = give_(ws, s->n, nd, gate, det, err);
     *sig = 2166136261u;
@@ -777,7 +773,7 @@ ccal_status ccal_cornerimg_match(ccal_cornerimg_match_t *out, ccal_cornerimg_ws 
                         continue;
                     }
                     c = score_(ws, &s, nd, gate_px, &within, &sig, out->det, out->err);
-                    if (c < CCAL_R(0) || within < 3) { /* the pair itself and one more */
+                    if (within < 3) { /* the pair itself and one more */
                         continue;
                     }
                     if (c < pbest[p]) {
@@ -835,7 +831,7 @@ ccal_status ccal_cornerimg_match(ccal_cornerimg_match_t *out, ccal_cornerimg_ws 
             for (d = 0; d < nd; d++) {
                 const ccal_real du = ws->calc[2 * k] - ws->mk[2 * d], dv = ws->calc[2 * k + 1] - ws->mk[2 * d + 1];
                 const ccal_real e = ccal_sqrt_(du * du + dv * dv);
-                if (d != out->det[k] && e < out->next[k] && e >= out->err[k]) {
+                if (d != out->det[k] && e < out->next[k]) {
                     out->next[k] = e;
                 }
             }

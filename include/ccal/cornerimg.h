@@ -112,8 +112,9 @@ typedef struct ccal_cornerimg_ws {
  *   CCAL_OK             vertex, edges and marks (perhaps none) found
  *   CCAL_E_NO_SOLUTION  no three edge lines meeting at one point: no
  *                       corner, too little contrast between the faces, or
- *                       the vertex out of the frame (res->lines says how
- *                       many lines were found)
+ *                       the vertex out of the frame (one of its rays at
+ *                       least then leaves the frame at once); res->lines
+ *                       says how many lines were found
  *   CCAL_E_INVALID      NULL, sizes or cfg out of range */
 ccal_status ccal_cornerimg_find(ccal_cornerimg_result *res, ccal_cornerimg_ws *ws, const uint8_t *img, int width,
                                 int height, size_t stride, const ccal_cornerimg_cfg *cfg);
@@ -131,8 +132,8 @@ typedef struct ccal_cornerimg_match_t {
                              matched otherwise: near cost is unclear */
     int det[CCAL_CORNERIMG_MAX_MARKS];         /* known mark k's detection, -1: none in the gate */
     ccal_real err[CCAL_CORNERIMG_MAX_MARKS];   /* its distance from k's prediction (px) */
-    ccal_real next[CCAL_CORNERIMG_MAX_MARKS];  /* the next detection's distance from it (px;
-                                                  the gate's 4 times when none): clarity */
+    ccal_real next[CCAL_CORNERIMG_MAX_MARKS];  /* the nearest other detection's distance from
+                                                  its prediction (px; 4 gates when none): clarity */
     int matched;         /* known marks with a detection */
     ccal_real f;         /* the chosen hypothesis's focal length (px, rough) */
     ccal_real R[9];      /* its rotation R_4w (ccal/corner.h) */

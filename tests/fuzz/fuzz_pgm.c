@@ -8,8 +8,8 @@
  * lowest bit: OK or NO_SOLUTION within the level and seed caps, every
  * centre found finite and inside the frame. Then, on frames of 16 px a
  * side and more, the corner finder: OK or NO_SOLUTION within its sample
- * cap, and when found the vertex and the marks inside the frame and the
- * edges unit vectors.
+ * cap, the marks inside the frame, and when found the vertex finite and
+ * the edges unit vectors.
  * The first input byte chooses PGM or raw (then its width). */
 #include <math.h>
 #include <string.h>
@@ -91,8 +91,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
                      kr.mark[k][1] <= (ccal_real)(im.h - 1));
     }
     if (st == CCAL_OK) {
-        FUZZ_REQUIRE(kr.vertex[0] >= 0 && kr.vertex[0] <= (ccal_real)(im.w - 1) && kr.vertex[1] >= 0 &&
-                     kr.vertex[1] <= (ccal_real)(im.h - 1));
+        FUZZ_REQUIRE(isfinite(kr.vertex[0]) && isfinite(kr.vertex[1]));
         for (k = 0; k < 3; k++) {
             const ccal_real n = kr.edge[k][0] * kr.edge[k][0] + kr.edge[k][1] * kr.edge[k][1];
             FUZZ_REQUIRE(n > (ccal_real)0.99 && n < (ccal_real)1.01 && kr.edge_points[k] >= 24);

@@ -42,6 +42,7 @@ typedef struct scene {
     double light;  /* brightness falls from 1 to 1 - light across the frame */
     int bright;    /* light circles on dark */
     int extra;     /* one more column drawn than asked for */
+    int left_row;  /* a row with one more circle before its first (j = -1), -1 none */
     int hole;      /* circle index left out, -1 none */
 } scene;
 
@@ -63,7 +64,7 @@ static double shade(const scene *s, double X, double Y)
     if (X >= -2 * s->step && X <= w + 2 * s->step && Y >= -2 * s->step && Y <= h + 2 * s->step) {
         g = 235;
         for (i = i0 - 1; i <= i0 + 1; i++) {
-            for (j = 0; i >= 0 && i < s->rows && j < cols; j++) {
+            for (j = i == s->left_row ? -1 : 0; i >= 0 && i < s->rows && j < cols; j++) {
                 double cx, cy;
                 centre(s, j, i, &cx, &cy);
                 if ((cx - X) * (cx - X) + (cy - Y) * (cy - Y) < s->rad * s->rad && i * s->cols + j != s->hole) {
@@ -206,6 +207,7 @@ static scene make_scene(int cols, int rows, int asym, double r0, double r1, doub
     s.step = asym ? 0.018 : 0.025;
     s.rad = asym ? 0.018 * 0.45 : 0.025 / 3;
     s.hole = -1;
+    s.left_row = -1;
     s.cam.r[0] = (ccal_real)r0;
     s.cam.r[1] = (ccal_real)r1;
     s.cam.r[2] = (ccal_real)r2;
@@ -383,27 +385,72 @@ static void test_levels(void **state)
     assert_int_equal(res.levels, 1);
 }
 
-/* 200 specks of 3 x 3 dark pixels: the blob buffer fills at the smallest
- * area of 9 px; doubling it drops them and the grid is found */
+/* a dark square of side sz at (x, y) (stride STRIDE), on a light ground
+ * of ground px around it */
+static void square(int x, int y, int sz, int ground)
+{
+    int a, b;
+    for (a = -ground; a < sz + ground; a++) {
+        for (b = -ground; b < sz + ground; b++) {
+            if (y + a >= 0 && y + a < H && x + b >= 0 && x + b < W) {
+                img[STRIDE * (y + a) + x + b] = (uint8_t)(a >= 0 && a < sz && b >= 0 && b < sz ? 20 : 235);
+            }
+        }
+    }
+}
+
+/* 200 specks of 3 x 3 dark pixels on light bands at the top and bottom:
+ * the blob buffer fills at the smallest area of 9 px; doubling it drops
+ * them and the grid is found. Four 6 x 6 squares 1 px from each edge of
+ * the frame (not touching it) are dropped as cut circles would be. */
 static void test_specks(void **state)
 {
     scene s = make_scene(7, 5, 0, 0.1, 0, 0);
     ccal_circles_result res;
     test_rng rng = {15};
-    int k;
+    int k, x, y;
     (void)state;
     render(&s, &rng);
+    for (y = 0; y < H; y++) {
+        for (x = 0; x < W && (y < 24 || y >= 196); x++) {
+            img[STRIDE * y + x] = 235;
+        }
+    }
     for (k = 0; k < 200; k++) {
-        const int x = 2 + 5 * (k % 60), y = 3 + 4 * (k / 60), dy = k >= 120 ? 200 : 0;
-        int a, b;
-        for (a = 0; a < 3; a++) {
-            for (b = 0; b < 3; b++) {
-                img[STRIDE * (y + dy + a) + x + b] = 20;
+        square(12 + 5 * (k % 60), 4 + 4 * ((k / 60) % 2) + (k >= 120 ? 196 : 0) + 4 * (k >= 180), 3, 0);
+    }
+    square(1, 14, 6, 0);
+    square(140, 1, 6, 0);
+    square(W - 7, 204, 6, 0);
+    square(200, H - 7, 6, 0);
+    TEST_TOL(find_worst(&s, 0, &res, NULL), 0.25);
+    assert_int_equal(res.blobs, 35);
+}
+
+/* a dark disc five times a circle's area (on a light patch off the board)
+ * and one a third of it (on the board's margin): blobs, but not alike
+ * the circles, so not taken into the lattice */
+static void test_stray_blobs(void **state)
+{
+    scene s = make_scene(7, 5, 0, 0.1, 0, 0);
+    ccal_circles_result res;
+    test_rng rng = {17};
+    int x, y;
+    (void)state;
+    render(&s, &rng);
+    square(220, 50, 0, 14); /* a light patch for the large one */
+    for (y = -8; y <= 8; y++) {
+        for (x = -8; x <= 8; x++) {
+            if (x * x + y * y <= 64) {
+                img[STRIDE * (50 + y) + 220 + x] = 25;
+            }
+            if (x * x + y * y <= 4) {
+                img[STRIDE * (87 + y) + 140 + x] = 25;
             }
         }
     }
     TEST_TOL(find_worst(&s, 0, &res, NULL), 0.25);
-    assert_true(res.blobs >= 35 && res.blobs < CCAL_DETECT_MAX_BLOBS);
+    assert_int_equal(res.blobs, 37);
 }
 
 /* refused: a circle missing, a larger grid than asked for, the grid cut
@@ -444,6 +491,33 @@ static void test_not_found(void **state)
     render(&s, &rng);
     assert_status(ccal_circles_find(uv, &res, &ws, img, W, H, STRIDE, 7, 5, &cfg), CCAL_E_NO_SOLUTION);
     assert_int_equal(res.found, 30);
+    /* one circle moved from the end of row 2 to before its start: 35
+     * circles, not the pattern */
+    s = make_scene(7, 5, 0, 0.1, 0.1, 0);
+    s.hole = 2 * 7 + 6;
+    s.left_row = 2;
+    render(&s, &rng);
+    assert_status(ccal_circles_find(uv, &res, &ws, img, W, H, STRIDE, 7, 5, &cfg), CCAL_E_NO_SOLUTION);
+    assert_int_equal(res.found, 35);
+    /* a fine checkerboard: more runs than the detector holds at every level */
+    {
+        int x, y;
+        for (y = 0; y < H; y++) {
+            for (x = 0; x < W; x++) {
+                img[STRIDE * y + x] = (uint8_t)(((x / 2 + y / 2) % 2) ? 230 : 20);
+            }
+        }
+        assert_status(ccal_circles_find(uv, &res, &ws, img, W, H, STRIDE, 7, 5, &cfg), CCAL_E_NO_SOLUTION);
+        assert_int_equal(res.blobs, 0);
+        /* four grey levels: the levels repeat, fewer are tried */
+        for (y = 0; y < H; y++) {
+            for (x = 0; x < W; x++) {
+                img[STRIDE * y + x] = (uint8_t)(100 + (x * 7 + y * 13) % 4);
+            }
+        }
+        assert_status(ccal_circles_find(uv, &res, &ws, img, W, H, STRIDE, 7, 5, &cfg), CCAL_E_NO_SOLUTION);
+        assert_true(res.levels >= 2 && res.levels < 8);
+    }
     /* no contrast: one level, no blobs */
     memset(img, 90, sizeof img);
     assert_status(ccal_circles_find(uv, &res, &ws, img, W, H, STRIDE, 7, 5, &cfg), CCAL_E_NO_SOLUTION);
@@ -523,7 +597,7 @@ int main(void)
         cmocka_unit_test(test_symmetric_views), cmocka_unit_test(test_asymmetric_views),
         cmocka_unit_test(test_bright),          cmocka_unit_test(test_levels),
         cmocka_unit_test(test_specks),          cmocka_unit_test(test_not_found),
-        cmocka_unit_test(test_bad_input),
+        cmocka_unit_test(test_stray_blobs),     cmocka_unit_test(test_bad_input),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

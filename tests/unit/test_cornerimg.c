@@ -170,6 +170,25 @@ static void test_match_order(void **state)
     }
     assert_status(ccal_cornerimg_match(&r, &ws, &res, Xr, 6, (ccal_real)159.5, (ccal_real)119.5, 1, (ccal_real)0.5, 0),
                   CCAL_E_NO_SOLUTION);
+    /* three marks, more pairs asked for than they have: all three pairs */
+    assert_status(ccal_cornerimg_match(&r, &ws, &res, X, 3, (ccal_real)159.5, (ccal_real)119.5, 1, 10, 4), CCAL_OK);
+    assert_int_equal(r.matched, 3);
+    /* a detection twice: the pairs on the same pixel are degenerate, the
+     * others still match */
+    res.mark[6][0] = res.mark[0][0];
+    res.mark[6][1] = res.mark[0][1];
+    res.nmarks = 7;
+    assert_status(ccal_cornerimg_match(&r, &ws, &res, X, 6, (ccal_real)159.5, (ccal_real)119.5, 1, 10, 0), CCAL_OK);
+    assert_int_equal(r.matched, 6);
+    res.nmarks = 6;
+    /* two edges the same: no assignment gives a rotation */
+    {
+        ccal_cornerimg_result par = res;
+        par.edge[1][0] = par.edge[0][0];
+        par.edge[1][1] = par.edge[0][1];
+        assert_status(ccal_cornerimg_match(&r, &ws, &par, X, 6, (ccal_real)159.5, (ccal_real)119.5, 1, 10, 0),
+                      CCAL_E_NO_SOLUTION);
+    }
     /* bad input */
     assert_status(ccal_cornerimg_match(NULL, &ws, &res, X, 6, 0, 0, 1, 10, 0), CCAL_E_INVALID);
     assert_status(ccal_cornerimg_match(&r, NULL, &res, X, 6, 0, 0, 1, 10, 0), CCAL_E_INVALID);
@@ -190,7 +209,7 @@ static void test_match_order(void **state)
 }
 
 /* no corner: a plain frame (no line), one edge between two faces (one
- * line), the vertex outside the frame */
+ * line), the vertex 200 px outside the frame (left, right, below) */
 static void test_not_found(void **state)
 {
     ccal_cornerimg_result res;
@@ -209,12 +228,59 @@ static void test_not_found(void **state)
     }
     assert_status(ccal_cornerimg_find(&res, &ws, img, W, H, W, NULL), CCAL_E_NO_SOLUTION);
     assert_int_equal(res.lines, 1);
-    /* looking past the corner: the vertex 200 px left of the frame */
-    s = scene(2600, 2000, 1500, 0);
-    s.cam.cu = (ccal_real)(159.5 + 360);
-    assert_true(cs_render(&s, img, tmp, edge));
+    /* looking past the corner: the vertex 200 px left of the frame, then
+     * right of it, then below it */
+    {
+        static const double shift[3][2] = {{360, 0}, {-360, 0}, {0, -260}};
+        int q;
+        for (q = 0; q < 3; q++) {
+            s = scene(2600, 2000, 1500, 0);
+            s.cam.cu = (ccal_real)(159.5 + shift[q][0]);
+            s.cam.cv = (ccal_real)(119.5 + shift[q][1]);
+            assert_true(cs_render(&s, img, tmp, edge));
+            assert_status(ccal_cornerimg_find(&res, &ws, img, W, H, W, NULL), CCAL_E_NO_SOLUTION);
+            assert_int_equal(res.status, CCAL_E_NO_SOLUTION);
+        }
+    }
+    /* every pixel 255: no level below it, no marks */
+    memset(img, 255, sizeof img);
     assert_status(ccal_cornerimg_find(&res, &ws, img, W, H, W, NULL), CCAL_E_NO_SOLUTION);
-    assert_int_equal(res.status, CCAL_E_NO_SOLUTION);
+    assert_int_equal(res.nmarks, 0);
+    assert_int_equal(res.mark_level, 0);
+    /* four dark discs on white, 2 px from each edge of the frame: marks
+     * (their surroundings partly outside the frame), no corner */
+    memset(img, 230, sizeof img);
+    for (y = -4; y <= 4; y++) {
+        for (x = -4; x <= 4; x++) {
+            if (x * x + y * y <= 16) {
+                img[W * (60 + y) + 6 + x] = 20;
+                img[W * (6 + y) + 100 + x] = 20;
+                img[W * (150 + y) + W - 7 + x] = 20;
+                img[W * (H - 7 + y) + 200 + x] = 20;
+            }
+        }
+    }
+    assert_status(ccal_cornerimg_find(&res, &ws, img, W, H, W, NULL), CCAL_E_NO_SOLUTION);
+    assert_int_equal(res.nmarks, 4);
+}
+
+/* faces that end inside the frame (1.5 m squares): more lines than the
+ * corner's three, the three rays still chosen */
+static void test_more_lines(void **state)
+{
+    corner_scene s = scene(2600, 2000, 1500, 5);
+    ccal_cornerimg_result res;
+    double tv[2] = {0, 0}, td[3][2], tm[2 * CS_MAX_MARKS];
+    (void)state;
+    s.size_mm = 1500;
+    assert_true(cs_render(&s, img, tmp, edge));
+    assert_true(cs_truth(&s, tv, td, tm));
+    assert_status(ccal_cornerimg_find(&res, &ws, img, W, H, W, NULL), CCAL_OK);
+    print_message("faces of 1.5 m: %d lines, vertex %.3f px off\n", res.lines,
+                  hypot((double)res.vertex[0] - tv[0], (double)res.vertex[1] - tv[1]));
+    assert_true(res.lines > 3);
+    assert_near(res.vertex[0], tv[0], 0.5);
+    assert_near(res.vertex[1], tv[1], 0.5);
 }
 
 /* a wider buffer (stride), the caps on the samples and refinements */
@@ -303,7 +369,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_views),           cmocka_unit_test(test_match_order),
         cmocka_unit_test(test_not_found),       cmocka_unit_test(test_stride_and_caps),
-        cmocka_unit_test(test_bad_input),
+        cmocka_unit_test(test_more_lines),      cmocka_unit_test(test_bad_input),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
