@@ -6,8 +6,9 @@
  * (ccal_camera: OpenCV's pose and lens), each face its own grey with a
  * smooth texture, dark round marks on the faces, then blur, vignetting and
  * noise. Each face is a square of size_mm from the vertex; beyond it is a
- * plain background. A pixel whose four corners see one thing is that
- * grey; any other gets 16 samples. Pixel centres are at integers. */
+ * plain background. A pixel whose four corners see the same surface (a
+ * face, a mark, the background) is sampled at its centre; any other gets
+ * 16 samples. Pixel centres are at integers. */
 #ifndef CORNER_SCENE_H
 #define CORNER_SCENE_H
 
@@ -100,14 +101,16 @@ static inline int cs_ray_init_(cs_ray_ *r, const ccal_camera *cam)
     return 1;
 }
 
-/* the grey seen at pixel (x, y) */
-static inline double cs_sample_(const corner_scene *s, const cs_ray_ *r, double x, double y)
+/* the grey seen at pixel (x, y); *id the surface: face * 2 (+ 1 on a
+ * mark), 7 the background */
+static inline double cs_sample_(const corner_scene *s, const cs_ray_ *r, double x, double y, int *id)
 {
     ccal_real px[2], xn[2];
     double d[3], P[3], best = 1e300, g;
     int k, face = -1, m;
     px[0] = (ccal_real)x;
     px[1] = (ccal_real)y;
+    *id = 7;
     if (ccal_camera_normalise(&r->prep, px, xn, 50, NULL) != CCAL_OK) {
         return s->bg;
     }
@@ -138,14 +141,16 @@ static inline double cs_sample_(const corner_scene *s, const cs_ray_ *r, double 
             return s->bg;
         }
     }
-    g = s->face[face] +
-        s->texture * sin(P[0] / 61.0 + 0.7 * sin(P[1] / 83.0)) * cos(P[2] / 71.0 - P[1] / 97.0 + 0.3 * face);
+    *id = 2 * face;
     for (m = 0; m < s->nmarks; m++) {
         const double dx = P[0] - s->mark[m][0], dy = P[1] - s->mark[m][1], dz = P[2] - s->mark[m][2];
         if (dx * dx + dy * dy + dz * dz < s->mark_r * s->mark_r) {
-            g = s->mark_grey;
+            *id = 2 * face + 1;
+            return s->mark_grey;
         }
     }
+    g = s->face[face] +
+        s->texture * sin(P[0] / 61.0 + 0.7 * sin(P[1] / 83.0)) * cos(P[2] / 71.0 - P[1] / 97.0 + 0.3 * face);
     return g;
 }
 
@@ -163,7 +168,8 @@ static inline double cs_gauss_(uint64_t *st)
 }
 
 /* renders into img (w x h, stride w); tmp and edge are caller's scratch:
- * w h and (w + 1)(h + 1) bytes. Returns 0 when the camera is unusable. */
+ * w h and (w + 1)(h + 1) bytes (the surface seen at each pixel corner).
+ * Returns 0 when the camera is unusable. */
 static inline int cs_render(const corner_scene *s, uint8_t *img, uint8_t *tmp, uint8_t *edge)
 {
     const int w = (int)s->cam.width, h = (int)s->cam.height;
@@ -175,20 +181,24 @@ static inline int cs_render(const corner_scene *s, uint8_t *img, uint8_t *tmp, u
     }
     for (y = 0; y <= h; y++) {
         for (x = 0; x <= w; x++) {
-            const double g = cs_sample_(s, &r, x - 0.5, y - 0.5);
-            edge[(w + 1) * y + x] = (uint8_t)(g < 0 ? 0 : g > 255 ? 255 : g + 0.5);
+            int id;
+            (void)cs_sample_(s, &r, x - 0.5, y - 0.5, &id);
+            edge[(w + 1) * y + x] = (uint8_t)id;
         }
     }
     for (y = 0; y < h; y++) {
         for (x = 0; x < w; x++) {
             const uint8_t *e = edge + (w + 1) * y + x;
-            double acc = e[0];
+            int id;
+            double acc;
             if (e[0] != e[1] || e[0] != e[w + 1] || e[0] != e[w + 2]) {
                 acc = 0;
                 for (k = 0; k < 16; k++) {
                     const double ox = (k + 0.5) / 16 - 0.5, oy = ((5 * k + 3) % 16 + 0.5) / 16 - 0.5;
-                    acc += cs_sample_(s, &r, x + ox, y + oy) / 16;
+                    acc += cs_sample_(s, &r, x + ox, y + oy, &id) / 16;
                 }
+            } else {
+                acc = cs_sample_(s, &r, x, y, &id);
             }
             {
                 const double dx = (x - 0.5 * (w - 1)) / (0.5 * w), dy = (y - 0.5 * (h - 1)) / (0.5 * w);

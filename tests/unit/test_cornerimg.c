@@ -164,9 +164,11 @@ static void test_match_order(void **state)
                   CCAL_E_NO_SOLUTION);
     assert_int_equal(r.status, CCAL_E_NO_SOLUTION);
     res.nmarks = 6;
-    /* marks nowhere near where the corner puts them: no hypothesis matches three */
+    /* marks not where the corner puts them (x stretched 2.5 times, y
+     * shrunk to 0.4, which no camera undoes; a gate of 0.5 px): no
+     * hypothesis matches three */
     for (k = 0; k < 3 * 6; k++) {
-        Xr[k] = X[k] * (k % 3 == 2 ? -3 : 1);
+        Xr[k] = X[k] * (k % 3 == 0 ? (ccal_real)2.5 : k % 3 == 1 ? (ccal_real)0.4 : 1);
     }
     assert_status(ccal_cornerimg_match(&r, &ws, &res, Xr, 6, (ccal_real)159.5, (ccal_real)119.5, 1, (ccal_real)0.5, 0),
                   CCAL_E_NO_SOLUTION);
