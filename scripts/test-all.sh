@@ -31,7 +31,8 @@ run_config() {
     echo "=== $name: build FAILED ==="
     total_f=$((total_f + 1)); report+=("$name: build failed"); return
   fi
-  meson test -C "$dir" --print-errorlogs --num-processes 2 || true
+  # shellcheck disable=SC2086 # TEST_ARGS: words for meson test
+  meson test -C "$dir" --print-errorlogs --num-processes 2 ${TEST_ARGS:-} || true
   local listed p f
   listed=$(meson test -C "$dir" --list 2>/dev/null | grep -c ' / ')
   if ! read -r p f < <(python3 scripts/count-tests.py "$dir/meson-logs/testlog.json" \
@@ -62,7 +63,10 @@ MIN_TESTS=32 run_config host-asan -Dreal=double -Dbuildtype=debug -Dtests=enable
 MIN_TESTS=32 CC=clang run_config host-clang-asan -Dreal=double -Dbuildtype=debug -Dtests=enabled -Db_sanitize=address,undefined \
   -Db_lundef=false "-Dc_args=-fsanitize=float-cast-overflow -fno-sanitize-recover=all" \
   "-Dc_link_args=-fsanitize=float-cast-overflow -fno-sanitize-recover=all"
-MIN_TESTS=20 run_config cortex-m4f -Dtests=enabled --cross-file ports/cross/cortex-m4f.ini -Dreal=float \
+# QEMU's system emulation runs at very different speeds on different
+# machines (the chessboard test took 146 s on one and over 300 s on
+# another): the M4F tests get three times their timeouts
+MIN_TESTS=20 TEST_ARGS="--timeout-multiplier 3" run_config cortex-m4f -Dtests=enabled --cross-file ports/cross/cortex-m4f.ini -Dreal=float \
   -Dbuildtype=release -Dstack_usage=$STACK_BOUND \
   -Dcmocka_src="$cmocka_src" -Dcmocka_config=picolibc
 # camera files on the SBC as well (Debian's libyaml-dev:armhf, scripts/deps.sh)

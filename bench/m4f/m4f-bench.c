@@ -32,6 +32,7 @@
 #include <string.h>
 
 #include "ccal/ccal.h"
+#include "m4f_clock.h"
 #define PI_D 3.14159265358979323846 /* as the unit tests' test_util.h */
 #include "fukada_fixture.h"
 #include "calib1.h"
@@ -41,40 +42,7 @@
 #include "pnp6.h"
 #include "tri100.h"
 
-#define SYST_CSR (*(volatile uint32_t *)0xE000E010u)
-#define SYST_RVR (*(volatile uint32_t *)0xE000E014u)
-#define SYST_CVR (*(volatile uint32_t *)0xE000E018u)
-#define SCB_ICSR (*(volatile uint32_t *)0xE000ED04u) /* bit 26: SysTick pending */
-
 static ccal_refine_ws ws;
-static volatile uint32_t wraps_; /* SysTick's wraps, counted by its interrupt */
-
-void arm_systick_isr(void); /* picolibc's vector table entry (weak there) */
-void arm_systick_isr(void)
-{
-    wraps_++;
-}
-
-/* the clock in ticks: the wraps and the down-counter read consistently */
-static uint64_t ticks_(void)
-{
-    uint32_t w, c, pend;
-    do {
-        w = wraps_;
-        c = SYST_CVR;
-        pend = (SCB_ICSR >> 26) & 1u;
-    } while (w != wraps_);
-    if (pend && c > 0x800000u) {
-        w++; /* read after the reload, before the interrupt counted it */
-    }
-    return ((uint64_t)w << 24) + (uint64_t)(0xFFFFFFu - c);
-}
-
-/* instructions between two clock readings */
-static long instr_(uint64_t a, uint64_t b)
-{
-    return (long)(((b - a) * 5u + 4u) / 8u); /* ticks / 1.6 */
-}
 
 static int corner_pairs(long *n)
 {
@@ -351,9 +319,7 @@ int main(void)
     long cnt[NC], idle;
     uint64_t a, b;
     int bad = 0, q;
-    SYST_RVR = 0xFFFFFFu;
-    SYST_CVR = 0;
-    SYST_CSR = 7u; /* the processor clock, the wrap interrupt, on */
+    clock_start_();
     a = ticks_();
     b = ticks_();
     idle = instr_(a, b); /* the reading itself: a few instructions */

@@ -19,12 +19,8 @@
 #include <string.h>
 
 #include "ccal/ccal.h"
+#include "m4f_clock.h"
 #include "corner_scene.h"
-
-#define SYST_CSR (*(volatile uint32_t *)0xE000E010u)
-#define SYST_RVR (*(volatile uint32_t *)0xE000E014u)
-#define SYST_CVR (*(volatile uint32_t *)0xE000E018u)
-#define SCB_ICSR (*(volatile uint32_t *)0xE000ED04u)
 
 enum { W = 320, H = 240 };
 
@@ -41,32 +37,6 @@ static ccal_real Xm[3 * CS_MAX_MARKS], uv4[2 * CS_MAX_MARKS];
 /* the frame, and the renderer's scratch */
 static uint8_t img[W * H], tmp[W * H], edge[(W + 1) * (H + 1)];
 
-static volatile uint32_t wraps_;
-
-void arm_systick_isr(void);
-void arm_systick_isr(void)
-{
-    wraps_++;
-}
-
-static uint64_t ticks_(void)
-{
-    uint32_t w, c, pend;
-    do {
-        w = wraps_;
-        c = SYST_CVR;
-        pend = (SCB_ICSR >> 26) & 1u;
-    } while (w != wraps_);
-    if (pend && c > 0x800000u) {
-        w++;
-    }
-    return ((uint64_t)w << 24) + (uint64_t)(0xFFFFFFu - c);
-}
-
-static long instr_(uint64_t a, uint64_t b)
-{
-    return (long)(((b - a) * 5u + 4u) / 8u);
-}
 
 int main(void)
 {
@@ -92,9 +62,7 @@ int main(void)
     for (k = 0; k < 3 * s.nmarks; k++) {
         X[k] = (ccal_real)s.mark[k / 3][k % 3];
     }
-    SYST_RVR = 0xFFFFFFu;
-    SYST_CVR = 0;
-    SYST_CSR = 7u;
+    clock_start_();
     a = ticks_();
     b = ticks_();
     idle = instr_(a, b);
@@ -104,24 +72,7 @@ int main(void)
         printf("corner_photo: not found (%d lines, %d marks)\n", res.lines, res.nmarks);
         return 1;
     }
-    for (k = 0; k < s.nmarks; k++) {
-        if (m.det[k] >= 0) {
-            uv4[2 * n] = res.mark[m.det[k]][0] - (ccal_real)159.5;
-            uv4[2 * n + 1] = res.mark[m.det[k]][1] - (ccal_real)119.5;
-            memcpy(Xm + 3 * n, X + 3 * k, 3 * sizeof(ccal_real));
-            cand[n] = n;
-            n++;
-        }
-    }
-    memset(&setup, 0, sizeof setup);
-    setup.n = n;
-    setup.X = Xm;
-    setup.uv4 = uv4;
-    setup.rat = 1;
-    setup.origin4[0] = res.vertex[0] - (ccal_real)159.5;
-    setup.origin4[1] = res.vertex[1] - (ccal_real)119.5;
-    memcpy(setup.R4w, m.R, sizeof setup.R4w);
-    setup.method = CCAL_TWOPOINT_FULL;
+    n = cs_setup(&setup, Xm, uv4, cand, &res, &m, X, s.nmarks, 159.5, 119.5);
     memset(&cfg, 0, sizeof cfg);
     cfg.t_min_mm = (ccal_real)1e-3;
     if (ccal_corner_screen(pairs, (int)(sizeof pairs / sizeof pairs[0]), &np, &best, &setup, cand, n, &cfg) !=

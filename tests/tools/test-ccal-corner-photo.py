@@ -91,7 +91,7 @@ for seed, (name, w, h, f, eye, roll, blur, noise, vig, k1) in enumerate(SCENES, 
     dv = math.hypot(j["vertex_px"][0] - truth["vertex"][0], j["vertex_px"][1] - truth["vertex"][1])
     de = max(angle_deg(j["edges_px"][a], truth["edges"][a]) for a in "xyz")
     # through a lens the edges curve and are fitted as straight lines: the
-    # vertex moves (0.87 px with k1 -0.2), the camera does not (its marks)
+    # vertex moves (0.89 px with k1 -0.2), the camera does not (its marks)
     check(dv <= (1.0 if k1 else 0.5) and de <= (1.5 if k1 else 0.5),
           "%s: vertex %.3f px, edges %.3f deg off" % (name, dv, de))
     ids = [m["id"] for m in j["marks"]]

@@ -17,7 +17,9 @@
 #include <string.h>
 
 #include "ccal/camera.h"
+#include "ccal/cornerimg.h"
 #include "ccal/geom.h"
+#include "ray_cast.h"
 
 #define CS_MAX_MARKS 16
 
@@ -77,45 +79,15 @@ static inline void cs_look_at(ccal_camera *c, const double eye[3], const double 
     }
 }
 
-typedef struct cs_ray_ {
-    ccal_camera_prep prep;
-    double Rt[9], C[3];
-} cs_ray_;
-
-static inline int cs_ray_init_(cs_ray_ *r, const ccal_camera *cam)
-{
-    ccal_real R[9];
-    int i, j;
-    if (ccal_camera_prepare(&r->prep, cam) != CCAL_OK || ccal_rodrigues(R, NULL, cam->r) != CCAL_OK) {
-        return 0;
-    }
-    for (i = 0; i < 3; i++) {
-        for (j = 0; j < 3; j++) {
-            r->Rt[3 * i + j] = (double)R[3 * j + i];
-        }
-    }
-    for (i = 0; i < 3; i++) {
-        r->C[i] = -(r->Rt[3 * i] * (double)cam->t[0] + r->Rt[3 * i + 1] * (double)cam->t[1] +
-                    r->Rt[3 * i + 2] * (double)cam->t[2]);
-    }
-    return 1;
-}
-
 /* the grey seen at pixel (x, y); *id the surface: face * 2 (+ 1 on a
  * mark), 7 the background */
-static inline double cs_sample_(const corner_scene *s, const cs_ray_ *r, double x, double y, int *id)
+static inline double cs_sample_(const corner_scene *s, const test_rays *r, double x, double y, int *id)
 {
-    ccal_real px[2], xn[2];
     double d[3], P[3], best = 1e300, g;
     int k, face = -1, m;
-    px[0] = (ccal_real)x;
-    px[1] = (ccal_real)y;
     *id = 7;
-    if (ccal_camera_normalise(&r->prep, px, xn, 50, NULL) != CCAL_OK) {
+    if (!test_ray(r, x, y, d)) {
         return s->bg;
-    }
-    for (k = 0; k < 3; k++) {
-        d[k] = r->Rt[3 * k] * (double)xn[0] + r->Rt[3 * k + 1] * (double)xn[1] + r->Rt[3 * k + 2];
     }
     /* leaving the octant through the first plane crossed: floor z = 0
      * (face 0), wall y = 0 (1), wall x = 0 (2) */
@@ -173,10 +145,10 @@ static inline double cs_gauss_(uint64_t *st)
 static inline int cs_render(const corner_scene *s, uint8_t *img, uint8_t *tmp, uint8_t *edge)
 {
     const int w = (int)s->cam.width, h = (int)s->cam.height;
-    cs_ray_ r;
+    test_rays r;
     uint64_t st = s->seed ? s->seed : 1;
     int x, y, k, b;
-    if (!cs_ray_init_(&r, &s->cam)) {
+    if (!test_rays_init(&r, &s->cam)) {
         return 0;
     }
     for (y = 0; y <= h; y++) {
@@ -294,6 +266,36 @@ static inline corner_scene cs_default(int w, int h, double f, const double eye[3
     s.mark_grey = 25;
     s.seed = 7;
     return s;
+}
+
+/* Today's path set up on a matched corner (ccal/cornerimg.h): every
+ * matched mark a point (X, uv4 raw, centred on (cu, cv)), cand[] them all,
+ * the vertex's image the origin's, the match's rotation, square pixels.
+ * Returns the number of points. */
+static inline int cs_setup(ccal_corner_setup *setup, ccal_real *Xm, ccal_real *uv4, int *cand,
+                           const ccal_cornerimg_result *res, const ccal_cornerimg_match_t *m, const ccal_real *X,
+                           int nknown, double cu, double cv)
+{
+    int k, n = 0;
+    for (k = 0; k < nknown; k++) {
+        if (m->det[k] >= 0) {
+            uv4[2 * n] = res->mark[m->det[k]][0] - (ccal_real)cu;
+            uv4[2 * n + 1] = res->mark[m->det[k]][1] - (ccal_real)cv;
+            memcpy(Xm + 3 * n, X + 3 * k, 3 * sizeof(ccal_real));
+            cand[n] = n;
+            n++;
+        }
+    }
+    memset(setup, 0, sizeof *setup);
+    setup->n = n;
+    setup->X = Xm;
+    setup->uv4 = uv4;
+    setup->rat = 1;
+    setup->origin4[0] = res->vertex[0] - (ccal_real)cu;
+    setup->origin4[1] = res->vertex[1] - (ccal_real)cv;
+    memcpy(setup->R4w, m->R, sizeof setup->R4w);
+    setup->method = CCAL_TWOPOINT_FULL;
+    return n;
 }
 
 #endif /* CORNER_SCENE_H */

@@ -14,6 +14,7 @@
 #include "ccal/camera.h"
 #include "ccal/geom.h"
 #include "ccal_chessboard_internal.h"
+#include "ray_cast.h"
 
 enum { W = 320, H = 240, MAXC = 9 * 6 };
 
@@ -44,55 +45,15 @@ static ccal_camera base_camera(void)
     return c;
 }
 
-/* the board's plane point seen at pixel (x, y): the undistorted ray met
- * with Z = 0 in the board's frame; 0 when it misses */
-static int board_point(const ccal_camera_prep *prep, const double Rt[9], const double C[3], double x, double y,
-                       double *X, double *Y)
-{
-    ccal_real px[2], xn[2];
-    double d[3], t;
-    int k;
-    px[0] = (ccal_real)x;
-    px[1] = (ccal_real)y;
-    if (ccal_camera_normalise(prep, px, xn, 50, NULL) != CCAL_OK) {
-        return 0;
-    }
-    for (k = 0; k < 3; k++) { /* the ray in the board's frame: R^T (xn, 1) */
-        d[k] = Rt[3 * k] * (double)xn[0] + Rt[3 * k + 1] * (double)xn[1] + Rt[3 * k + 2];
-    }
-    if (!(fabs(d[2]) > 1e-12)) {
-        return 0;
-    }
-    t = -C[2] / d[2];
-    if (!(t > 0)) {
-        return 0;
-    }
-    *X = C[0] + t * d[0];
-    *Y = C[1] + t * d[1];
-    return 1;
-}
-
 /* renders the board (cols + 1) x (rows + 1) squares with a white margin of
  * one square on grey, 16 samples a pixel, then light, blur and noise;
  * truth[] the inner corners' projections in row-major board order */
 static void render(const scene *s, test_rng *rng)
 {
-    ccal_camera_prep prep;
-    ccal_real R[9];
-    double Rt[9], C[3];
+    test_rays rays;
     const double bw = (s->cols + 1) * s->sq, bh = (s->rows + 1) * s->sq;
     int x, y, i, j, k, b;
-    assert_status(ccal_camera_prepare(&prep, &s->cam), CCAL_OK);
-    assert_status(ccal_rodrigues(R, NULL, s->cam.r), CCAL_OK);
-    for (i = 0; i < 3; i++) {
-        for (j = 0; j < 3; j++) {
-            Rt[3 * i + j] = (double)R[3 * j + i];
-        }
-    }
-    for (i = 0; i < 3; i++) { /* the lens centre in the board's frame: -R^T t */
-        C[i] = -(Rt[3 * i] * (double)s->cam.t[0] + Rt[3 * i + 1] * (double)s->cam.t[1] +
-                 Rt[3 * i + 2] * (double)s->cam.t[2]);
-    }
+    assert_true(test_rays_init(&rays, &s->cam));
     for (y = 0; y < H; y++) {
         for (x = 0; x < W; x++) {
             double acc = 0;
@@ -102,7 +63,7 @@ static void render(const scene *s, test_rng *rng)
                  * and along v (an edge along either axis is quantised to
                  * 1/16 px, not to 1/4 as on a 4 x 4 grid) */
                 const double ox = (k + 0.5) / 16 - 0.5, oy = ((5 * k + 3) % 16 + 0.5) / 16 - 0.5;
-                if (board_point(&prep, Rt, C, x + ox, y + oy, &X, &Y)) {
+                if (test_ray_z0(&rays, x + ox, y + oy, &X, &Y)) {
                     if (X >= -s->sq && X < bw + s->sq && Y >= -s->sq && Y < bh + s->sq) {
                         g = 235; /* the margin */
                         if (X >= 0 && X < bw && Y >= 0 && Y < bh) {

@@ -13,6 +13,7 @@
 #include "ccal/circles.h"
 #include "ccal/camera.h"
 #include "ccal/geom.h"
+#include "ray_cast.h"
 
 enum { W = 320, H = 240, MAXC = 64, STRIDE = W + 13 };
 
@@ -76,38 +77,10 @@ static double shade(const scene *s, double X, double Y)
     return s->bright ? 260 - g : g;
 }
 
-/* the board point seen at pixel (x, y); 0 when the ray misses */
-static int board_point(const ccal_camera_prep *prep, const double Rt[9], const double C[3], double x, double y,
-                       double *X, double *Y)
-{
-    ccal_real px[2], xn[2];
-    double d[3], t;
-    int k;
-    px[0] = (ccal_real)x;
-    px[1] = (ccal_real)y;
-    if (ccal_camera_normalise(prep, px, xn, 50, NULL) != CCAL_OK) {
-        return 0;
-    }
-    for (k = 0; k < 3; k++) {
-        d[k] = Rt[3 * k] * (double)xn[0] + Rt[3 * k + 1] * (double)xn[1] + Rt[3 * k + 2];
-    }
-    if (!(fabs(d[2]) > 1e-12)) {
-        return 0;
-    }
-    t = -C[2] / d[2];
-    if (!(t > 0)) {
-        return 0;
-    }
-    *X = C[0] + t * d[0];
-    *Y = C[1] + t * d[1];
-    return 1;
-}
-
-static double sample(const scene *s, const ccal_camera_prep *prep, const double Rt[9], const double C[3], double x,
-                     double y)
+static double sample(const scene *s, const test_rays *rays, double x, double y)
 {
     double X, Y;
-    return board_point(prep, Rt, C, x, y, &X, &Y) ? shade(s, X, Y) : 128;
+    return test_ray_z0(rays, x, y, &X, &Y) ? shade(s, X, Y) : 128;
 }
 
 /* renders the frame into img (stride STRIDE): a pixel whose four corners
@@ -115,24 +88,12 @@ static double sample(const scene *s, const ccal_camera_prep *prep, const double 
  * truth[] the circles' centres projected, row-major */
 static void render(const scene *s, test_rng *rng)
 {
-    ccal_camera_prep prep;
-    ccal_real R[9];
-    double Rt[9], C[3];
+    test_rays rays;
     int x, y, i, j, k, b;
-    assert_status(ccal_camera_prepare(&prep, &s->cam), CCAL_OK);
-    assert_status(ccal_rodrigues(R, NULL, s->cam.r), CCAL_OK);
-    for (i = 0; i < 3; i++) {
-        for (j = 0; j < 3; j++) {
-            Rt[3 * i + j] = (double)R[3 * j + i];
-        }
-    }
-    for (i = 0; i < 3; i++) {
-        C[i] = -(Rt[3 * i] * (double)s->cam.t[0] + Rt[3 * i + 1] * (double)s->cam.t[1] +
-                 Rt[3 * i + 2] * (double)s->cam.t[2]);
-    }
+    assert_true(test_rays_init(&rays, &s->cam));
     for (y = 0; y <= H; y++) {
         for (x = 0; x <= W; x++) {
-            edge[(W + 1) * y + x] = (uint8_t)sample(s, &prep, Rt, C, x - 0.5, y - 0.5);
+            edge[(W + 1) * y + x] = (uint8_t)sample(s, &rays, x - 0.5, y - 0.5);
         }
     }
     for (y = 0; y < H; y++) {
@@ -143,7 +104,7 @@ static void render(const scene *s, test_rng *rng)
                 acc = 0;
                 for (k = 0; k < 16; k++) {
                     const double ox = (k + 0.5) / 16 - 0.5, oy = ((5 * k + 3) % 16 + 0.5) / 16 - 0.5;
-                    acc += sample(s, &prep, Rt, C, x + ox, y + oy) / 16;
+                    acc += sample(s, &rays, x + ox, y + oy) / 16;
                 }
             }
             acc *= 1 - s->light * (double)x / W;

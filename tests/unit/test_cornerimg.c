@@ -88,22 +88,7 @@ static void test_views(void **state)
         assert_near(m.f / 280, 1, 0.05);
         /* today's path on the marks: screening over every pair, then the
          * refinement of the best over all of them */
-        for (k = 0; k < s.nmarks; k++) {
-            uv4[2 * n] = res.mark[m.det[k]][0] - (ccal_real)cu;
-            uv4[2 * n + 1] = res.mark[m.det[k]][1] - (ccal_real)cv;
-            memcpy(Xm + 3 * n, X + 3 * k, 3 * sizeof(ccal_real));
-            cand[n] = n;
-            n++;
-        }
-        memset(&setup, 0, sizeof setup);
-        setup.n = n;
-        setup.X = Xm;
-        setup.uv4 = uv4;
-        setup.rat = 1;
-        setup.origin4[0] = res.vertex[0] - (ccal_real)cu;
-        setup.origin4[1] = res.vertex[1] - (ccal_real)cv;
-        memcpy(setup.R4w, m.R, sizeof setup.R4w);
-        setup.method = CCAL_TWOPOINT_FULL;
+        n = cs_setup(&setup, Xm, uv4, cand, &res, &m, X, s.nmarks, cu, cv);
         {
             ccal_corner_screen_cfg cfg;
             memset(&cfg, 0, sizeof cfg);
