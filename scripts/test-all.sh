@@ -64,8 +64,9 @@ MIN_TESTS=32 CC=clang run_config host-clang-asan -Dreal=double -Dbuildtype=debug
   -Db_lundef=false "-Dc_args=-fsanitize=float-cast-overflow -fno-sanitize-recover=all" \
   "-Dc_link_args=-fsanitize=float-cast-overflow -fno-sanitize-recover=all"
 # QEMU's system emulation runs at very different speeds on different
-# machines (the chessboard test took 146 s on one and over 300 s on
-# another): the M4F tests get three times their timeouts
+# machines (the chessboard test, before its renderer sampled only the
+# pixels on an edge, took 146 s on one and over 300 s on another): the
+# M4F tests get three times their timeouts
 MIN_TESTS=20 TEST_ARGS="--timeout-multiplier 3" run_config cortex-m4f -Dtests=enabled --cross-file ports/cross/cortex-m4f.ini -Dreal=float \
   -Dbuildtype=release -Dstack_usage=$STACK_BOUND \
   -Dcmocka_src="$cmocka_src" -Dcmocka_config=picolibc

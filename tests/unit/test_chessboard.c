@@ -48,31 +48,54 @@ static ccal_camera base_camera(void)
 /* renders the board (cols + 1) x (rows + 1) squares with a white margin of
  * one square on grey, 16 samples a pixel, then light, blur and noise;
  * truth[] the inner corners' projections in row-major board order */
+/* what the ray of pixel (x, y) meets: square (qi, qj) as 1 + qi + 64 qj,
+ * the margin 0, anything else -1 */
+static int surface(const scene *s, const test_rays *rays, double x, double y)
+{
+    const double bw = (s->cols + 1) * s->sq, bh = (s->rows + 1) * s->sq;
+    double X, Y;
+    if (test_ray_z0(rays, x, y, &X, &Y) && X >= -s->sq && X < bw + s->sq && Y >= -s->sq && Y < bh + s->sq) {
+        if (X >= 0 && X < bw && Y >= 0 && Y < bh) {
+            return 1 + (int)floor(X / s->sq) + 64 * (int)floor(Y / s->sq);
+        }
+        return 0;
+    }
+    return -1;
+}
+
+/* its grey: square (0, 0) dark, the margin white, grey beyond */
+static double surface_grey(int id)
+{
+    return id > 0 ? (((id - 1) % 64 + (id - 1) / 64) % 2 == 0 ? 25 : 235) : id == 0 ? 235 : 128;
+}
+
 static void render(const scene *s, test_rng *rng)
 {
+    static int16_t corner[(H + 1) * (W + 1)]; /* the surface at each pixel corner */
     test_rays rays;
-    const double bw = (s->cols + 1) * s->sq, bh = (s->rows + 1) * s->sq;
     int x, y, i, j, k, b;
     assert_true(test_rays_init(&rays, &s->cam));
+    for (y = 0; y <= H; y++) {
+        for (x = 0; x <= W; x++) {
+            corner[(W + 1) * y + x] = (int16_t)surface(s, &rays, x - 0.5, y - 0.5);
+        }
+    }
     for (y = 0; y < H; y++) {
         for (x = 0; x < W; x++) {
+            const int16_t *c = corner + (W + 1) * y + x;
             double acc = 0;
-            for (k = 0; k < 16; k++) {
-                double X, Y, g = 128;
-                /* 16 samples, one in each sixteenth of the pixel along u
-                 * and along v (an edge along either axis is quantised to
-                 * 1/16 px, not to 1/4 as on a 4 x 4 grid) */
-                const double ox = (k + 0.5) / 16 - 0.5, oy = ((5 * k + 3) % 16 + 0.5) / 16 - 0.5;
-                if (test_ray_z0(&rays, x + ox, y + oy, &X, &Y)) {
-                    if (X >= -s->sq && X < bw + s->sq && Y >= -s->sq && Y < bh + s->sq) {
-                        g = 235; /* the margin */
-                        if (X >= 0 && X < bw && Y >= 0 && Y < bh) {
-                            const int qi = (int)floor(X / s->sq), qj = (int)floor(Y / s->sq);
-                            g = ((qi + qj) % 2 == 0) ? 25 : 235; /* square (0, 0) dark */
-                        }
-                    }
+            /* a pixel whose four corners see one square (squares are
+             * convex) is that square's grey; any other gets 16 samples,
+             * one in each sixteenth of the pixel along u and along v (an
+             * edge along either axis is quantised to 1/16 px, not to 1/4
+             * as on a 4 x 4 grid) */
+            if (c[0] == c[1] && c[0] == c[W + 1] && c[0] == c[W + 2]) {
+                acc = 16 * surface_grey(c[0]);
+            } else {
+                for (k = 0; k < 16; k++) {
+                    const double ox = (k + 0.5) / 16 - 0.5, oy = ((5 * k + 3) % 16 + 0.5) / 16 - 0.5;
+                    acc += surface_grey(surface(s, &rays, x + ox, y + oy));
                 }
-                acc += g;
             }
             acc = acc / 16 * (1 - s->light * (double)x / W);
             tmp[W * y + x] = (uint8_t)(acc < 0 ? 0 : acc > 255 ? 255 : acc + 0.5);
