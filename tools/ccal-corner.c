@@ -126,6 +126,7 @@ typedef struct run {
     int known_id[CCAL_CORNERIMG_MAX_MARKS];
     ccal_real known_X[3 * CCAL_CORNERIMG_MAX_MARKS];
     ccal_real photo_dirs[6]; /* X, Y, Z image directions, working coordinates */
+    double gate;             /* the matching's gate (px) */
 } run;
 
 static run R; /* large: static storage */
@@ -308,6 +309,7 @@ static int photo_load(run *r, const char *ipath, const char *mpath, double gate)
     if (!(gate > 0)) {
         gate = 0.03 * (im.w > im.h ? im.w : im.h);
     }
+    r->gate = gate;
     st = ccal_cornerimg_match(&r->match, &CWS, &r->img, r->known_X, r->nknown, (ccal_real)r->centre[0],
                               (ccal_real)r->centre[1], (ccal_real)rat, (ccal_real)gate, 0);
     if (st != CCAL_OK) {
@@ -679,7 +681,11 @@ static void json_photo(const run *r)
         printf(", \"predicted_px\": ");
         jnum((double)m->err[k]);
         printf(", \"next_px\": ");
-        jnum((double)m->next[k]);
+        if (m->next[k] < (ccal_real)4 * (ccal_real)r->gate) {
+            jnum((double)m->next[k]);
+        } else {
+            printf("null"); /* none within 4 gates */
+        }
         printf("}");
     }
     printf("], \"unmatched_ids\": [");
@@ -931,10 +937,14 @@ static void text_photo(const run *r)
            im->nmarks, im->mark_level, m->matched, r->nknown, (double)m->cost, (double)m->cost_axes,
            (double)m->cost_marks, m->hypotheses);
     for (k = 0; k < r->nknown; k++) {
-        if (m->det[k] >= 0) {
+        if (m->det[k] >= 0 && m->next[k] < (ccal_real)4 * (ccal_real)r->gate) { /* the library's cap */
             printf("    mark %d at (%.2f, %.2f) px, %.2f px from its prediction (the next detection %.2f)\n",
                    r->known_id[k], (double)im->mark[m->det[k]][0], (double)im->mark[m->det[k]][1],
                    (double)m->err[k], (double)m->next[k]);
+        } else if (m->det[k] >= 0) {
+            printf("    mark %d at (%.2f, %.2f) px, %.2f px from its prediction (no other detection within %.2f)\n",
+                   r->known_id[k], (double)im->mark[m->det[k]][0], (double)im->mark[m->det[k]][1],
+                   (double)m->err[k], 4 * r->gate);
         } else {
             printf("    mark %d not found\n", r->known_id[k]);
         }
