@@ -511,7 +511,7 @@ ccal_status ccal_cornerimg_find(ccal_cornerimg_result *res, ccal_cornerimg_ws *w
     ccal_cornerimg_cfg c;
     line_ L[CCAL_CORNERIMG_MAX_LINES];
     ccal_real v[2] = {0, 0}, d[3][2];
-    int n, nb, nl, t, i, j, k, best = 0, pick[3] = {0, 0, 0};
+    int n, nb, nl, t, i, j, k, best = 0;
     if (res == NULL) {
         return CCAL_E_INVALID;
     }
@@ -569,9 +569,6 @@ ccal_status ccal_cornerimg_find(ccal_cornerimg_result *res, ccal_cornerimg_ws *w
                 }
                 if (ok && score > best) {
                     best = score;
-                    pick[0] = i;
-                    pick[1] = j;
-                    pick[2] = k;
                     v[0] = p[0];
                     v[1] = p[1];
                     memcpy(d, dd, sizeof d);
@@ -583,7 +580,6 @@ ccal_status ccal_cornerimg_find(ccal_cornerimg_result *res, ccal_cornerimg_ws *w
         res->status = CCAL_E_NO_SOLUTION;
         return CCAL_E_NO_SOLUTION;
     }
-    (void)pick;
     /* by angle from -pi */
     {
         int order[3] = {0, 1, 2}, e[3], q, r;
