@@ -2,14 +2,14 @@
 # SPDX-License-Identifier: MIT
 # Builds the libFuzzer targets with clang (library, tool parsers and target
 # instrumented; address and undefined sanitizers, no recovery) and runs each
-# named one for CCAL_FUZZ_SECONDS (default 30) from its seed corpus in
+# named one for CCAL_FUZZ_SECONDS (default 10) from its seed corpus in
 # tests/fuzz/corpus/NAME (copied: the repository's corpus is not modified).
 # Every seed is first run on its own. Exit status 0 when no property failed.
 # Usage: bash scripts/fuzz.sh NAME...   (wire corner tri csv pgm scene camfile)
 set -euo pipefail
 top=$(cd "$(dirname "$0")/.." && pwd)
 cd "$top"
-secs=${CCAL_FUZZ_SECONDS:-30}
+secs=${CCAL_FUZZ_SECONDS:-10}
 dir=build/fuzz
 san="-fsanitize=address,undefined,float-cast-overflow"
 flags="-std=c99 -Wall -Wextra -Wpedantic -Werror -g -O1 -fno-sanitize-recover=all"

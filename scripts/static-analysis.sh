@@ -23,21 +23,33 @@ case "$which" in
     n=$(grep -cE '^(src|ports|tools)/' "$log")
     ;;
   analyzer)
-    : > "$log"
     obj=$(mktemp -d) # objects go here: never -o /dev/null (run as root, a tool that
                      # replaces its output file would replace the device)
-    for f in "${files[@]}"; do
-      gcc -std=c99 -fanalyzer -O1 -c -o "$obj/a.o" "${incs[@]}" "$f" >> "$log" 2>&1
+    # two halves of the files at once (two cores), each with its own log
+    for half in 0 1; do
+      : > "$log.$half"
+      for i in "${!files[@]}"; do
+        [ $((i % 2)) -eq "$half" ] || continue
+        gcc -std=c99 -fanalyzer -O1 -c -o "$obj/a$half.o" "${incs[@]}" "${files[$i]}" >> "$log.$half" 2>&1
+      done &
     done
-    rm -rf "$obj"
+    wait
+    cat "$log.0" "$log.1" > "$log"
+    rm -rf "$obj" "$log.0" "$log.1"
     n=$(grep -c 'warning:' "$log")
     ;;
   clang-tidy)
     [ -f "$build/compile_commands.json" ] || { echo "static-analysis: no $build/compile_commands.json"; exit 1; }
-    : > "$log"
-    for f in "${files[@]}"; do
-      clang-tidy -quiet -p "$build" "$f" >> "$log" 2>/dev/null
+    for half in 0 1; do
+      : > "$log.$half"
+      for i in "${!files[@]}"; do
+        [ $((i % 2)) -eq "$half" ] || continue
+        clang-tidy -quiet -p "$build" "${files[$i]}" >> "$log.$half" 2>/dev/null
+      done &
     done
+    wait
+    cat "$log.0" "$log.1" > "$log"
+    rm -f "$log.0" "$log.1"
     n=$(grep -cE '(warning|error):' "$log")
     ;;
   *) echo "usage: $0 cppcheck|analyzer|clang-tidy [BUILD_DIR]" >&2; exit 2 ;;

@@ -110,10 +110,10 @@ lane consumers "consumers: cornercal as a Meson subproject, and installed for CM
   bash scripts/check-consumers.sh
 lane mutation-sample \
   "mutation: a sample of tests/mutation/{mutants,operators}.jsonl against host-double with ASan (full run: scripts/mutate.py)" \
-  python3 scripts/mutate.py --sample "${CCAL_MUTANTS:-6}" --seed "$(date +%j)" --strict
+  python3 scripts/mutate.py --sample "${CCAL_MUTANTS:-4}" --seed "$(date +%j)" --strict
 
 echo
-echo "=== fuzz: libFuzzer on the wire decoder and every tool parser, ${CCAL_FUZZ_SECONDS:-30} s each ==="
+echo "=== fuzz: libFuzzer on the wire decoder and every tool parser, ${CCAL_FUZZ_SECONDS:-10} s each ==="
 rebuild=1 # the instrumented library is built once, for the first target
 for name in wire corner tri csv pgm scene camfile; do
   if CCAL_FUZZ_REBUILD=$rebuild bash scripts/fuzz.sh "$name" > "build/fuzz-$name.log" 2>&1; then

@@ -65,13 +65,17 @@ def apply(M, p):
 
 def render(cols, rows, asym, s, rad, M, blur, noise, vignette, seed):
     """dark circles (30) on a white card (225) two steps beyond the grid, on
-    grey (120); pixel centres at integers"""
-    ys, xs = np.mgrid[0:H * SS, 0:W * SS]
+    grey (120); pixel centres at integers; only the card's box in the frame
+    is sampled (SS x SS a pixel), the rest is the grey"""
+    pts = board_points(cols, rows, asym, s)
+    lo, hi = pts.min(axis=0) - 2 * s, pts.max(axis=0) + 2 * s
+    card = apply(M, np.array([[lo[0], lo[1]], [hi[0], lo[1]], [hi[0], hi[1]], [lo[0], hi[1]]]))
+    x0, y0 = [max(0, int(math.floor(c)) - 2) for c in card.min(axis=0)]
+    x1, y1 = min(W, int(math.ceil(card[:, 0].max())) + 3), min(H, int(math.ceil(card[:, 1].max())) + 3)
+    ys, xs = np.mgrid[y0 * SS:y1 * SS, x0 * SS:x1 * SS]
     u, v = (xs + 0.5) / SS - 0.5, (ys + 0.5) / SS - 0.5
     q = np.stack([u.ravel(), v.ravel(), np.ones(u.size)]) .T @ np.linalg.inv(M).T
     X, Y = q[:, 0] / q[:, 2], q[:, 1] / q[:, 2]
-    pts = board_points(cols, rows, asym, s)
-    lo, hi = pts.min(axis=0) - 2 * s, pts.max(axis=0) + 2 * s
     g = np.where((X >= lo[0]) & (X <= hi[0]) & (Y >= lo[1]) & (Y <= hi[1]), 225.0, 120.0)
     # the nearest circle: its row, then its place in the row
     i = np.clip(np.round(Y / s), 0, rows - 1)
@@ -81,7 +85,8 @@ def render(cols, rows, asym, s, rad, M, blur, noise, vignette, seed):
         jj = np.clip(np.round((X / s - off) / (2 if asym else 1)), 0, cols - 1)
         cx = ((2 * jj + off) if asym else jj) * s
         g = np.where((X - cx) ** 2 + (Y - ii * s) ** 2 < rad * rad, 30.0, g)
-    img = g.reshape(H, SS, W, SS).mean(axis=(1, 3))
+    img = np.full((H, W), 120.0)
+    img[y0:y1, x0:x1] = g.reshape(y1 - y0, SS, x1 - x0, SS).mean(axis=(1, 3))
     img = cv2.GaussianBlur(img, (0, 0), blur)
     yy, xx = np.mgrid[0:H, 0:W]
     r2 = ((xx - W / 2) ** 2 + (yy - H / 2) ** 2) / (W / 2) ** 2
