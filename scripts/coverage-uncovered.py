@@ -75,7 +75,10 @@ RULES = [
                        r"dcount\[j\] < 255|I > 4096|I < 2|used == 0|!found|n_tilt|lambda > CCAL_R\(1e12\)|"
                        r"CCAL_LENS_R_MAX|i > 0; i--|it < 200|GAMMA_CAP_|r < lim|xn == lo|count < CCAL_P3P_MAX|"
                        r"ti < -lim|tries < 32|while \(ws->n > 0 && ws->cand|for \(it = 0; it < 20; it\+\+\)|"
-                       r"dbl <= 4|CCAL_CORNERIMG_MAX_LINES|m < CCAL_CORNERIMG_RAY_SAMPLE")),
+                       r"dbl <= 4|CCAL_CORNERIMG_MAX_LINES|m < CCAL_CORNERIMG_RAY_SAMPLE|"
+                       # cornerimg's sweep: the point at hand against the level raised
+                       # when the point buffer filled (a frame's own count of points)
+                       r"^if \(m < \*t\) \{")),
     ("singular", re.compile(r"== CCAL_R\(0\)|> CCAL_R\(0\)\)|>= CCAL_R\(0\)\)|chol|inv3_|reduce_|factor_|"
                             r"det > k \* CCAL_EPS_ \* \(a \* c\)|!ccal_solve_sym2_\(|"
                             r"PARALLEL_TOL_|sym2_principal_|!= CCAL_R\(0\)|lo == hi|rcond|rank_tol_|^if \(ok\)|"
