@@ -14,6 +14,9 @@ STACK_BOUND=512   # bytes per library function on the Cortex-M4F (-Wstack-usage)
 total_p=0
 total_f=0
 report=()
+lap=$SECONDS
+# record LINE: one line of the summary, with the seconds since the last one
+record() { report+=("$1 [$((SECONDS - lap)) s]"); lap=$SECONDS; }
 
 run_config() {
   local name=$1; shift
@@ -24,12 +27,12 @@ run_config() {
   if ! meson setup "$dir" "$@" > "build/$name.setup.log" 2>&1; then
     tail -n 30 "build/$name.setup.log"
     echo "=== $name: setup FAILED ==="
-    total_f=$((total_f + 1)); report+=("$name: setup failed"); return
+    total_f=$((total_f + 1)); record "$name: setup failed"; return
   fi
   if ! ninja -C "$dir" > "build/$name.build.log" 2>&1; then
     grep -E 'error|warning' "build/$name.build.log" | head -n 40
     echo "=== $name: build FAILED ==="
-    total_f=$((total_f + 1)); report+=("$name: build failed"); return
+    total_f=$((total_f + 1)); record "$name: build failed"; return
   fi
   # shellcheck disable=SC2086 # TEST_ARGS: words for meson test
   meson test -C "$dir" --print-errorlogs --num-processes 2 ${TEST_ARGS:-} || true
@@ -40,7 +43,7 @@ run_config() {
     p=0; f=1; echo "=== $name: counting the tests failed ==="
   fi
   total_p=$((total_p + p)); total_f=$((total_f + f))
-  report+=("$name: $p passed, $f failed")
+  record "$name: $p passed, $f failed"
 }
 
 mkdir -p build
@@ -50,9 +53,9 @@ for a in cppcheck analyzer clang-tidy; do
   echo
   echo "=== static analysis: $a ==="
   if bash scripts/static-analysis.sh "$a" build/host-double; then
-    total_p=$((total_p + 1)); report+=("static-$a: 1 passed, 0 failed")
+    total_p=$((total_p + 1)); record "static-$a: 1 passed, 0 failed"
   else
-    total_f=$((total_f + 1)); report+=("static-$a: 0 passed, 1 failed")
+    total_f=$((total_f + 1)); record "static-$a: 0 passed, 1 failed"
   fi
 done
 MIN_TESTS=33 run_config host-float -Dreal=float -Dbuildtype=debugoptimized -Dtests=enabled
@@ -81,9 +84,9 @@ lane() {
   echo
   echo "=== $title ==="
   if "$@"; then
-    total_p=$((total_p + 1)); report+=("$name: 1 passed, 0 failed")
+    total_p=$((total_p + 1)); record "$name: 1 passed, 0 failed"
   else
-    total_f=$((total_f + 1)); report+=("$name: 0 passed, 1 failed")
+    total_f=$((total_f + 1)); record "$name: 0 passed, 1 failed"
   fi
 }
 # the 512-byte frame bound without -fPIC as well (the M4F build above has it),
@@ -117,9 +120,9 @@ echo "=== fuzz: libFuzzer on the wire decoder and every tool parser, ${CCAL_FUZZ
 rebuild=1 # the instrumented library is built once, for the first target
 for name in wire corner tri csv pgm scene camfile; do
   if CCAL_FUZZ_REBUILD=$rebuild bash scripts/fuzz.sh "$name" > "build/fuzz-$name.log" 2>&1; then
-    total_p=$((total_p + 1)); report+=("fuzz-$name: 1 passed, 0 failed")
+    total_p=$((total_p + 1)); record "fuzz-$name: 1 passed, 0 failed"
   else
-    total_f=$((total_f + 1)); report+=("fuzz-$name: 0 passed, 1 failed")
+    total_f=$((total_f + 1)); record "fuzz-$name: 0 passed, 1 failed"
   fi
   cat "build/fuzz-$name.log"
   rebuild=0
@@ -140,5 +143,6 @@ fi
 echo
 echo "=== summary ==="
 for line in "${report[@]}"; do echo "  $line"; done
+echo "  (whole command: $SECONDS s)"
 echo "$total_p passed, $total_f failed"
 [ "$total_f" -eq 0 ]
