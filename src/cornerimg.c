@@ -9,10 +9,9 @@
 #define MIN_LINE_ 24 /* edge points for a line, and for a ray */
 #define NONE_ 255
 
-typedef struct line_ {
-    ccal_real cu, cv, du, dv; /* a point on it and its unit direction */
-    int n;
-} line_;
+typedef ccal_cornerimg_line_ line_;
+typedef ccal_cornerimg_cand_ cand_;
+#define MAX_CAND_ (2 * CCAL_CORNERIMG_MAX_JUNCTIONS) /* as ws->cand */
 
 static uint32_t rng_(uint32_t *s)
 {
@@ -444,8 +443,8 @@ static int ray_(const ccal_cornerimg_ws *ws, int n, int li, const line_ *l, cons
  * points (within 2 px, beyond 4 px of the vertex, normal gradients) by
  * ccal_corner_edge_direction, then the vertex as the least-squares point
  * of the rays' lines over all their points. */
-static int refine_(ccal_cornerimg_result *res, ccal_cornerimg_ws *ws, int n, ccal_real v[2], ccal_real d[3][2],
-                   int iters)
+static int refine_(ccal_cornerimg_junction *J, ccal_cornerimg_ws *ws, int n, ccal_real v[2],
+                   ccal_real d[3][2], int iters)
 {
     int it, k, r;
     for (it = 0; it < iters; it++) {
@@ -483,8 +482,8 @@ static int refine_(ccal_cornerimg_result *res, ccal_cornerimg_ws *ws, int n, cca
             if (ccal_corner_edge_direction(d[r], ws->ray, m) != CCAL_OK) {
                 return 0; /* not reached: the points are beyond 4 px */
             }
-            res->edge_points[r] = cnt;
-            res->edge_rms[r] = ccal_sqrt_(ss / (ccal_real)cnt);
+            J->edge_points[r] = cnt;
+            J->edge_rms[r] = ccal_sqrt_(ss / (ccal_real)cnt);
             /* the ray's line through its points' centroid: n . x = n . centroid */
             nu = -d[r][1];
             nv = d[r][0];
@@ -505,13 +504,44 @@ static int refine_(ccal_cornerimg_result *res, ccal_cornerimg_ws *ws, int n, cca
     return 1;
 }
 
+/* J's vertex v and its rays d (with J's counts) by angle from -pi */
+static void order_(ccal_cornerimg_junction *J, const ccal_real v[2], ccal_real d[3][2])
+{
+    int order[3] = {0, 1, 2}, e[3], q, r;
+    ccal_real ang[3], tr[3];
+    for (q = 0; q < 3; q++) {
+        ang[q] = ccal_atan2_(d[q][1], d[q][0]);
+    }
+    for (q = 0; q < 3; q++) {
+        for (r = q + 1; r < 3; r++) {
+            if (ang[order[r]] < ang[order[q]]) {
+                const int sw = order[q];
+                order[q] = order[r];
+                order[r] = sw;
+            }
+        }
+    }
+    for (q = 0; q < 3; q++) {
+        e[q] = J->edge_points[order[q]];
+        tr[q] = J->edge_rms[order[q]];
+    }
+    for (q = 0; q < 3; q++) {
+        J->edge[q][0] = d[order[q]][0];
+        J->edge[q][1] = d[order[q]][1];
+        J->edge_points[q] = e[q];
+        J->edge_rms[q] = tr[q];
+    }
+    J->vertex[0] = v[0];
+    J->vertex[1] = v[1];
+}
+
 ccal_status ccal_cornerimg_find(ccal_cornerimg_result *res, ccal_cornerimg_ws *ws, const uint8_t *img, int width,
                                 int height, size_t stride, const ccal_cornerimg_cfg *cfg)
 {
     ccal_cornerimg_cfg c;
-    line_ L[CCAL_CORNERIMG_MAX_LINES];
-    ccal_real v[2] = {0, 0}, d[3][2];
-    int n, nb, nl, t, i, j, k, best = 0;
+    line_ *L;
+    cand_ *cand;
+    int n, nb, nl, t, i, j, k, nc = 0;
     if (res == NULL) {
         return CCAL_E_INVALID;
     }
@@ -539,76 +569,69 @@ ccal_status ccal_cornerimg_find(ccal_cornerimg_result *res, ccal_cornerimg_ws *w
     n = sweep_(ws, img, width, height, stride, &t, nb);
     res->gradient = t;
     res->points = n;
+    L = ws->lines;
+    cand = ws->cand;
     nl = lines_(res, ws, n, L, c.max_iter);
     res->lines = nl;
-    /* the three lines that are three rays from one point */
+    /* every three lines that are three rays from one point, the most
+     * points first (an insertion into cand) */
     for (i = 0; i < nl; i++) {
         for (j = i + 1; j < nl; j++) {
             for (k = j + 1; k < nl; k++) {
                 const line_ *l3[3];
-                ccal_real p[2], dd[3][2];
-                int q, score = 0, ok = 1, side;
+                cand_ cd;
+                int q, ok = 1, side;
                 l3[0] = &L[i];
                 l3[1] = &L[j];
                 l3[2] = &L[k];
-                if (!meet_(l3, p)) {
+                if (!meet_(l3, cd.v)) {
                     continue;
                 }
+                cd.score = 0;
                 for (q = 0; q < 3 && ok; q++) {
                     const int li = q == 0 ? i : q == 1 ? j : k;
-                    const ccal_real e = -(p[0] - l3[q]->cu) * l3[q]->dv + (p[1] - l3[q]->cv) * l3[q]->du;
-                    const int s = ray_(ws, n, li, l3[q], p, &side);
-                    ok = e * e <= CCAL_R(16) && s > 0;
-                    score += s;
-                    dd[q][0] = (ccal_real)side * l3[q]->du;
-                    dd[q][1] = (ccal_real)side * l3[q]->dv;
+                    const ccal_real e = -(cd.v[0] - l3[q]->cu) * l3[q]->dv + (cd.v[1] - l3[q]->cv) * l3[q]->du;
+                    const int sc = ray_(ws, n, li, l3[q], cd.v, &side);
+                    ok = e * e <= CCAL_R(16) && sc > 0;
+                    cd.score += sc;
+                    cd.d[q][0] = (ccal_real)side * l3[q]->du;
+                    cd.d[q][1] = (ccal_real)side * l3[q]->dv;
                 }
                 /* rays at least 15 deg apart (cos 15 = 0.966) */
                 for (q = 0; q < 3 && ok; q++) {
-                    ok = dd[q][0] * dd[(q + 1) % 3][0] + dd[q][1] * dd[(q + 1) % 3][1] < CCAL_R(0.966);
+                    ok = cd.d[q][0] * cd.d[(q + 1) % 3][0] + cd.d[q][1] * cd.d[(q + 1) % 3][1] < CCAL_R(0.966);
                 }
-                if (ok && score > best) {
-                    best = score;
-                    v[0] = p[0];
-                    v[1] = p[1];
-                    memcpy(d, dd, sizeof d);
+                if (ok && (nc < MAX_CAND_ || cd.score > cand[nc - 1].score)) {
+                    q = nc < MAX_CAND_ ? nc++ : nc - 1;
+                    for (; q > 0 && cand[q - 1].score < cd.score; q--) {
+                        cand[q] = cand[q - 1];
+                    }
+                    cand[q] = cd;
                 }
             }
         }
     }
-    if (best == 0 || !refine_(res, ws, n, v, d, c.refine_iter)) {
+    /* refined, each vertex once (two triples can share two rays) */
+    for (i = 0; i < nc && res->njunctions < CCAL_CORNERIMG_MAX_JUNCTIONS; i++) {
+        ccal_cornerimg_junction *J = &res->junction[res->njunctions];
+        int dup = 0;
+        if (!refine_(J, ws, n, cand[i].v, cand[i].d, c.refine_iter)) {
+            continue;
+        }
+        for (j = 0; j < res->njunctions; j++) {
+            const ccal_real du = res->junction[j].vertex[0] - cand[i].v[0],
+                            dv = res->junction[j].vertex[1] - cand[i].v[1];
+            dup |= du * du + dv * dv < CCAL_R(9);
+        }
+        if (!dup) {
+            order_(J, cand[i].v, cand[i].d);
+            res->njunctions++;
+        }
+    }
+    if (res->njunctions == 0) {
         res->status = CCAL_E_NO_SOLUTION;
         return CCAL_E_NO_SOLUTION;
     }
-    /* by angle from -pi */
-    {
-        int order[3] = {0, 1, 2}, e[3], q, r;
-        ccal_real ang[3], tr[3];
-        for (q = 0; q < 3; q++) {
-            ang[q] = ccal_atan2_(d[q][1], d[q][0]);
-        }
-        for (q = 0; q < 3; q++) {
-            for (r = q + 1; r < 3; r++) {
-                if (ang[order[r]] < ang[order[q]]) {
-                    const int s = order[q];
-                    order[q] = order[r];
-                    order[r] = s;
-                }
-            }
-        }
-        for (q = 0; q < 3; q++) {
-            e[q] = res->edge_points[order[q]];
-            tr[q] = res->edge_rms[order[q]];
-        }
-        for (q = 0; q < 3; q++) {
-            res->edge[q][0] = d[order[q]][0];
-            res->edge[q][1] = d[order[q]][1];
-            res->edge_points[q] = e[q];
-            res->edge_rms[q] = tr[q];
-        }
-    }
-    res->vertex[0] = v[0];
-    res->vertex[1] = v[1];
     res->status = CCAL_OK;
     return CCAL_OK;
 }
@@ -673,17 +696,102 @@ static ccal_real score_(ccal_cornerimg_ws *ws, const ccal_corner_setup *s, int n
     return ccal_sqrt_(sum / (ccal_real)s->n);
 }
 
+/* the search's state: the known pairs, the detections, the best so far */
+typedef struct search_ {
+    ccal_corner_setup s;
+    int kp[8][2], np, nd;
+    ccal_real rat, gate;
+    int best[5]; /* junction, edge permutation, known pair, its two detections; best[0] -1: none */
+} search_;
+
+static const int perm_[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+
+/* junction J's edges given to the axes by permutation p: its rotation in
+ * ws->rot and S's setup (origin4 J's vertex); 0 when it has none */
+static int axes_(ccal_cornerimg_ws *ws, search_ *S, const ccal_cornerimg_junction *J, int p, ccal_real cu,
+                 ccal_real cv)
+{
+    ccal_real dirs[6];
+    int a;
+    for (a = 0; a < 3; a++) {
+        dirs[2 * a] = J->edge[perm_[p][a]][0];
+        dirs[2 * a + 1] = J->edge[perm_[p][a]][1] * S->rat;
+    }
+    if (ccal_corner_rotation(&ws->rot, dirs) != CCAL_OK) {
+        return 0;
+    }
+    memcpy(S->s.R4w, ws->rot.R, sizeof S->s.R4w);
+    S->s.origin4[0] = J->vertex[0] - cu;
+    S->s.origin4[1] = J->vertex[1] - cv;
+    return 1;
+}
+
+/* known pair q given detections a, b, solved: 0 when it has no camera */
+static int pair_(ccal_cornerimg_ws *ws, search_ *S, int q, int a, int b)
+{
+    ccal_corner_screen_cfg cfg;
+    memset(&cfg, 0, sizeof cfg);
+    ws->uv4[2 * S->kp[q][0]] = ws->mk[2 * a];
+    ws->uv4[2 * S->kp[q][0] + 1] = ws->mk[2 * a + 1];
+    ws->uv4[2 * S->kp[q][1]] = ws->mk[2 * b];
+    ws->uv4[2 * S->kp[q][1] + 1] = ws->mk[2 * b + 1];
+    return ccal_corner_pair_solve(&ws->pair, &S->s, S->kp[q][0], S->kp[q][1], &cfg) == CCAL_OK &&
+           ws->pair.f4.f > CCAL_R(0);
+}
+
+/* every hypothesis with junction jn's edges given to the axes by p: the
+ * best cost (*pbest) and the best matching other marks (*pother) */
+static void hypotheses_(ccal_cornerimg_match_t *out, ccal_cornerimg_ws *ws, search_ *S, int jn, int p,
+                        ccal_real *pbest, ccal_real *pother)
+{
+    uint32_t psig = 0;
+    int q, a, b;
+    for (q = 0; q < S->np; q++) {
+        for (a = 0; a < S->nd; a++) {
+            for (b = 0; b < S->nd; b++) {
+                ccal_real c;
+                uint32_t sig;
+                int within;
+                if (a == b) {
+                    continue;
+                }
+                out->hypotheses++;
+                if (!pair_(ws, S, q, a, b)) {
+                    continue;
+                }
+                c = score_(ws, &S->s, S->nd, S->gate, &within, &sig, out->det, out->err);
+                if (within < 3) { /* the pair itself and one more */
+                    continue;
+                }
+                if (c < *pbest) {
+                    if (sig != psig) {
+                        *pother = *pbest;
+                    }
+                    *pbest = c;
+                    psig = sig;
+                    if (S->best[0] < 0 || c < out->cost) {
+                        out->cost = c;
+                        S->best[0] = jn;
+                        S->best[1] = p;
+                        S->best[2] = q;
+                        S->best[3] = a;
+                        S->best[4] = b;
+                    }
+                } else if (sig != psig && c < *pother) {
+                    *pother = c;
+                }
+            }
+        }
+    }
+}
+
 ccal_status ccal_cornerimg_match(ccal_cornerimg_match_t *out, ccal_cornerimg_ws *ws,
                                  const ccal_cornerimg_result *res, const ccal_real *X, int n, ccal_real cu,
                                  ccal_real cv, ccal_real rat, ccal_real gate_px, int max_pairs)
 {
-    static const int perm[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
-    ccal_corner_screen_cfg cfg;
-    ccal_corner_setup s;
-    int kp[8][2], np = 0, nd, p, q, k, d, a, b;
-    int best_p = -1, best_h[4] = {0, 0, 0, 0};
-    ccal_real pbest[6], pother[6];
-    uint32_t psig[6];
+    search_ S;
+    int p, q, k, d, a, b, jn;
+    ccal_real(*pbest)[6], (*pother)[6];
     if (out == NULL) {
         return CCAL_E_INVALID;
     }
@@ -692,17 +800,30 @@ ccal_status ccal_cornerimg_match(ccal_cornerimg_match_t *out, ccal_cornerimg_ws 
     if (ws == NULL || res == NULL || X == NULL || n < 3 || n > CCAL_CORNERIMG_MAX_MARKS || max_pairs < 0 ||
         max_pairs > 8 || !isfinite(cu) || !isfinite(cv) || !isfinite(rat) || !(rat > CCAL_R(0)) ||
         !isfinite(gate_px) || !(gate_px > CCAL_R(0)) || res->status != CCAL_OK || res->nmarks < 0 ||
-        res->nmarks > CCAL_CORNERIMG_MAX_MARKS || !ccal_finite_n_(X, (size_t)n * 3u)) {
+        res->nmarks > CCAL_CORNERIMG_MAX_MARKS || res->njunctions < 1 ||
+        res->njunctions > CCAL_CORNERIMG_MAX_JUNCTIONS || !ccal_finite_n_(X, (size_t)n * 3u) ||
+        !ccal_finite_n_(&res->mark[0][0], 2u * (size_t)res->nmarks)) {
         return CCAL_E_INVALID;
     }
+    for (jn = 0; jn < res->njunctions; jn++) {
+        if (!ccal_finite_n_(res->junction[jn].vertex, 2u) || !ccal_finite_n_(&res->junction[jn].edge[0][0], 6u)) {
+            return CCAL_E_INVALID;
+        }
+    }
+    memset(&S, 0, sizeof S);
+    pbest = ws->pbest;
+    pother = ws->pother;
     max_pairs = max_pairs > 0 ? max_pairs : 3;
-    nd = res->nmarks;
-    for (d = 0; d < nd; d++) {
+    S.nd = res->nmarks;
+    S.rat = rat;
+    S.gate = gate_px;
+    S.best[0] = -1;
+    for (d = 0; d < S.nd; d++) {
         ws->mk[2 * d] = res->mark[d][0] - cu;
         ws->mk[2 * d + 1] = res->mark[d][1] - cv;
     }
     /* the known pairs farthest apart */
-    while (np < max_pairs) {
+    while (S.np < max_pairs) {
         ccal_real bd = CCAL_R(-1);
         int bi = -1, bj = -1;
         for (a = 0; a < n; a++) {
@@ -710,8 +831,8 @@ ccal_status ccal_cornerimg_match(ccal_cornerimg_match_t *out, ccal_cornerimg_ws 
                 const ccal_real dx = X[3 * a] - X[3 * b], dy = X[3 * a + 1] - X[3 * b + 1],
                                 dz = X[3 * a + 2] - X[3 * b + 2], dd = dx * dx + dy * dy + dz * dz;
                 int used = 0;
-                for (q = 0; q < np; q++) {
-                    used |= kp[q][0] == a && kp[q][1] == b;
+                for (q = 0; q < S.np; q++) {
+                    used |= S.kp[q][0] == a && S.kp[q][1] == b;
                 }
                 if (!used && dd > bd) {
                     bd = dd;
@@ -723,113 +844,56 @@ ccal_status ccal_cornerimg_match(ccal_cornerimg_match_t *out, ccal_cornerimg_ws 
         if (bi < 0) {
             break;
         }
-        kp[np][0] = bi;
-        kp[np][1] = bj;
-        np++;
+        S.kp[S.np][0] = bi;
+        S.kp[S.np][1] = bj;
+        S.np++;
     }
-    memset(&cfg, 0, sizeof cfg);
-    memset(&s, 0, sizeof s);
     memset(ws->uv4, 0, sizeof ws->uv4);
-    s.n = n;
-    s.X = X;
-    s.uv4 = ws->uv4;
-    s.rat = rat;
-    s.origin4[0] = res->vertex[0] - cu;
-    s.origin4[1] = res->vertex[1] - cv;
-    s.method = CCAL_TWOPOINT_FULL;
-    out->cost = out->cost_axes = out->cost_marks = gate_px;
-    for (p = 0; p < 6; p++) {
-        ccal_real dirs[6];
-        pbest[p] = pother[p] = gate_px;
-        psig[p] = 0;
-        for (a = 0; a < 3; a++) {
-            dirs[2 * a] = res->edge[perm[p][a]][0];
-            dirs[2 * a + 1] = res->edge[perm[p][a]][1] * rat;
-        }
-        if (ccal_corner_rotation(&ws->rot, dirs) != CCAL_OK) {
-            continue;
-        }
-        memcpy(s.R4w, ws->rot.R, sizeof s.R4w);
-        for (q = 0; q < np; q++) {
-            for (a = 0; a < nd; a++) {
-                for (b = 0; b < nd; b++) {
-                    ccal_real c;
-                    uint32_t sig;
-                    int within;
-                    if (a == b) {
-                        continue;
-                    }
-                    ws->uv4[2 * kp[q][0]] = ws->mk[2 * a];
-                    ws->uv4[2 * kp[q][0] + 1] = ws->mk[2 * a + 1];
-                    ws->uv4[2 * kp[q][1]] = ws->mk[2 * b];
-                    ws->uv4[2 * kp[q][1] + 1] = ws->mk[2 * b + 1];
-                    out->hypotheses++;
-                    if (ccal_corner_pair_solve(&ws->pair, &s, kp[q][0], kp[q][1], &cfg) != CCAL_OK ||
-                        !(ws->pair.f4.f > CCAL_R(0))) {
-                        continue;
-                    }
-                    c = score_(ws, &s, nd, gate_px, &within, &sig, out->det, out->err);
-                    if (within < 3) { /* the pair itself and one more */
-                        continue;
-                    }
-                    if (c < pbest[p]) {
-                        if (sig != psig[p]) {
-                            pother[p] = pbest[p];
-                        }
-                        pbest[p] = c;
-                        psig[p] = sig;
-                        if (best_p < 0 || c < out->cost) {
-                            out->cost = c;
-                            best_p = p;
-                            best_h[0] = q;
-                            best_h[1] = a;
-                            best_h[2] = b;
-                        }
-                    } else if (sig != psig[p] && c < pother[p]) {
-                        pother[p] = c;
-                    }
-                }
+    S.s.n = n;
+    S.s.X = X;
+    S.s.uv4 = ws->uv4;
+    S.s.rat = rat;
+    S.s.method = CCAL_TWOPOINT_FULL;
+    out->cost = out->cost_axes = out->cost_marks = out->cost_junction = gate_px;
+    for (jn = 0; jn < res->njunctions; jn++) {
+        for (p = 0; p < 6; p++) {
+            pbest[jn][p] = pother[jn][p] = gate_px;
+            if (axes_(ws, &S, &res->junction[jn], p, cu, cv)) {
+                hypotheses_(out, ws, &S, jn, p, &pbest[jn][p], &pother[jn][p]);
             }
         }
     }
-    if (best_p < 0) {
+    if (S.best[0] < 0) {
         out->status = CCAL_E_NO_SOLUTION;
         return CCAL_E_NO_SOLUTION;
     }
-    for (p = 0; p < 6; p++) {
-        if (p != best_p && pbest[p] < out->cost_axes) {
-            out->cost_axes = pbest[p];
+    out->junction = S.best[0];
+    for (jn = 0; jn < res->njunctions; jn++) { /* the runners-up */
+        for (p = 0; p < 6; p++) {
+            ccal_real *r = jn != S.best[0] ? &out->cost_junction : p != S.best[1] ? &out->cost_axes : NULL;
+            if (r != NULL && pbest[jn][p] < *r) {
+                *r = pbest[jn][p];
+            }
         }
     }
-    out->cost_marks = pother[best_p];
+    out->cost_marks = pother[S.best[0]][S.best[1]];
     /* the chosen hypothesis again, and its marks given out nearest first */
-    {
-        ccal_real dirs[6];
-        for (a = 0; a < 3; a++) {
-            out->axis_edge[a] = perm[best_p][a];
-            dirs[2 * a] = res->edge[perm[best_p][a]][0];
-            dirs[2 * a + 1] = res->edge[perm[best_p][a]][1] * rat;
-        }
-        (void)ccal_corner_rotation(&ws->rot, dirs);
-        memcpy(s.R4w, ws->rot.R, sizeof s.R4w);
-        memcpy(out->R, ws->rot.R, sizeof out->R);
-        q = best_h[0];
-        ws->uv4[2 * kp[q][0]] = ws->mk[2 * best_h[1]];
-        ws->uv4[2 * kp[q][0] + 1] = ws->mk[2 * best_h[1] + 1];
-        ws->uv4[2 * kp[q][1]] = ws->mk[2 * best_h[2]];
-        ws->uv4[2 * kp[q][1] + 1] = ws->mk[2 * best_h[2] + 1];
-        (void)ccal_corner_pair_solve(&ws->pair, &s, kp[q][0], kp[q][1], &cfg);
-        (void)ccal_corner_reproject(ws->calc, NULL, NULL, NULL, &s, &ws->pair);
-        out->f = ws->pair.f4.f;
-        out->matched = give_(ws, n, nd, gate_px, out->det, out->err);
-        for (k = 0; k < n; k++) { /* the next detection from each prediction */
-            out->next[k] = CCAL_R(4) * gate_px;
-            for (d = 0; d < nd; d++) {
-                const ccal_real du = ws->calc[2 * k] - ws->mk[2 * d], dv = ws->calc[2 * k + 1] - ws->mk[2 * d + 1];
-                const ccal_real e = ccal_sqrt_(du * du + dv * dv);
-                if (d != out->det[k] && e < out->next[k]) {
-                    out->next[k] = e;
-                }
+    (void)axes_(ws, &S, &res->junction[S.best[0]], S.best[1], cu, cv);
+    (void)pair_(ws, &S, S.best[2], S.best[3], S.best[4]);
+    (void)ccal_corner_reproject(ws->calc, NULL, NULL, NULL, &S.s, &ws->pair);
+    for (a = 0; a < 3; a++) {
+        out->axis_edge[a] = perm_[S.best[1]][a];
+    }
+    memcpy(out->R, ws->rot.R, sizeof out->R);
+    out->f = ws->pair.f4.f;
+    out->matched = give_(ws, n, S.nd, gate_px, out->det, out->err);
+    for (k = 0; k < n; k++) { /* the next detection from each prediction */
+        out->next[k] = CCAL_R(4) * gate_px;
+        for (d = 0; d < S.nd; d++) {
+            const ccal_real du = ws->calc[2 * k] - ws->mk[2 * d], dv = ws->calc[2 * k + 1] - ws->mk[2 * d + 1];
+            const ccal_real e = ccal_sqrt_(du * du + dv * dv);
+            if (d != out->det[k] && e < out->next[k]) {
+                out->next[k] = e;
             }
         }
     }

@@ -48,7 +48,8 @@ static void usage(FILE *f)
         "                world coordinates and image-4 (optionally image-3) pixels\n"
         "  --image PHOTO one photo (PGM, PNG, JPEG) of the corner with dark round marks\n"
         "                instead (docs/corner-photo.md): the vertex, the three edges and\n"
-        "                the marks are found in it, each edge given its world axis and\n"
+        "                the marks are found in it (up to 4 vertices: a box shows\n"
+        "                several), the vertex chosen, each edge given its world axis and\n"
         "                each mark its id by trying every assignment, then the path\n"
         "                above runs with the photo as image 4 and the vertex as the\n"
         "                origin's image. Pixels: u right, v down, (0, 0) the centre of\n"
@@ -56,7 +57,9 @@ static void usage(FILE *f)
         "  --marks MARKS.csv\n"
         "                with --image: id,X,Y,Z (mm) of 3 to 32 marks, the world frame\n"
         "                at the vertex: X along the floor edge of the wall y = 0, Y along\n"
-        "                the floor edge of the wall x = 0, Z up the vertical edge\n"
+        "                the floor edge of the wall x = 0, Z up the vertical edge (a\n"
+        "                box: its bottom corner, X and Y along its bottom edges with\n"
+        "                X x Y = Z up, the box at x, y >= 0)\n"
         "  --gate PX     with --image: a mark matches a prediction within PX (default\n"
         "                3 %% of the photo's larger side)\n"
         "  --json        print one JSON object (keys in docs/corner-file.md; with\n"
@@ -324,8 +327,8 @@ static int photo_load(run *r, const char *ipath, const char *mpath, double gate)
     cf->rat = rat;
     cf->has_rat = cf->has_psi = cf->has_phi = 1;
     cf->has_origin = 1;
-    cf->origin_uv[0] = (double)r->img.vertex[0] - off[0];
-    cf->origin_uv[1] = (double)r->img.vertex[1] - off[1];
+    cf->origin_uv[0] = (double)r->img.junction[r->match.junction].vertex[0] - off[0];
+    cf->origin_uv[1] = (double)r->img.junction[r->match.junction].vertex[1] - off[1];
     for (k = 0; k < r->nknown; k++) {
         const int d = r->match.det[k];
         if (d >= 0) {
@@ -353,16 +356,17 @@ static int photo_load(run *r, const char *ipath, const char *mpath, double gate)
  * --camera, the vertex and a point 20 px along the edge undistorted */
 static int photo_dirs(run *r)
 {
+    const ccal_cornerimg_junction *J = &r->img.junction[r->match.junction];
     ccal_camera_prep prep;
     int a;
     if (r->has_cal && ccal_camera_prepare(&prep, &r->cal.cam) != CCAL_OK) {
         return 2; /* not reached: undistort_points prepared it */
     }
     for (a = 0; a < 3; a++) {
-        const ccal_real *e = r->img.edge[r->match.axis_edge[a]];
+        const ccal_real *e = J->edge[r->match.axis_edge[a]];
         double q0[2], q1[2];
-        q0[0] = (double)r->img.vertex[0];
-        q0[1] = (double)r->img.vertex[1];
+        q0[0] = (double)J->vertex[0];
+        q0[1] = (double)J->vertex[1];
         q1[0] = q0[0] + 20 * (double)e[0];
         q1[1] = q0[1] + 20 * (double)e[1];
         if (r->has_cal && (undistort_one(q0, &prep) != CCAL_OK || undistort_one(q1, &prep) != CCAL_OK)) {
@@ -647,26 +651,27 @@ static void json_photo(const run *r)
     static const char *axis[3] = {"x", "y", "z"};
     const ccal_cornerimg_result *im = &r->img;
     const ccal_cornerimg_match_t *m = &r->match;
+    const ccal_cornerimg_junction *J = &im->junction[m->junction];
     ccal_camera c;
     const ccal_camera *cam = photo_camera(r, &c);
     int a, k, first = 1;
     printf(", \"image\": {\"file\": ");
     tool_jstr(stdout, r->image_path);
     printf(", \"width\": %d, \"height\": %d}, \"vertex_px\": ", r->w, r->h);
-    jvec(im->vertex, 2);
+    jvec(J->vertex, 2);
     printf(", \"edges_px\": {");
     for (a = 0; a < 3; a++) {
         printf("%s\"%s\": ", a ? ", " : "", axis[a]);
-        jvec(im->edge[m->axis_edge[a]], 2);
+        jvec(J->edge[m->axis_edge[a]], 2);
     }
     printf("}, \"edge_points\": {");
     for (a = 0; a < 3; a++) {
-        printf("%s\"%s\": %d", a ? ", " : "", axis[a], im->edge_points[m->axis_edge[a]]);
+        printf("%s\"%s\": %d", a ? ", " : "", axis[a], J->edge_points[m->axis_edge[a]]);
     }
     printf("}, \"edge_rms_px\": {");
     for (a = 0; a < 3; a++) {
         printf("%s\"%s\": ", a ? ", " : "", axis[a]);
-        jnum((double)im->edge_rms[m->axis_edge[a]]);
+        jnum((double)J->edge_rms[m->axis_edge[a]]);
     }
     printf("}, \"marks\": [");
     for (k = 0; k < r->nknown; k++) {
@@ -706,7 +711,10 @@ static void json_photo(const run *r)
     jnum((double)m->cost_axes);
     printf(", \"marks_runner_up_px\": ");
     jnum((double)m->cost_marks);
-    printf(", \"hypotheses\": %d, \"matched\": %d}, \"camera\": ", m->hypotheses, m->matched);
+    printf(", \"junction_runner_up_px\": ");
+    jnum((double)m->cost_junction);
+    printf(", \"junction\": %d, \"junctions\": %d, \"hypotheses\": %d, \"matched\": %d}, \"camera\": ",
+           m->junction, im->njunctions, m->hypotheses, m->matched);
     if (cam != NULL) {
         double C[3];
         printf("{\"fx\": ");
@@ -922,20 +930,23 @@ static void text_photo(const run *r)
     static const char axis[3] = {'X', 'Y', 'Z'};
     const ccal_cornerimg_result *im = &r->img;
     const ccal_cornerimg_match_t *m = &r->match;
+    const ccal_cornerimg_junction *J = &im->junction[m->junction];
     ccal_camera c;
     const ccal_camera *cam = photo_camera(r, &c);
     int a, k;
-    printf("  photo %s (%dx%d): vertex (%.2f, %.2f) px; %d edge points, %d lines\n", r->image_path, r->w, r->h,
-           (double)im->vertex[0], (double)im->vertex[1], im->points, im->lines);
+    printf("  photo %s (%dx%d): vertex (%.2f, %.2f) px (junction %d of %d found); %d edge points, %d lines\n",
+           r->image_path, r->w, r->h, (double)J->vertex[0], (double)J->vertex[1], m->junction + 1, im->njunctions,
+           im->points, im->lines);
     for (a = 0; a < 3; a++) {
         const int e = m->axis_edge[a];
-        printf("  edge %c: direction (%.5f, %.5f), %d points, rms %.3f px\n", axis[a], (double)im->edge[e][0],
-               (double)im->edge[e][1], im->edge_points[e], (double)im->edge_rms[e]);
+        printf("  edge %c: direction (%.5f, %.5f), %d points, rms %.3f px\n", axis[a], (double)J->edge[e][0],
+               (double)J->edge[e][1], J->edge_points[e], (double)J->edge_rms[e]);
     }
     printf("  %d dark marks found (below grey %d), %d of %d known marks matched; cost %.3f px, the best\n"
-           "  with the edges given to the axes otherwise %.3f px, with other marks %.3f px (%d hypotheses)\n",
+           "  with the edges given to the axes otherwise %.3f px, with other marks %.3f px, at another\n"
+           "  junction %.3f px (%d hypotheses)\n",
            im->nmarks, im->mark_level, m->matched, r->nknown, (double)m->cost, (double)m->cost_axes,
-           (double)m->cost_marks, m->hypotheses);
+           (double)m->cost_marks, (double)m->cost_junction, m->hypotheses);
     for (k = 0; k < r->nknown; k++) {
         if (m->det[k] >= 0 && m->next[k] < (ccal_real)4 * (ccal_real)r->gate) { /* the library's cap */
             printf("    mark %d at (%.2f, %.2f) px, %.2f px from its prediction (the next detection %.2f)\n",

@@ -91,7 +91,8 @@ int main(void)
     bad = !(fabs((double)ref.fk.fx / 280 - 1) <= 0.01 && dC <= 0.01);
     printf("corner_photo: vertex (%.2f, %.2f), %d edge points, %d marks, %d matched, %d pairs; f %.2f (280), "
            "lens centre (%.1f, %.1f, %.1f) mm (%.3f %% off)%s\n",
-           (double)res.vertex[0], (double)res.vertex[1], res.points, res.nmarks, m.matched, np, (double)ref.fk.fx,
+           (double)res.junction[m.junction].vertex[0], (double)res.junction[m.junction].vertex[1], res.points,
+           res.nmarks, m.matched, np, (double)ref.fk.fx,
            (double)ref.fk.pose.T[0], (double)ref.fk.pose.T[1], (double)ref.fk.pose.T[2], 100 * dC,
            bad ? ": WRONG" : "");
     printf("RESULT m4f_corner_photo_instr %ld\n", cnt);

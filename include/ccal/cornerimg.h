@@ -16,15 +16,19 @@
  *     points on or beside a mark are left out.
  *  3. Lines: RANSAC over pairs of edge points whose gradients are normal
  *     to the line through them (max_iter samples a line, a fixed seed),
- *     refined by total least squares, one line after another (at most 6).
- *  4. The corner: of the lines, the three that meet nearest one point
- *     with their points on one side of it (three rays). Then the vertex
- *     and the rays are refined together: each ray's direction is
+ *     refined by total least squares, one line after another (at most
+ *     CCAL_CORNERIMG_MAX_LINES).
+ *  4. Junctions: every three lines that meet at one point with their
+ *     points on one side of it (three rays), the most points first. A
+ *     box shows several (its top corners, its silhouette's), a room
+ *     corner often one. Each of the CCAL_CORNERIMG_MAX_JUNCTIONS
+ *     strongest is refined: each ray's direction is
  *     ccal_corner_edge_direction (ccal/corner.h) over its points relative
  *     to the vertex, and the vertex the least-squares point of the three
  *     rays' lines, repeated (refine_iter times).
- * ccal_cornerimg_match then says which edge is which world axis and which
- * detected mark is which known mark (below).
+ * ccal_cornerimg_match then says which junction is the corner, which of its
+ * edges is which world axis and which detected mark is which known mark
+ * (below).
  * Pixels: u right, v down, (0, 0) the centre of the top-left pixel. */
 #ifndef CCAL_CORNERIMG_H
 #define CCAL_CORNERIMG_H
@@ -51,7 +55,8 @@ extern "C" {
 #ifndef CCAL_CORNERIMG_MAX_MARKS
 #define CCAL_CORNERIMG_MAX_MARKS 32
 #endif
-#define CCAL_CORNERIMG_MAX_LINES 6
+#define CCAL_CORNERIMG_MAX_LINES 10
+#define CCAL_CORNERIMG_MAX_JUNCTIONS 4
 #define CCAL_CORNERIMG_RAY_SAMPLE 256 /* a ray's points handed to ccal_corner_edge_direction, at most */
 
 /* Zeroed: the defaults. */
@@ -65,13 +70,19 @@ typedef struct ccal_cornerimg_cfg {
     ccal_real mark_min_roundness; /* 0..1 (0: 0.25, a disc seen 75 deg off its axis) */
 } ccal_cornerimg_cfg;
 
-typedef struct ccal_cornerimg_result {
-    ccal_status status;
+/* Three edges meeting at a vertex. */
+typedef struct ccal_cornerimg_junction {
     ccal_real vertex[2];       /* px */
     ccal_real edge[3][2];      /* unit image directions away from the vertex, by angle
                                   atan2(v, u) from -pi */
     int edge_points[3];        /* points on each ray */
     ccal_real edge_rms[3];     /* their rms distance from the ray (px) */
+} ccal_cornerimg_junction;
+
+typedef struct ccal_cornerimg_result {
+    ccal_status status;
+    int njunctions;            /* 1..CCAL_CORNERIMG_MAX_JUNCTIONS when found */
+    ccal_cornerimg_junction junction[CCAL_CORNERIMG_MAX_JUNCTIONS]; /* the most edge points first */
     int points;                /* edge points kept */
     int gradient;              /* the level they passed */
     int lines;                 /* lines found */
@@ -86,6 +97,16 @@ typedef struct ccal_cornerimg_pt_ {
     int16_t x, y, gx, gy;
 } ccal_cornerimg_pt_;
 
+typedef struct ccal_cornerimg_line_ {
+    ccal_real cu, cv, du, dv; /* a point on it and its unit direction */
+    int n;
+} ccal_cornerimg_line_;
+
+typedef struct ccal_cornerimg_cand_ {
+    ccal_real v[2], d[3][2]; /* where three lines meet, their directions from there */
+    int score;               /* their points */
+} ccal_cornerimg_cand_;
+
 /* Caller-owned workspace (sizeof tells; with the defaults the blob
  * detector's runs are most of it, CCAL_DETECT_MAX_RUNS in ccal/detect.h). */
 typedef struct ccal_cornerimg_ws {
@@ -95,6 +116,8 @@ typedef struct ccal_cornerimg_ws {
     } scratch;
     ccal_cornerimg_pt_ pt[CCAL_CORNERIMG_MAX_POINTS];
     uint8_t line[CCAL_CORNERIMG_MAX_POINTS];      /* the point's line, 255 none */
+    ccal_cornerimg_line_ lines[CCAL_CORNERIMG_MAX_LINES];
+    ccal_cornerimg_cand_ cand[2 * CCAL_CORNERIMG_MAX_JUNCTIONS]; /* junctions to refine */
     uint32_t hist[256];
     ccal_real ray[2 * CCAL_CORNERIMG_RAY_SAMPLE];
     ccal_blob blob[CCAL_DETECT_MAX_BLOBS];        /* a level's blobs */
@@ -104,12 +127,14 @@ typedef struct ccal_cornerimg_ws {
     ccal_corner_pair_t pair;
     ccal_real uv4[2 * CCAL_CORNERIMG_MAX_MARKS], calc[2 * CCAL_CORNERIMG_MAX_MARKS];
     ccal_real mk[2 * CCAL_CORNERIMG_MAX_MARKS]; /* the detections, raw (centred) px */
+    ccal_real pbest[CCAL_CORNERIMG_MAX_JUNCTIONS][6], pother[CCAL_CORNERIMG_MAX_JUNCTIONS][6]; /* costs */
 } ccal_cornerimg_ws;
 
 /* Finds the corner in img (width x height, 16..CCAL_CORNERIMG_MAX_WIDTH
  * wide, 16..65535 high, row y at img + y stride). Returns (and stores in
  * res->status):
- *   CCAL_OK             vertex, edges and marks (perhaps none) found
+ *   CCAL_OK             one junction at least, and the marks (perhaps
+ *                       none)
  *   CCAL_E_NO_SOLUTION  no three edge lines meeting at one point: no
  *                       corner, too little contrast between the faces, or
  *                       the vertex out of the frame (one of its rays at
@@ -119,10 +144,11 @@ typedef struct ccal_cornerimg_ws {
 ccal_status ccal_cornerimg_find(ccal_cornerimg_result *res, ccal_cornerimg_ws *ws, const uint8_t *img, int width,
                                 int height, size_t stride, const ccal_cornerimg_cfg *cfg);
 
-/* Which edge is which axis, which mark which. */
+/* Which junction is the corner, which edge which axis, which mark which. */
 typedef struct ccal_cornerimg_match_t {
     ccal_status status;
-    int axis_edge[3];   /* the edge (index into res->edge) of world X, Y, Z */
+    int junction;       /* the corner: index into res->junction */
+    int axis_edge[3];   /* the edge (index into its edge[]) of world X, Y, Z */
     /* Costs: the rms over the known marks of the distance (px) from each
      * predicted mark to its nearest detection, each capped at the gate. */
     ccal_real cost;      /* the chosen hypothesis's */
@@ -130,6 +156,8 @@ typedef struct ccal_cornerimg_match_t {
                             gate when no other way gives a rotation): near cost is unclear */
     ccal_real cost_marks; /* the best with the same axes and another pair of marks
                              matched otherwise: near cost is unclear */
+    ccal_real cost_junction; /* the best with another junction (the gate when there is
+                                none): near cost is unclear */
     int det[CCAL_CORNERIMG_MAX_MARKS];         /* known mark k's detection, -1: none in the gate */
     ccal_real err[CCAL_CORNERIMG_MAX_MARKS];   /* its distance from k's prediction (px) */
     ccal_real next[CCAL_CORNERIMG_MAX_MARKS];  /* the nearest other detection's distance from
@@ -145,9 +173,9 @@ typedef struct ccal_cornerimg_match_t {
  * y = 0, Y along the floor edge of the wall x = 0, Z up the vertical edge;
  * 3 <= n <= CCAL_CORNERIMG_MAX_MARKS). The image centre (cu, cv) and rat
  * (s_y / s_x, Fukada's; 1 for square pixels) give the working
- * coordinates. Every assignment of the three edges to the axes whose
- * rotation (ccal_corner_rotation, the vertex taken for the image origin)
- * passes the sign test is tried; with each, every ordered pair of
+ * coordinates. For each junction, every assignment of its three edges to
+ * the axes whose rotation (ccal_corner_rotation, the vertex taken for the
+ * image origin) passes the sign test is tried; with each, every ordered pair of
  * detections for each of the max_pairs known pairs farthest apart (0: 3),
  * solved by ccal_corner_pair_solve (frame 4, the vertex's image
  * subtracted as the origin's) and scored by every known mark's predicted
@@ -156,12 +184,13 @@ typedef struct ccal_cornerimg_match_t {
  * out->status):
  *   CCAL_OK             a hypothesis with at least 3 marks matched (its
  *                       pair, which it fits exactly, and one more)
- *   CCAL_E_NO_SOLUTION  none: no assignment of the edges gives a
- *                       rotation, or fewer than 3 detections, or no
- *                       hypothesis matches 3 marks
+ *   CCAL_E_NO_SOLUTION  none: no assignment of any junction's edges
+ *                       gives a rotation, or fewer than 3 detections, or
+ *                       no hypothesis matches 3 marks
  *   CCAL_E_INVALID      NULL, n or max_pairs out of range, a non-finite
- *                       input, rat or gate_px <= 0, res not found (its
- *                       status not CCAL_OK) */
+ *                       input (res's junctions and marks as well), rat
+ *                       or gate_px <= 0, res not found (its status not
+ *                       CCAL_OK, njunctions out of range) */
 ccal_status ccal_cornerimg_match(ccal_cornerimg_match_t *out, ccal_cornerimg_ws *ws,
                                  const ccal_cornerimg_result *res, const ccal_real *X, int n, ccal_real cu,
                                  ccal_real cv, ccal_real rat, ccal_real gate_px, int max_pairs);

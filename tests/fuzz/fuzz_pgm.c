@@ -8,8 +8,8 @@
  * lowest bit: OK or NO_SOLUTION within the level and seed caps, every
  * centre found finite and inside the frame. Then, on frames of 16 px a
  * side and more, the corner finder: OK or NO_SOLUTION within its sample
- * cap, the marks inside the frame, and when found the vertex finite and
- * the edges unit vectors.
+ * cap, the marks inside the frame, and when found 1..MAX_JUNCTIONS
+ * junctions, each vertex finite and its edges unit vectors.
  * The first input byte chooses PGM or raw (then its width). */
 #include <math.h>
 #include <string.h>
@@ -28,7 +28,7 @@ static ccal_real uv[2 * 9];
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     FILE *f;
-    int raw_w = 0, raw_h = 0, ok, nb = 0, thr = 0, k;
+    int raw_w = 0, raw_h = 0, ok, nb = 0, thr = 0, k, j;
     ccal_status st;
     ccal_circles_cfg cc;
     ccal_circles_result cr;
@@ -90,11 +90,14 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         FUZZ_REQUIRE(kr.mark[k][0] >= 0 && kr.mark[k][0] <= (ccal_real)(im.w - 1) && kr.mark[k][1] >= 0 &&
                      kr.mark[k][1] <= (ccal_real)(im.h - 1));
     }
-    if (st == CCAL_OK) {
-        FUZZ_REQUIRE(isfinite(kr.vertex[0]) && isfinite(kr.vertex[1]));
+    FUZZ_REQUIRE(st == CCAL_OK ? kr.njunctions >= 1 && kr.njunctions <= CCAL_CORNERIMG_MAX_JUNCTIONS
+                               : kr.njunctions == 0);
+    for (j = 0; j < kr.njunctions; j++) {
+        const ccal_cornerimg_junction *J = &kr.junction[j];
+        FUZZ_REQUIRE(isfinite(J->vertex[0]) && isfinite(J->vertex[1]));
         for (k = 0; k < 3; k++) {
-            const ccal_real n = kr.edge[k][0] * kr.edge[k][0] + kr.edge[k][1] * kr.edge[k][1];
-            FUZZ_REQUIRE(n > (ccal_real)0.99 && n < (ccal_real)1.01 && kr.edge_points[k] >= 24);
+            const ccal_real n = J->edge[k][0] * J->edge[k][0] + J->edge[k][1] * J->edge[k][1];
+            FUZZ_REQUIRE(n > (ccal_real)0.99 && n < (ccal_real)1.01 && J->edge_points[k] >= 24);
         }
     }
     return 0;

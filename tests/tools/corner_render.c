@@ -1,25 +1,27 @@
 /* SPDX-License-Identifier: MIT */
 /* corner_render: a room corner rendered by tests/unit/corner_scene.h, for
  * the tool tests. Host test program (uses the heap).
- *   corner_render OUT.pgm MARKS.csv W H F EYE_X EYE_Y EYE_Z ROLL_DEG BLUR NOISE VIGNETTE K1 SEED
+ *   corner_render OUT.pgm MARKS.csv W H F EYE_X EYE_Y EYE_Z ROLL_DEG BLUR NOISE VIGNETTE K1 SEED [box]
+ * (box: cs_box's 800 mm box seen from outside, else cs_default's room)
  * writes the frame (binary PGM), the marks (id,X,Y,Z) and prints the truth
  * as JSON: {"vertex": [u, v], "edges": {"x": [du, dv], ...}, "marks":
  * [[u, v], ...], "fx", "fy", "cx", "cy", "rvec", "tvec", "eye"}. */
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "corner_scene.h"
 
 int main(int argc, char **argv)
 {
     corner_scene s;
-    double eye[3], target[3] = {300, 300, 500}, v[2], d[3][2], m[2 * CS_MAX_MARKS];
+    double eye[3], v[2], d[3][2], m[2 * CS_MAX_MARKS];
     uint8_t *img, *tmp, *edge;
     int w, h, k;
     FILE *f;
-    if (argc != 15) {
+    if (argc != 15 && !(argc == 16 && strcmp(argv[15], "box") == 0)) {
         (void)fprintf(stderr, "usage: corner_render OUT.pgm MARKS.csv W H F EYE_X EYE_Y EYE_Z ROLL_DEG BLUR NOISE "
-                              "VIGNETTE K1 SEED\n");
+                              "VIGNETTE K1 SEED [box]\n");
         return 2;
     }
     w = atoi(argv[3]);
@@ -30,8 +32,8 @@ int main(int argc, char **argv)
     if (w < 16 || h < 16 || w > 4096 || h > 4096) {
         return 2;
     }
-    s = cs_default(w, h, atof(argv[5]), eye);
-    cs_look_at(&s.cam, eye, target, atof(argv[9]) * 3.14159265358979323846 / 180);
+    s = argc == 16 ? cs_box(w, h, atof(argv[5]), eye) : cs_default(w, h, atof(argv[5]), eye);
+    cs_look_at(&s.cam, eye, s.target, atof(argv[9]) * 3.14159265358979323846 / 180);
     s.blur = atoi(argv[10]);
     s.noise = atof(argv[11]);
     s.vignette = atof(argv[12]);

@@ -1,20 +1,21 @@
 #!/usr/bin/env python3
 # SPDX-License-Identifier: MIT
-"""ccal-corner --image PHOTO --marks MARKS.csv on room corners rendered with
-a known camera (corner_render: tests/unit/corner_scene.h's ray caster:
-three shaded, textured faces, six dark marks, box blur, noise, vignetting,
-optionally a barrel lens), against their truth and against OpenCV.
+"""ccal-corner --image PHOTO --marks MARKS.csv on room corners and box
+corners rendered with a known camera (corner_render:
+tests/unit/corner_scene.h's ray caster: shaded, textured faces, six dark
+marks, box blur, noise, vignetting, optionally a barrel lens), against
+their truth and against OpenCV.
 
   - The photo: the vertex within 0.5 px of the origin's projection (1 px
     through a lens, whose curved edges are fitted straight); each edge's
     direction within 0.5 deg of the axis's image direction at the vertex
     (1.5 deg through a lens); every mark found
     and matched to its id, within 0.5 px of its centre's projection; the
-    matching's cost below both runners-up (the edges given to the axes
-    another way, other marks).
-  - The camera, OpenCV's convention: fx within 1 % of the truth, cx, cy the
-    image centre (or the camera file's), the lens centre within 1 % of its
-    distance from the vertex, the rotation within 0.5 deg; and the pose
+    matching's cost below its runners-up (the edges given to the axes
+    another way, other marks, another junction: a box shows several).
+  - The camera, OpenCV's convention: fx within 1 % of the truth (2 % for a
+    box), cx, cy the image centre (or the camera file's), the lens centre
+    within 1 % of its distance from the vertex (2 % for a box), the rotation within 0.5 deg; and the pose
     against cv2.solvePnP on the same six marks with the same intrinsics:
     within 0.1 deg and 0.2 % of the distance. With --camera (the true
     intrinsics and lens), the same through the lens.
@@ -34,10 +35,11 @@ check = T.check
 RENDER = sys.argv[2]
 
 
-def render(name, w, h, f, eye, roll, blur, noise, vignette, k1, seed):
+def render(name, w, h, f, eye, roll, blur, noise, vignette, k1, seed, box=False):
     img, marks = T.path(name + ".pgm"), T.path(name + ".csv")
     p = subprocess.run(T.wrapper + [RENDER, img, marks, str(w), str(h), str(f), *map(str, eye), str(roll),
-                                    str(blur), str(noise), str(vignette), str(k1), str(seed)],
+                                    str(blur), str(noise), str(vignette), str(k1), str(seed)] +
+                       (["box"] if box else []),
                        capture_output=True, text=True, timeout=300)
     if p.returncode != 0:
         check(False, "%s: corner_render exit %d %s" % (name, p.returncode, p.stderr))
@@ -64,16 +66,23 @@ def rot_angle_deg(r1, r2):
     return math.degrees(math.acos(max(-1.0, min(1.0, (np.trace(R1.T @ R2) - 1) / 2))))
 
 
-# name, w, h, f, eye (mm), roll (deg), blur, noise, vignette, k1
+# name, w, h, f, eye (mm), roll (deg), blur, noise, vignette, k1; the
+# boxes are corner_render's 800 mm box seen from outside (its marks span
+# less depth: 0.1 px on a mark moves f 1 %, so f and the lens centre
+# within 2 %)
 SCENES = [
     ("level", 640, 480, 560, (2600, 2200, 1600), 0, 1, 2, 0.3, 0),
     ("rolled", 640, 480, 600, (3000, 1500, 1200), 10, 2, 3, 0.3, 0),
     ("high", 640, 480, 520, (1800, 2600, 2000), -15, 0, 2, 0.2, 0),
     ("small", 320, 240, 280, (2600, 2000, 1500), 5, 1, 2, 0.3, 0),
     ("lens", 640, 480, 560, (2600, 2200, 1600), 0, 1, 2, 0.3, -0.2),
+    ("box", 640, 480, 560, (-1800, -1400, 1300), 0, 1, 2, 0.3, 0),
+    ("box-rolled", 640, 480, 600, (-2000, -1200, 1500), 8, 2, 3, 0.3, 0),
 ]
 for seed, (name, w, h, f, eye, roll, blur, noise, vig, k1) in enumerate(SCENES, 1):
-    got = render(name, w, h, f, eye, roll, blur, noise, vig, k1, seed)
+    box = name.startswith("box")
+    tol = 0.02 if box else 0.01
+    got = render(name, w, h, f, eye, roll, blur, noise, vig, k1, seed, box)
     if got is None:
         continue
     img, marks, truth = got
@@ -99,9 +108,9 @@ for seed, (name, w, h, f, eye, roll, blur, noise, vig, k1) in enumerate(SCENES, 
               for m in j["marks"]] or [9])
     check(sorted(ids) == list(range(10, 16)) and dm <= 0.5, "%s: marks %s, worst %.3f px" % (name, ids, dm))
     a = j["assignment"]
-    check(a["cost_px"] < a["axes_runner_up_px"] and a["cost_px"] < a["marks_runner_up_px"],
-          "%s: the matching's cost %.3f below its runners-up %.3f, %.3f" %
-          (name, a["cost_px"], a["axes_runner_up_px"], a["marks_runner_up_px"]))
+    check(a["cost_px"] < min(a["axes_runner_up_px"], a["marks_runner_up_px"], a["junction_runner_up_px"]),
+          "%s: the matching's cost %.3f below its runners-up %.3f, %.3f, %.3f" %
+          (name, a["cost_px"], a["axes_runner_up_px"], a["marks_runner_up_px"], a["junction_runner_up_px"]))
     c = j["camera"]
     check(c is not None, "%s: a camera" % name)
     if c is None:
@@ -109,10 +118,10 @@ for seed, (name, w, h, f, eye, roll, blur, noise, vig, k1) in enumerate(SCENES, 
     eye_v = np.array(eye, float)
     dC = float(np.linalg.norm(np.array(j["lens_centre_mm"]) - eye_v))
     dR = rot_angle_deg(c["rvec"], truth["rvec"])
-    check(abs(c["fx"] / truth["fx"] - 1) <= 0.01 and abs(c["fy"] - c["fx"]) <= 1e-9 * c["fx"] and
+    check(abs(c["fx"] / truth["fx"] - 1) <= tol and abs(c["fy"] - c["fx"]) <= 1e-9 * c["fx"] and
           abs(c["cx"] - truth["cx"]) < 1e-9 and abs(c["cy"] - truth["cy"]) < 1e-9,
           "%s: fx %.2f (truth %.2f), cx %.2f cy %.2f" % (name, c["fx"], truth["fx"], c["cx"], c["cy"]))
-    check(dC <= 0.01 * np.linalg.norm(eye_v) and dR <= 0.5,
+    check(dC <= tol * np.linalg.norm(eye_v) and dR <= 0.5,
           "%s: lens centre %.1f mm off (%.2f %%), rotation %.3f deg off" %
           (name, dC, 100 * dC / np.linalg.norm(eye_v), dR))
     # the peer: cv2.solvePnP on the matched marks with our intrinsics
@@ -128,11 +137,12 @@ for seed, (name, w, h, f, eye, roll, blur, noise, vig, k1) in enumerate(SCENES, 
     pr = rot_angle_deg(rv.ravel(), c["rvec"])
     pt = float(np.linalg.norm(tv.ravel() - np.array(c["tvec"]))) / float(np.linalg.norm(tv))
     check(ok and pr <= 0.1 and pt <= 0.002, "%s: against cv2.solvePnP: %.4f deg, %.4f %%" % (name, pr, 100 * pt))
-    print("%s (%dx%d%s): vertex %.3f px, edges %.3f deg, marks %.3f px; fx %.2f (truth %.0f), lens centre %.1f mm "
-          "(%.2f %%), rotation %.3f deg; solvePnP %.4f deg %.4f %%; cost %.2f, runners-up %.2f / %.2f px" %
-          (name, w, h, ", lens" if k1 else "", dv, de, dm, c["fx"], truth["fx"], dC,
-           100 * dC / np.linalg.norm(eye_v), dR, pr, 100 * pt, a["cost_px"], a["axes_runner_up_px"],
-           a["marks_runner_up_px"]))
+    print("%s (%dx%d%s): vertex %.3f px (junction %d of %d), edges %.3f deg, marks %.3f px; fx %.2f (truth %.0f), "
+          "lens centre %.1f mm (%.2f %%), rotation %.3f deg; solvePnP %.4f deg %.4f %%; cost %.2f, runners-up "
+          "%.2f / %.2f / %.2f px" %
+          (name, w, h, ", lens" if k1 else "", dv, a["junction"] + 1, a["junctions"], de, dm, c["fx"], truth["fx"],
+           dC, 100 * dC / np.linalg.norm(eye_v), dR, pr, 100 * pt, a["cost_px"], a["axes_runner_up_px"],
+           a["marks_runner_up_px"], a["junction_runner_up_px"]))
 
 # --out and the text report
 got = render("out", 640, 480, 560, (2600, 2200, 1600), 0, 1, 2, 0.3, 0, 9)

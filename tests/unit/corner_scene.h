@@ -6,9 +6,12 @@
  * (ccal_camera: OpenCV's pose and lens), each face its own grey with a
  * smooth texture, dark round marks on the faces, then blur, vignetting and
  * noise. Each face is a square of size_mm from the vertex; beyond it is a
- * plain background. A pixel whose four corners see the same surface (a
- * face, a mark, the background) is sampled at its centre; any other gets
- * 16 samples. Pixel centres are at integers. */
+ * plain background. Or (box[2] > 0) a box [0, box[0]] x [0, box[1]] x
+ * [0, box[2]] standing on the floor z = 0, seen from outside: its sides
+ * y = 0 and x = 0 and its top, the floor around it out to size_mm. A
+ * pixel whose four corners see the same surface (a face, a mark, the
+ * background) is sampled at its centre; any other gets 16 samples. Pixel
+ * centres are at integers. */
 #ifndef CORNER_SCENE_H
 #define CORNER_SCENE_H
 
@@ -26,8 +29,10 @@
 typedef struct corner_scene {
     ccal_camera cam;
     double size_mm;          /* each face's extent from the vertex */
-    double face[3];          /* grey of the floor (z = 0), wall y = 0, wall x = 0 */
+    double face[4];          /* grey of the floor (z = 0), wall (side) y = 0, x = 0, the box's top */
+    double box[3];           /* the box's extents (mm); box[2] 0: a room */
     double bg;               /* beyond the faces */
+    double target[3];        /* the point looked at (mm) */
     double texture;          /* amplitude (grey) of the faces' texture */
     int nmarks;
     double mark[CS_MAX_MARKS][3]; /* centres, each on a face (one coordinate 0) */
@@ -79,25 +84,72 @@ static inline void cs_look_at(ccal_camera *c, const double eye[3], const double 
     }
 }
 
+/* the box's face a ray from C along d meets first (0 floor... as face[]:
+ * 1 the side y = 0, 2 the side x = 0, 3 the top, 4 a far side), its
+ * distance in *t; -1 when it misses the box (slabs) */
+static inline int cs_box_hit_(const double box[3], const double C[3], const double d[3], double *t)
+{
+    double t0 = -1e300, t1 = 1e300;
+    int k, ax = -1, low = 0;
+    for (k = 0; k < 3; k++) {
+        double a, b;
+        if (fabs(d[k]) < 1e-12) {
+            if (C[k] < 0 || C[k] > box[k]) {
+                return -1;
+            }
+            continue;
+        }
+        a = (0 - C[k]) / d[k];
+        b = (box[k] - C[k]) / d[k];
+        if (a > b) {
+            const double c = a;
+            a = b;
+            b = c;
+        }
+        if (a > t0) {
+            t0 = a;
+            ax = k;
+            low = d[k] > 0; /* entering through the plane at 0 */
+        }
+        t1 = b < t1 ? b : t1;
+    }
+    if (ax < 0 || t0 > t1 || t0 <= 0) {
+        return -1;
+    }
+    *t = t0;
+    return ax == 2 ? (low ? 0 : 3) : low ? (ax == 1 ? 1 : 2) : 4;
+}
+
 /* the grey seen at pixel (x, y); *id the surface: face * 2 (+ 1 on a
- * mark), 7 the background */
+ * mark), 15 the background */
 static inline double cs_sample_(const corner_scene *s, const test_rays *r, double x, double y, int *id)
 {
     double d[3], P[3], best = 1e300, g;
     int k, face = -1, m;
-    *id = 7;
+    *id = 15;
     if (!test_ray(r, x, y, d)) {
         return s->bg;
     }
-    /* leaving the octant through the first plane crossed: floor z = 0
-     * (face 0), wall y = 0 (1), wall x = 0 (2) */
-    for (k = 0; k < 3; k++) {
-        const int ax = k == 0 ? 2 : k == 1 ? 1 : 0;
-        if (d[ax] < 0) {
-            const double t = -r->C[ax] / d[ax];
-            if (t > 0 && t < best) {
-                best = t;
-                face = k;
+    if (s->box[2] > 0) { /* the box, else the floor around it */
+        face = cs_box_hit_(s->box, r->C, d, &best);
+        if (face == 4) {
+            *id = 8;
+            return 0.5 * (s->face[1] + s->face[2]);
+        }
+        if (face < 0 && d[2] < 0) {
+            best = -r->C[2] / d[2];
+            face = 0;
+        }
+    } else { /* leaving the octant through the first plane crossed: floor
+              * z = 0 (face 0), wall y = 0 (1), wall x = 0 (2) */
+        for (k = 0; k < 3; k++) {
+            const int ax = k == 0 ? 2 : k == 1 ? 1 : 0;
+            if (d[ax] < 0) {
+                const double t = -r->C[ax] / d[ax];
+                if (t > 0 && t < best) {
+                    best = t;
+                    face = k;
+                }
             }
         }
     }
@@ -107,9 +159,9 @@ static inline double cs_sample_(const corner_scene *s, const test_rays *r, doubl
     for (k = 0; k < 3; k++) {
         P[k] = r->C[k] + best * d[k];
     }
-    P[face == 0 ? 2 : face == 1 ? 1 : 0] = 0;
-    for (k = 0; k < 3; k++) {
-        if (P[k] < -1e-9 || P[k] > s->size_mm) {
+    P[face == 1 ? 1 : face == 2 ? 0 : 2] = face == 3 ? s->box[2] : 0; /* on the plane exactly */
+    for (k = 0; k < 3; k++) { /* within the faces' extent */
+        if (s->box[2] > 0 ? k < 2 && fabs(P[k]) > s->size_mm : P[k] < -1e-9 || P[k] > s->size_mm) {
             return s->bg;
         }
     }
@@ -244,16 +296,17 @@ static inline corner_scene cs_default(int w, int h, double f, const double eye[3
 {
     static const double marks[6][3] = {{600, 0, 500},  {1300, 0, 1100}, {0, 700, 400},
                                        {0, 1400, 1000}, {700, 900, 0},   {1400, 500, 0}};
-    const double target[3] = {300, 300, 500};
     corner_scene s;
     memset(&s, 0, sizeof s);
+    s.target[0] = s.target[1] = 300;
+    s.target[2] = 500;
     s.cam.width = w;
     s.cam.height = h;
     s.cam.f = (ccal_real)f;
     s.cam.p = 1;
     s.cam.cu = (ccal_real)(0.5 * (w - 1));
     s.cam.cv = (ccal_real)(0.5 * (h - 1));
-    cs_look_at(&s.cam, eye, target, 0);
+    cs_look_at(&s.cam, eye, s.target, 0);
     s.size_mm = 4000;
     s.face[0] = 120;
     s.face[1] = 200;
@@ -268,9 +321,31 @@ static inline corner_scene cs_default(int w, int h, double f, const double eye[3
     return s;
 }
 
+/* a box for the tests: an 800 mm cube, the eye at eye (x, y < 0) looking
+ * at (150, 150, 250), two marks of 50 mm radius on each side and two on the floor
+ * in front of them (docs/corner-photo.md's box frame) */
+static inline corner_scene cs_box(int w, int h, double f, const double eye[3])
+{
+    static const double marks[6][3] = {{250, 0, 550}, {600, 0, 250},  {0, 300, 300},
+                                       {0, 650, 600}, {1100, -450, 0}, {-450, 1100, 0}};
+    corner_scene s = cs_default(w, h, f, eye);
+    s.target[0] = s.target[1] = 150;
+    s.target[2] = 250;
+    cs_look_at(&s.cam, eye, s.target, 0);
+    s.box[0] = s.box[1] = s.box[2] = 800;
+    s.size_mm = 3000;
+    s.face[0] = 110;
+    s.face[1] = 180;
+    s.face[2] = 150;
+    s.face[3] = 215;
+    s.mark_r = 50;
+    memcpy(s.mark, marks, sizeof marks);
+    return s;
+}
+
 /* Today's path set up on a matched corner (ccal/cornerimg.h): every
  * matched mark a point (X, uv4 raw, centred on (cu, cv)), cand[] them all,
- * the vertex's image the origin's, the match's rotation, square pixels.
+ * the matched junction's vertex the origin's image, the match's rotation, square pixels.
  * Returns the number of points. */
 static inline int cs_setup(ccal_corner_setup *setup, ccal_real *Xm, ccal_real *uv4, int *cand,
                            const ccal_cornerimg_result *res, const ccal_cornerimg_match_t *m, const ccal_real *X,
@@ -291,8 +366,8 @@ static inline int cs_setup(ccal_corner_setup *setup, ccal_real *Xm, ccal_real *u
     setup->X = Xm;
     setup->uv4 = uv4;
     setup->rat = 1;
-    setup->origin4[0] = res->vertex[0] - (ccal_real)cu;
-    setup->origin4[1] = res->vertex[1] - (ccal_real)cv;
+    setup->origin4[0] = res->junction[m->junction].vertex[0] - (ccal_real)cu;
+    setup->origin4[1] = res->junction[m->junction].vertex[1] - (ccal_real)cv;
     memcpy(setup->R4w, m->R, sizeof setup->R4w);
     setup->method = CCAL_TWOPOINT_FULL;
     return n;

@@ -4,7 +4,8 @@
  * three edges and the marks against their projections; which edge is
  * which axis and which detection which mark; then today's path on what
  * was found (the pair screening and the refinement over every mark) to
- * the camera, against the rendering camera. And the statuses: no corner,
+ * the camera, against the rendering camera; a box's bottom corner among
+ * its other junctions. And the statuses: no corner,
  * one edge only, the vertex outside the frame, too few marks, bad input,
  * the caps. */
 #include <string.h>
@@ -27,26 +28,41 @@ static double angle_deg(const double a[2], const ccal_real b[2])
     return acos(c > 1 ? 1 : c < -1 ? -1 : c) * 180 / PI_D;
 }
 
-static corner_scene scene(double ex, double ey, double ez, double roll_deg)
+/* a room corner, or (box) cs_box's box */
+static corner_scene scene_of(int box, double ex, double ey, double ez, double roll_deg)
 {
-    const double eye[3] = {ex, ey, ez}, target[3] = {300, 300, 500};
-    corner_scene s = cs_default(W, H, 280, eye);
-    cs_look_at(&s.cam, eye, target, roll_deg * PI_D / 180);
+    const double eye[3] = {ex, ey, ez};
+    corner_scene s = box ? cs_box(W, H, 280, eye) : cs_default(W, H, 280, eye);
+    cs_look_at(&s.cam, eye, s.target, roll_deg * PI_D / 180);
     s.blur = 1;
     s.noise = 2;
     s.vignette = 0.3;
     return s;
 }
 
-/* three views, blurred, noisy, vignetted: found, matched, and the camera
- * from the marks found */
+static corner_scene scene(double ex, double ey, double ez, double roll_deg)
+{
+    return scene_of(0, ex, ey, ez, roll_deg);
+}
+
+/* three views of a room corner and one of a box, blurred, noisy,
+ * vignetted: found, matched, and the camera from the marks found (f and
+ * the lens centre within 1 %; 2 % for the box, whose marks span less
+ * depth: 0.1 px on a mark moves its f 1 %). The box shows other
+ * junctions of three edges (its top corners, its silhouette's); the
+ * matching chooses the bottom corner by the marks. */
 static void test_views(void **state)
 {
-    static const double views[3][4] = {{2600, 2000, 1500, 5}, {3000, 1500, 1200, 10}, {1800, 2600, 2000, -15}};
+    /* box, eye (mm), roll (deg), tolerance */
+    static const double views[4][6] = {{0, 2600, 2000, 1500, 5, 0.01},
+                                       {0, 3000, 1500, 1200, 10, 0.01},
+                                       {0, 1800, 2600, 2000, -15, 0.01},
+                                       {1, -1800, -1400, 1300, 0, 0.02}};
     int v;
     (void)state;
-    for (v = 0; v < 3; v++) {
-        corner_scene s = scene(views[v][0], views[v][1], views[v][2], views[v][3]);
+    for (v = 0; v < 4; v++) {
+        corner_scene s = scene_of((int)views[v][0], views[v][1], views[v][2], views[v][3], views[v][4]);
+        const ccal_cornerimg_junction *J;
         ccal_cornerimg_result res;
         ccal_cornerimg_match_t m;
         ccal_corner_setup setup;
@@ -59,8 +75,7 @@ static void test_views(void **state)
         assert_true(cs_truth(&s, tv, td, tm));
         assert_status(ccal_cornerimg_find(&res, &ws, img, W, H, W, NULL), CCAL_OK);
         assert_status(res.status, CCAL_OK);
-        assert_near(res.vertex[0], tv[0], 0.5);
-        assert_near(res.vertex[1], tv[1], 0.5);
+        assert_true(res.njunctions >= 1 && res.njunctions <= CCAL_CORNERIMG_MAX_JUNCTIONS);
         assert_int_equal(res.nmarks, 6);
         assert_true(res.iterations <= CCAL_CORNERIMG_MAX_LINES * 400 && res.lines >= 3);
         for (k = 0; k < 3 * s.nmarks; k++) {
@@ -68,9 +83,12 @@ static void test_views(void **state)
         }
         assert_status(ccal_cornerimg_match(&m, &ws, &res, X, s.nmarks, (ccal_real)cu, (ccal_real)cv, 1, 10, 0),
                       CCAL_OK);
+        J = &res.junction[m.junction];
+        assert_near(J->vertex[0], tv[0], 0.5);
+        assert_near(J->vertex[1], tv[1], 0.5);
         /* each axis's edge within 0.5 deg of its true image direction */
         for (a = 0; a < 3; a++) {
-            const double e = angle_deg(td[a], res.edge[m.axis_edge[a]]);
+            const double e = angle_deg(td[a], J->edge[m.axis_edge[a]]);
             worst_edge = e > worst_edge ? e : worst_edge;
         }
         assert_near(worst_edge, 0, 0.5);
@@ -84,8 +102,8 @@ static void test_views(void **state)
             assert_true(m.next[k] > m.err[k]);
         }
         assert_near(worst_mark, 0, 0.5);
-        assert_true(m.cost < m.cost_axes && m.cost < m.cost_marks);
-        assert_near(m.f / 280, 1, 0.05);
+        assert_true(m.cost < m.cost_axes && m.cost < m.cost_marks && m.cost < m.cost_junction);
+        assert_near(m.f / 280, 1, 5 * views[v][5]); /* the pair's closed form: rough */
         /* today's path on the marks: screening over every pair, then the
          * refinement of the best over all of them */
         n = cs_setup(&setup, Xm, uv4, cand, &res, &m, X, s.nmarks, cu, cv);
@@ -100,17 +118,18 @@ static void test_views(void **state)
         assert_true(best >= 0);
         assert_status(ccal_corner_refine(&ref, &rws, &setup, &pairs[best], 4, NULL), CCAL_OK);
         for (k = 0; k < 3; k++) {
-            const double e = (double)ref.fk.pose.T[k] - (k == 0 ? views[v][0] : k == 1 ? views[v][1] : views[v][2]);
+            const double e = (double)ref.fk.pose.T[k] - views[v][1 + k];
             dC += e * e;
         }
-        dC = sqrt(dC) / sqrt(views[v][0] * views[v][0] + views[v][1] * views[v][1] + views[v][2] * views[v][2]);
-        print_message("view %d: vertex %.3f px, edges %.3f deg, marks %.3f px; f %.2f (280), lens centre %.3f %% "
-                      "of its distance off; cost %.2f, runners-up %.2f / %.2f px, %d hypotheses\n",
-                      v, hypot((double)res.vertex[0] - tv[0], (double)res.vertex[1] - tv[1]), worst_edge, worst_mark,
-                      (double)ref.fk.fx, 100 * dC, (double)m.cost, (double)m.cost_axes, (double)m.cost_marks,
-                      m.hypotheses);
-        assert_near((double)ref.fk.fx / 280, 1, 0.01);
-        assert_near(dC, 0, 0.01);
+        dC = sqrt(dC) / sqrt(views[v][1] * views[v][1] + views[v][2] * views[v][2] + views[v][3] * views[v][3]);
+        print_message("view %d: vertex %.3f px (junction %d of %d), edges %.3f deg, marks %.3f px; f %.2f (280), "
+                      "lens centre %.3f %% of its distance off; cost %.2f, runners-up %.2f / %.2f / %.2f px, "
+                      "%d hypotheses\n",
+                      v, hypot((double)J->vertex[0] - tv[0], (double)J->vertex[1] - tv[1]), m.junction + 1,
+                      res.njunctions, worst_edge, worst_mark, (double)ref.fk.fx, 100 * dC, (double)m.cost,
+                      (double)m.cost_axes, (double)m.cost_marks, (double)m.cost_junction, m.hypotheses);
+        assert_near((double)ref.fk.fx / 280, 1, views[v][5]);
+        assert_near(dC, 0, views[v][5]);
     }
 }
 
@@ -171,10 +190,26 @@ static void test_match_order(void **state)
     /* two edges the same: no assignment gives a rotation */
     {
         ccal_cornerimg_result par = res;
-        par.edge[1][0] = par.edge[0][0];
-        par.edge[1][1] = par.edge[0][1];
+        par.njunctions = 1;
+        par.junction[0].edge[1][0] = par.junction[0].edge[0][0];
+        par.junction[0].edge[1][1] = par.junction[0].edge[0][1];
         assert_status(ccal_cornerimg_match(&r, &ws, &par, X, 6, (ccal_real)159.5, (ccal_real)119.5, 1, 10, 0),
                       CCAL_E_NO_SOLUTION);
+    }
+    /* a junction that is not the corner put first: the corner still chosen,
+     * and the other's cost is the junction runner-up */
+    {
+        ccal_cornerimg_result two = res;
+        two.njunctions = 2;
+        two.junction[1] = res.junction[m.junction];
+        two.junction[0] = res.junction[m.junction];
+        two.junction[0].vertex[0] += 40;
+        two.junction[0].vertex[1] -= 25;
+        assert_status(ccal_cornerimg_match(&r, &ws, &two, X, 6, (ccal_real)159.5, (ccal_real)119.5, 1, 10, 0),
+                      CCAL_OK);
+        assert_int_equal(r.junction, 1);
+        assert_true(r.cost < m.cost + (ccal_real)1e-3 && r.cost_junction > r.cost + 1);
+        assert_memory_equal(r.det, m.det, sizeof m.det);
     }
     /* bad input */
     assert_status(ccal_cornerimg_match(NULL, &ws, &res, X, 6, 0, 0, 1, 10, 0), CCAL_E_INVALID);
@@ -191,6 +226,26 @@ static void test_match_order(void **state)
     X[4] = (ccal_real)INFINITY;
     assert_status(ccal_cornerimg_match(&r, &ws, &res, X, 6, 0, 0, 1, 10, 0), CCAL_E_INVALID);
     X[4] = 0;
+    /* non-finite or out-of-range results (a caller's own, not the finder's) */
+    {
+        ccal_cornerimg_result bad = res;
+        bad.junction[0].vertex[1] = (ccal_real)NAN;
+        assert_status(ccal_cornerimg_match(&r, &ws, &bad, X, 6, 0, 0, 1, 10, 0), CCAL_E_INVALID);
+        bad = res;
+        bad.junction[bad.njunctions - 1].edge[2][0] = (ccal_real)INFINITY;
+        assert_status(ccal_cornerimg_match(&r, &ws, &bad, X, 6, 0, 0, 1, 10, 0), CCAL_E_INVALID);
+        bad = res;
+        bad.mark[5][0] = (ccal_real)-INFINITY;
+        assert_status(ccal_cornerimg_match(&r, &ws, &bad, X, 6, 0, 0, 1, 10, 0), CCAL_E_INVALID);
+        bad = res;
+        bad.njunctions = 0;
+        assert_status(ccal_cornerimg_match(&r, &ws, &bad, X, 6, 0, 0, 1, 10, 0), CCAL_E_INVALID);
+        bad.njunctions = CCAL_CORNERIMG_MAX_JUNCTIONS + 1;
+        assert_status(ccal_cornerimg_match(&r, &ws, &bad, X, 6, 0, 0, 1, 10, 0), CCAL_E_INVALID);
+        bad = res;
+        bad.nmarks = CCAL_CORNERIMG_MAX_MARKS + 1;
+        assert_status(ccal_cornerimg_match(&r, &ws, &bad, X, 6, 0, 0, 1, 10, 0), CCAL_E_INVALID);
+    }
     res.status = CCAL_E_NO_SOLUTION;
     assert_status(ccal_cornerimg_match(&r, &ws, &res, X, 6, 0, 0, 1, 10, 0), CCAL_E_INVALID);
 }
@@ -263,11 +318,12 @@ static void test_more_lines(void **state)
     assert_true(cs_render(&s, img, tmp, edge));
     assert_true(cs_truth(&s, tv, td, tm));
     assert_status(ccal_cornerimg_find(&res, &ws, img, W, H, W, NULL), CCAL_OK);
-    print_message("faces of 1.5 m: %d lines, vertex %.3f px off\n", res.lines,
-                  hypot((double)res.vertex[0] - tv[0], (double)res.vertex[1] - tv[1]));
+    print_message("faces of 1.5 m: %d lines, %d junctions, the strongest's vertex %.3f px off\n", res.lines,
+                  res.njunctions,
+                  hypot((double)res.junction[0].vertex[0] - tv[0], (double)res.junction[0].vertex[1] - tv[1]));
     assert_true(res.lines > 3);
-    assert_near(res.vertex[0], tv[0], 0.5);
-    assert_near(res.vertex[1], tv[1], 0.5);
+    assert_near(res.junction[0].vertex[0], tv[0], 0.5);
+    assert_near(res.junction[0].vertex[1], tv[1], 0.5);
 }
 
 /* a wider buffer (stride), the caps on the samples and refinements */
@@ -294,7 +350,7 @@ static void test_stride_and_caps(void **state)
     cfg.max_iter = 0;
     cfg.refine_iter = 1;
     assert_status(ccal_cornerimg_find(&b, &ws, img, W, H, W, &cfg), CCAL_OK);
-    assert_near(b.vertex[0], a.vertex[0], 0.5);
+    assert_near(b.junction[0].vertex[0], a.junction[0].vertex[0], 0.5);
     cfg.refine_iter = 0;
     cfg.min_gradient = 2040; /* nothing is that steep */
     assert_status(ccal_cornerimg_find(&b, &ws, img, W, H, W, &cfg), CCAL_E_NO_SOLUTION);
