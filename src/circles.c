@@ -31,36 +31,45 @@ static int alike_(const ccal_blob *a, const ccal_blob *b)
     return (uint64_t)a->area <= 2u * (uint64_t)b->area && (uint64_t)b->area <= 2u * (uint64_t)a->area;
 }
 
+/* The alike blob nearest seed s (not s, not skip; -1 none), its squared
+ * distance in *dd. With e (a step, |e|^2 = d1): only those off e's line
+ * (sin^2 of the angle >= 1/4) and within gate |e|. */
+static int nearest_(const ccal_circles_ws *ws, int n, int s, int skip, const ccal_real *e, ccal_real d1,
+                    ccal_real gate, ccal_real *dd)
+{
+    const ccal_blob *b = ws->blob;
+    int k, bk = -1;
+    *dd = CCAL_REAL_MAX_;
+    for (k = 0; k < n; k++) {
+        const ccal_real du = b[k].cx - b[s].cx, dv = b[k].cy - b[s].cy, d = du * du + dv * dv;
+        int ok = k != s && k != skip && alike_(&b[k], &b[s]) && d < *dd;
+        if (ok && e != NULL) {
+            const ccal_real cr = e[0] * dv - e[1] * du;
+            ok = CCAL_R(4) * cr * cr >= d1 * d && d <= gate * gate * d1;
+        }
+        if (ok) {
+            *dd = d;
+            bk = k;
+        }
+    }
+    return bk;
+}
+
 /* The seed's steps: e1 to its nearest alike blob, e2 to the nearest alike
  * blob at least 30 deg off e1's line and at most gate_ratio |e1| away,
  * turned so that e1 x e2 > 0 (u right, v down: e2 clockwise of e1). */
 static int basis_(const ccal_circles_ws *ws, int n, int s, const grid_ *g, ccal_real e[4])
 {
     const ccal_blob *b = ws->blob;
-    ccal_real d1 = CCAL_REAL_MAX_, d2 = CCAL_REAL_MAX_;
-    int k, n1 = -1, n2 = -1;
-    for (k = 0; k < n; k++) {
-        ccal_real du = b[k].cx - b[s].cx, dv = b[k].cy - b[s].cy, d = du * du + dv * dv;
-        if (k != s && alike_(&b[k], &b[s]) && d < d1) {
-            d1 = d;
-            n1 = k;
-        }
-    }
+    ccal_real d1, d2;
+    const int n1 = nearest_(ws, n, s, -1, NULL, 0, 0, &d1);
+    int n2;
     if (n1 < 0) {
         return 0;
     }
     e[0] = b[n1].cx - b[s].cx;
     e[1] = b[n1].cy - b[s].cy;
-    for (k = 0; k < n; k++) {
-        ccal_real du = b[k].cx - b[s].cx, dv = b[k].cy - b[s].cy, d = du * du + dv * dv;
-        ccal_real cr = e[0] * dv - e[1] * du;
-        /* sin^2 of the angle >= 1/4; |d| <= gate_ratio |e1| */
-        if (k != s && k != n1 && alike_(&b[k], &b[s]) && d < d2 && CCAL_R(4) * cr * cr >= d1 * d &&
-            d <= g->gate_ratio * g->gate_ratio * d1) {
-            d2 = d;
-            n2 = k;
-        }
-    }
+    n2 = nearest_(ws, n, s, n1, e, d1, g->gate_ratio, &d2);
     if (n2 < 0) {
         return 0;
     }

@@ -30,6 +30,21 @@ static int normal_(const ccal_cornerimg_pt_ *p, ccal_real du, ccal_real dv)
 
 /* ---- marks ---- */
 
+/* Point q (0..8 row by row, 4 the centre) of the 3 x 3 around blob b's
+ * box, half its size out (3 px at least): its grey, clamped into the
+ * frame, and whether it lay inside */
+static int ring_(const ccal_blob *b, int q, const uint8_t *img, int w, int h, size_t stride, int *inside)
+{
+    const int mx = 3 + ((int)b->x1 - (int)b->x0) / 2, my = 3 + ((int)b->y1 - (int)b->y0) / 2;
+    const int xs[3] = {(int)b->x0 - mx, ((int)b->x0 + (int)b->x1) / 2, (int)b->x1 + mx};
+    const int ys[3] = {(int)b->y0 - my, ((int)b->y0 + (int)b->y1) / 2, (int)b->y1 + my};
+    int x = xs[q % 3], y = ys[q / 3];
+    *inside = x >= 0 && y >= 0 && x < w && y < h;
+    x = x < 0 ? 0 : x >= w ? w - 1 : x;
+    y = y < 0 ? 0 : y >= h ? h - 1 : y;
+    return img[stride * (size_t)y + (size_t)x];
+}
+
 static int detect_at_(ccal_cornerimg_ws *ws, int *nb, int T, const uint8_t *img, int w, int h, size_t stride,
                       const ccal_cornerimg_cfg *c)
 {
@@ -45,21 +60,19 @@ static int detect_at_(ccal_cornerimg_ws *ws, int *nb, int T, const uint8_t *img,
         CCAL_OK) {
         return 0;
     }
-    /* a mark stands out from the face around it: 8 points around its box,
-     * half its size out (at least 3 px), each at least 12 grey levels above
-     * the level (a darker patch of the face's texture does not) */
+    /* a mark stands out from the face around it: the 8 points around its
+     * box (ring_) in the frame each at least 12 grey levels above the
+     * level (a darker patch of the face's texture does not) */
     {
         int k, m = 0, q;
         for (k = 0; k < *nb; k++) {
             const ccal_blob *b = &ws->blob[k];
-            const int mx = 3 + ((int)b->x1 - (int)b->x0) / 2, my = 3 + ((int)b->y1 - (int)b->y0) / 2;
-            const int xs[3] = {(int)b->x0 - mx, ((int)b->x0 + (int)b->x1) / 2, (int)b->x1 + mx};
-            const int ys[3] = {(int)b->y0 - my, ((int)b->y0 + (int)b->y1) / 2, (int)b->y1 + my};
             int ok = 1;
             for (q = 0; q < 9 && ok; q++) {
-                const int x = xs[q % 3], y = ys[q / 3];
-                if (q != 4 && x >= 0 && y >= 0 && x < w && y < h) {
-                    ok = (int)img[stride * (size_t)y + (size_t)x] >= T + 12;
+                int inside;
+                const int g = ring_(b, q, img, w, h, stride, &inside);
+                if (q != 4 && inside) {
+                    ok = g >= T + 12;
                 }
             }
             if (ok) {
@@ -73,8 +86,8 @@ static int detect_at_(ccal_cornerimg_ws *ws, int *nb, int T, const uint8_t *img,
 
 /* A mark's centre at its own level: in its box grown by half its size
  * (3 px at least), the pixels darker than halfway between its darkest
- * pixel and the darkest of 8 points around the box, weighted by how much
- * darker (the blob's centroid when that is empty) */
+ * pixel and the darkest of the 8 points around the box (ring_), weighted
+ * by how much darker (the blob's centroid when that is empty) */
 static void recentre_(const ccal_blob *b, ccal_real c[2], const uint8_t *img, int w, int h, size_t stride)
 {
     const int mx = 3 + ((int)b->x1 - (int)b->x0) / 2, my = 3 + ((int)b->y1 - (int)b->y0) / 2;
@@ -88,14 +101,11 @@ static void recentre_(const ccal_blob *b, ccal_real c[2], const uint8_t *img, in
             lo = g < lo ? g : lo;
         }
     }
-    for (y = 0; y < 3; y++) {
-        for (x = 0; x < 3; x++) {
-            const int px = x == 0 ? x0 : x == 1 ? ((int)b->x0 + (int)b->x1) / 2 : x1;
-            const int py = y == 0 ? y0 : y == 1 ? ((int)b->y0 + (int)b->y1) / 2 : y1;
-            const int g = img[stride * (size_t)py + (size_t)px];
-            if (x != 1 || y != 1) {
-                bg = g < bg ? g : bg;
-            }
+    for (x = 0; x < 9; x++) {
+        int inside;
+        const int g = ring_(b, x, img, w, h, stride, &inside);
+        if (x != 4) {
+            bg = g < bg ? g : bg;
         }
     }
     mid = (lo + bg) / 2;
@@ -184,10 +194,15 @@ static void sobel_(ccal_cornerimg_ws *ws, const uint8_t *img, int w, size_t stri
     }
 }
 
+/* |gx| + |gy| */
+static int l1_(int gx, int gy)
+{
+    return (gx < 0 ? -gx : gx) + (gy < 0 ? -gy : gy);
+}
+
 static int mag_(const ccal_cornerimg_ws *ws, int s, int x)
 {
-    const int gx = ws->scratch.grad[s][0][x], gy = ws->scratch.grad[s][1][x];
-    return (gx < 0 ? -gx : gx) + (gy < 0 ? -gy : gy);
+    return l1_(ws->scratch.grad[s][0][x], ws->scratch.grad[s][1][x]);
 }
 
 /* a point on or within 3 px of a mark's box */
@@ -205,7 +220,7 @@ static int on_mark_(const ccal_cornerimg_ws *ws, int nb, int x, int y)
 
 static int absg_(const ccal_cornerimg_pt_ *p)
 {
-    return (p->gx < 0 ? -p->gx : p->gx) + (p->gy < 0 ? -p->gy : p->gy);
+    return l1_(p->gx, p->gy);
 }
 
 /* When ws->pt is full: the level raised to keep at most half the points

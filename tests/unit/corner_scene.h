@@ -199,7 +199,7 @@ static inline int cs_render(const corner_scene *s, uint8_t *img, uint8_t *tmp, u
     const int w = (int)s->cam.width, h = (int)s->cam.height;
     test_rays r;
     uint64_t st = s->seed ? s->seed : 1;
-    int x, y, k, b;
+    int x, y, k;
     if (!test_rays_init(&r, &s->cam)) {
         return 0;
     }
@@ -231,20 +231,7 @@ static inline int cs_render(const corner_scene *s, uint8_t *img, uint8_t *tmp, u
             tmp[w * y + x] = (uint8_t)(acc < 0 ? 0 : acc > 255 ? 255 : acc + 0.5);
         }
     }
-    for (b = 0; b < s->blur; b++) {
-        memcpy(img, tmp, (size_t)w * (size_t)h);
-        for (y = 1; y < h - 1; y++) {
-            for (x = 1; x < w - 1; x++) {
-                int sum = 0, dx, dy;
-                for (dy = -1; dy <= 1; dy++) {
-                    for (dx = -1; dx <= 1; dx++) {
-                        sum += img[w * (y + dy) + x + dx];
-                    }
-                }
-                tmp[w * y + x] = (uint8_t)((sum + 4) / 9);
-            }
-        }
-    }
+    test_box_blur(tmp, img, (size_t)w, w, h, s->blur);
     for (k = 0; k < w * h; k++) {
         const double g = tmp[k] + s->noise * cs_gauss_(&st);
         img[k] = (uint8_t)(g < 0 ? 0 : g > 255 ? 255 : g + 0.5);

@@ -2,11 +2,14 @@
 /* Pixel rays of a known camera in world coordinates, for the tests'
  * renderers (test_chessboard.c, test_circles.c, corner_scene.h): the lens
  * centre C = -R^T t, and a pixel's ray R^T (xn, 1) through the camera's
- * lens (ccal_camera_normalise). */
+ * lens (ccal_camera_normalise); and their 3 x 3 box blur. */
 #ifndef TEST_RAY_CAST_H
 #define TEST_RAY_CAST_H
 
 #include <math.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <string.h>
 
 #include "ccal/camera.h"
 #include "ccal/geom.h"
@@ -68,6 +71,29 @@ static inline int test_ray_z0(const test_rays *r, double x, double y, double *X,
     *X = r->C[0] + t * d[0];
     *Y = r->C[1] + t * d[1];
     return 1;
+}
+
+/* passes 3 x 3 box blurs of img (w x h, stride w; the border rows and
+ * columns kept), each through scratch (stride sstride >= w) */
+static inline void test_box_blur(uint8_t *img, uint8_t *scratch, size_t sstride, int w, int h, int passes)
+{
+    int b, x, y, dx, dy;
+    for (b = 0; b < passes; b++) {
+        for (y = 0; y < h; y++) {
+            memcpy(scratch + sstride * (size_t)y, img + (size_t)w * (size_t)y, (size_t)w);
+        }
+        for (y = 1; y < h - 1; y++) {
+            for (x = 1; x < w - 1; x++) {
+                int sum = 0;
+                for (dy = -1; dy <= 1; dy++) {
+                    for (dx = -1; dx <= 1; dx++) {
+                        sum += scratch[sstride * (size_t)(y + dy) + (size_t)(x + dx)];
+                    }
+                }
+                img[(size_t)w * (size_t)y + (size_t)x] = (uint8_t)((sum + 4) / 9);
+            }
+        }
+    }
 }
 
 #endif /* TEST_RAY_CAST_H */

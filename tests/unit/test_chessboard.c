@@ -73,7 +73,7 @@ static void render(const scene *s, test_rng *rng)
 {
     static int16_t corner[(H + 1) * (W + 1)]; /* the surface at each pixel corner */
     test_rays rays;
-    int x, y, i, j, k, b;
+    int x, y, i, j, k;
     assert_true(test_rays_init(&rays, &s->cam));
     for (y = 0; y <= H; y++) {
         for (x = 0; x <= W; x++) {
@@ -101,20 +101,7 @@ static void render(const scene *s, test_rng *rng)
             tmp[W * y + x] = (uint8_t)(acc < 0 ? 0 : acc > 255 ? 255 : acc + 0.5);
         }
     }
-    for (b = 0; b < (int)s->blur; b++) {
-        memcpy(img, tmp, sizeof img);
-        for (y = 1; y < H - 1; y++) {
-            for (x = 1; x < W - 1; x++) {
-                int sum = 0, dx, dy;
-                for (dy = -1; dy <= 1; dy++) {
-                    for (dx = -1; dx <= 1; dx++) {
-                        sum += img[W * (y + dy) + x + dx];
-                    }
-                }
-                tmp[W * y + x] = (uint8_t)((sum + 4) / 9);
-            }
-        }
-    }
+    test_box_blur(tmp, img, W, W, H, (int)s->blur);
     for (k = 0; k < W * H; k++) {
         const double g = tmp[k] + s->noise * test_gauss(rng);
         img[k] = (uint8_t)(g < 0 ? 0 : g > 255 ? 255 : g + 0.5);

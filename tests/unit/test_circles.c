@@ -89,7 +89,7 @@ static double sample(const scene *s, const test_rays *rays, double x, double y)
 static void render(const scene *s, test_rng *rng)
 {
     test_rays rays;
-    int x, y, i, j, k, b;
+    int x, y, i, j, k;
     assert_true(test_rays_init(&rays, &s->cam));
     for (y = 0; y <= H; y++) {
         for (x = 0; x <= W; x++) {
@@ -111,22 +111,7 @@ static void render(const scene *s, test_rng *rng)
             tmp[W * y + x] = (uint8_t)(acc < 0 ? 0 : acc > 255 ? 255 : acc + 0.5);
         }
     }
-    for (b = 0; b < (int)s->blur; b++) {
-        for (y = 0; y < H; y++) {
-            memcpy(img + STRIDE * y, tmp + W * y, W);
-        }
-        for (y = 1; y < H - 1; y++) {
-            for (x = 1; x < W - 1; x++) {
-                int sum = 0, dx, dy;
-                for (dy = -1; dy <= 1; dy++) {
-                    for (dx = -1; dx <= 1; dx++) {
-                        sum += img[STRIDE * (y + dy) + x + dx];
-                    }
-                }
-                tmp[W * y + x] = (uint8_t)((sum + 4) / 9);
-            }
-        }
-    }
+    test_box_blur(tmp, img, STRIDE, W, H, (int)s->blur);
     memset(img, 7, sizeof img); /* the stride's padding: neither ground nor circle */
     for (y = 0; y < H; y++) {
         for (x = 0; x < W; x++) {
