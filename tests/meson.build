@@ -18,8 +18,13 @@ endif
 if cmocka_dep.found()
   unit_tests = ['status', 'linalg', 'geom', 'camera', 'intrinsic', 'corner', 'twopoint', 'refine', 'uncertainty', 'kaneko', 'dlt', 'triangulate', 'wire', 'detect', 'lens', 'extreme', 'catalogue', 'arguments', 'stats', 'pnp', 'calib', 'chessboard', 'circles', 'cornerimg']
   # CMocka's own sources need POSIX-ish prototypes; the tests themselves are
-  # strict C99 like the library.
+  # strict C99 like the library. Under an emulator or the sanitizers each
+  # Monte Carlo run costs 10-30 times more: those tests take fewer runs
+  # (TEST_MC_RUNS, tests/unit/test_util.h), their bounds following.
   test_args = []
+  if meson.is_cross_build() or get_option('b_sanitize') != 'none'
+    test_args += ['-DTEST_MC_SLOW']
+  endif
   foreach name : unit_tests
     exe = executable('test_' + name, 'unit' / ('test_' + name + '.c'),
       include_directories: [ccal_inc, src_inc, include_directories('data', 'unit')],

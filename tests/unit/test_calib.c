@@ -266,15 +266,18 @@ static void test_calibrate_exact(void **state)
     }
 }
 
-/* Monte Carlo: 1000 noisy renderings (sigma 0.3 px) of 10 views; the
- * spread of each estimate against the sigma reported (root mean square over
- * the runs) within 10 %, and the noise estimate sigma2 against 0.3^2. With
- * 1000 runs an estimated standard deviation has a relative standard error
- * of 1/sqrt(2000) = 2.2 %; the linearisation adds a few per cent (seen:
- * ratios 0.976 .. 1.047; the same draws on every target). */
+/* Monte Carlo: 1000 noisy renderings (sigma 0.3 px) of 10 views (200
+ * where each costs far more: TEST_MC_RUNS, tests/meson.build); the spread
+ * of each estimate against the sigma reported (root mean square over the
+ * runs) within 3 % plus 3 standard errors -- 9.7 % for 1000 runs, 18 % for
+ * 200 -- and the noise estimate sigma2 against 0.3^2. With R runs an
+ * estimated standard deviation has a relative standard error of
+ * 1/sqrt(2R), 2.2 % for 1000; the linearisation adds a few per cent
+ * (seen: ratios 0.976 .. 1.047 over 1000 runs; the same draws on every
+ * target). */
 static void test_calibrate_montecarlo(void **state)
 {
-    enum { RUNS = 1000, NV = 10 };
+    enum { RUNS = TEST_MC_RUNS(1000), NV = 10 };
     const double sigma = 0.3;
     ccal_camera c = truth_camera(1);
     double sum[9] = {0}, sq[9] = {0}, rep[9] = {0}, s2 = 0;
@@ -315,7 +318,7 @@ static void test_calibrate_montecarlo(void **state)
         const double mc = sqrt(sq[k] / RUNS), r = sqrt(rep[k] / RUNS), bias = sum[k] / RUNS;
         print_message("param %d: Monte Carlo sigma %.4g, reported %.4g (ratio %.3f), bias %.3g\n", k, mc, r, mc / r,
                       bias);
-        assert_true(mc / r > 0.9 && mc / r < 1.1);
+        assert_near(mc / r, 1, 0.03 + 3 / sqrt(2.0 * RUNS));
         /* unbiased to within 3 standard errors of the mean (plus the
          * second-order bias, a few per cent of sigma) */
         assert_true(fabs(bias) < 3.5 * mc / sqrt((double)RUNS));
@@ -323,11 +326,13 @@ static void test_calibrate_montecarlo(void **state)
     print_message("sigma2 mean %.5f (noise %.5f); %d of %d views flagged\n", s2 / RUNS, sigma * sigma, flagged,
                   RUNS * NV);
     /* sigma2 is unbiased: its mean within 1 % (sd of one run's estimate
-     * sqrt(2 / dof) ~ 4.4 %, of the mean 0.14 %) */
+     * sqrt(2 / dof) ~ 4.4 %, of the mean 0.14 % over 1000 runs, 0.31 %
+     * over 200) */
     assert_near(s2 / RUNS, sigma * sigma, 0.01 * sigma * sigma);
     /* good views are flagged at rate alpha = 1e-3 (10000 views: 10
-     * expected, Poisson; 25 or more has probability 1e-4) */
-    assert_true(flagged < 25);
+     * expected, Poisson, and 25 or more has probability 1e-4; 2000 views:
+     * 2, and 10 or more 5e-5) */
+    assert_true(flagged < (RUNS >= 1000 ? 25 : 10));
 }
 
 /* one view with two rows of corners swapped is flagged, the others not */

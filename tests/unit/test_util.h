@@ -27,6 +27,15 @@
 #define EPS DBL_EPSILON
 #endif
 
+/* Monte Carlo runs: n, or a fifth of n where each run costs far more
+ * (TEST_MC_SLOW: the emulated and the sanitized builds, tests/meson.build);
+ * a test's bounds follow its count */
+#ifdef TEST_MC_SLOW
+#define TEST_MC_RUNS(n) ((n) / 5)
+#else
+#define TEST_MC_RUNS(n) (n)
+#endif
+
 /* Tolerances as bounds in units of the precision's roundoff, the same
  * expression in both precisions (the float bound follows from the double
  * one by the ratio of the epsilons):
