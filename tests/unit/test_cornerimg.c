@@ -103,6 +103,9 @@ static void test_views(void **state)
         }
         assert_near(worst_mark, 0, 0.5);
         assert_true(m.cost < m.cost_axes && m.cost < m.cost_marks && m.cost < m.cost_junction);
+        if (res.njunctions == 1) { /* no other junction: the gate */
+            assert_true(m.cost_junction == 10);
+        }
         assert_near(m.f / 280, 1, 5 * views[v][5]); /* the pair's closed form: rough */
         /* today's path on the marks: screening over every pair, then the
          * refinement of the best over all of them */
@@ -209,6 +212,7 @@ static void test_match_order(void **state)
                       CCAL_OK);
         assert_int_equal(r.junction, 1);
         assert_true(r.cost < m.cost + (ccal_real)1e-3 && r.cost_junction > r.cost + 1);
+        assert_true(r.cost_axes == m.cost_axes && r.cost_marks == m.cost_marks);
         assert_memory_equal(r.det, m.det, sizeof m.det);
     }
     /* bad input */
@@ -304,6 +308,36 @@ static void test_not_found(void **state)
     }
     assert_status(ccal_cornerimg_find(&res, &ws, img, W, H, W, NULL), CCAL_E_NO_SOLUTION);
     assert_int_equal(res.nmarks, 4);
+}
+
+/* four faces meeting at one point (four rays): each three of them a
+ * junction there, kept once */
+static void test_four_rays(void **state)
+{
+    static const double edge_deg[4] = {-10, 50, 120, 200}; /* no two in line */
+    static const int grey[4] = {70, 120, 170, 220};
+    ccal_cornerimg_result res;
+    int x, y;
+    (void)state;
+    for (y = 0; y < H; y++) {
+        for (x = 0; x < W; x++) {
+            double a = atan2(y - 121.3, x - 158.6) * 180 / PI_D;
+            int q = 3;
+            a = a < edge_deg[0] ? a + 360 : a;
+            while (q > 0 && a < edge_deg[q]) {
+                q--;
+            }
+            img[W * y + x] = (uint8_t)grey[q];
+        }
+    }
+    (void)ccal_cornerimg_find(&res, &ws, img, W, H, W, NULL);
+    print_message("four rays: %d points, %d lines, %d junctions, vertex (%.3f, %.3f)\n", res.points, res.lines,
+                  res.njunctions, (double)res.junction[0].vertex[0], (double)res.junction[0].vertex[1]);
+    assert_status(res.status, CCAL_OK);
+    assert_int_equal(res.lines, 4);
+    assert_int_equal(res.njunctions, 1);
+    assert_near(res.junction[0].vertex[0], 158.6, 0.5);
+    assert_near(res.junction[0].vertex[1], 121.3, 0.5);
 }
 
 /* faces that end inside the frame (1.5 m squares): more lines than the
@@ -412,7 +446,8 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_views),           cmocka_unit_test(test_match_order),
         cmocka_unit_test(test_not_found),       cmocka_unit_test(test_stride_and_caps),
-        cmocka_unit_test(test_more_lines),      cmocka_unit_test(test_bad_input),
+        cmocka_unit_test(test_more_lines),      cmocka_unit_test(test_four_rays),
+        cmocka_unit_test(test_bad_input),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
