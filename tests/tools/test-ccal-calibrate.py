@@ -31,7 +31,7 @@ photos and on rendered corners of a known camera.
   - OpenCV's flags: CALIB_FIX_K3 (--dist k1,k2,p1,p2), no lens
     (--dist none), CALIB_FIX_ASPECT_RATIO (--fix-aspect),
     CALIB_FIX_PRINCIPAL_POINT (--fix-principal-point) on the left photos.
-  - Rendered photos (this test's renderer: perspective, a radtan lens,
+  - Rendered photos (tests/common/board_render.py: perspective, a radtan lens,
     blur 0.5-1.5 px, noise, vignetting; 64 sets of 8 views at 400 x 300):
     every board found by both, and against the truth, summed over the
     sets, the error of every parameter (fx, fy, cx, cy, k1, k2, p1, p2,
@@ -60,6 +60,7 @@ import json, math, os, random, subprocess, sys
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
 import peer
 cv2, np = peer.require("cv2", "numpy")
+import board_render
 from tooltest import ToolTest
 
 T = ToolTest(sys.argv[1], "ccal-calibrate-", timeout=300)
@@ -283,61 +284,8 @@ check(p.returncode == 2 and "one camera, one size" in p.stderr and not os.path.e
 p = T.run("--pattern", "9x6", "--square-mm", "25", T.path("missing.jpg"))
 check(p.returncode == 2 and "cannot open" in p.stderr, "a missing image: exit %d" % p.returncode)
 
-# ---- rendered photos of known cameras (this test's renderer)
-RAYS = {}
-
-
-def render_image(K, d, rv, tv, W=640, H=480, sq=25.0, cols=9, rows=6, blur=1.0, noise=2.0, vig=0.3, seed=0):
-    rng = np.random.default_rng(seed)
-    k = np.arange(16)
-    ox = ((k + 0.5) / 16 - 0.5).astype(np.float32); oy = (((5 * k + 3) % 16 + 0.5) / 16 - 0.5).astype(np.float32)
-    xs, ys = np.meshgrid(np.arange(W, dtype=np.float64), np.arange(H, dtype=np.float64))
-    key = (np.asarray(K, float).tobytes(), np.asarray(d, float).tobytes(), W, H)
-    if key not in RAYS: # every pixel's normalised ray, once per camera (a set's 8 views share it)
-        pts = np.stack([xs.ravel(), ys.ravel()], axis=1).reshape(-1, 1, 2)
-        RAYS.clear()
-        RAYS[key] = cv2.undistortPointsIter(pts, K, d, None, None,
-                                            (cv2.TERM_CRITERIA_COUNT | cv2.TERM_CRITERIA_EPS, 50, 1e-12)).reshape(-1, 2)
-    n = RAYS[key]
-    R, _ = cv2.Rodrigues(np.asarray(rv, float))
-    ray = np.stack([n[:, 0], n[:, 1], np.ones(len(n))], axis=1) @ R
-    C = -R.T @ np.asarray(tv, float)
-    s = -C[2] / ray[:, 2]
-    X = (C[0] + s * ray[:, 0]).reshape(H, W); Y = (C[1] + s * ray[:, 1]).reshape(H, W)
-    front = (s > 0).reshape(H, W)
-    # the board point of each sample by the map's local Jacobian (its
-    # second-order error ~1e-4 of a pixel's footprint); 16 samples only
-    # where the pixel or one of its 8 neighbours sees another grey at its
-    # centre (a square's edge or corner within the footprint), else the
-    # centre's grey
-    bw, bh = (cols + 1) * sq, (rows + 1) * sq
-
-    def grey(Xq, Yq):
-        qi = np.floor(Xq / sq); qj = np.floor(Yq / sq)
-        inb = (qi >= 0) & (qi <= cols) & (qj >= 0) & (qj <= rows)
-        inm = (qi >= -1) & (qi <= cols + 1) & (qj >= -1) & (qj <= rows + 1)
-        return np.where(inb & (((qi + qj) % 2) == 0), 25.0, np.where(inm, 235.0, 128.0))
-    img = grey(X, Y)
-    pad = np.pad(img, 1, mode="edge")
-    mixed = np.zeros((H, W), bool)
-    for dy in (0, 1, 2):
-        for dx in (0, 1, 2):
-            mixed |= pad[dy:dy + H, dx:dx + W] != img
-    m = mixed.ravel()
-    Xu, Xv = np.gradient(X, axis=1).ravel()[m], np.gradient(X, axis=0).ravel()[m]
-    Yu, Yv = np.gradient(Y, axis=1).ravel()[m], np.gradient(Y, axis=0).ravel()[m]
-    Xs = X.ravel()[m][:, None] + Xu[:, None] * ox + Xv[:, None] * oy
-    Ys = Y.ravel()[m][:, None] + Yu[:, None] * ox + Yv[:, None] * oy
-    img = img.ravel()
-    img[m] = grey(Xs, Ys).mean(axis=1)
-    img = img.reshape(H, W)
-    img[~front] = 128.0
-    r2 = ((xs - W / 2) ** 2 + (ys - H / 2) ** 2) / (W / 2) ** 2
-    img = img * (1 - vig * r2)
-    if blur > 0:
-        img = cv2.GaussianBlur(img, (0, 0), blur)
-    img = img + rng.normal(0, noise, img.shape)
-    return np.clip(np.round(img), 0, 255).astype(np.uint8)
+# ---- rendered photos of known cameras (tests/common/board_render.py)
+render_image = board_render.render
 
 
 def rendered_set(seed, nv, W, H):

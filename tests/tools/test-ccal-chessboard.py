@@ -10,6 +10,12 @@ opencv-doc's chessboard photos, and its output forms and statuses.
     winSize (5, 5); a corner of another order would be a square, ~25 px,
     away), and the mean distance over each side's corners at most 0.1 px;
     --win 3 against cornerSubPix's winSize (3, 3) the same.
+  - Rendered photos of known cameras (tests/common/board_render.py: 16
+    views at 640 x 480, a radtan lens, squares of 15-45 px, blur 0.5-1.5
+    px, noise, vignetting): every board OpenCV finds is found, and against
+    the truth the mean and the worst corner error are no worse than those
+    of cv2.findChessboardCorners + cv2.cornerSubPix (winSize (5, 5), the
+    same window) on the same images.
   - The forms: the CSV (view,corner,u,v) carries the JSON's corners (to its
     6 decimals) and is what ccal-calibrate --corners reads (the same
     calibration as from the images); '-' reads standard input.
@@ -21,11 +27,12 @@ opencv-doc's chessboard photos, and its output forms and statuses.
     count, corners []), a missing file, a pattern below 3 x 3 or above the
     detector's limit, --win outside 1..15, no image (exit 2).
 Usage: test-ccal-chessboard.py CCAL_CHESSBOARD [CCAL_CALIBRATE]"""
-import json, os, subprocess, sys
+import json, os, random, subprocess, sys
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
 import peer
 cv2, np = peer.require("cv2", "numpy")
+import board_render
 from tooltest import ToolTest
 
 T = ToolTest(sys.argv[1], "ccal-chessboard-", timeout=300)
@@ -70,6 +77,69 @@ for side in ("left", "right"):
               % (side, win, worst, mean))
         print("%s photos, win %d: %d corners, worst %.3f px, mean %.4f px from cv2.cornerSubPix's"
               % (side, win, len(dists), worst, mean))
+
+# rendered photos of known cameras (tests/common/board_render.py): 16 views
+# at 640 x 480 through a radtan lens, squares of 15-45 px, blur 0.5-1.5 px,
+# noise, vignetting; against the truth, ours and OpenCV's
+# findChessboardCorners + cornerSubPix (winSize (5, 5): the same 11 px
+# window), each board compared in whichever of its two orders is nearer
+rng = random.Random(20261217)
+errs = {"ours": [], "opencv": []}
+found = {"ours": 0, "opencv": 0}
+files, truths = [], []
+while len(files) < 16:
+    W, H = 640, 480
+    f = rng.uniform(0.9, 1.1) * 0.95 * W
+    K = np.array([[f, 0, W / 2 + rng.uniform(-12, 12)], [0, f * rng.uniform(0.99, 1.01), H / 2 + rng.uniform(-9, 9)],
+                  [0, 0, 1]])
+    d = np.array([rng.uniform(-0.3, -0.1), rng.uniform(0.0, 0.1), rng.uniform(-1e-3, 1e-3), rng.uniform(-1e-3, 1e-3),
+                  0.0])
+    rv = np.array([rng.uniform(0.1, 0.6) * rng.choice((-1, 1)), rng.uniform(0.1, 0.6) * rng.choice((-1, 1)),
+                   rng.uniform(-0.5, 0.5)])
+    R, _ = cv2.Rodrigues(rv)
+    tv = np.array([rng.uniform(-40, 40), rng.uniform(-30, 30), rng.uniform(340, 900)]) - R @ np.array([125.0, 87.5, 0])
+    q, _ = cv2.projectPoints(np.array([[-25.0, -25, 0], [275, -25, 0], [-25, 200, 0], [275, 200, 0]]), rv, tv, K, d)
+    q = q.reshape(-1, 2)
+    if q.min() < 4 or q[:, 0].max() > W - 5 or q[:, 1].max() > H - 5:
+        continue
+    img = board_render.render(K, d, rv, tv, W=W, H=H, blur=rng.uniform(0.5, 1.5), noise=2.0, vig=0.3,
+                              seed=len(files) + 1)
+    path = T.path("rendered-%02d.png" % len(files))
+    cv2.imwrite(path, img)
+    files.append(path)
+    truths.append(board_render.corners(K, d, rv, tv))
+
+
+def to_truth(c, t):
+    """distances of corners c to truth t in the nearer of the two orders"""
+    a, b = np.linalg.norm(c - t, axis=1), np.linalg.norm(c[::-1] - t, axis=1)
+    return a if a.mean() <= b.mean() else b
+
+
+p = T.run("--pattern", "9x6", "--json", *files)
+j = json.loads(p.stdout) if p.returncode in (0, 1) else None
+check(j is not None and len(j["images"]) == len(files), "rendered: exit %d %s" % (p.returncode, p.stderr[-200:]))
+for k, (path, t) in enumerate(zip(files, truths)):
+    g = cv2.imread(path, cv2.IMREAD_GRAYSCALE)
+    ok, c = cv2.findChessboardCorners(g, (9, 6))
+    im = j["images"][k] if j is not None else {"found": False}
+    check(im["found"] or not ok, "rendered %d: found where OpenCV finds it" % k)
+    if ok:
+        found["opencv"] += 1
+        errs["opencv"].append(to_truth(cv2.cornerSubPix(g, c, (5, 5), (-1, -1), CRIT).reshape(-1, 2), t))
+    if im["found"]:
+        found["ours"] += 1
+        errs["ours"].append(to_truth(np.array(im["corners"], float), t))
+stat = {}
+for who in ("ours", "opencv"):
+    e = np.concatenate(errs[who]) if errs[who] else np.array([9.0])
+    stat[who] = (float(e.mean()), float(e.max()))
+print("rendered photos: found %d (OpenCV %d) of %d; against the truth mean %.4f px, worst %.4f px "
+      "(OpenCV's mean %.4f, worst %.4f)" % (found["ours"], found["opencv"], len(files), stat["ours"][0],
+                                             stat["ours"][1], stat["opencv"][0], stat["opencv"][1]))
+check(found["ours"] >= found["opencv"] and stat["ours"][0] <= stat["opencv"][0] and
+      stat["ours"][1] <= stat["opencv"][1],
+      "rendered photos: mean and worst error no worse than OpenCV's (%s)" % (stat,))
 
 # the CSV carries the JSON's corners and is what ccal-calibrate --corners reads
 files = [os.path.join(PHOTOS, "left%02d.jpg" % k) for k in (1, 2, 3, 4, 5, 6)]
