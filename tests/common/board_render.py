@@ -72,3 +72,24 @@ def corners(K, d, rv, tv, sq=25.0, cols=9, rows=6):
     obj = np.array([[(i + 1) * sq, (j + 1) * sq, 0.0] for j in range(rows) for i in range(cols)])
     p, _ = cv2.projectPoints(obj, np.asarray(rv, float), np.asarray(tv, float), K, d)
     return p.reshape(-1, 2)
+
+
+def pose(r, tilt, roll, xy, z, sq=25.0, cols=9, rows=6):
+    """a random pose (rv, tv) from random.Random r: tilted tilt[0]..tilt[1]
+    rad either way about x and y, rolled within +-roll, the board's centre
+    at x, y within +-xy[0], +-xy[1] and z in z[0]..z[1] (mm)"""
+    rv = np.array([r.uniform(*tilt) * r.choice((-1, 1)), r.uniform(*tilt) * r.choice((-1, 1)), r.uniform(-roll, roll)])
+    R, _ = cv2.Rodrigues(rv)
+    centre = np.array([0.5 * (cols + 1) * sq, 0.5 * (rows + 1) * sq, 0.0])
+    tv = np.array([r.uniform(-xy[0], xy[0]), r.uniform(-xy[1], xy[1]), r.uniform(*z)]) - R @ centre
+    return rv, tv
+
+
+def fits(K, d, rv, tv, W, H, sq=25.0, cols=9, rows=6):
+    """the board and its margin inside the frame, 4 px clear of its edges"""
+    e = [-sq, (cols + 2) * sq]
+    f = [-sq, (rows + 2) * sq]
+    q, _ = cv2.projectPoints(np.array([[x, y, 0.0] for x in e for y in f]), np.asarray(rv, float),
+                             np.asarray(tv, float), K, d)
+    q = q.reshape(-1, 2)
+    return q.min() >= 4 and q[:, 0].max() <= W - 5 and q[:, 1].max() <= H - 5

@@ -295,13 +295,8 @@ def rendered_set(seed, nv, W, H):
     d = np.array([r.uniform(-0.3, -0.15), r.uniform(0.02, 0.1), r.uniform(-1e-3, 1e-3), r.uniform(-1e-3, 1e-3), 0.0])
     files = []
     while len(files) < nv:
-        rv = np.array([r.uniform(0.2, 0.55) * r.choice((-1, 1)), r.uniform(0.2, 0.55) * r.choice((-1, 1)),
-                       r.uniform(-0.3, 0.3)])
-        R, _ = cv2.Rodrigues(rv)
-        tv = np.array([r.uniform(-30, 30), r.uniform(-20, 20), r.uniform(330, 420)]) - R @ np.array([125.0, 87.5, 0])
-        p, _ = cv2.projectPoints(np.array([[-25.0, -25, 0], [275, -25, 0], [-25, 200, 0], [275, 200, 0]]), rv, tv, K, d)
-        p = p.reshape(-1, 2)
-        if p.min() < 4 or p[:, 0].max() > W - 5 or p[:, 1].max() > H - 5:
+        rv, tv = board_render.pose(r, (0.2, 0.55), 0.3, (30, 20), (330, 420))
+        if not board_render.fits(K, d, rv, tv, W, H):
             continue
         img = render_image(K, d, rv, tv, W=W, H=H, blur=r.uniform(0.5, 1.5), noise=2.0, vig=0.3,
                            seed=seed * 100 + len(files))

@@ -94,13 +94,8 @@ while len(files) < 16:
                   [0, 0, 1]])
     d = np.array([rng.uniform(-0.3, -0.1), rng.uniform(0.0, 0.1), rng.uniform(-1e-3, 1e-3), rng.uniform(-1e-3, 1e-3),
                   0.0])
-    rv = np.array([rng.uniform(0.1, 0.6) * rng.choice((-1, 1)), rng.uniform(0.1, 0.6) * rng.choice((-1, 1)),
-                   rng.uniform(-0.5, 0.5)])
-    R, _ = cv2.Rodrigues(rv)
-    tv = np.array([rng.uniform(-40, 40), rng.uniform(-30, 30), rng.uniform(340, 900)]) - R @ np.array([125.0, 87.5, 0])
-    q, _ = cv2.projectPoints(np.array([[-25.0, -25, 0], [275, -25, 0], [-25, 200, 0], [275, 200, 0]]), rv, tv, K, d)
-    q = q.reshape(-1, 2)
-    if q.min() < 4 or q[:, 0].max() > W - 5 or q[:, 1].max() > H - 5:
+    rv, tv = board_render.pose(rng, (0.1, 0.6), 0.5, (40, 30), (340, 900))
+    if not board_render.fits(K, d, rv, tv, W, H):
         continue
     img = board_render.render(K, d, rv, tv, W=W, H=H, blur=rng.uniform(0.5, 1.5), noise=2.0, vig=0.3,
                               seed=len(files) + 1)
