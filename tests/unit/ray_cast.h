@@ -2,7 +2,8 @@
 /* Pixel rays of a known camera in world coordinates, for the tests'
  * renderers (test_chessboard.c, test_circles.c, corner_scene.h): the lens
  * centre C = -R^T t, and a pixel's ray R^T (xn, 1) through the camera's
- * lens (ccal_camera_normalise); and their 3 x 3 box blur. */
+ * lens (ccal_camera_normalise); and their 3 x 3 box blur and sensor
+ * noise. */
 #ifndef TEST_RAY_CAST_H
 #define TEST_RAY_CAST_H
 
@@ -92,6 +93,33 @@ static inline void test_box_blur(uint8_t *img, uint8_t *scratch, size_t sstride,
                 }
                 img[(size_t)w * (size_t)y + (size_t)x] = (uint8_t)((sum + 4) / 9);
             }
+        }
+    }
+}
+
+/* img (stride istride) = src (w x h, stride w) plus noise of sd grey
+ * levels, rounded and clamped to 0..255. The noise is the sum of four
+ * uniform 16-bit numbers from a xorshift64 state *st (Irwin-Hall: near
+ * enough a Gaussian for a sensor's, and in single precision: cheap on a
+ * Cortex-M4F); sd 0 copies. */
+static inline void test_image_noise(uint8_t *img, size_t istride, const uint8_t *src, int w, int h, double sd,
+                                    uint64_t *st)
+{
+    const float k = (float)(sd * 1.7320508075688772 / 65536.0); /* the sum's sd is 65536 / sqrt(3) */
+    int x, y;
+    for (y = 0; y < h; y++) {
+        for (x = 0; x < w; x++) {
+            float g = (float)src[(size_t)w * (size_t)y + (size_t)x];
+            if (sd > 0) {
+                uint64_t r;
+                *st ^= *st << 13;
+                *st ^= *st >> 7;
+                *st ^= *st << 17;
+                r = *st;
+                g += k * (float)((int32_t)((r & 0xffffu) + ((r >> 16) & 0xffffu) + ((r >> 32) & 0xffffu) +
+                                           (r >> 48)) - 131070);
+            }
+            img[istride * (size_t)y + (size_t)x] = (uint8_t)(g < 0 ? 0 : g > 255 ? 255 : g + 0.5f);
         }
     }
 }

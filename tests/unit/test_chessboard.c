@@ -102,10 +102,7 @@ static void render(const scene *s, test_rng *rng)
         }
     }
     test_box_blur(tmp, img, W, W, H, (int)s->blur);
-    for (k = 0; k < W * H; k++) {
-        const double g = tmp[k] + s->noise * test_gauss(rng);
-        img[k] = (uint8_t)(g < 0 ? 0 : g > 255 ? 255 : g + 0.5);
-    }
+    test_image_noise(img, W, tmp, W, H, s->noise, &rng->s);
     for (j = 0; j < s->rows; j++) {
         for (i = 0; i < s->cols; i++) {
             ccal_real X[3];

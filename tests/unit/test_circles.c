@@ -113,12 +113,7 @@ static void render(const scene *s, test_rng *rng)
     }
     test_box_blur(tmp, img, STRIDE, W, H, (int)s->blur);
     memset(img, 7, sizeof img); /* the stride's padding: neither ground nor circle */
-    for (y = 0; y < H; y++) {
-        for (x = 0; x < W; x++) {
-            const double g = tmp[W * y + x] + s->noise * test_gauss(rng);
-            img[STRIDE * y + x] = (uint8_t)(g < 0 ? 0 : g > 255 ? 255 : g + 0.5);
-        }
-    }
+    test_image_noise(img, STRIDE, tmp, W, H, s->noise, &rng->s);
     for (i = 0; i < s->rows; i++) {
         for (j = 0; j < s->cols; j++) {
             ccal_real X[3];
