@@ -310,34 +310,109 @@ static void test_not_found(void **state)
     assert_int_equal(res.nmarks, 4);
 }
 
-/* four faces meeting at one point (four rays): each three of them a
- * junction there, kept once */
+/* four faces meeting at one point (four rays), then five, then six: each
+ * three of them a junction there (4 triples, then 10 and 20, more than the
+ * 8 refined: a later triple outscoring one held), kept once */
 static void test_four_rays(void **state)
 {
-    static const double edge_deg[4] = {-10, 50, 120, 200}; /* no two in line */
-    static const int grey[4] = {70, 120, 170, 220};
+    /* no two in line: 4 rays; 5 at 72 deg; 6, no two within 30 deg of a line */
+    static const double edge_deg[3][6] = {
+        {-10, 50, 120, 200, 0, 0}, {10, 82, 154, 226, 298, 0}, {5, 65, 125, 215, 275, 335}};
+    static const int grey[6] = {40, 75, 110, 145, 180, 215};
+    /* the six off-centre: rays of unequal length (50 to 250 px) */
+    static const double vx[3] = {158.6, 158.6, 70.6}, vy[3] = {121.3, 121.3, 60.3};
     ccal_cornerimg_result res;
-    int x, y;
+    int x, y, n;
     (void)state;
-    for (y = 0; y < H; y++) {
-        for (x = 0; x < W; x++) {
-            double a = atan2(y - 121.3, x - 158.6) * 180 / PI_D;
-            int q = 3;
-            a = a < edge_deg[0] ? a + 360 : a;
-            while (q > 0 && a < edge_deg[q]) {
-                q--;
+    for (n = 4; n <= 6; n++) {
+        const double *e = edge_deg[n - 4];
+        for (y = 0; y < H; y++) {
+            for (x = 0; x < W; x++) {
+                double a = atan2(y - vy[n - 4], x - vx[n - 4]) * 180 / PI_D;
+                int q = n - 1;
+                a = a < e[0] ? a + 360 : a;
+                while (q > 0 && a < e[q]) {
+                    q--;
+                }
+                img[W * y + x] = (uint8_t)grey[q];
             }
-            img[W * y + x] = (uint8_t)grey[q];
+        }
+        (void)ccal_cornerimg_find(&res, &ws, img, W, H, W, NULL);
+        print_message("%d rays: %d points, %d lines, %d junctions, vertex (%.3f, %.3f)\n", n, res.points, res.lines,
+                      res.njunctions, (double)res.junction[0].vertex[0], (double)res.junction[0].vertex[1]);
+        assert_status(res.status, CCAL_OK);
+        assert_int_equal(res.lines, n);
+        assert_int_equal(res.njunctions, 1);
+        assert_near(res.junction[0].vertex[0], vx[n - 4], 0.5);
+        assert_near(res.junction[0].vertex[1], vy[n - 4], 0.5);
+    }
+}
+
+/* p on the left of the edge a -> b (u right, v down: counter-clockwise on screen) */
+static int left_of(const double a[2], const double b[2], double x, double y)
+{
+    return (b[0] - a[0]) * (y - a[1]) - (b[1] - a[1]) * (x - a[0]) < 0;
+}
+
+/* two triangles, each cut into three by the spokes from its centre, on a
+ * plain ground: eight junctions (the centres, the corners) of 12 lines,
+ * more than the finder keeps of either (10 lines, 8 triples); the strongest
+ * CCAL_CORNERIMG_MAX_JUNCTIONS of them, each at a true junction, once */
+static void test_many_junctions(void **state)
+{
+    double tri[2][3][2], truth[8][2];
+    ccal_cornerimg_result res;
+    ccal_cornerimg_cfg cfg;
+    int x, y, t, k, j, q;
+    (void)state;
+    for (t = 0; t < 2; t++) {
+        const double cx = t ? 257.3 : 98.7, cy = t ? 126.4 : 118.2, r = t ? 50 : 85;
+        truth[4 * t][0] = cx;
+        truth[4 * t][1] = cy;
+        for (k = 0; k < 3; k++) {
+            const double a = (t ? 0.4 : -0.2) + k * 2 * PI_D / 3;
+            tri[t][k][0] = cx + r * cos(a);
+            tri[t][k][1] = cy - r * sin(a); /* counter-clockwise on screen */
+            truth[4 * t + 1 + k][0] = tri[t][k][0];
+            truth[4 * t + 1 + k][1] = tri[t][k][1];
         }
     }
-    (void)ccal_cornerimg_find(&res, &ws, img, W, H, W, NULL);
-    print_message("four rays: %d points, %d lines, %d junctions, vertex (%.3f, %.3f)\n", res.points, res.lines,
-                  res.njunctions, (double)res.junction[0].vertex[0], (double)res.junction[0].vertex[1]);
-    assert_status(res.status, CCAL_OK);
-    assert_int_equal(res.lines, 4);
-    assert_int_equal(res.njunctions, 1);
-    assert_near(res.junction[0].vertex[0], 158.6, 0.5);
-    assert_near(res.junction[0].vertex[1], 121.3, 0.5);
+    for (y = 0; y < H; y++) {
+        for (x = 0; x < W; x++) {
+            int g = 215;
+            for (t = 0; t < 2; t++) {
+                for (k = 0; k < 3; k++) { /* the sub-triangle centre, corner k, corner k + 1 */
+                    const double *a = tri[t][k], *b = tri[t][(k + 1) % 3], *c = truth[4 * t];
+                    if (left_of(c, a, x, y) && left_of(a, b, x, y) && left_of(b, c, x, y)) {
+                        g = 50 + 55 * k;
+                    }
+                }
+            }
+            img[W * y + x] = (uint8_t)g;
+        }
+    }
+    memset(&cfg, 0, sizeof cfg);
+    cfg.max_iter = 1200; /* the last lines are short and their points few among the taken */
+    assert_status(ccal_cornerimg_find(&res, &ws, img, W, H, W, &cfg), CCAL_OK);
+    print_message("two triangles: %d points (gradient %d), %d lines, %d junctions\n", res.points, res.gradient,
+                  res.lines, res.njunctions);
+    assert_true(res.lines >= 8 && res.lines <= CCAL_CORNERIMG_MAX_LINES);
+    assert_int_equal(res.njunctions, CCAL_CORNERIMG_MAX_JUNCTIONS);
+    for (j = 0; j < res.njunctions; j++) {
+        double best = 1e9;
+        for (q = 0; q < 8; q++) {
+            const double d = hypot((double)res.junction[j].vertex[0] - truth[q][0],
+                                   (double)res.junction[j].vertex[1] - truth[q][1]);
+            best = d < best ? d : best;
+        }
+        print_message("  junction %d at (%.2f, %.2f), %.3f px from a true one\n", j,
+                      (double)res.junction[j].vertex[0], (double)res.junction[j].vertex[1], best);
+        assert_true(best < 1);
+        for (q = 0; q < j; q++) {
+            assert_true(hypot((double)(res.junction[j].vertex[0] - res.junction[q].vertex[0]),
+                              (double)(res.junction[j].vertex[1] - res.junction[q].vertex[1])) > 10);
+        }
+    }
 }
 
 /* faces that end inside the frame (1.5 m squares): more lines than the
@@ -447,7 +522,7 @@ int main(void)
         cmocka_unit_test(test_views),           cmocka_unit_test(test_match_order),
         cmocka_unit_test(test_not_found),       cmocka_unit_test(test_stride_and_caps),
         cmocka_unit_test(test_more_lines),      cmocka_unit_test(test_four_rays),
-        cmocka_unit_test(test_bad_input),
+        cmocka_unit_test(test_many_junctions),  cmocka_unit_test(test_bad_input),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
