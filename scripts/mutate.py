@@ -18,10 +18,16 @@ equivalent, with the reason no test kills it yet ("why"): it counts against
 the score but does not fail --strict. Prints the score per module and lists the survivors.
 
 Usage: python3 scripts/mutate.py [--catalogue hand|operators|all] [--sample N]
-                                 [--seed S] [--ids a,b] [--strict]
+                                 [--seed S] [--ids a,b] [--strict] [--lazy]
   --sample N   only N mutants, chosen by the seed (the test command's subset)
   --strict     exit 1 if a mutant survives that is marked neither equivalent
-               nor a known survivor, or a mutant marked equivalent is killed
+               nor a known survivor, a mutant marked equivalent is killed, or
+               a kill is not confirmed
+  --lazy       no run of both suites unmutated first: each test that kills a
+               mutant is run again unmutated (the same timeouts) and counts
+               only if it passes there; a kill no test confirms is
+               "unconfirmed" (the test command's sample: the other
+               configurations have run the same suites on the same tree)
 Linux host, meson and ninja; the scratch build lives in build/mutation."""
 import argparse, json, os, random, shutil, subprocess, sys, time
 
@@ -32,6 +38,7 @@ ap.add_argument("--seed", type=int, default=1)
 ap.add_argument("--ids", default="")
 ap.add_argument("--strict", action="store_true")
 ap.add_argument("--catalogue", choices=["hand", "operators", "all"], default="all")
+ap.add_argument("--lazy", action="store_true")
 args = ap.parse_args()
 
 mutants = []
@@ -77,8 +84,14 @@ if r.returncode != 0:
     sys.exit("mutate: meson setup failed:\n" + r.stdout[-2000:] + r.stderr[-2000:])
 SUITES = ["--suite", "unit", "--suite", "tools"]  # the unmutated check
 if sh(["ninja", "-C", bld]).returncode != 0 or \
-        sh(["meson", "test", "-C", bld, "--num-processes", "2"] + SUITES).returncode != 0:
+        (not args.lazy and sh(["meson", "test", "-C", bld, "--num-processes", "2"] + SUITES).returncode != 0):
     sys.exit("mutate: the unmutated suite does not pass; nothing to measure")
+MUT_TEST = ["meson", "test", "-C", bld, "--num-processes", "2", "--timeout-multiplier", "0.2"]
+
+
+def failing(t):
+    """the tests a meson test run reports failed or timed out"""
+    return [l.split("/")[-1].split()[0] for l in t.stdout.splitlines() if " FAIL " in l or "TIMEOUT" in l]
 
 results = []
 for m in mutants:
@@ -107,13 +120,19 @@ for m in mutants:
         if b.returncode != 0:
             outcome, by = "killed", "build"
         else:
-            t = sh(["meson", "test", "-C", bld, "--num-processes", "2", "--timeout-multiplier", "0.2", "--suite", "unit"])
+            t = sh(MUT_TEST + ["--suite", "unit"])
             if t.returncode == 0:
-                t = sh(["meson", "test", "-C", bld, "--num-processes", "2", "--timeout-multiplier", "0.2", "--suite", "tools"])
-            failed = [l.split("/")[-1].split()[0] for l in t.stdout.splitlines() if " FAIL " in l or "TIMEOUT" in l]
+                t = sh(MUT_TEST + ["--suite", "tools"])
+            failed = failing(t)
             outcome, by = ("killed", ",".join(failed)) if t.returncode != 0 else ("survived", "")
     finally:
         open(path, "w").write(text)
+    if args.lazy and outcome == "killed" and by != "build":
+        # the killing tests again, unmutated: a kill counts only by a test
+        # that passes there (not one that fails or times out anyway)
+        still = failing(sh(MUT_TEST + failed)) if sh(["ninja", "-C", bld]).returncode == 0 else failed
+        failed = [f for f in failed if f not in still]
+        outcome, by = ("killed", ",".join(failed)) if failed else ("unconfirmed", ",".join(still))
     results.append((m, outcome, by))
     print("%-24s %-8s %-40s %5.1f s  %s" % (m["id"], outcome, by[:40], time.time() - t0, m["what"]), flush=True)
 sh(["ninja", "-C", bld])  # leave the scratch build unmutated
@@ -140,7 +159,10 @@ for m in wrong:
 surv += wrong
 for m in surv:
     print("SURVIVOR %s (%s): %s" % (m["id"], m["file"], m["what"]))
+unconf = [(m, by) for m, o, by in results if o == "unconfirmed"]
+for m, by in unconf:
+    print("UNCONFIRMED %s (%s): killed only by tests that fail unmutated too (%s)" % (m["id"], m["file"], by))
 eq = [m for m, o, _ in results if o == "survived" and m.get("expect") == "equivalent"]
 for m in eq:
     print("equivalent %s: %s" % (m["id"], m.get("why", "")))
-sys.exit(1 if (args.strict and surv) else 0)
+sys.exit(1 if (args.strict and (surv or unconf)) else 0)

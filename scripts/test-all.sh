@@ -113,7 +113,7 @@ lane consumers "consumers: cornercal as a Meson subproject, and installed for CM
   bash scripts/check-consumers.sh
 lane mutation-sample \
   "mutation: a sample of tests/mutation/{mutants,operators}.jsonl against host-double with ASan (full run: scripts/mutate.py)" \
-  python3 scripts/mutate.py --sample "${CCAL_MUTANTS:-4}" --seed "$(date +%j)" --strict
+  python3 scripts/mutate.py --sample "${CCAL_MUTANTS:-4}" --seed "$(date +%j)" --strict --lazy
 
 echo
 echo "=== fuzz: libFuzzer on the wire decoder and every tool parser, ${CCAL_FUZZ_SECONDS:-10} s each ==="

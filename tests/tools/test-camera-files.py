@@ -2,7 +2,8 @@
 # SPDX-License-Identifier: MIT
 """Camera files against OpenCV (python3-opencv) and a YAML parser (python3-yaml).
 
-  1. 200 random cameras (none, radtan 5, rational 8, fisheye 4), each with a
+  1. 200 random cameras (none, radtan 5, rational 8, fisheye 4; 48 under an
+     emulator, where each of the tool's runs costs a QEMU start), each with a
      pose, written by cv2.FileStorage: ccal-project --camera projects world
      points exactly as cv2.projectPoints / cv2.fisheye.projectPoints (1e-12
      relative in double, 1e-5 in float).
@@ -47,7 +48,8 @@ def projected(path, pts_csv):
 
 MODELS = {0: ("none", 0), 1: ("plumb_bob", 5), 2: ("rational_polynomial", 8), 3: ("fisheye", 4)}
 worst = {"opencv": 0.0, "reread": 0.0, "ros": 0.0}
-for i in range(200):
+NCAM = 48 if wrapper else 200
+for i in range(NCAM):
     m = i % 4
     name, nk = MODELS[m]
     f = rng.uniform(300, 1500)
@@ -116,7 +118,8 @@ for i in range(200):
             not np.allclose(Kr, K, rtol=tol, atol=0)):
         fails.append("camera %d: the ROS file does not hold the camera" % i)
     worst["ros"] = max(worst["ros"], abs(projected(out_ros, pts_csv) - ref).max() / scale)
-print("200 cameras: worst |ours - OpenCV| / (1 + |uv|): %s" % ", ".join("%s %.2e" % kv for kv in worst.items()))
+print("%d cameras: worst |ours - OpenCV| / (1 + |uv|): %s" %
+      (NCAM, ", ".join("%s %.2e" % kv for kv in worst.items())))
 fails += ["%s %.2e beyond %.0e" % (k, v, tol) for k, v in worst.items() if not v <= tol]
 
 # the chain: ccal-corner --out -> OpenCV and ccal-project
