@@ -21,8 +21,9 @@
  *  4. Junctions: every three lines that meet at one point with their
  *     points on one side of it (three rays), the most points first. A
  *     box shows several (its top corners, its silhouette's), a room
- *     corner often one. Each of the CCAL_CORNERIMG_MAX_JUNCTIONS
- *     strongest is refined: each ray's direction is
+ *     corner often one. The eight strongest are refined and the first
+ *     CCAL_CORNERIMG_MAX_JUNCTIONS of distinct vertices (3 px apart)
+ *     kept. Refined: each ray's direction is
  *     ccal_corner_edge_direction (ccal/corner.h) over its points relative
  *     to the vertex, and the vertex the least-squares point of the three
  *     rays' lines, repeated (refine_iter times).
