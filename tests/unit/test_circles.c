@@ -476,6 +476,39 @@ static void test_not_found(void **state)
     assert_int_equal(res.seeds, 15);
 }
 
+/* a 3 x 3 grid of discs (radius 4 px) drawn on white, its first column
+ * centred on x = cx: found while the discs' boxes start 2 px in from the
+ * frame's edge (x0 = 2), not when 1 px (a blob so near the edge may be a
+ * circle cut by it) */
+static int edge_grid(double cx)
+{
+    ccal_circles_cfg cfg;
+    ccal_circles_result res;
+    int x, y, i, j;
+    memset(img, 7, sizeof img);
+    for (y = 0; y < H; y++) {
+        for (x = 0; x < W; x++) {
+            int g = 230;
+            for (i = 0; i < 3; i++) {
+                for (j = 0; j < 3; j++) {
+                    const double dx = x - (cx + 24 * j), dy = y - (100 + 24 * i);
+                    g = dx * dx + dy * dy <= 16 ? 20 : g;
+                }
+            }
+            img[STRIDE * y + x] = (uint8_t)g;
+        }
+    }
+    memset(&cfg, 0, sizeof cfg);
+    return ccal_circles_find(uv, &res, &ws, img, W, H, STRIDE, 3, 3, &cfg) == CCAL_OK;
+}
+
+static void test_edge_margin(void **state)
+{
+    (void)state;
+    assert_true(edge_grid(6));  /* x0 = 2 */
+    assert_false(edge_grid(5)); /* x0 = 1 */
+}
+
 static void test_bad_input(void **state)
 {
     ccal_circles_cfg cfg;
@@ -538,7 +571,8 @@ int main(void)
         cmocka_unit_test(test_symmetric_views), cmocka_unit_test(test_asymmetric_views),
         cmocka_unit_test(test_bright),          cmocka_unit_test(test_levels),
         cmocka_unit_test(test_specks),          cmocka_unit_test(test_not_found),
-        cmocka_unit_test(test_stray_blobs),     cmocka_unit_test(test_bad_input),
+        cmocka_unit_test(test_stray_blobs),     cmocka_unit_test(test_edge_margin),
+        cmocka_unit_test(test_bad_input),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
